@@ -1,0 +1,2 @@
+#include <cstdio>
+int main() { std::puts("navspace: under construction"); return 0; }

@@ -1,0 +1,76 @@
+#include "navspace/geometry/polytope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace navspace {
+
+Polytope::Polytope(const Eigen::Ref<const MatrixX3>& A, const Eigen::Ref<const Eigen::VectorXd>& b)
+    : A_(A), b_(b) {
+  if (A.rows() != b.size()) {
+    throw std::invalid_argument("Polytope: A has " + std::to_string(A.rows()) +
+                                " rows but b has " + std::to_string(b.size()) + " entries");
+  }
+  for (int i = 0; i < A_.rows(); ++i) {
+    const double n = A_.row(i).norm();
+    if (!(n > 0.0) || !std::isfinite(n)) {
+      throw std::invalid_argument("Polytope: row " + std::to_string(i) +
+                                  " of A is zero or not finite");
+    }
+    A_.row(i) /= n;
+    b_(i) /= n;
+  }
+}
+
+Polytope Polytope::Box(const Vec3& lower, const Vec3& upper) {
+  MatrixX3 A(6, 3);
+  Eigen::VectorXd b(6);
+  A << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+  b << upper.x(), -lower.x(), upper.y(), -lower.y(), upper.z(), -lower.z();
+  return Polytope(A, b);
+}
+
+void Polytope::AddFace(const Vec3& a, double b) {
+  const double n = a.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) {
+    throw std::invalid_argument("Polytope::AddFace: normal is zero or not finite");
+  }
+  const int r = num_faces();
+  A_.conservativeResize(r + 1, Eigen::NoChange);
+  b_.conservativeResize(r + 1);
+  A_.row(r) = a.transpose() / n;
+  b_(r) = b / n;
+}
+
+double Polytope::SignedViolation(const Vec3& x) const {
+  if (b_.size() == 0) return -std::numeric_limits<double>::infinity();
+  return (A_ * x - b_).maxCoeff();
+}
+
+bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1,
+                           double tol) const {
+  double lo = 0.0, hi = 1.0;
+  const Vec3 dir = q - p;
+  for (int i = 0; i < num_faces(); ++i) {
+    const double num = b_(i) + tol - A_.row(i).dot(p);
+    const double den = A_.row(i).dot(dir);
+    if (den == 0.0) {
+      if (num < 0.0) return false;
+      continue;
+    }
+    const double t = num / den;
+    if (den > 0.0) {
+      hi = std::min(hi, t);
+    } else {
+      lo = std::max(lo, t);
+    }
+    if (lo > hi) return false;
+  }
+  *t0 = lo;
+  *t1 = hi;
+  return true;
+}
+
+}  // namespace navspace

@@ -1,0 +1,1 @@
+navspace_add_test(geometry_polytope_test polytope_test.cpp)

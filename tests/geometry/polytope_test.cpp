@@ -1,0 +1,57 @@
+#include "navspace/geometry/polytope.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace navspace {
+namespace {
+
+TEST(Polytope, NormalizesRows) {
+  Polytope::MatrixX3 A(1, 3);
+  A << 0, 0, 2;
+  Eigen::VectorXd b(1);
+  b << 4;
+  const Polytope p(A, b);
+  EXPECT_DOUBLE_EQ(p.A().row(0).norm(), 1.0);
+  EXPECT_DOUBLE_EQ(p.b()(0), 2.0);
+  EXPECT_NEAR(p.SignedViolation(Vec3(0, 0, 1)), -1.0, 1e-15);
+}
+
+TEST(Polytope, RejectsZeroRow) {
+  Polytope::MatrixX3 A = Polytope::MatrixX3::Zero(1, 3);
+  Eigen::VectorXd b(1);
+  b << 1;
+  EXPECT_THROW(Polytope(A, b), std::invalid_argument);
+}
+
+TEST(Polytope, BoxContainment) {
+  const Polytope box = Polytope::Box(Vec3(-1, -2, -3), Vec3(1, 2, 3));
+  EXPECT_TRUE(box.Contains(Vec3(0.9, 1.9, 2.9)));
+  EXPECT_FALSE(box.Contains(Vec3(1.1, 0, 0)));
+  EXPECT_NEAR(box.SignedViolation(Vec3(0, 0, 0)), -1.0, 1e-15);
+}
+
+// Exact clipping agrees with dense sampling along random segments.
+TEST(Polytope, ClipSegmentMatchesSampling) {
+  const Polytope box = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 p(u(rng), u(rng), u(rng)), q(u(rng), u(rng), u(rng));
+    double t0 = 0, t1 = 0;
+    const bool hit = box.ClipSegment(p, q, &t0, &t1);
+    constexpr int kSamples = 2000;
+    for (int s = 0; s <= kSamples; ++s) {
+      const double t = static_cast<double>(s) / kSamples;
+      const bool inside = box.Contains(p + t * (q - p), 0.0);
+      const bool in_interval = hit && t >= t0 - 1e-12 && t <= t1 + 1e-12;
+      // Points within one sample step of the interval ends may round either way.
+      if (hit && (std::abs(t - t0) < 1e-9 || std::abs(t - t1) < 1e-9)) continue;
+      EXPECT_EQ(inside, in_interval) << "trial " << trial << " t " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace navspace
