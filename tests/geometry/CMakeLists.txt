@@ -1,1 +1,4 @@
 navspace_add_test(geometry_polytope_test polytope_test.cpp)
+navspace_add_test(geometry_mvie_test mvie_test.cpp)
+navspace_add_test(geometry_chebyshev_test chebyshev_test.cpp)
+navspace_add_test(geometry_vertices_test vertices_test.cpp)

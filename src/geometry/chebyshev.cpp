@@ -1,0 +1,94 @@
+#include "navspace/geometry/chebyshev.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace navspace {
+namespace {
+
+using Vec4 = Eigen::Vector4d;
+using Mat4 = Eigen::Matrix4d;
+
+// Barrier objective -t r - sum log(b_i - a_i.x - r) over y = (x, r).
+double Objective(const Polytope& P, const Vec4& y, double t) {
+  double f = -t * y(3);
+  for (int i = 0; i < P.num_faces(); ++i) {
+    const double s = P.b()(i) - P.A().row(i).dot(y.head<3>()) - y(3);
+    if (!(s > 0.0)) return std::numeric_limits<double>::infinity();
+    f -= std::log(s);
+  }
+  return f;
+}
+
+}  // namespace
+
+ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double tolerance) {
+  ChebyshevBall ball;
+  const int m = P.num_faces();
+  if (m == 0 || !guess.allFinite()) return ball;
+  // Start strictly feasible: r below the smallest slack at the guess by a scale-aware offset.
+  const Eigen::VectorXd slack = P.b() - P.A() * guess;
+  const double offset = std::max(1e-9, 0.5 * (slack.maxCoeff() - slack.minCoeff()) + 1e-3 * slack.cwiseAbs().maxCoeff());
+  Vec4 y;
+  y << guess, slack.minCoeff() - offset;
+  const double scale = std::max({1.0, slack.cwiseAbs().maxCoeff(), guess.cwiseAbs().maxCoeff()});
+  double t = 1.0 / offset;
+  constexpr double kMu = 20.0;
+  int iterations = 0;
+  constexpr int kMaxIterations = 400;
+  while (iterations < kMaxIterations) {
+    // Centre for this t.
+    while (iterations < kMaxIterations) {
+      Vec4 g = Vec4::Zero();
+      g(3) = -t;
+      Mat4 H = Mat4::Zero();
+      for (int i = 0; i < m; ++i) {
+        Vec4 w;
+        w << P.A().row(i).transpose(), 1.0;
+        const double s = P.b()(i) - w.head<3>().dot(y.head<3>()) - y(3);
+        g += w / s;
+        H.noalias() += w * w.transpose() / (s * s);
+      }
+      const Eigen::LDLT<Mat4> ldlt(H);
+      const Vec4 step = -ldlt.solve(g);
+      ++iterations;
+      const double decrement2 = -g.dot(step);
+      if (!step.allFinite() || decrement2 / 2.0 <= 1e-12) break;
+      const double f0 = Objective(P, y, t);
+      double alpha = 1.0;
+      double f1 = Objective(P, y + step, t);
+      while (!(f1 <= f0 - 0.25 * alpha * decrement2) && alpha > 1e-14) {
+        alpha *= 0.5;
+        f1 = Objective(P, y + alpha * step, t);
+      }
+      if (!(f1 < f0)) break;
+      y += alpha * step;
+      if (std::abs(y(3)) > 1e12 * scale || y.head<3>().cwiseAbs().maxCoeff() > 1e12 * scale) {
+        return ball;  // unbounded
+      }
+    }
+    if (m / t <= tolerance) {
+      ball.ok = true;
+      break;
+    }
+    t *= kMu;
+  }
+  ball.center = y.head<3>();
+  // Report the radius the centre actually achieves (exact for the returned centre).
+  ball.radius = -P.SignedViolation(ball.center);
+  return ball;
+}
+
+ChebyshevBall ComputeIntersectionBall(const Polytope& P, const Polytope& Q, const Vec3& guess,
+                                      double tolerance) {
+  Polytope::MatrixX3 A(P.num_faces() + Q.num_faces(), 3);
+  Eigen::VectorXd b(A.rows());
+  A << P.A(), Q.A();
+  b << P.b(), Q.b();
+  return ComputeChebyshevBall(Polytope(A, b), guess, tolerance);
+}
+
+}  // namespace navspace

@@ -1,0 +1,60 @@
+#include "navspace/geometry/chebyshev.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geometry/random_polytopes.h"
+
+namespace navspace {
+namespace {
+
+TEST(Chebyshev, BoxRadiusIsSmallestHalfExtent) {
+  const Polytope box = Polytope::Box(Vec3(0, 0, 0), Vec3(4, 2, 6));
+  const ChebyshevBall ball = ComputeChebyshevBall(box, Vec3(10, 10, 10));
+  ASSERT_TRUE(ball.ok);
+  EXPECT_NEAR(ball.radius, 1.0, 1e-7);
+  EXPECT_NEAR(ball.center.y(), 1.0, 1e-6);
+}
+
+//   +-----+             Two unit boxes shifted by 1.5 along x overlap in a slab of width 0.5:
+//   |  +--+--+          Chebyshev radius of the intersection 0.25. Shifted by 2.5 they are
+//   +--+--+  |          0.5 apart: radius -0.25 (empty).
+//      +-----+
+TEST(Chebyshev, IntersectionDepthAndEmptiness) {
+  const Polytope a = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const Polytope b = Polytope::Box(Vec3(0.5, -1, -1), Vec3(2.5, 1, 1));
+  const ChebyshevBall overlap = ComputeIntersectionBall(a, b, Vec3::Zero());
+  ASSERT_TRUE(overlap.ok);
+  EXPECT_NEAR(overlap.radius, 0.25, 1e-7);
+  EXPECT_TRUE(a.Contains(overlap.center) && b.Contains(overlap.center));
+
+  const Polytope c = Polytope::Box(Vec3(1.5, -1, -1), Vec3(3.5, 1, 1));
+  const ChebyshevBall apart = ComputeIntersectionBall(a, c, Vec3::Zero());
+  ASSERT_TRUE(apart.ok);
+  EXPECT_NEAR(apart.radius, -0.25, 1e-7);
+}
+
+// The radius is optimal: no random point inside does better, and the centre achieves it.
+TEST(Chebyshev, OptimalAgainstSampling) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Polytope P = test::RandomPolytope(&rng, 12);
+    const ChebyshevBall ball = ComputeChebyshevBall(P, Vec3(u(rng), u(rng), u(rng)));
+    ASSERT_TRUE(ball.ok);
+    EXPECT_NEAR(-P.SignedViolation(ball.center), ball.radius, 1e-12);
+    for (int s = 0; s < 2000; ++s) {
+      EXPECT_LE(-P.SignedViolation(Vec3(u(rng), u(rng), u(rng))), ball.radius + 1e-8);
+    }
+  }
+}
+
+TEST(Chebyshev, UnboundedIsNotOk) {
+  Polytope half;
+  half.AddFace(Vec3(0, 0, 1), 0.0);
+  EXPECT_FALSE(ComputeChebyshevBall(half, Vec3::Zero()).ok);
+}
+
+}  // namespace
+}  // namespace navspace

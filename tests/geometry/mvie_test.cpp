@@ -1,0 +1,157 @@
+#include "navspace/geometry/mvie.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <random>
+
+#include "geometry/random_polytopes.h"
+#include "navspace/core/error.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+// Log det of the optimum is reached to the barrier's gap bound; allow for round-off on top.
+constexpr double kLogDetTol = 1e-7;
+
+TEST(Mvie, UnitCubeGivesUnitBall) {
+  const Polytope cube = Polytope::Box(-Vec3::Ones(), Vec3::Ones());
+  const MvieResult r = SolveMvie(cube, Vec3(0.3, -0.2, 0.5));
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.ellipsoid.LogDet(), 0.0, kLogDetTol);
+  EXPECT_LT(r.ellipsoid.d.norm(), 1e-6);
+  EXPECT_LT((r.ellipsoid.C - Mat3::Identity()).norm(), 1e-5);
+}
+
+TEST(Mvie, BoxGivesAxisAlignedSemiAxes) {
+  const Polytope box = Polytope::Box(Vec3(-1, -2, -3) + Vec3(5, 5, 5), Vec3(1, 2, 3) + Vec3(5, 5, 5));
+  const MvieResult r = SolveMvie(box, Vec3(5, 5, 5));
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.ellipsoid.LogDet(), std::log(6.0), kLogDetTol);
+  EXPECT_LT((r.ellipsoid.C - Vec3(1, 2, 3).asDiagonal().toDenseMatrix()).norm(), 1e-5);
+  EXPECT_LT((r.ellipsoid.d - Vec3(5, 5, 5)).norm(), 1e-6);
+}
+
+//        /\        A regular tetrahedron: its inscribed ellipsoid is the insphere,
+//       /  \       radius = edge / sqrt(24).
+//      /____\      .
+TEST(Mvie, RegularTetrahedronGivesInsphere) {
+  const Vec3 v[4] = {Vec3(1, 1, 1), Vec3(1, -1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1)};
+  Polytope P;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 n = -v[i].normalized();  // the face opposite vertex i
+    const Vec3& on_face = v[(i + 1) % 4];
+    P.AddFace(n, n.dot(on_face));
+  }
+  const double edge = (v[0] - v[1]).norm();
+  const MvieResult r = SolveMvie(P, Vec3(0.1, 0.0, -0.1));
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.ellipsoid.LogDet(), 3.0 * std::log(edge / std::sqrt(24.0)), kLogDetTol);
+}
+
+// MVIE is affine-equivariant: for T x = M x + c, log det grows by log |det M| and the centre
+// maps through T.
+TEST(Mvie, AffineEquivariance) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Polytope P = test::RandomPolytope(&rng, 15);
+    Mat3 M;
+    for (int i = 0; i < 9; ++i) M(i) = n(rng);
+    M += 2.0 * Mat3::Identity();
+    if (std::abs(M.determinant()) < 0.2) continue;
+    const Vec3 c(n(rng), n(rng), n(rng));
+    // T(P) = {y | A M^-1 (y - c) <= b}.
+    const Mat3 Minv = M.inverse();
+    const Polytope::MatrixX3 A2 = P.A() * Minv;
+    const Eigen::VectorXd b2 = P.b() + A2 * c;
+    const Polytope TP(A2, b2);
+    const MvieResult r1 = SolveMvie(P, Vec3::Zero());
+    const MvieResult r2 = SolveMvie(TP, c);
+    ASSERT_TRUE(r1.converged && r2.converged) << r1.message << " / " << r2.message;
+    EXPECT_NEAR(r2.ellipsoid.LogDet(), r1.ellipsoid.LogDet() + std::log(std::abs(M.determinant())),
+                1e-6)
+        << "trial " << trial;
+    EXPECT_LT((r2.ellipsoid.d - (M * r1.ellipsoid.d + c)).norm(), 1e-5) << "trial " << trial;
+  }
+}
+
+// The ellipsoid lies inside the polytope: sampled surface points satisfy A x <= b.
+TEST(Mvie, EllipsoidInsidePolytope) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Polytope P = test::RandomPolytope(&rng, 5 + trial);
+    const MvieResult r = SolveMvie(P, Vec3::Zero());
+    ASSERT_TRUE(r.converged) << r.message;
+    // Support function check is exact: max over the ellipsoid of a.x is |C a| + a.d.
+    for (int i = 0; i < P.num_faces(); ++i) {
+      const Vec3 a = P.A().row(i).transpose();
+      EXPECT_LE((r.ellipsoid.C * a).norm() + a.dot(r.ellipsoid.d), P.b()(i) + 1e-9);
+    }
+    for (int s = 0; s < 200; ++s) {
+      Vec3 u(n(rng), n(rng), n(rng));
+      u.normalize();
+      EXPECT_TRUE(P.Contains(r.ellipsoid.C * u + r.ellipsoid.d, 1e-9));
+    }
+    // C is symmetric positive definite.
+    EXPECT_LT((r.ellipsoid.C - r.ellipsoid.C.transpose()).norm(), 1e-12);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat3>(r.ellipsoid.C).eigenvalues().minCoeff(), 0.0);
+  }
+}
+
+// A warm start from a poor ellipsoid converges to the same optimum as a cold start.
+TEST(Mvie, WarmStartReachesSameOptimum) {
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Polytope P = test::RandomPolytope(&rng, 20);
+    const MvieResult cold = SolveMvie(P, Vec3::Zero());
+    Ellipsoid bad;
+    bad.C = 5.0 * Mat3::Identity();  // far too large: must be shrunk into P first
+    bad.d = Vec3::Zero();
+    const MvieResult warm = SolveMvie(P, Vec3::Zero(), {}, &bad);
+    ASSERT_TRUE(cold.converged && warm.converged);
+    EXPECT_NEAR(cold.ellipsoid.LogDet(), warm.ellipsoid.LogDet(), kLogDetTol);
+  }
+}
+
+TEST(Mvie, BadInputIsAStatusNotACrash) {
+  const Polytope cube = Polytope::Box(-Vec3::Ones(), Vec3::Ones());
+  const MvieResult outside = SolveMvie(cube, Vec3(2, 0, 0));
+  EXPECT_FALSE(outside.converged);
+  EXPECT_NE(outside.message.find("not strictly inside"), std::string::npos) << outside.message;
+
+  Polytope half;  // a single half-space: unbounded
+  half.AddFace(Vec3(1, 0, 0), 1.0);
+  EXPECT_FALSE(SolveMvie(half, Vec3::Zero()).converged);
+
+  Polytope slab = Polytope::Box(-Vec3::Ones(), Vec3::Ones());
+  slab.AddFace(Vec3(1, 0, 0), -0.5);  // empties the box together with x >= -1? no: x <= -0.5
+  slab.AddFace(Vec3(-1, 0, 0), -0.5);  // x >= 0.5: now empty
+  EXPECT_FALSE(SolveMvie(slab, Vec3::Zero()).converged);
+}
+
+TEST(Mvie, UnboundedDirectionIsReported) {
+  // Four faces bounding x, y and z from one side only along z: an infinite prism.
+  Polytope prism;
+  prism.AddFace(Vec3(1, 0, 0), 1.0);
+  prism.AddFace(Vec3(-1, 0, 0), 1.0);
+  prism.AddFace(Vec3(0, 1, 0), 1.0);
+  prism.AddFace(Vec3(0, -1, 0), 1.0);
+  const MvieResult r = SolveMvie(prism, Vec3::Zero());
+  EXPECT_FALSE(r.converged);
+}
+
+TEST(Mvie, OptionsAreValidated) {
+  MvieOptions o;
+  o.gap_tolerance = 0.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "mvie.gap_tolerance = 0");
+  o = MvieOptions();
+  o.max_newton_iterations = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "max_newton_iterations >= 1");
+}
+
+}  // namespace
+}  // namespace navspace
