@@ -1,1 +1,3 @@
-target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/error.cpp)
+target_sources(navspace PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/error.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/free_space_map.cpp)

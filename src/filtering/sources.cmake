@@ -1,1 +1,3 @@
-target_sources(navspace PRIVATE)
+target_sources(navspace PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/filters.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/statistical_outlier.cpp)

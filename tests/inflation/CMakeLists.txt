@@ -1,0 +1,2 @@
+navspace_add_test(inflation_iris_test iris_test.cpp)
+navspace_add_test(inflation_builder_test builder_test.cpp)

@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Filters that decide which map points are obstacles ("kept"). Each reports what it removed.
+///  1. Statistical outlier removal (PCL): a point whose mean distance to its `sor_mean_k`
+///     neighbours exceeds the cloud's mean by `sor_stddev_mul` standard deviations is noise.
+///  2. Trajectory-aware (the paper): a point far from both its nearest trajectory sample and the
+///     centroid of the points around that sample is noise.
+///  3. Clearance: a point closer to the driven path than `robot_radius` cannot be an obstacle,
+///     the robot was there.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "navspace/core/types.h"
+
+namespace navspace {
+
+struct FilterOptions {
+  bool statistical_outlier_removal = true;
+  /// Neighbours for the statistical filter. [1, 1000].
+  int sor_mean_k = 20;
+  /// Standard deviations above the mean neighbour distance that make a point an outlier. > 0.
+  double sor_stddev_mul = 2.0;
+
+  bool trajectory_filter = true;
+  /// Distance beyond which a point is far from the path sample and from the centroid (map units).
+  /// nullopt: auto, 4 x the map's local scale (see BuildReport::scale).
+  std::optional<double> trajectory_distance;
+  /// Points around each trajectory sample that make up its centroid. [1, 10000].
+  int trajectory_centroid_k = 50;
+
+  bool clearance_filter = true;
+  /// Robot radius for the clearance filter (map units). nullopt: auto, 0.25 x local scale.
+  std::optional<double> robot_radius;
+
+  void Validate() const;
+};
+
+/// What the filters did. Counts refer to the input order of stages: statistical, trajectory,
+/// clearance; a point is counted by the first filter that removes it.
+struct FilterReport {
+  int input_points = 0;
+  int removed_non_finite = 0;
+  int removed_statistical = 0;
+  int removed_trajectory = 0;
+  int removed_clearance = 0;
+  int kept_points = 0;
+  /// The resolved lengths (auto replaced by values), map units.
+  double trajectory_distance = 0.0;
+  double robot_radius = 0.0;
+};
+
+/// Filters `points` and returns the indices of the kept points, in input order.
+/// @param scale the map's local length scale (for auto lengths), > 0.
+/// @throws InputError if the trajectory is empty.
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, double scale,
+                              const FilterOptions& options, FilterReport* report);
+
+/// Statistical outlier removal alone (PCL's StatisticalOutlierRemoval). Returns kept indices.
+std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul);
+
+}  // namespace navspace

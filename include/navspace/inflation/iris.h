@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// IRIS region inflation among point obstacles (Deits & Tedrake 2015, specialised to points as in
+/// FIRI): alternate
+///   (a) separating planes in closed form: map the obstacle points into the unit-ball coordinates
+///       of the current ellipsoid, take the nearest, add the plane tangent to the ellipsoid's
+///       level set through it (moved inward by `margin`), drop the points it separates, repeat;
+///   (b) the maximum-volume ellipsoid inscribed in the resulting polytope (geometry/mvie.h),
+/// until the ellipsoid's volume grows by less than `volume_growth_tolerance` or
+/// `max_iterations` is reached.
+/// The seed always stays strictly inside: a plane that would cut it is rotated about its
+/// touching point (the point stays excluded). Where the segment to the next seed is free, it is
+/// kept inside the same way, so consecutive regions overlap by construction.
+/// Afterwards the region is certified against `certify_points` (every kept point that can reach
+/// it); any violator gets a plane of its own (certify-and-repair), so the returned polytope holds
+/// no point within `margin` - `certificate_tolerance` of its inside.
+
+#include <optional>
+#include <string>
+
+#include "navspace/free_space_map.h"
+#include "navspace/geometry/mvie.h"
+
+namespace navspace {
+
+struct InflationOptions {
+  /// IRIS iterations (plane step + ellipsoid step). [1, 100].
+  int max_iterations = 8;
+  /// Stop when the ellipsoid volume grows by less than this fraction. [0, 10].
+  double volume_growth_tolerance = 0.02;
+  /// Every kept point stays at least this far outside every region (map units, >= 0): for a
+  /// robot of radius r, margin = r makes the region a set of safe centre positions.
+  double margin = 0.0;
+  /// Keep the segment to the next seed inside where it is free (FIRI). Off: seed only.
+  bool keep_seed_segment = true;
+  /// Distance the seed (and next seed) keep from every face, as a fraction of the bounding box
+  /// half-extent: keeps them strictly inside. (0, 0.1].
+  double seed_clearance_fraction = 1e-4;
+  /// Points within margin - certificate_tolerance count as violations (map units, >= 0).
+  double certificate_tolerance = 1e-9;
+  MvieOptions mvie;
+  /// Throws OptionError naming field, value and rule.
+  void Validate() const;
+};
+
+struct InflationResult {
+  Polytope polytope;
+  Ellipsoid ellipsoid;
+  RegionStatus status = RegionStatus::kConverged;
+  int iterations = 0;
+  bool contains_next_seed = false;
+  /// Obstacle points that produced at least one face.
+  int active_points = 0;
+  /// Faces added by certify-and-repair (points among certify_points that the k nearest missed).
+  int repair_faces = 0;
+  Certificate certificate;
+  std::string message;
+};
+
+/// Grows one region.
+/// @param seed the seed; must be strictly inside `bounds`.
+/// @param next_seed the next seed along the path, or nullptr for the last one.
+/// @param bounds the bounding box (or any bounded polytope) the region stays in.
+/// @param obstacles the points the inflation works with (typically the seed's k nearest).
+/// @param certify_points every kept point that can lie in `bounds`; the region is certified and
+///        repaired against these. May alias `obstacles`.
+InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                              const Points& obstacles, const Points& certify_points,
+                              const InflationOptions& options = {});
+
+/// Checks P against points: how many lie inside P grown by `tolerance - margin` and the
+/// smallest clearance max_i(a_i . p - b_i).
+Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance);
+
+}  // namespace navspace

@@ -1,0 +1,127 @@
+#include "navspace/filtering/filters.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/kdtree_internal.h"
+#include "navspace/core/error.h"
+#include "seeding/path_internal.h"
+
+namespace navspace {
+
+void FilterOptions::Validate() const {
+  if (sor_mean_k < 1 || sor_mean_k > 1000) {
+    throw OptionError("filters.sor_mean_k", std::to_string(sor_mean_k), "1 <= sor_mean_k <= 1000");
+  }
+  if (!(sor_stddev_mul > 0.0) || !std::isfinite(sor_stddev_mul)) {
+    throw OptionError("filters.sor_stddev_mul", std::to_string(sor_stddev_mul),
+                      "sor_stddev_mul > 0 and finite");
+  }
+  if (trajectory_distance && (!(*trajectory_distance > 0.0) || !std::isfinite(*trajectory_distance))) {
+    throw OptionError("filters.trajectory_distance", std::to_string(*trajectory_distance),
+                      "trajectory_distance > 0 and finite, or auto");
+  }
+  if (trajectory_centroid_k < 1 || trajectory_centroid_k > 10000) {
+    throw OptionError("filters.trajectory_centroid_k", std::to_string(trajectory_centroid_k),
+                      "1 <= trajectory_centroid_k <= 10000");
+  }
+  if (robot_radius && (!(*robot_radius >= 0.0) || !std::isfinite(*robot_radius))) {
+    throw OptionError("filters.robot_radius", std::to_string(*robot_radius),
+                      "robot_radius >= 0 and finite, or auto");
+  }
+}
+
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, double scale,
+                              const FilterOptions& options, FilterReport* report) {
+  options.Validate();
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  FilterReport rep;
+  rep.input_points = static_cast<int>(points.size());
+  rep.trajectory_distance = options.trajectory_distance.value_or(4.0 * scale);
+  rep.robot_radius = options.robot_radius.value_or(0.25 * scale);
+
+  std::vector<char> keep(points.size(), 1);
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      keep[i] = 0;
+      ++rep.removed_non_finite;
+    }
+  }
+  auto surviving = [&]() {
+    std::vector<int> idx;
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (keep[i]) idx.push_back(static_cast<int>(i));
+    }
+    return idx;
+  };
+
+  if (options.statistical_outlier_removal) {
+    const std::vector<int> idx = surviving();
+    Points subset;
+    subset.reserve(idx.size());
+    for (int i : idx) subset.push_back(points[i]);
+    std::vector<char> inlier(idx.size(), 0);
+    for (int j : StatisticalOutlierRemoval(subset, options.sor_mean_k, options.sor_stddev_mul)) {
+      inlier[j] = 1;
+    }
+    for (size_t j = 0; j < idx.size(); ++j) {
+      if (!inlier[j]) {
+        keep[idx[j]] = 0;
+        ++rep.removed_statistical;
+      }
+    }
+  }
+
+  // Path samples: the trajectory densified so no sample is further than a fraction of the
+  // filter lengths from the path.
+  const Points path = internal::PathPositions(trajectory);
+  const double step = std::max(1e-9, 0.25 * std::min(rep.trajectory_distance,
+                                                     std::max(rep.robot_radius, 0.05 * scale)));
+  const internal::PathSamples samples = internal::DensifyPath(path, step);
+  const internal::KdTree sample_tree(samples.points);
+
+  if (options.trajectory_filter) {
+    const std::vector<int> idx = surviving();
+    Points subset;
+    subset.reserve(idx.size());
+    for (int i : idx) subset.push_back(points[i]);
+    const internal::KdTree point_tree(subset);
+    // Centroid of the points around each sample, computed once per sample that is used.
+    std::vector<Vec3> centroid(samples.points.size());
+    std::vector<char> has_centroid(samples.points.size(), 0);
+    const double limit2 = rep.trajectory_distance * rep.trajectory_distance;
+    for (size_t j = 0; j < idx.size(); ++j) {
+      std::vector<double> d2;
+      const int s = sample_tree.Nearest(subset[j], 1, &d2)[0];
+      if (d2[0] <= limit2) continue;
+      if (!has_centroid[s]) {
+        Vec3 c = Vec3::Zero();
+        const std::vector<int> near = point_tree.Nearest(
+            samples.points[s], static_cast<size_t>(options.trajectory_centroid_k));
+        for (int k : near) c += subset[k];
+        centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
+        has_centroid[s] = 1;
+      }
+      if ((subset[j] - centroid[s]).squaredNorm() > limit2) {
+        keep[idx[j]] = 0;
+        ++rep.removed_trajectory;
+      }
+    }
+  }
+
+  if (options.clearance_filter && rep.robot_radius > 0.0) {
+    for (int i : surviving()) {
+      if (internal::DistanceToPath(path, sample_tree, samples, points[i]) < rep.robot_radius) {
+        keep[i] = 0;
+        ++rep.removed_clearance;
+      }
+    }
+  }
+
+  std::vector<int> kept = surviving();
+  rep.kept_points = static_cast<int>(kept.size());
+  if (report) *report = rep;
+  return kept;
+}
+
+}  // namespace navspace

@@ -1,0 +1,34 @@
+// The only translation unit that instantiates PCL's filters.
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "navspace/filtering/filters.h"
+
+namespace navspace {
+
+std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul) {
+  if (points.empty()) return {};
+  // PCL works in float: subtract the centroid first so maps far from the origin keep precision.
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(points.size());
+  for (const Vec3& p : points) {
+    const Vec3 q = p - centroid;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                   static_cast<float>(q.z())));
+  }
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(cloud);
+  sor.setMeanK(std::min<int>(mean_k, static_cast<int>(points.size()) - 1 > 0
+                                         ? static_cast<int>(points.size()) - 1
+                                         : 1));
+  sor.setStddevMulThresh(stddev_mul);
+  pcl::Indices kept;
+  sor.filter(kept);
+  return std::vector<int>(kept.begin(), kept.end());
+}
+
+}  // namespace navspace

@@ -1,0 +1,61 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "seeding/path_internal.h"
+
+namespace navspace::internal {
+
+Points PathPositions(const Trajectory& trajectory) {
+  Points out;
+  out.reserve(trajectory.size());
+  for (const Pose& p : trajectory) {
+    if (out.empty() || (out.back() - p.position).norm() > 0.0) out.push_back(p.position);
+  }
+  return out;
+}
+
+PathSamples DensifyPath(const Points& path, double step) {
+  PathSamples s;
+  if (path.empty()) return s;
+  if (path.size() == 1) {
+    s.points.push_back(path[0]);
+    s.segment.push_back(0);
+    return s;
+  }
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const double len = (path[i + 1] - path[i]).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int k = 0; k < n; ++k) {
+      s.points.push_back(path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / n));
+      s.segment.push_back(static_cast<int>(i));
+    }
+  }
+  s.points.push_back(path.back());
+  s.segment.push_back(static_cast<int>(path.size()) - 2);
+  return s;
+}
+
+double DistanceToPath(const Points& path, const KdTree& sample_tree, const PathSamples& samples,
+                      const Vec3& x) {
+  if (path.size() == 1) return (x - path[0]).norm();
+  double best = std::numeric_limits<double>::infinity();
+  for (int s : sample_tree.Nearest(x, 4)) {
+    const int seg = samples.segment[s];
+    for (int j = std::max(0, seg - 1); j <= std::min<int>(seg + 1, path.size() - 2); ++j) {
+      const Vec3 d = path[j + 1] - path[j];
+      const double len2 = d.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((x - path[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (path[j] + t * d - x).norm());
+    }
+  }
+  return best;
+}
+
+double PathLength(const Points& path) {
+  double len = 0.0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) len += (path[i + 1] - path[i]).norm();
+  return len;
+}
+
+}  // namespace navspace::internal

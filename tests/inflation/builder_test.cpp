@@ -1,0 +1,118 @@
+#include "navspace/builder.h"
+
+#include <gtest/gtest.h>
+
+#include "inflation/corridor_scene.h"
+#include "navspace/core/error.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+// Every region holds its seed and no kept point (checked against all of them, brute force).
+void ExpectCertified(const FreeSpaceMap& map, double tol = 1e-9) {
+  for (const Region& r : map.regions) {
+    EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << "region " << r.id;
+    EXPECT_TRUE(r.certificate.certified()) << "region " << r.id;
+    int inside = 0;
+    for (const Vec3& p : map.obstacles) inside += r.polytope.SignedViolation(p) < map.margin - tol;
+    EXPECT_EQ(inside, 0) << "region " << r.id;
+  }
+}
+
+TEST(Builder, CorridorRegionsCertifiedAndChained) {
+  const test::CorridorScene s = test::MakeCorridor(1);
+  BuildReport rep;
+  const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory, {}, &rep);
+  ASSERT_GE(map.regions.size(), 3u);
+  ExpectCertified(map);
+  EXPECT_EQ(rep.certificate_violations, 0);
+  EXPECT_EQ(rep.consecutive_overlaps, rep.consecutive_pairs);
+  for (size_t i = 0; i + 1 < map.regions.size(); ++i) {
+    EXPECT_TRUE(map.regions[i].polytope.Contains(map.regions[i + 1].seed, 1e-9)) << i;
+  }
+  // The corridor is 2 x 2: regions grow to a good part of it.
+  double mean_volume = 0.0;
+  for (const Region& r : map.regions) mean_volume += r.ellipsoid.Volume();
+  mean_volume /= map.regions.size();
+  EXPECT_GT(mean_volume, 0.5);
+}
+
+TEST(Builder, IdenticalForAnyThreadCount) {
+  const test::CorridorScene s = test::MakeCorridor(2);
+  BuildOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const FreeSpaceMap a = BuildFreeSpace(s.points, s.trajectory, one);
+  const FreeSpaceMap b = BuildFreeSpace(s.points, s.trajectory, two);
+  ASSERT_EQ(a.regions.size(), b.regions.size());
+  for (size_t i = 0; i < a.regions.size(); ++i) {
+    EXPECT_EQ(a.regions[i].polytope.A(), b.regions[i].polytope.A());
+    EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b());
+    EXPECT_EQ(a.regions[i].ellipsoid.C, b.regions[i].ellipsoid.C);
+  }
+  EXPECT_EQ(a.adjacency, b.adjacency);
+}
+
+// Coordinates offset by 1e6 give the same regions up to the offset.
+TEST(Builder, LargeOffsetLosesNothing) {
+  const Vec3 offset(1e6, -2e6, 1e6);
+  const test::CorridorScene s0 = test::MakeCorridor(3);
+  const test::CorridorScene s1 = test::MakeCorridor(3, 3000, 10.0, 0.03, offset);
+  BuildOptions o;
+  o.num_threads = 1;
+  const FreeSpaceMap a = BuildFreeSpace(s0.points, s0.trajectory, o);
+  const FreeSpaceMap b = BuildFreeSpace(s1.points, s1.trajectory, o);
+  ASSERT_EQ(a.regions.size(), b.regions.size());
+  ExpectCertified(b, 1e-6);
+  for (size_t i = 0; i < a.regions.size(); ++i) {
+    EXPECT_NEAR(a.regions[i].ellipsoid.LogDet(), b.regions[i].ellipsoid.LogDet(), 1e-4);
+  }
+}
+
+TEST(Builder, OnePoseTrajectoryGivesOneRegion) {
+  test::CorridorScene s = test::MakeCorridor(4);
+  s.trajectory.resize(1);
+  const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory);
+  ASSERT_EQ(map.regions.size(), 1u);
+  ExpectCertified(map);
+  EXPECT_TRUE(map.adjacency.empty());
+}
+
+TEST(Builder, MarginOptionIsKept) {
+  const test::CorridorScene s = test::MakeCorridor(5);
+  BuildOptions o;
+  o.inflation.margin = 0.2;
+  const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory, o);
+  ASSERT_FALSE(map.regions.empty());
+  ExpectCertified(map);
+}
+
+TEST(Builder, BadInput) {
+  const test::CorridorScene s = test::MakeCorridor(6, 500);
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace({}, s.trajectory), InputError, "cloud is empty");
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, {}), InputError, "no poses");
+  Points with_nan = s.points;
+  with_nan[7].y() = std::numeric_limits<double>::quiet_NaN();
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(with_nan, s.trajectory), InputError,
+                                "map point 7 is not finite");
+  // All points within the robot radius of the path: every point is filtered away.
+  Points near_path;
+  for (int i = 0; i < 50; ++i) near_path.emplace_back(0.1 * i, 0.01, 1.0);
+  BuildOptions o;
+  o.filters.robot_radius = 0.5;
+  o.filters.statistical_outlier_removal = false;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(near_path, s.trajectory, o), InputError,
+                                "every map point was filtered away");
+  BuildOptions bad;
+  bad.k_nearest = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, s.trajectory, bad), OptionError,
+                                "k_nearest = 0");
+  bad = BuildOptions();
+  bad.seed_spacing = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, s.trajectory, bad), OptionError,
+                                "seed_spacing");
+}
+
+}  // namespace
+}  // namespace navspace

@@ -1,0 +1,137 @@
+#include "navspace/inflation/iris.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "navspace/core/error.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+Points RandomCloud(std::mt19937_64* rng, int n, double half) {
+  std::uniform_real_distribution<double> u(-half, half);
+  Points pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(u(*rng), u(*rng), u(*rng));
+  return pts;
+}
+
+// Property: on random clouds the region holds its seed, holds no point, and the ellipsoid is
+// inside the polytope.
+TEST(Iris, RandomCloudsCertified) {
+  std::mt19937_64 rng(42);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  for (int trial = 0; trial < 50; ++trial) {
+    Points cloud = RandomCloud(&rng, 50 + 20 * trial, 2.5);
+    // Clear a small ball about the seed so it is not blocked.
+    Points kept;
+    for (const Vec3& p : cloud) if (p.norm() > 0.15) kept.push_back(p);
+    const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept);
+    ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
+    EXPECT_TRUE(r.polytope.Contains(Vec3::Zero(), 0.0));
+    EXPECT_TRUE(r.certificate.certified());
+    for (const Vec3& p : kept) EXPECT_GE(r.polytope.SignedViolation(p), -1e-9);
+    for (int i = 0; i < r.polytope.num_faces(); ++i) {
+      const Vec3 a = r.polytope.A().row(i).transpose();
+      EXPECT_LE((r.ellipsoid.C * a).norm() + a.dot(r.ellipsoid.d), r.polytope.b()(i) + 1e-8);
+    }
+  }
+}
+
+// The k nearest are not enough: points beyond them are caught by certify-and-repair.
+TEST(Iris, RepairsPointsTheNearestMissed) {
+  std::mt19937_64 rng(3);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  Points all;
+  for (const Vec3& p : RandomCloud(&rng, 800, 2.2)) if (p.norm() > 0.2) all.push_back(p);
+  std::sort(all.begin(), all.end(), [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
+  const Points nearest(all.begin(), all.begin() + 20);
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, nearest, all);
+  EXPECT_TRUE(r.certificate.certified());
+  EXPECT_EQ(r.certificate.points_checked, static_cast<int>(all.size()));
+  for (const Vec3& p : all) EXPECT_GE(r.polytope.SignedViolation(p), -1e-9);
+}
+
+// Margin: every point stays at least `margin` outside every region.
+TEST(Iris, MarginIsKept) {
+  std::mt19937_64 rng(8);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  InflationOptions o;
+  o.margin = 0.1;
+  for (int trial = 0; trial < 20; ++trial) {
+    Points kept;
+    for (const Vec3& p : RandomCloud(&rng, 300, 2.5)) if (p.norm() > 0.3) kept.push_back(p);
+    const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept, o);
+    ASSERT_NE(r.status, RegionStatus::kSeedBlocked);
+    for (const Vec3& p : kept) EXPECT_GE(r.polytope.SignedViolation(p), o.margin - 1e-9);
+  }
+}
+
+//   .  .  .  .  .  .      Two rows of points squeeze the path; the segment from the seed to
+//   s ---------> n        the next seed is free, so it must stay inside the region.
+//   .  .  .  .  .  .
+TEST(Iris, KeepsFreeSegmentToNextSeed) {
+  Points pts;
+  for (double x = -2; x <= 2; x += 0.1) {
+    pts.emplace_back(x, 0.3, 0.0);
+    pts.emplace_back(x, -0.3, 0.0);
+    pts.emplace_back(x, 0.0, 0.3);
+    pts.emplace_back(x, 0.0, -0.3);
+  }
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  const Vec3 next(1.5, 0.05, 0.0);
+  const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, pts, pts);
+  EXPECT_TRUE(r.contains_next_seed);
+  EXPECT_TRUE(r.polytope.Contains(next, 0.0));
+  EXPECT_TRUE(r.polytope.Contains(Vec3::Zero(), 0.0));
+  EXPECT_TRUE(r.certificate.certified());
+
+  // Without segment keeping, IRIS grows a region that need not hold the next seed: the option
+  // really changes behaviour, and the seed still stays.
+  InflationOptions o;
+  o.keep_seed_segment = false;
+  const InflationResult plain = InflateRegion(Vec3::Zero(), &next, box, pts, pts, o);
+  EXPECT_FALSE(plain.polytope.Contains(next, 0.0));
+  EXPECT_TRUE(plain.polytope.Contains(Vec3::Zero(), 0.0));
+}
+
+TEST(Iris, SeedInsideClusterIsBlocked) {
+  Points pts = {Vec3(0.0, 0.0, 0.0), Vec3(0.1, 0, 0), Vec3(-0.1, 0, 0)};
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, pts, pts);
+  EXPECT_EQ(r.status, RegionStatus::kSeedBlocked);
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Iris, DuplicateAndCoplanarPoints) {
+  Points pts;
+  for (int i = 0; i < 50; ++i) pts.emplace_back(0.5, 0.0, 0.0);  // 50 copies of one point
+  for (double y = -1; y <= 1; y += 0.05) {
+    for (double z = -1; z <= 1; z += 0.05) pts.emplace_back(-0.7, y, z);  // a plane of points
+  }
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, pts, pts);
+  ASSERT_NE(r.status, RegionStatus::kSeedBlocked);
+  EXPECT_TRUE(r.certificate.certified());
+  EXPECT_TRUE(r.polytope.Contains(Vec3::Zero(), 0.0));
+}
+
+TEST(Iris, EmptyObstacleSetFillsTheBox) {
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, {}, {});
+  EXPECT_EQ(r.polytope.num_faces(), 6);
+  EXPECT_NEAR(r.ellipsoid.LogDet(), 0.0, 1e-6);
+}
+
+TEST(Iris, OptionsValidated) {
+  InflationOptions o;
+  o.margin = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "inflation.margin = -1");
+  o = InflationOptions();
+  o.max_iterations = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "max_iterations");
+}
+
+}  // namespace
+}  // namespace navspace
