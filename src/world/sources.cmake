@@ -1,1 +1,6 @@
-target_sources(navspace PRIVATE)
+target_sources(navspace PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/ground_truth.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ground_truth_json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_generator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/square_loop_world.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/synthetic_world.cpp)
