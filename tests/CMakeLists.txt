@@ -1,22 +1,4 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
-# Real third-party data lives beside the checkout, never in the repo. Tests that need it skip
-# with a message where it is absent. Override with -DNAVSPACE_SHARED_DATA_DIR=...
-set(NAVSPACE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Folder of the shared real SLAM data (../shared/data)")
-
-# navspace_add_test(NAME SOURCES...): one GoogleTest executable, its tests registered with ctest.
-function(navspace_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE navspace::navspace GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
-  target_compile_definitions(${name} PRIVATE
-    NAVSPACE_SHARED_DATA_DIR="${NAVSPACE_SHARED_DATA_DIR}"
-    NAVSPACE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
-endfunction()
-
+# navspace_add_test() comes from cmake/NavspaceTesting.cmake.
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(io)
@@ -24,5 +6,6 @@ add_subdirectory(filtering)
 add_subdirectory(inflation)
 add_subdirectory(world)
 add_subdirectory(evaluation)
+add_subdirectory(output)
 add_subdirectory(cli)
 add_subdirectory(cmake_export)
