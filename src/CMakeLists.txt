@@ -11,6 +11,7 @@ include(inflation/sources.cmake)
 include(world/sources.cmake)
 include(evaluation/sources.cmake)
 include(render/sources.cmake)
+include(output/sources.cmake)
 
 target_compile_features(navspace PUBLIC cxx_std_17)
 target_include_directories(navspace

@@ -1,2 +1,47 @@
+// navspace: the command line tool, a thin shell over the library.
+//   navspace build     [--points FILE] [--trajectory FILE] [--out DIR] ...   (no inputs: built-in world)
+//   navspace eval      --map DIR [--truth FILE]
+//   navspace demo-data --out DIR [--world NAME]
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
-int main() { std::puts("navspace: under construction"); return 0; }
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "navspace/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
+  app.require_subcommand(1);
+  app.set_config("--config", "", "read options from an INI or TOML file (keys as the long options)");
+  navspace::cli::BuildArgs build_args;
+  navspace::cli::RegisterBuild(app, &build_args);
+  navspace::cli::EvalArgs eval_args;
+  navspace::cli::RegisterEval(app, &eval_args);
+  navspace::cli::DemoDataArgs demo_args;
+  navspace::cli::RegisterDemoData(app, &demo_args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("build")) return navspace::cli::RunBuild(build_args);
+    if (app.got_subcommand("eval")) return navspace::cli::RunEval(eval_args);
+    if (app.got_subcommand("demo-data")) return navspace::cli::RunDemoData(demo_args);
+  } catch (const navspace::InputError& e) {
+    std::fprintf(stderr, "navspace: input error: %s\n", e.what());
+    return 2;
+  } catch (const navspace::OptionError& e) {
+    std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navspace: error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

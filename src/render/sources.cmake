@@ -1,1 +1,1 @@
-target_sources(navspace PRIVATE)
+target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/top_view.cpp)

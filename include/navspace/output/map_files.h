@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The files `navspace build` writes, and reading regions.json back (for eval and plan).
+///
+/// regions.json, format "navspace.regions/1", units "map":
+///   { "format", "units", "margin",
+///     "regions": [ { "id", "seed": [x,y,z], "A": [[a0,a1,a2],...], "b": [...],
+///                    "ellipsoid": {"C": [[..],[..],[..]], "d": [x,y,z]},
+///                    "vertices": [[x,y,z],...], "triangles": [[i,j,k],...],
+///                    "status", "iterations", "certificate": {...} } ],
+///     "adjacency": [[i,j], ...],
+///     "trajectory": [[x,y,z], ...] }
+/// Numbers are written with 17 significant digits, so reading back gives the same doubles.
+
+#include <string>
+
+#include "navspace/builder.h"
+#include "navspace/free_space_map.h"
+
+namespace navspace {
+
+std::string RegionsToJson(const FreeSpaceMap& map);
+
+/// @throws InputError naming `source` and the offending field.
+FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source);
+
+/// Reads a regions.json file. @throws InputError if missing, unreadable or malformed.
+FreeSpaceMap ReadRegionsFile(const std::string& path);
+
+/// report.json: counts, resolved options (every default printed), per-stage and per-seed timings,
+/// certificate results. `inputs` describes where the data came from (free-form JSON object text,
+/// may be "{}").
+std::string BuildReportToJson(const BuildReport& report, const BuildOptions& options,
+                              const FreeSpaceMap& map, const std::string& inputs_json);
+
+/// A short human-readable summary of a build (what the command line prints).
+std::string BuildSummary(const BuildReport& report);
+
+}  // namespace navspace

@@ -1,0 +1,145 @@
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "navspace/core/error.h"
+#include "navspace/io/atomic_file.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/io/ply.h"
+#include "navspace/io/trajectory_reader.h"
+#include "navspace/output/map_files.h"
+#include "navspace/render/top_view.h"
+#include "navspace/world/synthetic_world.h"
+
+namespace navspace::cli {
+
+std::optional<double> ParseAutoLength(const std::string& field, const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument("trailing characters");
+    return v;
+  } catch (const std::exception&) {
+    throw OptionError(field, text, "a number in map units, or auto");
+  }
+}
+
+void RegisterBuild(CLI::App& app, BuildArgs* a) {
+  CLI::App* c = app.add_subcommand("build", "build certified free-space regions from map points "
+                                            "and a trajectory (no inputs: the built-in world)");
+  c->add_option("--points", a->points, "map points file (PLY, PCD, xyz text, ORB-SLAM dump, BAL, COLMAP points3D.txt)");
+  c->add_option("--trajectory", a->trajectory, "trajectory file (TUM, KITTI, xyz, COLMAP images.txt, BAL); defaults to --points for BAL");
+  c->add_option("--points-format", a->points_format, "auto, ply, pcd, xyz, orbslam, bal, colmap")->capture_default_str();
+  c->add_option("--trajectory-format", a->trajectory_format, "auto, tum, kitti, xyz, colmap, bal")->capture_default_str();
+  c->add_option("--out", a->out, "output folder")->capture_default_str();
+  c->add_option("--world", a->world, "built-in world used when no --points is given")->capture_default_str();
+  c->add_option("--world-seed", a->world_seed, "random seed of the built-in world")->capture_default_str();
+  c->add_option("--seed-spacing", a->seed_spacing, "arc length between seeds, map units, or auto")->capture_default_str();
+  c->add_option("--box-half-extent", a->box_half_extent, "half side of each seed's bounding box, map units, or auto")->capture_default_str();
+  c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
+  c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
+  c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
+  c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
+  c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
+  c->add_option("--growth-tolerance", a->options.inflation.volume_growth_tolerance, "stop when the ellipsoid volume grows less than this fraction")->capture_default_str();
+  c->add_option("--sor-k", a->options.filters.sor_mean_k, "statistical outlier removal: neighbours")->capture_default_str();
+  c->add_option("--sor-stddev", a->options.filters.sor_stddev_mul, "statistical outlier removal: standard deviations")->capture_default_str();
+  c->add_option("--threads", a->options.num_threads, "worker threads, 0 = all cores")->capture_default_str();
+  c->add_flag("--no-sor", a->no_sor, "switch statistical outlier removal off");
+  c->add_flag("--no-trajectory-filter", a->no_trajectory_filter, "switch the trajectory-aware filter off");
+  c->add_flag("--no-clearance-filter", a->no_clearance_filter, "switch the clearance filter off");
+  c->add_flag("--no-segment", a->no_segment, "do not keep the segment to the next seed inside (plain IRIS)");
+}
+
+int RunBuild(const BuildArgs& a) {
+  BuildOptions o = a.options;
+  o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);
+  o.box_half_extent = ParseAutoLength("box_half_extent", a.box_half_extent);
+  o.filters.robot_radius = ParseAutoLength("robot_radius", a.robot_radius);
+  o.filters.trajectory_distance = ParseAutoLength("trajectory_distance", a.trajectory_distance);
+  o.filters.statistical_outlier_removal = !a.no_sor;
+  o.filters.trajectory_filter = !a.no_trajectory_filter;
+  o.filters.clearance_filter = !a.no_clearance_filter;
+  o.inflation.keep_seed_segment = !a.no_segment;
+  o.Validate();
+
+  Points points;
+  Trajectory trajectory;
+  nlohmann::json inputs;
+  std::optional<SyntheticWorld> world;
+  if (a.points.empty()) {
+    if (!a.trajectory.empty()) throw OptionError("trajectory", a.trajectory, "--trajectory needs --points");
+    world = MakeBuiltInWorld(a.world, a.world_seed);
+    points = world->map.points;
+    trajectory = world->trajectory;
+    inputs = {{"world", a.world}, {"world_seed", a.world_seed}};
+  } else {
+    const PointFormat pf = ParsePointFormat(a.points_format);
+    points = ReadMapPoints(a.points, pf).points;
+    std::string traj_path = a.trajectory;
+    TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
+    if (traj_path.empty()) {
+      const PointFormat used = pf == PointFormat::kAuto ? DetectPointFormat(a.points) : pf;
+      if (used != PointFormat::kBal) {
+        throw OptionError("trajectory", "(none)", "--trajectory is required unless --points is a BAL file");
+      }
+      traj_path = a.points;
+      tf = TrajectoryFormat::kBal;
+    }
+    trajectory = ReadTrajectory(traj_path, tf);
+    inputs = {{"points", a.points}, {"trajectory", traj_path},
+              {"points_format", a.points_format}, {"trajectory_format", a.trajectory_format}};
+  }
+
+  BuildReport report;
+  const FreeSpaceMap map = BuildFreeSpace(points, trajectory, o, &report);
+
+  // Everything is computed before anything is written; each file is written atomically and
+  // report.json last, so a folder with a report.json is complete.
+  std::filesystem::create_directories(a.out);
+  const std::filesystem::path out(a.out);
+  TopViewOptions view;
+  view.title = "navspace: " + std::to_string(map.regions.size()) + " regions, " +
+               std::to_string(report.filters.kept_points) + " kept points";
+  if (world) {
+    for (const WallSegment& w : world->truth.walls) {
+      view.reference_segments.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
+    }
+  }
+  const std::string svg = RenderTopViewSvg(map, points, view);
+  Points hull_vertices;
+  std::vector<std::array<int, 3>> hull_triangles;
+  std::vector<std::array<uint8_t, 3>> hull_colors;
+  for (const Region& r : map.regions) {
+    const int base = static_cast<int>(hull_vertices.size());
+    // A colour per region, cycling through a qualitative palette.
+    static const std::array<uint8_t, 3> kPalette[] = {
+        {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
+        {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+    for (const Vec3& v : r.vertices) {
+      hull_vertices.push_back(v);
+      hull_colors.push_back(kPalette[r.id % 10]);
+    }
+    for (const auto& t : r.triangles) hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  }
+  WriteTextFileAtomically((out / "regions.json").string(), RegionsToJson(map));
+  WritePlyPoints((out / "obstacles.ply").string(), map.obstacles);
+  WritePlyMesh((out / "hulls.ply").string(), hull_vertices, hull_triangles, &hull_colors);
+  WriteTextFileAtomically((out / "top_view.svg").string(), svg);
+  if (world) WriteTextFileAtomically((out / "truth.json").string(), GroundTruthToJson(world->truth));
+  WriteTextFileAtomically((out / "report.json").string(),
+                          BuildReportToJson(report, o, map, inputs.dump()));
+  std::cout << BuildSummary(report) << "output: " << out.string() << "\n";
+  if (report.certificate_violations > 0) {
+    std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points inside regions (a bug)\n",
+                 report.certificate_violations);
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace navspace::cli

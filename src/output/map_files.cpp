@@ -1,0 +1,275 @@
+#include "navspace/output/map_files.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "navspace/core/error.h"
+
+namespace navspace {
+namespace {
+
+using nlohmann::json;
+
+json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json Optional(const std::optional<double>& v) { return v ? json(*v) : json("auto"); }
+
+Vec3 ReadVec(const json& j, const std::string& source, const std::string& field) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
+      !j[2].is_number()) {
+    throw InputError(source, 0, "field '" + field + "' must be an array of 3 numbers");
+  }
+  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+}
+
+const json& Require(const json& j, const char* key, const std::string& source,
+                    const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(source, 0, where + ": missing field '" + key + "'");
+  }
+  return j.at(key);
+}
+
+}  // namespace
+
+std::string RegionsToJson(const FreeSpaceMap& map) {
+  json root;
+  root["format"] = "navspace.regions/1";
+  root["units"] = "map";
+  root["margin"] = map.margin;
+  json regions = json::array();
+  for (const Region& r : map.regions) {
+    json jr;
+    jr["id"] = r.id;
+    jr["seed"] = Vec(r.seed);
+    jr["path_length"] = r.path_length;
+    json A = json::array();
+    for (int i = 0; i < r.polytope.num_faces(); ++i) {
+      A.push_back(Vec(r.polytope.A().row(i).transpose()));
+    }
+    jr["A"] = A;
+    jr["b"] = std::vector<double>(r.polytope.b().data(), r.polytope.b().data() + r.polytope.b().size());
+    json C = json::array();
+    for (int i = 0; i < 3; ++i) C.push_back(Vec(r.ellipsoid.C.row(i).transpose()));
+    jr["ellipsoid"] = {{"C", C}, {"d", Vec(r.ellipsoid.d)}};
+    json V = json::array();
+    for (const Vec3& v : r.vertices) V.push_back(Vec(v));
+    jr["vertices"] = V;
+    jr["triangles"] = r.triangles;
+    jr["status"] = ToString(r.status);
+    jr["iterations"] = r.iterations;
+    jr["contains_next_seed"] = r.contains_next_seed;
+    jr["certificate"] = {{"points_checked", r.certificate.points_checked},
+                         {"violations", r.certificate.violations},
+                         {"min_point_clearance", r.certificate.min_point_clearance}};
+    regions.push_back(jr);
+  }
+  root["regions"] = regions;
+  json adj = json::array();
+  for (const auto& [i, j] : map.adjacency) adj.push_back({i, j});
+  root["adjacency"] = adj;
+  json traj = json::array();
+  for (const Pose& p : map.trajectory) traj.push_back(Vec(p.position));
+  root["trajectory"] = traj;
+  // 17 significant digits round-trip doubles exactly.
+  std::ostringstream out;
+  out.precision(17);
+  out << root.dump(1);
+  return out.str() + "\n";
+}
+
+FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(source, 0, std::string("not valid JSON: ") + e.what());
+  }
+  const json& format = Require(root, "format", source, "top level");
+  if (format != "navspace.regions/1") {
+    throw InputError(source, 0, "format is '" + format.dump() + "', expected 'navspace.regions/1'");
+  }
+  FreeSpaceMap map;
+  if (root.contains("margin")) map.margin = root["margin"].get<double>();
+  const json& regions = Require(root, "regions", source, "top level");
+  if (!regions.is_array()) throw InputError(source, 0, "field 'regions' must be an array");
+  for (size_t k = 0; k < regions.size(); ++k) {
+    const json& jr = regions[k];
+    const std::string where = "region " + std::to_string(k);
+    Region r;
+    r.id = static_cast<int>(k);
+    r.seed = ReadVec(Require(jr, "seed", source, where), source, where + ".seed");
+    const json& A = Require(jr, "A", source, where);
+    const json& b = Require(jr, "b", source, where);
+    if (!A.is_array() || !b.is_array() || A.size() != b.size() || A.size() < 4) {
+      throw InputError(source, 0, where + ": 'A' and 'b' must be arrays of equal length >= 4");
+    }
+    Polytope::MatrixX3 Am(A.size(), 3);
+    Eigen::VectorXd bv(b.size());
+    for (size_t i = 0; i < A.size(); ++i) {
+      Am.row(i) = ReadVec(A[i], source, where + ".A").transpose();
+      if (!b[i].is_number()) throw InputError(source, 0, where + ".b: entries must be numbers");
+      bv(i) = b[i].get<double>();
+    }
+    try {
+      r.polytope = Polytope(Am, bv);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source, 0, where + ": " + e.what());
+    }
+    if (jr.contains("ellipsoid")) {
+      const json& C = Require(jr["ellipsoid"], "C", source, where + ".ellipsoid");
+      if (!C.is_array() || C.size() != 3) {
+        throw InputError(source, 0, where + ".ellipsoid.C must be 3 rows of 3 numbers");
+      }
+      for (int i = 0; i < 3; ++i) {
+        r.ellipsoid.C.row(i) = ReadVec(C[i], source, where + ".ellipsoid.C").transpose();
+      }
+      r.ellipsoid.d = ReadVec(Require(jr["ellipsoid"], "d", source, where + ".ellipsoid"), source,
+                              where + ".ellipsoid.d");
+    }
+    if (jr.contains("vertices")) {
+      for (const json& v : jr["vertices"]) r.vertices.push_back(ReadVec(v, source, where + ".vertices"));
+    }
+    if (jr.contains("triangles")) {
+      for (const json& t : jr["triangles"]) {
+        std::array<int, 3> tri = t.get<std::array<int, 3>>();
+        for (int i : tri) {
+          if (i < 0 || i >= static_cast<int>(r.vertices.size())) {
+            throw InputError(source, 0, where + ".triangles: index " + std::to_string(i) +
+                                            " out of range");
+          }
+        }
+        r.triangles.push_back(tri);
+      }
+    }
+    if (jr.contains("path_length")) r.path_length = jr["path_length"].get<double>();
+    if (jr.contains("certificate")) {
+      const json& c = jr["certificate"];
+      r.certificate.points_checked = c.value("points_checked", 0);
+      r.certificate.violations = c.value("violations", 0);
+      r.certificate.min_point_clearance = c.value("min_point_clearance", 0.0);
+    }
+    map.regions.push_back(std::move(r));
+  }
+  if (root.contains("adjacency")) {
+    for (const json& e : root["adjacency"]) {
+      const auto pair = e.get<std::array<int, 2>>();
+      const int n = static_cast<int>(map.regions.size());
+      if (pair[0] < 0 || pair[1] < 0 || pair[0] >= n || pair[1] >= n) {
+        throw InputError(source, 0, "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
+                                        " of " + std::to_string(n));
+      }
+      map.adjacency.emplace_back(pair[0], pair[1]);
+    }
+  }
+  if (root.contains("trajectory")) {
+    for (const json& p : root["trajectory"]) {
+      Pose pose;
+      pose.position = ReadVec(p, source, "trajectory");
+      map.trajectory.push_back(pose);
+    }
+  }
+  return map;
+}
+
+FreeSpaceMap ReadRegionsFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open regions file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return RegionsFromJson(ss.str(), path);
+  } catch (const json::exception& e) {
+    throw InputError(path, 0, std::string("malformed regions file: ") + e.what());
+  }
+}
+
+std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const FreeSpaceMap& map,
+                              const std::string& inputs_json) {
+  json root;
+  root["format"] = "navspace.report/1";
+  root["inputs"] = json::parse(inputs_json.empty() ? "{}" : inputs_json);
+  const FilterOptions& f = o.filters;
+  root["options"] = {
+      {"seed_spacing", Optional(o.seed_spacing)},
+      {"box_half_extent", Optional(o.box_half_extent)},
+      {"k_nearest", o.k_nearest},
+      {"num_threads", o.num_threads},
+      {"filters",
+       {{"statistical_outlier_removal", f.statistical_outlier_removal},
+        {"sor_mean_k", f.sor_mean_k},
+        {"sor_stddev_mul", f.sor_stddev_mul},
+        {"trajectory_filter", f.trajectory_filter},
+        {"trajectory_distance", Optional(f.trajectory_distance)},
+        {"trajectory_centroid_k", f.trajectory_centroid_k},
+        {"clearance_filter", f.clearance_filter},
+        {"robot_radius", Optional(f.robot_radius)}}},
+      {"inflation",
+       {{"max_iterations", o.inflation.max_iterations},
+        {"volume_growth_tolerance", o.inflation.volume_growth_tolerance},
+        {"margin", o.inflation.margin},
+        {"keep_seed_segment", o.inflation.keep_seed_segment},
+        {"seed_clearance_fraction", o.inflation.seed_clearance_fraction},
+        {"certificate_tolerance", o.inflation.certificate_tolerance},
+        {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
+        {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}}};
+  root["resolved"] = {{"scale", r.scale},
+                      {"seed_spacing", r.seed_spacing},
+                      {"box_half_extent", r.box_half_extent},
+                      {"trajectory_distance", r.filters.trajectory_distance},
+                      {"robot_radius", r.filters.robot_radius},
+                      {"num_threads", r.num_threads}};
+  root["filters"] = {{"input_points", r.filters.input_points},
+                     {"removed_non_finite", r.filters.removed_non_finite},
+                     {"removed_statistical", r.filters.removed_statistical},
+                     {"removed_trajectory", r.filters.removed_trajectory},
+                     {"removed_clearance", r.filters.removed_clearance},
+                     {"kept_points", r.filters.kept_points}};
+  root["counts"] = {{"seeds", r.seeds},
+                    {"regions", r.regions},
+                    {"blocked_seeds", r.blocked_seeds},
+                    {"blocked", r.blocked},
+                    {"adjacency_pairs", r.adjacency_pairs},
+                    {"consecutive_overlaps", r.consecutive_overlaps},
+                    {"consecutive_pairs", r.consecutive_pairs}};
+  root["certificate"] = {{"certified_regions", r.certified_regions},
+                         {"regions", r.regions},
+                         {"violations", r.certificate_violations},
+                         {"all_certified", r.certified_regions == r.regions}};
+  json per_seed = json::array();
+  for (const Region& reg : map.regions) {
+    per_seed.push_back({{"id", reg.id},
+                        {"time_s", reg.time_s},
+                        {"iterations", reg.iterations},
+                        {"faces", reg.polytope.num_faces()},
+                        {"status", ToString(reg.status)}});
+  }
+  root["timings_s"] = {{"filter", r.filter_s},   {"seeding", r.seeding_s},
+                       {"inflation", r.inflation_s}, {"mesh", r.mesh_s},
+                       {"adjacency", r.adjacency_s}, {"total", r.total_s},
+                       {"per_region", per_seed}};
+  return root.dump(1) + "\n";
+}
+
+std::string BuildSummary(const BuildReport& r) {
+  std::ostringstream out;
+  out.precision(4);
+  out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
+      << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
+      << ", clearance -" << r.filters.removed_clearance << ")\n"
+      << r.seeds << " seeds every " << r.seed_spacing << " map units (scale " << r.scale
+      << "), box half-extent " << r.box_half_extent << "\n"
+      << r.regions << " regions, " << r.blocked_seeds << " seeds blocked, " << r.adjacency_pairs
+      << " adjacent pairs, consecutive overlap " << r.consecutive_overlaps << "/"
+      << r.consecutive_pairs << "\n"
+      << "certificate: " << r.certified_regions << "/" << r.regions << " regions certified, "
+      << r.certificate_violations << " violations\n"
+      << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", inflation "
+      << 1e3 * r.inflation_s << ", mesh " << 1e3 * r.mesh_s << ", adjacency " << 1e3 * r.adjacency_s
+      << ") on " << r.num_threads << " threads\n";
+  return out.str();
+}
+
+}  // namespace navspace

@@ -1,0 +1,138 @@
+#include "navspace/render/top_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace navspace {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q / 100.0 * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+}  // namespace
+
+std::vector<Vec2> ConvexHull2d(const Points& points) {
+  std::vector<Vec2> p;
+  p.reserve(points.size());
+  for (const Vec3& q : points) p.emplace_back(q.x(), q.y());
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  // Andrew's monotone chain.
+  std::vector<Vec2> hull(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && Cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
+    hull[k++] = p[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
+                             const TopViewOptions& options) {
+  // Frame: the trajectory and hull vertices, plus the raw points within the percentile box.
+  std::vector<double> xs, ys;
+  for (const Vec3& p : raw_points) {
+    xs.push_back(p.x());
+    ys.push_back(p.y());
+  }
+  const double lo = 100.0 - options.frame_percentile, hi = options.frame_percentile;
+  Eigen::AlignedBox2d frame;
+  if (!xs.empty()) {
+    frame.extend(Vec2(Percentile(xs, lo), Percentile(ys, lo)));
+    frame.extend(Vec2(Percentile(xs, hi), Percentile(ys, hi)));
+  }
+  for (const Pose& p : map.trajectory) frame.extend(Vec2(p.position.x(), p.position.y()));
+  for (const Region& r : map.regions) {
+    for (const Vec3& v : r.vertices) frame.extend(Vec2(v.x(), v.y()));
+  }
+  if (frame.isEmpty()) frame.extend(Vec2(0, 0));
+  const double pad = 0.03 * std::max(frame.sizes().maxCoeff(), 1e-9);
+  frame.min() -= Vec2::Constant(pad);
+  frame.max() += Vec2::Constant(pad);
+  const double w = options.width_px;
+  const double s = w / std::max(frame.sizes().x(), 1e-12);
+  const double h = std::max(50.0, frame.sizes().y() * s);
+  const double title_h = options.title.empty() ? 0.0 : 28.0;
+  auto X = [&](double x) { return (x - frame.min().x()) * s; };
+  auto Y = [&](double y) { return title_h + (frame.max().y() - y) * s; };
+
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\""
+      << h + title_h + 24 << "\" viewBox=\"0 0 " << w << " " << h + title_h + 24 << "\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  if (!options.title.empty()) {
+    out << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title
+        << "</text>\n";
+  }
+  // Hulls: filled, translucent, outlined.
+  out << "<g fill=\"#4a90d9\" fill-opacity=\"0.18\" stroke=\"#1f5fa8\" stroke-width=\"1\">\n";
+  for (const Region& r : map.regions) {
+    const std::vector<Vec2> hull = ConvexHull2d(r.vertices);
+    if (hull.size() < 3) continue;
+    out << "<polygon points=\"";
+    for (const Vec2& p : hull) out << X(p.x()) << "," << Y(p.y()) << " ";
+    out << "\"/>\n";
+  }
+  out << "</g>\n";
+  // Raw points in light grey, kept points darker.
+  out << "<g fill=\"#9a9a9a\">\n";
+  for (const Vec3& p : raw_points) {
+    if (!frame.contains(Vec2(p.x(), p.y()))) continue;
+    out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1\"/>\n";
+  }
+  out << "</g>\n<g fill=\"#222222\">\n";
+  for (const Vec3& p : map.obstacles) {
+    if (!frame.contains(Vec2(p.x(), p.y()))) continue;
+    out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1.2\"/>\n";
+  }
+  out << "</g>\n";
+  for (const auto& seg : options.reference_segments) {
+    out << "<line x1=\"" << X(seg[0]) << "\" y1=\"" << Y(seg[1]) << "\" x2=\"" << X(seg[2])
+        << "\" y2=\"" << Y(seg[3]) << "\" stroke=\"#d62728\" stroke-width=\"2\"/>\n";
+  }
+  if (!map.trajectory.empty()) {
+    out << "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
+    for (const Pose& p : map.trajectory) out << X(p.position.x()) << "," << Y(p.position.y()) << " ";
+    out << "\"/>\n";
+  }
+  out << "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
+  for (const Region& r : map.regions) {
+    out << "<circle cx=\"" << X(r.seed.x()) << "\" cy=\"" << Y(r.seed.y()) << "\" r=\"3\"/>\n";
+  }
+  out << "</g>\n";
+  // Legend and scale bar.
+  const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
+  const double ly = h + title_h + 16;
+  out << "<line x1=\"10\" y1=\"" << ly << "\" x2=\"" << 10 + bar * s << "\" y2=\"" << ly
+      << "\" stroke=\"black\" stroke-width=\"2\"/>\n"
+      << "<text x=\"" << 16 + bar * s << "\" y=\"" << ly + 4
+      << "\" font-family=\"sans-serif\" font-size=\"12\">" << bar
+      << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
+         "orange: seeds</text>\n";
+  out << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace navspace
