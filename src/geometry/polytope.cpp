@@ -19,8 +19,12 @@ Polytope::Polytope(const Eigen::Ref<const MatrixX3>& A, const Eigen::Ref<const E
       throw std::invalid_argument("Polytope: row " + std::to_string(i) +
                                   " of A is zero or not finite");
     }
-    A_.row(i) /= n;
-    b_(i) /= n;
+    // Rows already unit to round-off are kept bit for bit, so reading back a written polytope
+    // gives the same doubles.
+    if (std::abs(n - 1.0) > 4.0 * std::numeric_limits<double>::epsilon()) {
+      A_.row(i) /= n;
+      b_(i) /= n;
+    }
   }
 }
 

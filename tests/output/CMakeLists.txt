@@ -1,0 +1,1 @@
+navspace_add_test(output_map_files_test map_files_test.cpp)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(navspace_downstream LANGUAGES CXX)
+find_package(navspace 0.1 REQUIRED)
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE navspace::navspace)
