@@ -1,0 +1,11 @@
+find_package(benchmark REQUIRED)
+
+add_executable(bench_inflation inflation_bench.cpp)
+target_link_libraries(bench_inflation PRIVATE navspace::navspace benchmark::benchmark)
+target_include_directories(bench_inflation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+if(TARGET navspace::ipopt)
+  add_executable(bench_mvie mvie_bench.cpp)
+  target_link_libraries(bench_mvie PRIVATE navspace::ipopt benchmark::benchmark)
+  target_include_directories(bench_mvie PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()

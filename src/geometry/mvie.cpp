@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "navspace/core/error.h"
 
@@ -57,8 +58,21 @@ double Objective(const Polytope& P, const Vec9& x, double t) {
   return -t * log_det + barrier;
 }
 
+// Per face, the constant parts of its derivatives: M_i (v = C a_i = M_i c) and M_i^T M_i.
+struct FaceMaps {
+  std::vector<Mat36> M;
+  std::vector<Eigen::Matrix<double, 6, 6>> MtM;
+  explicit FaceMaps(const Polytope& P) : M(P.num_faces()), MtM(P.num_faces()) {
+    for (int i = 0; i < P.num_faces(); ++i) {
+      M[i] = ApplyMap(P.A().row(i).transpose());
+      MtM[i] = M[i].transpose() * M[i];
+    }
+  }
+};
+
 // Gradient and Hessian of the barrier objective at a point of its domain.
-void Derivatives(const Polytope& P, const Vec9& x, double t, Vec9* g, Mat9* H) {
+void Derivatives(const Polytope& P, const FaceMaps& maps, const Vec9& x, double t, Vec9* g,
+                 Mat9* H) {
   const Mat3 C = UnpackC(x);
   const Mat3 Q = C.inverse();
   const Vec3 d = x.tail<3>();
@@ -87,18 +101,18 @@ void Derivatives(const Polytope& P, const Vec9& x, double t, Vec9* g, Mat9* H) {
   // -log s_i with s_i = b_i - a_i.d - |C a_i|.
   for (int i = 0; i < P.num_faces(); ++i) {
     const Vec3 a = P.A().row(i).transpose();
-    const Mat36 M = ApplyMap(a);
     const Vec3 v = C * a;
     const double n = v.norm();
     const Vec3 u = v / n;
     const double s = P.b()(i) - a.dot(d) - n;
     Vec9 w;
-    w.head<6>() = M.transpose() * u;
+    w.head<6>() = maps.M[i].transpose() * u;
     w.tail<3>() = a;
     *g += w / s;
+    // M^T (I - u u^T) M / (n s) = (M^T M - (M^T u)(M^T u)^T) / (n s).
+    const Eigen::Matrix<double, 6, 1> mu = w.head<6>();
     H->noalias() += (w * w.transpose()) / (s * s);
-    const Mat3 proj = (Mat3::Identity() - u * u.transpose()) / (n * s);
-    H->topLeftCorner<6, 6>().noalias() += M.transpose() * proj * M;
+    H->topLeftCorner<6, 6>() += (maps.MtM[i] - mu * mu.transpose()) / (n * s);
   }
 }
 
@@ -152,10 +166,13 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     }
   }
 
+  const FaceMaps maps(P);
   Vec9 x = Pack(C0, d0);
   double t = 1.0;
-  constexpr double kMu = 20.0;           // barrier parameter growth per stage
-  constexpr double kCentering = 1e-10;   // Newton decrement^2 / 2 at which a stage is centred
+  constexpr double kMu = 50.0;           // barrier parameter growth per stage
+  // Newton decrement^2 / 2 at which a stage counts as centred; its suboptimality adds at most
+  // kCentering / t to the gap bound m / t.
+  constexpr double kCentering = 1e-6;
   constexpr double kUnbounded = 1e12;    // |C| beyond this means the polytope is unbounded
   int iterations = 0;
   Vec9 g;
@@ -164,7 +181,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // Centre for the current t by damped Newton.
     bool centred = false;
     while (iterations < options.max_newton_iterations) {
-      Derivatives(P, x, t, &g, &H);
+      Derivatives(P, maps, x, t, &g, &H);
       const Eigen::LDLT<Mat9> ldlt(H);
       const Vec9 step = -ldlt.solve(g);
       const double decrement2 = -g.dot(step);
@@ -197,7 +214,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         return result;
       }
     }
-    result.gap_bound = m / t;
+    result.gap_bound = (m + kCentering) / t;
     if (!centred) {
       result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
                        " reached with gap bound " + std::to_string(result.gap_bound);

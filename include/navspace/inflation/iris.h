@@ -38,7 +38,14 @@ struct InflationOptions {
   double seed_clearance_fraction = 1e-4;
   /// Points within margin - certificate_tolerance count as violations (map units, >= 0).
   double certificate_tolerance = 1e-9;
-  MvieOptions mvie;
+  /// The ellipsoid step. Its gap tolerance (absolute, on log det) defaults looser than the
+  /// solver's own: the outer loop stops at volume_growth_tolerance, far above it.
+  MvieOptions mvie = DefaultMvie();
+  static MvieOptions DefaultMvie() {
+    MvieOptions o;
+    o.gap_tolerance = 1e-6;
+    return o;
+  }
   /// Throws OptionError naming field, value and rule.
   void Validate() const;
 };

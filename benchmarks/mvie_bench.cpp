@@ -1,0 +1,50 @@
+// Our barrier-Newton inscribed ellipsoid against the Ipopt formulation, side by side on the same
+// random polytopes. Reports the ratio Ipopt / ours through the two timings and checks equal results.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <random>
+
+#include "geometry/random_polytopes.h"
+#include "navspace/geometry/mvie.h"
+#include "navspace/ipopt/mvie_ipopt.h"
+
+namespace {
+
+std::vector<navspace::Polytope> Polytopes(int faces) {
+  std::mt19937_64 rng(1234);
+  std::vector<navspace::Polytope> out;
+  for (int i = 0; i < 32; ++i) out.push_back(navspace::test::RandomPolytope(&rng, faces));
+  return out;
+}
+
+void BM_MvieNavspace(benchmark::State& state) {
+  const auto polys = Polytopes(static_cast<int>(state.range(0)));
+  size_t i = 0;
+  for (auto _ : state) {
+    auto r = navspace::SolveMvie(polys[i++ % polys.size()], navspace::Vec3::Zero());
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+void BM_MvieIpopt(benchmark::State& state) {
+  const auto polys = Polytopes(static_cast<int>(state.range(0)));
+  size_t i = 0;
+  double max_diff = 0.0;
+  for (auto _ : state) {
+    const auto& P = polys[i++ % polys.size()];
+    auto r = navspace::ipopt::SolveMvieIpopt(P, navspace::Vec3::Zero());
+    state.PauseTiming();
+    const auto ours = navspace::SolveMvie(P, navspace::Vec3::Zero());
+    max_diff = std::max(max_diff, std::abs(ours.ellipsoid.LogDet() - r.ellipsoid.LogDet()) /
+                                      std::max(1.0, std::abs(r.ellipsoid.LogDet())));
+    state.ResumeTiming();
+  }
+  state.counters["max_rel_logdet_diff"] = max_diff;
+}
+
+}  // namespace
+
+BENCHMARK(BM_MvieNavspace)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MvieIpopt)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
