@@ -25,7 +25,11 @@ double Objective(const Polytope& P, const Vec4& y, double t) {
 
 }  // namespace
 
-ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double tolerance) {
+namespace {
+
+// The barrier method behind both entry points. With `decide` set, stops once the answer to
+// "radius > *decide" is known: the iterate's radius is a lower bound, radius + m / t an upper one.
+ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, const double* decide) {
   ChebyshevBall ball;
   const int m = P.num_faces();
   if (m == 0 || !guess.allFinite()) return ball;
@@ -70,6 +74,13 @@ ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double 
         return ball;  // unbounded
       }
     }
+    if (decide != nullptr) {
+      const double r_now = -P.SignedViolation(y.head<3>());
+      if (r_now > *decide || y(3) + m / t < *decide) {
+        ball.ok = true;
+        break;
+      }
+    }
     if (m / t <= tolerance) {
       ball.ok = true;
       break;
@@ -82,13 +93,29 @@ ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double 
   return ball;
 }
 
-ChebyshevBall ComputeIntersectionBall(const Polytope& P, const Polytope& Q, const Vec3& guess,
-                                      double tolerance) {
+Polytope Stack(const Polytope& P, const Polytope& Q) {
   Polytope::MatrixX3 A(P.num_faces() + Q.num_faces(), 3);
   Eigen::VectorXd b(A.rows());
   A << P.A(), Q.A();
   b << P.b(), Q.b();
-  return ComputeChebyshevBall(Polytope(A, b), guess, tolerance);
+  return Polytope(A, b);
+}
+
+}  // namespace
+
+ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double tolerance) {
+  return Solve(P, guess, tolerance, nullptr);
+}
+
+ChebyshevBall ComputeIntersectionBall(const Polytope& P, const Polytope& Q, const Vec3& guess,
+                                      double tolerance) {
+  return Solve(Stack(P, Q), guess, tolerance, nullptr);
+}
+
+bool IntersectionDeeperThan(const Polytope& P, const Polytope& Q, const Vec3& guess,
+                            double min_radius) {
+  const ChebyshevBall ball = Solve(Stack(P, Q), guess, std::max(1e-12, 1e-3 * std::abs(min_radius)), &min_radius);
+  return ball.ok && ball.radius > min_radius;
 }
 
 }  // namespace navspace

@@ -39,7 +39,9 @@ Mat36 ApplyMap(const Vec3& a) {
   return M;
 }
 
-// The barrier objective t * (-log det C) - sum log s_i. Returns +inf outside the domain.
+// The barrier objective t * (-log det C) - sum log(s_i^2 - |C a_i|^2), s_i = b_i - a_i . d > 0:
+// the standard self-concordant barrier of the second-order cone |C a_i| <= s_i (parameter 2 per
+// face), so damped Newton needs few steps per stage. Returns +inf outside the domain.
 double Objective(const Polytope& P, const Vec9& x, double t) {
   const Mat3 C = UnpackC(x);
   Eigen::LLT<Mat3> llt(C);
@@ -51,9 +53,10 @@ double Objective(const Polytope& P, const Vec9& x, double t) {
   double barrier = 0.0;
   for (int i = 0; i < P.num_faces(); ++i) {
     const Vec3 a = P.A().row(i).transpose();
-    const double s = P.b()(i) - a.dot(d) - (C * a).norm();
-    if (!(s > 0.0)) return std::numeric_limits<double>::infinity();
-    barrier -= std::log(s);
+    const double s = P.b()(i) - a.dot(d);
+    const double q = s * s - (C * a).squaredNorm();
+    if (!(s > 0.0) || !(q > 0.0)) return std::numeric_limits<double>::infinity();
+    barrier -= std::log(q);
   }
   return -t * log_det + barrier;
 }
@@ -71,12 +74,14 @@ struct FaceMaps {
 };
 
 // Gradient and Hessian of the barrier objective at a point of its domain.
+// Also returns g0, the gradient of -log det C alone (for the central-path tangent).
 void Derivatives(const Polytope& P, const FaceMaps& maps, const Vec9& x, double t, Vec9* g,
-                 Mat9* H) {
+                 Mat9* H, Vec9* g0) {
   const Mat3 C = UnpackC(x);
   const Mat3 Q = C.inverse();
   const Vec3 d = x.tail<3>();
   g->setZero();
+  g0->setZero();
   H->setZero();
 
   // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l), E_k the symmetric basis.
@@ -88,7 +93,8 @@ void Derivatives(const Polytope& P, const FaceMaps& maps, const Vec9& x, double 
     E(kRow[k], kCol[k]) = 1.0;
     E(kCol[k], kRow[k]) = 1.0;
     QE[k] = Q * E;
-    (*g)(k) = -t * QE[k].trace();
+    (*g0)(k) = -QE[k].trace();
+    (*g)(k) = t * (*g0)(k);
   }
   for (int k = 0; k < 6; ++k) {
     for (int l = k; l < 6; ++l) {
@@ -98,21 +104,21 @@ void Derivatives(const Polytope& P, const FaceMaps& maps, const Vec9& x, double 
     }
   }
 
-  // -log s_i with s_i = b_i - a_i.d - |C a_i|.
+  // -log q_i, q_i = s_i^2 - |v_i|^2, s_i = b_i - a_i.d, v_i = C a_i = M_i c:
+  //   grad q = (-2 M^T v, -2 s a),  hess q = blockdiag(-2 M^T M, 2 a a^T),
+  //   grad(-log q) = -grad q / q,   hess(-log q) = grad q grad q^T / q^2 - hess q / q.
   for (int i = 0; i < P.num_faces(); ++i) {
     const Vec3 a = P.A().row(i).transpose();
     const Vec3 v = C * a;
-    const double n = v.norm();
-    const Vec3 u = v / n;
-    const double s = P.b()(i) - a.dot(d) - n;
-    Vec9 w;
-    w.head<6>() = maps.M[i].transpose() * u;
-    w.tail<3>() = a;
-    *g += w / s;
-    // M^T (I - u u^T) M / (n s) = (M^T M - (M^T u)(M^T u)^T) / (n s).
-    const Eigen::Matrix<double, 6, 1> mu = w.head<6>();
-    H->noalias() += (w * w.transpose()) / (s * s);
-    H->topLeftCorner<6, 6>() += (maps.MtM[i] - mu * mu.transpose()) / (n * s);
+    const double s = P.b()(i) - a.dot(d);
+    const double q = s * s - v.squaredNorm();
+    Vec9 gq;
+    gq.head<6>() = -2.0 * (maps.M[i].transpose() * v);
+    gq.tail<3>() = -2.0 * s * a;
+    *g -= gq / q;
+    H->noalias() += (gq * gq.transpose()) / (q * q);
+    H->topLeftCorner<6, 6>() += (2.0 / q) * maps.MtM[i];
+    H->bottomRightCorner<3, 3>() -= (2.0 / q) * (a * a.transpose());
   }
 }
 
@@ -169,20 +175,32 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   const FaceMaps maps(P);
   Vec9 x = Pack(C0, d0);
   double t = 1.0;
-  constexpr double kMu = 50.0;           // barrier parameter growth per stage
+  constexpr double kMu = 100.0;          // barrier parameter growth per stage
   // Newton decrement^2 / 2 at which a stage counts as centred; its suboptimality adds at most
   // kCentering / t to the gap bound m / t.
   constexpr double kCentering = 1e-6;
   constexpr double kUnbounded = 1e12;    // |C| beyond this means the polytope is unbounded
   int iterations = 0;
-  Vec9 g;
+  Vec9 g, g0;
   Mat9 H;
+  {
+    // Start at the t for which x is most nearly central: the t minimising the Newton decrement
+    // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
+    // then skips the early stages.
+    Derivatives(P, maps, x, 1.0, &g, &H, &g0);
+    const Eigen::LDLT<Mat9> ldlt(H);
+    const Vec9 gb = g - g0;
+    const Vec9 h0 = ldlt.solve(g0);
+    const double t_best = -gb.dot(h0) / g0.dot(h0);
+    if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, 0.1 * m / options.gap_tolerance);
+  }
   while (true) {
     // Centre for the current t by damped Newton.
     bool centred = false;
+    Eigen::LDLT<Mat9> ldlt;
     while (iterations < options.max_newton_iterations) {
-      Derivatives(P, maps, x, t, &g, &H);
-      const Eigen::LDLT<Mat9> ldlt(H);
+      Derivatives(P, maps, x, t, &g, &H, &g0);
+      ldlt.compute(H);
       const Vec9 step = -ldlt.solve(g);
       const double decrement2 = -g.dot(step);
       ++iterations;
@@ -214,7 +232,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         return result;
       }
     }
-    result.gap_bound = (m + kCentering) / t;
+    result.gap_bound = (2.0 * m + kCentering) / t;
     if (!centred) {
       result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
                        " reached with gap bound " + std::to_string(result.gap_bound);
@@ -225,7 +243,27 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
       result.message = "converged";
       break;
     }
-    t *= kMu;
+    // Predictor: the central path behaves like x(t) = x* + c / t, whose tangent
+    // dx/dt = -H^-1 grad(-log det C) gives c = -t^2 dx/dt, so the next centre is near
+    // x + t (1 - t / t') dx/dt. The corrector then starts close to it. Shorten the leap where
+    // it would leave the domain.
+    const Vec9 dxdt = -ldlt.solve(g0);
+    const double t_target = std::min(kMu * t, 4.0 * m / options.gap_tolerance);
+    double t_next = t_target;
+    auto predict = [&](double tn) { return Vec9(x + t * (1.0 - t / tn) * dxdt); };
+    Vec9 predicted = predict(t_next);
+    while (!(Objective(P, predicted, t_next) < std::numeric_limits<double>::infinity()) &&
+           t_next > t * 1.01) {
+      t_next = t + 0.5 * (t_next - t);
+      predicted = predict(t_next);
+    }
+    if (Objective(P, predicted, t_next) < std::numeric_limits<double>::infinity() &&
+        dxdt.allFinite()) {
+      x = predicted;
+      t = t_next;
+    } else {
+      t = t_target;
+    }
   }
   result.ellipsoid = {UnpackC(x), x.tail<3>()};
   result.newton_iterations = iterations;

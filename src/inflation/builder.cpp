@@ -211,10 +211,9 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
     for (size_t j = i + 1; j < map.regions.size(); ++j) {
       if (!boxes[i].intersects(boxes[j])) continue;
       const Vec3 origin = map.regions[i].seed;
-      const ChebyshevBall ball =
-          ComputeIntersectionBall(Translate(map.regions[i].polytope, -origin),
-                                  Translate(map.regions[j].polytope, -origin), Vec3::Zero(), touch);
-      if (ball.ok && ball.radius > touch) {
+      if (IntersectionDeeperThan(Translate(map.regions[i].polytope, -origin),
+                                 Translate(map.regions[j].polytope, -origin), Vec3::Zero(),
+                                 touch)) {
         map.adjacency.emplace_back(static_cast<int>(i), static_cast<int>(j));
         if (j == i + 1) ++report.consecutive_overlaps;
       }

@@ -50,6 +50,26 @@ TEST(Chebyshev, OptimalAgainstSampling) {
   }
 }
 
+// The early-exit decision agrees with the full solve on both sides of the threshold.
+TEST(Chebyshev, IntersectionDeeperThanDecidesBothWays) {
+  const Polytope a = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const Polytope b = Polytope::Box(Vec3(0.5, -1, -1), Vec3(2.5, 1, 1));  // overlap radius 0.25
+  const Polytope c = Polytope::Box(Vec3(1.5, -1, -1), Vec3(3.5, 1, 1));  // 0.5 apart
+  EXPECT_TRUE(IntersectionDeeperThan(a, b, Vec3::Zero(), 0.2));
+  EXPECT_TRUE(IntersectionDeeperThan(a, b, Vec3(5, 5, 5), 0.2499));
+  EXPECT_FALSE(IntersectionDeeperThan(a, b, Vec3::Zero(), 0.2501));
+  EXPECT_FALSE(IntersectionDeeperThan(a, c, Vec3::Zero(), 0.0));
+  EXPECT_FALSE(IntersectionDeeperThan(a, c, Vec3::Zero(), 1e-9));
+  std::mt19937_64 rng(9);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Polytope p = test::RandomPolytope(&rng, 10);
+    const Polytope q = test::RandomPolytope(&rng, 10, Vec3(2.0, 0.5, 0.0));
+    const double r = ComputeIntersectionBall(p, q, Vec3::Zero()).radius;
+    if (std::abs(r) < 1e-6) continue;
+    EXPECT_EQ(IntersectionDeeperThan(p, q, Vec3::Zero(), 0.0), r > 0.0) << "trial " << trial;
+  }
+}
+
 TEST(Chebyshev, UnboundedIsNotOk) {
   Polytope half;
   half.AddFace(Vec3(0, 0, 1), 0.0);

@@ -120,7 +120,8 @@ TEST(Iris, EmptyObstacleSetFillsTheBox) {
   const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
   const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, {}, {});
   EXPECT_EQ(r.polytope.num_faces(), 6);
-  EXPECT_NEAR(r.ellipsoid.LogDet(), 0.0, 1e-6);
+  // The unit ball, to the ellipsoid step's gap tolerance on log det.
+  EXPECT_NEAR(r.ellipsoid.LogDet(), 0.0, InflationOptions().mvie.gap_tolerance);
 }
 
 TEST(Iris, OptionsValidated) {

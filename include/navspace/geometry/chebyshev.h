@@ -28,4 +28,10 @@ ChebyshevBall ComputeChebyshevBall(const Polytope& P, const Vec3& guess, double 
 ChebyshevBall ComputeIntersectionBall(const Polytope& P, const Polytope& Q, const Vec3& guess,
                                       double tolerance = 1e-9);
 
+/// True iff P ∩ Q holds a ball of radius above `min_radius` (map units). Stops as soon as the
+/// barrier iterate proves it (a feasible radius above) or disproves it (the duality bound below),
+/// so it is much cheaper than the full ball for clear cases.
+bool IntersectionDeeperThan(const Polytope& P, const Polytope& Q, const Vec3& guess,
+                            double min_radius);
+
 }  // namespace navspace
