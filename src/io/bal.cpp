@@ -1,0 +1,177 @@
+#include "io/bal_internal.h"
+
+#include "io/path_order_internal.h"
+#include "io/text_internal.h"
+#include "navspace/core/error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace navspace::internal {
+namespace {
+
+class BalParser {
+ public:
+  BalParser(const std::string& path, std::string_view text) : path_(path), tok_(text) {}
+
+  long long Int(const std::string& what, long long min_value, long long max_value) {
+    const std::string_view t = Token(what);
+    long long v = 0;
+    if (!ParseIntToken(t, &v)) {
+      throw InputError(path_, tok_.line(), what + ": expected an integer, found " + Quote(t));
+    }
+    if (v < min_value || v > max_value) {
+      throw InputError(path_, tok_.line(), what + " = " + std::to_string(v) + " is out of range [" +
+                                               std::to_string(min_value) + ", " +
+                                               std::to_string(max_value) + "]");
+    }
+    return v;
+  }
+
+  double Real(const std::string& what) {
+    const std::string_view t = Token(what);
+    double v = 0;
+    if (!ParseDoubleToken(t, &v)) {
+      throw InputError(path_, tok_.line(), what + ": non-numeric token " + Quote(t));
+    }
+    if (!std::isfinite(v)) {
+      throw InputError(path_, tok_.line(), what + ": non-finite value " + Quote(t));
+    }
+    return v;
+  }
+
+  void ExpectEnd() {
+    std::string_view t;
+    if (tok_.Next(&t)) {
+      throw InputError(path_, tok_.line(), "unexpected data " + Quote(t) +
+                                               " after the last point (counts in the header too small?)");
+    }
+  }
+
+ private:
+  std::string_view Token(const std::string& what) {
+    std::string_view t;
+    if (!tok_.Next(&t)) {
+      throw InputError(path_, tok_.line(), "truncated BAL file: it ends before " + what);
+    }
+    return t;
+  }
+
+  const std::string& path_;
+  Tokenizer tok_;
+};
+
+}  // namespace
+
+Mat3 RodriguesToMatrix(const Vec3& r) {
+  const double theta = r.norm();
+  if (theta < 1e-12) {
+    Mat3 R = Mat3::Identity();
+    R(0, 1) = -r.z();
+    R(0, 2) = r.y();
+    R(1, 0) = r.z();
+    R(1, 2) = -r.x();
+    R(2, 0) = -r.y();
+    R(2, 1) = r.x();
+    return R;
+  }
+  return Eigen::AngleAxisd(theta, r / theta).toRotationMatrix();
+}
+
+BalProblem ReadBal(const std::string& path) {
+  const std::string text = ReadWholeFile(path);
+  if (Trim(text).empty()) throw InputError(path, 0, "empty file");
+  BalParser p(path, text);
+  constexpr long long kMaxCount = 2'000'000'000;  // observations and points index into int32
+  const long long ncams = p.Int("the camera count", 1, kMaxCount);
+  const long long npoints = p.Int("the point count", 1, kMaxCount);
+  const long long nobs = p.Int("the observation count", 0, kMaxCount);
+
+  // Counts come from the file: bound reservations by what the file can hold (>= 2 bytes a number).
+  const std::size_t cap = text.size() / 8 + 1;
+  std::vector<std::pair<std::int32_t, std::int32_t>> obs;
+  obs.reserve(std::min<std::size_t>(static_cast<std::size_t>(nobs), cap));
+  for (long long k = 0; k < nobs; ++k) {
+    const std::string which = "observation " + std::to_string(k);
+    const auto cam = static_cast<std::int32_t>(p.Int(which + " camera index", 0, ncams - 1));
+    const auto pt = static_cast<std::int32_t>(p.Int(which + " point index", 0, npoints - 1));
+    p.Real(which + " x");
+    p.Real(which + " y");
+    obs.emplace_back(cam, pt);
+  }
+
+  Points centres;
+  std::vector<Mat3> R_body_to_map;
+  centres.reserve(std::min<std::size_t>(static_cast<std::size_t>(ncams), cap));
+  R_body_to_map.reserve(centres.capacity());
+  static const char* const kNames[9] = {"r1", "r2", "r3", "t1", "t2", "t3", "f", "k1", "k2"};
+  for (long long c = 0; c < ncams; ++c) {
+    double v[9];
+    for (int i = 0; i < 9; ++i) v[i] = p.Real("camera " + std::to_string(c) + " " + kNames[i]);
+    const Mat3 R = RodriguesToMatrix(Vec3(v[0], v[1], v[2]));  // world -> camera
+    const Vec3 t(v[3], v[4], v[5]);
+    centres.push_back(-R.transpose() * t);
+    R_body_to_map.push_back(R.transpose());
+  }
+
+  BalProblem problem;
+  problem.points.points.reserve(std::min<std::size_t>(static_cast<std::size_t>(npoints), cap));
+  for (long long i = 0; i < npoints; ++i) {
+    const std::string which = "point " + std::to_string(i);
+    const double x = p.Real(which + " X");
+    const double y = p.Real(which + " Y");
+    const double z = p.Real(which + " Z");
+    problem.points.points.emplace_back(x, y, z);
+  }
+  p.ExpectEnd();
+
+  problem.path_order = OrderAlongPath(centres);
+  std::vector<std::int32_t> path_index(centres.size());
+  problem.cameras.reserve(centres.size());
+  for (std::size_t k = 0; k < problem.path_order.size(); ++k) {
+    const int c = problem.path_order[k];
+    path_index[c] = static_cast<std::int32_t>(k);
+    Pose pose;
+    pose.position = centres[c];
+    pose.orientation = Eigen::Quaterniond(R_body_to_map[c]).normalized();
+    pose.has_orientation = true;
+    problem.cameras.push_back(pose);
+  }
+  problem.points.observations.reserve(obs.size());
+  for (const auto& [cam, pt] : obs) problem.points.observations.push_back({path_index[cam], pt});
+  return problem;
+}
+
+bool LooksLikeBal(std::string_view text) {
+  LineReader lines(text);
+  std::string_view line;
+  std::vector<std::string_view> tok;
+  long long counts[3] = {0, 0, 0};
+  bool have_header = false;
+  while (lines.Next(&line)) {
+    SplitWhitespace(line, &tok);
+    if (tok.empty()) continue;  // dubrovnik files have a blank line after the header
+    if (!have_header) {
+      if (tok.size() != 3) return false;
+      for (int i = 0; i < 3; ++i) {
+        if (!ParseIntToken(tok[i], &counts[i]) || counts[i] < 0) return false;
+      }
+      if (counts[0] == 0 || counts[1] == 0) return false;
+      have_header = true;
+      continue;
+    }
+    if (counts[2] == 0) {
+      // Camera parameters follow directly: one or more numbers per line.
+      double v = 0;
+      return ParseDoubleToken(tok[0], &v);
+    }
+    long long cam = 0, pt = 0;
+    double x = 0, y = 0;
+    return tok.size() == 4 && ParseIntToken(tok[0], &cam) && ParseIntToken(tok[1], &pt) &&
+           cam >= 0 && cam < counts[0] && pt >= 0 && pt < counts[1] && ParseDoubleToken(tok[2], &x) &&
+           ParseDoubleToken(tok[3], &y);
+  }
+  return false;
+}
+
+}  // namespace navspace::internal

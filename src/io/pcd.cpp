@@ -1,0 +1,255 @@
+// The one io/ translation unit that includes PCL.
+//
+// The header is validated here before PCL sees the file: PCL 1.13.0 dereferences an empty field
+// list (PCL issue #5854) and so crashes on a PCD without FIELDS, and it cannot name a line.
+// ASCII bodies are parsed here too: PCL only warns about a short line or a non-numeric token and
+// returns success with made-up values. Binary bodies go through pcl::io::loadPCDFile into a
+// pcl::PCLPointCloud2, and x, y, z are copied out by their declared type rather than through
+// pcl::PointXYZ: PointXYZ's field matching silently leaves x, y, z at zero when the file stores
+// them as double, and would round doubles to float.
+#include "io/pcd_internal.h"
+
+#include "io/text_internal.h"
+#include "navspace/core/error.h"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+
+namespace navspace::internal {
+namespace {
+
+struct PcdHeader {
+  std::vector<std::string> fields;
+  std::vector<long long> size;
+  std::vector<std::string> type;
+  std::vector<long long> count;
+  long long width = -1;
+  long long height = 1;
+  long long points = -1;
+  std::string data;
+  long data_line = 0;
+  std::size_t body_offset = 0;
+};
+
+PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
+  PcdHeader h;
+  LineReader lines(text);
+  std::string_view line;
+  std::vector<std::string_view> tok;
+  long fields_line = 0;
+  const auto ints = [&](long n, std::vector<long long>* out) {
+    out->clear();
+    for (std::size_t i = 1; i < tok.size(); ++i) {
+      long long v = 0;
+      if (!ParseIntToken(tok[i], &v) || v <= 0) {
+        throw InputError(path, n, std::string(tok[0]) + ": expected positive integers, found " + Quote(tok[i]));
+      }
+      out->push_back(v);
+    }
+  };
+  const auto one_int = [&](long n, long long min_value) {
+    long long v = 0;
+    if (tok.size() != 2 || !ParseIntToken(tok[1], &v) || v < min_value) {
+      throw InputError(path, n, std::string(tok[0]) + ": expected one integer >= " + std::to_string(min_value));
+    }
+    return v;
+  };
+  while (lines.Next(&line)) {
+    const long n = lines.line_number();
+    if (IsBlankOrComment(line)) continue;
+    SplitWhitespace(line, &tok);
+    const std::string key = ToLower(tok[0]);
+    if (key == "version" || key == "viewpoint") continue;
+    if (key == "fields") {
+      h.fields.assign(tok.begin() + 1, tok.end());
+      fields_line = n;
+    } else if (key == "size") {
+      ints(n, &h.size);
+    } else if (key == "type") {
+      h.type.assign(tok.begin() + 1, tok.end());
+    } else if (key == "count") {
+      ints(n, &h.count);
+    } else if (key == "width") {
+      h.width = one_int(n, 0);
+    } else if (key == "height") {
+      h.height = one_int(n, 0);
+    } else if (key == "points") {
+      h.points = one_int(n, 0);
+    } else if (key == "data") {
+      if (tok.size() != 2 || (tok[1] != "ascii" && tok[1] != "binary" && tok[1] != "binary_compressed")) {
+        throw InputError(path, n, "DATA must be ascii, binary or binary_compressed");
+      }
+      h.data = std::string(tok[1]);
+      h.data_line = n;
+      const std::size_t end = static_cast<std::size_t>(line.data() - text.data()) + line.size();
+      h.body_offset = end < text.size() && text[end] == '\r' ? end + 1 : end;
+      if (h.body_offset < text.size()) ++h.body_offset;  // the '\n'
+      break;
+    } else {
+      throw InputError(path, n, "not a PCD header line: unknown keyword " + Quote(tok[0]));
+    }
+  }
+  if (h.data.empty()) throw InputError(path, lines.line_number(), "PCD header has no DATA line");
+  if (h.fields.empty()) throw InputError(path, h.data_line, "PCD header has no FIELDS");
+  if (h.count.empty()) h.count.assign(h.fields.size(), 1);
+  if (h.size.size() != h.fields.size() || h.type.size() != h.fields.size() || h.count.size() != h.fields.size()) {
+    throw InputError(path, fields_line, "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
+  }
+  if (h.width < 0) throw InputError(path, h.data_line, "PCD header has no WIDTH");
+  if (h.points < 0) h.points = h.width * h.height;
+  if (h.points != h.width * h.height) {
+    throw InputError(path, h.data_line, "PCD header: POINTS = " + std::to_string(h.points) +
+                                            " but WIDTH * HEIGHT = " + std::to_string(h.width * h.height));
+  }
+  for (const char* axis : {"x", "y", "z"}) {
+    bool found = false;
+    for (std::size_t i = 0; i < h.fields.size(); ++i) {
+      if (h.fields[i] != axis) continue;
+      found = true;
+      if (h.type[i] != "F" || (h.size[i] != 4 && h.size[i] != 8) || h.count[i] != 1) {
+        throw InputError(path, fields_line, std::string("PCD field '") + axis + "' must be TYPE F, SIZE 4 or 8, COUNT 1");
+      }
+    }
+    if (!found) throw InputError(path, fields_line, std::string("PCD file has no field '") + axis + "'");
+  }
+  if (h.points == 0) throw InputError(path, h.data_line, "no points: the PCD header declares 0 points");
+  if (h.data == "binary") {
+    long long point_bytes = 0;
+    for (std::size_t i = 0; i < h.fields.size(); ++i) point_bytes += h.size[i] * h.count[i];
+    const long long need = point_bytes * h.points;
+    const long long have = static_cast<long long>(text.size() - h.body_offset);
+    if (have < need) {
+      throw InputError(path, 0, "truncated binary PCD: " + std::to_string(have) + " data bytes, " +
+                                    std::to_string(need) + " needed for " + std::to_string(h.points) + " points");
+    }
+  } else if (h.data == "binary_compressed" && text.size() - h.body_offset < 8) {
+    throw InputError(path, 0, "truncated binary_compressed PCD: no size header after DATA");
+  }
+  return h;
+}
+
+double ReadField(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField& f, std::size_t i) {
+  const std::uint8_t* p = cloud.data.data() + i * cloud.point_step + f.offset;
+  if (f.datatype == pcl::PCLPointField::FLOAT64) {
+    double v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  }
+  float v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, const PcdHeader& h) {
+  std::size_t xyz_column[3] = {0, 0, 0};
+  std::size_t columns = 0;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      if (h.fields[i] == std::string(1, "xyz"[a])) xyz_column[a] = columns;
+    }
+    columns += static_cast<std::size_t>(h.count[i]);
+  }
+  PcdReadResult result;
+  LineReader lines(std::string_view(text).substr(h.body_offset));
+  std::string_view line;
+  std::vector<std::string_view> tok;
+  long long read = 0;
+  while (lines.Next(&line)) {
+    const long n = h.data_line + lines.line_number();
+    SplitWhitespace(line, &tok);
+    if (tok.empty()) continue;
+    if (read == h.points) {
+      throw InputError(path, n, "more data lines than the header's POINTS = " + std::to_string(h.points));
+    }
+    if (tok.size() != columns) {
+      throw InputError(path, n, "point " + std::to_string(read) + " has " + std::to_string(tok.size()) +
+                                    " values, the header declares " + std::to_string(columns));
+    }
+    for (std::size_t k = 0; k < tok.size(); ++k) {
+      double v = 0;
+      if (!ParseDoubleToken(tok[k], &v)) {
+        throw InputError(path, n, "column " + std::to_string(k + 1) + ": non-numeric token " + Quote(tok[k]));
+      }
+    }
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) ParseDoubleToken(tok[xyz_column[a]], &p[a]);
+    ++read;
+    if (p.hasNaN()) {
+      ++result.dropped_nan;
+      continue;
+    }
+    if (!p.allFinite()) {
+      throw InputError(path, n, "point " + std::to_string(read - 1) + " has an infinite coordinate");
+    }
+    result.points.push_back(p);
+  }
+  if (read < h.points) {
+    throw InputError(path, h.data_line + lines.line_number(),
+                     "truncated PCD: " + std::to_string(read) + " of " + std::to_string(h.points) + " points");
+  }
+  return result;
+}
+
+}  // namespace
+
+PcdReadResult ReadPcdPoints(const std::string& path) {
+  const std::string text = ReadWholeFile(path);
+  if (Trim(text).empty()) throw InputError(path, 0, "empty file");
+  const PcdHeader header = ParsePcdHeader(path, text);  // throws on what PCL would crash on
+  if (header.data == "ascii") {
+    PcdReadResult result = ReadAsciiBody(path, text, header);
+    if (result.points.empty()) {
+      throw InputError(path, 0, "no points: the PCD file has " + std::to_string(header.points) + " points, " +
+                                    std::to_string(result.dropped_nan) + " of them NaN");
+    }
+    return result;
+  }
+
+  pcl::PCLPointCloud2 cloud;
+  int status = -1;
+  try {
+    status = pcl::io::loadPCDFile(path, cloud);
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, std::string("PCL cannot read the PCD file: ") + e.what());
+  }
+  if (status < 0) {
+    throw InputError(path, 0, "PCL cannot read the PCD file (loadPCDFile returned " +
+                                  std::to_string(status) + "; see PCL's message above)");
+  }
+  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
+  for (const auto& f : cloud.fields) {
+    for (int a = 0; a < 3; ++a) {
+      if (f.name == std::string(1, "xyz"[a]) &&
+          (f.datatype == pcl::PCLPointField::FLOAT32 || f.datatype == pcl::PCLPointField::FLOAT64)) {
+        xyz[a] = &f;
+      }
+    }
+  }
+  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (xyz[0] == nullptr || xyz[1] == nullptr || xyz[2] == nullptr ||
+      cloud.data.size() < n * cloud.point_step) {
+    throw InputError(path, 0, "PCL returned a cloud without float x, y, z data");
+  }
+  PcdReadResult result;
+  result.points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 p(ReadField(cloud, *xyz[0], i), ReadField(cloud, *xyz[1], i), ReadField(cloud, *xyz[2], i));
+    if (p.hasNaN()) {
+      ++result.dropped_nan;
+      continue;
+    }
+    if (!p.allFinite()) throw InputError(path, 0, "point " + std::to_string(i) + " has an infinite coordinate");
+    result.points.push_back(p);
+  }
+  if (result.points.empty()) {
+    throw InputError(path, 0, "no points: the PCD file has " + std::to_string(n) + " points, " +
+                                  std::to_string(result.dropped_nan) + " of them NaN");
+  }
+  return result;
+}
+
+}  // namespace navspace::internal

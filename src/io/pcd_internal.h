@@ -1,0 +1,26 @@
+#pragma once
+// Private PCD reader behind ReadMapPoints(path, PointFormat::kPcd). Its implementation is the only
+// translation unit of io/ that includes PCL, so PCL's templates stay out of the others.
+
+#include "navspace/core/types.h"
+
+#include <cstddef>
+#include <string>
+
+namespace navspace::internal {
+
+struct PcdReadResult {
+  Points points;
+  /// Points dropped because a coordinate was NaN (PCL's "no return" in organised clouds).
+  std::size_t dropped_nan = 0;
+};
+
+/// Validates the header (FIELDS/SIZE/TYPE/COUNT consistent, x y z of TYPE F SIZE 4 or 8, POINTS =
+/// WIDTH * HEIGHT > 0, binary data long enough). ASCII bodies are parsed here (PCL accepts short
+/// lines and words silently); binary ones are loaded with pcl::io::loadPCDFile into a
+/// pcl::PCLPointCloud2. x, y, z keep their declared precision. Throws InputError naming the
+/// file (and header line) for header errors, if PCL cannot read the body, a coordinate is +-Inf, or
+/// no finite point is left.
+PcdReadResult ReadPcdPoints(const std::string& path);
+
+}  // namespace navspace::internal

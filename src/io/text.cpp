@@ -1,0 +1,232 @@
+#include "io/text_internal.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+namespace navspace::internal {
+namespace {
+
+std::ifstream OpenForReading(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "is a directory, expected a file");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw InputError(path, 0, std::string("cannot open file: ") +
+                                  (err != 0 ? std::strerror(err) : "unknown error"));
+  }
+  return in;
+}
+
+bool IsSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f'; }
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+}  // namespace
+
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in = OpenForReading(path);
+  std::string data;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    data.resize(static_cast<std::size_t>(size));
+    in.read(data.data(), size);
+    if (in.gcount() != size) throw InputError(path, 0, "cannot read file (read error)");
+  } else {
+    // Not seekable (a pipe) or empty: read what is there.
+    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
+  return data;
+}
+
+std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated) {
+  std::ifstream in = OpenForReading(path);
+  std::string data(max_bytes, '\0');
+  in.read(data.data(), static_cast<std::streamsize>(max_bytes));
+  data.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
+  if (truncated != nullptr) {
+    *truncated = data.size() == max_bytes && in.peek() != std::char_traits<char>::eof();
+  }
+  return data;
+}
+
+bool LineReader::Next(std::string_view* line) {
+  if (pos_ >= text_.size()) return false;
+  const std::size_t end = text_.find('\n', pos_);
+  const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
+  std::string_view out = text_.substr(pos_, stop - pos_);
+  if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
+  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+  ++line_number_;
+  *line = out;
+  return true;
+}
+
+std::string_view Trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && IsSpace(s[b])) ++b;
+  while (e > b && IsSpace(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+bool IsBlankOrComment(std::string_view line) {
+  const std::string_view t = Trim(line);
+  return t.empty() || t.front() == '#';
+}
+
+bool ParseDoubleToken(std::string_view token, double* value) {
+  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+  if (token.empty()) return false;
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  const auto [ptr, ec] = std::from_chars(first, last, *value);
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves the value alone on overflow; report it as infinite so the caller's
+    // finiteness check names it. Underflow to zero or a denormal is harmless.
+    double mantissa_sign = token.front() == '-' ? -1.0 : 1.0;
+    const std::size_t e = token.find_first_of("eE");
+    if (e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-') {
+      *value = 0.0 * mantissa_sign;
+    } else {
+      *value = mantissa_sign * HUGE_VAL;
+    }
+    return ptr == last;
+  }
+  return ec == std::errc() && ptr == last;
+}
+
+bool ParseIntToken(std::string_view token, long long* value) {
+  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+  if (token.empty()) return false;
+  const char* last = token.data() + token.size();
+  const auto [ptr, ec] = std::from_chars(token.data(), last, *value);
+  return ec == std::errc() && ptr == last;
+}
+
+void ParseNumberLine(std::string_view text, const std::string& file, long line,
+                     std::vector<double>* numbers) {
+  numbers->clear();
+  const std::size_t hash = text.find('#');
+  if (hash != std::string_view::npos) text = text.substr(0, hash);
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    while (i < n && IsSeparator(text[i])) ++i;
+    if (i >= n) break;
+    std::size_t j = i;
+    while (j < n && !IsSeparator(text[j])) ++j;
+    const std::string_view token = text.substr(i, j - i);
+    double v = 0.0;
+    const std::size_t column = numbers->size() + 1;
+    if (!ParseDoubleToken(token, &v)) {
+      throw InputError(file, line, "column " + std::to_string(column) + ": non-numeric token " +
+                                       Quote(token));
+    }
+    if (!std::isfinite(v)) {
+      throw InputError(file, line, "column " + std::to_string(column) + ": non-finite value " +
+                                       Quote(token));
+    }
+    numbers->push_back(v);
+    i = j;
+  }
+}
+
+void SplitWhitespace(std::string_view text, std::vector<std::string_view>* tokens) {
+  tokens->clear();
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    while (i < n && IsSpace(text[i])) ++i;
+    if (i >= n) break;
+    std::size_t j = i;
+    while (j < n && !IsSpace(text[j])) ++j;
+    tokens->push_back(text.substr(i, j - i));
+    i = j;
+  }
+}
+
+bool Tokenizer::Next(std::string_view* token) {
+  const std::size_t n = text_.size();
+  while (pos_ < n && IsSpace(text_[pos_])) {
+    if (text_[pos_] == '\n') ++current_line_;
+    ++pos_;
+  }
+  if (pos_ >= n) {
+    // At the end, name the line of the last token: "the file ends at line N" reads naturally.
+    if (seen_token_) token_line_ = last_token_line_;
+    return false;
+  }
+  token_line_ = current_line_;
+  last_token_line_ = current_line_;
+  seen_token_ = true;
+  const std::size_t start = pos_;
+  while (pos_ < n && !IsSpace(text_[pos_])) ++pos_;
+  *token = text_.substr(start, pos_ - start);
+  return true;
+}
+
+bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lines,
+                      std::vector<std::vector<double>>* out) {
+  out->clear();
+  if (truncated) {
+    const std::size_t last_newline = text.rfind('\n');
+    text = last_newline == std::string_view::npos ? std::string_view() : text.substr(0, last_newline);
+  }
+  LineReader lines(text);
+  std::string_view line;
+  std::vector<double> numbers;
+  while (out->size() < max_lines && lines.Next(&line)) {
+    if (IsBlankOrComment(line)) continue;
+    try {
+      ParseNumberLine(line, "", lines.line_number(), &numbers);
+    } catch (const InputError&) {
+      return false;
+    }
+    out->push_back(numbers);
+  }
+  return true;
+}
+
+std::string ToLower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return out;
+}
+
+std::string Quote(std::string_view token) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "'";
+  if (token.size() > kMax) {
+    out.append(token.substr(0, kMax));
+    out += "...";
+  } else {
+    out.append(token);
+  }
+  // Keep messages printable if the token is binary garbage.
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  }
+  return out + "'";
+}
+
+std::string FormatNumber(double value) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), value);
+  if (ec != std::errc()) return "?";
+  return std::string(buf, ptr);
+}
+
+}  // namespace navspace::internal

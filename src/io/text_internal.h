@@ -1,0 +1,95 @@
+#pragma once
+// Private helpers of the io/ readers: whole-file reads, line iteration, fast number parsing.
+// Every function that rejects input throws navspace::InputError naming the file and 1-based line.
+
+#include "navspace/core/error.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace navspace::internal {
+
+/// The whole file as bytes. Throws InputError(path, 0, ...) if it is missing, a directory or
+/// unreadable.
+std::string ReadWholeFile(const std::string& path);
+
+/// At most `max_bytes` from the start of the file (for format sniffing). Same errors as
+/// ReadWholeFile. `*truncated` (if given) tells whether the file is longer than what was read.
+std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated);
+
+/// Iterates over the lines of a buffer, without the '\n' and a trailing '\r'.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+  /// Stores the next line in *line and returns true; false at the end of the buffer. A final
+  /// line without '\n' is still a line; an empty buffer has no lines.
+  bool Next(std::string_view* line);
+  /// 1-based number of the line that Next() returned last.
+  long line_number() const { return line_number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  long line_number_ = 0;
+};
+
+std::string_view Trim(std::string_view s);
+
+/// Blank, or its first non-blank character is '#'.
+bool IsBlankOrComment(std::string_view line);
+
+/// Parses the whole token as a finite or non-finite double (a leading '+' is allowed). False if
+/// any character is left over.
+bool ParseDoubleToken(std::string_view token, double* value);
+
+/// Parses the whole token as a decimal integer (a leading '+' is allowed).
+bool ParseIntToken(std::string_view token, long long* value);
+
+/// Splits a data line into numbers. Separators: spaces, tabs and commas; a '#' starts a comment
+/// that runs to the end of the line. Throws InputError(file, line, ...) naming the column and the
+/// token for a non-numeric token, and for NaN or Inf values.
+void ParseNumberLine(std::string_view text, const std::string& file, long line,
+                     std::vector<double>* numbers);
+
+/// Whitespace tokens of a line (no comment handling, no commas).
+void SplitWhitespace(std::string_view text, std::vector<std::string_view>* tokens);
+
+/// Streams whitespace-separated tokens over a buffer with their line numbers (for BAL, whose
+/// layout is newline-agnostic).
+class Tokenizer {
+ public:
+  explicit Tokenizer(std::string_view text) : text_(text) {}
+  /// False at the end of the buffer.
+  bool Next(std::string_view* token);
+  /// 1-based line of the token that Next() returned last; after the end, the line of the last
+  /// token (1 for a buffer without tokens).
+  long line() const { return token_line_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  long current_line_ = 1;
+  long token_line_ = 1;
+  long last_token_line_ = 1;
+  bool seen_token_ = false;
+};
+
+/// The numbers of the first `max_lines` data lines of a file prefix (comments and blank lines
+/// skipped; the last line is dropped if `truncated`, since it may be cut). False if a line does
+/// not parse as finite numbers: the caller then cannot tell the format from content.
+bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lines,
+                      std::vector<std::vector<double>>* lines);
+
+/// Lower-case ASCII copy.
+std::string ToLower(std::string_view s);
+
+/// "'tok'" with long tokens shortened, for messages.
+std::string Quote(std::string_view token);
+
+/// Shortest round-trip text of a double, for messages.
+std::string FormatNumber(double value);
+
+}  // namespace navspace::internal

@@ -1,0 +1,111 @@
+#include "navspace/io/trajectory_reader.h"
+
+#include "io/bal_internal.h"
+#include "io/colmap_internal.h"
+#include "io/sniff_internal.h"
+#include "io/text_formats_internal.h"
+#include "io/text_internal.h"
+#include "navspace/core/error.h"
+
+#include <filesystem>
+
+namespace navspace {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrajectoryFormatName {
+  TrajectoryFormat format;
+  const char* name;
+};
+constexpr TrajectoryFormatName kTrajectoryFormats[] = {
+    {TrajectoryFormat::kAuto, "auto"},     {TrajectoryFormat::kTum, "tum"},
+    {TrajectoryFormat::kKitti, "kitti"},   {TrajectoryFormat::kXyz, "xyz"},
+    {TrajectoryFormat::kColmap, "colmap"}, {TrajectoryFormat::kBal, "bal"},
+};
+
+}  // namespace
+
+TrajectoryFormat ParseTrajectoryFormat(const std::string& name) {
+  const std::string lower = internal::ToLower(name);
+  std::string valid;
+  for (const auto& f : kTrajectoryFormats) {
+    if (lower == f.name) return f.format;
+    valid += valid.empty() ? "" : ", ";
+    valid += f.name;
+  }
+  throw OptionError("trajectory_format", "'" + name + "'", "one of " + valid);
+}
+
+const char* ToString(TrajectoryFormat format) {
+  for (const auto& f : kTrajectoryFormats) {
+    if (f.format == format) return f.name;
+  }
+  return "unknown";
+}
+
+TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    if (fs::exists(fs::path(path) / "images.txt", ec)) return TrajectoryFormat::kColmap;
+    throw InputError(path, 0, "is a folder without a COLMAP images.txt; expected a trajectory file");
+  }
+  const fs::path p(path);
+  const std::string ext = internal::ToLower(p.extension().string());
+  const std::string name = internal::ToLower(p.filename().string());
+  if (ext == ".ply" || ext == ".pcd") {
+    throw InputError(path, 0, "a " + ext + " file holds points, not a trajectory");
+  }
+  if (name == "images.txt") return TrajectoryFormat::kColmap;
+  if (name == "points3d.txt") {
+    throw InputError(path, 0, "is a COLMAP points3D.txt (points); the poses are in images.txt");
+  }
+
+  bool truncated = false;
+  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated);
+  if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
+  if (internal::LooksLikeColmapImages(text)) return TrajectoryFormat::kColmap;
+  if (internal::LooksLikeBal(text)) return TrajectoryFormat::kBal;
+
+  internal::NumberLines lines;
+  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines)) {
+    throw InputError(path, 0, "cannot tell the trajectory format from the content (a line is not "
+                              "numeric); pass the format explicitly");
+  }
+  if (lines.empty()) throw InputError(path, 0, "no poses: the file has no data lines");
+  if (internal::LooksLikeKitti(lines)) return TrajectoryFormat::kKitti;
+  if (internal::LooksLikeTum(lines)) return TrajectoryFormat::kTum;
+  if (internal::AllTwelve(lines)) return TrajectoryFormat::kKitti;  // the reader names the bad line
+  if (internal::AllCountsExactly(lines, 3)) return TrajectoryFormat::kXyz;
+  throw InputError(path, 0, "cannot tell the trajectory format from the content (not 12 numbers "
+                            "per line (KITTI), not >= 8 with a unit quaternion (TUM), not 3 (xyz)); "
+                            "pass the format explicitly");
+}
+
+Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
+  if (format == TrajectoryFormat::kAuto) format = DetectTrajectoryFormat(path);
+  Trajectory out;
+  switch (format) {
+    case TrajectoryFormat::kTum:
+      out = internal::ReadTumTrajectory(path);
+      break;
+    case TrajectoryFormat::kKitti:
+      out = internal::ReadKittiTrajectory(path);
+      break;
+    case TrajectoryFormat::kXyz:
+      out = internal::ReadXyzTrajectory(path);
+      break;
+    case TrajectoryFormat::kColmap:
+      out = std::move(internal::ReadColmapImages(internal::ColmapFile(path, "images.txt")).poses);
+      break;
+    case TrajectoryFormat::kBal:
+      out = std::move(internal::ReadBal(path).cameras);
+      break;
+    case TrajectoryFormat::kAuto:
+      break;
+  }
+  NAVSPACE_DEMAND(!out.empty(), "a reader returned no poses without throwing: " + path);
+  return out;
+}
+
+}  // namespace navspace
