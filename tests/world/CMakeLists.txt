@@ -1,0 +1,1 @@
+navspace_add_test(world_test ground_truth_test.cpp synthetic_world_test.cpp)

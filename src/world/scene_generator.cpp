@@ -1,0 +1,418 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "navspace/core/error.h"
+#include "world/random_internal.h"
+#include "world/scene_generator_internal.h"
+
+namespace navspace::internal {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinObservedDepth = 0.1;
+constexpr double kTruncation = 3.0;
+constexpr double kFarFactorMin = 1.3, kFarFactorMax = 3.0;
+constexpr double kMisleadingSeenFromMin = 0.5, kMisleadingSeenFromMax = 4.5;
+
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// A closed drive through waypoints with circular arcs of one radius at the turns.
+class Drive {
+ public:
+  Drive(const std::vector<Vec2>& w, double radius) {
+    const size_t m = w.size();
+    NAVSPACE_DEMAND(m >= 3, "a drive needs at least 3 waypoints");
+    std::vector<double> turn(m), tangent(m);
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2 d_in = (w[i] - w[(i + m - 1) % m]).normalized();
+      const Vec2 d_out = (w[(i + 1) % m] - w[i]).normalized();
+      turn[i] = std::atan2(Cross(d_in, d_out), d_in.dot(d_out));
+      if (std::abs(turn[i]) < 1e-9) turn[i] = 0.0;
+      tangent[i] = turn[i] == 0.0 ? 0.0 : radius * std::tan(std::abs(turn[i]) / 2.0);
+      if (turn[i] != 0.0) turns_.push_back(w[i]);
+    }
+    NAVSPACE_DEMAND(turn[0] == 0.0, "the drive must start on a straight");
+    Vec2 cur = w[0];
+    for (size_t i = 0; i < m; ++i) {
+      const size_t j = (i + 1) % m;
+      const Vec2 e = (w[j] - w[i]).normalized();
+      NAVSPACE_DEMAND(tangent[i] + tangent[j] <= (w[j] - w[i]).norm() + 1e-12,
+                      "turn radius too large for the waypoint spacing");
+      const Vec2 end = w[j] - tangent[j] * e;
+      const double len = (end - cur).norm();
+      if (len > 0.0) Add(Piece{false, cur, e, Vec2::Zero(), 0.0, 0.0, 0.0, len});
+      if (tangent[j] > 0.0) {
+        const double sign = turn[j] > 0.0 ? 1.0 : -1.0;
+        const Vec2 centre = end + sign * radius * Vec2(-e.y(), e.x());
+        const Vec2 rel = end - centre;
+        Add(Piece{true, end, e, centre, radius, std::atan2(rel.y(), rel.x()), sign,
+                  radius * std::abs(turn[j])});
+        const Vec2 d_out = (w[(j + 1) % m] - w[j]).normalized();
+        cur = w[j] + tangent[j] * d_out;
+      } else {
+        cur = w[j];
+      }
+    }
+  }
+
+  double Length() const { return length_; }
+  const std::vector<Vec2>& turns() const { return turns_; }
+
+  void At(double s, Vec2* pos, double* yaw) const {
+    s = std::clamp(s, 0.0, length_);
+    size_t k = 0;
+    while (k + 1 < pieces_.size() && s > start_[k] + pieces_[k].length) ++k;
+    const Piece& p = pieces_[k];
+    const double ds = std::clamp(s - start_[k], 0.0, p.length);
+    if (!p.arc) {
+      *pos = p.p0 + ds * p.dir;
+      *yaw = std::atan2(p.dir.y(), p.dir.x());
+    } else {
+      const double phi = p.phi0 + p.sign * ds / p.radius;
+      *pos = p.centre + p.radius * Vec2(std::cos(phi), std::sin(phi));
+      *yaw = phi + p.sign * kPi / 2.0;
+    }
+  }
+
+ private:
+  struct Piece {
+    bool arc;
+    Vec2 p0, dir;  // line: start and direction
+    Vec2 centre;   // arc
+    double radius, phi0, sign;
+    double length;
+  };
+  void Add(const Piece& p) {
+    start_.push_back(length_);
+    pieces_.push_back(p);
+    length_ += p.length;
+  }
+  std::vector<Piece> pieces_;
+  std::vector<double> start_;
+  double length_ = 0.0;
+  std::vector<Vec2> turns_;
+};
+
+/// Camera-from-world rotation columns for heading yaw, ORB-SLAM axes (x right, y down, z fwd).
+Mat3 CameraToWorld(double yaw) {
+  Mat3 R;
+  R.col(0) = Vec3(std::sin(yaw), -std::cos(yaw), 0.0);
+  R.col(1) = Vec3(0.0, 0.0, -1.0);
+  R.col(2) = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
+  return R;
+}
+
+struct Camera {
+  Vec3 c;  // true centre
+  Mat3 R;  // camera-to-world
+  double s;
+};
+
+struct Edge {
+  Vec2 a, b;
+};
+
+struct Generated {
+  Vec3 true_p;
+  Vec3 measured;  // before drift
+  int pose;
+  PointKind kind;
+  std::vector<int> visible;  // surface points: poses that see the true point
+};
+
+class Generator {
+ public:
+  Generator(const SceneSpec& spec, const PointModel& model)
+      : spec_(spec),
+        m_(model),
+        truth_(spec.truth),
+        rng_(model.seed),
+        drive_(spec.waypoints, model.turn_radius) {
+    truth_.UpdateBounds();
+    for (const auto* set : {&truth_.outer_boundaries, &truth_.obstacles}) {
+      for (const Polygon2& poly : *set) {
+        for (size_t i = 0; i < poly.size(); ++i) {
+          edges_.push_back(Edge{poly[i], poly[(i + 1) % poly.size()]});
+        }
+      }
+    }
+  }
+
+  SyntheticWorld Run() {
+    MakeDrive();
+    SampleWalls();
+    SamplePlan(truth_.floor_z, m_.floor_density);
+    SamplePlan(truth_.ceiling_z, m_.ceiling_density);
+    const int n_surface = static_cast<int>(gen_.size());
+    const double rest = 1.0 - m_.far_outlier_fraction - m_.misleading_fraction;
+    const int n_far = static_cast<int>(std::llround(m_.far_outlier_fraction * n_surface / rest));
+    const int n_mis = static_cast<int>(std::llround(m_.misleading_fraction * n_surface / rest));
+    AddFarOutliers(n_surface, n_far);
+    AddMisleading(n_mis);
+    return Assemble();
+  }
+
+ private:
+  void MakeDrive() {
+    const double length = drive_.Length();
+    const int n = std::max(1, static_cast<int>(std::ceil(length / m_.pose_spacing - 1e-9)));
+    const Vec3 u = DriftDirection();
+    for (int k = 0; k <= n; ++k) {
+      const double s = length * k / n;
+      Vec2 xy;
+      double yaw = 0.0;
+      drive_.At(s, &xy, &yaw);
+      Camera cam{Vec3(xy.x(), xy.y(), truth_.floor_z + m_.camera_height), CameraToWorld(yaw), s};
+      Pose pose;
+      pose.timestamp = s / m_.speed;
+      pose.position = cam.c;
+      pose.orientation = Eigen::Quaterniond(cam.R).normalized();
+      pose.has_orientation = true;
+      true_traj_.push_back(pose);
+      pose.position += Drift(s, u);
+      est_traj_.push_back(pose);
+      cams_.push_back(cam);
+    }
+  }
+
+  Vec3 Drift(double s, const Vec3& u) const {
+    return m_.drift_max * std::sin(kPi * s / drive_.Length()) * u;
+  }
+
+  /// 1 within corner_zone_radius of a turn, 0 beyond twice that, linear between.
+  double CornerWeight(const Vec2& q) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (const Vec2& t : drive_.turns()) d = std::min(d, (q - t).norm());
+    const double r = m_.corner_zone_radius;
+    return std::clamp((2.0 * r - d) / r, 0.0, 1.0);
+  }
+
+  bool InView(const Camera& cam, const Vec3& p) const {
+    const Vec3 v = cam.R.transpose() * (p - cam.c);
+    if (v.z() < m_.min_depth || v.z() > m_.max_depth) return false;
+    return std::abs(v.x()) <= m_.tan_half_fov_x * v.z() &&
+           std::abs(v.y()) <= m_.tan_half_fov_y * v.z();
+  }
+
+  /// True if the segment camera -> p crosses a wall before reaching p. The free space is a prism,
+  /// so only the x-y projection matters.
+  bool Occluded(const Vec3& c3, const Vec3& p3) const {
+    const Vec2 c = c3.head<2>(), d = p3.head<2>() - c;
+    for (const Edge& e : edges_) {
+      const Vec2 f = e.b - e.a;
+      const double den = Cross(d, f);
+      if (std::abs(den) < 1e-15) continue;
+      const Vec2 w = e.a - c;
+      const double t = Cross(w, f) / den;
+      const double u = Cross(w, d) / den;
+      if (t > 1e-9 && t < 1.0 - 1e-9 && u >= 0.0 && u <= 1.0) return true;
+    }
+    return false;
+  }
+
+  bool Sees(int k, const Vec3& p) const { return InView(cams_[k], p) && !Occluded(cams_[k].c, p); }
+
+  /// Generates a surface point at p (true), if some pose sees it.
+  void AddSurface(const Vec3& p) {
+    const double w = CornerWeight(p.head<2>());
+    if (!rng_.Bernoulli(1.0 - (1.0 - m_.corner_density_factor) * w)) return;
+    Generated g;
+    std::vector<double> weight;
+    for (int k = 0; k < static_cast<int>(cams_.size()); ++k) {
+      if (Sees(k, p)) {
+        g.visible.push_back(k);
+        weight.push_back(1.0 / std::max(1e-6, (p - cams_[k].c).norm()));
+      }
+    }
+    if (g.visible.empty()) return;
+    const double total = std::accumulate(weight.begin(), weight.end(), 0.0);
+    double pick = rng_.Uniform() * total;
+    size_t idx = 0;
+    while (idx + 1 < weight.size() && pick >= weight[idx]) pick -= weight[idx++];
+    g.pose = g.visible[idx];
+    const Vec3 c = cams_[g.pose].c;
+    const double range = (p - c).norm();
+    const Vec3 dir = (p - c) / range;
+    const double k_noise = 1.0 + (m_.corner_noise_factor - 1.0) * w;
+    const double sigma = (m_.depth_noise_a + m_.depth_noise_b * range * range) * k_noise;
+    const double measured_range =
+        std::max(range + sigma * rng_.TruncatedNormal(kTruncation), 0.5 * range);
+    Vec3 e1 = dir.cross(Vec3::UnitZ());
+    if (e1.norm() < 1e-6) e1 = dir.cross(Vec3::UnitX());
+    e1.normalize();
+    const Vec3 e2 = dir.cross(e1);
+    const double sigma_lat = m_.lateral_noise * range * k_noise;
+    g.true_p = p;
+    g.measured = c + measured_range * dir + sigma_lat * rng_.TruncatedNormal(kTruncation) * e1 +
+                 sigma_lat * rng_.TruncatedNormal(kTruncation) * e2;
+    g.kind = PointKind::kSurface;
+    gen_.push_back(std::move(g));
+  }
+
+  bool InPatch(const std::vector<WallPatch>& patches, int wall, double t, double z) const {
+    for (const WallPatch& p : patches) {
+      if (p.wall == wall && t >= p.t0 && t <= p.t1 && z >= p.z0 && z <= p.z1) return true;
+    }
+    return false;
+  }
+
+  void SampleWallRect(int wall, double t0, double t1, double z0, double z1, double density) {
+    const WallSegment& ws = truth_.walls[wall];
+    const long count = std::lround((t1 - t0) * (z1 - z0) * density);
+    for (long i = 0; i < count; ++i) {
+      const double t = rng_.Uniform(t0, t1);
+      const double z = rng_.Uniform(z0, z1);
+      if (InPatch(spec_.barren, wall, t, z)) continue;
+      const Vec2 q = ws.a + t * ws.Direction();
+      AddSurface(Vec3(q.x(), q.y(), z));
+    }
+  }
+
+  void SampleWalls() {
+    for (int i = 0; i < static_cast<int>(truth_.walls.size()); ++i) {
+      SampleWallRect(i, 0.0, truth_.walls[i].Length(), truth_.floor_z, truth_.ceiling_z,
+                     m_.wall_density);
+    }
+    // Posters: extra candidates so the total density there is textured_multiplier times the wall's.
+    for (const WallPatch& p : spec_.textured) {
+      SampleWallRect(p.wall, p.t0, p.t1, p.z0, p.z1,
+                     m_.wall_density * (m_.textured_multiplier - 1.0));
+    }
+  }
+
+  void SamplePlan(double z, double density) {
+    double area = 0.0;
+    for (const Polygon2& poly : truth_.outer_boundaries) area += PolygonArea(poly);
+    for (const Polygon2& poly : truth_.obstacles) area -= PolygonArea(poly);
+    const long count = std::lround(area * density);
+    const Eigen::AlignedBox3d& b = truth_.bounds;
+    for (long i = 0; i < count;) {
+      const Vec2 q(rng_.Uniform(b.min().x(), b.max().x()), rng_.Uniform(b.min().y(), b.max().y()));
+      if (!truth_.IsFree2D(q)) continue;
+      ++i;
+      AddSurface(Vec3(q.x(), q.y(), z));
+    }
+  }
+
+  void AddFarOutliers(int n_surface, int count) {
+    if (n_surface == 0) return;
+    long attempts = 0;
+    for (int added = 0; added < count;) {
+      NAVSPACE_DEMAND(++attempts < 1000L * (count + 1), "far outliers cannot be placed");
+      const Generated& src = gen_[rng_.Index(static_cast<std::uint64_t>(n_surface))];
+      const Vec3 c = cams_[src.pose].c;
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        const Vec3 p = c + rng_.Uniform(kFarFactorMin, kFarFactorMax) * (src.true_p - c);
+        if (truth_.IsFree(p)) continue;
+        gen_.push_back(Generated{p, p, src.pose, PointKind::kFarOutlier, {}});
+        ++added;
+        break;
+      }
+    }
+  }
+
+  double PathDistance(const Vec3& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k + 1 < cams_.size(); ++k) {
+      const Vec3 a = cams_[k].c, ab = cams_[k + 1].c - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+    return best;
+  }
+
+  void AddMisleading(int count) {
+    const int n_poses = static_cast<int>(cams_.size());
+    const long max_attempts = 10000L * std::max(1, count);
+    int added = 0;
+    for (long attempt = 0; added < count && attempt < max_attempts; ++attempt) {
+      const int j = static_cast<int>(rng_.Index(static_cast<std::uint64_t>(n_poses)));
+      const double r = rng_.Uniform(m_.misleading_min_distance, m_.misleading_max_distance);
+      const Vec3 p = cams_[j].c + r * rng_.UnitVector();
+      if (!truth_.IsFree(p)) continue;
+      const double d = PathDistance(p);
+      if (d < m_.misleading_min_distance || d > m_.misleading_max_distance) continue;
+      std::vector<int> observers;
+      for (int k = j - 1; k >= 0 && cams_[j].s - cams_[k].s <= kMisleadingSeenFromMax; --k) {
+        if (cams_[j].s - cams_[k].s >= kMisleadingSeenFromMin && Sees(k, p)) observers.push_back(k);
+      }
+      if (observers.empty()) continue;
+      const int k = observers[rng_.Index(observers.size())];
+      gen_.push_back(Generated{p, p, k, PointKind::kMisleading, {}});
+      ++added;
+    }
+    if (added < count) {
+      throw OptionError("SquareLoopOptions.misleading_fraction", std::to_string(count) + " points",
+                        "misleading points must be placeable in view of the camera (field of "
+                        "view and depth range too small for misleading_min/max_distance)");
+    }
+  }
+
+  SyntheticWorld Assemble() {
+    std::vector<size_t> order(gen_.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return gen_[a].pose < gen_[b].pose; });
+    SyntheticWorld world;
+    world.truth = truth_;
+    world.trajectory = est_traj_;
+    world.true_trajectory = true_traj_;
+    world.barren = spec_.barren;
+    world.textured = spec_.textured;
+    world.turns = drive_.turns();
+    const Vec3 u = DriftDirection();
+    const int n_poses = static_cast<int>(cams_.size());
+    for (size_t idx : order) {
+      const Generated& g = gen_[idx];
+      const int id = static_cast<int>(world.map.points.size());
+      const Vec3 measured = g.measured + Drift(cams_[g.pose].s, u);
+      world.map.points.push_back(measured);
+      world.true_points.push_back(g.true_p);
+      world.point_kind.push_back(g.kind);
+      world.map.observations.push_back(Observation{g.pose, id});
+      int observed = 1;
+      for (int off = 1; off <= m_.observation_window && observed < m_.max_observations_per_point;
+           ++off) {
+        for (const int j : {g.pose - off, g.pose + off}) {
+          if (j < 0 || j >= n_poses || observed >= m_.max_observations_per_point) continue;
+          const bool sees = g.kind == PointKind::kSurface
+                                ? std::binary_search(g.visible.begin(), g.visible.end(), j)
+                                : InView(cams_[j], g.measured);
+          if (!sees) continue;
+          const Pose& est = est_traj_[j];
+          const double depth = (est.orientation.conjugate() * (measured - est.position)).z();
+          if (depth < kMinObservedDepth) continue;
+          world.map.observations.push_back(Observation{j, id});
+          ++observed;
+        }
+      }
+    }
+    return world;
+  }
+
+  const SceneSpec& spec_;
+  const PointModel m_;
+  GroundTruth truth_;
+  Rng rng_;
+  Drive drive_;
+  std::vector<Edge> edges_;
+  std::vector<Camera> cams_;
+  Trajectory true_traj_, est_traj_;
+  std::vector<Generated> gen_;
+};
+
+}  // namespace
+
+Vec3 DriftDirection() { return Vec3(2.0, 1.5, 0.25).normalized(); }
+
+SyntheticWorld GenerateWorld(const SceneSpec& spec, const PointModel& model) {
+  return Generator(spec, model).Run();
+}
+
+}  // namespace navspace::internal
