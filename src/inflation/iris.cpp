@@ -48,27 +48,27 @@ struct PlaneContext {
 // Adds separating faces to `P` for the points of `points` (selected by `candidates`) that are not
 // yet `margin` outside it, nearest to the ellipsoid first. Returns the number of faces added and
 // sets *next_kept false if a face could not keep the next seed.
-int AddSeparatingFaces(const Ellipsoid& E, const Points& points, std::vector<int> candidates,
+int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vector<int>& candidates,
                        const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked) {
+  // Only points not yet `margin` outside the current faces need a face.
   const Eigen::LLT<Mat3> llt(E.C);
+  const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
+  const Mat3 Q2 = Q * Q;
   std::vector<std::pair<double, int>> order;
   order.reserve(candidates.size());
   for (int i : candidates) {
-    order.emplace_back(llt.solve(points[i] - E.d).squaredNorm(), i);
+    if (P->SignedViolation(points[i]) >= ctx.margin) continue;
+    order.emplace_back((Q * (points[i] - E.d)).squaredNorm(), i);
   }
+  // Nearest to the ellipsoid first; each new face retires the points it separates.
   std::sort(order.begin(), order.end());
-  const Mat3 Q = llt.solve(Mat3::Identity());
-  const Mat3 Q2 = Q * Q;
+  std::vector<char> alive(order.size(), 1);
   int added = 0;
-  for (const auto& [unused, i] : order) {
-    const Vec3& p = points[i];
-    // Already separated by a face added in this pass (or an earlier one)?
-    bool separated = false;
-    for (int f = 0; f < P->num_faces() && !separated; ++f) {
-      separated = P->A().row(f).dot(p) - P->b()(f) >= ctx.margin;
-    }
-    if (separated) continue;
-    // Normal of the ellipsoid level set through p: Q^2 (p - d).
+  const double need = ctx.margin + ctx.clearance;
+  for (size_t k = 0; k < order.size(); ++k) {
+    if (!alive[k]) continue;
+    const Vec3& p = points[order[k].second];
+    // Normal of the ellipsoid level set through p: C^-2 (p - d).
     Vec3 a = Q2 * (p - E.d);
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);
     if (!(a.norm() > 0.0)) {
@@ -76,7 +76,6 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, std::vector<int
       return added;
     }
     a.normalize();
-    const double need = ctx.margin + ctx.clearance;
     if (!RotateToKeep(&a, p, ctx.seed, need)) {
       *seed_blocked = true;
       return added;
@@ -96,8 +95,13 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, std::vector<int
         }
       }
     }
-    P->AddFace(a, a.dot(p) - ctx.margin);
+    const double b = a.dot(p) - ctx.margin;
+    P->AddFace(a, b);
     ++added;
+    alive[k] = 0;
+    for (size_t j = k + 1; j < order.size(); ++j) {
+      if (alive[j] && a.dot(points[order[j].second]) - b >= ctx.margin) alive[j] = 0;
+    }
   }
   return added;
 }
