@@ -8,7 +8,8 @@ include(GoogleTest)
 set(NAVSPACE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of the shared real SLAM data (../shared/data)")
 
-# navspace_add_test(NAME SOURCES...): one GoogleTest executable, its tests registered with ctest.
+# navspace_add_test(NAME SOURCES...): one GoogleTest executable, its cases registered with ctest
+# as NAME.Suite.Case, so `ctest -R NAME` selects one executable and names never collide.
 function(navspace_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE navspace::navspace GTest::gtest GTest::gtest_main)
@@ -16,5 +17,5 @@ function(navspace_add_test name)
   target_compile_definitions(${name} PRIVATE
     NAVSPACE_SHARED_DATA_DIR="${NAVSPACE_SHARED_DATA_DIR}"
     NAVSPACE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp_${name}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 120)
 endfunction()

@@ -19,10 +19,11 @@ namespace navspace {
 
 struct BuildOptions {
   FilterOptions filters;
-  /// Arc length between seeds (map units). nullopt: auto, 1 x the local scale.
+  /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local.
   std::optional<double> seed_spacing;
   /// Half side of the axis-aligned box about each seed that bounds its region (map units).
-  /// nullopt: auto, max(3 x scale, 1.5 x seed_spacing), so the box holds the next seed.
+  /// nullopt: auto, max(3 x MapScale::local, MapScale::spread, 1.5 x seed_spacing), so the box
+  /// holds the next seed and reaches the structure around the path.
   std::optional<double> box_half_extent;
   /// Nearest kept points each seed's inflation works with. The region is still certified
   /// against every kept point in its box. [1, 1000000].
@@ -35,9 +36,9 @@ struct BuildOptions {
 };
 
 struct BuildReport {
-  /// The map's local length scale: median over path samples of the distance to the 10th nearest
-  /// map point. Auto lengths are multiples of it, so unscaled (monocular) maps work.
-  double scale = 0.0;
+  /// The map's length scales; auto lengths are multiples of them, so unscaled (monocular) maps
+  /// work.
+  MapScale scale;
   double seed_spacing = 0.0;
   double box_half_extent = 0.0;
   int num_threads = 0;
@@ -64,8 +65,8 @@ struct BuildReport {
 FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
                             const BuildOptions& options = {}, BuildReport* report = nullptr);
 
-/// The local length scale used by the auto options (see BuildReport::scale).
+/// The length scales used by the auto options (see MapScale).
 /// @throws InputError if there are no points or no poses.
-double EstimateScale(const Points& points, const Trajectory& trajectory);
+MapScale EstimateScale(const Points& points, const Trajectory& trajectory);
 
 }  // namespace navspace

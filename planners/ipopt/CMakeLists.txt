@@ -32,3 +32,8 @@ if(NAVSPACE_BUILD_TESTS)
   target_link_libraries(ipopt_mvie_ipopt_test PRIVATE navspace::ipopt PkgConfig::IPOPT)
   target_include_directories(ipopt_mvie_ipopt_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+if(NAVSPACE_BUILD_TESTS)
+  # Our barrier-Newton solver against this reference.
+  navspace_add_test(ipopt_mvie_compare_test test/mvie_compare_test.cpp)
+  target_link_libraries(ipopt_mvie_compare_test PRIVATE navspace::ipopt)
+endif()

@@ -31,14 +31,14 @@ void FilterOptions::Validate() const {
   }
 }
 
-std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, double scale,
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,
                               const FilterOptions& options, FilterReport* report) {
   options.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   FilterReport rep;
   rep.input_points = static_cast<int>(points.size());
-  rep.trajectory_distance = options.trajectory_distance.value_or(4.0 * scale);
-  rep.robot_radius = options.robot_radius.value_or(0.25 * scale);
+  rep.trajectory_distance = options.trajectory_distance.value_or(3.0 * scale.spread);
+  rep.robot_radius = options.robot_radius.value_or(0.25 * scale.local);
 
   std::vector<char> keep(points.size(), 1);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -76,7 +76,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   // filter lengths from the path.
   const Points path = internal::PathPositions(trajectory);
   const double step = std::max(1e-9, 0.25 * std::min(rep.trajectory_distance,
-                                                     std::max(rep.robot_radius, 0.05 * scale)));
+                                                     std::max(rep.robot_radius, 0.05 * scale.local)));
   const internal::PathSamples samples = internal::DensifyPath(path, step);
   const internal::KdTree sample_tree(samples.points);
 

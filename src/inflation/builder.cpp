@@ -62,27 +62,46 @@ void BuildOptions::Validate() const {
   }
 }
 
-double EstimateScale(const Points& points, const Trajectory& trajectory) {
+MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
-  const internal::KdTree tree(points);
-  constexpr size_t kNeighbour = 10;
-  constexpr size_t kMaxSamples = 256;
-  const size_t stride = std::max<size_t>(1, trajectory.size() / kMaxSamples);
-  std::vector<double> d;
-  for (size_t i = 0; i < trajectory.size(); i += stride) {
-    std::vector<double> d2;
-    tree.Nearest(trajectory[i].position, kNeighbour, &d2);
-    d.push_back(std::sqrt(d2.back()));
+  auto median = [](std::vector<double>* v) {
+    std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
+    return (*v)[v->size() / 2];
+  };
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const double fallback = std::max(box.diagonal().norm() * 0.05, 1e-6);
+  MapScale scale;
+  {
+    const internal::KdTree tree(points);
+    constexpr size_t kNeighbour = 10;
+    constexpr size_t kMaxSamples = 256;
+    const size_t stride = std::max<size_t>(1, trajectory.size() / kMaxSamples);
+    std::vector<double> d;
+    for (size_t i = 0; i < trajectory.size(); i += stride) {
+      std::vector<double> d2;
+      tree.Nearest(trajectory[i].position, kNeighbour, &d2);
+      d.push_back(std::sqrt(d2.back()));
+    }
+    scale.local = median(&d);
   }
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  double scale = d[d.size() / 2];
-  if (!(scale > 0.0)) {
-    // Degenerate: the path runs through coincident points. Fall back to the cloud's extent.
-    Eigen::AlignedBox3d box;
-    for (const Vec3& p : points) box.extend(p);
-    scale = std::max(box.diagonal().norm() * 0.05, 1e-6);
+  {
+    const Points path = internal::PathPositions(trajectory);
+    const double step = std::max(1e-9, 0.25 * scale.local);
+    const internal::PathSamples samples = internal::DensifyPath(path, step);
+    const internal::KdTree sample_tree(samples.points);
+    constexpr size_t kMaxPoints = 4096;
+    const size_t stride = std::max<size_t>(1, points.size() / kMaxPoints);
+    std::vector<double> d;
+    for (size_t i = 0; i < points.size(); i += stride) {
+      d.push_back(internal::DistanceToPath(path, sample_tree, samples, points[i]));
+    }
+    scale.spread = median(&d);
   }
+  // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
+  if (!(scale.local > 0.0)) scale.local = fallback;
+  if (!(scale.spread > 0.0)) scale.spread = fallback;
   return scale;
 }
 
@@ -117,9 +136,9 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
 
   // 2. Seeds.
   t = Clock::now();
-  report.seed_spacing = options.seed_spacing.value_or(report.scale);
-  report.box_half_extent = options.box_half_extent.value_or(
-      std::max(3.0 * report.scale, 1.5 * report.seed_spacing));
+  report.seed_spacing = options.seed_spacing.value_or(report.scale.local);
+  report.box_half_extent = options.box_half_extent.value_or(std::max(
+      {3.0 * report.scale.local, report.scale.spread, 1.5 * report.seed_spacing}));
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, report.seed_spacing);
   report.seeds = static_cast<int>(seeds.size());
   report.seeding_s = Seconds(t);
@@ -206,12 +225,20 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
   for (size_t i = 0; i < map.regions.size(); ++i) {
     for (const Vec3& v : map.regions[i].vertices) boxes[i].extend(v);
   }
-  const double touch = 1e-9 * report.scale;
+  const double touch = 1e-9 * report.scale.local;
   for (size_t i = 0; i < map.regions.size(); ++i) {
     for (size_t j = i + 1; j < map.regions.size(); ++j) {
       if (!boxes[i].intersects(boxes[j])) continue;
       const Vec3 origin = map.regions[i].seed;
-      if (IntersectionDeeperThan(Translate(map.regions[i].polytope, -origin),
+      // Quick accept: an ellipsoid centre deep inside both regions holds a ball inside both.
+      const Region& ri = map.regions[i];
+      const Region& rj = map.regions[j];
+      const double depth_ij = std::min(-ri.polytope.SignedViolation(rj.ellipsoid.d),
+                                       -rj.polytope.SignedViolation(rj.ellipsoid.d));
+      const double depth_ji = std::min(-ri.polytope.SignedViolation(ri.ellipsoid.d),
+                                       -rj.polytope.SignedViolation(ri.ellipsoid.d));
+      if (std::max(depth_ij, depth_ji) > touch ||
+          IntersectionDeeperThan(Translate(map.regions[i].polytope, -origin),
                                  Translate(map.regions[j].polytope, -origin), Vec3::Zero(),
                                  touch)) {
         map.adjacency.emplace_back(static_cast<int>(i), static_cast<int>(j));

@@ -215,7 +215,8 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
         {"certificate_tolerance", o.inflation.certificate_tolerance},
         {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
         {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}}};
-  root["resolved"] = {{"scale", r.scale},
+  root["resolved"] = {{"scale_local", r.scale.local},
+                      {"scale_spread", r.scale.spread},
                       {"seed_spacing", r.seed_spacing},
                       {"box_half_extent", r.box_half_extent},
                       {"trajectory_distance", r.filters.trajectory_distance},
@@ -259,8 +260,9 @@ std::string BuildSummary(const BuildReport& r) {
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
       << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
       << ", clearance -" << r.filters.removed_clearance << ")\n"
-      << r.seeds << " seeds every " << r.seed_spacing << " map units (scale " << r.scale
-      << "), box half-extent " << r.box_half_extent << "\n"
+      << r.seeds << " seeds every " << r.seed_spacing << " map units (scale: local "
+      << r.scale.local << ", spread " << r.scale.spread << "), box half-extent "
+      << r.box_half_extent << "\n"
       << r.regions << " regions, " << r.blocked_seeds << " seeds blocked, " << r.adjacency_pairs
       << " adjacent pairs, consecutive overlap " << r.consecutive_overlaps << "/"
       << r.consecutive_pairs << "\n"

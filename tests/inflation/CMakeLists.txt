@@ -1,2 +1,3 @@
 navspace_add_test(inflation_iris_test iris_test.cpp)
 navspace_add_test(inflation_builder_test builder_test.cpp)
+navspace_add_test(inflation_real_data_test real_data_test.cpp)

@@ -16,6 +16,15 @@
 
 namespace navspace {
 
+/// Length scales of a map, for the `auto` lengths (maps from monocular SLAM have no metric scale).
+struct MapScale {
+  /// Median over path samples of the distance to the 10th nearest map point: how close the
+  /// nearest structure comes to the path.
+  double local = 1.0;
+  /// Median over map points of their distance to the path: how far the map spreads around it.
+  double spread = 1.0;
+};
+
 struct FilterOptions {
   bool statistical_outlier_removal = true;
   /// Neighbours for the statistical filter. [1, 1000].
@@ -25,13 +34,13 @@ struct FilterOptions {
 
   bool trajectory_filter = true;
   /// Distance beyond which a point is far from the path sample and from the centroid (map units).
-  /// nullopt: auto, 4 x the map's local scale (see BuildReport::scale).
+  /// nullopt: auto, 3 x MapScale::spread (so only evident outliers go).
   std::optional<double> trajectory_distance;
   /// Points around each trajectory sample that make up its centroid. [1, 10000].
   int trajectory_centroid_k = 50;
 
   bool clearance_filter = true;
-  /// Robot radius for the clearance filter (map units). nullopt: auto, 0.25 x local scale.
+  /// Robot radius for the clearance filter (map units). nullopt: auto, 0.25 x MapScale::local.
   std::optional<double> robot_radius;
 
   void Validate() const;
@@ -52,9 +61,9 @@ struct FilterReport {
 };
 
 /// Filters `points` and returns the indices of the kept points, in input order.
-/// @param scale the map's local length scale (for auto lengths), > 0.
+/// @param scale the map's length scales (for auto lengths), both > 0.
 /// @throws InputError if the trajectory is empty.
-std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, double scale,
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,
                               const FilterOptions& options, FilterReport* report);
 
 /// Statistical outlier removal alone (PCL's StatisticalOutlierRemoval). Returns kept indices.

@@ -1,0 +1,123 @@
+// The navspace tool end to end: the built-in world, files written by demo-data read back in each
+// format, eval, and bad input (exit status 2, a message naming the problem, no output written).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "navspace/output/map_files.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = 0;
+  std::string output;  // stdout and stderr
+};
+
+CliRun Navspace(const std::string& args) {
+  const std::string cmd = std::string(NAVSPACE_CLI) + " " + args + " 2>&1";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) {
+    run.status = -1;
+    return run;
+  }
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.output.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return run;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Cli, BuildAndEvalOnBuiltInWorld) {
+  const std::string out = test::ScratchDir("builtin");
+  const CliRun build = Navspace("build --out " + out);
+  ASSERT_EQ(build.status, 0) << build.output;
+  EXPECT_NE(build.output.find("0 violations"), std::string::npos) << build.output;
+  for (const char* f : {"regions.json", "obstacles.ply", "hulls.ply", "top_view.svg", "report.json", "truth.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  const FreeSpaceMap map = ReadRegionsFile(out + "/regions.json");
+  EXPECT_GT(map.regions.size(), 20u);
+  EXPECT_NE(Slurp(out + "/report.json").find("\"all_certified\": true"), std::string::npos);
+  // No temporary files are left behind.
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  const CliRun eval = Navspace("eval --map " + out + " --samples 20000");
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_NE(eval.output.find("coverage"), std::string::npos) << eval.output;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "eval.json"));
+}
+
+// demo-data writes the world in several formats; each one builds to the same number of regions.
+TEST(Cli, DemoDataFilesBuildInEveryFormat) {
+  const std::string data = test::ScratchDir("demo_data");
+  const CliRun demo = Navspace("demo-data --out " + data);
+  ASSERT_EQ(demo.status, 0) << demo.output;
+  const std::string ref = test::ScratchDir("ref");
+  ASSERT_EQ(Navspace("build --out " + ref).status, 0);
+  const size_t ref_regions = ReadRegionsFile(ref + "/regions.json").regions.size();
+  const std::array<std::string, 3> inputs = {
+      "--points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt",
+      "--points " + data + "/points.xyz --trajectory " + data + "/trajectory_kitti.txt",
+      "--points " + data + "/MapPointsInKeyFrames.txt --trajectory " + data + "/trajectory_tum.txt"};
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const std::string out = test::ScratchDir("fmt" + std::to_string(i));
+    const CliRun run = Navspace("build " + inputs[i] + " --out " + out);
+    ASSERT_EQ(run.status, 0) << inputs[i] << "\n" << run.output;
+    const size_t n = ReadRegionsFile(out + "/regions.json").regions.size();
+    // The ORB-SLAM dump holds only observed points, so its map can differ slightly.
+    if (i < 2) {
+      EXPECT_EQ(n, ref_regions) << inputs[i];
+    } else {
+      EXPECT_GT(n, ref_regions / 2) << inputs[i];
+    }
+  }
+}
+
+TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
+  const std::string out = test::ScratchDir("bad");
+  CliRun run = Navspace("build --points /nonexistent/map.ply --trajectory /nonexistent/t.txt --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("/nonexistent/map.ply"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "regions.json"));
+
+  const std::string bad_points = test::WriteFile(out + "/bad.xyz", "0 0 0\n1 2\n");
+  const std::string traj = test::WriteFile(out + "/t.xyz", "0 0 0\n1 0 0\n");
+  run = Navspace("build --points " + bad_points + " --trajectory " + traj + " --points-format xyz "
+                 "--trajectory-format xyz --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("bad.xyz:2"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "report.json"));
+
+  run = Navspace("build --k 0 --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("k_nearest = 0"), std::string::npos) << run.output;
+
+  run = Navspace("build --seed-spacing banana --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("seed_spacing = banana"), std::string::npos) << run.output;
+
+  run = Navspace("eval --map " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("regions.json"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace navspace
