@@ -75,8 +75,11 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   // Path samples: the trajectory densified so no sample is further than a fraction of the
   // filter lengths from the path.
   const Points path = internal::PathPositions(trajectory);
-  const double step = std::max(1e-9, 0.25 * std::min(rep.trajectory_distance,
-                                                     std::max(rep.robot_radius, 0.05 * scale.local)));
+  // (From the resolved lengths alone, so explicit options give results independent of the data's
+  // scale, as the incremental builder needs.)
+  const double finest = rep.robot_radius > 0.0 ? std::min(rep.robot_radius, rep.trajectory_distance)
+                                                : rep.trajectory_distance;
+  const double step = std::max(1e-9 * rep.trajectory_distance, 0.25 * finest);
   const internal::PathSamples samples = internal::DensifyPath(path, step);
   const internal::KdTree sample_tree(samples.points);
 

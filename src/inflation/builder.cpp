@@ -14,15 +14,16 @@
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
+#include "inflation/builder_internal.h"
 #include "seeding/path_internal.h"
 
 namespace navspace {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
+using internal::Clock;
+using internal::Seconds;
+using internal::Translate;
+
 
 void CheckFinite(const Points& points, const Trajectory& trajectory) {
   for (size_t i = 0; i < points.size(); ++i) {
@@ -37,9 +38,6 @@ void CheckFinite(const Points& points, const Trajectory& trajectory) {
   }
 }
 
-Polytope Translate(const Polytope& P, const Vec3& by) {
-  return Polytope(P.A(), P.b() + P.A() * by);
-}
 
 }  // namespace
 
@@ -105,6 +103,147 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   return scale;
 }
 
+namespace internal {
+
+SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
+                            const Points& obstacles, double h, double margin) {
+  SeedProblem p;
+  p.origin = seeds[s].position;
+  p.has_next = s + 1 < seeds.size();
+  if (p.has_next) p.next = seeds[s + 1].position - p.origin;
+  // Every kept point that can lie in the box or within margin of it, nearest first (ties by
+  // index, so the order is a function of the point set alone).
+  const double reach = h + margin;
+  std::vector<std::pair<double, int>> found;
+  for (int i : tree.WithinRadius(p.origin, std::sqrt(3.0) * reach)) {
+    const Vec3 q = obstacles[i] - p.origin;
+    if (q.cwiseAbs().maxCoeff() <= reach) found.emplace_back(q.squaredNorm(), i);
+  }
+  std::sort(found.begin(), found.end());
+  p.in_reach.reserve(found.size());
+  for (const auto& [d2, i] : found) p.in_reach.push_back(obstacles[i] - p.origin);
+  return p;
+}
+
+SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
+                      const InflationOptions& options) {
+  const auto t_seed = Clock::now();
+  const Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
+  const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
+  const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
+  const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
+                                          near, p.in_reach, options);
+  SeedOutcome out;
+  out.status = r.status;
+  out.message = r.message;
+  if (r.status == RegionStatus::kSeedBlocked) return out;
+  Region& region = out.region;
+  region.seed = p.origin;
+  region.path_length = seed.path_length;
+  const PolytopeMesh mesh = ComputePolytopeMesh(r.polytope, r.ellipsoid.d);
+  region.vertices.reserve(mesh.vertices.size());
+  for (const Vec3& v : mesh.vertices) region.vertices.push_back(v + p.origin);
+  region.triangles = mesh.triangles;
+  region.polytope = Translate(r.polytope, p.origin);
+  region.ellipsoid = {r.ellipsoid.C, r.ellipsoid.d + p.origin};
+  region.status = r.status;
+  region.iterations = r.iterations;
+  region.obstacle_points = r.active_points + r.repair_faces;
+  region.contains_next_seed = r.contains_next_seed;
+  region.certificate = r.certificate;
+  region.time_s = Seconds(t_seed);
+  return out;
+}
+
+void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report) {
+  map->regions.clear();
+  report->blocked.clear();
+  report->certified_regions = 0;
+  report->certificate_violations = 0;
+  for (size_t s = 0; s < outcomes.size(); ++s) {
+    if (outcomes[s].status == RegionStatus::kSeedBlocked) {
+      report->blocked.push_back(static_cast<int>(s));
+      continue;
+    }
+    Region region = outcomes[s].region;
+    region.id = static_cast<int>(map->regions.size());
+    report->certified_regions += region.certificate.certified();
+    report->certificate_violations += region.certificate.violations;
+    map->regions.push_back(std::move(region));
+  }
+  report->seeds = static_cast<int>(outcomes.size());
+  report->blocked_seeds = static_cast<int>(report->blocked.size());
+  report->regions = static_cast<int>(map->regions.size());
+}
+
+void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report) {
+  map->adjacency.clear();
+  report->consecutive_overlaps = 0;
+  const std::vector<Region>& regions = map->regions;
+  std::vector<Eigen::AlignedBox3d> boxes(regions.size());
+  for (size_t i = 0; i < regions.size(); ++i) {
+    for (const Vec3& v : regions[i].vertices) boxes[i].extend(v);
+  }
+  for (size_t i = 0; i < regions.size(); ++i) {
+    for (size_t j = i + 1; j < regions.size(); ++j) {
+      if (!boxes[i].intersects(boxes[j])) continue;
+      const Region& ri = regions[i];
+      const Region& rj = regions[j];
+      // Quick accept: an ellipsoid centre deep inside both regions holds a ball inside both.
+      const double depth_ij = std::min(-ri.polytope.SignedViolation(rj.ellipsoid.d),
+                                       -rj.polytope.SignedViolation(rj.ellipsoid.d));
+      const double depth_ji = std::min(-ri.polytope.SignedViolation(ri.ellipsoid.d),
+                                       -rj.polytope.SignedViolation(ri.ellipsoid.d));
+      if (std::max(depth_ij, depth_ji) > touch ||
+          IntersectionDeeperThan(Translate(ri.polytope, -ri.seed), Translate(rj.polytope, -ri.seed),
+                                 Vec3::Zero(), touch)) {
+        map->adjacency.emplace_back(static_cast<int>(i), static_cast<int>(j));
+        if (j == i + 1) ++report->consecutive_overlaps;
+      }
+    }
+  }
+  report->consecutive_pairs = std::max(0, report->regions - 1);
+  report->adjacency_pairs = static_cast<int>(map->adjacency.size());
+}
+
+std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& problems,
+                                              const std::vector<Seed>& seeds,
+                                              const std::vector<char>& todo, int k_nearest,
+                                              double h, const InflationOptions& options,
+                                              int num_threads, std::vector<SeedOutcome> outcomes) {
+  outcomes.resize(problems.size());
+  tbb::task_arena arena(num_threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, problems.size()), [&](const auto& range) {
+      for (size_t s = range.begin(); s != range.end(); ++s) {
+        if (todo[s]) outcomes[s] = SolveSeed(problems[s], seeds[s], k_nearest, h, options);
+      }
+    });
+  });
+  return outcomes;
+}
+
+int ResolveThreads(int requested) {
+  return requested > 0 ? requested
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
+                               const MapScale& scale, const FilterOptions& options,
+                               FilterReport* report) {
+  std::vector<int> kept = FilterPoints(points, trajectory, scale, options, report);
+  if (kept.empty()) {
+    const FilterReport& f = *report;
+    throw InputError("every map point was filtered away (" + std::to_string(f.input_points) +
+                     " in: statistical removed " + std::to_string(f.removed_statistical) +
+                     ", trajectory " + std::to_string(f.removed_trajectory) + ", clearance " +
+                     std::to_string(f.removed_clearance) + ")");
+  }
+  return kept;
+}
+
+}  // namespace internal
+
 FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
                             const BuildOptions& options, BuildReport* report_out) {
   const auto t_start = Clock::now();
@@ -119,20 +258,13 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
   // 1. Filters.
   auto t = Clock::now();
   const std::vector<int> kept_idx =
-      FilterPoints(points, trajectory, report.scale, options.filters, &report.filters);
+      internal::FilterOrThrow(points, trajectory, report.scale, options.filters, &report.filters);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;
   map.obstacles.reserve(kept_idx.size());
   for (int i : kept_idx) map.obstacles.push_back(points[i]);
   report.filter_s = Seconds(t);
-  if (map.obstacles.empty()) {
-    const FilterReport& f = report.filters;
-    throw InputError("every map point was filtered away (" + std::to_string(f.input_points) +
-                     " in: statistical removed " + std::to_string(f.removed_statistical) +
-                     ", trajectory " + std::to_string(f.removed_trajectory) + ", clearance " +
-                     std::to_string(f.removed_clearance) + ")");
-  }
 
   // 2. Seeds.
   t = Clock::now();
@@ -140,114 +272,28 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
   report.box_half_extent = options.box_half_extent.value_or(std::max(
       {3.0 * report.scale.local, report.scale.spread, 1.5 * report.seed_spacing}));
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, report.seed_spacing);
-  report.seeds = static_cast<int>(seeds.size());
   report.seeding_s = Seconds(t);
 
-  // 3-4. Inflation per seed, in parallel, each in coordinates centred on its seed.
+  // 3-5. Per seed, in parallel, in coordinates centred on the seed: inflate, certify, mesh.
   t = Clock::now();
-  const internal::KdTree tree(map.obstacles);
-  std::vector<InflationResult> results(seeds.size());
-  std::vector<double> times(seeds.size(), 0.0);
   const double h = report.box_half_extent;
-  const double search_radius = std::sqrt(3.0) * h + options.inflation.margin;
-  auto grow = [&](size_t s) {
-    const auto t_seed = Clock::now();
-    const Vec3 origin = seeds[s].position;
-    Points near;
-    for (int i : tree.Nearest(origin, static_cast<size_t>(options.k_nearest))) {
-      near.push_back(map.obstacles[i] - origin);
-    }
-    Points in_box;
-    const double reach = h + options.inflation.margin;
-    for (int i : tree.WithinRadius(origin, search_radius)) {
-      const Vec3 p = map.obstacles[i] - origin;
-      if (p.cwiseAbs().maxCoeff() <= reach) in_box.push_back(p);
-    }
-    const Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
-    Vec3 next;
-    const Vec3* next_ptr = nullptr;
-    if (s + 1 < seeds.size()) {
-      next = seeds[s + 1].position - origin;
-      next_ptr = &next;
-    }
-    results[s] = InflateRegion(Vec3::Zero(), next_ptr, bounds, near, in_box, options.inflation);
-    times[s] = Seconds(t_seed);
-  };
-  report.num_threads = options.num_threads > 0
-                           ? options.num_threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  tbb::task_arena arena(report.num_threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size()), [&](const auto& range) {
-      for (size_t s = range.begin(); s != range.end(); ++s) grow(s);
-    });
-  });
-  report.inflation_s = Seconds(t);
-
-  // 5. Vertices and facets, back in map coordinates.
-  t = Clock::now();
-  std::vector<int> region_of_seed(seeds.size(), -1);
+  const internal::KdTree tree(map.obstacles);
+  std::vector<internal::SeedProblem> problems(seeds.size());
   for (size_t s = 0; s < seeds.size(); ++s) {
-    InflationResult& r = results[s];
-    if (r.status == RegionStatus::kSeedBlocked) {
-      report.blocked.push_back(static_cast<int>(s));
-      continue;
-    }
-    const Vec3 origin = seeds[s].position;
-    Region region;
-    region.id = static_cast<int>(map.regions.size());
-    region.seed = origin;
-    region.path_length = seeds[s].path_length;
-    const PolytopeMesh mesh = ComputePolytopeMesh(r.polytope, r.ellipsoid.d);
-    region.vertices.reserve(mesh.vertices.size());
-    for (const Vec3& v : mesh.vertices) region.vertices.push_back(v + origin);
-    region.triangles = mesh.triangles;
-    region.polytope = Translate(r.polytope, origin);
-    region.ellipsoid = {r.ellipsoid.C, r.ellipsoid.d + origin};
-    region.status = r.status;
-    region.iterations = r.iterations;
-    region.obstacle_points = r.active_points + r.repair_faces;
-    region.contains_next_seed = r.contains_next_seed;
-    region.certificate = r.certificate;
-    region.time_s = times[s];
-    report.certified_regions += region.certificate.certified();
-    report.certificate_violations += region.certificate.violations;
-    region_of_seed[s] = region.id;
-    map.regions.push_back(std::move(region));
+    problems[s] = internal::MakeSeedProblem(seeds, s, tree, map.obstacles, h, options.inflation.margin);
   }
-  report.blocked_seeds = static_cast<int>(report.blocked.size());
-  report.regions = static_cast<int>(map.regions.size());
+  report.num_threads = internal::ResolveThreads(options.num_threads);
+  const std::vector<internal::SeedOutcome> outcomes = internal::SolveSeedsInParallel(
+      problems, seeds, std::vector<char>(seeds.size(), 1), options.k_nearest, h, options.inflation,
+      report.num_threads, {});
+  report.inflation_s = Seconds(t);
+  t = Clock::now();
+  internal::AssembleMap(outcomes, &map, &report);
   report.mesh_s = Seconds(t);
 
   // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
   t = Clock::now();
-  std::vector<Eigen::AlignedBox3d> boxes(map.regions.size());
-  for (size_t i = 0; i < map.regions.size(); ++i) {
-    for (const Vec3& v : map.regions[i].vertices) boxes[i].extend(v);
-  }
-  const double touch = 1e-9 * report.scale.local;
-  for (size_t i = 0; i < map.regions.size(); ++i) {
-    for (size_t j = i + 1; j < map.regions.size(); ++j) {
-      if (!boxes[i].intersects(boxes[j])) continue;
-      const Vec3 origin = map.regions[i].seed;
-      // Quick accept: an ellipsoid centre deep inside both regions holds a ball inside both.
-      const Region& ri = map.regions[i];
-      const Region& rj = map.regions[j];
-      const double depth_ij = std::min(-ri.polytope.SignedViolation(rj.ellipsoid.d),
-                                       -rj.polytope.SignedViolation(rj.ellipsoid.d));
-      const double depth_ji = std::min(-ri.polytope.SignedViolation(ri.ellipsoid.d),
-                                       -rj.polytope.SignedViolation(ri.ellipsoid.d));
-      if (std::max(depth_ij, depth_ji) > touch ||
-          IntersectionDeeperThan(Translate(map.regions[i].polytope, -origin),
-                                 Translate(map.regions[j].polytope, -origin), Vec3::Zero(),
-                                 touch)) {
-        map.adjacency.emplace_back(static_cast<int>(i), static_cast<int>(j));
-        if (j == i + 1) ++report.consecutive_overlaps;
-      }
-    }
-  }
-  report.consecutive_pairs = std::max(0, report.regions - 1);
-  report.adjacency_pairs = static_cast<int>(map.adjacency.size());
+  internal::ComputeAdjacency(internal::TouchTolerance(h), &map, &report);
   report.adjacency_s = Seconds(t);
   report.total_s = Seconds(t_start);
   if (report_out) *report_out = std::move(report);

@@ -1,3 +1,4 @@
 navspace_add_test(inflation_iris_test iris_test.cpp)
 navspace_add_test(inflation_builder_test builder_test.cpp)
 navspace_add_test(inflation_real_data_test real_data_test.cpp)
+navspace_add_test(inflation_incremental_test incremental_builder_test.cpp)

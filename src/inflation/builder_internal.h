@@ -1,0 +1,65 @@
+#pragma once
+// Pieces of the pipeline shared by the batch builder and the incremental one, so that both
+// compute each region by the same function of the same inputs.
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "core/kdtree_internal.h"
+#include "navspace/builder.h"
+#include "navspace/seeding/seeds.h"
+
+namespace navspace::internal {
+
+using Clock = std::chrono::steady_clock;
+inline double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+inline Polytope Translate(const Polytope& P, const Vec3& by) {
+  return Polytope(P.A(), P.b() + P.A() * by);
+}
+
+/// Regions count as adjacent when their intersection holds a ball deeper than this.
+inline double TouchTolerance(double box_half_extent) { return 1e-9 * box_half_extent; }
+
+/// Everything one seed's region depends on, in coordinates centred on the seed. Two equal
+/// problems give bit-identical regions.
+struct SeedProblem {
+  Vec3 origin = Vec3::Zero();
+  bool has_next = false;
+  Vec3 next = Vec3::Zero();
+  /// Kept points within the box grown by margin, nearest first.
+  Points in_reach;
+  bool operator==(const SeedProblem& o) const {
+    return origin == o.origin && has_next == o.has_next && (!has_next || next == o.next) &&
+           in_reach == o.in_reach;
+  }
+};
+
+struct SeedOutcome {
+  RegionStatus status = RegionStatus::kConverged;
+  std::string message;
+  Region region;  // id unset; valid unless status is kSeedBlocked
+};
+
+SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
+                            const Points& obstacles, double h, double margin);
+SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
+                      const InflationOptions& options);
+/// Solves the seeds marked in `todo`, keeping the other entries of `outcomes`.
+std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& problems,
+                                              const std::vector<Seed>& seeds,
+                                              const std::vector<char>& todo, int k_nearest,
+                                              double h, const InflationOptions& options,
+                                              int num_threads, std::vector<SeedOutcome> outcomes);
+/// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
+void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
+void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report);
+int ResolveThreads(int requested);
+std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
+                               const MapScale& scale, const FilterOptions& options,
+                               FilterReport* report);
+
+}  // namespace navspace::internal

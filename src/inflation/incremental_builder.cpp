@@ -1,0 +1,133 @@
+#include "navspace/incremental_builder.h"
+
+#include "inflation/builder_internal.h"
+#include "navspace/core/error.h"
+
+namespace navspace {
+
+struct IncrementalBuilder::Impl {
+  BuildOptions options;
+  Points points;
+  Trajectory trajectory;
+  FreeSpaceMap map;
+  BuildReport report;
+  std::vector<internal::SeedProblem> problems;
+  std::vector<internal::SeedOutcome> outcomes;
+};
+
+IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_unique<Impl>()) {
+  options.Validate();
+  auto require = [](const std::optional<double>& v, const char* field) {
+    if (!v) {
+      throw OptionError(field, "auto",
+                        "an explicit length: incremental results may not depend on data that "
+                        "has not arrived yet");
+    }
+  };
+  require(options.seed_spacing, "seed_spacing");
+  require(options.box_half_extent, "box_half_extent");
+  if (options.filters.trajectory_filter || options.filters.clearance_filter) {
+    require(options.filters.trajectory_distance, "filters.trajectory_distance");
+  }
+  if (options.filters.clearance_filter) require(options.filters.robot_radius, "filters.robot_radius");
+  impl_->options = std::move(options);
+}
+
+IncrementalBuilder::~IncrementalBuilder() = default;
+IncrementalBuilder::IncrementalBuilder(IncrementalBuilder&&) noexcept = default;
+IncrementalBuilder& IncrementalBuilder::operator=(IncrementalBuilder&&) noexcept = default;
+
+const FreeSpaceMap& IncrementalBuilder::map() const { return impl_->map; }
+const BuildReport& IncrementalBuilder::report() const { return impl_->report; }
+const Points& IncrementalBuilder::points() const { return impl_->points; }
+
+IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
+                                                   const Points& new_points) {
+  using internal::Clock;
+  using internal::Seconds;
+  const auto t_start = Clock::now();
+  Impl& m = *impl_;
+  const BuildOptions& o = m.options;
+  for (size_t i = 0; i < new_points.size(); ++i) {
+    if (!new_points[i].allFinite()) {
+      throw InputError("new map point " + std::to_string(i) + " is not finite");
+    }
+  }
+  for (size_t i = 0; i < new_poses.size(); ++i) {
+    if (!new_poses[i].position.allFinite()) {
+      throw InputError("new pose " + std::to_string(i) + " is not finite");
+    }
+  }
+  Points points = m.points;
+  points.insert(points.end(), new_points.begin(), new_points.end());
+  Trajectory trajectory = m.trajectory;
+  trajectory.insert(trajectory.end(), new_poses.begin(), new_poses.end());
+  if (trajectory.empty()) throw InputError("no poses yet: add keyframes with their points");
+  if (points.empty()) throw InputError("no map points yet");
+
+  BuildReport report;
+  // The scale is reported for information only: every length is explicit.
+  report.scale = EstimateScale(points, trajectory);
+  auto t = Clock::now();
+  const std::vector<int> kept_idx =
+      internal::FilterOrThrow(points, trajectory, report.scale, o.filters, &report.filters);
+  FreeSpaceMap map;
+  map.trajectory = trajectory;
+  map.margin = o.inflation.margin;
+  for (int i : kept_idx) map.obstacles.push_back(points[i]);
+  report.filter_s = Seconds(t);
+
+  t = Clock::now();
+  report.seed_spacing = *o.seed_spacing;
+  report.box_half_extent = *o.box_half_extent;
+  const double h = report.box_half_extent;
+  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report.seed_spacing);
+  const internal::KdTree tree(map.obstacles);
+  std::vector<internal::SeedProblem> problems(seeds.size());
+  std::vector<char> todo(seeds.size(), 1);
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    problems[s] = internal::MakeSeedProblem(seeds, s, tree, map.obstacles, h, o.inflation.margin);
+    todo[s] = !(s < m.problems.size() && problems[s] == m.problems[s]);
+  }
+  report.seeding_s = Seconds(t);
+
+  t = Clock::now();
+  report.num_threads = internal::ResolveThreads(o.num_threads);
+  std::vector<internal::SeedOutcome> previous = m.outcomes;
+  previous.resize(seeds.size());
+  std::vector<internal::SeedOutcome> outcomes = internal::SolveSeedsInParallel(
+      problems, seeds, todo, o.k_nearest, h, o.inflation, report.num_threads, std::move(previous));
+  report.inflation_s = Seconds(t);
+  t = Clock::now();
+  internal::AssembleMap(outcomes, &map, &report);
+  report.mesh_s = Seconds(t);
+  t = Clock::now();
+  internal::ComputeAdjacency(internal::TouchTolerance(h), &map, &report);
+  report.adjacency_s = Seconds(t);
+  report.total_s = Seconds(t_start);
+
+  // Region ids of the seeds that changed.
+  Update update;
+  int id = 0;
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    if (outcomes[s].status == RegionStatus::kSeedBlocked) continue;
+    if (s >= m.problems.size()) {
+      update.new_regions.push_back(id);
+    } else if (todo[s]) {
+      update.changed_regions.push_back(id);
+    } else {
+      ++update.reused;
+    }
+    ++id;
+  }
+  // Commit only now: a throw above leaves the builder as it was.
+  m.points = std::move(points);
+  m.trajectory = std::move(trajectory);
+  m.map = std::move(map);
+  m.report = std::move(report);
+  m.problems = std::move(problems);
+  m.outcomes = std::move(outcomes);
+  return update;
+}
+
+}  // namespace navspace
