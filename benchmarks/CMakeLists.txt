@@ -3,6 +3,8 @@ find_package(benchmark REQUIRED)
 add_executable(bench_inflation inflation_bench.cpp)
 target_link_libraries(bench_inflation PRIVATE navspace::navspace benchmark::benchmark)
 target_include_directories(bench_inflation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_inflation PRIVATE
+  NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 if(TARGET navspace::ipopt)
   add_executable(bench_mvie mvie_bench.cpp)

@@ -1,12 +1,43 @@
 // Inflation per seed as k grows, and the whole pipeline on the built-in world.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
 #include <random>
 
 #include "inflation/corridor_scene.h"
 #include "navspace/builder.h"
 #include "navspace/inflation/iris.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/io/trajectory_reader.h"
 #include "navspace/world/synthetic_world.h"
+
+// Heap accounting for the memory counters: current and peak bytes allocated through new.
+namespace {
+std::atomic<long long> g_current{0}, g_peak{0};
+void Account(long long delta) {
+  const long long now = g_current.fetch_add(delta) + delta;
+  long long peak = g_peak.load();
+  while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
+  }
+}
+}  // namespace
+void* operator new(std::size_t n) {
+  void* p = std::malloc(n + 16);
+  if (!p) throw std::bad_alloc();
+  *static_cast<std::size_t*>(p) = n;
+  Account(static_cast<long long>(n));
+  return static_cast<char*>(p) + 16;
+}
+void operator delete(void* p) noexcept {
+  if (!p) return;
+  char* base = static_cast<char*>(p) - 16;
+  Account(-static_cast<long long>(*reinterpret_cast<std::size_t*>(base)));
+  std::free(base);
+}
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 
 namespace {
 
@@ -47,6 +78,56 @@ void BM_BuildBuiltInWorld(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BuildBuiltInWorld)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The real ORB-SLAM2 map from ../shared/data, loaded points to certified regions.
+void BM_BuildOrbSlam2Map(benchmark::State& state) {
+  const std::string dir = NAVSPACE_SHARED_DATA_DIR "/orbslam2_mono_keyframes_mappoints/";
+  if (!std::filesystem::exists(dir)) {
+    state.SkipWithError("../shared/data not found");
+    return;
+  }
+  const navspace::MapPoints pts = navspace::ReadMapPoints(dir + "MapPointsInKeyFrames.txt");
+  const navspace::Trajectory traj = navspace::ReadTrajectory(dir + "KeyFrameTrajectory.txt");
+  navspace::BuildOptions o;
+  o.num_threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    navspace::BuildReport rep;
+    auto map = navspace::BuildFreeSpace(pts.points, traj, o, &rep);
+    benchmark::DoNotOptimize(map);
+    state.counters["regions"] = rep.regions;
+  }
+}
+BENCHMARK(BM_BuildOrbSlam2Map)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// As the map grows: a corridor of growing length at constant point density. Time per seed
+// should stay flat and peak heap per point constant (memory linear in the number of points).
+void BM_BuildGrowingMap(benchmark::State& state) {
+  const double length = static_cast<double>(state.range(0));
+  const navspace::test::CorridorScene s =
+      navspace::test::MakeCorridor(5, static_cast<int>(400 * length), length);
+  navspace::BuildOptions o;
+  o.num_threads = 1;
+  o.seed_spacing = 0.5;
+  o.box_half_extent = 1.5;
+  o.filters.trajectory_distance = 3.0;
+  o.filters.robot_radius = 0.2;
+  long long peak = 0;
+  int seeds = 1;
+  for (auto _ : state) {
+    g_peak = g_current.load();
+    const long long before = g_current.load();
+    navspace::BuildReport rep;
+    auto map = navspace::BuildFreeSpace(s.points, s.trajectory, o, &rep);
+    benchmark::DoNotOptimize(map);
+    peak = g_peak.load() - before;
+    seeds = std::max(1, rep.seeds);
+  }
+  state.counters["points"] = static_cast<double>(s.points.size());
+  state.counters["peak_bytes_per_point"] = static_cast<double>(peak) / s.points.size();
+  state.counters["us_per_seed"] = benchmark::Counter(
+      static_cast<double>(seeds), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BuildGrowingMap)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
