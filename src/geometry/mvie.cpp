@@ -30,97 +30,101 @@ Vec9 Pack(const Mat3& C, const Vec3& d) {
   return x;
 }
 
-// v = C a as a linear map of the six entries of C.
-Mat36 ApplyMap(const Vec3& a) {
-  Mat36 M;
-  M << a(0), 0, 0, a(1), a(2), 0,  //
-      0, a(1), 0, a(0), 0, a(2),   //
-      0, 0, a(2), 0, a(0), a(1);
-  return M;
-}
-
-// The barrier objective t * (-log det C) - sum log(s_i^2 - |C a_i|^2), s_i = b_i - a_i . d > 0:
-// the standard self-concordant barrier of the second-order cone |C a_i| <= s_i (parameter 2 per
-// face), so damped Newton needs few steps per stage. Returns +inf outside the domain.
-double Objective(const Polytope& P, const Vec9& x, double t) {
-  const Mat3 C = UnpackC(x);
-  Eigen::LLT<Mat3> llt(C);
-  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  const Mat3& L = llt.matrixL();
-  const double log_det = 2.0 * (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
-  if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
-  const Vec3 d = x.tail<3>();
-  double barrier = 0.0;
-  for (int i = 0; i < P.num_faces(); ++i) {
-    const Vec3 a = P.A().row(i).transpose();
-    const double s = P.b()(i) - a.dot(d);
-    const double q = s * s - (C * a).squaredNorm();
-    if (!(s > 0.0) || !(q > 0.0)) return std::numeric_limits<double>::infinity();
-    barrier -= std::log(q);
-  }
-  return -t * log_det + barrier;
-}
-
-// Per face, the constant parts of its derivatives: M_i (v = C a_i = M_i c) and M_i^T M_i.
-struct FaceMaps {
-  std::vector<Mat36> M;
-  std::vector<Eigen::Matrix<double, 6, 6>> MtM;
-  explicit FaceMaps(const Polytope& P) : M(P.num_faces()), MtM(P.num_faces()) {
-    for (int i = 0; i < P.num_faces(); ++i) {
-      M[i] = ApplyMap(P.A().row(i).transpose());
-      MtM[i] = M[i].transpose() * M[i];
+// The barrier objective
+//   f_t(x) = t (-log det C) - sum_i log(s_i^2 - |C a_i|^2),   s_i = b_i - a_i . d > 0,
+// whose terms are the standard self-concordant barrier of the second-order cone |C a_i| <= s_i
+// (parameter 2 per face), so damped Newton needs few steps per stage. Evaluated for all faces
+// at once: V = A C (row i is C a_i, C symmetric), s = b - A d.
+class Barrier {
+ public:
+  explicit Barrier(const Polytope& P) : A_(P.A()), b_(P.b()), m_(P.num_faces()), G_(9, m_) {
+    // tr(E_k E_l S) for the symmetric basis E_k of the six entries of C: the Gauss-Newton block
+    // sum_i w_i M_i^T M_i, with M_i c = C a_i, is linear in S = sum_i w_i a_i a_i^T.
+    for (int k = 0; k < 6; ++k) {
+      E_[k].setZero();
+      E_[k](kRow[k], kCol[k]) = 1.0;
+      E_[k](kCol[k], kRow[k]) = 1.0;
+    }
+    for (int k = 0; k < 6; ++k) {
+      for (int l = 0; l < 6; ++l) EE_[k][l] = E_[k] * E_[l];
     }
   }
+
+  // +inf outside the domain.
+  double Value(const Vec9& x, double t) const {
+    const Mat3 C = UnpackC(x);
+    const Eigen::LLT<Mat3> llt(C);
+    if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    const Mat3& L = llt.matrixL();
+    const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1) * L(2, 2));
+    if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
+    const Eigen::ArrayXd s = (b_ - A_ * x.tail<3>()).array();
+    const Eigen::ArrayXd q = s.square() - (A_ * C).rowwise().squaredNorm().array();
+    if (!(s.minCoeff() > 0.0) || !(q.minCoeff() > 0.0)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    return -t * log_det - q.log().sum();
+  }
+
+  // Gradient g and Hessian H of f_t at x (in the domain), and g0, the gradient of -log det C
+  // alone (for the central-path tangent).
+  void Derivatives(const Vec9& x, double t, Vec9* g, Mat9* H, Vec9* g0) {
+    const Mat3 C = UnpackC(x);
+    const Mat3 Q = C.inverse();
+    // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l).
+    Mat3 QE[6];
+    for (int k = 0; k < 6; ++k) {
+      QE[k] = Q * E_[k];
+      (*g0)(k) = -QE[k].trace();
+    }
+    g0->tail<3>().setZero();
+    H->setZero();
+    for (int k = 0; k < 6; ++k) {
+      for (int l = k; l < 6; ++l) {
+        const double h = t * (QE[k].array() * QE[l].transpose().array()).sum();
+        (*H)(k, l) = h;
+        (*H)(l, k) = h;
+      }
+    }
+    // -log q_i: grad q_i = (-2 M_i^T v_i, -2 s_i a_i), hess q_i = blockdiag(-2 M_i^T M_i, 2 a a^T);
+    // grad(-log q) = -grad q / q, hess(-log q) = grad q grad q^T / q^2 - hess q / q.
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> V = A_ * C;
+    const Eigen::ArrayXd s = (b_ - A_ * x.tail<3>()).array();
+    const Eigen::ArrayXd q = s.square() - V.rowwise().squaredNorm().array();
+    const Eigen::ArrayXd inv_q = q.inverse();
+    const auto a0 = A_.col(0).array(), a1 = A_.col(1).array(), a2 = A_.col(2).array();
+    const auto v0 = V.col(0).array(), v1 = V.col(1).array(), v2 = V.col(2).array();
+    // Columns of G: -grad q_i / q_i = (2 M_i^T v_i, 2 s_i a_i) / q_i.
+    const Eigen::ArrayXd w = 2.0 * inv_q;
+    G_.row(0) = (w * a0 * v0).matrix().transpose();
+    G_.row(1) = (w * a1 * v1).matrix().transpose();
+    G_.row(2) = (w * a2 * v2).matrix().transpose();
+    G_.row(3) = (w * (a1 * v0 + a0 * v1)).matrix().transpose();
+    G_.row(4) = (w * (a2 * v0 + a0 * v2)).matrix().transpose();
+    G_.row(5) = (w * (a2 * v1 + a1 * v2)).matrix().transpose();
+    G_.row(6) = (w * s * a0).matrix().transpose();
+    G_.row(7) = (w * s * a1).matrix().transpose();
+    G_.row(8) = (w * s * a2).matrix().transpose();
+    *g = t * (*g0) + G_.rowwise().sum();
+    H->noalias() += G_ * G_.transpose();
+    // S = sum_i (2 / q_i) a_i a_i^T.
+    const Mat3 S = A_.transpose() * (w.matrix().asDiagonal() * A_);
+    for (int k = 0; k < 6; ++k) {
+      for (int l = 0; l < 6; ++l) (*H)(k, l) += (EE_[k][l].array() * S.array()).sum();
+    }
+    H->bottomRightCorner<3, 3>() -= S;
+  }
+
+ private:
+  static constexpr int kRow[6] = {0, 1, 2, 0, 0, 1};
+  static constexpr int kCol[6] = {0, 1, 2, 1, 2, 2};
+  const Polytope::MatrixX3& A_;
+  const Eigen::VectorXd& b_;
+  int m_;
+  Eigen::Matrix<double, 9, Eigen::Dynamic> G_;
+  Mat3 E_[6];
+  Mat3 EE_[6][6];
 };
-
-// Gradient and Hessian of the barrier objective at a point of its domain.
-// Also returns g0, the gradient of -log det C alone (for the central-path tangent).
-void Derivatives(const Polytope& P, const FaceMaps& maps, const Vec9& x, double t, Vec9* g,
-                 Mat9* H, Vec9* g0) {
-  const Mat3 C = UnpackC(x);
-  const Mat3 Q = C.inverse();
-  const Vec3 d = x.tail<3>();
-  g->setZero();
-  g0->setZero();
-  H->setZero();
-
-  // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l), E_k the symmetric basis.
-  static const int kRow[6] = {0, 1, 2, 0, 0, 1};
-  static const int kCol[6] = {0, 1, 2, 1, 2, 2};
-  Mat3 QE[6];
-  for (int k = 0; k < 6; ++k) {
-    Mat3 E = Mat3::Zero();
-    E(kRow[k], kCol[k]) = 1.0;
-    E(kCol[k], kRow[k]) = 1.0;
-    QE[k] = Q * E;
-    (*g0)(k) = -QE[k].trace();
-    (*g)(k) = t * (*g0)(k);
-  }
-  for (int k = 0; k < 6; ++k) {
-    for (int l = k; l < 6; ++l) {
-      const double h = t * (QE[k].array() * QE[l].transpose().array()).sum();
-      (*H)(k, l) = h;
-      (*H)(l, k) = h;
-    }
-  }
-
-  // -log q_i, q_i = s_i^2 - |v_i|^2, s_i = b_i - a_i.d, v_i = C a_i = M_i c:
-  //   grad q = (-2 M^T v, -2 s a),  hess q = blockdiag(-2 M^T M, 2 a a^T),
-  //   grad(-log q) = -grad q / q,   hess(-log q) = grad q grad q^T / q^2 - hess q / q.
-  for (int i = 0; i < P.num_faces(); ++i) {
-    const Vec3 a = P.A().row(i).transpose();
-    const Vec3 v = C * a;
-    const double s = P.b()(i) - a.dot(d);
-    const double q = s * s - v.squaredNorm();
-    Vec9 gq;
-    gq.head<6>() = -2.0 * (maps.M[i].transpose() * v);
-    gq.tail<3>() = -2.0 * s * a;
-    *g -= gq / q;
-    H->noalias() += (gq * gq.transpose()) / (q * q);
-    H->topLeftCorner<6, 6>() += (2.0 / q) * maps.MtM[i];
-    H->bottomRightCorner<3, 3>() -= (2.0 / q) * (a * a.transpose());
-  }
-}
 
 // Smallest slack of the polytope at x and its face.
 double MinSlack(const Polytope& P, const Vec3& x) { return -P.SignedViolation(x); }
@@ -172,14 +176,20 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     }
   }
 
-  const FaceMaps maps(P);
+  Barrier barrier(P);
   Vec9 x = Pack(C0, d0);
   double t = 1.0;
-  constexpr double kMu = 100.0;          // barrier parameter growth per stage
-  // Newton decrement^2 / 2 at which a stage counts as centred; its suboptimality adds at most
-  // kCentering / t to the gap bound m / t.
+  constexpr double kMu = 20.0;  // barrier parameter growth per stage
+  // Intermediate stages are centred loosely (Newton decrement^2 / 2 below kLooseCentring, well
+  // inside Newton's quadratic region); the last one tightly, so its suboptimality adds at most
+  // kCentering / t to the duality-gap bound 2m / t (the cone barrier has parameter 2 per face).
+  constexpr double kLooseCentring = 0.02;
   constexpr double kCentering = 1e-6;
-  constexpr double kUnbounded = 1e12;    // |C| beyond this means the polytope is unbounded
+  constexpr double kUnbounded = 1e12;  // |C| beyond this means the polytope is unbounded
+  const double t_final = (2.0 * m + kCentering) / (0.5 * options.gap_tolerance);
+  auto feasible = [&](const Vec9& y, double tt) {
+    return barrier.Value(y, tt) < std::numeric_limits<double>::infinity();
+  };
   int iterations = 0;
   Vec9 g, g0;
   Mat9 H;
@@ -187,36 +197,38 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // Start at the t for which x is most nearly central: the t minimising the Newton decrement
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
     // then skips the early stages.
-    Derivatives(P, maps, x, 1.0, &g, &H, &g0);
+    barrier.Derivatives(x, 1.0, &g, &H, &g0);
     const Eigen::LDLT<Mat9> ldlt(H);
     const Vec9 gb = g - g0;
     const Vec9 h0 = ldlt.solve(g0);
     const double t_best = -gb.dot(h0) / g0.dot(h0);
-    if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, 0.1 * m / options.gap_tolerance);
+    if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
   }
   while (true) {
+    const bool last_stage = t >= t_final;
+    const double centring = last_stage ? kCentering : kLooseCentring;
     // Centre for the current t by damped Newton.
     bool centred = false;
     Eigen::LDLT<Mat9> ldlt;
     while (iterations < options.max_newton_iterations) {
-      Derivatives(P, maps, x, t, &g, &H, &g0);
+      barrier.Derivatives(x, t, &g, &H, &g0);
       ldlt.compute(H);
       const Vec9 step = -ldlt.solve(g);
       const double decrement2 = -g.dot(step);
       ++iterations;
       if (!step.allFinite()) break;
-      if (decrement2 / 2.0 <= kCentering) {
+      if (decrement2 / 2.0 <= centring) {
         centred = true;
         break;
       }
-      const double f0 = Objective(P, x, t);
+      const double f0 = barrier.Value(x, t);
       double alpha = 1.0;
       Vec9 trial = x + step;
-      double f1 = Objective(P, trial, t);
+      double f1 = barrier.Value(trial, t);
       while (!(f1 <= f0 - 0.25 * alpha * decrement2) && alpha > 1e-12) {
         alpha *= 0.5;
         trial = x + alpha * step;
-        f1 = Objective(P, trial, t);
+        f1 = barrier.Value(trial, t);
       }
       if (!(f1 < std::numeric_limits<double>::infinity())) break;
       if (f1 >= f0) {
@@ -232,38 +244,29 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         return result;
       }
     }
-    result.gap_bound = (2.0 * m + kCentering) / t;
+    result.gap_bound = (2.0 * m + (last_stage ? kCentering : kLooseCentring)) / t;
     if (!centred) {
       result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
                        " reached with gap bound " + std::to_string(result.gap_bound);
       break;
     }
-    if (result.gap_bound <= options.gap_tolerance) {
-      result.converged = true;
-      result.message = "converged";
+    if (last_stage) {
+      result.converged = result.gap_bound <= options.gap_tolerance;
+      result.message = result.converged ? "converged" : "gap bound above tolerance";
       break;
     }
     // Predictor: the central path behaves like x(t) = x* + c / t, whose tangent
     // dx/dt = -H^-1 grad(-log det C) gives c = -t^2 dx/dt, so the next centre is near
-    // x + t (1 - t / t') dx/dt. The corrector then starts close to it. Shorten the leap where
-    // it would leave the domain.
-    const Vec9 dxdt = -ldlt.solve(g0);
-    const double t_target = std::min(kMu * t, 4.0 * m / options.gap_tolerance);
-    double t_next = t_target;
-    auto predict = [&](double tn) { return Vec9(x + t * (1.0 - t / tn) * dxdt); };
-    Vec9 predicted = predict(t_next);
-    while (!(Objective(P, predicted, t_next) < std::numeric_limits<double>::infinity()) &&
-           t_next > t * 1.01) {
-      t_next = t + 0.5 * (t_next - t);
-      predicted = predict(t_next);
+    // x + t (1 - t / t') dx/dt. Take as much of that step as stays in the domain; the corrector
+    // then starts close to the next centre.
+    const double t_next = std::min(kMu * t, t_final);
+    const Vec9 jump = t * (1.0 - t / t_next) * (-ldlt.solve(g0));
+    if (jump.allFinite()) {
+      double alpha = 1.0;
+      while (!feasible(x + alpha * jump, t_next) && alpha > 1e-3) alpha *= 0.5;
+      if (feasible(x + alpha * jump, t_next)) x += alpha * jump;
     }
-    if (Objective(P, predicted, t_next) < std::numeric_limits<double>::infinity() &&
-        dxdt.allFinite()) {
-      x = predicted;
-      t = t_next;
-    } else {
-      t = t_target;
-    }
+    t = t_next;
   }
   result.ellipsoid = {UnpackC(x), x.tail<3>()};
   result.newton_iterations = iterations;

@@ -49,8 +49,17 @@ void Polytope::AddFace(const Vec3& a, double b) {
 }
 
 double Polytope::SignedViolation(const Vec3& x) const {
-  if (b_.size() == 0) return -std::numeric_limits<double>::infinity();
-  return (A_ * x - b_).maxCoeff();
+  // A plain loop: no temporary vector, since this runs for every point of every certificate.
+  double worst = -std::numeric_limits<double>::infinity();
+  const Eigen::Index m = b_.size();
+  const double* a0 = A_.col(0).data();
+  const double* a1 = A_.col(1).data();
+  const double* a2 = A_.col(2).data();
+  const double* b = b_.data();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    worst = std::max(worst, a0[i] * x.x() + a1[i] * x.y() + a2[i] * x.z() - b[i]);
+  }
+  return worst;
 }
 
 bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1,

@@ -54,20 +54,30 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
-  std::vector<std::pair<double, int>> order;
-  order.reserve(candidates.size());
+  // Remaining points with their squared distance in the ellipsoid's unit-ball coordinates.
+  struct Item {
+    double key;
+    int index;
+  };
+  std::vector<Item> remaining;
+  remaining.reserve(candidates.size());
   for (int i : candidates) {
     if (P->SignedViolation(points[i]) >= ctx.margin) continue;
-    order.emplace_back((Q * (points[i] - E.d)).squaredNorm(), i);
+    remaining.push_back({(Q * (points[i] - E.d)).squaredNorm(), i});
   }
-  // Nearest to the ellipsoid first; each new face retires the points it separates.
-  std::sort(order.begin(), order.end());
-  std::vector<char> alive(order.size(), 1);
+  // Nearest to the ellipsoid first (ties by index); each new face retires the points it
+  // separates. The next point is the nearest survivor, found while filtering, so no sort.
+  auto before = [](const Item& x, const Item& y) {
+    return x.key < y.key || (x.key == y.key && x.index < y.index);
+  };
+  size_t best = 0;
+  for (size_t j = 1; j < remaining.size(); ++j) {
+    if (before(remaining[j], remaining[best])) best = j;
+  }
   int added = 0;
   const double need = ctx.margin + ctx.clearance;
-  for (size_t k = 0; k < order.size(); ++k) {
-    if (!alive[k]) continue;
-    const Vec3& p = points[order[k].second];
+  while (!remaining.empty()) {
+    const Vec3 p = points[remaining[best].index];
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
     Vec3 a = Q2 * (p - E.d);
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);
@@ -98,10 +108,17 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
     const double b = a.dot(p) - ctx.margin;
     P->AddFace(a, b);
     ++added;
-    alive[k] = 0;
-    for (size_t j = k + 1; j < order.size(); ++j) {
-      if (alive[j] && a.dot(points[order[j].second]) - b >= ctx.margin) alive[j] = 0;
+    // Keep the survivors of the new face, tracking the nearest of them.
+    const int chosen = remaining[best].index;
+    size_t kept = 0;
+    best = 0;
+    for (const Item& item : remaining) {
+      if (item.index == chosen || a.dot(points[item.index]) - b >= ctx.margin) continue;
+      remaining[kept] = item;
+      if (kept == 0 || before(item, remaining[best])) best = kept;
+      ++kept;
     }
+    remaining.resize(kept);
   }
   return added;
 }
@@ -224,14 +241,23 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
 
   // Certify against every point that can reach the region; repair violators with faces of their
   // own (they only shrink the region, so the seed and kept segment stay inside).
-  for (int round = 0; round < 8; ++round) {
+  // The pass that finds no violator is the certificate of the final polytope.
+  bool certified = false;
+  for (int round = 0; round < 8 && !certified; ++round) {
     std::vector<int> violators;
+    Certificate c;
+    c.min_point_clearance = std::numeric_limits<double>::infinity();
     for (int i = 0; i < static_cast<int>(certify_points.size()); ++i) {
-      if (P.SignedViolation(certify_points[i]) < options.margin - options.certificate_tolerance) {
-        violators.push_back(i);
-      }
+      const double v = P.SignedViolation(certify_points[i]);
+      c.min_point_clearance = std::min(c.min_point_clearance, v);
+      if (v < options.margin - options.certificate_tolerance) violators.push_back(i);
     }
-    if (violators.empty()) break;
+    c.points_checked = static_cast<int>(certify_points.size());
+    if (violators.empty()) {
+      result.certificate = c;
+      certified = true;
+      break;
+    }
     bool blocked = false;
     const int before = P.num_faces();
     AddSeparatingFaces(E, certify_points, violators, ctx, &P, &next_kept, &blocked);
@@ -251,8 +277,11 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   result.ellipsoid = E;
   result.contains_next_seed =
       next_seed != nullptr && result.polytope.Contains(*next_seed, 0.0) && next_kept;
-  result.certificate = CertifyRegion(result.polytope, certify_points, options.margin,
-                                     options.certificate_tolerance);
+  if (!certified) {
+    // Repair did not converge in its rounds: report what remains, never hide it.
+    result.certificate = CertifyRegion(result.polytope, certify_points, options.margin,
+                                       options.certificate_tolerance);
+  }
   NAVSPACE_DEMAND(result.polytope.SignedViolation(seed) < 0.0,
                   "the seed must stay strictly inside its region");
   return result;
