@@ -1,6 +1,7 @@
 #include "navspace/geometry/mvie.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -158,21 +159,40 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     return result;
   }
 
-  // Feasible start: the warm start shrunk about its centre until it fits, else a small ball.
+  // Feasible start: an ellipsoid shrunk about its centre until it fits with room to spare. The
+  // warm start where given, else the Dikin ellipsoid of the faces' log barrier at the interior
+  // point, {x : (x - c)^T H (x - c) <= 1} with H = sum a_i a_i^T / s_i^2, which already follows
+  // the polytope's shape (a ball would leave the first barrier stage much more to do).
+  auto fit = [&](const Mat3& C, const Vec3& d) {
+    double reach = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const Vec3 a = P.A().row(i).transpose();
+      reach = std::max(reach, (C * a).norm() / (P.b()(i) - a.dot(d)));
+    }
+    return Mat3(std::min(1.0, 0.9 / reach) * C);
+  };
   Mat3 C0 = 0.5 * slack * Mat3::Identity();
   Vec3 d0 = interior;
+  bool warm = false;
   if (start != nullptr && start->C.allFinite() && start->d.allFinite()) {
-    const double s_d = MinSlack(P, start->d);
-    if (s_d > 0.0 && Eigen::LLT<Mat3>(start->C).info() == Eigen::Success) {
-      double reach = 0.0;
-      for (int i = 0; i < m; ++i) {
-        const Vec3 a = P.A().row(i).transpose();
-        const double room = P.b()(i) - a.dot(start->d);
-        reach = std::max(reach, (start->C * a).norm() / room);
-      }
-      const double scale = std::min(1.0, 0.9 / reach);
-      C0 = scale * start->C;
+    if (MinSlack(P, start->d) > 0.0 && Eigen::LLT<Mat3>(start->C).info() == Eigen::Success) {
+      C0 = fit(start->C, start->d);
       d0 = start->d;
+      warm = true;
+    }
+  }
+  if (!warm) {
+    Mat3 H = Mat3::Zero();
+    for (int i = 0; i < m; ++i) {
+      const Vec3 a = P.A().row(i).transpose();
+      const double s = P.b()(i) - a.dot(interior);
+      H += a * a.transpose() / (s * s);
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(H);
+    if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0.0) {
+      const Mat3 dikin = eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+                         eig.eigenvectors().transpose();
+      C0 = fit(dikin, interior);
     }
   }
 
@@ -257,14 +277,24 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     }
     // Predictor: the central path behaves like x(t) = x* + c / t, whose tangent
     // dx/dt = -H^-1 grad(-log det C) gives c = -t^2 dx/dt, so the next centre is near
-    // x + t (1 - t / t') dx/dt. Take as much of that step as stays in the domain; the corrector
-    // then starts close to the next centre.
+    // x + t (1 - t / t') dx/dt. Of the step lengths 1, 1/2, 1/4, ... that stay in the domain,
+    // take the one with the lowest barrier objective at t' (none if staying is better); the
+    // corrector then starts close to the next centre.
     const double t_next = std::min(kMu * t, t_final);
     const Vec9 jump = t * (1.0 - t / t_next) * (-ldlt.solve(g0));
     if (jump.allFinite()) {
-      double alpha = 1.0;
-      while (!feasible(x + alpha * jump, t_next) && alpha > 1e-3) alpha *= 0.5;
-      if (feasible(x + alpha * jump, t_next)) x += alpha * jump;
+      double best = barrier.Value(x, t_next);
+      double best_alpha = 0.0;
+      for (double alpha = 1.0; alpha > 0.06; alpha *= 0.5) {
+        const double f = barrier.Value(x + alpha * jump, t_next);
+        if (f < best) {
+          best = f;
+          best_alpha = alpha;
+        } else if (best_alpha > 0.0) {
+          break;  // past the best along the ray
+        }
+      }
+      x += best_alpha * jump;
     }
     t = t_next;
   }

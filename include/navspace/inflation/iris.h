@@ -43,7 +43,7 @@ struct InflationOptions {
   MvieOptions mvie = DefaultMvie();
   static MvieOptions DefaultMvie() {
     MvieOptions o;
-    o.gap_tolerance = 1e-4;
+    o.gap_tolerance = 1e-3;
     return o;
   }
   /// Throws OptionError naming field, value and rule.
