@@ -2,6 +2,7 @@
 // random polytopes. Reports the ratio Ipopt / ours through the two timings and checks equal results.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -43,8 +44,33 @@ void BM_MvieIpopt(benchmark::State& state) {
   state.counters["max_rel_logdet_diff"] = max_diff;
 }
 
+// Both solvers on the same polytopes, interleaved so machine noise hits both alike: the counter
+// ipopt_over_navspace is the speed-up of our solver in this run.
+void BM_MvieSpeedup(benchmark::State& state) {
+  const auto polys = Polytopes(static_cast<int>(state.range(0)));
+  using Clock = std::chrono::steady_clock;
+  double ours_s = 0.0, ipopt_s = 0.0, max_diff = 0.0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& P = polys[i++ % polys.size()];
+    const auto t0 = Clock::now();
+    const auto a = navspace::SolveMvie(P, navspace::Vec3::Zero());
+    const auto t1 = Clock::now();
+    const auto b = navspace::ipopt::SolveMvieIpopt(P, navspace::Vec3::Zero());
+    const auto t2 = Clock::now();
+    ours_s += std::chrono::duration<double>(t1 - t0).count();
+    ipopt_s += std::chrono::duration<double>(t2 - t1).count();
+    max_diff = std::max(max_diff, std::abs(a.ellipsoid.LogDet() - b.ellipsoid.LogDet()) /
+                                      std::max(1.0, std::abs(b.ellipsoid.LogDet())));
+  }
+  state.counters["ipopt_over_navspace"] = ipopt_s / ours_s;
+  state.counters["navspace_us"] = 1e6 * ours_s / static_cast<double>(state.iterations());
+  state.counters["max_rel_logdet_diff"] = max_diff;
+}
+
 }  // namespace
 
+BENCHMARK(BM_MvieSpeedup)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MvieNavspace)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MvieIpopt)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

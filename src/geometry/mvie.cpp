@@ -38,7 +38,8 @@ Vec9 Pack(const Mat3& C, const Vec3& d) {
 // at once: V = A C (row i is C a_i, C symmetric), s = b - A d.
 class Barrier {
  public:
-  explicit Barrier(const Polytope& P) : A_(P.A()), b_(P.b()), m_(P.num_faces()), G_(9, m_) {
+  explicit Barrier(const Polytope& P)
+      : A_(P.A()), b_(P.b()), m_(P.num_faces()), G_(9, m_), V_(m_, 3), s_(m_), q_(m_), w_(m_) {
     // tr(E_k E_l S) for the symmetric basis E_k of the six entries of C: the Gauss-Newton block
     // sum_i w_i M_i^T M_i, with M_i c = C a_i, is linear in S = sum_i w_i a_i a_i^T.
     for (int k = 0; k < 6; ++k) {
@@ -59,12 +60,14 @@ class Barrier {
     const Mat3& L = llt.matrixL();
     const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1) * L(2, 2));
     if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
-    const Eigen::ArrayXd s = (b_ - A_ * x.tail<3>()).array();
-    const Eigen::ArrayXd q = s.square() - (A_ * C).rowwise().squaredNorm().array();
-    if (!(s.minCoeff() > 0.0) || !(q.minCoeff() > 0.0)) {
+    // Workspace members are reused: no allocation per evaluation.
+    s_.matrix().noalias() = b_ - A_ * x.tail<3>();
+    V_.noalias() = A_ * C;
+    q_ = s_.square() - V_.rowwise().squaredNorm().array();
+    if (!(s_.minCoeff() > 0.0) || !(q_.minCoeff() > 0.0)) {
       return std::numeric_limits<double>::infinity();
     }
-    return -t * log_det - q.log().sum();
+    return -t * log_det - q_.log().sum();
   }
 
   // Gradient g and Hessian H of f_t at x (in the domain), and g0, the gradient of -log det C
@@ -89,14 +92,15 @@ class Barrier {
     }
     // -log q_i: grad q_i = (-2 M_i^T v_i, -2 s_i a_i), hess q_i = blockdiag(-2 M_i^T M_i, 2 a a^T);
     // grad(-log q) = -grad q / q, hess(-log q) = grad q grad q^T / q^2 - hess q / q.
-    const Eigen::Matrix<double, Eigen::Dynamic, 3> V = A_ * C;
-    const Eigen::ArrayXd s = (b_ - A_ * x.tail<3>()).array();
-    const Eigen::ArrayXd q = s.square() - V.rowwise().squaredNorm().array();
-    const Eigen::ArrayXd inv_q = q.inverse();
+    V_.noalias() = A_ * C;
+    s_.matrix().noalias() = b_ - A_ * x.tail<3>();
+    const Eigen::ArrayXd& s = s_;
+    q_ = s_.square() - V_.rowwise().squaredNorm().array();
     const auto a0 = A_.col(0).array(), a1 = A_.col(1).array(), a2 = A_.col(2).array();
-    const auto v0 = V.col(0).array(), v1 = V.col(1).array(), v2 = V.col(2).array();
+    const auto v0 = V_.col(0).array(), v1 = V_.col(1).array(), v2 = V_.col(2).array();
     // Columns of G: -grad q_i / q_i = (2 M_i^T v_i, 2 s_i a_i) / q_i.
-    const Eigen::ArrayXd w = 2.0 * inv_q;
+    w_ = 2.0 * q_.inverse();
+    const Eigen::ArrayXd& w = w_;
     G_.row(0) = (w * a0 * v0).matrix().transpose();
     G_.row(1) = (w * a1 * v1).matrix().transpose();
     G_.row(2) = (w * a2 * v2).matrix().transpose();
@@ -123,6 +127,9 @@ class Barrier {
   const Eigen::VectorXd& b_;
   int m_;
   Eigen::Matrix<double, 9, Eigen::Dynamic> G_;
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 3> V_;
+  mutable Eigen::ArrayXd s_, q_;
+  Eigen::ArrayXd w_;
   Mat3 E_[6];
   Mat3 EE_[6][6];
 };
