@@ -73,16 +73,18 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   const std::string ref = test::ScratchDir("ref");
   ASSERT_EQ(Navspace("build --out " + ref).status, 0);
   const size_t ref_regions = ReadRegionsFile(ref + "/regions.json").regions.size();
-  const std::array<std::string, 3> inputs = {
+  const std::array<std::string, 5> inputs = {
       "--points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt",
       "--points " + data + "/points.xyz --trajectory " + data + "/trajectory_kitti.txt",
-      "--points " + data + "/MapPointsInKeyFrames.txt --trajectory " + data + "/trajectory_tum.txt"};
+      "--points " + data + "/MapPointsInKeyFrames.txt --trajectory " + data + "/trajectory_tum.txt",
+      "--points " + data + "/colmap/points3D.txt --trajectory " + data + "/colmap/images.txt",
+      "--points " + data + "/problem-bal.txt"};
   for (size_t i = 0; i < inputs.size(); ++i) {
     const std::string out = test::ScratchDir("fmt" + std::to_string(i));
     const CliRun run = Navspace("build " + inputs[i] + " --out " + out);
     ASSERT_EQ(run.status, 0) << inputs[i] << "\n" << run.output;
     const size_t n = ReadRegionsFile(out + "/regions.json").regions.size();
-    // The ORB-SLAM dump holds only observed points, so its map can differ slightly.
+    // The ORB-SLAM, COLMAP and BAL files hold only observed points, so their maps can differ.
     if (i < 2) {
       EXPECT_EQ(n, ref_regions) << inputs[i];
     } else {
