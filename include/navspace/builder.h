@@ -55,8 +55,9 @@ struct BuildReport {
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;
   int consecutive_pairs = 0;
-  /// Wall times, seconds.
-  double filter_s = 0.0, seeding_s = 0.0, inflation_s = 0.0, mesh_s = 0.0, adjacency_s = 0.0,
+  /// Wall times, seconds. `inflation_s` covers the per-seed work in parallel (inflation,
+  /// certificate, vertices and facets); `assemble_s` the numbering of regions after it.
+  double filter_s = 0.0, seeding_s = 0.0, inflation_s = 0.0, assemble_s = 0.0, adjacency_s = 0.0,
          total_s = 0.0;
 };
 

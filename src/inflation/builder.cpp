@@ -289,7 +289,7 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
   report.inflation_s = Seconds(t);
   t = Clock::now();
   internal::AssembleMap(outcomes, &map, &report);
-  report.mesh_s = Seconds(t);
+  report.assemble_s = Seconds(t);
 
   // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
   t = Clock::now();

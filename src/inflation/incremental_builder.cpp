@@ -100,7 +100,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
   report.inflation_s = Seconds(t);
   t = Clock::now();
   internal::AssembleMap(outcomes, &map, &report);
-  report.mesh_s = Seconds(t);
+  report.assemble_s = Seconds(t);
   t = Clock::now();
   internal::ComputeAdjacency(internal::TouchTolerance(h), &map, &report);
   report.adjacency_s = Seconds(t);
