@@ -242,60 +242,74 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
   return kept;
 }
 
-}  // namespace internal
-
-FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
-                            const BuildOptions& options, BuildReport* report_out) {
+FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
+                         const BuildOptions& options, const PipelineState* previous,
+                         PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
   const auto t_start = Clock::now();
-  options.Validate();
-  if (points.empty()) throw InputError("no map points: the cloud is empty");
-  if (trajectory.empty()) throw InputError("the trajectory has no poses");
-  CheckFinite(points, trajectory);
-
-  BuildReport report;
-  report.scale = EstimateScale(points, trajectory);
+  report->scale = EstimateScale(points, trajectory);
 
   // 1. Filters.
   auto t = Clock::now();
   const std::vector<int> kept_idx =
-      internal::FilterOrThrow(points, trajectory, report.scale, options.filters, &report.filters);
+      FilterOrThrow(points, trajectory, report->scale, options.filters, &report->filters);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;
   map.obstacles.reserve(kept_idx.size());
   for (int i : kept_idx) map.obstacles.push_back(points[i]);
-  report.filter_s = Seconds(t);
+  report->filter_s = Seconds(t);
 
-  // 2. Seeds.
+  // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
-  report.seed_spacing = options.seed_spacing.value_or(report.scale.local);
-  report.box_half_extent = options.box_half_extent.value_or(std::max(
-      {3.0 * report.scale.local, report.scale.spread, 1.5 * report.seed_spacing}));
-  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report.seed_spacing);
-  report.seeding_s = Seconds(t);
+  report->seed_spacing = options.seed_spacing.value_or(report->scale.local);
+  report->box_half_extent = options.box_half_extent.value_or(std::max(
+      {3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing}));
+  const double h = report->box_half_extent;
+  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
+  const KdTree tree(map.obstacles);
+  state->problems.resize(seeds.size());
+  recomputed->assign(seeds.size(), 1);
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    state->problems[s] = MakeSeedProblem(seeds, s, tree, map.obstacles, h, options.inflation.margin);
+    if (previous != nullptr && s < previous->problems.size()) {
+      (*recomputed)[s] = !(state->problems[s] == previous->problems[s]);
+    }
+  }
+  report->seeding_s = Seconds(t);
 
   // 3-5. Per seed, in parallel, in coordinates centred on the seed: inflate, certify, mesh.
   t = Clock::now();
-  const double h = report.box_half_extent;
-  const internal::KdTree tree(map.obstacles);
-  std::vector<internal::SeedProblem> problems(seeds.size());
-  for (size_t s = 0; s < seeds.size(); ++s) {
-    problems[s] = internal::MakeSeedProblem(seeds, s, tree, map.obstacles, h, options.inflation.margin);
-  }
-  report.num_threads = internal::ResolveThreads(options.num_threads);
-  const std::vector<internal::SeedOutcome> outcomes = internal::SolveSeedsInParallel(
-      problems, seeds, std::vector<char>(seeds.size(), 1), options.k_nearest, h, options.inflation,
-      report.num_threads, {});
-  report.inflation_s = Seconds(t);
+  report->num_threads = ResolveThreads(options.num_threads);
+  std::vector<SeedOutcome> outcomes = previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
+  outcomes.resize(seeds.size());
+  state->outcomes = SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
+                                         options.inflation, report->num_threads, std::move(outcomes));
+  report->inflation_s = Seconds(t);
   t = Clock::now();
-  internal::AssembleMap(outcomes, &map, &report);
-  report.assemble_s = Seconds(t);
+  AssembleMap(state->outcomes, &map, report);
+  report->assemble_s = Seconds(t);
 
   // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
   t = Clock::now();
-  internal::ComputeAdjacency(internal::TouchTolerance(h), &map, &report);
-  report.adjacency_s = Seconds(t);
-  report.total_s = Seconds(t_start);
+  ComputeAdjacency(TouchTolerance(h), &map, report);
+  report->adjacency_s = Seconds(t);
+  report->total_s = Seconds(t_start);
+  return map;
+}
+
+}  // namespace internal
+
+FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
+                            const BuildOptions& options, BuildReport* report_out) {
+  options.Validate();
+  if (points.empty()) throw InputError("no map points: the cloud is empty");
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  CheckFinite(points, trajectory);
+  BuildReport report;
+  internal::PipelineState state;
+  std::vector<char> recomputed;
+  FreeSpaceMap map =
+      internal::RunPipeline(points, trajectory, options, nullptr, &state, &recomputed, &report);
   if (report_out) *report_out = std::move(report);
   return map;
 }

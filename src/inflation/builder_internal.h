@@ -62,4 +62,17 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
                                const MapScale& scale, const FilterOptions& options,
                                FilterReport* report);
 
+/// The per-seed inputs and results of one pipeline run, kept by the incremental builder.
+struct PipelineState {
+  std::vector<SeedProblem> problems;
+  std::vector<SeedOutcome> outcomes;
+};
+
+/// filter -> seeds -> per seed (inflate, certify, mesh) -> assemble -> adjacency. A seed whose
+/// problem equals the one at the same index in `previous` keeps its outcome; `recomputed` says
+/// which seeds were solved. @throws InputError when every point is filtered away.
+FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
+                         const BuildOptions& options, const PipelineState* previous,
+                         PipelineState* state, std::vector<char>* recomputed, BuildReport* report);
+
 }  // namespace navspace::internal

@@ -11,8 +11,7 @@ struct IncrementalBuilder::Impl {
   Trajectory trajectory;
   FreeSpaceMap map;
   BuildReport report;
-  std::vector<internal::SeedProblem> problems;
-  std::vector<internal::SeedOutcome> outcomes;
+  internal::PipelineState state;
 };
 
 IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_unique<Impl>()) {
@@ -43,9 +42,6 @@ const Points& IncrementalBuilder::points() const { return impl_->points; }
 
 IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
                                                    const Points& new_points) {
-  using internal::Clock;
-  using internal::Seconds;
-  const auto t_start = Clock::now();
   Impl& m = *impl_;
   const BuildOptions& o = m.options;
   for (size_t i = 0; i < new_points.size(); ++i) {
@@ -66,54 +62,19 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
   if (points.empty()) throw InputError("no map points yet");
 
   BuildReport report;
-  // The scale is reported for information only: every length is explicit.
-  report.scale = EstimateScale(points, trajectory);
-  auto t = Clock::now();
-  const std::vector<int> kept_idx =
-      internal::FilterOrThrow(points, trajectory, report.scale, o.filters, &report.filters);
-  FreeSpaceMap map;
-  map.trajectory = trajectory;
-  map.margin = o.inflation.margin;
-  for (int i : kept_idx) map.obstacles.push_back(points[i]);
-  report.filter_s = Seconds(t);
-
-  t = Clock::now();
-  report.seed_spacing = *o.seed_spacing;
-  report.box_half_extent = *o.box_half_extent;
-  const double h = report.box_half_extent;
-  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report.seed_spacing);
-  const internal::KdTree tree(map.obstacles);
-  std::vector<internal::SeedProblem> problems(seeds.size());
-  std::vector<char> todo(seeds.size(), 1);
-  for (size_t s = 0; s < seeds.size(); ++s) {
-    problems[s] = internal::MakeSeedProblem(seeds, s, tree, map.obstacles, h, o.inflation.margin);
-    todo[s] = !(s < m.problems.size() && problems[s] == m.problems[s]);
-  }
-  report.seeding_s = Seconds(t);
-
-  t = Clock::now();
-  report.num_threads = internal::ResolveThreads(o.num_threads);
-  std::vector<internal::SeedOutcome> previous = m.outcomes;
-  previous.resize(seeds.size());
-  std::vector<internal::SeedOutcome> outcomes = internal::SolveSeedsInParallel(
-      problems, seeds, todo, o.k_nearest, h, o.inflation, report.num_threads, std::move(previous));
-  report.inflation_s = Seconds(t);
-  t = Clock::now();
-  internal::AssembleMap(outcomes, &map, &report);
-  report.assemble_s = Seconds(t);
-  t = Clock::now();
-  internal::ComputeAdjacency(internal::TouchTolerance(h), &map, &report);
-  report.adjacency_s = Seconds(t);
-  report.total_s = Seconds(t_start);
+  internal::PipelineState state;
+  std::vector<char> recomputed;
+  FreeSpaceMap map =
+      internal::RunPipeline(points, trajectory, o, &m.state, &state, &recomputed, &report);
 
   // Region ids of the seeds that changed.
   Update update;
   int id = 0;
-  for (size_t s = 0; s < seeds.size(); ++s) {
-    if (outcomes[s].status == RegionStatus::kSeedBlocked) continue;
-    if (s >= m.problems.size()) {
+  for (size_t s = 0; s < state.outcomes.size(); ++s) {
+    if (state.outcomes[s].status == RegionStatus::kSeedBlocked) continue;
+    if (s >= m.state.problems.size()) {
       update.new_regions.push_back(id);
-    } else if (todo[s]) {
+    } else if (recomputed[s]) {
       update.changed_regions.push_back(id);
     } else {
       ++update.reused;
@@ -125,8 +86,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
   m.trajectory = std::move(trajectory);
   m.map = std::move(map);
   m.report = std::move(report);
-  m.problems = std::move(problems);
-  m.outcomes = std::move(outcomes);
+  m.state = std::move(state);
   return update;
 }
 
