@@ -17,7 +17,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
   app.require_subcommand(1);
-  app.set_config("--config", "", "read options from an INI or TOML file (keys as the long options)");
+  // Options from a file: INI or TOML, a section per subcommand ([build], [eval], ...) holding
+  // `name = value` lines named as the long options. Accepted after the subcommand too.
+  app.set_config("--config", "", "read options from an INI or TOML file: [build] then lines like "
+                                 "seed-spacing = 0.5");
+  app.fallthrough();
   navspace::cli::BuildArgs build_args;
   navspace::cli::RegisterBuild(app, &build_args);
   navspace::cli::EvalArgs eval_args;
@@ -27,7 +31,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a ParseError with status 0; every other one is bad input, status 2.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     if (app.got_subcommand("build")) return navspace::cli::RunBuild(build_args);

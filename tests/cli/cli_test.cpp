@@ -93,6 +93,25 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   }
 }
 
+// Options from a config file, a section per subcommand, land in report.json.
+TEST(Cli, ConfigFileSetsOptions) {
+  const std::string out = test::ScratchDir("config");
+  const std::string cfg = test::WriteFile(out + "/navspace.ini",
+                                          "[build]\nseed-spacing = 0.9\nk = 500\nno-segment = true\n");
+  const CliRun run = Navspace("build --config " + cfg + " --out " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const std::string report = Slurp(out + "/report.json");
+  EXPECT_NE(report.find("\"seed_spacing\": 0.9"), std::string::npos) << report.substr(0, 2000);
+  EXPECT_NE(report.find("\"k_nearest\": 500"), std::string::npos);
+  EXPECT_NE(report.find("\"keep_seed_segment\": false"), std::string::npos);
+
+  const std::string bad = test::WriteFile(out + "/bad.ini", "[build]\nk = zero\n");
+  const CliRun failed = Navspace("build --config " + bad + " --out " + out + "/x");
+  EXPECT_EQ(failed.status, 2) << failed.output;
+  EXPECT_NE(failed.output.find("zero"), std::string::npos) << failed.output;
+  EXPECT_EQ(Navspace("build --help").status, 0);
+}
+
 TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   const std::string out = test::ScratchDir("bad");
   CliRun run = Navspace("build --points /nonexistent/map.ply --trajectory /nonexistent/t.txt --out " + out);

@@ -88,6 +88,24 @@ TEST(Builder, MarginOptionIsKept) {
   ExpectCertified(map);
 }
 
+// A cluster of points right on the path (clearance filter off) blocks the seeds inside it: they
+// are reported, get no region, and every other region is still certified.
+TEST(Builder, SeedInsideClusterIsReportedNotGrown) {
+  test::CorridorScene s = test::MakeCorridor(12);
+  for (int i = 0; i < 30; ++i) s.points.emplace_back(5.0 + 0.001 * i, 0.001 * (i % 3), 1.0);
+  BuildOptions o;
+  o.filters.clearance_filter = false;
+  o.filters.statistical_outlier_removal = false;
+  o.seed_spacing = 0.5;
+  BuildReport rep;
+  const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory, o, &rep);
+  EXPECT_GE(rep.blocked_seeds, 1);
+  EXPECT_EQ(rep.blocked_seeds, static_cast<int>(rep.blocked.size()));
+  EXPECT_EQ(rep.regions + rep.blocked_seeds, rep.seeds);
+  ExpectCertified(map);
+  for (const Region& r : map.regions) EXPECT_GT((r.seed - Vec3(5.0, 0.0, 1.0)).norm(), 1e-3);
+}
+
 TEST(Builder, BadInput) {
   const test::CorridorScene s = test::MakeCorridor(6, 500);
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace({}, s.trajectory), InputError, "cloud is empty");
