@@ -44,27 +44,34 @@ void BM_MvieIpopt(benchmark::State& state) {
   state.counters["max_rel_logdet_diff"] = max_diff;
 }
 
-// Both solvers on the same polytopes, interleaved so machine noise hits both alike: the counter
+// Both solvers on the same polytopes in one run, alternating blocks of the whole set so that
+// machine noise hits both alike while each runs warm (one solve at a time between the other's
+// would charge our 100 us solves for the caches Ipopt's 6 ms solves evict). The counter
 // ipopt_over_navspace is the speed-up of our solver in this run.
 void BM_MvieSpeedup(benchmark::State& state) {
   const auto polys = Polytopes(static_cast<int>(state.range(0)));
   using Clock = std::chrono::steady_clock;
   double ours_s = 0.0, ipopt_s = 0.0, max_diff = 0.0;
-  size_t i = 0;
+  std::vector<double> ours_logdet(polys.size());
   for (auto _ : state) {
-    const auto& P = polys[i++ % polys.size()];
     const auto t0 = Clock::now();
-    const auto a = navspace::SolveMvie(P, navspace::Vec3::Zero());
+    for (size_t i = 0; i < polys.size(); ++i) {
+      ours_logdet[i] = navspace::SolveMvie(polys[i], navspace::Vec3::Zero()).ellipsoid.LogDet();
+    }
     const auto t1 = Clock::now();
-    const auto b = navspace::ipopt::SolveMvieIpopt(P, navspace::Vec3::Zero());
+    for (size_t i = 0; i < polys.size(); ++i) {
+      const double ref =
+          navspace::ipopt::SolveMvieIpopt(polys[i], navspace::Vec3::Zero()).ellipsoid.LogDet();
+      max_diff = std::max(max_diff, std::abs(ours_logdet[i] - ref) / std::max(1.0, std::abs(ref)));
+    }
     const auto t2 = Clock::now();
     ours_s += std::chrono::duration<double>(t1 - t0).count();
     ipopt_s += std::chrono::duration<double>(t2 - t1).count();
-    max_diff = std::max(max_diff, std::abs(a.ellipsoid.LogDet() - b.ellipsoid.LogDet()) /
-                                      std::max(1.0, std::abs(b.ellipsoid.LogDet())));
   }
+  const double solves = static_cast<double>(state.iterations() * polys.size());
   state.counters["ipopt_over_navspace"] = ipopt_s / ours_s;
-  state.counters["navspace_us"] = 1e6 * ours_s / static_cast<double>(state.iterations());
+  state.counters["navspace_us"] = 1e6 * ours_s / solves;
+  state.counters["ipopt_us"] = 1e6 * ipopt_s / solves;
   state.counters["max_rel_logdet_diff"] = max_diff;
 }
 

@@ -225,7 +225,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
     // then skips the early stages.
     barrier.Derivatives(x, 1.0, &g, &H, &g0);
-    const Eigen::LDLT<Mat9> ldlt(H);
+    const Eigen::LLT<Mat9> ldlt(H);
     const Vec9 gb = g - g0;
     const Vec9 h0 = ldlt.solve(g0);
     const double t_best = -gb.dot(h0) / g0.dot(h0);
@@ -236,7 +236,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     const double centring = last_stage ? kCentering : kLooseCentring;
     // Centre for the current t by damped Newton.
     bool centred = false;
-    Eigen::LDLT<Mat9> ldlt;
+    Eigen::LLT<Mat9> ldlt;
     while (iterations < options.max_newton_iterations) {
       barrier.Derivatives(x, t, &g, &H, &g0);
       ldlt.compute(H);
