@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "navspace/io/atomic_file.h"
+#include "navspace/io/pcd.h"
 #include "navspace/io/ply.h"
 #include "navspace/world/synthetic_world.h"
 
@@ -130,6 +131,7 @@ int RunDemoData(const DemoDataArgs& a) {
   const std::filesystem::path out(a.out);
 
   WritePlyPoints((out / "points.ply").string(), w.map.points);
+  WritePcdPoints((out / "points.pcd").string(), w.map.points);
   std::ostringstream xyz, tum, kitti, orb;
   xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ": x y z\n";
   for (const Vec3& p : w.map.points) xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
@@ -165,7 +167,7 @@ int RunDemoData(const DemoDataArgs& a) {
   WriteTextFileAtomically((out / "truth.json").string(), GroundTruthToJson(w.truth));
   std::cout << "wrote world '" << a.world << "' (" << w.map.points.size() << " points, "
             << w.trajectory.size() << " poses) to " << out.string()
-            << ": points.ply points.xyz MapPointsInKeyFrames.txt trajectory_tum.txt "
+            << ": points.ply points.pcd points.xyz MapPointsInKeyFrames.txt trajectory_tum.txt "
                "trajectory_kitti.txt colmap/{cameras,images,points3D}.txt problem-bal.txt "
                "truth.json\n";
   return 0;

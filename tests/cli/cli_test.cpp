@@ -73,8 +73,9 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   const std::string ref = test::ScratchDir("ref");
   ASSERT_EQ(Navspace("build --out " + ref).status, 0);
   const size_t ref_regions = ReadRegionsFile(ref + "/regions.json").regions.size();
-  const std::array<std::string, 5> inputs = {
+  const std::array<std::string, 6> inputs = {
       "--points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt",
+      "--points " + data + "/points.pcd --trajectory " + data + "/trajectory_tum.txt",
       "--points " + data + "/points.xyz --trajectory " + data + "/trajectory_kitti.txt",
       "--points " + data + "/MapPointsInKeyFrames.txt --trajectory " + data + "/trajectory_tum.txt",
       "--points " + data + "/colmap/points3D.txt --trajectory " + data + "/colmap/images.txt",
@@ -85,7 +86,7 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
     ASSERT_EQ(run.status, 0) << inputs[i] << "\n" << run.output;
     const size_t n = ReadRegionsFile(out + "/regions.json").regions.size();
     // The ORB-SLAM, COLMAP and BAL files hold only observed points, so their maps can differ.
-    if (i < 2) {
+    if (i < 3) {
       EXPECT_EQ(n, ref_regions) << inputs[i];
     } else {
       EXPECT_GT(n, ref_regions / 2) << inputs[i];

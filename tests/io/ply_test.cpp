@@ -5,10 +5,12 @@
 #include "io/io_test_util.h"
 #include "navspace/core/error.h"
 #include "navspace/io/map_reader.h"
+#include "navspace/io/pcd.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -67,6 +69,22 @@ TEST(PlyWriter, BinaryAndAsciiRoundTripExactlyFarFromTheOrigin) {
   EXPECT_NE(header.find("format binary_little_endian 1.0\n"), std::string::npos);
   EXPECT_NE(header.find("property double x\nproperty double y\nproperty double z\n"), std::string::npos);
   EXPECT_EQ(body.size(), pts.size() * 24);
+}
+
+// PCD written by navspace reads back bit for bit, far from the origin too.
+TEST(PcdWriter, RoundTripsExactly) {
+  const std::string dir = TestDir();
+  const Points pts = RandomPoints(300, 2, 1e6);
+  const std::string path = Join(dir, "cloud.pcd");
+  WritePcdPoints(path, pts);
+  const MapPoints m = ReadMapPoints(path);
+  ASSERT_EQ(m.points.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) ASSERT_EQ(m.points[i], pts[i]) << "point " << i;
+  EXPECT_NE(Slurp(path).find("FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\n"), std::string::npos);
+  Points bad = pts;
+  bad[4].x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(WritePcdPoints(Join(dir, "bad.pcd"), bad), InputError);
+  EXPECT_FALSE(std::filesystem::exists(Join(dir, "bad.pcd")));
 }
 
 TEST(PlyWriter, ColoursAreWrittenPerVertex) {
