@@ -111,7 +111,9 @@ BalProblem ReadBal(const std::string& path) {
     const Mat3 R = RodriguesToMatrix(Vec3(v[0], v[1], v[2]));  // world -> camera
     const Vec3 t(v[3], v[4], v[5]);
     centres.push_back(-R.transpose() * t);
-    R_body_to_map.push_back(R.transpose());
+    // Body frame in the convention every navspace trajectory uses (x right, y down, z forward):
+    // BAL's camera frame (looks down -z, y up) is that frame turned half a turn about x.
+    R_body_to_map.push_back(R.transpose() * Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal());
   }
 
   BalProblem problem;

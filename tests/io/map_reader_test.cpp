@@ -392,14 +392,19 @@ TEST(BalReader, PointsObservationsAndCamerasInPathOrder) {
     EXPECT_TRUE(std::isnan(p.timestamp));
     EXPECT_NEAR(p.orientation.norm(), 1.0, 1e-15);
   }
-  // orientation = R^T = Rz(-90deg): the camera's x axis points along -y of the map.
+  // orientation = R^T F with R = Rz(90deg) and F = diag(1, -1, -1) (BAL's camera frame to the
+  // shared x right, y down, z forward body frame): the camera's x axis points along -y of the map,
+  // its y axis (down in the image) along -x, its viewing axis z along -z.
   EXPECT_LT((t[1].orientation * Vec3::UnitX() - Vec3(0, -1, 0)).norm(), kTol);
-  EXPECT_LT((t[1].orientation * Vec3::UnitY() - Vec3(1, 0, 0)).norm(), kTol);
-  EXPECT_LT((t[0].orientation * Vec3(0.3, -0.2, 0.9) - Vec3(0.3, -0.2, 0.9)).norm(), kTol);
-  // Body-frame coordinates of a map point are R X + t, the BAL projection's P.
+  EXPECT_LT((t[1].orientation * Vec3::UnitY() - Vec3(-1, 0, 0)).norm(), kTol);
+  EXPECT_LT((t[1].orientation * Vec3::UnitZ() - Vec3(0, 0, -1)).norm(), kTol);
+  EXPECT_LT((t[0].orientation * Vec3(0.3, -0.2, 0.9) - Vec3(0.3, 0.2, -0.9)).norm(), kTol);
+  // Body-frame coordinates of a map point are F (R X + t), F times the BAL projection's P.
   const Vec3 X(1, 2, 3);
   const Vec3 P_expected = Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()) * X + Vec3(1, 2, 3);
-  EXPECT_LT((t[1].orientation.inverse() * (X - t[1].position) - P_expected).norm(), 1e-12);
+  const Vec3 F(1, -1, -1);
+  EXPECT_LT((t[1].orientation.inverse() * (X - t[1].position) - F.cwiseProduct(P_expected)).norm(),
+            1e-12);
 }
 
 TEST(BalReader, BadInputNamesLineAndReason) {

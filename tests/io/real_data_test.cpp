@@ -119,7 +119,9 @@ void CheckBalReprojection(const std::string& path, std::size_t cams, std::size_t
     const Mat3 R = r.norm() > 0 ? Mat3(Eigen::AngleAxisd(r.norm(), r.normalized())) : Mat3::Identity();
     const Vec3 centre = -R.transpose() * Vec3(c[3], c[4], c[5]);
     ASSERT_LT((t[o.pose].position - centre).norm(), 1e-9 * (1 + centre.norm())) << k;
-    const Vec3 P = t[o.pose].orientation.inverse() * (m.points[o.point] - t[o.pose].position);
+    // The body frame looks down +z (x right, y down); BAL's P = R X + t is F times it.
+    const Vec3 body = t[o.pose].orientation.inverse() * (m.points[o.point] - t[o.pose].position);
+    const Vec3 P(body.x(), -body.y(), -body.z());
     if (P.z() >= 0) ++behind;
     const Eigen::Vector2d p = -P.head<2>() / P.z();
     const double r2 = p.squaredNorm();

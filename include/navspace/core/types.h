@@ -22,7 +22,9 @@ using Mat3 = Eigen::Matrix3d;
 using Points = std::vector<Vec3>;
 
 /// A pose of the camera/robot in the map frame, T_map_body: `position` is the body origin
-/// (camera centre) and `orientation` rotates body-frame vectors into the map frame.
+/// (camera centre) and `orientation` rotates body-frame vectors into the map frame. Every reader
+/// gives cameras the same body frame, the usual optical one: x right, y down, z forward (TUM,
+/// KITTI and COLMAP already use it; BAL's OpenGL-style frame is converted).
 struct Pose {
   /// Seconds, or NaN where the input has no time stamps.
   double timestamp = std::numeric_limits<double>::quiet_NaN();

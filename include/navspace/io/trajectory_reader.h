@@ -31,7 +31,8 @@ namespace navspace {
 ///   "IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME" (world-to-camera) and the 2-D points (skipped).
 ///   position = -R^T t, orientation = R^T; poses sorted by IMAGE_ID; no time stamps.
 /// - kBal: the cameras of a BAL problem file: R = Rodrigues(r), position = -R^T t,
-///   orientation = R^T (the body frame is BAL's camera frame, which looks down -z). BAL cameras
+///   orientation = R^T diag(1, -1, -1): BAL's camera frame (looking down -z, y up) turned into the
+///   body frame all readers share (x right, y down, z forward). BAL cameras
 ///   are not in time order, so they are put in path order (see OrderAlongPath in
 ///   src/io/path_order_internal.h: the shorter open path of a principal-axis sort and a
 ///   nearest-neighbour chain from an end of the minimum spanning tree's diameter improved by
