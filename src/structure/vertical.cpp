@@ -1,0 +1,271 @@
+// The only translation unit that instantiates PCL's sample consensus.
+#include "navspace/structure/vertical.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
+#include <limits>
+
+#include "navspace/core/error.h"
+
+namespace navspace {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+struct Plane {
+  bool found = false;
+  double height = 0.0;
+  int support = 0;
+};
+
+// The outermost points of `pts` along `dir` per column of a grid perpendicular to it (cell
+// `cell`): the points a floor (dir = -up) or a ceiling (dir = +up) would be made of. Walls end
+// at the floor and ceiling, so their columns agree. The second outermost point stands for a
+// column of three or more, so a lone outlier beyond the surface does not.
+Points ColumnExtremes(const Points& pts, const Vec3& dir, double cell) {
+  const Vec3 e1 = dir.unitOrthogonal();
+  const Vec3 e2 = dir.cross(e1);
+  struct Top2 {
+    double h1 = -std::numeric_limits<double>::infinity(), h2 = h1;
+    int i1 = -1, i2 = -1, n = 0;
+  };
+  std::map<std::pair<long long, long long>, Top2> columns;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+    const auto key = std::make_pair(static_cast<long long>(std::floor(e1.dot(pts[i]) / cell)),
+                                    static_cast<long long>(std::floor(e2.dot(pts[i]) / cell)));
+    Top2& c = columns[key];
+    const double h = dir.dot(pts[i]);
+    ++c.n;
+    if (h > c.h1) {
+      c.h2 = c.h1;
+      c.i2 = c.i1;
+      c.h1 = h;
+      c.i1 = i;
+    } else if (h > c.h2) {
+      c.h2 = h;
+      c.i2 = i;
+    }
+  }
+  Points out;
+  out.reserve(columns.size());
+  for (const auto& [key, c] : columns) out.push_back(pts[c.n >= 3 ? c.i2 : c.i1]);
+  return out;
+}
+
+// The dominant plane perpendicular to `up` among `pts` (heights relative to `origin`).
+Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origin,
+                            double tolerance, double max_tilt_rad, int min_support) {
+  Plane plane;
+  if (static_cast<int>(pts.size()) < std::max(3, min_support)) return plane;
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(pts.size());
+  for (const Vec3& p : pts) {
+    const Vec3 q = p - origin;  // float precision near the data, not near the map origin
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                   static_cast<float>(q.z())));
+  }
+  // Deterministic: PCL seeds its sampler with a fixed value unless asked for a random one.
+  auto model = pcl::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(cloud);
+  model->setAxis(up.cast<float>());
+  model->setEpsAngle(max_tilt_rad);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
+  ransac.setDistanceThreshold(tolerance);
+  ransac.setMaxIterations(500);
+  if (!ransac.computeModel()) return plane;
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  if (static_cast<int>(inliers.size()) < min_support) return plane;
+  std::vector<double> h;
+  h.reserve(inliers.size());
+  for (int i : inliers) h.push_back(up.dot(pts[i] - origin));
+  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+  plane.found = true;
+  plane.height = h[h.size() / 2] + up.dot(origin);
+  plane.support = static_cast<int>(inliers.size());
+  return plane;
+}
+
+// The normal of the plane that most points lie on, where at least a fifth of them do.
+std::optional<Vec3> DominantPlaneNormal(const Points& pts, const Vec3& origin, double tolerance) {
+  if (pts.size() < 20) return std::nullopt;
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(pts.size());
+  for (const Vec3& p : pts) {
+    const Vec3 q = p - origin;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                   static_cast<float>(q.z())));
+  }
+  auto model = pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
+  ransac.setDistanceThreshold(tolerance);
+  ransac.setMaxIterations(500);
+  if (!ransac.computeModel()) return std::nullopt;
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  if (inliers.size() * 5 < pts.size()) return std::nullopt;
+  Eigen::VectorXf coeff;
+  ransac.getModelCoefficients(coeff);
+  const Vec3 n(coeff(0), coeff(1), coeff(2));
+  if (!(n.norm() > 0.0)) return std::nullopt;
+  return Vec3(n.normalized());
+}
+
+// A point of the map on the dominant plane's side: the median point along the normal.
+Vec3 MedianPointAlong(const Points& pts, const Vec3& n) {
+  std::vector<std::pair<double, int>> h;
+  h.reserve(pts.size());
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) h.emplace_back(n.dot(pts[i]), i);
+  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+  return pts[h[h.size() / 2].second];
+}
+
+}  // namespace
+
+void VerticalOptions::Validate() const {
+  if (up && !(up->allFinite() && up->norm() > 1e-9)) {
+    throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
+  }
+  if (plane_tolerance && !(*plane_tolerance > 0.0 && std::isfinite(*plane_tolerance))) {
+    throw OptionError("vertical.plane_tolerance", std::to_string(*plane_tolerance),
+                      "plane_tolerance > 0 and finite, or auto");
+  }
+  if (height_cap && !(*height_cap > 0.0 && std::isfinite(*height_cap))) {
+    throw OptionError("vertical.height_cap", std::to_string(*height_cap),
+                      "height_cap > 0 and finite, or auto");
+  }
+  if (!(max_plane_tilt_deg > 0.0 && max_plane_tilt_deg <= 45.0)) {
+    throw OptionError("vertical.max_plane_tilt_deg", std::to_string(max_plane_tilt_deg),
+                      "0 < max_plane_tilt_deg <= 45");
+  }
+  if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
+    throw OptionError("vertical.min_plane_support", std::to_string(min_plane_support),
+                      "0 < min_plane_support <= 1");
+  }
+  if (floor_height && ceiling_height && !(*floor_height < *ceiling_height)) {
+    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height),
+                      "ceiling_height > floor_height");
+  }
+}
+
+VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
+                                  const MapScale& scale, const VerticalOptions& options) {
+  options.Validate();
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  VerticalEstimate out;
+
+  // Camera estimate: the mean of the body frames' up axes (-y).
+  Vec3 camera_sum = Vec3::Zero();
+  int with_orientation = 0;
+  for (const Pose& p : trajectory) {
+    if (!p.has_orientation) continue;
+    camera_sum += p.orientation * Vec3(0.0, -1.0, 0.0);
+    ++with_orientation;
+  }
+  const bool camera_ok = with_orientation > 0 && with_orientation * 2 >= static_cast<int>(trajectory.size()) &&
+                         camera_sum.norm() / with_orientation > 0.7;
+  const Vec3 camera_up = camera_ok ? Vec3(camera_sum.normalized()) : Vec3::Zero();
+
+  // Motion-plane estimate: the smallest principal axis of the positions.
+  Vec3 mean = Vec3::Zero();
+  for (const Pose& p : trajectory) mean += p.position;
+  mean /= static_cast<double>(trajectory.size());
+  Mat3 cov = Mat3::Zero();
+  for (const Pose& p : trajectory) cov += (p.position - mean) * (p.position - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  const bool planar = trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 0.0) && ev(1) > 0.0;
+  Vec3 plane_up = eig.eigenvectors().col(0).normalized();
+
+  if (options.up) {
+    out.up = options.up->normalized();
+    out.up_source = "option";
+  } else if (planar && (!camera_ok || std::abs(plane_up.dot(camera_up)) > std::cos(25.0 * kDegree))) {
+    if (camera_ok) {
+      if (plane_up.dot(camera_up) < 0.0) plane_up = -plane_up;
+    } else {
+      // The floor is the nearer side: cameras ride closer to the floor or road than to any
+      // ceiling. Compare the median distances of the points on either side of the path plane.
+      std::vector<double> below, above;
+      for (const Vec3& p : points) {
+        const double h = plane_up.dot(p - mean);
+        (h < 0.0 ? below : above).push_back(std::abs(h));
+      }
+      auto median = [](std::vector<double> v) {
+        if (v.empty()) return std::numeric_limits<double>::infinity();
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+      };
+      if (median(above) < median(below)) plane_up = -plane_up;
+    }
+    out.up = plane_up;
+    out.up_source = "motion plane";
+  } else if (camera_ok) {
+    out.up = camera_up;
+    out.up_source = "camera axes";
+  } else if (const auto plane = DominantPlaneNormal(points, mean, 0.1 * scale.spread)) {
+    // A straight path without orientations: the dominant plane of the map (floor, road) is
+    // taken as the ground, with the path on its upper side.
+    out.up = *plane;
+    if (out.up.dot(mean) < out.up.dot(MedianPointAlong(points, *plane))) out.up = -out.up;
+    out.up_source = "dominant plane";
+  } else {
+    out.up = Vec3::UnitZ();
+    out.up_source = "default";
+  }
+
+  out.path_min_height = std::numeric_limits<double>::infinity();
+  out.path_max_height = -std::numeric_limits<double>::infinity();
+  for (const Pose& p : trajectory) {
+    const double h = out.up.dot(p.position);
+    out.path_min_height = std::min(out.path_min_height, h);
+    out.path_max_height = std::max(out.path_max_height, h);
+  }
+  const double tolerance = options.plane_tolerance.value_or(0.1 * scale.spread);
+  const double cap = options.height_cap.value_or(1.5 * scale.spread);
+  Points below, above;
+  for (const Vec3& p : points) {
+    const double h = out.up.dot(p);
+    if (h < out.path_min_height) below.push_back(p);
+    if (h > out.path_max_height) above.push_back(p);
+  }
+  const double tilt = options.max_plane_tilt_deg * kDegree;
+  auto support = [&](const Points& side) {
+    return std::max(20, static_cast<int>(std::ceil(options.min_plane_support * side.size())));
+  };
+  // Planes are fitted to the outermost point of each column, not to all points: a wall is as
+  // dense at every height, and a horizontal slab through it would outvote a sparse ceiling.
+  const double cell = 4.0 * tolerance;
+  below = ColumnExtremes(below, -out.up, cell);
+  above = ColumnExtremes(above, out.up, cell);
+  if (options.floor_height) {
+    out.floor_height = *options.floor_height;
+  } else {
+    const Plane floor = FitPerpendicularPlane(below, out.up, mean, tolerance, tilt, support(below));
+    out.floor_from_points = floor.found;
+    out.floor_support = floor.support;
+    out.floor_height = floor.found ? floor.height : out.path_min_height - cap;
+  }
+  if (options.ceiling_height) {
+    out.ceiling_height = *options.ceiling_height;
+  } else {
+    const Plane ceiling = FitPerpendicularPlane(above, out.up, mean, tolerance, tilt, support(above));
+    out.ceiling_from_points = ceiling.found;
+    out.ceiling_support = ceiling.support;
+    out.ceiling_height = ceiling.found ? ceiling.height : out.path_max_height + cap;
+  }
+  return out;
+}
+
+}  // namespace navspace

@@ -1,0 +1,1 @@
+navspace_add_test(structure_vertical_test vertical_test.cpp)

@@ -1,0 +1,167 @@
+#include "navspace/structure/vertical.h"
+
+#include <gtest/gtest.h>
+
+#include "navspace/builder.h"
+#include "navspace/core/error.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/io/trajectory_reader.h"
+#include "navspace/world/synthetic_world.h"
+#include "test_util.h"
+
+#include <random>
+
+namespace navspace {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+// The built-in world (z up, floor 0, ceiling 2.5) turned by R, points and poses alike.
+struct Scene {
+  Points points;
+  Trajectory trajectory;
+};
+Scene Rotated(const SyntheticWorld& w, const Mat3& R, bool keep_ceiling = true) {
+  Scene s;
+  for (size_t i = 0; i < w.map.points.size(); ++i) {
+    const bool on_ceiling = std::abs(w.true_points[i].z() - w.truth.ceiling_z) < 1e-9;
+    if (!keep_ceiling && on_ceiling) continue;
+    s.points.push_back(R * w.map.points[i]);
+  }
+  for (Pose p : w.trajectory) {
+    p.position = R * p.position;
+    p.orientation = Eigen::Quaterniond(R) * p.orientation;
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
+double AngleDeg(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDegree;
+}
+
+// A square loop whose ceiling the cameras see well (the default world's is barely seen).
+SyntheticWorld WorldWithCeiling(std::uint64_t seed) {
+  SquareLoopOptions o;
+  o.seed = seed;
+  o.ceiling_density = 12.0;
+  return MakeSquareLoopWorld(o);
+}
+
+TEST(Vertical, BuiltInWorldUpFloorCeiling) {
+  const SyntheticWorld w = WorldWithCeiling(1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  const VerticalEstimate v = EstimateVertical(w.map.points, w.trajectory, scale);
+  EXPECT_LT(AngleDeg(v.up, Vec3::UnitZ()), 3.0) << v.up.transpose() << " from " << v.up_source;
+  EXPECT_TRUE(v.floor_from_points);
+  EXPECT_TRUE(v.ceiling_from_points);
+  EXPECT_NEAR(v.floor_height, w.truth.floor_z, 0.1);
+  EXPECT_NEAR(v.ceiling_height, w.truth.ceiling_z, 0.15);
+  EXPECT_LT(v.floor_height, v.path_min_height);
+  EXPECT_GT(v.ceiling_height, v.path_max_height);
+}
+
+// Never assume z is up: turn the world so that +y or -y is up.
+TEST(Vertical, FollowsTheWorldWhenYOrMinusYIsUp) {
+  const SyntheticWorld w = WorldWithCeiling(2);
+  for (const double sign : {1.0, -1.0}) {
+    // Rotation about x taking +z to sign * y.
+    const Mat3 R = Eigen::AngleAxisd(-sign * 90.0 * kDegree, Vec3::UnitX()).toRotationMatrix();
+    ASSERT_LT((R * Vec3::UnitZ() - sign * Vec3::UnitY()).norm(), 1e-12);
+    const Scene s = Rotated(w, R);
+    const MapScale scale = EstimateScale(s.points, s.trajectory);
+    const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, scale);
+    EXPECT_LT(AngleDeg(v.up, sign * Vec3::UnitY()), 3.0) << "sign " << sign << " up "
+                                                          << v.up.transpose();
+    EXPECT_NEAR(v.floor_height, w.truth.floor_z, 0.1) << "sign " << sign;
+    EXPECT_NEAR(v.ceiling_height, w.truth.ceiling_z, 0.15) << "sign " << sign;
+  }
+}
+
+// Without orientations the sign comes from the points (floors are seen more than ceilings).
+TEST(Vertical, PositionsOnlyStillFindUp) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 3);
+  Scene s = Rotated(w, Eigen::AngleAxisd(90.0 * kDegree, Vec3::UnitX()).toRotationMatrix());
+  for (Pose& p : s.trajectory) p.has_orientation = false;
+  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
+  EXPECT_EQ(v.up_source, "motion plane");
+  EXPECT_LT(AngleDeg(v.up, -Vec3::UnitY()), 3.0) << v.up.transpose();
+}
+
+// Outdoors: a road (z = 0) with trees and poles of random heights beside it, and no ceiling.
+// The floor comes from the points; above the path a height cap stands in, and says so.
+TEST(Vertical, NoCeilingGivesAHeightCap) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  for (int i = 0; i < 3000; ++i) s.points.emplace_back(60.0 * u(rng), 16.0 * u(rng) - 8.0, 0.01 * u(rng));
+  for (int tree = 0; tree < 60; ++tree) {
+    const Vec3 base(60.0 * u(rng), (tree % 2 ? 1 : -1) * (4.0 + 4.0 * u(rng)), 0.0);
+    const double height = 2.0 + 10.0 * u(rng);
+    for (int k = 0; k < 40; ++k) {
+      s.points.push_back(base + Vec3(0.3 * u(rng), 0.3 * u(rng), height * u(rng)));
+    }
+  }
+  for (int i = 0; i <= 120; ++i) {
+    Pose p;
+    p.position = Vec3(0.5 * i, 0.0, 1.5);
+    s.trajectory.push_back(p);
+  }
+  VerticalOptions o;
+  o.height_cap = 3.0;
+  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory), o);
+  // A straight path gives no plane of motion: the road's plane gives up.
+  EXPECT_EQ(v.up_source, "dominant plane");
+  EXPECT_LT(AngleDeg(v.up, Vec3::UnitZ()), 3.0) << v.up.transpose();
+  EXPECT_TRUE(v.floor_from_points);
+  EXPECT_NEAR(v.floor_height, 0.0, 0.05);
+  EXPECT_FALSE(v.ceiling_from_points) << "ceiling at " << v.ceiling_height;
+  EXPECT_NEAR(v.ceiling_height, v.path_max_height + 3.0, 1e-12);
+}
+
+// Indoors without ceiling points the walls still end at the ceiling, and their tops say where
+// it is: the estimate falls within the top of the walls' observed extent.
+TEST(Vertical, WallTopsStandInForAnUnseenCeiling) {
+  const SyntheticWorld w = WorldWithCeiling(4);
+  const Scene s = Rotated(w, Mat3::Identity(), /*keep_ceiling=*/false);
+  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
+  EXPECT_GT(v.ceiling_height, v.path_max_height);
+  EXPECT_LE(v.ceiling_height, w.truth.ceiling_z + 0.15);
+}
+
+TEST(Vertical, OptionsOverrideAndAreValidated) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  VerticalOptions o;
+  o.up = Vec3(0, 0, 2);
+  o.floor_height = -0.5;
+  o.ceiling_height = 3.0;
+  const VerticalEstimate v = EstimateVertical(w.map.points, w.trajectory, scale, o);
+  EXPECT_EQ(v.up_source, "option");
+  EXPECT_EQ(v.up, Vec3::UnitZ());
+  EXPECT_EQ(v.floor_height, -0.5);
+  EXPECT_EQ(v.ceiling_height, 3.0);
+  o.up = Vec3::Zero();
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "vertical.up");
+  o = VerticalOptions();
+  o.floor_height = 2.0;
+  o.ceiling_height = 1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "ceiling_height > floor_height");
+  NAVSPACE_EXPECT_THROW_MESSAGE(EstimateVertical(w.map.points, {}, scale), InputError, "no poses");
+}
+
+// The real ORB-SLAM2 map has camera y down: up comes out near the cameras' -y, not +z.
+TEST(Vertical, OrbSlam2MapUpFromCameras) {
+  NAVSPACE_REQUIRE_SHARED_DATA(dir);
+  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
+  const MapPoints pts = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
+  const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  const VerticalEstimate v = EstimateVertical(pts.points, traj, EstimateScale(pts.points, traj));
+  Vec3 mean_up = Vec3::Zero();
+  for (const Pose& p : traj) mean_up += p.orientation * Vec3(0, -1, 0);
+  EXPECT_LT(AngleDeg(v.up, mean_up), 25.0) << v.up.transpose() << " from " << v.up_source;
+  EXPECT_LT(v.floor_height, v.ceiling_height);
+}
+
+}  // namespace
+}  // namespace navspace
