@@ -79,7 +79,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   // scale, as the incremental builder needs.)
   const double finest = rep.robot_radius > 0.0 ? std::min(rep.robot_radius, rep.trajectory_distance)
                                                 : rep.trajectory_distance;
-  const double step = std::max(1e-9 * rep.trajectory_distance, 0.25 * finest);
+  // Never finer than a thousandth of the filter distance: a tiny robot radius must not ask for
+  // billions of path samples.
+  const double step = std::max(1e-3 * rep.trajectory_distance, 0.25 * finest);
   const internal::PathSamples samples = internal::DensifyPath(path, step);
   const internal::KdTree sample_tree(samples.points);
 

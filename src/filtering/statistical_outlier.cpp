@@ -8,7 +8,13 @@
 namespace navspace {
 
 std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul) {
-  if (points.empty()) return {};
+  // Mean neighbour distances need neighbours: with fewer than three points there is no
+  // statistic to judge by, and every point is kept.
+  if (points.size() < 3) {
+    std::vector<int> all(points.size());
+    for (size_t i = 0; i < points.size(); ++i) all[i] = static_cast<int>(i);
+    return all;
+  }
   // PCL works in float: subtract the centroid first so maps far from the origin keep precision.
   Vec3 centroid = Vec3::Zero();
   for (const Vec3& p : points) centroid += p;

@@ -28,7 +28,8 @@ double Objective(const Polytope& P, const Vec4& y, double t) {
 namespace {
 
 // The barrier method behind both entry points. With `decide` set, stops once the answer to
-// "radius > *decide" is known: the iterate's radius is a lower bound, radius + m / t an upper one.
+// "radius > *decide" is known: the iterate's radius is a lower bound, and for a centred iterate
+// radius + m / t an upper one. Not ok if the iteration limit comes first (undecided).
 ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, const double* decide) {
   ChebyshevBall ball;
   const int m = P.num_faces();
@@ -44,7 +45,8 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
   int iterations = 0;
   constexpr int kMaxIterations = 400;
   while (iterations < kMaxIterations) {
-    // Centre for this t.
+    // Centre for this t. The duality bound m / t holds only for a centred iterate.
+    bool centred = false;
     while (iterations < kMaxIterations) {
       Vec4 g = Vec4::Zero();
       g(3) = -t;
@@ -60,7 +62,11 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
       const Vec4 step = -ldlt.solve(g);
       ++iterations;
       const double decrement2 = -g.dot(step);
-      if (!step.allFinite() || decrement2 / 2.0 <= 1e-12) break;
+      if (!step.allFinite() || !(decrement2 >= 0.0)) break;
+      if (decrement2 / 2.0 <= 1e-12) {
+        centred = true;
+        break;
+      }
       const double f0 = Objective(P, y, t);
       double alpha = 1.0;
       double f1 = Objective(P, y + step, t);
@@ -68,20 +74,24 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
         alpha *= 0.5;
         f1 = Objective(P, y + alpha * step, t);
       }
-      if (!(f1 < f0)) break;
+      if (!(f1 < f0)) {
+        centred = decrement2 / 2.0 <= 1e-6;  // stalled at round-off, close enough to centred
+        break;
+      }
       y += alpha * step;
       if (std::abs(y(3)) > 1e12 * scale || y.head<3>().cwiseAbs().maxCoeff() > 1e12 * scale) {
         return ball;  // unbounded
       }
     }
     if (decide != nullptr) {
+      // A feasible radius above decides yes at any time; the upper bound only when centred.
       const double r_now = -P.SignedViolation(y.head<3>());
-      if (r_now > *decide || y(3) + m / t < *decide) {
+      if (r_now > *decide || (centred && y(3) + m / t < *decide)) {
         ball.ok = true;
         break;
       }
     }
-    if (m / t <= tolerance) {
+    if (centred && m / t <= tolerance) {
       ball.ok = true;
       break;
     }

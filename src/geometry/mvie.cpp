@@ -140,9 +140,9 @@ double MinSlack(const Polytope& P, const Vec3& x) { return -P.SignedViolation(x)
 }  // namespace
 
 void MvieOptions::Validate() const {
-  if (!(gap_tolerance > 0.0 && gap_tolerance <= 1e-2)) {
+  if (!(gap_tolerance >= 1e-12 && gap_tolerance <= 1e-2)) {
     throw OptionError("mvie.gap_tolerance", std::to_string(gap_tolerance),
-                      "0 < gap_tolerance <= 1e-2");
+                      "1e-12 <= gap_tolerance <= 1e-2 (finer is beyond double precision)");
   }
   if (max_newton_iterations < 1) {
     throw OptionError("mvie.max_newton_iterations", std::to_string(max_newton_iterations),
@@ -214,9 +214,6 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   constexpr double kCentering = 1e-6;
   constexpr double kUnbounded = 1e12;  // |C| beyond this means the polytope is unbounded
   const double t_final = (2.0 * m + kCentering) / (0.5 * options.gap_tolerance);
-  auto feasible = [&](const Vec9& y, double tt) {
-    return barrier.Value(y, tt) < std::numeric_limits<double>::infinity();
-  };
   int iterations = 0;
   Vec9 g, g0;
   Mat9 H;
@@ -225,9 +222,9 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
     // then skips the early stages.
     barrier.Derivatives(x, 1.0, &g, &H, &g0);
-    const Eigen::LLT<Mat9> ldlt(H);
+    const Eigen::LLT<Mat9> llt(H);
     const Vec9 gb = g - g0;
-    const Vec9 h0 = ldlt.solve(g0);
+    const Vec9 h0 = llt.solve(g0);
     const double t_best = -gb.dot(h0) / g0.dot(h0);
     if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
   }
@@ -236,14 +233,16 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     const double centring = last_stage ? kCentering : kLooseCentring;
     // Centre for the current t by damped Newton.
     bool centred = false;
-    Eigen::LLT<Mat9> ldlt;
+    double decrement2 = 0.0;
+    Eigen::LLT<Mat9> llt;
     while (iterations < options.max_newton_iterations) {
       barrier.Derivatives(x, t, &g, &H, &g0);
-      ldlt.compute(H);
-      const Vec9 step = -ldlt.solve(g);
-      const double decrement2 = -g.dot(step);
+      llt.compute(H);
       ++iterations;
-      if (!step.allFinite()) break;
+      if (llt.info() != Eigen::Success) break;  // Hessian lost definiteness: give up honestly
+      const Vec9 step = -llt.solve(g);
+      decrement2 = -g.dot(step);
+      if (!step.allFinite() || !(decrement2 >= 0.0)) break;
       if (decrement2 / 2.0 <= centring) {
         centred = true;
         break;
@@ -259,8 +258,9 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
       }
       if (!(f1 < std::numeric_limits<double>::infinity())) break;
       if (f1 >= f0) {
-        // No descent at machine precision: the centre is as good as doubles allow.
-        centred = true;
+        // No descent at machine precision: the centre is as good as doubles allow, which counts
+        // only where Newton's decrement is small; the gap bound below accounts for it.
+        centred = decrement2 / 2.0 <= 1e-2;
         break;
       }
       x = trial;
@@ -271,7 +271,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         return result;
       }
     }
-    result.gap_bound = (2.0 * m + (last_stage ? kCentering : kLooseCentring)) / t;
+    result.gap_bound = (2.0 * m + std::max(centring, decrement2 / 2.0)) / t;
     if (!centred) {
       result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
                        " reached with gap bound " + std::to_string(result.gap_bound);
@@ -288,7 +288,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // take the one with the lowest barrier objective at t' (none if staying is better); the
     // corrector then starts close to the next centre.
     const double t_next = std::min(kMu * t, t_final);
-    const Vec9 jump = t * (1.0 - t / t_next) * (-ldlt.solve(g0));
+    const Vec9 jump = t * (1.0 - t / t_next) * (-llt.solve(g0));
     if (jump.allFinite()) {
       double best = barrier.Value(x, t_next);
       double best_alpha = 0.0;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "core/kdtree_internal.h"
@@ -109,6 +110,7 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
                             const Points& obstacles, double h, double margin) {
   SeedProblem p;
   p.origin = seeds[s].position;
+  p.path_length = seeds[s].path_length;
   p.has_next = s + 1 < seeds.size();
   if (p.has_next) p.next = seeds[s + 1].position - p.origin;
   // Every kept point that can lie in the box or within margin of it, nearest first (ties by
@@ -140,11 +142,22 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   Region& region = out.region;
   region.seed = p.origin;
   region.path_length = seed.path_length;
-  const PolytopeMesh mesh = ComputePolytopeMesh(r.polytope, r.ellipsoid.d);
+  // Mesh about the ellipsoid centre, or about the seed (always strictly inside) should the
+  // ellipsoid step have failed and left a centre that is not.
+  const Vec3 interior = r.polytope.SignedViolation(r.ellipsoid.d) < 0.0 ? r.ellipsoid.d : Vec3::Zero();
+  const PolytopeMesh mesh = ComputePolytopeMesh(r.polytope, interior);
   region.vertices.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) region.vertices.push_back(v + p.origin);
   region.triangles = mesh.triangles;
+  // In map coordinates, moved inward by a bound on the rounding of b + A origin and of later
+  // evaluations of a . p - b, so the certificate holds there too (maps at UTM-like offsets).
   region.polytope = Translate(r.polytope, p.origin);
+  {
+    const double scale = 1.0 + p.origin.cwiseAbs().sum() + h;
+    Eigen::VectorXd b = region.polytope.b();
+    b.array() -= 16.0 * std::numeric_limits<double>::epsilon() * scale;
+    region.polytope = Polytope(region.polytope.A(), b);
+  }
   region.ellipsoid = {r.ellipsoid.C, r.ellipsoid.d + p.origin};
   region.status = r.status;
   region.iterations = r.iterations;

@@ -28,13 +28,14 @@ inline double TouchTolerance(double box_half_extent) { return 1e-9 * box_half_ex
 /// problems give bit-identical regions.
 struct SeedProblem {
   Vec3 origin = Vec3::Zero();
+  double path_length = 0.0;
   bool has_next = false;
   Vec3 next = Vec3::Zero();
   /// Kept points within the box grown by margin, nearest first.
   Points in_reach;
   bool operator==(const SeedProblem& o) const {
-    return origin == o.origin && has_next == o.has_next && (!has_next || next == o.next) &&
-           in_reach == o.in_reach;
+    return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
+           (!has_next || next == o.next) && in_reach == o.in_reach;
   }
 };
 

@@ -95,9 +95,14 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
       if (RotateToKeep(&b, p, *ctx.keep_next, need) && b.dot(p - ctx.seed) >= need) {
         a = b;
       } else {
-        // Try the bisector of both directions before giving the segment up.
-        Vec3 c = ((p - ctx.seed).normalized() + (p - *ctx.keep_next).normalized());
-        if (c.norm() > 1e-12 && c.normalized().dot(p - ctx.seed) >= need &&
+        // The normal from the segment's nearest point to p keeps the whole segment `need`
+        // away whenever the segment is free (which keep_next guarantees), so it always works
+        // where the smallest rotation does not.
+        const Vec3 d = *ctx.keep_next - ctx.seed;
+        const double len2 = d.squaredNorm();
+        const double tt = len2 > 0.0 ? std::clamp((p - ctx.seed).dot(d) / len2, 0.0, 1.0) : 0.0;
+        const Vec3 c = p - (ctx.seed + tt * d);
+        if (c.norm() > 0.0 && c.normalized().dot(p - ctx.seed) >= need &&
             c.normalized().dot(p - *ctx.keep_next) >= need) {
           a = c.normalized();
         } else {
@@ -105,7 +110,11 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
         }
       }
     }
-    const double b = a.dot(p) - ctx.margin;
+    // The face leaves p `margin` outside, plus a rounding allowance so that evaluating
+    // a . p - b can never come out below margin (a certificate tolerance of 0 then holds).
+    const double b = a.dot(p) - ctx.margin -
+                     8.0 * std::numeric_limits<double>::epsilon() *
+                         (p.cwiseAbs().sum() + ctx.margin + 1.0);
     P->AddFace(a, b);
     ++added;
     // Keep the survivors of the new face, tracking the nearest of them.
@@ -213,6 +222,8 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   for (int iter = 0; iter < options.max_iterations; ++iter) {
     Polytope trial = bounds;
     bool blocked = false;
+    // Each iteration rebuilds its faces, so whether they keep the next seed starts afresh.
+    next_kept = keep_next != nullptr;
     AddSeparatingFaces(E, obstacles, all, ctx, &trial, &next_kept, &blocked);
     if (blocked) {
       // Only possible where the seed is within margin of a point: checked above for

@@ -1,0 +1,1 @@
+navspace_add_test(filtering_filters_test filters_test.cpp)

@@ -148,6 +148,8 @@ TEST(Mvie, OptionsAreValidated) {
   MvieOptions o;
   o.gap_tolerance = 0.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "mvie.gap_tolerance = 0");
+  o.gap_tolerance = 1e-13;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "beyond double precision");
   o = MvieOptions();
   o.max_newton_iterations = 0;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "max_newton_iterations >= 1");

@@ -54,9 +54,10 @@ TEST(Builder, IdenticalForAnyThreadCount) {
   EXPECT_EQ(a.adjacency, b.adjacency);
 }
 
-// Coordinates offset by 1e6 give the same regions up to the offset.
+// Coordinates offset by millions (UTM-like) give the same regions up to the offset, and the
+// stored map-coordinate regions pass the certificate there.
 TEST(Builder, LargeOffsetLosesNothing) {
-  const Vec3 offset(1e6, -2e6, 1e6);
+  const Vec3 offset(5e6, -2e6, 1e6);
   const test::CorridorScene s0 = test::MakeCorridor(3);
   const test::CorridorScene s1 = test::MakeCorridor(3, 3000, 10.0, 0.03, offset);
   BuildOptions o;
@@ -64,7 +65,7 @@ TEST(Builder, LargeOffsetLosesNothing) {
   const FreeSpaceMap a = BuildFreeSpace(s0.points, s0.trajectory, o);
   const FreeSpaceMap b = BuildFreeSpace(s1.points, s1.trajectory, o);
   ASSERT_EQ(a.regions.size(), b.regions.size());
-  ExpectCertified(b, 1e-6);
+  ExpectCertified(b, 0.0);
   for (size_t i = 0; i < a.regions.size(); ++i) {
     EXPECT_NEAR(a.regions[i].ellipsoid.LogDet(), b.regions[i].ellipsoid.LogDet(), 1e-4);
   }

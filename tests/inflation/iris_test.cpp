@@ -95,6 +95,41 @@ TEST(Iris, KeepsFreeSegmentToNextSeed) {
   EXPECT_TRUE(plain.certificate.certified());
 }
 
+// Each face leaves its point a rounding allowance beyond the margin, so even a certificate
+// tolerance of zero holds.
+TEST(Iris, ZeroCertificateToleranceHolds) {
+  std::mt19937_64 rng(31);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  InflationOptions o;
+  o.margin = 0.1;
+  o.certificate_tolerance = 0.0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Points kept;
+    for (const Vec3& p : RandomCloud(&rng, 400, 2.5)) if (p.norm() > 0.3) kept.push_back(p);
+    const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept, o);
+    ASSERT_NE(r.status, RegionStatus::kSeedBlocked);
+    EXPECT_TRUE(r.certificate.certified()) << "trial " << trial;
+    EXPECT_EQ(r.repair_faces, 0) << "trial " << trial;
+    for (const Vec3& p : kept) EXPECT_GE(r.polytope.SignedViolation(p), o.margin);
+  }
+}
+
+//        p                A point beside the segment seed -> next, nearer than the smallest
+//   s ------- n           rotation of its face can handle: the face normal from the segment's
+//                         nearest point to p still keeps the whole segment inside.
+TEST(Iris, KeepsTheSegmentWhereOnlyTheSegmentNormalWorks) {
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  const Vec3 next(1, 0, 0);
+  InflationOptions o;
+  o.margin = 0.45;
+  const Points pts = {Vec3(0.73, 0.50, 0.04)};
+  const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, pts, pts, o);
+  ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
+  EXPECT_TRUE(r.contains_next_seed);
+  EXPECT_TRUE(r.polytope.Contains(next, 0.0));
+  EXPECT_GE(r.polytope.SignedViolation(pts[0]), o.margin);
+}
+
 TEST(Iris, SeedInsideClusterIsBlocked) {
   Points pts = {Vec3(0.0, 0.0, 0.0), Vec3(0.1, 0, 0), Vec3(-0.1, 0, 0)};
   const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));

@@ -17,7 +17,8 @@
 namespace navspace {
 
 struct MvieOptions {
-  /// Stop when the barrier's duality-gap bound m / t on log det C is below this. (0, 1e-2].
+  /// Stop when the barrier's duality-gap bound 2m / t on log det C (the cone barrier has
+  /// parameter 2 per face) is below this. [1e-12, 1e-2].
   double gap_tolerance = 1e-9;
   /// Newton iterations over all barrier stages. >= 1.
   int max_newton_iterations = 200;
@@ -37,7 +38,8 @@ struct MvieResult {
 
 /// @param P the polytope, bounded with non-empty interior (else converged = false, message says why)
 /// @param interior a point strictly inside P; the start of the barrier path.
-/// @param start optional ellipsoid to warm-start from (scaled into P about `interior` if needed).
+/// @param start optional ellipsoid to warm-start from, shrunk about its own centre until it fits
+///        (ignored if that centre is not strictly inside P).
 MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions& options = {},
                      const Ellipsoid* start = nullptr);
 

@@ -1,0 +1,120 @@
+#include "navspace/filtering/filters.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "navspace/core/error.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+//   . . . . . . . . . .    wall at y = 1 (dense)
+//   o-------------------->  path along x at y = 0
+//            x              a point 0.05 from the path (the robot was there)
+//                                         * far outlier, 40 away from everything
+struct Scene {
+  Points points;
+  Trajectory trajectory;
+  int near_path = -1;
+  int far = -1;
+};
+
+Scene MakeScene() {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  for (int i = 0; i < 2000; ++i) s.points.emplace_back(10.0 * u(rng), 1.0 + 0.01 * u(rng), 2.0 * u(rng) - 1.0);
+  s.near_path = static_cast<int>(s.points.size());
+  s.points.emplace_back(5.0, 0.05, 0.0);
+  s.far = static_cast<int>(s.points.size());
+  s.points.emplace_back(5.0, 40.0, 30.0);
+  for (int i = 0; i <= 50; ++i) {
+    Pose p;
+    p.position = Vec3(0.2 * i, 0.0, 0.0);
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
+bool Kept(const std::vector<int>& kept, int i) {
+  return std::binary_search(kept.begin(), kept.end(), i);
+}
+
+TEST(Filters, EachFilterRemovesWhatItShouldAndReportsIt) {
+  const Scene s = MakeScene();
+  const MapScale scale{1.0, 1.0};
+  FilterOptions o;
+  o.robot_radius = 0.2;
+  o.trajectory_distance = 5.0;
+  FilterReport rep;
+  const std::vector<int> kept = FilterPoints(s.points, s.trajectory, scale, o, &rep);
+  EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+  EXPECT_FALSE(Kept(kept, s.near_path));
+  EXPECT_FALSE(Kept(kept, s.far));
+  EXPECT_EQ(rep.input_points, static_cast<int>(s.points.size()));
+  EXPECT_EQ(rep.kept_points, static_cast<int>(kept.size()));
+  EXPECT_EQ(rep.input_points, rep.kept_points + rep.removed_statistical + rep.removed_trajectory +
+                                  rep.removed_clearance + rep.removed_non_finite);
+  EXPECT_GE(rep.removed_clearance + rep.removed_statistical, 1);
+  // Wall points stay: almost all of them.
+  EXPECT_GT(rep.kept_points, 1900);
+}
+
+TEST(Filters, SwitchedOffFiltersRemoveNothing) {
+  const Scene s = MakeScene();
+  FilterOptions o;
+  o.statistical_outlier_removal = false;
+  o.trajectory_filter = false;
+  o.clearance_filter = false;
+  FilterReport rep;
+  const std::vector<int> kept = FilterPoints(s.points, s.trajectory, {1.0, 1.0}, o, &rep);
+  EXPECT_EQ(kept.size(), s.points.size());
+  EXPECT_EQ(rep.removed_statistical + rep.removed_trajectory + rep.removed_clearance, 0);
+}
+
+// The clearance filter alone removes exactly the points within the robot radius of the path.
+TEST(Filters, ClearanceFilterMatchesBruteForce) {
+  Scene s = MakeScene();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int i = 0; i < 500; ++i) s.points.emplace_back(10.0 * (u(rng) + 0.5), u(rng), u(rng));
+  FilterOptions o;
+  o.statistical_outlier_removal = false;
+  o.trajectory_filter = false;
+  o.robot_radius = 0.3;
+  const std::vector<int> kept = FilterPoints(s.points, s.trajectory, {1.0, 1.0}, o, nullptr);
+  for (int i = 0; i < static_cast<int>(s.points.size()); ++i) {
+    const Vec3& p = s.points[i];
+    const double d = std::hypot(p.y(), p.z()) * (p.x() >= 0 && p.x() <= 10) +
+                     (p.x() < 0 || p.x() > 10) * 1e9;  // the path is the x axis from 0 to 10
+    if (std::abs(d - 0.3) < 1e-9) continue;
+    EXPECT_EQ(Kept(kept, i), d >= 0.3) << "point " << i << " at distance " << d;
+  }
+}
+
+TEST(Filters, TinyCloudsAndBadOptions) {
+  Trajectory t(2);
+  t[1].position = Vec3(1, 0, 0);
+  for (size_t n = 1; n <= 3; ++n) {
+    Points pts;
+    for (size_t i = 0; i < n; ++i) pts.emplace_back(0.5, 2.0 + i, 0.0);
+    FilterOptions o;
+    o.trajectory_filter = false;
+    EXPECT_EQ(FilterPoints(pts, t, {1.0, 1.0}, o, nullptr).size(), n) << n << " points";
+  }
+  EXPECT_EQ(StatisticalOutlierRemoval({Vec3(1, 2, 3)}, 20, 1.0).size(), 1u);
+  NAVSPACE_EXPECT_THROW_MESSAGE(FilterPoints({Vec3::Zero()}, {}, {1.0, 1.0}, {}, nullptr),
+                                InputError, "no poses");
+  FilterOptions bad;
+  bad.sor_mean_k = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "filters.sor_mean_k = 0");
+  bad = FilterOptions();
+  bad.robot_radius = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "robot_radius");
+}
+
+}  // namespace
+}  // namespace navspace
