@@ -26,6 +26,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(octomap REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters io sample_consensus)
 
 if(NAVSPACE_BUILD_TESTS OR NAVSPACE_BUILD_EXAMPLES)

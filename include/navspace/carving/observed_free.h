@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// Observed free space (2.5-D): which columns of a grid across "up" the map has actually seen
+/// free. Space swept by the robot along its path, and space crossed by viewing rays (camera
+/// centre to map point, stopped short of the point by its depth noise), is observed free; the
+/// rest is unknown. A column is free where any of its cells between floor and ceiling is: cameras
+/// near the floor rarely see the ceiling, so a full 3-D map would leave most of the corridor
+/// unknown. Rays are traversed with OctoMap's ray casting (computeRayKeys) in a frame whose z is
+/// up. A ray that passes through a cell holding another kept point before its end is not trusted
+/// and marks nothing.
+///
+/// Unknown columns that border free ones are the frontier: the inflation treats stacks of points
+/// at their centres, floor to ceiling, as obstacles, so regions stay inside seen space.
+
+#include <cstdint>
+#include <optional>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "navspace/core/types.h"
+#include "navspace/filtering/filters.h"
+#include "navspace/structure/vertical.h"
+
+namespace navspace {
+
+struct ObservedFreeOptions {
+  /// Grid cell size (map units). nullopt: auto, 0.35 x MapScale::local (0.2 m on the built-in
+  /// world). Finer cells leave holes between sparse rays.
+  std::optional<double> cell_size;
+  /// Depth noise as a fraction of the depth (monocular maps have no scale, so it is relative).
+  /// [0, 1).
+  double relative_depth_noise = 0.03;
+  /// Rays stop this many noise sigmas short of their point. >= 0.
+  double noise_sigmas = 2.0;
+  /// ... and at least this short (map units). nullopt: auto, one cell.
+  std::optional<double> min_ray_stop;
+  /// Radius of the robot's swept volume (map units), observed free along the path. >= 0.
+  double robot_radius = 0.0;
+  /// Where the input names no viewers of a point: the poses within this many path indices of
+  /// the point's nearest pose that see it (in front, within 60 degrees of the optical axis where
+  /// orientations are known, and within `max_range`). [0, 100].
+  int inferred_viewer_window = 3;
+  /// Longest trusted ray (map units). nullopt: auto, 4 x MapScale::spread.
+  std::optional<double> max_range;
+  void Validate() const;
+};
+
+/// The grid and its columns. Coordinates (i, j) index cells across up in the frame
+/// (e1, e2, up) about `origin`.
+class ObservedFreeMap {
+ public:
+  enum class Column : std::uint8_t { kUnknown = 0, kFree = 1 };
+
+  ObservedFreeMap() = default;
+  ObservedFreeMap(const Vec3& origin, const Vec3& up, double cell, double floor_height,
+                  double ceiling_height);
+
+  double cell_size() const { return cell_; }
+  const Vec3& up() const { return up_; }
+  double floor_height() const { return floor_; }
+  double ceiling_height() const { return ceiling_; }
+
+  /// The column holding x (its coordinates across up).
+  std::pair<long, long> ColumnOf(const Vec3& x) const;
+  Column state(long i, long j) const;
+  void MarkFree(long i, long j);
+  bool IsFree(const Vec3& x) const {
+    const auto c = ColumnOf(x);
+    return state(c.first, c.second) == Column::kFree;
+  }
+
+  int free_columns() const { return static_cast<int>(free_.size()); }
+  /// The free columns, in the order they were first marked.
+  const std::vector<std::pair<long, long>>& free_list() const { return free_cells_; }
+  /// Unknown columns with a free 8-neighbour.
+  std::vector<std::pair<long, long>> FrontierColumns() const;
+  /// Points stacked every cell from floor to ceiling at the centre of each frontier column: the
+  /// obstacles that keep regions out of unknown space.
+  Points FrontierObstacles() const;
+  /// Centre of column (i, j) at height h.
+  Vec3 ColumnCentre(long i, long j, double h) const;
+
+ private:
+  static long long Key(long i, long j) {
+    return (static_cast<long long>(i) << 32) ^ (static_cast<long long>(j) & 0xffffffffLL);
+  }
+  Vec3 origin_ = Vec3::Zero(), up_ = Vec3::UnitZ(), e1_ = Vec3::UnitX(), e2_ = Vec3::UnitY();
+  double cell_ = 1.0, floor_ = 0.0, ceiling_ = 1.0;
+  std::unordered_set<long long> free_;
+  std::vector<std::pair<long, long>> free_cells_;
+};
+
+struct ObservedFreeReport {
+  double cell_size = 0.0;
+  int rays = 0;
+  int rays_blocked = 0;
+  int rays_too_short = 0;
+  int inferred_observations = 0;
+  int free_columns = 0;
+  int frontier_columns = 0;
+  /// Area seen free, and the frontier's length, map units^2 and map units.
+  double free_area = 0.0;
+};
+
+/// Builds the observed-free map. `observations` may be empty: viewers are then inferred.
+/// @throws InputError if an observation names a pose or point that does not exist.
+ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,
+                                  const Trajectory& trajectory, const VerticalEstimate& vertical,
+                                  const MapScale& scale, const ObservedFreeOptions& options,
+                                  ObservedFreeReport* report = nullptr);
+
+}  // namespace navspace

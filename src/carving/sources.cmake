@@ -1,0 +1,1 @@
+target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/observed_free.cpp)

@@ -1,0 +1,1 @@
+navspace_add_test(carving_observed_free_test observed_free_test.cpp)
