@@ -11,19 +11,42 @@
 #include <string>
 #include <vector>
 
+#include "navspace/carving/observed_free.h"
 #include "navspace/filtering/filters.h"
 #include "navspace/free_space_map.h"
 #include "navspace/inflation/iris.h"
+#include "navspace/structure/vertical.h"
 
 namespace navspace {
 
+/// What space the map has not seen counts as.
+enum class UnknownPolicy {
+  /// Unknown space is free: regions grow among the map points alone (the paper's behaviour).
+  kFree,
+  /// Unknown space is occupied: regions stay inside space seen free (carving/observed_free.h),
+  /// between floor and ceiling; the frontier of unknown columns acts as obstacles.
+  kOccupied,
+};
+const char* ToString(UnknownPolicy policy);
+/// "free" or "occupied"; throws OptionError otherwise.
+UnknownPolicy ParseUnknownPolicy(const std::string& name);
+
 struct BuildOptions {
   FilterOptions filters;
+  /// See UnknownPolicy. The default stays kFree while the occupied policy's figures are tuned
+  /// (issue 3); `navspace build --unknown occupied` selects it.
+  UnknownPolicy unknown = UnknownPolicy::kFree;
+  /// Up direction, floor and ceiling (used by the occupied policy: floor and ceiling bound
+  /// every region).
+  VerticalOptions vertical;
+  /// Observed free space (occupied policy). Its robot_radius is taken from the filters' one.
+  ObservedFreeOptions observed_free;
   /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local.
   std::optional<double> seed_spacing;
   /// Half side of the axis-aligned box about each seed that bounds its region (map units).
   /// nullopt: auto, max(3 x MapScale::local, MapScale::spread, 1.5 x seed_spacing), so the box
-  /// holds the next seed and reaches the structure around the path.
+  /// holds the next seed and reaches the structure around the path; under the occupied policy
+  /// also at least the floor-to-ceiling height.
   std::optional<double> box_half_extent;
   /// Nearest kept points each seed's inflation works with. The region is still certified
   /// against every kept point in its box. [1, 1000000].
@@ -43,6 +66,12 @@ struct BuildReport {
   double box_half_extent = 0.0;
   int num_threads = 0;
   FilterReport filters;
+  UnknownPolicy unknown = UnknownPolicy::kFree;
+  /// Filled for the occupied policy.
+  VerticalEstimate vertical;
+  ObservedFreeReport observed_free;
+  /// Frontier obstacle points the regions are certified against besides the kept points.
+  int frontier_obstacles = 0;
   int seeds = 0;
   int regions = 0;
   /// Seeds with a kept point within `margin`: no region for them (listed in `blocked`).
@@ -61,8 +90,13 @@ struct BuildReport {
          total_s = 0.0;
 };
 
-/// Runs the pipeline. @throws InputError on empty or non-finite input, or when every point is
-/// filtered away; OptionError on bad options. A trajectory of one pose gives one seed.
+/// Runs the pipeline. @throws InputError on empty or non-finite input, observations naming
+/// missing poses or points, or when every point is filtered away; OptionError on bad options.
+/// A trajectory of one pose gives one seed. Observations (which pose saw which point) serve the
+/// occupied policy; without them viewers are inferred.
+FreeSpaceMap BuildFreeSpace(const MapPoints& map, const Trajectory& trajectory,
+                            const BuildOptions& options = {}, BuildReport* report = nullptr);
+/// The same without observations.
 FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
                             const BuildOptions& options = {}, BuildReport* report = nullptr);
 

@@ -66,6 +66,9 @@ struct FreeSpaceMap {
   std::vector<std::pair<int, int>> adjacency;
   /// The kept map points: every region is certified against all of them.
   Points obstacles;
+  /// Under the occupied policy, the frontier of unknown space as points (stacks at the centres of
+  /// unknown columns bordering seen ones): regions are certified against these too.
+  Points frontier_obstacles;
   Trajectory trajectory;
   /// The margin every kept point keeps outside every face, map units.
   double margin = 0.0;

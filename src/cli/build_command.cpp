@@ -42,6 +42,7 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--box-half-extent", a->box_half_extent, "half side of each seed's bounding box, map units, or auto")->capture_default_str();
   c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
   c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
+  c->add_option("--unknown", a->unknown, "what unseen space counts as: free (the paper's behaviour) or occupied (regions stay inside space the map has seen free)")->capture_default_str();
   c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
   c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
   c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
@@ -65,21 +66,22 @@ int RunBuild(const BuildArgs& a) {
   o.filters.trajectory_filter = !a.no_trajectory_filter;
   o.filters.clearance_filter = !a.no_clearance_filter;
   o.inflation.keep_seed_segment = !a.no_segment;
+  o.unknown = ParseUnknownPolicy(a.unknown);
   o.Validate();
 
-  Points points;
+  MapPoints input;
   Trajectory trajectory;
   nlohmann::json inputs;
   std::optional<SyntheticWorld> world;
   if (a.points.empty()) {
     if (!a.trajectory.empty()) throw OptionError("trajectory", a.trajectory, "--trajectory needs --points");
     world = MakeBuiltInWorld(a.world, a.world_seed);
-    points = world->map.points;
+    input = world->map;
     trajectory = world->trajectory;
     inputs = {{"world", a.world}, {"world_seed", a.world_seed}};
   } else {
     const PointFormat pf = ParsePointFormat(a.points_format);
-    points = ReadMapPoints(a.points, pf).points;
+    input = ReadMapPoints(a.points, pf);
     std::string traj_path = a.trajectory;
     TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
     if (traj_path.empty()) {
@@ -96,7 +98,8 @@ int RunBuild(const BuildArgs& a) {
   }
 
   BuildReport report;
-  const FreeSpaceMap map = BuildFreeSpace(points, trajectory, o, &report);
+  const FreeSpaceMap map = BuildFreeSpace(input, trajectory, o, &report);
+  const Points& points = input.points;
 
   // Everything is computed before anything is written; each file is written atomically and
   // report.json last, so a folder with a report.json is complete.

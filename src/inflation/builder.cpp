@@ -45,6 +45,8 @@ void CheckFinite(const Points& points, const Trajectory& trajectory) {
 void BuildOptions::Validate() const {
   filters.Validate();
   inflation.Validate();
+  vertical.Validate();
+  observed_free.Validate();
   if (seed_spacing && (!(*seed_spacing > 0.0) || !std::isfinite(*seed_spacing))) {
     throw OptionError("seed_spacing", std::to_string(*seed_spacing),
                       "seed_spacing > 0 and finite, or auto");
@@ -130,7 +132,8 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
 SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
                       const InflationOptions& options) {
   const auto t_seed = Clock::now();
-  const Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
+  Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
+  for (int i = 0; i < p.extra_A.rows(); ++i) bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
   const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
   const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
   const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
@@ -255,11 +258,13 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
   return kept;
 }
 
-FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
+FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
                          const BuildOptions& options, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
   const auto t_start = Clock::now();
+  const Points& points = input.points;
   report->scale = EstimateScale(points, trajectory);
+  report->unknown = options.unknown;
 
   // 1. Filters.
   auto t = Clock::now();
@@ -272,18 +277,51 @@ FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
   for (int i : kept_idx) map.obstacles.push_back(points[i]);
   report->filter_s = Seconds(t);
 
+  // 1b. Unknown space as occupied: the frontier of what the map has seen free, floor, ceiling.
+  const double margin = options.inflation.margin;
+  Points obstacles = map.obstacles;
+  std::optional<VerticalEstimate> vertical;
+  if (options.unknown == UnknownPolicy::kOccupied) {
+    vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
+    ObservedFreeOptions of = options.observed_free;
+    of.robot_radius = report->filters.robot_radius;
+    const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
+                                                       report->scale, of, &report->observed_free);
+    map.frontier_obstacles = observed.FrontierObstacles();
+    obstacles.insert(obstacles.end(), map.frontier_obstacles.begin(), map.frontier_obstacles.end());
+    report->vertical = *vertical;
+    report->frontier_obstacles = static_cast<int>(map.frontier_obstacles.size());
+  }
+
   // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
   report->seed_spacing = options.seed_spacing.value_or(report->scale.local);
+  // With floor and ceiling bounding regions, the box may reach both from any seed between them.
+  const double span = vertical ? vertical->ceiling_height - vertical->floor_height : 0.0;
   report->box_half_extent = options.box_half_extent.value_or(std::max(
-      {3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing}));
+      {3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span}));
   const double h = report->box_half_extent;
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
-  const KdTree tree(map.obstacles);
+  const KdTree tree(obstacles);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
   for (size_t s = 0; s < seeds.size(); ++s) {
-    state->problems[s] = MakeSeedProblem(seeds, s, tree, map.obstacles, h, options.inflation.margin);
+    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, h, margin);
+    if (vertical) {
+      // Floor and ceiling bound the region, `margin` inside them, where the seed lies between.
+      SeedProblem& p = state->problems[s];
+      const Vec3& up = vertical->up;
+      const double height = up.dot(p.origin);
+      std::vector<std::pair<Vec3, double>> faces;
+      if (height > vertical->floor_height + margin) faces.emplace_back(-up, height - vertical->floor_height - margin);
+      if (height < vertical->ceiling_height - margin) faces.emplace_back(up, vertical->ceiling_height - margin - height);
+      p.extra_A.resize(static_cast<Eigen::Index>(faces.size()), 3);
+      p.extra_b.resize(static_cast<Eigen::Index>(faces.size()));
+      for (size_t f = 0; f < faces.size(); ++f) {
+        p.extra_A.row(f) = faces[f].first.transpose();
+        p.extra_b(f) = faces[f].second;
+      }
+    }
     if (previous != nullptr && s < previous->problems.size()) {
       (*recomputed)[s] = !(state->problems[s] == previous->problems[s]);
     }
@@ -312,19 +350,36 @@ FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
 
 }  // namespace internal
 
-FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
+FreeSpaceMap BuildFreeSpace(const MapPoints& input, const Trajectory& trajectory,
                             const BuildOptions& options, BuildReport* report_out) {
   options.Validate();
-  if (points.empty()) throw InputError("no map points: the cloud is empty");
+  if (input.points.empty()) throw InputError("no map points: the cloud is empty");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
-  CheckFinite(points, trajectory);
+  CheckFinite(input.points, trajectory);
   BuildReport report;
   internal::PipelineState state;
   std::vector<char> recomputed;
   FreeSpaceMap map =
-      internal::RunPipeline(points, trajectory, options, nullptr, &state, &recomputed, &report);
+      internal::RunPipeline(input, trajectory, options, nullptr, &state, &recomputed, &report);
   if (report_out) *report_out = std::move(report);
   return map;
+}
+
+FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
+                            const BuildOptions& options, BuildReport* report_out) {
+  MapPoints input;
+  input.points = points;
+  return BuildFreeSpace(input, trajectory, options, report_out);
+}
+
+const char* ToString(UnknownPolicy policy) {
+  return policy == UnknownPolicy::kOccupied ? "occupied" : "free";
+}
+
+UnknownPolicy ParseUnknownPolicy(const std::string& name) {
+  if (name == "free") return UnknownPolicy::kFree;
+  if (name == "occupied") return UnknownPolicy::kOccupied;
+  throw OptionError("unknown", name, "one of: free, occupied");
 }
 
 }  // namespace navspace

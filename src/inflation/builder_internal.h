@@ -31,11 +31,15 @@ struct SeedProblem {
   double path_length = 0.0;
   bool has_next = false;
   Vec3 next = Vec3::Zero();
-  /// Kept points within the box grown by margin, nearest first.
+  /// Kept points (and frontier obstacles) within the box grown by margin, nearest first.
   Points in_reach;
+  /// Extra bounding faces (floor and ceiling), in coordinates centred on the seed.
+  Polytope::MatrixX3 extra_A;
+  Eigen::VectorXd extra_b;
   bool operator==(const SeedProblem& o) const {
     return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
-           (!has_next || next == o.next) && in_reach == o.in_reach;
+           (!has_next || next == o.next) && in_reach == o.in_reach && extra_A == o.extra_A &&
+           extra_b == o.extra_b;
   }
 };
 
@@ -72,7 +76,7 @@ struct PipelineState {
 /// filter -> seeds -> per seed (inflate, certify, mesh) -> assemble -> adjacency. A seed whose
 /// problem equals the one at the same index in `previous` keeps its outcome; `recomputed` says
 /// which seeds were solved. @throws InputError when every point is filtered away.
-FreeSpaceMap RunPipeline(const Points& points, const Trajectory& trajectory,
+FreeSpaceMap RunPipeline(const MapPoints& points, const Trajectory& trajectory,
                          const BuildOptions& options, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report);
 

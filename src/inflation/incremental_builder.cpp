@@ -64,8 +64,10 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
   BuildReport report;
   internal::PipelineState state;
   std::vector<char> recomputed;
+  MapPoints input;
+  input.points = points;
   FreeSpaceMap map =
-      internal::RunPipeline(points, trajectory, o, &m.state, &state, &recomputed, &report);
+      internal::RunPipeline(input, trajectory, o, &m.state, &state, &recomputed, &report);
 
   // Region ids of the seeds that changed.
   Update update;

@@ -193,6 +193,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
   root["inputs"] = json::parse(inputs_json.empty() ? "{}" : inputs_json);
   const FilterOptions& f = o.filters;
   root["options"] = {
+      {"unknown", ToString(o.unknown)},
       {"seed_spacing", Optional(o.seed_spacing)},
       {"box_half_extent", Optional(o.box_half_extent)},
       {"k_nearest", o.k_nearest},
@@ -235,10 +236,32 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                     {"adjacency_pairs", r.adjacency_pairs},
                     {"consecutive_overlaps", r.consecutive_overlaps},
                     {"consecutive_pairs", r.consecutive_pairs}};
+  if (r.unknown == UnknownPolicy::kOccupied) {
+    const VerticalEstimate& v = r.vertical;
+    const ObservedFreeReport& f = r.observed_free;
+    root["vertical"] = {{"up", Vec(v.up)},
+                        {"up_source", v.up_source},
+                        {"floor_height", v.floor_height},
+                        {"floor_from_points", v.floor_from_points},
+                        {"ceiling_height", v.ceiling_height},
+                        {"ceiling_from_points", v.ceiling_from_points}};
+    root["observed_free"] = {{"cell_size", f.cell_size},
+                             {"rays", f.rays},
+                             {"rays_blocked", f.rays_blocked},
+                             {"rays_too_short", f.rays_too_short},
+                             {"inferred_observations", f.inferred_observations},
+                             {"free_columns", f.free_columns},
+                             {"free_area", f.free_area},
+                             {"frontier_columns", f.frontier_columns},
+                             {"frontier_obstacles", r.frontier_obstacles}};
+  }
   root["certificate"] = {{"certified_regions", r.certified_regions},
                          {"regions", r.regions},
                          {"violations", r.certificate_violations},
-                         {"all_certified", r.certified_regions == r.regions}};
+                         {"all_certified", r.certified_regions == r.regions},
+                         {"against", r.unknown == UnknownPolicy::kOccupied
+                                         ? "kept points and frontier obstacles"
+                                         : "kept points"}};
   json per_seed = json::array();
   for (const Region& reg : map.regions) {
     per_seed.push_back({{"id", reg.id},
@@ -257,6 +280,13 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
 std::string BuildSummary(const BuildReport& r) {
   std::ostringstream out;
   out.precision(4);
+  if (r.unknown == UnknownPolicy::kOccupied) {
+    out << "unknown space occupied: up (" << r.vertical.up.transpose() << ") from "
+        << r.vertical.up_source << ", floor " << r.vertical.floor_height << ", ceiling "
+        << r.vertical.ceiling_height << "; seen free " << r.observed_free.free_area
+        << " map units^2 in " << r.observed_free.free_columns << " columns, frontier "
+        << r.observed_free.frontier_columns << " columns\n";
+  }
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
       << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
       << ", clearance -" << r.filters.removed_clearance << ")\n"

@@ -1,6 +1,7 @@
 // The only translation unit that instantiates PCL's sample consensus.
 #include "navspace/structure/vertical.h"
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/ransac.h>
@@ -163,6 +164,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
                                   const MapScale& scale, const VerticalOptions& options) {
   options.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  // RANSAC's degenerate samples are expected here; PCL would print a warning for each.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   VerticalEstimate out;
 
   // Camera estimate: the mean of the body frames' up axes (-y).

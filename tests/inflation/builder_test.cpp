@@ -109,7 +109,7 @@ TEST(Builder, SeedInsideClusterIsReportedNotGrown) {
 
 TEST(Builder, BadInput) {
   const test::CorridorScene s = test::MakeCorridor(6, 500);
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace({}, s.trajectory), InputError, "cloud is empty");
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(Points{}, s.trajectory), InputError, "cloud is empty");
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, {}), InputError, "no poses");
   Points with_nan = s.points;
   with_nan[7].y() = std::numeric_limits<double>::quiet_NaN();
