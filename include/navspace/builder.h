@@ -84,10 +84,11 @@ struct BuildReport {
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;
   int consecutive_pairs = 0;
-  /// Wall times, seconds. `inflation_s` covers the per-seed work in parallel (inflation,
+  /// Wall times, seconds. `carve_s` is the occupied policy's up, floor, ceiling and observed
+  /// free space; `inflation_s` covers the per-seed work in parallel (inflation,
   /// certificate, vertices and facets); `assemble_s` the numbering of regions after it.
-  double filter_s = 0.0, seeding_s = 0.0, inflation_s = 0.0, assemble_s = 0.0, adjacency_s = 0.0,
-         total_s = 0.0;
+  double filter_s = 0.0, carve_s = 0.0, seeding_s = 0.0, inflation_s = 0.0, assemble_s = 0.0,
+         adjacency_s = 0.0, total_s = 0.0;
 };
 
 /// Runs the pipeline. @throws InputError on empty or non-finite input, observations naming

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "navspace/builder.h"
 
@@ -27,7 +28,7 @@ void RegisterBuild(CLI::App& app, BuildArgs* args);
 int RunBuild(const BuildArgs& args);
 
 struct EvalArgs {
-  std::string map;
+  std::vector<std::string> maps;
   std::string truth;
   int samples = 200000;
   std::uint64_t seed = 1;

@@ -2,6 +2,9 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "navspace/core/error.h"
@@ -15,32 +18,72 @@ namespace navspace::cli {
 void RegisterEval(CLI::App& app, EvalArgs* a) {
   CLI::App* c = app.add_subcommand("eval", "metrics of a built map against ground truth: the "
                                            "paper's boundary error, coverage, unsafe volume");
-  c->add_option("--map", a->map, "folder written by navspace build")->required();
+  c->add_option("--map", a->maps, "folder written by navspace build; give several (e.g. one per "
+                                  "--unknown policy) for a side-by-side table")->required();
   c->add_option("--truth", a->truth, "ground truth JSON (default: MAP/truth.json)");
   c->add_option("--samples", a->samples, "Monte Carlo samples for the volume metrics")->capture_default_str();
   c->add_option("--seed", a->seed, "random seed of the sampling")->capture_default_str();
   c->add_option("--cell", a->cell, "cell length of the boundary metric, map units")->capture_default_str();
 }
 
-int RunEval(const EvalArgs& a) {
-  const std::filesystem::path dir(a.map);
-  const FreeSpaceMap map = ReadRegionsFile((dir / "regions.json").string());
-  const std::string truth_path = a.truth.empty() ? (dir / "truth.json").string() : a.truth;
-  std::ifstream in(truth_path, std::ios::binary);
-  if (!in) {
-    throw InputError(truth_path, 0, "cannot open ground truth (maps of the built-in world carry "
-                                    "truth.json; for others pass --truth)");
+namespace {
+
+// The policy a map was built with, from its report.json ("?" where that cannot be read).
+std::string PolicyOf(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "report.json");
+  if (!in) return "?";
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return j.at("options").value("unknown", "free");
+  } catch (const std::exception&) {
+    return "?";
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  const GroundTruth truth = GroundTruthFromJson(text.str(), truth_path);
+}
+
+}  // namespace
+
+int RunEval(const EvalArgs& a) {
   EvaluationOptions o;
   o.samples = a.samples;
   o.seed = a.seed;
   o.cell_length = a.cell;
-  const EvaluationReport report = Evaluate(map, truth, o);
-  WriteTextFileAtomically((dir / "eval.json").string(), ToJson(report));
-  std::cout << ToTable(report) << "written: " << (dir / "eval.json").string() << "\n";
+  std::vector<EvaluationReport> reports;
+  std::vector<std::string> policies;
+  for (const std::string& m : a.maps) {
+    const std::filesystem::path dir(m);
+    const FreeSpaceMap map = ReadRegionsFile((dir / "regions.json").string());
+    const std::string truth_path = a.truth.empty() ? (dir / "truth.json").string() : a.truth;
+    std::ifstream in(truth_path, std::ios::binary);
+    if (!in) {
+      throw InputError(truth_path, 0, "cannot open ground truth (maps of the built-in world carry "
+                                      "truth.json; for others pass --truth)");
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    const GroundTruth truth = GroundTruthFromJson(text.str(), truth_path);
+    reports.push_back(Evaluate(map, truth, o));
+    policies.push_back(PolicyOf(dir));
+    WriteTextFileAtomically((dir / "eval.json").string(), ToJson(reports.back()));
+    std::cout << m << " (unknown = " << policies.back() << ")\n"
+              << ToTable(reports.back()) << "written: " << (dir / "eval.json").string() << "\n\n";
+  }
+  if (reports.size() > 1) {
+    std::printf("%-34s", "side by side");
+    for (size_t k = 0; k < reports.size(); ++k) std::printf(" %16s", ("unknown=" + policies[k]).c_str());
+    std::printf("\n");
+    auto row = [&](const char* name, auto value) {
+      std::printf("%-34s", name);
+      for (const EvaluationReport& r : reports) std::printf(" %16.4f", static_cast<double>(value(r)));
+      std::printf("\n");
+    };
+    row("regions", [](const EvaluationReport& r) { return r.regions; });
+    row("coverage", [](const EvaluationReport& r) { return r.volume.coverage; });
+    row("unsafe share", [](const EvaluationReport& r) { return r.volume.unsafe_share; });
+    row("unsafe deeper than 0.25", [](const EvaluationReport& r) { return r.volume.deep_unsafe_share; });
+    row("union volume", [](const EvaluationReport& r) { return r.volume.union_volume; });
+    row("boundary MSE, outer areas", [](const EvaluationReport& r) { return r.outer.mse; });
+    row("boundary MSE, inner areas", [](const EvaluationReport& r) { return r.inner.mse; });
+  }
   return 0;
 }
 

@@ -282,6 +282,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
   Points obstacles = map.obstacles;
   std::optional<VerticalEstimate> vertical;
   if (options.unknown == UnknownPolicy::kOccupied) {
+    t = Clock::now();
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
     ObservedFreeOptions of = options.observed_free;
     of.robot_radius = report->filters.robot_radius;
@@ -291,6 +292,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
     obstacles.insert(obstacles.end(), map.frontier_obstacles.begin(), map.frontier_obstacles.end());
     report->vertical = *vertical;
     report->frontier_obstacles = static_cast<int>(map.frontier_obstacles.size());
+    report->carve_s = Seconds(t);
   }
 
   // 2. Seeds, and what each seed's region depends on.

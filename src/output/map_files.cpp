@@ -270,7 +270,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                         {"faces", reg.polytope.num_faces()},
                         {"status", ToString(reg.status)}});
   }
-  root["timings_s"] = {{"filter", r.filter_s},   {"seeding", r.seeding_s},
+  root["timings_s"] = {{"filter", r.filter_s},   {"carve", r.carve_s}, {"seeding", r.seeding_s},
                        {"inflation", r.inflation_s}, {"assemble", r.assemble_s},
                        {"adjacency", r.adjacency_s}, {"total", r.total_s},
                        {"per_region", per_seed}};
@@ -298,7 +298,8 @@ std::string BuildSummary(const BuildReport& r) {
       << r.consecutive_pairs << "\n"
       << "certificate: " << r.certified_regions << "/" << r.regions << " regions certified, "
       << r.certificate_violations << " violations\n"
-      << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", inflation and mesh "
+      << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", carve "
+      << 1e3 * r.carve_s << ", seeding " << 1e3 * r.seeding_s << ", inflation and mesh "
       << 1e3 * r.inflation_s << ", assemble " << 1e3 * r.assemble_s << ", adjacency " << 1e3 * r.adjacency_s
       << ") on " << r.num_threads << " threads\n";
   return out.str();

@@ -65,6 +65,32 @@ TEST(Cli, BuildAndEvalOnBuiltInWorld) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "eval.json"));
 }
 
+// Both policies side by side: under `occupied` far less region volume lies outside the true
+// free space, and report.json says which policy and how much was seen free.
+TEST(Cli, EvalComparesBothUnknownPolicies) {
+  const std::string free_dir = test::ScratchDir("policy_free");
+  const std::string occ_dir = test::ScratchDir("policy_occupied");
+  ASSERT_EQ(Navspace("build --out " + free_dir).status, 0);
+  const CliRun occ = Navspace("build --unknown occupied --out " + occ_dir);
+  ASSERT_EQ(occ.status, 0) << occ.output;
+  EXPECT_NE(occ.output.find("unknown space occupied"), std::string::npos) << occ.output;
+  const std::string report = Slurp(occ_dir + "/report.json");
+  EXPECT_NE(report.find("\"unknown\": \"occupied\""), std::string::npos);
+  EXPECT_NE(report.find("\"free_area\""), std::string::npos);
+  const CliRun eval = Navspace("eval --samples 50000 --map " + free_dir + " --map " + occ_dir);
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_NE(eval.output.find("unknown=occupied"), std::string::npos) << eval.output;
+  // Parse the unsafe-share row of the side-by-side table.
+  const size_t at = eval.output.find("unsafe share", eval.output.find("side by side"));
+  ASSERT_NE(at, std::string::npos) << eval.output;
+  std::istringstream row(eval.output.substr(at + std::string("unsafe share").size()));
+  double unsafe_free = 0, unsafe_occupied = 0;
+  row >> unsafe_free >> unsafe_occupied;
+  EXPECT_GT(unsafe_free, 0.1);
+  EXPECT_LT(unsafe_occupied, 0.05);
+  EXPECT_EQ(Navspace("build --unknown sometimes --out " + free_dir + "/x").status, 2);
+}
+
 // demo-data writes the world in several formats; each one builds to the same number of regions.
 TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   const std::string data = test::ScratchDir("demo_data");
