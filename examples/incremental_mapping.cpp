@@ -21,6 +21,12 @@ int main() {
   options.box_half_extent = 1.8;
   options.filters.trajectory_distance = 3.0;
   options.filters.robot_radius = 0.15;
+  options.observed_free.cell_size = 0.15;
+  // Fixed up, floor and ceiling let regions far from new data be reused.
+  options.vertical.up = navspace::Vec3::UnitZ();
+  options.vertical.floor_height = 0.0;
+  options.vertical.ceiling_height = 2.5;
+  options.observed_free.max_range = 5.0;
   navspace::IncrementalBuilder builder(options);
   constexpr size_t kStep = 25;
   int steps = 0, created = 0, changed = 0, reused = 0;

@@ -33,15 +33,17 @@ UnknownPolicy ParseUnknownPolicy(const std::string& name);
 
 struct BuildOptions {
   FilterOptions filters;
-  /// See UnknownPolicy. The default stays kFree while the occupied policy's figures are tuned
-  /// (issue 3); `navspace build --unknown occupied` selects it.
-  UnknownPolicy unknown = UnknownPolicy::kFree;
+  /// See UnknownPolicy. The safe kOccupied is the default; kFree is the paper's behaviour.
+  /// Under kOccupied the auto lengths are finer: seed_spacing 0.5 x MapScale::local, the
+  /// filters' robot_radius 0.5 x MapScale::local, the observed-free cell 0.25 x MapScale::local.
+  UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// Up direction, floor and ceiling (used by the occupied policy: floor and ceiling bound
   /// every region).
   VerticalOptions vertical;
   /// Observed free space (occupied policy). Its robot_radius is taken from the filters' one.
   ObservedFreeOptions observed_free;
-  /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local.
+  /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local (0.5 x under the
+  /// occupied policy).
   std::optional<double> seed_spacing;
   /// Half side of the axis-aligned box about each seed that bounds its region (map units).
   /// nullopt: auto, max(3 x MapScale::local, MapScale::spread, 1.5 x seed_spacing), so the box
@@ -66,7 +68,7 @@ struct BuildReport {
   double box_half_extent = 0.0;
   int num_threads = 0;
   FilterReport filters;
-  UnknownPolicy unknown = UnknownPolicy::kFree;
+  UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// Filled for the occupied policy.
   VerticalEstimate vertical;
   ObservedFreeReport observed_free;

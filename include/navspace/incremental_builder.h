@@ -23,7 +23,9 @@ namespace navspace {
 class IncrementalBuilder {
  public:
   /// @throws OptionError if options are invalid or a length the pipeline uses is auto
-  ///         (seed_spacing, box_half_extent, and the filter lengths of enabled filters).
+  ///         (seed_spacing, box_half_extent, the filter lengths of enabled filters, and under
+  ///         the occupied policy the observed-free cell size). The points carry no observations
+  ///         here: viewers are inferred.
   explicit IncrementalBuilder(BuildOptions options);
 
   /// What one Add() changed. Region ids refer to map() after the call.

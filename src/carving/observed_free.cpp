@@ -115,14 +115,13 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     }
   }
   ObservedFreeReport report;
-  const double cell = options.cell_size.value_or(0.35 * scale.local);
+  const double cell = options.cell_size.value_or(0.25 * scale.local);
   const double min_stop = options.min_ray_stop.value_or(cell);
   const double max_range = options.max_range.value_or(4.0 * scale.spread);
   report.cell_size = cell;
 
-  Vec3 origin = Vec3::Zero();
-  for (const Pose& p : trajectory) origin += p.position;
-  origin /= static_cast<double>(n_poses);
+  // The grid is anchored at the first pose, so it stays put as keyframes are appended.
+  const Vec3 origin = trajectory.front().position;
   ObservedFreeMap out(origin, vertical.up, cell, vertical.floor_height, vertical.ceiling_height);
 
   // The frame OctoMap works in: x, y across up, z along up, about `origin`.
@@ -204,7 +203,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       continue;
     }
     for (const octomap::OcTreeKey& key : ray) mark_key(key);
-    mark_key(tree.coordToKey(local(end)));
+    // (The cell holding the ray's end is left out: it may reach past the surface.)
   }
 
   // The robot's swept volume along its path.

@@ -42,7 +42,10 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--box-half-extent", a->box_half_extent, "half side of each seed's bounding box, map units, or auto")->capture_default_str();
   c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
   c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
-  c->add_option("--unknown", a->unknown, "what unseen space counts as: free (the paper's behaviour) or occupied (regions stay inside space the map has seen free)")->capture_default_str();
+  c->add_option("--unknown", a->unknown, "what unseen space counts as: occupied (regions stay inside space the map has seen free) or free (the paper's behaviour)")->capture_default_str();
+  c->add_option("--free-cell", a->free_cell, "cell of the observed-free grid (occupied policy), map units, or auto")->capture_default_str();
+  c->add_option("--ray-noise-sigmas", a->options.observed_free.noise_sigmas, "viewing rays stop this many depth-noise sigmas short of their points")->capture_default_str();
+  c->add_option("--depth-noise", a->options.observed_free.relative_depth_noise, "depth noise as a fraction of depth, for the viewing rays")->capture_default_str();
   c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
   c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
   c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
@@ -67,6 +70,7 @@ int RunBuild(const BuildArgs& a) {
   o.filters.clearance_filter = !a.no_clearance_filter;
   o.inflation.keep_seed_segment = !a.no_segment;
   o.unknown = ParseUnknownPolicy(a.unknown);
+  o.observed_free.cell_size = ParseAutoLength("free_cell", a.free_cell);
   o.Validate();
 
   MapPoints input;

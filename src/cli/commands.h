@@ -17,7 +17,8 @@ struct BuildArgs {
   std::string out = "navspace-out";
   std::string world = "square_loop";
   std::uint64_t world_seed = 1;
-  std::string unknown = "free";
+  std::string unknown = "occupied";
+  std::string free_cell = "auto";
   std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",
               trajectory_distance = "auto";
   BuildOptions options;

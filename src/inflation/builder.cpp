@@ -258,6 +258,16 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
   return kept;
 }
 
+// The filter options with the policy's auto robot radius: regions kept inside seen space are
+// smaller, so seeds come closer together and the swept path counts for more.
+FilterOptions ResolvedFilters(const BuildOptions& options, const MapScale& scale) {
+  FilterOptions f = options.filters;
+  if (!f.robot_radius && options.unknown == UnknownPolicy::kOccupied) {
+    f.robot_radius = 0.5 * scale.local;
+  }
+  return f;
+}
+
 FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
                          const BuildOptions& options, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
@@ -269,7 +279,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
   // 1. Filters.
   auto t = Clock::now();
   const std::vector<int> kept_idx =
-      FilterOrThrow(points, trajectory, report->scale, options.filters, &report->filters);
+      FilterOrThrow(points, trajectory, report->scale, ResolvedFilters(options, report->scale),
+                    &report->filters);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;
@@ -286,6 +297,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
     ObservedFreeOptions of = options.observed_free;
     of.robot_radius = report->filters.robot_radius;
+    if (!of.cell_size) of.cell_size = 0.25 * report->scale.local;
     const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
                                                        report->scale, of, &report->observed_free);
     map.frontier_obstacles = observed.FrontierObstacles();
@@ -297,7 +309,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
 
   // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
-  report->seed_spacing = options.seed_spacing.value_or(report->scale.local);
+  report->seed_spacing = options.seed_spacing.value_or(
+      (options.unknown == UnknownPolicy::kOccupied ? 0.5 : 1.0) * report->scale.local);
   // With floor and ceiling bounding regions, the box may reach both from any seed between them.
   const double span = vertical ? vertical->ceiling_height - vertical->floor_height : 0.0;
   report->box_half_extent = options.box_half_extent.value_or(std::max(

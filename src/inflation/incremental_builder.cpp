@@ -29,6 +29,9 @@ IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_u
     require(options.filters.trajectory_distance, "filters.trajectory_distance");
   }
   if (options.filters.clearance_filter) require(options.filters.robot_radius, "filters.robot_radius");
+  if (options.unknown == UnknownPolicy::kOccupied) {
+    require(options.observed_free.cell_size, "observed_free.cell_size");
+  }
   impl_->options = std::move(options);
 }
 

@@ -70,8 +70,8 @@ TEST(Cli, BuildAndEvalOnBuiltInWorld) {
 TEST(Cli, EvalComparesBothUnknownPolicies) {
   const std::string free_dir = test::ScratchDir("policy_free");
   const std::string occ_dir = test::ScratchDir("policy_occupied");
-  ASSERT_EQ(Navspace("build --out " + free_dir).status, 0);
-  const CliRun occ = Navspace("build --unknown occupied --out " + occ_dir);
+  ASSERT_EQ(Navspace("build --unknown free --out " + free_dir).status, 0);
+  const CliRun occ = Navspace("build --out " + occ_dir);  // occupied is the default
   ASSERT_EQ(occ.status, 0) << occ.output;
   EXPECT_NE(occ.output.find("unknown space occupied"), std::string::npos) << occ.output;
   const std::string report = Slurp(occ_dir + "/report.json");
@@ -96,8 +96,10 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   const std::string data = test::ScratchDir("demo_data");
   const CliRun demo = Navspace("demo-data --out " + data);
   ASSERT_EQ(demo.status, 0) << demo.output;
+  // The readers are under test here, not the carving: with `--unknown free` the regions depend
+  // on the points alone, so files with and without observations must agree.
   const std::string ref = test::ScratchDir("ref");
-  ASSERT_EQ(Navspace("build --out " + ref).status, 0);
+  ASSERT_EQ(Navspace("build --unknown free --out " + ref).status, 0);
   const size_t ref_regions = ReadRegionsFile(ref + "/regions.json").regions.size();
   const std::array<std::string, 6> inputs = {
       "--points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt",
@@ -108,7 +110,7 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
       "--points " + data + "/problem-bal.txt"};
   for (size_t i = 0; i < inputs.size(); ++i) {
     const std::string out = test::ScratchDir("fmt" + std::to_string(i));
-    const CliRun run = Navspace("build " + inputs[i] + " --out " + out);
+    const CliRun run = Navspace("build --unknown free " + inputs[i] + " --out " + out);
     ASSERT_EQ(run.status, 0) << inputs[i] << "\n" << run.output;
     const size_t n = ReadRegionsFile(out + "/regions.json").regions.size();
     // The ORB-SLAM, COLMAP and BAL files hold only observed points, so their maps can differ.

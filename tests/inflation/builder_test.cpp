@@ -60,14 +60,27 @@ TEST(Builder, LargeOffsetLosesNothing) {
   const Vec3 offset(5e6, -2e6, 1e6);
   const test::CorridorScene s0 = test::MakeCorridor(3);
   const test::CorridorScene s1 = test::MakeCorridor(3, 3000, 10.0, 0.03, offset);
+  // The inflation itself (unknown = free): the same regions to well within the ellipsoid
+  // step's own tolerance.
   BuildOptions o;
   o.num_threads = 1;
+  o.unknown = UnknownPolicy::kFree;
   const FreeSpaceMap a = BuildFreeSpace(s0.points, s0.trajectory, o);
   const FreeSpaceMap b = BuildFreeSpace(s1.points, s1.trajectory, o);
   ASSERT_EQ(a.regions.size(), b.regions.size());
   ExpectCertified(b, 0.0);
   for (size_t i = 0; i < a.regions.size(); ++i) {
     EXPECT_NEAR(a.regions[i].ellipsoid.LogDet(), b.regions[i].ellipsoid.LogDet(), 1e-4);
+  }
+  // With carving (the default) the frontier is computed in single precision about the path,
+  // so regions agree to the ellipsoid tolerance, and the certificate holds in map coordinates.
+  o.unknown = UnknownPolicy::kOccupied;
+  const FreeSpaceMap c = BuildFreeSpace(s0.points, s0.trajectory, o);
+  const FreeSpaceMap d = BuildFreeSpace(s1.points, s1.trajectory, o);
+  ASSERT_EQ(c.regions.size(), d.regions.size());
+  ExpectCertified(d, 0.0);
+  for (size_t i = 0; i < c.regions.size(); ++i) {
+    EXPECT_NEAR(c.regions[i].ellipsoid.LogDet(), d.regions[i].ellipsoid.LogDet(), 1e-2);
   }
 }
 

@@ -17,6 +17,13 @@ BuildOptions ExplicitOptions() {
   o.box_half_extent = 1.8;
   o.filters.trajectory_distance = 3.0;
   o.filters.robot_radius = 0.15;
+  o.observed_free.cell_size = 0.15;
+  // Up, floor and ceiling fixed: estimated afresh from each chunk they would move a little and
+  // touch every region (still equal to the batch build, but nothing could be reused).
+  o.vertical.up = Vec3::UnitZ();
+  o.vertical.floor_height = 0.0;
+  o.vertical.ceiling_height = 2.5;
+  o.observed_free.max_range = 5.0;
   return o;
 }
 

@@ -25,8 +25,9 @@
 namespace navspace {
 
 struct ObservedFreeOptions {
-  /// Grid cell size (map units). nullopt: auto, 0.35 x MapScale::local (0.2 m on the built-in
-  /// world). Finer cells leave holes between sparse rays.
+  /// Grid cell size (map units). nullopt: auto, 0.25 x MapScale::local (0.15 m on the built-in
+  /// world; the builder resolves it). Finer cells leave holes between sparse rays, coarser ones
+  /// let regions reach further past the surfaces.
   std::optional<double> cell_size;
   /// Depth noise as a fraction of the depth (monocular maps have no scale, so it is relative).
   /// [0, 1).
