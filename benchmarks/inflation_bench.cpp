@@ -64,20 +64,25 @@ void BM_InflateSeed(benchmark::State& state) {
 BENCHMARK(BM_InflateSeed)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
-// The built-in world from loaded points to certified regions.
+// The built-in world from loaded points to certified regions; second argument 1 for the
+// occupied policy (carving included), 0 for the free one (the paper's pipeline).
 void BM_BuildBuiltInWorld(benchmark::State& state) {
   const navspace::SyntheticWorld w = navspace::MakeBuiltInWorld("square_loop", 1);
   navspace::BuildOptions o;
   o.num_threads = static_cast<int>(state.range(0));
+  o.unknown = state.range(1) ? navspace::UnknownPolicy::kOccupied : navspace::UnknownPolicy::kFree;
   for (auto _ : state) {
     navspace::BuildReport rep;
-    auto map = navspace::BuildFreeSpace(w.map.points, w.trajectory, o, &rep);
+    auto map = navspace::BuildFreeSpace(w.map, w.trajectory, o, &rep);
     benchmark::DoNotOptimize(map);
     state.counters["regions"] = rep.regions;
     state.counters["ms_per_seed_inflation"] = 1e3 * rep.inflation_s / std::max(1, rep.seeds);
   }
 }
-BENCHMARK(BM_BuildBuiltInWorld)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildBuiltInWorld)
+    ->ArgNames({"threads", "occupied"})
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The real ORB-SLAM2 map from ../shared/data, loaded points to certified regions.
 void BM_BuildOrbSlam2Map(benchmark::State& state) {
@@ -90,14 +95,18 @@ void BM_BuildOrbSlam2Map(benchmark::State& state) {
   const navspace::Trajectory traj = navspace::ReadTrajectory(dir + "KeyFrameTrajectory.txt");
   navspace::BuildOptions o;
   o.num_threads = static_cast<int>(state.range(0));
+  o.unknown = state.range(1) ? navspace::UnknownPolicy::kOccupied : navspace::UnknownPolicy::kFree;
   for (auto _ : state) {
     navspace::BuildReport rep;
-    auto map = navspace::BuildFreeSpace(pts.points, traj, o, &rep);
+    auto map = navspace::BuildFreeSpace(pts, traj, o, &rep);
     benchmark::DoNotOptimize(map);
     state.counters["regions"] = rep.regions;
   }
 }
-BENCHMARK(BM_BuildOrbSlam2Map)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildOrbSlam2Map)
+    ->ArgNames({"threads", "occupied"})
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // As the map grows: a corridor of growing length at constant point density. Time per seed
 // should stay flat and peak heap per point constant (memory linear in the number of points).
@@ -107,6 +116,7 @@ void BM_BuildGrowingMap(benchmark::State& state) {
       navspace::test::MakeCorridor(5, static_cast<int>(400 * length), length);
   navspace::BuildOptions o;
   o.num_threads = 1;
+  o.unknown = navspace::UnknownPolicy::kFree;  // the inflation's scaling, without carving
   o.seed_spacing = 0.5;
   o.box_half_extent = 1.5;
   o.filters.trajectory_distance = 3.0;
