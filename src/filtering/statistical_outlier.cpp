@@ -3,6 +3,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "core/pcl_cloud_internal.h"
 #include "navspace/filtering/filters.h"
 
 namespace navspace {
@@ -19,13 +20,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   Vec3 centroid = Vec3::Zero();
   for (const Vec3& p : points) centroid += p;
   centroid /= static_cast<double>(points.size());
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(points.size());
-  for (const Vec3& p : points) {
-    const Vec3 q = p - centroid;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                   static_cast<float>(q.z())));
-  }
+  const auto cloud = internal::ToPclCloud(points, centroid);
   pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
   sor.setInputCloud(cloud);
   sor.setMeanK(std::min<int>(mean_k, static_cast<int>(points.size()) - 1 > 0

@@ -18,6 +18,7 @@
 #include <vector>
 #include <limits>
 
+#include "core/pcl_cloud_internal.h"
 #include "navspace/core/error.h"
 
 namespace navspace {
@@ -70,13 +71,7 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
                             double tolerance, double max_tilt_rad, int min_support) {
   Plane plane;
   if (static_cast<int>(pts.size()) < std::max(3, min_support)) return plane;
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(pts.size());
-  for (const Vec3& p : pts) {
-    const Vec3 q = p - origin;  // float precision near the data, not near the map origin
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                   static_cast<float>(q.z())));
-  }
+  const auto cloud = internal::ToPclCloud(pts, origin);
   // Deterministic: PCL seeds its sampler with a fixed value unless asked for a random one.
   auto model = pcl::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(cloud);
   model->setAxis(up.cast<float>());
@@ -101,13 +96,7 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
 // The normal of the plane that most points lie on, where at least a fifth of them do.
 std::optional<Vec3> DominantPlaneNormal(const Points& pts, const Vec3& origin, double tolerance) {
   if (pts.size() < 20) return std::nullopt;
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(pts.size());
-  for (const Vec3& p : pts) {
-    const Vec3 q = p - origin;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                   static_cast<float>(q.z())));
-  }
+  const auto cloud = internal::ToPclCloud(pts, origin);
   auto model = pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
   ransac.setDistanceThreshold(tolerance);
