@@ -34,7 +34,10 @@ class Drive {
       turn[i] = std::atan2(Cross(d_in, d_out), d_in.dot(d_out));
       if (std::abs(turn[i]) < 1e-9) turn[i] = 0.0;
       tangent[i] = turn[i] == 0.0 ? 0.0 : radius * std::tan(std::abs(turn[i]) / 2.0);
-      if (turn[i] != 0.0) turns_.push_back(w[i]);
+      // A waypoint the drive revisits is one turn centre (corner zone), listed once.
+      if (turn[i] != 0.0 && std::find(turns_.begin(), turns_.end(), w[i]) == turns_.end()) {
+        turns_.push_back(w[i]);
+      }
     }
     NAVSPACE_DEMAND(turn[0] == 0.0, "the drive must start on a straight");
     Vec2 cur = w[0];

@@ -14,8 +14,10 @@ namespace navspace::internal {
 
 struct SceneSpec {
   GroundTruth truth;
-  /// Corners of the drive's centreline, a closed loop driven in order; the drive starts at
-  /// waypoints[0], which must lie on a straight (no turn there).
+  /// Corners of the drive's centreline, a closed polyline driven in order (it may cross or revisit
+  /// itself); the drive starts at waypoints[0], which must lie on a straight (no turn there). Every
+  /// corner is rounded with the model's turn_radius: the tangent lengths r tan(|turn| / 2) of
+  /// consecutive corners must fit in the segment between them.
   std::vector<Vec2> waypoints;
   std::vector<WallPatch> barren;
   std::vector<WallPatch> textured;
@@ -35,6 +37,9 @@ struct PointModel {
   double drift_max = 0.15;
   int observation_window = 12, max_observations_per_point = 8;
 };
+
+/// The model of validated options (every field copied; the world's geometry is not in it).
+PointModel ToPointModel(const SquareLoopOptions& options);
 
 /// Drift direction u of the model (unit vector).
 Vec3 DriftDirection();

@@ -116,9 +116,10 @@ void SquareLoopOptions::Validate() const {
         "max_observations_per_point >= 1");
 }
 
-SyntheticWorld MakeSquareLoopWorld(const SquareLoopOptions& o) {
-  o.Validate();
-  internal::PointModel m;
+namespace internal {
+
+PointModel ToPointModel(const SquareLoopOptions& o) {
+  PointModel m;
   m.seed = o.seed;
   m.pose_spacing = o.pose_spacing;
   m.speed = o.speed;
@@ -145,7 +146,14 @@ SyntheticWorld MakeSquareLoopWorld(const SquareLoopOptions& o) {
   m.drift_max = o.drift_max;
   m.observation_window = o.observation_window;
   m.max_observations_per_point = o.max_observations_per_point;
-  return internal::GenerateWorld(SquareLoopSpec(o.barren_stretches), m);
+  return m;
+}
+
+}  // namespace internal
+
+SyntheticWorld MakeSquareLoopWorld(const SquareLoopOptions& o) {
+  o.Validate();
+  return internal::GenerateWorld(SquareLoopSpec(o.barren_stretches), internal::ToPointModel(o));
 }
 
 }  // namespace navspace

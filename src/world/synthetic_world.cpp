@@ -19,8 +19,15 @@ SyntheticWorld MakeSquareLoopWithSeed(std::uint64_t seed) {
   return MakeSquareLoopWorld(options);
 }
 
+SyntheticWorld MakeTwoLoopsWithSeed(std::uint64_t seed) {
+  SquareLoopOptions options;
+  options.seed = seed;
+  return MakeTwoLoopsWorld(options);
+}
+
 constexpr BuiltIn kWorlds[] = {
     {"square_loop", &MakeSquareLoopWithSeed},
+    {"two_loops", &MakeTwoLoopsWithSeed},
 };
 
 }  // namespace

@@ -35,10 +35,77 @@
 /// 0: [6, 7] x [0.3, 1.5], 1: [3.4, 4.4] x [0.4, 1.4], 3: [4, 5.2] x [0.2, 1.2],
 /// 4: [2, 3] x [0, 1], 7: [4, 5] x [0.5, 1.8]. Both are also in SyntheticWorld.
 ///
+/// ## The "two_loops" world (exact; SW outer corner at the origin)
+/// Two corridor loops around two solid blocks in a figure eight: loop A (south-west) and loop B
+/// (north-east) share a four-way crossing where four corridors meet, and B's north corridor runs
+/// through a 4 x 4 m room. Schematic (not to scale; a<i> = area i):
+/// ```
+///   y                                 room (4 x 4 m)
+///   15.1                             +----a7-----+
+///                                    a8          a6
+///   14.0                    +--a9----+           +--a5---+
+///   13.1                    |   B north corridor, lap    |
+///   12.2                    a10  +a23+           +a19+   a4
+///                           |    |   a22       a20   |   |
+///   11.1                    |    a24 +----a21----+  a18  |
+///                           |    |      block B      |   |
+///    7.0 +-------a11--------+    +-------a17---------+   |
+///   6.15 |                    X crossing                 |
+///    5.3 a12  +-----a15-----+    +----------a3-----------+
+///        |    a16  block A  a14  a2
+///    1.5 |    +-----a13-----+    |
+///        |  S->                  |
+///      0 +----------a1-----------+
+///        0    1.6           6.4  8.0 9.4        13.4 14.5 16.0  x
+/// ```
+/// Outer boundary (one polygon, counter-clockwise): (0,0) (8,0) (8,5.3) (16,5.3) (16,14)
+/// (13.4,14) (13.4,15.1) (9.4,15.1) (9.4,14) (6.4,14) (6.4,7) (0,7): the union of loop A's
+/// rectangle [0, 8] x [0, 7], loop B's rectangle [6.4, 16] x [5.3, 14] and the room's north part
+/// [9.4, 13.4] x [14, 15.1]. Block A: [1.6, 6.4] x [1.5, 5.3]. Block B: [8, 14.5] x [7, 12.2]
+/// minus the room's notch [9.4, 13.4] x [11.1, 12.2] (vertices (8,7) (14.5,7) (14.5,12.2)
+/// (13.4,12.2) (13.4,11.1) (9.4,11.1) (9.4,12.2) (8,12.2)). Crossing: [6.4, 8] x [5.3, 7].
+/// Room: [9.4, 13.4] x [11.1, 15.1], centred on B's north corridor centreline y = 13.1.
+/// Corridors (width, centreline): A south 1.5, y = 0.75; A west 1.6, x = 0.8; A east and B west
+/// 1.6, x = 7.2 (one straight corridor through the crossing); A north and B south 1.7, y = 6.15
+/// (likewise); B east 1.5, x = 15.25; B north 1.8, y = 13.1. Ceiling z = 2.5.
+/// Free area 141.2 - 18.24 - 29.4 = 93.56 m^2, free volume 233.9 m^3.
+/// Walls (free space on the left of a -> b), 24 in all, wall index i (0-based) has area i + 1:
+/// outer walls counter-clockwise from the origin, then each block's walls counter-clockwise
+/// from its south wall. Band depth: half the corridor width; 2.0 (half the room) for the room's
+/// walls.
+///   1 outer (0,0)->(8,0) 0.75 A south      13 block A (6.4,1.5)->(1.6,1.5) 0.75 south
+///   2 outer (8,0)->(8,5.3) 0.8 A east      14 block A (6.4,5.3)->(6.4,1.5) 0.8 east
+///   3 outer (8,5.3)->(16,5.3) 0.85 B south 15 block A (1.6,5.3)->(6.4,5.3) 0.85 north
+///   4 outer (16,5.3)->(16,14) 0.75 B east  16 block A (1.6,1.5)->(1.6,5.3) 0.8 west
+///   5 outer (16,14)->(13.4,14) 0.9 B north 17 block B (14.5,7)->(8,7) 0.85 south
+///   6 outer (13.4,14)->(13.4,15.1) 2 room  18 block B (14.5,12.2)->(14.5,7) 0.75 east
+///   7 outer (13.4,15.1)->(9.4,15.1) 2 room 19 block B (13.4,12.2)->(14.5,12.2) 0.9 north
+///   8 outer (9.4,15.1)->(9.4,14) 2 room    20 block B (13.4,11.1)->(13.4,12.2) 2 room
+///   9 outer (9.4,14)->(6.4,14) 0.9 B north 21 block B (9.4,11.1)->(13.4,11.1) 2 room south
+///  10 outer (6.4,14)->(6.4,7) 0.8 B west   22 block B (9.4,12.2)->(9.4,11.1) 2 room
+///  11 outer (6.4,7)->(0,7) 0.85 A north    23 block B (8,12.2)->(9.4,12.2) 0.9 north
+///  12 outer (0,7)->(0,0) 0.8 A west        24 block B (8,7)->(8,12.2) 0.8 west
+/// Barren stretches (full height; wall index: t range from a): 2: [2.5, 4.0], 3: [3.5, 5.0],
+/// 9: [3.5, 5.0], 10: [1.8, 3.3], 12: [1.7, 3.1], 16: [3.0, 4.5], 23: [1.5, 3.0]. Posters:
+/// 0: [3.4, 4.4] x [0.3, 1.5], 1: [3.2, 4.2] x [0.4, 1.4], 11: [3.2, 3.9] x [0.2, 1.2],
+/// 15: [1.6, 2.3] x [0, 1], 17: [2.0, 3.0] x [0.5, 1.8]. All at least 2.4 m from every turn.
+/// The drive (a figure eight, closed): from S = (2.5, 0.75) heading +x along A south, left at
+/// (7.2, 0.75), north along x = 7.2 straight through the crossing, right at (7.2, 13.1), east to
+/// the room, where it laps the room clockwise on the square [10.3, 12.5] x [12.0, 14.2] (0.9 m
+/// off the room's walls; waypoints (10.3,13.1) (10.3,14.2) (12.5,14.2) (12.5,12.0) (10.3,12.0)
+/// (10.3,13.1), entering heading east, leaving heading east), east to (15.25, 13.1), right, south
+/// along B east, right at (15.25, 6.15), west along y = 6.15 straight through the crossing
+/// (the path crosses itself there), left at (0.8, 6.15), south, left at (0.8, 0.75), back to S.
+/// 12 turns (the lap's entry and exit corner counts once in `turns`); the whole room lies in
+/// corner zones. Centreline length 62.4 m, driven 59.82 m with turn radius 0.5, 400 poses. Loop A
+/// is driven counter-clockwise, loop B and the lap clockwise: total heading change -2 pi. Options:
+/// SquareLoopOptions (same model; turn_radius at most 0.55 here).
+///
 /// ## The drive
-/// Counter-clockwise along the corridor centrelines (y = 0.8, x = 9.25, y = 9.55, x = 0.8) from S,
-/// corners rounded with radius `turn_radius`, back to S: the last pose repeats the first (loop
-/// closed). Poses every ~`pose_spacing` of arc length at `speed`, camera at `camera_height`.
+/// Square loop: counter-clockwise along the corridor centrelines (y = 0.8, x = 9.25, y = 9.55,
+/// x = 0.8) from S. In both worlds the corners are rounded with radius `turn_radius` and the drive
+/// returns to S: the last pose repeats the first (loop closed). Poses every ~`pose_spacing` of arc
+/// length at `speed`, camera at `camera_height`; L below is the drive's length.
 ///
 /// ## Camera frame
 /// As ORB-SLAM: z forward (along the motion), x right, y down. `Pose::orientation` rotates camera
@@ -182,7 +249,14 @@ struct SquareLoopOptions {
 /// points cannot be placed in view with the given camera options.
 SyntheticWorld MakeSquareLoopWorld(const SquareLoopOptions& options = {});
 
-/// Names accepted by MakeBuiltInWorld, e.g. {"square_loop"}.
+/// The two-loop world with a room described in the file comment, with the square loop's point
+/// model (same options and defaults; the geometry and the drive are fixed). About 6,250 points
+/// with the defaults (4,700 on walls, 620 floor, 140 ceiling, 10% far outliers, 3% misleading),
+/// 400 poses. Throws OptionError on invalid options (also turn_radius > 0.55,
+/// which the lap in the room does not allow).
+SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& options = {});
+
+/// Names accepted by MakeBuiltInWorld: {"square_loop", "two_loops"}.
 std::vector<std::string> BuiltInWorldNames();
 
 /// The named world with default options and the given seed. Throws OptionError for an unknown

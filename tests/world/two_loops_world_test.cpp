@@ -1,0 +1,574 @@
+// The "two_loops" built-in world: geometry from the documented dimensions (synthetic_world.h),
+// the figure-eight drive, and the same point model as the square loop.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "navspace/core/error.h"
+#include "navspace/world/ground_truth.h"
+#include "navspace/world/synthetic_world.h"
+#include "test_util.h"
+#include "world/world_test_util.h"
+
+namespace navspace {
+namespace {
+
+using test::Count;
+using test::DistanceToNearestTurn;
+using test::InAnyPatch;
+using test::PathDistance;
+using test::WallCoordinates;
+
+const SyntheticWorld& World() {
+  static const SyntheticWorld world = MakeBuiltInWorld("two_loops", 1);
+  return world;
+}
+
+// Documented layout.
+constexpr double kFreeArea = 8.0 * 7.0 + 9.6 * 8.7 - 1.6 * 1.7 + 4.0 * 1.1  // outer boundary
+                             - 4.8 * 3.8                                    // block A
+                             - (6.5 * 5.2 - 4.0 * 1.1);                     // block B with notch
+const Vec2 kCrossing(7.2, 6.15);
+const Vec2 kRoomMin(9.4, 11.1), kRoomMax(13.4, 15.1);
+// Centreline segments of the corridors (between the corridor ends, through the room for B north).
+struct Corridor {
+  const char* name;
+  Vec2 a, b;
+  double half_width;
+};
+const Corridor kCorridors[] = {
+    {"A south", Vec2(0.8, 0.75), Vec2(7.2, 0.75), 0.75},
+    {"A east", Vec2(7.2, 0.75), Vec2(7.2, 5.3), 0.8},
+    {"B west", Vec2(7.2, 7.0), Vec2(7.2, 13.1), 0.8},
+    {"B north", Vec2(7.2, 13.1), Vec2(15.25, 13.1), 0.9},
+    {"B east", Vec2(15.25, 13.1), Vec2(15.25, 6.15), 0.75},
+    {"B south", Vec2(15.25, 6.15), Vec2(8.0, 6.15), 0.85},
+    {"A north", Vec2(6.4, 6.15), Vec2(0.8, 6.15), 0.85},
+    {"A west", Vec2(0.8, 6.15), Vec2(0.8, 0.75), 0.8},
+};
+
+Vec3 Forward(const Pose& p) { return p.orientation * Vec3::UnitZ(); }
+
+bool InRoom(const Vec2& q) {
+  return q.x() > kRoomMin.x() && q.x() < kRoomMax.x() && q.y() > kRoomMin.y() &&
+         q.y() < kRoomMax.y();
+}
+
+/// Length of the free straight ray from q in direction d (2-D), up to `limit`, in 1 cm steps.
+double FreeRay(const GroundTruth& t, const Vec2& q, const Vec2& d, double limit) {
+  double s = 0.0;
+  while (s < limit && t.IsFree2D(q + (s + 0.01) * d)) s += 0.01;
+  return s;
+}
+
+TEST(TwoLoopsWorld, RegistryAndOptions) {
+  const std::vector<std::string> names = BuiltInWorldNames();
+  EXPECT_EQ(names, (std::vector<std::string>{"square_loop", "two_loops"}));
+  SquareLoopOptions o;
+  o.seed = 5;
+  const SyntheticWorld direct = MakeTwoLoopsWorld(o);
+  const SyntheticWorld named = MakeBuiltInWorld("two_loops", 5);
+  EXPECT_EQ(named.truth.name, "two_loops");
+  ASSERT_EQ(direct.map.points.size(), named.map.points.size());
+  EXPECT_EQ(direct.map.points[100], named.map.points[100]);
+  NAVSPACE_EXPECT_THROW_MESSAGE(MakeBuiltInWorld("triangle", 1), OptionError,
+                                "^world = triangle\\. Violated constraint: one of: square_loop, "
+                                "two_loops$");
+  SquareLoopOptions bad;
+  bad.turn_radius = 0.6;
+  NAVSPACE_EXPECT_THROW_MESSAGE(MakeTwoLoopsWorld(bad), OptionError,
+                                "^SquareLoopOptions\\.turn_radius = 0\\.59999999999999998\\. "
+                                "Violated constraint: 0 <= turn_radius <= 0\\.55");
+  bad = {};
+  bad.pose_spacing = 0.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(MakeTwoLoopsWorld(bad), OptionError, "pose_spacing = 0\\.");
+}
+
+TEST(TwoLoopsWorld, DeterministicGivenSeed) {
+  SquareLoopOptions o;
+  o.seed = 42;
+  const SyntheticWorld a = MakeTwoLoopsWorld(o), b = MakeTwoLoopsWorld(o);
+  ASSERT_EQ(a.map.points.size(), b.map.points.size());
+  for (size_t i = 0; i < a.map.points.size(); ++i) {
+    ASSERT_EQ(a.map.points[i], b.map.points[i]) << i;  // bitwise identical
+    ASSERT_EQ(a.true_points[i], b.true_points[i]) << i;
+    ASSERT_EQ(a.point_kind[i], b.point_kind[i]);
+  }
+  ASSERT_EQ(a.map.observations.size(), b.map.observations.size());
+  for (size_t i = 0; i < a.map.observations.size(); ++i) {
+    EXPECT_EQ(a.map.observations[i].pose, b.map.observations[i].pose);
+    EXPECT_EQ(a.map.observations[i].point, b.map.observations[i].point);
+  }
+  o.seed = 43;
+  const SyntheticWorld c = MakeTwoLoopsWorld(o);
+  const size_t n = std::min(a.map.points.size(), c.map.points.size());
+  size_t same = 0;
+  for (size_t i = 0; i < n; ++i) same += a.map.points[i] == c.map.points[i];
+  EXPECT_LT(same, n / 100);
+  // The geometry and the drive do not depend on the seed.
+  ASSERT_EQ(a.trajectory.size(), c.trajectory.size());
+  for (size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.true_trajectory[k].position, c.true_trajectory[k].position);
+    EXPECT_EQ(a.trajectory[k].position, c.trajectory[k].position);
+  }
+  EXPECT_EQ(GroundTruthToJson(a.truth), GroundTruthToJson(c.truth));
+}
+
+TEST(TwoLoopsWorld, Dimensions) {
+  const GroundTruth& t = World().truth;
+  t.Validate("two_loops");
+  EXPECT_EQ(t.name, "two_loops");
+  EXPECT_EQ(t.floor_z, 0.0);
+  EXPECT_EQ(t.ceiling_z, 2.5);
+  ASSERT_EQ(t.outer_boundaries.size(), 1u);
+  EXPECT_EQ(t.outer_boundaries[0].size(), 12u);
+  ASSERT_EQ(t.obstacles.size(), 2u);
+  EXPECT_EQ(t.obstacles[0].size(), 4u);
+  EXPECT_EQ(t.obstacles[1].size(), 8u);
+  EXPECT_NEAR(kFreeArea, 93.56, 1e-9);
+  EXPECT_NEAR(t.FreeVolume(), 233.9, 1e-9);
+  EXPECT_TRUE(t.bounds.min().isApprox(Vec3(0, 0, 0)));
+  EXPECT_TRUE(t.bounds.max().isApprox(Vec3(16.0, 15.1, 2.5)));
+  // One wall per polygon edge, numbered as documented.
+  ASSERT_EQ(t.walls.size(), 24u);
+  double perimeter = 0.0;
+  for (const auto* set : {&t.outer_boundaries, &t.obstacles})
+    for (const Polygon2& poly : *set)
+      for (size_t i = 0; i < poly.size(); ++i)
+        perimeter += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+  double wall_length = 0.0;
+  for (int i = 0; i < 24; ++i) {
+    const WallSegment& w = t.walls[i];
+    wall_length += w.Length();
+    EXPECT_EQ(w.area, i + 1);
+    EXPECT_EQ(w.outer, i < 12) << "wall " << i;
+    const Vec2 mid = 0.5 * (w.a + w.b);
+    EXPECT_TRUE(t.IsFree2D(mid + 0.01 * w.InwardNormal())) << "wall " << i;
+    EXPECT_FALSE(t.IsFree2D(mid - 0.01 * w.InwardNormal())) << "wall " << i;
+    // The band reaches the corridor centreline (the room's centre for the room walls) and stays in
+    // the free space.
+    const Vec2 inner = mid + w.band_depth * w.InwardNormal();
+    EXPECT_TRUE(t.IsFree2D(inner)) << "wall " << i;
+    const bool room_wall = InRoom(mid + 0.01 * w.InwardNormal());
+    if (room_wall) {
+      EXPECT_EQ(w.band_depth, 2.0) << "wall " << i;
+    } else {
+      EXPECT_NEAR(t.DistanceToEdges2D(inner), w.band_depth, 1e-9) << "wall " << i;
+    }
+  }
+  EXPECT_NEAR(wall_length, perimeter, 1e-9);
+  const int room_walls[] = {5, 6, 7, 19, 20, 21};
+  for (const int i : room_walls) EXPECT_EQ(t.walls[i].band_depth, 2.0) << i;
+  EXPECT_EQ(t.walls[6].a, Vec2(13.4, 15.1));
+  EXPECT_EQ(t.walls[6].b, Vec2(9.4, 15.1));
+  EXPECT_EQ(t.walls[20].a, Vec2(9.4, 11.1));
+  EXPECT_EQ(t.walls[20].b, Vec2(13.4, 11.1));
+  // Spot checks of the floor plan.
+  EXPECT_TRUE(t.IsFree(Vec3(11.4, 13.1, 1.0)));   // room centre
+  EXPECT_TRUE(t.IsFree(Vec3(11.4, 11.2, 1.0)));   // room, in block B's notch
+  EXPECT_TRUE(t.IsFree(Vec3(11.4, 15.0, 1.0)));   // room, north of the corridor
+  EXPECT_FALSE(t.IsFree(Vec3(11.4, 15.2, 1.0)));  // beyond the room
+  EXPECT_FALSE(t.IsFree(Vec3(8.7, 11.6, 1.0)));   // block B beside the notch
+  EXPECT_FALSE(t.IsFree(Vec3(14.0, 11.6, 1.0)));
+  EXPECT_FALSE(t.IsFree(Vec3(11.0, 9.0, 1.0)));  // block B
+  EXPECT_FALSE(t.IsFree(Vec3(4.0, 3.4, 1.0)));   // block A
+  EXPECT_TRUE(t.IsFree(Vec3(7.2, 6.15, 1.0)));   // crossing
+  EXPECT_FALSE(t.IsFree(Vec3(3.0, 10.0, 1.0)));  // outside, north-west
+  EXPECT_FALSE(t.IsFree(Vec3(12.0, 2.0, 1.0)));  // outside, south-east
+  EXPECT_FALSE(t.IsFree(Vec3(7.2, 14.5, 1.0)));  // beyond B north, west of the room
+  EXPECT_NEAR(t.DistanceToWalls(Vec3(11.4, 13.1, 1.0)), 1.0, 1e-12);  // floor 1.0, walls 2.0
+  for (const Corridor& c : kCorridors) {
+    const Vec2 mid = 0.5 * (c.a + c.b);
+    if (InRoom(mid)) continue;
+    EXPECT_NEAR(t.DistanceToEdges2D(mid), c.half_width, 1e-9) << c.name;
+  }
+}
+
+TEST(TwoLoopsWorld, FreeVolumeMatchesMonteCarlo) {
+  const GroundTruth& t = World().truth;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(-0.5, 16.5), uy(-0.5, 15.6), uz(-0.2, 2.7);
+  const double box = 17.0 * 16.1 * 2.9;
+  constexpr int kSamples = 400000;
+  int inside = 0;
+  for (int i = 0; i < kSamples; ++i) inside += t.IsFree(Vec3(ux(rng), uy(rng), uz(rng)));
+  const double estimate = box * inside / kSamples;
+  // Standard error ~0.5 m^3.
+  EXPECT_NEAR(estimate, t.FreeVolume(), 2.5);
+  EXPECT_NEAR(t.FreeVolume(), kFreeArea * 2.5, 1e-9);
+}
+
+TEST(TwoLoopsWorld, JunctionWhereFourCorridorsMeet) {
+  const SyntheticWorld& w = World();
+  const GroundTruth& t = w.truth;
+  // From the crossing, free corridors lead east, west, north and south (each further than 3 m);
+  // it is a junction of corridors, not a room: the nearest wall corners are 0.8-1.2 m away.
+  int open = 0;
+  for (const Vec2& d : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)})
+    open += FreeRay(t, kCrossing, d, 3.0) >= 3.0;
+  EXPECT_GE(open, 3);
+  EXPECT_EQ(open, 4);
+  EXPECT_NEAR(t.DistanceToEdges2D(kCrossing), std::hypot(0.8, 0.85), 1e-9);
+  // Diagonals hit the blocks' corners and the outer corners soon.
+  for (const Vec2& d : {Vec2(1, 1), Vec2(1, -1), Vec2(-1, 1), Vec2(-1, -1)})
+    EXPECT_LT(FreeRay(t, kCrossing, d.normalized(), 3.0), 1.3);
+  // The drive goes straight through it twice: heading north, and later heading west.
+  bool north = false, west = false;
+  for (const Pose& p : w.true_trajectory) {
+    if ((p.position.head<2>() - kCrossing).norm() > 0.1) continue;
+    const Vec3 f = Forward(p);
+    north = north || f.y() > 0.999;
+    west = west || f.x() < -0.999;
+  }
+  EXPECT_TRUE(north);
+  EXPECT_TRUE(west);
+  EXPECT_GT(DistanceToNearestTurn(w, kCrossing), 5.0);  // not a corner zone
+}
+
+TEST(TwoLoopsWorld, TrajectoryDrivesTheFigureEightInsideTheFreeSpace) {
+  const SyntheticWorld& w = World();
+  const Trajectory& truth = w.true_trajectory;
+  ASSERT_EQ(truth.size(), w.trajectory.size());
+  EXPECT_EQ(truth.size(), 400u);
+  double length = 0.0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    const Pose& p = truth[k];
+    ASSERT_TRUE(w.truth.IsFree(p.position)) << k;
+    // Corridors are at least 1.5 m wide and the drive keeps to the centrelines (0.9 m off the
+    // room's walls in the room).
+    EXPECT_GE(w.truth.DistanceToEdges2D(p.position.head<2>()), 0.75 - 1e-9) << k;
+    EXPECT_NEAR(p.position.z(), 0.35, 1e-12);
+    EXPECT_TRUE(p.has_orientation);
+    if (k > 0) {
+      const double step = (p.position - truth[k - 1].position).norm();
+      EXPECT_GT(step, 0.1);
+      EXPECT_LE(step, 0.15 + 1e-9);
+      length += step;
+      EXPECT_GT(p.timestamp, truth[k - 1].timestamp);
+    }
+    const Mat3 R = p.orientation.toRotationMatrix();
+    EXPECT_NEAR(R.col(1).dot(Vec3(0, 0, -1)), 1.0, 1e-12);
+    if (k + 1 < truth.size()) {
+      const Vec3 motion = (truth[k + 1].position - p.position).normalized();
+      EXPECT_GT(R.col(2).dot(motion), 0.98) << k;
+      EXPECT_GT(R.col(0).dot(motion.cross(Vec3::UnitZ())), 0.98) << k;
+    }
+  }
+  // Centreline polyline 62.4 m with 12 quarter arcs of radius 0.5.
+  const double expected = 62.4 - 12 * 0.5 * (2.0 - M_PI / 2.0);
+  EXPECT_NEAR(length, expected, 0.06);
+  EXPECT_EQ(w.turns.size(), 11u);  // the lap's entry and exit corner once
+  EXPECT_LT((truth.back().position - truth.front().position).norm(), 1e-9);
+  EXPECT_LT(truth.back().orientation.angularDistance(truth.front().orientation), 1e-9);
+  EXPECT_LT((w.trajectory.back().position - w.trajectory.front().position).norm(), 1e-9);
+  EXPECT_TRUE(truth.front().position.isApprox(Vec3(2.5, 0.75, 0.35)));
+  // Loop A counter-clockwise (+2 pi), loop B and the room lap clockwise (-2 pi each).
+  double turn = 0.0;
+  for (size_t k = 1; k < truth.size(); ++k) {
+    const Vec3 f0 = Forward(truth[k - 1]), f1 = Forward(truth[k]);
+    turn += std::atan2(f0.cross(f1).z(), f0.dot(f1));
+  }
+  EXPECT_NEAR(turn, -2 * M_PI, 1e-9);
+}
+
+TEST(TwoLoopsWorld, DriveVisitsEveryCorridorAndTheRoom) {
+  const SyntheticWorld& w = World();
+  const GroundTruth& t = w.truth;
+  for (const Corridor& c : kCorridors) {
+    const double len = (c.b - c.a).norm();
+    for (double s = 0.0; s <= len + 1e-9; s += 0.1) {
+      const Vec2 q = c.a + s * (c.b - c.a) / len;
+      ASSERT_TRUE(t.IsFree2D(q)) << c.name << " " << s;
+      EXPECT_LE(PathDistance(w.true_trajectory, Vec3(q.x(), q.y(), 0.35)), 0.5)
+          << c.name << " at " << s;
+    }
+  }
+  // The room: the drive laps it, facing each of its walls, within 1 m of each side.
+  int in_room = 0;
+  bool faces[4] = {false, false, false, false};  // +x, +y, -x, -y
+  double near_side[4] = {1e9, 1e9, 1e9, 1e9};    // west, south, east, north sides
+  for (const Pose& p : w.true_trajectory) {
+    const Vec2 q = p.position.head<2>();
+    if (!InRoom(q)) continue;
+    ++in_room;
+    const Vec3 f = Forward(p);
+    faces[0] = faces[0] || f.x() > 0.999;
+    faces[1] = faces[1] || f.y() > 0.999;
+    faces[2] = faces[2] || f.x() < -0.999;
+    faces[3] = faces[3] || f.y() < -0.999;
+    near_side[0] = std::min(near_side[0], q.x() - kRoomMin.x());
+    near_side[1] = std::min(near_side[1], q.y() - kRoomMin.y());
+    near_side[2] = std::min(near_side[2], kRoomMax.x() - q.x());
+    near_side[3] = std::min(near_side[3], kRoomMax.y() - q.y());
+  }
+  EXPECT_GT(in_room, 60);  // the lap is 8.8 m, plus 4 m of corridor through the room
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(faces[i]) << i;
+    EXPECT_LE(near_side[i], 1.0) << i;
+  }
+}
+
+TEST(TwoLoopsWorld, EstimatedTrajectoryDriftsSlowly) {
+  const SyntheticWorld& w = World();
+  double max_offset = 0.0;
+  for (size_t k = 0; k < w.trajectory.size(); ++k) {
+    const double off = (w.trajectory[k].position - w.true_trajectory[k].position).norm();
+    max_offset = std::max(max_offset, off);
+    EXPECT_LE(off, 0.15 + 1e-12);
+    if (k > 0) {
+      const double prev = (w.trajectory[k - 1].position - w.true_trajectory[k - 1].position).norm();
+      EXPECT_LT(std::abs(off - prev), 0.01);
+    }
+  }
+  EXPECT_GT(max_offset, 0.14);
+}
+
+TEST(TwoLoopsWorld, PointCountsAndProportions) {
+  const SyntheticWorld& w = World();
+  const int n = static_cast<int>(w.map.points.size());
+  EXPECT_GE(n, 5500);
+  EXPECT_LE(n, 7500);
+  ASSERT_EQ(w.point_kind.size(), w.map.points.size());
+  ASSERT_EQ(w.true_points.size(), w.map.points.size());
+  EXPECT_NEAR(Count(w, PointKind::kFarOutlier) / double(n), 0.10, 1.0 / n + 1e-12);
+  EXPECT_NEAR(Count(w, PointKind::kMisleading) / double(n), 0.03, 1.0 / n + 1e-12);
+  int floor = 0, ceiling = 0;
+  std::vector<int> per_wall(w.truth.walls.size(), 0);
+  for (int i = 0; i < n; ++i) {
+    if (w.point_kind[i] != PointKind::kSurface) continue;
+    const Vec3& p = w.true_points[i];
+    floor += p.z() == 0.0;
+    ceiling += p.z() == 2.5;
+    if (p.z() == 0.0 || p.z() == 2.5) continue;
+    for (size_t k = 0; k < w.truth.walls.size(); ++k) {
+      double t, s;
+      WallCoordinates(w.truth.walls[k], p, &t, &s);
+      if (std::abs(s) < 1e-9 && t >= -1e-9 && t <= w.truth.walls[k].Length() + 1e-9) {
+        ++per_wall[k];
+        break;
+      }
+    }
+  }
+  EXPECT_GT(floor, 300);
+  EXPECT_GT(ceiling, 40);
+  EXPECT_LT(ceiling, floor / 2);
+  // Every wall is seen, the room's too (all of the room is in corner zones: ~10 per m^2).
+  for (size_t k = 0; k < per_wall.size(); ++k) {
+    EXPECT_GT(per_wall[k], 2.0 * w.truth.walls[k].Length() * 2.5) << "wall " << k;
+  }
+}
+
+TEST(TwoLoopsWorld, SurfacePointsLieNearTheSurfaces) {
+  const SyntheticWorld& w = World();
+  std::vector<double> dist;
+  const double sigma_max = (0.01 + 0.005 * 49) * 2.5;
+  const double lateral_max = 0.002 * 7 * 2.5;
+  const double bound = 3 * std::sqrt(sigma_max * sigma_max + 2 * lateral_max * lateral_max) + 0.15;
+  for (size_t i = 0; i < w.map.points.size(); ++i) {
+    if (w.point_kind[i] != PointKind::kSurface) continue;
+    EXPECT_LT(w.truth.DistanceToWalls(w.true_points[i]), 1e-9) << i;
+    const double d = w.truth.DistanceToWalls(w.map.points[i]);
+    EXPECT_LT(d, bound) << i;
+    dist.push_back(d);
+  }
+  std::sort(dist.begin(), dist.end());
+  EXPECT_LT(dist[dist.size() / 2], 0.08);
+  EXPECT_LT(dist[dist.size() * 9 / 10], 0.25);
+}
+
+TEST(TwoLoopsWorld, OutliersAreWhereTheyShouldBe) {
+  const SyntheticWorld& w = World();
+  double length = 0.0;
+  for (size_t k = 1; k < w.true_trajectory.size(); ++k)
+    length += (w.true_trajectory[k].position - w.true_trajectory[k - 1].position).norm();
+  int misleading = 0, near_path = 0;
+  for (size_t i = 0; i < w.map.points.size(); ++i) {
+    const Vec3& t = w.true_points[i];
+    if (w.point_kind[i] == PointKind::kFarOutlier) {
+      EXPECT_FALSE(w.truth.IsFree(t)) << i;
+      EXPECT_GT(w.truth.DistanceToFreeSpace(t), 0.0) << i;
+    } else if (w.point_kind[i] == PointKind::kMisleading) {
+      ++misleading;
+      EXPECT_TRUE(w.truth.IsFree(t)) << i;
+      const double d = PathDistance(w.true_trajectory, t);
+      EXPECT_GE(d, 0.1 - 1e-9) << i;
+      EXPECT_LE(d, 0.6 + 1e-9) << i;
+      near_path += d < 0.3;
+      const double seen = PathDistance(w.trajectory, w.map.points[i]);
+      EXPECT_NEAR(seen, d, 4.5 * 0.15 * M_PI / length + 1e-3) << i;
+    }
+  }
+  ASSERT_GT(misleading, 100);
+  EXPECT_GT(near_path, misleading / 5);
+}
+
+TEST(TwoLoopsWorld, ObservationsAreValidAndInFrontOfTheCamera) {
+  const SyntheticWorld& w = World();
+  const int n_points = static_cast<int>(w.map.points.size());
+  const int n_poses = static_cast<int>(w.trajectory.size());
+  std::vector<int> seen(n_points, 0);
+  std::vector<int> first(n_points, -1);
+  int previous_first = 0;
+  for (const Observation& o : w.map.observations) {
+    ASSERT_GE(o.pose, 0);
+    ASSERT_LT(o.pose, n_poses);
+    ASSERT_GE(o.point, 0);
+    ASSERT_LT(o.point, n_points);
+    ++seen[o.point];
+    if (first[o.point] < 0) {
+      first[o.point] = o.pose;
+      EXPECT_GE(o.pose, previous_first);  // points ordered by generating pose
+      previous_first = o.pose;
+    }
+    const Pose& pose = w.trajectory[o.pose];
+    const Vec3 p_c = pose.orientation.conjugate() * (w.map.points[o.point] - pose.position);
+    EXPECT_GT(p_c.z(), 0.0) << "point " << o.point << " pose " << o.pose;
+  }
+  int multi = 0;
+  for (int i = 0; i < n_points; ++i) {
+    EXPECT_GE(seen[i], 1) << i;
+    EXPECT_LE(seen[i], 8) << i;
+    multi += seen[i] > 1;
+  }
+  EXPECT_GT(multi, n_points / 2);
+  for (int i = 0; i < n_points; ++i) {
+    if (w.point_kind[i] != PointKind::kSurface) continue;
+    const Pose& pose = w.true_trajectory[first[i]];
+    const Vec3 p_c = pose.orientation.conjugate() * (w.true_points[i] - pose.position);
+    EXPECT_GE(p_c.z(), 0.3 - 1e-9);
+    EXPECT_LE(p_c.z(), 7.0 + 1e-9);
+    EXPECT_LE(std::abs(p_c.x()), 1.0 * p_c.z() + 1e-9);
+    EXPECT_LE(std::abs(p_c.y()), 0.75 * p_c.z() + 1e-9);
+  }
+}
+
+TEST(TwoLoopsWorld, BarrenStretchesHaveNoPoints) {
+  const SyntheticWorld& w = World();
+  ASSERT_EQ(w.barren.size(), 7u);
+  constexpr double kMargin = 0.4, kWindow = 1.0;
+  for (const WallPatch& b : w.barren) {
+    const WallSegment& wall = w.truth.walls[b.wall];
+    ASSERT_GE(b.t1 - b.t0, 1.4);
+    EXPECT_GE(b.t0 - kMargin - kWindow, 0.0) << "wall " << b.wall;
+    EXPECT_LE(b.t1 + kMargin + kWindow, wall.Length()) << "wall " << b.wall;
+    for (const double t : {b.t0, b.t1})
+      EXPECT_GE(DistanceToNearestTurn(w, wall.a + t * wall.Direction()), 2.4) << "wall " << b.wall;
+    int in_gap = 0, inside_measured = 0, beside_measured = 0;
+    for (size_t i = 0; i < w.map.points.size(); ++i) {
+      if (w.point_kind[i] != PointKind::kSurface) continue;
+      double t, s;
+      WallCoordinates(wall, w.true_points[i], &t, &s);
+      if (std::abs(s) < 1e-9 && t >= b.t0 && t <= b.t1) ++in_gap;
+      WallCoordinates(wall, w.map.points[i], &t, &s);
+      if (std::abs(s) > 0.2) continue;
+      if (t > b.t0 + kMargin && t < b.t1 - kMargin) ++inside_measured;
+      if ((t > b.t1 + kMargin && t < b.t1 + kMargin + kWindow) ||
+          (t < b.t0 - kMargin && t > b.t0 - kMargin - kWindow))
+        ++beside_measured;
+    }
+    EXPECT_EQ(in_gap, 0) << "wall " << b.wall;
+    const double inside_density = inside_measured / (b.t1 - b.t0 - 2 * kMargin);
+    const double beside_density = beside_measured / (2 * kWindow);
+    EXPECT_GT(beside_measured, 40) << "wall " << b.wall;
+    EXPECT_LT(inside_density, 0.25 * beside_density) << "wall " << b.wall;
+  }
+}
+
+TEST(TwoLoopsWorld, TexturedPatchesAreDenser) {
+  const SyntheticWorld& w = World();
+  ASSERT_EQ(w.textured.size(), 5u);
+  for (const WallPatch& patch : w.textured) {
+    const WallSegment& wall = w.truth.walls[patch.wall];
+    for (const double t : {patch.t0, patch.t1})
+      EXPECT_GE(DistanceToNearestTurn(w, wall.a + t * wall.Direction()), 2.4)
+          << "patch on wall " << patch.wall;
+    int inside = 0;
+    for (size_t k = 0; k < w.map.points.size(); ++k) {
+      if (w.point_kind[k] != PointKind::kSurface) continue;
+      double t, s;
+      WallCoordinates(wall, w.true_points[k], &t, &s);
+      if (std::abs(s) < 1e-9 && InAnyPatch({patch}, patch.wall, t, w.true_points[k].z())) ++inside;
+    }
+    const double area = (patch.t1 - patch.t0) * (patch.z1 - patch.z0);
+    EXPECT_GT(inside / area, 2.5 * 30) << "patch on wall " << patch.wall;
+  }
+}
+
+TEST(TwoLoopsWorld, CornersHaveFewerAndWorsePoints) {
+  const SyntheticWorld& w = World();
+  constexpr double kZone = 1.2;
+  const int n_walls = static_cast<int>(w.truth.walls.size());
+  double area_corner = 0, area_straight = 0;
+  for (int i = 0; i < n_walls; ++i) {
+    const WallSegment& wall = w.truth.walls[i];
+    for (double t = 0.005; t < wall.Length(); t += 0.01) {
+      const double d = DistanceToNearestTurn(w, wall.a + t * wall.Direction());
+      for (double z = 0.025; z < 2.5; z += 0.05) {
+        if (InAnyPatch(w.barren, i, t, z) || InAnyPatch(w.textured, i, t, z)) continue;
+        if (d <= kZone) area_corner += 0.01 * 0.05;
+        if (d >= 2 * kZone) area_straight += 0.01 * 0.05;
+      }
+    }
+  }
+  int n_corner = 0, n_straight = 0;
+  double err_corner = 0, err_straight = 0;
+  for (size_t k = 0; k < w.map.points.size(); ++k) {
+    if (w.point_kind[k] != PointKind::kSurface) continue;
+    const Vec3& p = w.true_points[k];
+    if (p.z() == 0.0 || p.z() == 2.5) continue;
+    int wall = -1;
+    double t = 0, s = 0;
+    for (int i = 0; i < n_walls && wall < 0; ++i) {
+      WallCoordinates(w.truth.walls[i], p, &t, &s);
+      if (std::abs(s) < 1e-9 && t >= 0 && t <= w.truth.walls[i].Length()) wall = i;
+    }
+    ASSERT_GE(wall, 0);
+    if (InAnyPatch(w.barren, wall, t, p.z()) || InAnyPatch(w.textured, wall, t, p.z())) continue;
+    const double d = DistanceToNearestTurn(w, p.head<2>());
+    const double err = (w.map.points[k] - p).norm();
+    if (d <= kZone) {
+      ++n_corner;
+      err_corner += err;
+    }
+    if (d >= 2 * kZone) {
+      ++n_straight;
+      err_straight += err;
+    }
+  }
+  ASSERT_GT(n_corner, 100);
+  ASSERT_GT(n_straight, 1000);
+  EXPECT_LT(n_corner / area_corner, 0.6 * n_straight / area_straight);
+  EXPECT_GT(err_corner / n_corner, 1.5 * err_straight / n_straight);
+}
+
+TEST(TwoLoopsWorld, GroundTruthJsonRoundTripIsExact) {
+  const GroundTruth& t = World().truth;
+  const std::string text = GroundTruthToJson(t);
+  const GroundTruth back = GroundTruthFromJson(text, "two_loops.json");
+  EXPECT_EQ(back.name, "two_loops");
+  EXPECT_EQ(back.floor_z, t.floor_z);
+  EXPECT_EQ(back.ceiling_z, t.ceiling_z);
+  ASSERT_EQ(back.outer_boundaries.size(), t.outer_boundaries.size());
+  for (size_t i = 0; i < t.outer_boundaries.size(); ++i)
+    EXPECT_EQ(back.outer_boundaries[i], t.outer_boundaries[i]);
+  ASSERT_EQ(back.obstacles.size(), t.obstacles.size());
+  for (size_t i = 0; i < t.obstacles.size(); ++i) EXPECT_EQ(back.obstacles[i], t.obstacles[i]);
+  ASSERT_EQ(back.walls.size(), t.walls.size());
+  for (size_t i = 0; i < t.walls.size(); ++i) {
+    EXPECT_EQ(back.walls[i].a, t.walls[i].a);
+    EXPECT_EQ(back.walls[i].b, t.walls[i].b);
+    EXPECT_EQ(back.walls[i].area, t.walls[i].area);
+    EXPECT_EQ(back.walls[i].outer, t.walls[i].outer);
+    EXPECT_EQ(back.walls[i].band_depth, t.walls[i].band_depth);
+  }
+  EXPECT_TRUE(back.bounds.min() == t.bounds.min() && back.bounds.max() == t.bounds.max());
+  EXPECT_EQ(back.FreeVolume(), t.FreeVolume());
+  EXPECT_EQ(GroundTruthToJson(back), text);
+}
+
+}  // namespace
+}  // namespace navspace
