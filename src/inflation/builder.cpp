@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <thread>
 
 #include "core/kdtree_internal.h"
@@ -192,7 +193,16 @@ void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, Bu
   report->regions = static_cast<int>(map->regions.size());
 }
 
-void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report) {
+void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body) {
+  tbb::task_arena arena(num_threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) body(i);
+    });
+  });
+}
+
+void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report) {
   map->adjacency.clear();
   report->consecutive_overlaps = 0;
   const std::vector<Region>& regions = map->regions;
@@ -200,7 +210,10 @@ void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report) {
   for (size_t i = 0; i < regions.size(); ++i) {
     for (const Vec3& v : regions[i].vertices) boxes[i].extend(v);
   }
-  for (size_t i = 0; i < regions.size(); ++i) {
+  // Each i collects its neighbours j > i in parallel; concatenated in order, so the result does
+  // not depend on the thread count.
+  std::vector<std::vector<int>> neighbours(regions.size());
+  ParallelFor(regions.size(), num_threads, [&](size_t i) {
     for (size_t j = i + 1; j < regions.size(); ++j) {
       if (!boxes[i].intersects(boxes[j])) continue;
       const Region& ri = regions[i];
@@ -213,9 +226,14 @@ void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report) {
       if (std::max(depth_ij, depth_ji) > touch ||
           IntersectionDeeperThan(Translate(ri.polytope, -ri.seed), Translate(rj.polytope, -ri.seed),
                                  Vec3::Zero(), touch)) {
-        map->adjacency.emplace_back(static_cast<int>(i), static_cast<int>(j));
-        if (j == i + 1) ++report->consecutive_overlaps;
+        neighbours[i].push_back(static_cast<int>(j));
       }
+    }
+  });
+  for (size_t i = 0; i < regions.size(); ++i) {
+    for (int j : neighbours[i]) {
+      map->adjacency.emplace_back(static_cast<int>(i), j);
+      if (j == static_cast<int>(i) + 1) ++report->consecutive_overlaps;
     }
   }
   report->consecutive_pairs = std::max(0, report->regions - 1);
@@ -228,13 +246,8 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
                                               double h, const InflationOptions& options,
                                               int num_threads, std::vector<SeedOutcome> outcomes) {
   outcomes.resize(problems.size());
-  tbb::task_arena arena(num_threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, problems.size()), [&](const auto& range) {
-      for (size_t s = range.begin(); s != range.end(); ++s) {
-        if (todo[s]) outcomes[s] = SolveSeed(problems[s], seeds[s], k_nearest, h, options);
-      }
-    });
+  ParallelFor(problems.size(), num_threads, [&](size_t s) {
+    if (todo[s]) outcomes[s] = SolveSeed(problems[s], seeds[s], k_nearest, h, options);
   });
   return outcomes;
 }
@@ -320,7 +333,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
   const KdTree tree(obstacles);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
-  for (size_t s = 0; s < seeds.size(); ++s) {
+  report->num_threads = ResolveThreads(options.num_threads);
+  ParallelFor(seeds.size(), report->num_threads, [&](size_t s) {
     state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, h, margin);
     if (vertical) {
       // Floor and ceiling bound the region, `margin` inside them, where the seed lies between.
@@ -340,12 +354,11 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
     if (previous != nullptr && s < previous->problems.size()) {
       (*recomputed)[s] = !(state->problems[s] == previous->problems[s]);
     }
-  }
+  });
   report->seeding_s = Seconds(t);
 
   // 3-5. Per seed, in parallel, in coordinates centred on the seed: inflate, certify, mesh.
   t = Clock::now();
-  report->num_threads = ResolveThreads(options.num_threads);
   std::vector<SeedOutcome> outcomes = previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
   outcomes.resize(seeds.size());
   state->outcomes = SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
@@ -357,7 +370,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
 
   // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
   t = Clock::now();
-  ComputeAdjacency(TouchTolerance(h), &map, report);
+  ComputeAdjacency(TouchTolerance(h), report->num_threads, &map, report);
   report->adjacency_s = Seconds(t);
   report->total_s = Seconds(t_start);
   return map;

@@ -61,7 +61,7 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
                                               int num_threads, std::vector<SeedOutcome> outcomes);
 /// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
-void ComputeAdjacency(double touch, FreeSpaceMap* map, BuildReport* report);
+void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report);
 int ResolveThreads(int requested);
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
