@@ -225,6 +225,16 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   report.free_columns = out.free_columns();
   report.frontier_columns = static_cast<int>(out.FrontierColumns().size());
   report.free_area = report.free_columns * cell * cell;
+  if (!out.free_list().empty()) {
+    long i0 = out.free_list()[0].first, i1 = i0, j0 = out.free_list()[0].second, j1 = j0;
+    for (const auto& [i, j] : out.free_list()) {
+      i0 = std::min(i0, i);
+      i1 = std::max(i1, i);
+      j0 = std::min(j0, j);
+      j1 = std::max(j1, j);
+    }
+    report.unknown_area = static_cast<double>((i1 - i0 + 1) * (j1 - j0 + 1)) * cell * cell - report.free_area;
+  }
   if (report_out) *report_out = report;
   return out;
 }

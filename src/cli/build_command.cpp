@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "cli/commands.h"
 #include "navspace/core/error.h"
@@ -43,6 +44,9 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
   c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
   c->add_option("--unknown", a->unknown, "what unseen space counts as: occupied (regions stay inside space the map has seen free) or free (the paper's behaviour)")->capture_default_str();
+  c->add_option("--up", a->up, "up direction as x,y,z in the map frame, or auto (estimated)")->capture_default_str();
+  c->add_option("--floor", a->floor, "floor height along up, map units, or auto (estimated)")->capture_default_str();
+  c->add_option("--ceiling", a->ceiling, "ceiling height along up, map units, or auto (estimated)")->capture_default_str();
   c->add_option("--free-cell", a->free_cell, "cell of the observed-free grid (occupied policy), map units, or auto")->capture_default_str();
   c->add_option("--ray-noise-sigmas", a->options.observed_free.noise_sigmas, "viewing rays stop this many depth-noise sigmas short of their points")->capture_default_str();
   c->add_option("--depth-noise", a->options.observed_free.relative_depth_noise, "depth noise as a fraction of depth, for the viewing rays")->capture_default_str();
@@ -71,6 +75,17 @@ int RunBuild(const BuildArgs& a) {
   o.inflation.keep_seed_segment = !a.no_segment;
   o.unknown = ParseUnknownPolicy(a.unknown);
   o.observed_free.cell_size = ParseAutoLength("free_cell", a.free_cell);
+  o.vertical.floor_height = ParseAutoLength("floor", a.floor);
+  o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);
+  if (a.up != "auto") {
+    Vec3 up;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(a.up);
+    if (!(in >> up.x() >> c1 >> up.y() >> c2 >> up.z()) || c1 != ',' || c2 != ',' || !in.eof()) {
+      throw OptionError("up", a.up, "x,y,z (three numbers separated by commas), or auto");
+    }
+    o.vertical.up = up;
+  }
   o.Validate();
 
   MapPoints input;

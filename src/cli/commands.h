@@ -19,6 +19,7 @@ struct BuildArgs {
   std::uint64_t world_seed = 1;
   std::string unknown = "occupied";
   std::string free_cell = "auto";
+  std::string up = "auto", floor = "auto", ceiling = "auto";
   std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",
               trajectory_distance = "auto";
   BuildOptions options;

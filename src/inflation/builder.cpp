@@ -37,6 +37,12 @@ void CheckFinite(const Points& points, const Trajectory& trajectory) {
     if (!trajectory[i].position.allFinite()) {
       throw InputError("trajectory pose " + std::to_string(i) + " is not finite");
     }
+    const double n = trajectory[i].orientation.norm();
+    if (trajectory[i].has_orientation && !(std::abs(n - 1.0) <= 1e-6)) {
+      throw InputError("trajectory pose " + std::to_string(i) +
+                       " has an orientation that is not a rotation (quaternion norm " +
+                       std::to_string(n) + ", expected 1)");
+    }
   }
 }
 

@@ -252,6 +252,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"inferred_observations", f.inferred_observations},
                              {"free_columns", f.free_columns},
                              {"free_area", f.free_area},
+                             {"unknown_area", f.unknown_area},
                              {"frontier_columns", f.frontier_columns},
                              {"frontier_obstacles", r.frontier_obstacles}};
   }
@@ -284,7 +285,8 @@ std::string BuildSummary(const BuildReport& r) {
     out << "unknown space occupied: up (" << r.vertical.up.transpose() << ") from "
         << r.vertical.up_source << ", floor " << r.vertical.floor_height << ", ceiling "
         << r.vertical.ceiling_height << "; seen free " << r.observed_free.free_area
-        << " map units^2 in " << r.observed_free.free_columns << " columns, frontier "
+        << " map units^2 in " << r.observed_free.free_columns << " columns, unknown around it "
+        << r.observed_free.unknown_area << ", frontier "
         << r.observed_free.frontier_columns << " columns\n";
   }
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"

@@ -19,6 +19,7 @@ void ExpectSafeChain(const FreeSpaceMap& map, const BuildReport& rep) {
     EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << "region " << r.id;
     int inside = 0;
     for (const Vec3& p : map.obstacles) inside += r.polytope.SignedViolation(p) < -1e-9;
+    for (const Vec3& p : map.frontier_obstacles) inside += r.polytope.SignedViolation(p) < -1e-9;
     EXPECT_EQ(inside, 0) << "region " << r.id;
   }
   // Consecutive regions share a point: the next seed lies in the region before it, wherever the
@@ -39,9 +40,15 @@ TEST(RealDataBuild, OrbSlam2MonocularMap) {
   const MapPoints pts = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
   const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
   BuildReport rep;
-  const FreeSpaceMap map = BuildFreeSpace(pts.points, traj, {}, &rep);
+  const FreeSpaceMap map = BuildFreeSpace(pts, traj, {}, &rep);  // unknown = occupied
   ExpectSafeChain(map, rep);
   EXPECT_EQ(rep.filters.input_points, 8386);
+  // The keyframes' own observations carve the seen space; the report says how much.
+  EXPECT_EQ(rep.observed_free.inferred_observations, 0);
+  EXPECT_GT(rep.observed_free.rays, 10000);
+  EXPECT_GT(rep.observed_free.free_area, 0.0);
+  EXPECT_GT(rep.observed_free.unknown_area, 0.0);
+  EXPECT_FALSE(map.frontier_obstacles.empty());
 }
 
 TEST(RealDataBuild, BalLadybugStreet) {
@@ -50,9 +57,16 @@ TEST(RealDataBuild, BalLadybugStreet) {
   const MapPoints pts = ReadMapPoints(file);
   const Trajectory traj = ReadTrajectory(file, TrajectoryFormat::kBal);
   BuildReport rep;
-  const FreeSpaceMap map = BuildFreeSpace(pts.points, traj, {}, &rep);
+  const FreeSpaceMap map = BuildFreeSpace(pts, traj, {}, &rep);  // unknown = occupied
   ExpectSafeChain(map, rep);
   EXPECT_EQ(rep.filters.input_points, 7776);
+  EXPECT_GT(rep.observed_free.rays, 10000);
+  EXPECT_GT(rep.observed_free.free_area, 0.0);
+  // The paper's behaviour, for comparison, is certified too.
+  BuildOptions free_policy;
+  free_policy.unknown = UnknownPolicy::kFree;
+  BuildReport rep_free;
+  ExpectSafeChain(BuildFreeSpace(pts, traj, free_policy, &rep_free), rep_free);
 }
 
 // With a margin, every kept point stays that far outside every region.

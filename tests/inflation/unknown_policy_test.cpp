@@ -3,6 +3,9 @@
 
 #include "navspace/builder.h"
 #include "navspace/core/error.h"
+#include "navspace/world/synthetic_world.h"
+
+#include <random>
 #include "test_util.h"
 
 namespace navspace {
@@ -101,6 +104,61 @@ TEST(UnknownPolicy, CertifiedAgainstFrontierAndBoundedByFloorAndCeiling) {
   }
   EXPECT_NEAR(rep.vertical.floor_height, 0.0, 0.05);
   EXPECT_NEAR(rep.vertical.ceiling_height, 2.0, 0.05);
+}
+
+// Property on the built-in world: no point of any region lies in an unknown column that is not
+// on the frontier, i.e. regions reach at most one cell into unknown space (the frontier
+// obstacles stand at the centres of the unknown columns that border seen ones).
+TEST(UnknownPolicy, RegionsReachNoDeeperThanTheFrontierCell) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  BuildOptions o;  // the defaults: unknown = occupied
+  o.observed_free.cell_size = 0.15;
+  BuildReport rep;
+  const FreeSpaceMap m = BuildFreeSpace(w.map, w.trajectory, o, &rep);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  // The same observed-free map the builder used.
+  std::vector<int> kept;
+  {
+    FilterOptions f = o.filters;
+    f.robot_radius = rep.filters.robot_radius;
+    kept = FilterPoints(w.map.points, w.trajectory, scale, f, nullptr);
+  }
+  ObservedFreeOptions of = o.observed_free;
+  of.robot_radius = rep.filters.robot_radius;
+  const ObservedFreeMap seen = BuildObservedFree(w.map, kept, w.trajectory, rep.vertical, scale, of);
+  ASSERT_EQ(seen.free_columns(), rep.observed_free.free_columns);
+  std::mt19937_64 rng(4);
+  int inside = 0, deep = 0;
+  for (const Region& r : m.regions) {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& v : r.vertices) box.extend(v);
+    std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()),
+        uy(box.min().y(), box.max().y()), uz(box.min().z(), box.max().z());
+    for (int k = 0; k < 400; ++k) {
+      const Vec3 p(ux(rng), uy(rng), uz(rng));
+      if (!r.polytope.Contains(p, 0.0)) continue;
+      ++inside;
+      const auto [i, j] = seen.ColumnOf(p);
+      if (seen.state(i, j) == ObservedFreeMap::Column::kFree) continue;
+      bool borders_free = false;
+      for (long di = -1; di <= 1; ++di) {
+        for (long dj = -1; dj <= 1; ++dj) {
+          borders_free |= seen.state(i + di, j + dj) == ObservedFreeMap::Column::kFree;
+        }
+      }
+      deep += !borders_free;
+    }
+  }
+  EXPECT_GT(inside, 10000);
+  EXPECT_EQ(deep, 0) << "of " << inside << " sampled region points";
+}
+
+// Orientations that are not rotations are rejected, naming the pose.
+TEST(UnknownPolicy, NonRotationOrientationIsAnError) {
+  SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  w.trajectory[7].orientation.coeffs() *= 1.5;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(w.map, w.trajectory), InputError,
+                                "pose 7 has an orientation that is not a rotation");
 }
 
 TEST(UnknownPolicy, ParsedByName) {

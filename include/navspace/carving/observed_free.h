@@ -100,8 +100,10 @@ struct ObservedFreeReport {
   int inferred_observations = 0;
   int free_columns = 0;
   int frontier_columns = 0;
-  /// Area seen free, and the frontier's length, map units^2 and map units.
+  /// Area seen free (map units^2), and the area of the grid's bounding rectangle around it that
+  /// stays unknown.
   double free_area = 0.0;
+  double unknown_area = 0.0;
 };
 
 /// Builds the observed-free map. `observations` may be empty: viewers are then inferred.
