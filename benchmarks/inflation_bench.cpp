@@ -64,10 +64,10 @@ void BM_InflateSeed(benchmark::State& state) {
 BENCHMARK(BM_InflateSeed)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
-// The built-in world from loaded points to certified regions; second argument 1 for the
+// A built-in world from loaded points to certified regions; second argument 1 for the
 // occupied policy (carving included), 0 for the free one (the paper's pipeline).
-void BM_BuildBuiltInWorld(benchmark::State& state) {
-  const navspace::SyntheticWorld w = navspace::MakeBuiltInWorld("square_loop", 1);
+void BuildWorld(benchmark::State& state, const char* name) {
+  const navspace::SyntheticWorld w = navspace::MakeBuiltInWorld(name, 1);
   navspace::BuildOptions o;
   o.num_threads = static_cast<int>(state.range(0));
   o.unknown = state.range(1) ? navspace::UnknownPolicy::kOccupied : navspace::UnknownPolicy::kFree;
@@ -79,6 +79,12 @@ void BM_BuildBuiltInWorld(benchmark::State& state) {
     state.counters["ms_per_seed_inflation"] = 1e3 * rep.inflation_s / std::max(1, rep.seeds);
   }
 }
+void BM_BuildBuiltInWorld(benchmark::State& state) { BuildWorld(state, "square_loop"); }
+void BM_BuildTwoLoopsWorld(benchmark::State& state) { BuildWorld(state, "two_loops"); }
+BENCHMARK(BM_BuildTwoLoopsWorld)
+    ->ArgNames({"threads", "occupied"})
+    ->Args({2, 0})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildBuiltInWorld)
     ->ArgNames({"threads", "occupied"})
     ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
