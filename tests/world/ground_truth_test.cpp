@@ -9,6 +9,7 @@
 #include "navspace/core/error.h"
 #include "navspace/world/synthetic_world.h"
 #include "test_util.h"
+#include "world/world_test_util.h"
 
 namespace navspace {
 namespace {
@@ -98,24 +99,8 @@ TEST(GroundTruth, DistanceToFreeSpaceMatchesSampling) {
 
 TEST(GroundTruthJson, RoundTripIsExact) {
   const GroundTruth& t = Truth();
-  const std::string text = GroundTruthToJson(t);
-  const GroundTruth back = GroundTruthFromJson(text, "truth.json");
-  EXPECT_EQ(back.name, t.name);
-  EXPECT_EQ(back.floor_z, t.floor_z);
-  EXPECT_EQ(back.ceiling_z, t.ceiling_z);
-  ASSERT_EQ(back.outer_boundaries.size(), t.outer_boundaries.size());
-  ASSERT_EQ(back.obstacles.size(), t.obstacles.size());
-  for (size_t i = 0; i < t.obstacles.size(); ++i) EXPECT_EQ(back.obstacles[i], t.obstacles[i]);
-  ASSERT_EQ(back.walls.size(), t.walls.size());
-  for (size_t i = 0; i < t.walls.size(); ++i) {
-    EXPECT_EQ(back.walls[i].a, t.walls[i].a);
-    EXPECT_EQ(back.walls[i].b, t.walls[i].b);
-    EXPECT_EQ(back.walls[i].area, t.walls[i].area);
-    EXPECT_EQ(back.walls[i].outer, t.walls[i].outer);
-    EXPECT_EQ(back.walls[i].band_depth, t.walls[i].band_depth);
-  }
-  EXPECT_TRUE(back.bounds.min() == t.bounds.min() && back.bounds.max() == t.bounds.max());
-  EXPECT_EQ(GroundTruthToJson(back), text);
+  GroundTruth back;
+  ASSERT_NO_FATAL_FAILURE(test::ExpectGroundTruthJsonRoundTrip(t, "truth.json", &back));
   // Awkward values survive too.
   GroundTruth odd = t;
   odd.walls[0].band_depth = 0.1 + 0.2;  // not representable in short decimal

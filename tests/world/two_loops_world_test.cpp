@@ -19,7 +19,6 @@ namespace {
 
 using test::Count;
 using test::DistanceToNearestTurn;
-using test::InAnyPatch;
 using test::PathDistance;
 using test::WallCoordinates;
 
@@ -73,8 +72,7 @@ TEST(TwoLoopsWorld, RegistryAndOptions) {
   const SyntheticWorld direct = MakeTwoLoopsWorld(o);
   const SyntheticWorld named = MakeBuiltInWorld("two_loops", 5);
   EXPECT_EQ(named.truth.name, "two_loops");
-  ASSERT_EQ(direct.map.points.size(), named.map.points.size());
-  EXPECT_EQ(direct.map.points[100], named.map.points[100]);
+  ASSERT_NO_FATAL_FAILURE(test::ExpectNamedWorldIsTheDirectOne(direct, named));
   NAVSPACE_EXPECT_THROW_MESSAGE(MakeBuiltInWorld("triangle", 1), OptionError,
                                 "^world = triangle\\. Violated constraint: one of: square_loop, "
                                 "two_loops$");
@@ -89,28 +87,11 @@ TEST(TwoLoopsWorld, RegistryAndOptions) {
 }
 
 TEST(TwoLoopsWorld, DeterministicGivenSeed) {
-  SquareLoopOptions o;
-  o.seed = 42;
-  const SyntheticWorld a = MakeTwoLoopsWorld(o), b = MakeTwoLoopsWorld(o);
-  ASSERT_EQ(a.map.points.size(), b.map.points.size());
-  for (size_t i = 0; i < a.map.points.size(); ++i) {
-    ASSERT_EQ(a.map.points[i], b.map.points[i]) << i;  // bitwise identical
+  const test::SeededWorlds s = test::MakeSeededWorlds(MakeTwoLoopsWorld);
+  ASSERT_NO_FATAL_FAILURE(test::ExpectDeterministicGivenSeed(s));
+  const SyntheticWorld &a = s.a, &b = s.b, &c = s.c;
+  for (size_t i = 0; i < a.map.points.size(); ++i)
     ASSERT_EQ(a.true_points[i], b.true_points[i]) << i;
-    ASSERT_EQ(a.point_kind[i], b.point_kind[i]);
-  }
-  ASSERT_EQ(a.map.observations.size(), b.map.observations.size());
-  for (size_t i = 0; i < a.map.observations.size(); ++i) {
-    EXPECT_EQ(a.map.observations[i].pose, b.map.observations[i].pose);
-    EXPECT_EQ(a.map.observations[i].point, b.map.observations[i].point);
-  }
-  o.seed = 43;
-  const SyntheticWorld c = MakeTwoLoopsWorld(o);
-  const size_t n = std::min(a.map.points.size(), c.map.points.size());
-  size_t same = 0;
-  for (size_t i = 0; i < n; ++i) same += a.map.points[i] == c.map.points[i];
-  EXPECT_LT(same, n / 100);
-  // The geometry and the drive do not depend on the seed.
-  ASSERT_EQ(a.trajectory.size(), c.trajectory.size());
   for (size_t k = 0; k < a.trajectory.size(); ++k) {
     EXPECT_EQ(a.true_trajectory[k].position, c.true_trajectory[k].position);
     EXPECT_EQ(a.trajectory[k].position, c.trajectory[k].position);
@@ -235,44 +216,17 @@ TEST(TwoLoopsWorld, TrajectoryDrivesTheFigureEightInsideTheFreeSpace) {
   ASSERT_EQ(truth.size(), w.trajectory.size());
   EXPECT_EQ(truth.size(), 400u);
   double length = 0.0;
-  for (size_t k = 0; k < truth.size(); ++k) {
-    const Pose& p = truth[k];
-    ASSERT_TRUE(w.truth.IsFree(p.position)) << k;
-    // Corridors are at least 1.5 m wide and the drive keeps to the centrelines (0.9 m off the
-    // room's walls in the room).
-    EXPECT_GE(w.truth.DistanceToEdges2D(p.position.head<2>()), 0.75 - 1e-9) << k;
-    EXPECT_NEAR(p.position.z(), 0.35, 1e-12);
-    EXPECT_TRUE(p.has_orientation);
-    if (k > 0) {
-      const double step = (p.position - truth[k - 1].position).norm();
-      EXPECT_GT(step, 0.1);
-      EXPECT_LE(step, 0.15 + 1e-9);
-      length += step;
-      EXPECT_GT(p.timestamp, truth[k - 1].timestamp);
-    }
-    const Mat3 R = p.orientation.toRotationMatrix();
-    EXPECT_NEAR(R.col(1).dot(Vec3(0, 0, -1)), 1.0, 1e-12);
-    if (k + 1 < truth.size()) {
-      const Vec3 motion = (truth[k + 1].position - p.position).normalized();
-      EXPECT_GT(R.col(2).dot(motion), 0.98) << k;
-      EXPECT_GT(R.col(0).dot(motion.cross(Vec3::UnitZ())), 0.98) << k;
-    }
-  }
+  // Corridors are at least 1.5 m wide and the drive keeps to the centrelines (0.9 m off the
+  // room's walls in the room).
+  ASSERT_NO_FATAL_FAILURE(test::ExpectPosesFollowTheDrive(w, 0.75 - 1e-9, &length));
   // Centreline polyline 62.4 m with 12 quarter arcs of radius 0.5.
   const double expected = 62.4 - 12 * 0.5 * (2.0 - M_PI / 2.0);
   EXPECT_NEAR(length, expected, 0.06);
   EXPECT_EQ(w.turns.size(), 11u);  // the lap's entry and exit corner once
-  EXPECT_LT((truth.back().position - truth.front().position).norm(), 1e-9);
-  EXPECT_LT(truth.back().orientation.angularDistance(truth.front().orientation), 1e-9);
-  EXPECT_LT((w.trajectory.back().position - w.trajectory.front().position).norm(), 1e-9);
+  test::ExpectTheLoopCloses(w);
   EXPECT_TRUE(truth.front().position.isApprox(Vec3(2.5, 0.75, 0.35)));
   // Loop A counter-clockwise (+2 pi), loop B and the room lap clockwise (-2 pi each).
-  double turn = 0.0;
-  for (size_t k = 1; k < truth.size(); ++k) {
-    const Vec3 f0 = Forward(truth[k - 1]), f1 = Forward(truth[k]);
-    turn += std::atan2(f0.cross(f1).z(), f0.dot(f1));
-  }
-  EXPECT_NEAR(turn, -2 * M_PI, 1e-9);
+  EXPECT_NEAR(test::TotalHeadingChange(truth), -2 * M_PI, 1e-9);
 }
 
 TEST(TwoLoopsWorld, DriveVisitsEveryCorridorAndTheRoom) {
@@ -312,37 +266,17 @@ TEST(TwoLoopsWorld, DriveVisitsEveryCorridorAndTheRoom) {
   }
 }
 
-TEST(TwoLoopsWorld, EstimatedTrajectoryDriftsSlowly) {
-  const SyntheticWorld& w = World();
-  double max_offset = 0.0;
-  for (size_t k = 0; k < w.trajectory.size(); ++k) {
-    const double off = (w.trajectory[k].position - w.true_trajectory[k].position).norm();
-    max_offset = std::max(max_offset, off);
-    EXPECT_LE(off, 0.15 + 1e-12);
-    if (k > 0) {
-      const double prev = (w.trajectory[k - 1].position - w.true_trajectory[k - 1].position).norm();
-      EXPECT_LT(std::abs(off - prev), 0.01);
-    }
-  }
-  EXPECT_GT(max_offset, 0.14);
-}
+TEST(TwoLoopsWorld, EstimatedTrajectoryDriftsSlowly) { test::ExpectSlowDrift(World()); }
 
 TEST(TwoLoopsWorld, PointCountsAndProportions) {
   const SyntheticWorld& w = World();
-  const int n = static_cast<int>(w.map.points.size());
-  EXPECT_GE(n, 5500);
-  EXPECT_LE(n, 7500);
-  ASSERT_EQ(w.point_kind.size(), w.map.points.size());
-  ASSERT_EQ(w.true_points.size(), w.map.points.size());
-  EXPECT_NEAR(Count(w, PointKind::kFarOutlier) / double(n), 0.10, 1.0 / n + 1e-12);
-  EXPECT_NEAR(Count(w, PointKind::kMisleading) / double(n), 0.03, 1.0 / n + 1e-12);
-  int floor = 0, ceiling = 0;
+  ASSERT_NO_FATAL_FAILURE(test::ExpectPointCountsAndProportions(
+      w, /*min_points=*/5500, /*max_points=*/7500, /*min_floor=*/300, /*min_ceiling=*/40));
+  // Every wall is seen, the room's too (all of the room is in corner zones: ~10 per m^2).
   std::vector<int> per_wall(w.truth.walls.size(), 0);
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < w.map.points.size(); ++i) {
     if (w.point_kind[i] != PointKind::kSurface) continue;
     const Vec3& p = w.true_points[i];
-    floor += p.z() == 0.0;
-    ceiling += p.z() == 2.5;
     if (p.z() == 0.0 || p.z() == 2.5) continue;
     for (size_t k = 0; k < w.truth.walls.size(); ++k) {
       double t, s;
@@ -353,221 +287,68 @@ TEST(TwoLoopsWorld, PointCountsAndProportions) {
       }
     }
   }
-  EXPECT_GT(floor, 300);
-  EXPECT_GT(ceiling, 40);
-  EXPECT_LT(ceiling, floor / 2);
-  // Every wall is seen, the room's too (all of the room is in corner zones: ~10 per m^2).
   for (size_t k = 0; k < per_wall.size(); ++k) {
     EXPECT_GT(per_wall[k], 2.0 * w.truth.walls[k].Length() * 2.5) << "wall " << k;
   }
 }
 
 TEST(TwoLoopsWorld, SurfacePointsLieNearTheSurfaces) {
-  const SyntheticWorld& w = World();
-  std::vector<double> dist;
-  const double sigma_max = (0.01 + 0.005 * 49) * 2.5;
-  const double lateral_max = 0.002 * 7 * 2.5;
-  const double bound = 3 * std::sqrt(sigma_max * sigma_max + 2 * lateral_max * lateral_max) + 0.15;
-  for (size_t i = 0; i < w.map.points.size(); ++i) {
-    if (w.point_kind[i] != PointKind::kSurface) continue;
-    EXPECT_LT(w.truth.DistanceToWalls(w.true_points[i]), 1e-9) << i;
-    const double d = w.truth.DistanceToWalls(w.map.points[i]);
-    EXPECT_LT(d, bound) << i;
-    dist.push_back(d);
-  }
-  std::sort(dist.begin(), dist.end());
-  EXPECT_LT(dist[dist.size() / 2], 0.08);
-  EXPECT_LT(dist[dist.size() * 9 / 10], 0.25);
+  test::ExpectSurfacePointsNearTheSurfaces(World());
 }
 
 TEST(TwoLoopsWorld, OutliersAreWhereTheyShouldBe) {
   const SyntheticWorld& w = World();
-  double length = 0.0;
-  for (size_t k = 1; k < w.true_trajectory.size(); ++k)
-    length += (w.true_trajectory[k].position - w.true_trajectory[k - 1].position).norm();
-  int misleading = 0, near_path = 0;
-  for (size_t i = 0; i < w.map.points.size(); ++i) {
-    const Vec3& t = w.true_points[i];
-    if (w.point_kind[i] == PointKind::kFarOutlier) {
-      EXPECT_FALSE(w.truth.IsFree(t)) << i;
-      EXPECT_GT(w.truth.DistanceToFreeSpace(t), 0.0) << i;
-    } else if (w.point_kind[i] == PointKind::kMisleading) {
-      ++misleading;
-      EXPECT_TRUE(w.truth.IsFree(t)) << i;
-      const double d = PathDistance(w.true_trajectory, t);
-      EXPECT_GE(d, 0.1 - 1e-9) << i;
-      EXPECT_LE(d, 0.6 + 1e-9) << i;
-      near_path += d < 0.3;
-      const double seen = PathDistance(w.trajectory, w.map.points[i]);
-      EXPECT_NEAR(seen, d, 4.5 * 0.15 * M_PI / length + 1e-3) << i;
-    }
-  }
-  ASSERT_GT(misleading, 100);
-  EXPECT_GT(near_path, misleading / 5);
+  test::ExpectOutliersWhereTheyShouldBe(w, test::PathLength(w.true_trajectory),
+                                        /*min_misleading=*/100);
 }
 
 TEST(TwoLoopsWorld, ObservationsAreValidAndInFrontOfTheCamera) {
   const SyntheticWorld& w = World();
-  const int n_points = static_cast<int>(w.map.points.size());
-  const int n_poses = static_cast<int>(w.trajectory.size());
-  std::vector<int> seen(n_points, 0);
-  std::vector<int> first(n_points, -1);
+  ASSERT_NO_FATAL_FAILURE(test::ExpectObservationsValidAndInFront(w));
+  // Points are ordered by their generating pose (the first to see them).
+  std::vector<bool> seen(w.map.points.size(), false);
   int previous_first = 0;
   for (const Observation& o : w.map.observations) {
-    ASSERT_GE(o.pose, 0);
-    ASSERT_LT(o.pose, n_poses);
-    ASSERT_GE(o.point, 0);
-    ASSERT_LT(o.point, n_points);
-    ++seen[o.point];
-    if (first[o.point] < 0) {
-      first[o.point] = o.pose;
-      EXPECT_GE(o.pose, previous_first);  // points ordered by generating pose
-      previous_first = o.pose;
-    }
-    const Pose& pose = w.trajectory[o.pose];
-    const Vec3 p_c = pose.orientation.conjugate() * (w.map.points[o.point] - pose.position);
-    EXPECT_GT(p_c.z(), 0.0) << "point " << o.point << " pose " << o.pose;
-  }
-  int multi = 0;
-  for (int i = 0; i < n_points; ++i) {
-    EXPECT_GE(seen[i], 1) << i;
-    EXPECT_LE(seen[i], 8) << i;
-    multi += seen[i] > 1;
-  }
-  EXPECT_GT(multi, n_points / 2);
-  for (int i = 0; i < n_points; ++i) {
-    if (w.point_kind[i] != PointKind::kSurface) continue;
-    const Pose& pose = w.true_trajectory[first[i]];
-    const Vec3 p_c = pose.orientation.conjugate() * (w.true_points[i] - pose.position);
-    EXPECT_GE(p_c.z(), 0.3 - 1e-9);
-    EXPECT_LE(p_c.z(), 7.0 + 1e-9);
-    EXPECT_LE(std::abs(p_c.x()), 1.0 * p_c.z() + 1e-9);
-    EXPECT_LE(std::abs(p_c.y()), 0.75 * p_c.z() + 1e-9);
+    if (seen[o.point]) continue;
+    seen[o.point] = true;
+    EXPECT_GE(o.pose, previous_first) << "point " << o.point;
+    previous_first = o.pose;
   }
 }
 
 TEST(TwoLoopsWorld, BarrenStretchesHaveNoPoints) {
   const SyntheticWorld& w = World();
   ASSERT_EQ(w.barren.size(), 7u);
-  constexpr double kMargin = 0.4, kWindow = 1.0;
+  // Here the windows beside each stretch fit on its wall, and the stretch is away from the turns.
   for (const WallPatch& b : w.barren) {
     const WallSegment& wall = w.truth.walls[b.wall];
-    ASSERT_GE(b.t1 - b.t0, 1.4);
-    EXPECT_GE(b.t0 - kMargin - kWindow, 0.0) << "wall " << b.wall;
-    EXPECT_LE(b.t1 + kMargin + kWindow, wall.Length()) << "wall " << b.wall;
-    for (const double t : {b.t0, b.t1})
-      EXPECT_GE(DistanceToNearestTurn(w, wall.a + t * wall.Direction()), 2.4) << "wall " << b.wall;
-    int in_gap = 0, inside_measured = 0, beside_measured = 0;
-    for (size_t i = 0; i < w.map.points.size(); ++i) {
-      if (w.point_kind[i] != PointKind::kSurface) continue;
-      double t, s;
-      WallCoordinates(wall, w.true_points[i], &t, &s);
-      if (std::abs(s) < 1e-9 && t >= b.t0 && t <= b.t1) ++in_gap;
-      WallCoordinates(wall, w.map.points[i], &t, &s);
-      if (std::abs(s) > 0.2) continue;
-      if (t > b.t0 + kMargin && t < b.t1 - kMargin) ++inside_measured;
-      if ((t > b.t1 + kMargin && t < b.t1 + kMargin + kWindow) ||
-          (t < b.t0 - kMargin && t > b.t0 - kMargin - kWindow))
-        ++beside_measured;
-    }
-    EXPECT_EQ(in_gap, 0) << "wall " << b.wall;
-    const double inside_density = inside_measured / (b.t1 - b.t0 - 2 * kMargin);
-    const double beside_density = beside_measured / (2 * kWindow);
-    EXPECT_GT(beside_measured, 40) << "wall " << b.wall;
-    EXPECT_LT(inside_density, 0.25 * beside_density) << "wall " << b.wall;
+    EXPECT_GE(b.t0 - test::kBarrenMargin - test::kBarrenWindow, 0.0) << "wall " << b.wall;
+    EXPECT_LE(b.t1 + test::kBarrenMargin + test::kBarrenWindow, wall.Length()) << "wall " << b.wall;
+    test::ExpectPatchEndsAwayFromTurns(w, b, 2.4, "barren stretch on");
   }
+  test::ExpectBarrenStretchesHaveNoPoints(w);
 }
 
 TEST(TwoLoopsWorld, TexturedPatchesAreDenser) {
   const SyntheticWorld& w = World();
   ASSERT_EQ(w.textured.size(), 5u);
-  for (const WallPatch& patch : w.textured) {
-    const WallSegment& wall = w.truth.walls[patch.wall];
-    for (const double t : {patch.t0, patch.t1})
-      EXPECT_GE(DistanceToNearestTurn(w, wall.a + t * wall.Direction()), 2.4)
-          << "patch on wall " << patch.wall;
-    int inside = 0;
-    for (size_t k = 0; k < w.map.points.size(); ++k) {
-      if (w.point_kind[k] != PointKind::kSurface) continue;
-      double t, s;
-      WallCoordinates(wall, w.true_points[k], &t, &s);
-      if (std::abs(s) < 1e-9 && InAnyPatch({patch}, patch.wall, t, w.true_points[k].z())) ++inside;
-    }
-    const double area = (patch.t1 - patch.t0) * (patch.z1 - patch.z0);
-    EXPECT_GT(inside / area, 2.5 * 30) << "patch on wall " << patch.wall;
-  }
+  for (const WallPatch& patch : w.textured)
+    test::ExpectPatchEndsAwayFromTurns(w, patch, 2.4, "patch on");
+  test::ExpectTexturedPatchesDenser(w);
 }
 
 TEST(TwoLoopsWorld, CornersHaveFewerAndWorsePoints) {
-  const SyntheticWorld& w = World();
-  constexpr double kZone = 1.2;
-  const int n_walls = static_cast<int>(w.truth.walls.size());
-  double area_corner = 0, area_straight = 0;
-  for (int i = 0; i < n_walls; ++i) {
-    const WallSegment& wall = w.truth.walls[i];
-    for (double t = 0.005; t < wall.Length(); t += 0.01) {
-      const double d = DistanceToNearestTurn(w, wall.a + t * wall.Direction());
-      for (double z = 0.025; z < 2.5; z += 0.05) {
-        if (InAnyPatch(w.barren, i, t, z) || InAnyPatch(w.textured, i, t, z)) continue;
-        if (d <= kZone) area_corner += 0.01 * 0.05;
-        if (d >= 2 * kZone) area_straight += 0.01 * 0.05;
-      }
-    }
-  }
-  int n_corner = 0, n_straight = 0;
-  double err_corner = 0, err_straight = 0;
-  for (size_t k = 0; k < w.map.points.size(); ++k) {
-    if (w.point_kind[k] != PointKind::kSurface) continue;
-    const Vec3& p = w.true_points[k];
-    if (p.z() == 0.0 || p.z() == 2.5) continue;
-    int wall = -1;
-    double t = 0, s = 0;
-    for (int i = 0; i < n_walls && wall < 0; ++i) {
-      WallCoordinates(w.truth.walls[i], p, &t, &s);
-      if (std::abs(s) < 1e-9 && t >= 0 && t <= w.truth.walls[i].Length()) wall = i;
-    }
-    ASSERT_GE(wall, 0);
-    if (InAnyPatch(w.barren, wall, t, p.z()) || InAnyPatch(w.textured, wall, t, p.z())) continue;
-    const double d = DistanceToNearestTurn(w, p.head<2>());
-    const double err = (w.map.points[k] - p).norm();
-    if (d <= kZone) {
-      ++n_corner;
-      err_corner += err;
-    }
-    if (d >= 2 * kZone) {
-      ++n_straight;
-      err_straight += err;
-    }
-  }
-  ASSERT_GT(n_corner, 100);
-  ASSERT_GT(n_straight, 1000);
-  EXPECT_LT(n_corner / area_corner, 0.6 * n_straight / area_straight);
-  EXPECT_GT(err_corner / n_corner, 1.5 * err_straight / n_straight);
+  test::ExpectCornersHaveFewerAndWorsePoints(World(), /*min_corner=*/100, /*min_straight=*/1000);
 }
 
 TEST(TwoLoopsWorld, GroundTruthJsonRoundTripIsExact) {
   const GroundTruth& t = World().truth;
-  const std::string text = GroundTruthToJson(t);
-  const GroundTruth back = GroundTruthFromJson(text, "two_loops.json");
+  GroundTruth back;
+  ASSERT_NO_FATAL_FAILURE(test::ExpectGroundTruthJsonRoundTrip(t, "two_loops.json", &back));
   EXPECT_EQ(back.name, "two_loops");
-  EXPECT_EQ(back.floor_z, t.floor_z);
-  EXPECT_EQ(back.ceiling_z, t.ceiling_z);
-  ASSERT_EQ(back.outer_boundaries.size(), t.outer_boundaries.size());
   for (size_t i = 0; i < t.outer_boundaries.size(); ++i)
     EXPECT_EQ(back.outer_boundaries[i], t.outer_boundaries[i]);
-  ASSERT_EQ(back.obstacles.size(), t.obstacles.size());
-  for (size_t i = 0; i < t.obstacles.size(); ++i) EXPECT_EQ(back.obstacles[i], t.obstacles[i]);
-  ASSERT_EQ(back.walls.size(), t.walls.size());
-  for (size_t i = 0; i < t.walls.size(); ++i) {
-    EXPECT_EQ(back.walls[i].a, t.walls[i].a);
-    EXPECT_EQ(back.walls[i].b, t.walls[i].b);
-    EXPECT_EQ(back.walls[i].area, t.walls[i].area);
-    EXPECT_EQ(back.walls[i].outer, t.walls[i].outer);
-    EXPECT_EQ(back.walls[i].band_depth, t.walls[i].band_depth);
-  }
-  EXPECT_TRUE(back.bounds.min() == t.bounds.min() && back.bounds.max() == t.bounds.max());
   EXPECT_EQ(back.FreeVolume(), t.FreeVolume());
-  EXPECT_EQ(GroundTruthToJson(back), text);
 }
 
 }  // namespace
