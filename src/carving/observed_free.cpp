@@ -53,11 +53,34 @@ Vec3 ObservedFreeMap::ColumnCentre(long i, long j, double h) const {
 }
 
 Points ObservedFreeMap::FrontierObstacles() const {
+  // Stacks on the edges an unknown frontier column shares with a free 4-neighbour (at both
+  // corners and the midpoint of each such edge): regions then stop at the boundary between seen
+  // and unseen columns, to within half the stack spacing, instead of reaching half a cell into
+  // the unknown one. A column that touches seen space only diagonally keeps a stack at its
+  // centre. Places are in doubled grid coordinates: (2i, 2j) is a corner, (2i+1, 2j+1) a centre.
+  std::set<std::pair<long, long>> places;
+  auto edge = [&](long x0, long y0, long x1, long y1) {
+    places.emplace(x0, y0);
+    places.emplace((x0 + x1) / 2, (y0 + y1) / 2);
+    places.emplace(x1, y1);
+  };
+  for (const auto& [i, j] : FrontierColumns()) {
+    const long x = 2 * i, y = 2 * j;
+    bool side = false;
+    if (state(i - 1, j) == Column::kFree) { edge(x, y, x, y + 2); side = true; }
+    if (state(i + 1, j) == Column::kFree) { edge(x + 2, y, x + 2, y + 2); side = true; }
+    if (state(i, j - 1) == Column::kFree) { edge(x, y, x + 2, y); side = true; }
+    if (state(i, j + 1) == Column::kFree) { edge(x, y + 2, x + 2, y + 2); side = true; }
+    if (!side) places.emplace(x + 1, y + 1);
+  }
   Points out;
   const int levels = std::max(1, static_cast<int>(std::ceil((ceiling_ - floor_) / cell_)));
-  for (const auto& [i, j] : FrontierColumns()) {
+  out.reserve(places.size() * (levels + 1));
+  for (const auto& [X, Y] : places) {
     for (int k = 0; k <= levels; ++k) {
-      out.push_back(ColumnCentre(i, j, floor_ + (ceiling_ - floor_) * k / levels));
+      const double h = floor_ + (ceiling_ - floor_) * k / levels;
+      out.push_back(origin_ + 0.5 * X * cell_ * e1_ + 0.5 * Y * cell_ * e2_ +
+                    (h - up_.dot(origin_)) * up_);
     }
   }
   return out;

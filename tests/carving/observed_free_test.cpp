@@ -80,7 +80,13 @@ TEST(ObservedFree, RaysCarveTheCorridorAndNothingBehindWalls) {
   const Points frontier = m.FrontierObstacles();
   EXPECT_FALSE(frontier.empty());
   for (const Vec3& p : frontier) {
-    EXPECT_FALSE(m.IsFree(p));
+    // On the edge of an unknown column (or at its centre): some point right beside it is unknown.
+    bool touches_unknown = false;
+    for (const Vec3& d : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0),
+                          Vec3(1, 1, 0), Vec3(1, -1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)}) {
+      touches_unknown |= !m.IsFree(p + 1e-6 * d);
+    }
+    EXPECT_TRUE(touches_unknown) << p.transpose();
     EXPECT_GE(p.z(), c.vertical.floor_height - 1e-9);
     EXPECT_LE(p.z(), c.vertical.ceiling_height + 1e-9);
   }

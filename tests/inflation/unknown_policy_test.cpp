@@ -74,8 +74,8 @@ TEST(UnknownPolicy, NoRegionThroughAWallGapUnlessUnknownIsFree) {
   const FreeSpaceMap occupied = BuildFreeSpace(map, t, Options(UnknownPolicy::kOccupied), &occ_report);
   const FreeSpaceMap free = BuildFreeSpace(map, t, Options(UnknownPolicy::kFree), &free_report);
   ASSERT_FALSE(occupied.regions.empty());
-  // Under `free` regions bulge through the gap; under `occupied` they stop at the frontier,
-  // within about a cell (frontier obstacles stand at unknown columns' centres).
+  // Under `free` regions bulge through the gap; under `occupied` they stop at the frontier
+  // (frontier obstacles stand on the edges between seen and unseen columns).
   EXPECT_GT(ReachThroughGap(free), 0.2);
   EXPECT_LT(ReachThroughGap(occupied), 0.1);
   EXPECT_GT(occ_report.frontier_obstacles, 0);
@@ -108,7 +108,7 @@ TEST(UnknownPolicy, CertifiedAgainstFrontierAndBoundedByFloorAndCeiling) {
 
 // Property on the built-in world: no point of any region lies in an unknown column that is not
 // on the frontier, i.e. regions reach at most one cell into unknown space (the frontier
-// obstacles stand at the centres of the unknown columns that border seen ones).
+// obstacles stand on the edges between seen and unseen columns).
 TEST(UnknownPolicy, RegionsReachNoDeeperThanTheFrontierCell) {
   const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
   BuildOptions o;  // the defaults: unknown = occupied
