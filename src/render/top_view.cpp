@@ -102,7 +102,24 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
     if (!frame.contains(Vec2(p.x(), p.y()))) continue;
     out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1\"/>\n";
   }
-  out << "</g>\n<g fill=\"#222222\">\n";
+  out << "</g>\n";
+  // The frontier of unseen space (occupied policy), one dot per stack.
+  if (!map.frontier_obstacles.empty()) {
+    std::vector<std::pair<double, double>> stacks;
+    for (const Vec3& p : map.frontier_obstacles) stacks.emplace_back(X(p.x()), Y(p.y()));
+    std::sort(stacks.begin(), stacks.end());
+    stacks.erase(std::unique(stacks.begin(), stacks.end(),
+                             [](const auto& a, const auto& b) {
+                               return std::abs(a.first - b.first) < 0.5 && std::abs(a.second - b.second) < 0.5;
+                             }),
+                 stacks.end());
+    out << "<g fill=\"#e377c2\" fill-opacity=\"0.5\">\n";
+    for (const auto& [x, y] : stacks) {
+      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"0.8\"/>\n";
+    }
+    out << "</g>\n";
+  }
+  out << "<g fill=\"#222222\">\n";
   for (const Vec3& p : map.obstacles) {
     if (!frame.contains(Vec2(p.x(), p.y()))) continue;
     out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1.2\"/>\n";
@@ -130,7 +147,8 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
       << "<text x=\"" << 16 + bar * s << "\" y=\"" << ly + 4
       << "\" font-family=\"sans-serif\" font-size=\"12\">" << bar
       << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
-         "orange: seeds</text>\n";
+         "orange: seeds"
+      << (map.frontier_obstacles.empty() ? "" : ", pink: frontier of unseen space") << "</text>\n";
   out << "</svg>\n";
   return out.str();
 }
