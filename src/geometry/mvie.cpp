@@ -16,7 +16,6 @@ namespace {
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
-using Mat36 = Eigen::Matrix<double, 3, 6>;
 
 // Unknowns x = (C00, C11, C22, C01, C02, C12, d0, d1, d2).
 Mat3 UnpackC(const Vec9& x) {
