@@ -72,8 +72,9 @@ struct BuildReport {
   /// Filled for the occupied policy.
   VerticalEstimate vertical;
   ObservedFreeReport observed_free;
-  /// Frontier obstacle points the regions are certified against besides the kept points.
-  int frontier_obstacles = 0;
+  /// Frontier walls (segments, floor to ceiling) the regions are certified against besides the
+  /// kept points.
+  int frontier_walls = 0;
   int seeds = 0;
   int regions = 0;
   /// Seeds with a kept point within `margin`: no region for them (listed in `blocked`).

@@ -25,7 +25,10 @@ const char* ToString(RegionStatus status);
 struct Certificate {
   /// Kept points checked (all those in the region's bounding box; the others are outside it).
   int points_checked = 0;
-  /// Points inside the region grown by (tolerance - margin): each one is a bug, never silent.
+  /// Obstacle segments checked (the frontier walls of unknown space that can reach the region).
+  int segments_checked = 0;
+  /// Points inside the region grown by (tolerance - margin), and segments meeting it: each one
+  /// is a bug, never silent.
   int violations = 0;
   /// min over checked points of max_i (a_i . p - b_i): the distance by which the nearest point
   /// stays outside a face plane. At least `margin - tolerance` when certified.
@@ -66,9 +69,10 @@ struct FreeSpaceMap {
   std::vector<std::pair<int, int>> adjacency;
   /// The kept map points: every region is certified against all of them.
   Points obstacles;
-  /// Under the occupied policy, the frontier of unknown space as points (stacks at the centres of
-  /// unknown columns bordering seen ones): regions are certified against these too.
-  Points frontier_obstacles;
+  /// Under the occupied policy, the frontier of unknown space as vertical walls from floor to
+  /// ceiling on the edges between seen and unseen columns: regions are certified against these
+  /// too (each whole segment).
+  Segments frontier_walls;
   Trajectory trajectory;
   /// The margin every kept point keeps outside every face, map units.
   double margin = 0.0;

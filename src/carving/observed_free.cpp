@@ -52,11 +52,11 @@ Vec3 ObservedFreeMap::ColumnCentre(long i, long j, double h) const {
          (h - up_.dot(origin_)) * up_;
 }
 
-Points ObservedFreeMap::FrontierObstacles() const {
-  // Stacks on the edges an unknown frontier column shares with a free 4-neighbour (at both
+Segments ObservedFreeMap::FrontierWalls() const {
+  // Walls on the edges an unknown frontier column shares with a free 4-neighbour (at both
   // corners and the midpoint of each such edge): regions then stop at the boundary between seen
-  // and unseen columns, to within half the stack spacing, instead of reaching half a cell into
-  // the unknown one. A column that touches seen space only diagonally keeps a stack at its
+  // and unseen columns, to within half the wall spacing, instead of reaching half a cell into
+  // the unknown one. A column that touches seen space only diagonally keeps a wall at its
   // centre. Places are in doubled grid coordinates: (2i, 2j) is a corner, (2i+1, 2j+1) a centre.
   std::set<std::pair<long, long>> places;
   auto edge = [&](long x0, long y0, long x1, long y1) {
@@ -73,15 +73,11 @@ Points ObservedFreeMap::FrontierObstacles() const {
     if (state(i, j + 1) == Column::kFree) { edge(x, y + 2, x + 2, y + 2); side = true; }
     if (!side) places.emplace(x + 1, y + 1);
   }
-  Points out;
-  const int levels = std::max(1, static_cast<int>(std::ceil((ceiling_ - floor_) / cell_)));
-  out.reserve(places.size() * (levels + 1));
+  Segments out;
+  out.reserve(places.size());
   for (const auto& [X, Y] : places) {
-    for (int k = 0; k <= levels; ++k) {
-      const double h = floor_ + (ceiling_ - floor_) * k / levels;
-      out.push_back(origin_ + 0.5 * X * cell_ * e1_ + 0.5 * Y * cell_ * e2_ +
-                    (h - up_.dot(origin_)) * up_);
-    }
+    const Vec3 foot = origin_ + 0.5 * X * cell_ * e1_ + 0.5 * Y * cell_ * e2_ - up_.dot(origin_) * up_;
+    out.push_back({foot + floor_ * up_, foot + ceiling_ * up_});
   }
   return out;
 }

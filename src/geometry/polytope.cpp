@@ -62,6 +62,21 @@ double Polytope::SignedViolation(const Vec3& x) const {
   return worst;
 }
 
+double Polytope::SignedViolationBelow(const Vec3& x, double level) const {
+  double worst = -std::numeric_limits<double>::infinity();
+  const Eigen::Index m = b_.size();
+  const double* a0 = A_.col(0).data();
+  const double* a1 = A_.col(1).data();
+  const double* a2 = A_.col(2).data();
+  const double* b = b_.data();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double v = a0[i] * x.x() + a1[i] * x.y() + a2[i] * x.z() - b[i];
+    if (v >= level) return v;
+    worst = std::max(worst, v);
+  }
+  return worst;
+}
+
 bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1,
                            double tol) const {
   double lo = 0.0, hi = 1.0;

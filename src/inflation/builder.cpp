@@ -115,8 +115,22 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
 
 namespace internal {
 
+namespace {
+Points Midpoints(const Segments& walls) {
+  Points m;
+  m.reserve(walls.size());
+  for (const Segment& g : walls) m.push_back(0.5 * (g.a + g.b));
+  return m;
+}
+}  // namespace
+
+WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tree(midpoints) {
+  for (const Segment& g : walls) max_half_length = std::max(max_half_length, 0.5 * (g.b - g.a).norm());
+}
+
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
-                            const Points& obstacles, double h, double margin) {
+                            const Points& obstacles, const WallIndex& walls, double h,
+                            double margin, size_t nearest_ordered) {
   SeedProblem p;
   p.origin = seeds[s].position;
   p.path_length = seeds[s].path_length;
@@ -130,9 +144,26 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
     const Vec3 q = obstacles[i] - p.origin;
     if (q.cwiseAbs().maxCoeff() <= reach) found.emplace_back(q.squaredNorm(), i);
   }
-  std::sort(found.begin(), found.end());
+  // The k nearest in order (the inflation reads them), the rest by index (only the certificate
+  // reads them): both a function of the point set, at a fraction of a full sort.
+  const size_t k = std::min(found.size(), nearest_ordered);
+  std::nth_element(found.begin(), found.begin() + k, found.end());
+  std::sort(found.begin(), found.begin() + k);
+  std::sort(found.begin() + k, found.end(),
+            [](const auto& x, const auto& y) { return x.second < y.second; });
   p.in_reach.reserve(found.size());
   for (const auto& [d2, i] : found) p.in_reach.push_back(obstacles[i] - p.origin);
+  // Walls that meet the box grown by margin, by index.
+  if (walls.tree.size() > 0) {
+    std::vector<int> near = walls.tree.WithinRadius(p.origin, std::sqrt(3.0) * reach + walls.max_half_length);
+    std::sort(near.begin(), near.end());
+    const Polytope box = Polytope::Box(Vec3::Constant(-reach), Vec3::Constant(reach));
+    for (int i : near) {
+      const Segment g{walls.walls[i].a - p.origin, walls.walls[i].b - p.origin};
+      double t0, t1;
+      if (box.ClipSegment(g.a, g.b, &t0, &t1)) p.walls_in_reach.push_back(g);
+    }
+  }
   return p;
 }
 
@@ -144,7 +175,7 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
   const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
   const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
-                                          near, p.in_reach, options);
+                                          near, p.in_reach, p.walls_in_reach, options);
   SeedOutcome out;
   out.status = r.status;
   out.message = r.message;
@@ -208,6 +239,41 @@ void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& b
   });
 }
 
+namespace {
+
+// True iff the segment between the two ellipsoid centres holds a point `touch` deep inside both:
+// each polytope clips it to one exact interval (convexity), and the two intervals meet.
+bool SegmentDeepInBoth(const Region& a, const Region& b, double touch) {
+  double a0, a1, b0, b1;
+  const Vec3& p = a.ellipsoid.d;
+  const Vec3& q = b.ellipsoid.d;
+  // Twice the depth asked for: the interval ends are rounded, a point strictly between them
+  // keeps more than `touch` to every face.
+  return a.polytope.ClipSegment(p, q, &a0, &a1, -2.0 * touch) &&
+         b.polytope.ClipSegment(p, q, &b0, &b1, -2.0 * touch) && std::max(a0, b0) < std::min(a1, b1);
+}
+
+// True iff some face plane of `a` has every vertex of `b` on or beyond it: then no point of `b`
+// lies deeper in `a` than the vertices' rounding, far below the touch tolerance.
+bool SeparatedByAFace(const Region& a, const Region& b) {
+  const Polytope::MatrixX3& A = a.polytope.A();
+  const Eigen::VectorXd& rhs = a.polytope.b();
+  for (int f = 0; f < a.polytope.num_faces(); ++f) {
+    const Vec3 n = A.row(f).transpose();
+    bool all_beyond = !b.vertices.empty();
+    for (const Vec3& v : b.vertices) {
+      if (n.dot(v) < rhs(f)) {
+        all_beyond = false;
+        break;
+      }
+    }
+    if (all_beyond) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report) {
   map->adjacency.clear();
   report->consecutive_overlaps = 0;
@@ -229,8 +295,12 @@ void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildRep
                                        -rj.polytope.SignedViolation(rj.ellipsoid.d));
       const double depth_ji = std::min(-ri.polytope.SignedViolation(ri.ellipsoid.d),
                                        -rj.polytope.SignedViolation(ri.ellipsoid.d));
-      if (std::max(depth_ij, depth_ji) > touch ||
-          IntersectionDeeperThan(Translate(ri.polytope, -ri.seed), Translate(rj.polytope, -ri.seed),
+      if (std::max(depth_ij, depth_ji) > touch || SegmentDeepInBoth(ri, rj, touch)) {
+        neighbours[i].push_back(static_cast<int>(j));
+        continue;
+      }
+      if (SeparatedByAFace(ri, rj) || SeparatedByAFace(rj, ri)) continue;
+      if (IntersectionDeeperThan(Translate(ri.polytope, -ri.seed), Translate(rj.polytope, -ri.seed),
                                  Vec3::Zero(), touch)) {
         neighbours[i].push_back(static_cast<int>(j));
       }
@@ -309,7 +379,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
 
   // 1b. Unknown space as occupied: the frontier of what the map has seen free, floor, ceiling.
   const double margin = options.inflation.margin;
-  Points obstacles = map.obstacles;
+  const Points& obstacles = map.obstacles;
   std::optional<VerticalEstimate> vertical;
   if (options.unknown == UnknownPolicy::kOccupied) {
     t = Clock::now();
@@ -319,10 +389,9 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
     if (!of.cell_size) of.cell_size = 0.25 * report->scale.local;
     const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
                                                        report->scale, of, &report->observed_free);
-    map.frontier_obstacles = observed.FrontierObstacles();
-    obstacles.insert(obstacles.end(), map.frontier_obstacles.begin(), map.frontier_obstacles.end());
+    map.frontier_walls = observed.FrontierWalls();
     report->vertical = *vertical;
-    report->frontier_obstacles = static_cast<int>(map.frontier_obstacles.size());
+    report->frontier_walls = static_cast<int>(map.frontier_walls.size());
     report->carve_s = Seconds(t);
   }
 
@@ -337,11 +406,13 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
   const double h = report->box_half_extent;
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
   const KdTree tree(obstacles);
+  const WallIndex walls(map.frontier_walls);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
   report->num_threads = ResolveThreads(options.num_threads);
   ParallelFor(seeds.size(), report->num_threads, [&](size_t s) {
-    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, h, margin);
+    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
+                                         static_cast<size_t>(options.k_nearest));
     if (vertical) {
       // Floor and ceiling bound the region, `margin` inside them, where the seed lies between.
       SeedProblem& p = state->problems[s];

@@ -31,14 +31,18 @@ struct SeedProblem {
   double path_length = 0.0;
   bool has_next = false;
   Vec3 next = Vec3::Zero();
-  /// Kept points (and frontier obstacles) within the box grown by margin, nearest first.
+  /// Kept points (and frontier obstacles) within the box grown by margin: the k_nearest nearest
+  /// first, in order (ties by index), then the rest by index.
   Points in_reach;
+  /// Frontier walls that can meet the box grown by margin, by index.
+  Segments walls_in_reach;
   /// Extra bounding faces (floor and ceiling), in coordinates centred on the seed.
   Polytope::MatrixX3 extra_A;
   Eigen::VectorXd extra_b;
   bool operator==(const SeedProblem& o) const {
     return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
-           (!has_next || next == o.next) && in_reach == o.in_reach && extra_A == o.extra_A &&
+           (!has_next || next == o.next) && in_reach == o.in_reach && walls_in_reach == o.walls_in_reach &&
+           extra_A == o.extra_A &&
            extra_b == o.extra_b;
   }
 };
@@ -49,8 +53,18 @@ struct SeedOutcome {
   Region region;  // id unset; valid unless status is kSeedBlocked
 };
 
+/// Walls with a kd-tree over their midpoints, for gathering those near a seed.
+struct WallIndex {
+  explicit WallIndex(const Segments& walls);
+  const Segments& walls;
+  Points midpoints;
+  double max_half_length = 0.0;
+  KdTree tree;
+};
+
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
-                            const Points& obstacles, double h, double margin);
+                            const Points& obstacles, const WallIndex& walls, double h,
+                            double margin, size_t nearest_ordered);
 SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
                       const InflationOptions& options);
 /// Solves the seeds marked in `todo`, keeping the other entries of `outcomes`.

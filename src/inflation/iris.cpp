@@ -38,6 +38,37 @@ double SquaredDistanceToSegment(const Vec3& x, const Vec3& p, const Vec3& q) {
   return (p + t * d - x).squaredNorm();
 }
 
+// Closest points of the segments [p0, p1] and [q0, q1]: *x on the first, *y on the second.
+void ClosestPointsOfSegments(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1,
+                             Vec3* x, Vec3* y) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= 0.0 && e <= 0.0) {
+    // Both points.
+  } else if (a <= 0.0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 0.0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  *x = p0 + s * d1;
+  *y = q0 + t * d2;
+}
+
 struct PlaneContext {
   const Vec3& seed;
   const Vec3* keep_next;  // nullptr where the segment is not kept
@@ -45,28 +76,106 @@ struct PlaneContext {
   double clearance;
 };
 
-// Adds separating faces to `P` for the points of `points` (selected by `candidates`) that are not
-// yet `margin` outside it, nearest to the ellipsoid first. Returns the number of faces added and
+// The obstacles of one step: points, then segments, under one index (segment j is points.size() + j).
+struct ObstacleSet {
+  const Points& points;
+  const Segments& segments;
+  int size() const { return static_cast<int>(points.size() + segments.size()); }
+  bool is_segment(int i) const { return i >= static_cast<int>(points.size()); }
+  const Segment& segment(int i) const { return segments[i - points.size()]; }
+  // min over the obstacle of a . x.
+  double Lowest(const Vec3& a, int i) const {
+    if (!is_segment(i)) return a.dot(points[i]);
+    const Segment& g = segment(i);
+    return std::min(a.dot(g.a), a.dot(g.b));
+  }
+  // A bound on |x|_1 over the obstacle, for rounding allowances.
+  double L1(int i) const {
+    if (!is_segment(i)) return points[i].cwiseAbs().sum();
+    const Segment& g = segment(i);
+    return std::max(g.a.cwiseAbs().sum(), g.b.cwiseAbs().sum());
+  }
+};
+
+// True iff one face of P has the whole obstacle at least `margin` beyond it. For a point this is
+// exactly SignedViolation >= margin.
+bool BeyondAFace(const Polytope& P, const ObstacleSet& obs, int i, double margin) {
+  if (!obs.is_segment(i)) return P.SignedViolationBelow(obs.points[i], margin) >= margin;
+  const Segment& g = obs.segment(i);
+  const Polytope::MatrixX3& A = P.A();
+  for (int f = 0; f < P.num_faces(); ++f) {
+    const double lo = std::min(A.row(f).dot(g.a), A.row(f).dot(g.b)) - P.b()(f);
+    if (lo >= margin) return true;
+  }
+  return false;
+}
+
+// Picks the face normal for obstacle segment `g` touched at `p` (normal `a` from the ellipsoid):
+// the smallest rotation that keeps the seed `need` inside where it works for the whole segment,
+// else the normal from the segment's point nearest the seed (which always works where the seed
+// is `need` clear of the segment). Then, as for points, the next seed where possible.
+bool SegmentNormal(const Segment& g, const Vec3& p, const PlaneContext& ctx, double need, Vec3* a,
+                   bool* next_kept) {
+  auto clear_of = [&](const Vec3& n, const Vec3& x) {
+    return std::min(n.dot(g.a - x), n.dot(g.b - x));
+  };
+  if (!RotateToKeep(a, p, ctx.seed, need) || clear_of(*a, ctx.seed) < need) {
+    const Vec3 d = g.b - g.a;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((ctx.seed - g.a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 c = g.a + t * d - ctx.seed;
+    if (!(c.norm() > need)) return false;
+    *a = c.normalized();
+    if (clear_of(*a, ctx.seed) < need * (1.0 - 1e-12)) return false;
+  }
+  if (ctx.keep_next != nullptr && *next_kept && clear_of(*a, *ctx.keep_next) < need) {
+    // The normal between the closest points of the obstacle and the kept segment separates
+    // the two by their distance, where that is enough.
+    Vec3 x, y;
+    ClosestPointsOfSegments(g.a, g.b, ctx.seed, *ctx.keep_next, &x, &y);
+    const Vec3 c = x - y;
+    if (c.norm() > 0.0 && clear_of(c.normalized(), ctx.seed) >= need &&
+        clear_of(c.normalized(), *ctx.keep_next) >= need) {
+      *a = c.normalized();
+    } else {
+      *next_kept = false;
+    }
+  }
+  return true;
+}
+
+// Adds separating faces to `P` for the obstacles (selected by `candidates`) that are not yet
+// `margin` outside it, nearest to the ellipsoid first. Returns the number of faces added and
 // sets *next_kept false if a face could not keep the next seed.
-int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vector<int>& candidates,
+int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::vector<int>& candidates,
                        const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked) {
-  // Only points not yet `margin` outside the current faces need a face.
+  // Only obstacles not yet `margin` outside the current faces need a face.
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
-  // Remaining points with their squared distance in the ellipsoid's unit-ball coordinates.
+  // Remaining obstacles with their squared distance in the ellipsoid's unit-ball coordinates
+  // and the point where they touch (a segment: its point nearest in that metric).
   struct Item {
     double key;
     int index;
+    Vec3 touch;
   };
   std::vector<Item> remaining;
   remaining.reserve(candidates.size());
   for (int i : candidates) {
-    if (P->SignedViolation(points[i]) >= ctx.margin) continue;
-    remaining.push_back({(Q * (points[i] - E.d)).squaredNorm(), i});
+    if (BeyondAFace(*P, obs, i, ctx.margin)) continue;
+    if (!obs.is_segment(i)) {
+      remaining.push_back({(Q * (obs.points[i] - E.d)).squaredNorm(), i, obs.points[i]});
+      continue;
+    }
+    const Segment& g = obs.segment(i);
+    const Vec3 w = Q * (g.a - E.d), v = Q * (g.b - g.a);
+    const double vv = v.squaredNorm();
+    const double t = vv > 0.0 ? std::clamp(-w.dot(v) / vv, 0.0, 1.0) : 0.0;
+    remaining.push_back({(w + t * v).squaredNorm(), i, g.a + t * (g.b - g.a)});
   }
-  // Nearest to the ellipsoid first (ties by index); each new face retires the points it
-  // separates. The next point is the nearest survivor, found while filtering, so no sort.
+  // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
+  // separates. The next one is the nearest survivor, found while filtering, so no sort.
   auto before = [](const Item& x, const Item& y) {
     return x.key < y.key || (x.key == y.key && x.index < y.index);
   };
@@ -77,7 +186,8 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
   int added = 0;
   const double need = ctx.margin + ctx.clearance;
   while (!remaining.empty()) {
-    const Vec3 p = points[remaining[best].index];
+    const Vec3 p = remaining[best].touch;
+    const int chosen = remaining[best].index;
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
     Vec3 a = Q2 * (p - E.d);
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);
@@ -86,43 +196,50 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
       return added;
     }
     a.normalize();
-    if (!RotateToKeep(&a, p, ctx.seed, need)) {
-      *seed_blocked = true;
-      return added;
-    }
-    if (ctx.keep_next != nullptr && *next_kept && a.dot(p - *ctx.keep_next) < need) {
-      Vec3 b = a;
-      if (RotateToKeep(&b, p, *ctx.keep_next, need) && b.dot(p - ctx.seed) >= need) {
-        a = b;
-      } else {
-        // The normal from the segment's nearest point to p keeps the whole segment `need`
-        // away whenever the segment is free (which keep_next guarantees), so it always works
-        // where the smallest rotation does not.
-        const Vec3 d = *ctx.keep_next - ctx.seed;
-        const double len2 = d.squaredNorm();
-        const double tt = len2 > 0.0 ? std::clamp((p - ctx.seed).dot(d) / len2, 0.0, 1.0) : 0.0;
-        const Vec3 c = p - (ctx.seed + tt * d);
-        if (c.norm() > 0.0 && c.normalized().dot(p - ctx.seed) >= need &&
-            c.normalized().dot(p - *ctx.keep_next) >= need) {
-          a = c.normalized();
+    if (obs.is_segment(chosen)) {
+      if (!SegmentNormal(obs.segment(chosen), p, ctx, need, &a, next_kept)) {
+        *seed_blocked = true;
+        return added;
+      }
+    } else {
+      if (!RotateToKeep(&a, p, ctx.seed, need)) {
+        *seed_blocked = true;
+        return added;
+      }
+      if (ctx.keep_next != nullptr && *next_kept && a.dot(p - *ctx.keep_next) < need) {
+        Vec3 b = a;
+        if (RotateToKeep(&b, p, *ctx.keep_next, need) && b.dot(p - ctx.seed) >= need) {
+          a = b;
         } else {
-          *next_kept = false;
+          // The normal from the segment's nearest point to p keeps the whole segment `need`
+          // away whenever the segment is free (which keep_next guarantees), so it always works
+          // where the smallest rotation does not.
+          const Vec3 d = *ctx.keep_next - ctx.seed;
+          const double len2 = d.squaredNorm();
+          const double tt = len2 > 0.0 ? std::clamp((p - ctx.seed).dot(d) / len2, 0.0, 1.0) : 0.0;
+          const Vec3 c = p - (ctx.seed + tt * d);
+          if (c.norm() > 0.0 && c.normalized().dot(p - ctx.seed) >= need &&
+              c.normalized().dot(p - *ctx.keep_next) >= need) {
+            a = c.normalized();
+          } else {
+            *next_kept = false;
+          }
         }
       }
     }
-    // The face leaves p `margin` outside, plus a rounding allowance so that evaluating
-    // a . p - b can never come out below margin (a certificate tolerance of 0 then holds).
-    const double b = a.dot(p) - ctx.margin -
+    // The face leaves the obstacle `margin` outside, plus a rounding allowance so that
+    // evaluating a . p - b can never come out below margin (a certificate tolerance of 0 then
+    // holds).
+    const double b = obs.Lowest(a, chosen) - ctx.margin -
                      8.0 * std::numeric_limits<double>::epsilon() *
-                         (p.cwiseAbs().sum() + ctx.margin + 1.0);
+                         (obs.L1(chosen) + ctx.margin + 1.0);
     P->AddFace(a, b);
     ++added;
     // Keep the survivors of the new face, tracking the nearest of them.
-    const int chosen = remaining[best].index;
     size_t kept = 0;
     best = 0;
     for (const Item& item : remaining) {
-      if (item.index == chosen || a.dot(points[item.index]) - b >= ctx.margin) continue;
+      if (item.index == chosen || obs.Lowest(a, item.index) - b >= ctx.margin) continue;
       remaining[kept] = item;
       if (kept == 0 || before(item, remaining[best])) best = kept;
       ++kept;
@@ -130,6 +247,12 @@ int AddSeparatingFaces(const Ellipsoid& E, const Points& points, const std::vect
     remaining.resize(kept);
   }
   return added;
+}
+
+// True iff the segment meets P grown by `grow` (exact: P clips it to one interval).
+bool SegmentMeets(const Polytope& P, const Segment& g, double grow) {
+  double t0, t1;
+  return P.ClipSegment(g.a, g.b, &t0, &t1, grow);
 }
 
 }  // namespace
@@ -157,21 +280,39 @@ void InflationOptions::Validate() const {
   mvie.Validate();
 }
 
-Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance) {
+Certificate CertifyRegion(const Polytope& P, const Points& points, const Segments& segments,
+                          double margin, double tolerance) {
   Certificate c;
   c.min_point_clearance = std::numeric_limits<double>::infinity();
+  const double violating = margin - tolerance;
   for (const Vec3& p : points) {
-    const double v = P.SignedViolation(p);
+    // Exact where it matters: a value at or above both levels changes neither the minimum nor
+    // the count.
+    const double v = P.SignedViolationBelow(p, std::max(c.min_point_clearance, violating));
     ++c.points_checked;
     c.min_point_clearance = std::min(c.min_point_clearance, v);
-    if (v < margin - tolerance) ++c.violations;
+    if (v < violating) ++c.violations;
+  }
+  for (const Segment& g : segments) {
+    ++c.segments_checked;
+    if (SegmentMeets(P, g, violating)) ++c.violations;
   }
   return c;
+}
+
+Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance) {
+  return CertifyRegion(P, points, Segments(), margin, tolerance);
 }
 
 InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
                               const Points& obstacles, const Points& certify_points,
                               const InflationOptions& options) {
+  return InflateRegion(seed, next_seed, bounds, obstacles, certify_points, Segments(), options);
+}
+
+InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                              const Points& obstacles, const Points& certify_points,
+                              const Segments& segments, const InflationOptions& options) {
   InflationResult result;
   const double bound_slack = -bounds.SignedViolation(seed);
   NAVSPACE_DEMAND(bound_slack > 0.0, "the seed must be strictly inside its bounding box");
@@ -184,11 +325,19 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   const double clearance = options.seed_clearance_fraction * half_extent;
   const double need = options.margin + clearance;
 
-  // A point within margin of the seed blocks it: no region can both hold the seed and exclude it.
+  // An obstacle within margin of the seed blocks it: no region can both hold the seed and
+  // exclude it.
   for (const Vec3& p : certify_points) {
     if ((p - seed).norm() <= need) {
       result.status = RegionStatus::kSeedBlocked;
       result.message = "a kept point lies within margin of the seed";
+      return result;
+    }
+  }
+  for (const Segment& g : segments) {
+    if (SquaredDistanceToSegment(seed, g.a, g.b) <= need * need) {
+      result.status = RegionStatus::kSeedBlocked;
+      result.message = "an obstacle segment (frontier of unknown space) lies within margin of the seed";
       return result;
     }
   }
@@ -197,19 +346,27 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   const Vec3* keep_next = nullptr;
   if (options.keep_seed_segment && next_seed != nullptr &&
       -bounds.SignedViolation(*next_seed) > clearance) {
+    const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
     bool free = true;
     for (const Vec3& p : certify_points) {
-      if (SquaredDistanceToSegment(p, seed, *next_seed) <= need * need * (1.0 + 1e-9) + 1e-300) {
+      if (SquaredDistanceToSegment(p, seed, *next_seed) <= need2) {
         free = false;
         break;
       }
+    }
+    for (size_t i = 0; free && i < segments.size(); ++i) {
+      Vec3 x, y;
+      ClosestPointsOfSegments(segments[i].a, segments[i].b, seed, *next_seed, &x, &y);
+      if ((x - y).squaredNorm() <= need2) free = false;
     }
     if (free) keep_next = next_seed;
   }
   bool next_kept = keep_next != nullptr;
   const PlaneContext ctx{seed, keep_next, options.margin, clearance};
 
-  std::vector<int> all(obstacles.size());
+  const ObstacleSet working{obstacles, segments};
+  const ObstacleSet checked{certify_points, segments};
+  std::vector<int> all(working.size());
   std::iota(all.begin(), all.end(), 0);
 
   // IRIS starts from a small ball at the seed.
@@ -224,10 +381,10 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     bool blocked = false;
     // Each iteration rebuilds its faces, so whether they keep the next seed starts afresh.
     next_kept = keep_next != nullptr;
-    AddSeparatingFaces(E, obstacles, all, ctx, &trial, &next_kept, &blocked);
+    AddSeparatingFaces(E, working, all, ctx, &trial, &next_kept, &blocked);
     if (blocked) {
-      // Only possible where the seed is within margin of a point: checked above for
-      // certify_points; obstacles outside that set can still block.
+      // Only possible where the seed is within margin of an obstacle: checked above for
+      // certify_points and segments; obstacles outside that set can still block.
       result.status = RegionStatus::kSeedBlocked;
       result.message = "an obstacle point lies within margin of the seed";
       return result;
@@ -250,20 +407,28 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   }
   result.active_points = P.num_faces() - bounds.num_faces();
 
-  // Certify against every point that can reach the region; repair violators with faces of their
-  // own (they only shrink the region, so the seed and kept segment stay inside).
+  // Certify against every obstacle that can reach the region; repair violators with faces of
+  // their own (they only shrink the region, so the seed and kept segment stay inside).
   // The pass that finds no violator is the certificate of the final polytope.
   bool certified = false;
+  const double violating = options.margin - options.certificate_tolerance;
   for (int round = 0; round < 8 && !certified; ++round) {
     std::vector<int> violators;
     Certificate c;
     c.min_point_clearance = std::numeric_limits<double>::infinity();
     for (int i = 0; i < static_cast<int>(certify_points.size()); ++i) {
-      const double v = P.SignedViolation(certify_points[i]);
+      const double v = P.SignedViolationBelow(certify_points[i],
+                                              std::max(c.min_point_clearance, violating));
       c.min_point_clearance = std::min(c.min_point_clearance, v);
-      if (v < options.margin - options.certificate_tolerance) violators.push_back(i);
+      if (v < violating) violators.push_back(i);
+    }
+    for (int i = 0; i < static_cast<int>(segments.size()); ++i) {
+      if (SegmentMeets(P, segments[i], violating)) {
+        violators.push_back(static_cast<int>(certify_points.size()) + i);
+      }
     }
     c.points_checked = static_cast<int>(certify_points.size());
+    c.segments_checked = static_cast<int>(segments.size());
     if (violators.empty()) {
       result.certificate = c;
       certified = true;
@@ -271,7 +436,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     }
     bool blocked = false;
     const int before = P.num_faces();
-    AddSeparatingFaces(E, certify_points, violators, ctx, &P, &next_kept, &blocked);
+    AddSeparatingFaces(E, checked, violators, ctx, &P, &next_kept, &blocked);
     result.repair_faces += P.num_faces() - before;
     if (blocked) {
       result.status = RegionStatus::kSeedBlocked;
@@ -290,7 +455,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       next_seed != nullptr && result.polytope.Contains(*next_seed, 0.0) && next_kept;
   if (!certified) {
     // Repair did not converge in its rounds: report what remains, never hide it.
-    result.certificate = CertifyRegion(result.polytope, certify_points, options.margin,
+    result.certificate = CertifyRegion(result.polytope, certify_points, segments, options.margin,
                                        options.certificate_tolerance);
   }
   NAVSPACE_DEMAND(result.polytope.SignedViolation(seed) < 0.0,

@@ -62,6 +62,7 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
     jr["iterations"] = r.iterations;
     jr["contains_next_seed"] = r.contains_next_seed;
     jr["certificate"] = {{"points_checked", r.certificate.points_checked},
+                         {"segments_checked", r.certificate.segments_checked},
                          {"violations", r.certificate.violations},
                          {"min_point_clearance", r.certificate.min_point_clearance}};
     regions.push_back(jr);
@@ -148,6 +149,7 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
     if (jr.contains("certificate")) {
       const json& c = jr["certificate"];
       r.certificate.points_checked = c.value("points_checked", 0);
+      r.certificate.segments_checked = c.value("segments_checked", 0);
       r.certificate.violations = c.value("violations", 0);
       r.certificate.min_point_clearance = c.value("min_point_clearance", 0.0);
     }
@@ -254,14 +256,14 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"free_area", f.free_area},
                              {"unknown_area", f.unknown_area},
                              {"frontier_columns", f.frontier_columns},
-                             {"frontier_obstacles", r.frontier_obstacles}};
+                             {"frontier_walls", r.frontier_walls}};
   }
   root["certificate"] = {{"certified_regions", r.certified_regions},
                          {"regions", r.regions},
                          {"violations", r.certificate_violations},
                          {"all_certified", r.certified_regions == r.regions},
                          {"against", r.unknown == UnknownPolicy::kOccupied
-                                         ? "kept points and frontier obstacles"
+                                         ? "kept points and frontier walls"
                                          : "kept points"}};
   json per_seed = json::array();
   for (const Region& reg : map.regions) {

@@ -103,10 +103,10 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
     out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1\"/>\n";
   }
   out << "</g>\n";
-  // The frontier of unseen space (occupied policy), one dot per stack.
-  if (!map.frontier_obstacles.empty()) {
+  // The frontier of unseen space (occupied policy), one dot per wall.
+  if (!map.frontier_walls.empty()) {
     std::vector<std::pair<double, double>> stacks;
-    for (const Vec3& p : map.frontier_obstacles) stacks.emplace_back(X(p.x()), Y(p.y()));
+    for (const Segment& g : map.frontier_walls) stacks.emplace_back(X(g.a.x()), Y(g.a.y()));
     std::sort(stacks.begin(), stacks.end());
     stacks.erase(std::unique(stacks.begin(), stacks.end(),
                              [](const auto& a, const auto& b) {
@@ -148,7 +148,7 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
       << "\" font-family=\"sans-serif\" font-size=\"12\">" << bar
       << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
          "orange: seeds"
-      << (map.frontier_obstacles.empty() ? "" : ", pink: frontier of unseen space") << "</text>\n";
+      << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space") << "</text>\n";
   out << "</svg>\n";
   return out.str();
 }

@@ -76,19 +76,22 @@ TEST(ObservedFree, RaysCarveTheCorridorAndNothingBehindWalls) {
   }
   EXPECT_FALSE(m.IsFree(Vec3(5.0, -0.7, 1.0)));
   EXPECT_TRUE(m.IsFree(Vec3(2.0, -0.7, 1.0)));
-  // The frontier borders the free columns and stacks obstacles from floor to ceiling.
-  const Points frontier = m.FrontierObstacles();
+  // The frontier borders the free columns with walls from floor to ceiling.
+  const Segments frontier = m.FrontierWalls();
   EXPECT_FALSE(frontier.empty());
-  for (const Vec3& p : frontier) {
+  for (const Segment& g : frontier) {
     // On the edge of an unknown column (or at its centre): some point right beside it is unknown.
     bool touches_unknown = false;
     for (const Vec3& d : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0),
                           Vec3(1, 1, 0), Vec3(1, -1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)}) {
-      touches_unknown |= !m.IsFree(p + 1e-6 * d);
+      touches_unknown |= !m.IsFree(g.a + 1e-6 * d);
     }
-    EXPECT_TRUE(touches_unknown) << p.transpose();
-    EXPECT_GE(p.z(), c.vertical.floor_height - 1e-9);
-    EXPECT_LE(p.z(), c.vertical.ceiling_height + 1e-9);
+    EXPECT_TRUE(touches_unknown) << g.a.transpose();
+    // Vertical, floor to ceiling.
+    EXPECT_NEAR(g.a.x(), g.b.x(), 1e-12);
+    EXPECT_NEAR(g.a.y(), g.b.y(), 1e-12);
+    EXPECT_NEAR(g.a.z(), c.vertical.floor_height, 1e-9);
+    EXPECT_NEAR(g.b.z(), c.vertical.ceiling_height, 1e-9);
   }
   EXPECT_NEAR(rep.free_area, rep.free_columns * 0.04, 1e-12);
 }

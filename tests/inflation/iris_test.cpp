@@ -5,6 +5,7 @@
 #include <random>
 
 #include "navspace/core/error.h"
+#include "obstacle_check.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -157,6 +158,81 @@ TEST(Iris, EmptyObstacleSetFillsTheBox) {
   EXPECT_EQ(r.polytope.num_faces(), 6);
   // The unit ball, to the ellipsoid step's gap tolerance on log det.
   EXPECT_NEAR(r.ellipsoid.LogDet(), 0.0, InflationOptions().mvie.gap_tolerance);
+}
+
+// Random vertical walls (floor to ceiling) and points, random margins and next seeds: each whole
+// wall stays `margin` outside (checked independently of the library's clipping), the seed and
+// the free segment to the next seed stay inside.
+TEST(Iris, SegmentObstaclesCertifiedWhole) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), um(0.0, 0.1);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  int kept_next = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    InflationOptions o;
+    o.margin = um(rng);
+    Segments walls;
+    for (int i = 0; i < 5 + trial; ++i) {
+      const double x = u(rng), y = u(rng);
+      if (std::hypot(x, y) < 0.3 + o.margin) continue;
+      walls.push_back({Vec3(x, y, -2.0), Vec3(x, y, 2.0)});
+    }
+    Points pts;
+    for (const Vec3& p : RandomCloud(&rng, 40, 2.0)) if (p.norm() > 0.3 + o.margin) pts.push_back(p);
+    const Vec3 next(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng));
+    const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, pts, pts, walls, o);
+    ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
+    EXPECT_TRUE(r.certificate.certified());
+    EXPECT_EQ(r.certificate.segments_checked, static_cast<int>(walls.size()));
+    EXPECT_TRUE(r.polytope.Contains(Vec3::Zero(), 0.0));
+    kept_next += r.contains_next_seed;
+    if (r.contains_next_seed) EXPECT_TRUE(r.polytope.Contains(next, 0.0));
+    for (const Segment& g : walls) {
+      EXPECT_GE(test::SegmentClearance(r.polytope, g), o.margin - 1e-9) << "trial " << trial;
+    }
+    for (const Vec3& p : pts) EXPECT_GE(r.polytope.SignedViolation(p), o.margin - 1e-9);
+  }
+  EXPECT_GT(kept_next, 50);
+}
+
+// A wall whose ends are far outside can still cross a region: the certificate checks the whole
+// segment, not its ends.
+TEST(Iris, CertificateSeesASegmentCrossingBetweenItsEnds) {
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  const Segments crossing{{Vec3(0.5, 0.0, -3.0), Vec3(0.5, 0.0, 3.0)}};
+  const Points ends{crossing[0].a, crossing[0].b};
+  EXPECT_EQ(CertifyRegion(box, ends, 0.0, 1e-9).violations, 0);
+  EXPECT_EQ(CertifyRegion(box, Points(), crossing, 0.0, 1e-9).violations, 1);
+  const Segments outside{{Vec3(1.2, 0.0, -3.0), Vec3(1.2, 0.0, 3.0)}};
+  EXPECT_EQ(CertifyRegion(box, Points(), outside, 0.0, 1e-9).violations, 0);
+  EXPECT_EQ(CertifyRegion(box, Points(), outside, 0.3, 1e-9).violations, 1);  // within margin
+  // Inflated among such walls only, the region stops short of them.
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, Points(), Points(), crossing);
+  EXPECT_TRUE(r.certificate.certified());
+  EXPECT_GE(test::SegmentClearance(r.polytope, crossing[0]), -1e-12);
+  EXPECT_FALSE(r.polytope.Contains(Vec3(0.6, 0.0, 0.0), 0.0));
+  EXPECT_TRUE(r.polytope.Contains(Vec3(-0.9, 0.0, 0.0), 0.0));
+}
+
+TEST(Iris, WallThroughTheSeedBlocksIt) {
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  InflationOptions o;
+  o.margin = 0.1;
+  const Segments wall{{Vec3(0.05, 0.0, -1.0), Vec3(0.05, 0.0, 1.0)}};
+  const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, Points(), Points(), wall, o);
+  EXPECT_EQ(r.status, RegionStatus::kSeedBlocked);
+  EXPECT_NE(r.message.find("segment"), std::string::npos) << r.message;
+}
+
+// A wall between the seed and the next one: the segment is not free, so it is not kept, and the
+// wall still stays outside.
+TEST(Iris, WallAcrossTheSeedSegmentIsNotCrossed) {
+  const Polytope box = Polytope::Box(Vec3::Constant(-1), Vec3::Constant(1));
+  const Vec3 next(0.8, 0.0, 0.0);
+  const Segments wall{{Vec3(0.4, 0.0, -1.0), Vec3(0.4, 0.0, 1.0)}};
+  const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, Points(), Points(), wall);
+  EXPECT_FALSE(r.contains_next_seed);
+  EXPECT_GE(test::SegmentClearance(r.polytope, wall[0]), -1e-12);
 }
 
 TEST(Iris, OptionsValidated) {

@@ -5,6 +5,7 @@
 #include "navspace/builder.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"
+#include "obstacle_check.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -19,7 +20,7 @@ void ExpectSafeChain(const FreeSpaceMap& map, const BuildReport& rep) {
     EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << "region " << r.id;
     int inside = 0;
     for (const Vec3& p : map.obstacles) inside += r.polytope.SignedViolation(p) < -1e-9;
-    for (const Vec3& p : map.frontier_obstacles) inside += r.polytope.SignedViolation(p) < -1e-9;
+    for (const Segment& g : map.frontier_walls) inside += test::SegmentClearance(r.polytope, g) < -1e-9;
     EXPECT_EQ(inside, 0) << "region " << r.id;
   }
   // Consecutive regions share a point: the next seed lies in the region before it, wherever the
@@ -48,7 +49,7 @@ TEST(RealDataBuild, OrbSlam2MonocularMap) {
   EXPECT_GT(rep.observed_free.rays, 10000);
   EXPECT_GT(rep.observed_free.free_area, 0.0);
   EXPECT_GT(rep.observed_free.unknown_area, 0.0);
-  EXPECT_FALSE(map.frontier_obstacles.empty());
+  EXPECT_FALSE(map.frontier_walls.empty());
 }
 
 TEST(RealDataBuild, BalLadybugStreet) {

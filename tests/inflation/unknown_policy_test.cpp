@@ -6,6 +6,7 @@
 #include "navspace/world/synthetic_world.h"
 
 #include <random>
+#include "obstacle_check.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -75,26 +76,27 @@ TEST(UnknownPolicy, NoRegionThroughAWallGapUnlessUnknownIsFree) {
   const FreeSpaceMap free = BuildFreeSpace(map, t, Options(UnknownPolicy::kFree), &free_report);
   ASSERT_FALSE(occupied.regions.empty());
   // Under `free` regions bulge through the gap; under `occupied` they stop at the frontier
-  // (frontier obstacles stand on the edges between seen and unseen columns).
+  // (frontier walls stand on the edges between seen and unseen columns).
   EXPECT_GT(ReachThroughGap(free), 0.2);
   EXPECT_LT(ReachThroughGap(occupied), 0.1);
-  EXPECT_GT(occ_report.frontier_obstacles, 0);
+  EXPECT_GT(occ_report.frontier_walls, 0);
   EXPECT_GT(occ_report.observed_free.rays, 0);
   EXPECT_EQ(occ_report.observed_free.inferred_observations, 0);
   EXPECT_EQ(occ_report.certificate_violations, 0);
 }
 
-// The certificate covers frontier obstacles as well as kept points; regions stay between floor
+// The certificate covers frontier walls as well as kept points; regions stay between floor
 // and ceiling.
 TEST(UnknownPolicy, CertifiedAgainstFrontierAndBoundedByFloorAndCeiling) {
   Trajectory t;
   const MapPoints map = Corridor(&t);
   BuildReport rep;
   const FreeSpaceMap m = BuildFreeSpace(map, t, Options(UnknownPolicy::kOccupied), &rep);
-  ASSERT_FALSE(m.frontier_obstacles.empty());
+  ASSERT_FALSE(m.frontier_walls.empty());
   for (const Region& r : m.regions) {
-    for (const Vec3& p : m.frontier_obstacles) {
-      ASSERT_GE(r.polytope.SignedViolation(p), -1e-9) << "region " << r.id;
+    EXPECT_GT(r.certificate.segments_checked, 0) << "region " << r.id;
+    for (const Segment& g : m.frontier_walls) {
+      ASSERT_GE(test::SegmentClearance(r.polytope, g), -1e-9) << "region " << r.id;
     }
     for (const Vec3& p : m.obstacles) ASSERT_GE(r.polytope.SignedViolation(p), -1e-9);
     for (const Vec3& v : r.vertices) {

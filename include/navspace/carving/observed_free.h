@@ -9,9 +9,9 @@
 /// up. A ray that passes through a cell holding another kept point before its end is not trusted
 /// and marks nothing.
 ///
-/// Unknown columns that border free ones are the frontier: the inflation treats stacks of points,
-/// floor to ceiling, on the edges they share with free columns as obstacles, so regions stay
-/// inside seen space.
+/// Unknown columns that border free ones are the frontier: the inflation treats vertical walls,
+/// floor to ceiling, on the edges they share with free columns as obstacle segments, so regions
+/// stay inside seen space.
 
 #include <cstdint>
 #include <optional>
@@ -77,10 +77,11 @@ class ObservedFreeMap {
   const std::vector<std::pair<long, long>>& free_list() const { return free_cells_; }
   /// Unknown columns with a free 8-neighbour.
   std::vector<std::pair<long, long>> FrontierColumns() const;
-  /// Points stacked every cell from floor to ceiling on the edges frontier columns share with
-  /// free 4-neighbours (corners and midpoints), or at the centre of a frontier column that touches
-  /// seen space only diagonally: the obstacles that keep regions out of unknown space.
-  Points FrontierObstacles() const;
+  /// Vertical walls from floor to ceiling on the edges frontier columns share with free
+  /// 4-neighbours (at the corners and midpoints), or at the centre of a frontier column that
+  /// touches seen space only diagonally: the obstacle segments that keep regions out of unknown
+  /// space.
+  Segments FrontierWalls() const;
   /// Centre of column (i, j) at height h.
   Vec3 ColumnCentre(long i, long j, double h) const;
 

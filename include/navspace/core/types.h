@@ -21,6 +21,15 @@ using Mat3 = Eigen::Matrix3d;
 /// std::vector is safe.
 using Points = std::vector<Vec3>;
 
+/// A straight obstacle segment from `a` to `b` (a == b is a point), for example a wall of the
+/// frontier of unknown space standing from floor to ceiling.
+struct Segment {
+  Vec3 a = Vec3::Zero();
+  Vec3 b = Vec3::Zero();
+  bool operator==(const Segment& o) const { return a == o.a && b == o.b; }
+};
+using Segments = std::vector<Segment>;
+
 /// A pose of the camera/robot in the map frame, T_map_body: `position` is the body origin
 /// (camera centre) and `orientation` rotates body-frame vectors into the map frame. Every reader
 /// gives cameras the same body frame, the usual optical one: x right, y down, z forward (TUM,

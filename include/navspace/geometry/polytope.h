@@ -36,6 +36,11 @@ class Polytope {
   /// positive outside (a lower bound on the distance to the set).
   double SignedViolation(const Vec3& x) const;
 
+  /// SignedViolation(x) where it is below `level`; otherwise some value >= level, returned at the
+  /// first face that reaches it. Same rounding as SignedViolation, so tests such as
+  /// `v < level` agree exactly with the full evaluation; a far point costs a few faces.
+  double SignedViolationBelow(const Vec3& x, double level) const;
+
   /// True iff A x <= b + tol for every face.
   bool Contains(const Vec3& x, double tol = 1e-9) const {
     return SignedViolation(x) <= tol;

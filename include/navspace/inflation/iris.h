@@ -75,8 +75,22 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
                               const Points& obstacles, const Points& certify_points,
                               const InflationOptions& options = {});
 
+/// As above, with obstacle segments besides the points (the frontier walls of unknown space).
+/// A segment is one obstacle: its touching point is its point nearest the ellipsoid (in the
+/// ellipsoid's metric, closed form), its face keeps the whole segment `margin` outside, and the
+/// certificate checks the whole segment exactly (convexity: the polytope clips a segment to one
+/// interval). Every segment is used in the inflation and in the certificate.
+InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                              const Points& obstacles, const Points& certify_points,
+                              const Segments& segments, const InflationOptions& options = {});
+
 /// Checks P against points: how many lie inside P grown by `tolerance - margin` and the
 /// smallest clearance max_i(a_i . p - b_i).
 Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance);
+
+/// As above, and counts as violations the segments that meet P grown by `margin - tolerance`
+/// (checked exactly over the whole segment).
+Certificate CertifyRegion(const Polytope& P, const Points& points, const Segments& segments,
+                          double margin, double tolerance);
 
 }  // namespace navspace
