@@ -34,7 +34,8 @@ UnknownPolicy ParseUnknownPolicy(const std::string& name);
 struct BuildOptions {
   FilterOptions filters;
   /// See UnknownPolicy. The safe kOccupied is the default; kFree is the paper's behaviour.
-  /// Under kOccupied the auto lengths are finer: seed_spacing 0.5 x MapScale::local, the
+  /// Under kOccupied the auto lengths are finer: seed_spacing 0.35 x MapScale::local (regions
+  /// stop at the frontier, so more of them are needed to fill seen space), the
   /// filters' robot_radius 0.5 x MapScale::local, the observed-free cell 0.25 x MapScale::local.
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// Up direction, floor and ceiling (used by the occupied policy: floor and ceiling bound
@@ -42,7 +43,7 @@ struct BuildOptions {
   VerticalOptions vertical;
   /// Observed free space (occupied policy). Its robot_radius is taken from the filters' one.
   ObservedFreeOptions observed_free;
-  /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local (0.5 x under the
+  /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local (0.35 x under the
   /// occupied policy).
   std::optional<double> seed_spacing;
   /// Half side of the axis-aligned box about each seed that bounds its region (map units).

@@ -398,7 +398,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
   // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
   report->seed_spacing = options.seed_spacing.value_or(
-      (options.unknown == UnknownPolicy::kOccupied ? 0.5 : 1.0) * report->scale.local);
+      (options.unknown == UnknownPolicy::kOccupied ? 0.35 : 1.0) * report->scale.local);
   // With floor and ceiling bounding regions, the box may reach both from any seed between them.
   const double span = vertical ? vertical->ceiling_height - vertical->floor_height : 0.0;
   report->box_half_extent = options.box_half_extent.value_or(std::max(

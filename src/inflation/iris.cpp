@@ -153,26 +153,32 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::ve
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
-  // Remaining obstacles with their squared distance in the ellipsoid's unit-ball coordinates
-  // and the point where they touch (a segment: its point nearest in that metric).
-  struct Item {
-    double key;
-    int index;
-    Vec3 touch;
-  };
-  std::vector<Item> remaining;
-  remaining.reserve(candidates.size());
-  for (int i : candidates) {
-    if (BeyondAFace(*P, obs, i, ctx.margin)) continue;
+  // The point where an obstacle touches the ellipsoid's level sets first (a segment: its point
+  // nearest in the unit-ball metric, closed form), and that squared distance.
+  auto touch = [&](int i, double* key) -> Vec3 {
     if (!obs.is_segment(i)) {
-      remaining.push_back({(Q * (obs.points[i] - E.d)).squaredNorm(), i, obs.points[i]});
-      continue;
+      *key = (Q * (obs.points[i] - E.d)).squaredNorm();
+      return obs.points[i];
     }
     const Segment& g = obs.segment(i);
     const Vec3 w = Q * (g.a - E.d), v = Q * (g.b - g.a);
     const double vv = v.squaredNorm();
     const double t = vv > 0.0 ? std::clamp(-w.dot(v) / vv, 0.0, 1.0) : 0.0;
-    remaining.push_back({(w + t * v).squaredNorm(), i, g.a + t * (g.b - g.a)});
+    *key = (w + t * v).squaredNorm();
+    return g.a + t * (g.b - g.a);
+  };
+  // Remaining obstacles with their squared distance in the ellipsoid's unit-ball coordinates.
+  struct Item {
+    double key;
+    int index;
+  };
+  std::vector<Item> remaining;
+  remaining.reserve(candidates.size());
+  for (int i : candidates) {
+    if (BeyondAFace(*P, obs, i, ctx.margin)) continue;
+    double key;
+    touch(i, &key);
+    remaining.push_back({key, i});
   }
   // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
   // separates. The next one is the nearest survivor, found while filtering, so no sort.
@@ -186,8 +192,9 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::ve
   int added = 0;
   const double need = ctx.margin + ctx.clearance;
   while (!remaining.empty()) {
-    const Vec3 p = remaining[best].touch;
     const int chosen = remaining[best].index;
+    double key;
+    const Vec3 p = touch(chosen, &key);
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
     Vec3 a = Q2 * (p - E.d);
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);

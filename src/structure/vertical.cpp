@@ -86,9 +86,22 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
   std::vector<double> h;
   h.reserve(inliers.size());
   for (int i : inliers) h.push_back(up.dot(pts[i] - origin));
-  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+  // The median of the inliers, then moved to their densest band: columns of wall points that
+  // end short of the surface lie within the tolerance too, all on one side, and would pull a
+  // plain median towards the inside.
+  auto median_within = [&](double centre, double half_width) {
+    std::vector<double> near;
+    for (double x : h) {
+      if (std::abs(x - centre) <= half_width) near.push_back(x);
+    }
+    if (near.empty()) return centre;
+    std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+    return near[near.size() / 2];
+  };
+  double height = median_within(0.0, std::numeric_limits<double>::infinity());
+  for (int round = 0; round < 4; ++round) height = median_within(height, 0.5 * tolerance);
   plane.found = true;
-  plane.height = h[h.size() / 2] + up.dot(origin);
+  plane.height = height + up.dot(origin);
   plane.support = static_cast<int>(inliers.size());
   return plane;
 }
