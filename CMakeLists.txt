@@ -27,6 +27,8 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(octomap REQUIRED)
+# Header-only Boost: Graph (A* over the region graph).
+find_package(Boost 1.71 REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters io sample_consensus)
 
 if(NAVSPACE_BUILD_TESTS OR NAVSPACE_BUILD_EXAMPLES)

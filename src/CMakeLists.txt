@@ -14,6 +14,7 @@ include(render/sources.cmake)
 include(output/sources.cmake)
 include(structure/sources.cmake)
 include(carving/sources.cmake)
+include(planning/sources.cmake)
 
 target_compile_features(navspace PUBLIC cxx_std_17)
 target_include_directories(navspace
@@ -24,7 +25,7 @@ target_include_directories(navspace
     ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(navspace
   PUBLIC Eigen3::Eigen
-  PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL
+  PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL Boost::headers
           pcl_common pcl_kdtree pcl_search pcl_filters pcl_io pcl_sample_consensus octomap)
 target_include_directories(navspace SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(navspace PRIVATE ${PCL_DEFINITIONS})

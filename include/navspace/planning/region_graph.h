@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// The region-adjacency graph: nodes are regions, edges join regions whose (eroded) polytopes
+/// overlap, each edge carrying a point deep inside the overlap (the Chebyshev centre of the
+/// intersection) and a cost. A* (Boost.Graph) from the start's region to the goal's returns the
+/// region sequence and a piecewise linear path start -> overlap points -> goal whose every piece
+/// lies in one region: inside the union by construction, no collision check involved. An optional
+/// shortcut pass replaces runs of pieces by straight segments the exact segment cover accepts.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "navspace/free_space_map.h"
+#include "navspace/planning/region_index.h"
+
+namespace navspace {
+
+/// One edge: regions a < b overlap; `point` is inside both (eroded) regions, `radius` the
+/// radius of the largest ball about it inside both.
+struct RegionOverlap {
+  int a = 0;
+  int b = 0;
+  Vec3 point = Vec3::Zero();
+  double radius = 0.0;
+  /// |centre_a - point| + |point - centre_b| (centres: the regions' ellipsoid centres).
+  double cost = 0.0;
+};
+
+enum class PlanStatus {
+  kSolved,
+  /// The start lies in no region: see RegionPath::nearest.
+  kStartOutside,
+  kGoalOutside,
+  /// Start and goal lie in regions of different connected components.
+  kNoPath,
+};
+const char* ToString(PlanStatus status);
+
+struct RegionPath {
+  PlanStatus status = PlanStatus::kNoPath;
+  /// Regions visited, start's first.
+  std::vector<int> regions;
+  /// start, overlap points (or the shortcut's corners), goal.
+  Points waypoints;
+  double length = 0.0;
+  /// For kStartOutside / kGoalOutside: the region nearest to the point outside and its distance.
+  NearestRegion nearest;
+  std::string message;
+  bool solved() const { return status == PlanStatus::kSolved; }
+};
+
+struct RegionPlanOptions {
+  /// Replace runs of pieces by straight segments wherever the exact cover accepts them.
+  bool shortcut = true;
+};
+
+class RegionGraph {
+ public:
+  /// Overlaps are computed for the map's adjacency pairs on the index's eroded polytopes; pairs
+  /// whose eroded overlap has no interior are dropped. `index` must be built from
+  /// `map.regions` and outlive the graph.
+  RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index);
+  ~RegionGraph();
+  RegionGraph(const RegionGraph&) = delete;
+  RegionGraph& operator=(const RegionGraph&) = delete;
+
+  int num_nodes() const;
+  int num_edges() const { return static_cast<int>(overlaps_.size()); }
+  const std::vector<RegionOverlap>& overlaps() const { return overlaps_; }
+  const RegionIndex& index() const { return *index_; }
+  /// Connected component of each region (-1 for regions the erosion left unusable).
+  const std::vector<int>& components() const { return component_; }
+
+  /// Thread safe.
+  RegionPath Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::shared_ptr<const RegionIndex> index_;
+  std::vector<RegionOverlap> overlaps_;
+  std::vector<Vec3> centres_;
+  std::vector<int> component_;
+};
+
+/// Length of a polyline.
+double PathLength(const Points& waypoints);
+
+}  // namespace navspace

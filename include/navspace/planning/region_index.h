@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// Point and segment queries on the union of a map's regions, for planning.
+///
+/// The regions are eroded by the robot's radius r: with unit face normals, {x | A x <= b - r}
+/// is exactly the set of centres of balls of radius r inside {x | A x <= b} (Minkowski erosion of
+/// a polytope by a ball), so a sphere robot becomes a point. The certificate carries over: a kept
+/// point p has a face with a . p - b >= margin, a state x in the eroded region has a . x <= b - r,
+/// so |p - x| >= margin + r.
+///
+/// The index is a uniform grid over the union's bounding box. Each cell lists the regions that
+/// can meet it (a vertex box overlaps the cell and no face has all eight corners beyond it),
+/// deepest at the cell centre first, and the region that holds the whole cell where there is
+/// one (convexity: holding its eight corners): inside such a cell a query costs one array read.
+/// All queries are const and thread safe.
+
+#include <Eigen/Geometry>
+
+#include <optional>
+#include <vector>
+
+#include "navspace/free_space_map.h"
+#include "navspace/geometry/polytope.h"
+
+namespace navspace {
+
+struct RegionIndexOptions {
+  /// Radius of the robot (a sphere about the state's position), map units, >= 0. The regions
+  /// are eroded by it.
+  double robot_radius = 0.0;
+  /// Grid cell, map units. nullopt: auto, a third of the median smallest side of the regions'
+  /// boxes, coarsened until the grid has at most `max_cells` cells.
+  std::optional<double> cell_size;
+  /// Upper bound on the number of grid cells, [1, 2^26].
+  long max_cells = 1L << 21;
+  /// Throws OptionError naming field, value and rule.
+  void Validate() const;
+};
+
+/// Part [0, t] of a segment p + s (q - p), s in [0, 1], that lies in the union.
+struct SegmentCover {
+  /// False if p itself lies outside every region (t is then 0).
+  bool start_inside = false;
+  /// Largest t with the whole of [0, t] inside the union (stepped back by rounding where the cut
+  /// lies on a face plane, so that the point at t itself answers Contains()). 1 iff the whole
+  /// segment is inside.
+  double t = 0.0;
+  bool whole() const { return start_inside && t >= 1.0; }
+};
+
+struct NearestRegion {
+  /// -1 if there are no regions.
+  int region = -1;
+  /// Euclidean distance from the query to the (eroded) region, 0 inside.
+  double distance = 0.0;
+};
+
+class RegionIndex {
+ public:
+  /// @throws OptionError on invalid options. A region left without interior by the erosion is
+  /// skipped (see num_usable()), not an error.
+  explicit RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options = {});
+
+  int size() const { return static_cast<int>(eroded_.size()); }
+  /// Regions that keep a non-empty interior after erosion.
+  int num_usable() const { return num_usable_; }
+  double robot_radius() const { return radius_; }
+  double cell_size() const { return cell_; }
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }
+  /// Region i eroded by the robot radius.
+  const Polytope& eroded(int i) const { return eroded_[i]; }
+
+  /// A region whose eroded polytope holds x (the deepest-ranked one found first), or -1.
+  int Find(const Vec3& x) const;
+  bool Contains(const Vec3& x) const { return Find(x) >= 0; }
+
+  /// A certified lower bound on the clearance of x: inside, the largest depth of x in a region
+  /// holding it (the ball of that radius lies in that region, so in the union); outside, minus a
+  /// lower bound on the distance from x to the union.
+  double Clearance(const Vec3& x) const;
+
+  /// Exact cover of a straight segment: each convex region clips it to one interval, and the
+  /// intervals are swept from p. No resolution is involved.
+  SegmentCover Cover(const Vec3& p, const Vec3& q) const;
+  /// True iff the whole segment lies in the union.
+  bool SegmentInside(const Vec3& p, const Vec3& q) const { return Cover(p, q).whole(); }
+
+  /// The region nearest to x and the exact distance (0 if x is inside one).
+  NearestRegion Nearest(const Vec3& x) const;
+
+  /// Regions a cell lists for x (empty outside the grid); for tests and diagnostics.
+  std::vector<int> Candidates(const Vec3& x) const;
+
+ private:
+  long CellOf(const Vec3& x) const;  // -1 outside the grid
+  template <class F>
+  void ForCellsOnSegment(const Vec3& p, const Vec3& q, F&& visit) const;
+
+  std::vector<Polytope> eroded_;
+  std::vector<char> usable_;
+  int num_usable_ = 0;
+  double radius_ = 0.0;
+  double cell_ = 1.0;
+  Eigen::AlignedBox3d bounds_;
+  Eigen::Array3i dims_ = Eigen::Array3i::Zero();
+  // Per cell: a region holding the whole cell or -1, and the range of its candidate list.
+  std::vector<int> covering_;
+  std::vector<int> start_;
+  std::vector<int> candidates_;
+};
+
+/// Euclidean distance from x to the polytope P (0 inside), by Dykstra's alternating projections
+/// onto its faces' half-spaces; accurate to about 1e-9 of the distance for the small polytopes
+/// here. @pre P is not empty.
+double DistanceToPolytope(const Polytope& P, const Vec3& x);
+
+}  // namespace navspace

@@ -1,0 +1,214 @@
+#include "navspace/planning/region_graph.h"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/astar_search.hpp>
+#include <boost/graph/connected_components.hpp>
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "navspace/core/error.h"
+#include "navspace/geometry/chebyshev.h"
+
+namespace navspace {
+
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                    boost::property<boost::edge_weight_t, double,
+                                                    boost::property<boost::edge_index_t, int>>>;
+using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
+
+struct RegionGraph::Impl {
+  Graph graph;
+  // Overlap index per (a, b) edge, looked up from the A* predecessor chain.
+  std::vector<std::vector<std::pair<int, int>>> incident;  // per vertex: (neighbour, overlap)
+};
+
+namespace {
+
+struct FoundGoal {};
+
+// Stops A* when the goal is expanded.
+class GoalVisitor : public boost::default_astar_visitor {
+ public:
+  explicit GoalVisitor(Vertex goal) : goal_(goal) {}
+  template <class G>
+  void examine_vertex(Vertex u, const G&) {
+    if (u == goal_) throw FoundGoal();
+  }
+
+ private:
+  Vertex goal_;
+};
+
+// Straight-line distance to the goal region's centre: consistent for the edge costs
+// |c_a - o| + |o - c_b| (triangle inequality), so A* returns the cheapest region sequence.
+class Heuristic : public boost::astar_heuristic<Graph, double> {
+ public:
+  Heuristic(const std::vector<Vec3>* centres, Vertex goal) : centres_(centres), goal_(goal) {}
+  double operator()(Vertex u) const { return ((*centres_)[u] - (*centres_)[goal_]).norm(); }
+
+ private:
+  const std::vector<Vec3>* centres_;
+  Vertex goal_;
+};
+
+}  // namespace
+
+const char* ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved: return "solved";
+    case PlanStatus::kStartOutside: return "start outside every region";
+    case PlanStatus::kGoalOutside: return "goal outside every region";
+    case PlanStatus::kNoPath: return "no path";
+  }
+  return "?";
+}
+
+double PathLength(const Points& waypoints) {
+  double length = 0.0;
+  for (size_t i = 1; i < waypoints.size(); ++i) length += (waypoints[i] - waypoints[i - 1]).norm();
+  return length;
+}
+
+RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index)
+    : impl_(std::make_unique<Impl>()), index_(std::move(index)) {
+  NAVSPACE_DEMAND(index_ != nullptr, "RegionGraph needs an index");
+  const int n = static_cast<int>(map.regions.size());
+  NAVSPACE_DEMAND(index_->size() == n, "the index must be built from the map's regions");
+  centres_.resize(n);
+  for (int i = 0; i < n; ++i) centres_[i] = map.regions[i].ellipsoid.d;
+  impl_->graph = Graph(n);
+  impl_->incident.assign(n, {});
+  const double r = index_->robot_radius();
+  for (const auto& [a, b] : map.adjacency) {
+    if (a < 0 || b < 0 || a >= n || b >= n || a == b) continue;
+    const Polytope& Pa = map.regions[a].polytope;
+    const Polytope& Pb = map.regions[b].polytope;
+    // Erosion by r shrinks every face by r, so the eroded overlap's ball has radius - r. The
+    // radius is the one the returned centre achieves (exact for it, even if the solver stops
+    // early).
+    const double scale = 1.0 + centres_[a].cwiseAbs().maxCoeff();
+    const ChebyshevBall ball =
+        ComputeIntersectionBall(Pa, Pb, 0.5 * (centres_[a] + centres_[b]), 1e-6 * scale);
+    if (!(ball.radius - r > 1e-9 * scale)) continue;
+    // The centre must lie inside both eroded polytopes (it does, by the radius; checked).
+    if (index_->eroded(a).SignedViolation(ball.center) > 0.0 ||
+        index_->eroded(b).SignedViolation(ball.center) > 0.0) {
+      continue;
+    }
+    RegionOverlap o;
+    o.a = std::min(a, b);
+    o.b = std::max(a, b);
+    o.point = ball.center;
+    o.radius = ball.radius - r;
+    o.cost = (centres_[o.a] - o.point).norm() + (o.point - centres_[o.b]).norm();
+    const int id = static_cast<int>(overlaps_.size());
+    overlaps_.push_back(o);
+    boost::add_edge(o.a, o.b,
+                    Graph::edge_property_type(o.cost, boost::property<boost::edge_index_t, int>(id)),
+                    impl_->graph);
+    impl_->incident[o.a].emplace_back(o.b, id);
+    impl_->incident[o.b].emplace_back(o.a, id);
+  }
+  component_.assign(n, -1);
+  std::vector<int> comp(n);
+  boost::connected_components(impl_->graph, comp.data());
+  for (int i = 0; i < n; ++i) component_[i] = comp[i];
+}
+
+RegionGraph::~RegionGraph() = default;
+
+int RegionGraph::num_nodes() const { return static_cast<int>(boost::num_vertices(impl_->graph)); }
+
+RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options) const {
+  RegionPath out;
+  if (!start.allFinite() || !goal.allFinite()) {
+    throw InputError("plan: start and goal must be finite");
+  }
+  const int s = index_->Find(start);
+  if (s < 0) {
+    out.status = PlanStatus::kStartOutside;
+    out.nearest = index_->Nearest(start);
+    out.message = "the start lies in no region; nearest is region " +
+                  std::to_string(out.nearest.region) + " at distance " +
+                  std::to_string(out.nearest.distance);
+    return out;
+  }
+  const int g = index_->Find(goal);
+  if (g < 0) {
+    out.status = PlanStatus::kGoalOutside;
+    out.nearest = index_->Nearest(goal);
+    out.message = "the goal lies in no region; nearest is region " +
+                  std::to_string(out.nearest.region) + " at distance " +
+                  std::to_string(out.nearest.distance);
+    return out;
+  }
+  if (component_[s] != component_[g]) {
+    out.status = PlanStatus::kNoPath;
+    out.message = "start (region " + std::to_string(s) + ") and goal (region " +
+                  std::to_string(g) + ") lie in regions that no chain of overlaps joins";
+    return out;
+  }
+  // A* over regions.
+  std::vector<int> regions;
+  if (s == g) {
+    regions = {s};
+  } else {
+    const int n = num_nodes();
+    std::vector<Vertex> pred(n);
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    try {
+      boost::astar_search(impl_->graph, static_cast<Vertex>(s),
+                          Heuristic(&centres_, static_cast<Vertex>(g)),
+                          boost::predecessor_map(pred.data())
+                              .distance_map(dist.data())
+                              .visitor(GoalVisitor(static_cast<Vertex>(g))));
+    } catch (const FoundGoal&) {
+    }
+    if (!std::isfinite(dist[g])) {
+      out.status = PlanStatus::kNoPath;
+      out.message = "no chain of overlaps joins the start's and the goal's regions";
+      return out;
+    }
+    for (Vertex v = g;; v = pred[v]) {
+      regions.push_back(static_cast<int>(v));
+      if (v == static_cast<Vertex>(s)) break;
+    }
+    std::reverse(regions.begin(), regions.end());
+  }
+  // start -> overlap points -> goal: consecutive waypoints share a region.
+  Points waypoints{start};
+  for (size_t k = 0; k + 1 < regions.size(); ++k) {
+    const int a = regions[k], b = regions[k + 1];
+    int id = -1;
+    for (const auto& [nb, o] : impl_->incident[a]) {
+      if (nb == b) {
+        id = o;
+        break;
+      }
+    }
+    NAVSPACE_DEMAND(id >= 0, "consecutive regions of an A* path share an edge");
+    waypoints.push_back(overlaps_[id].point);
+  }
+  waypoints.push_back(goal);
+  if (options.shortcut && waypoints.size() > 2) {
+    // Greedy, forward: from each kept corner, the farthest later corner reachable straight.
+    Points shortened{waypoints.front()};
+    size_t i = 0;
+    while (i + 1 < waypoints.size()) {
+      size_t j = i + 1;  // reachable by construction
+      while (j + 1 < waypoints.size() && index_->SegmentInside(waypoints[i], waypoints[j + 1])) ++j;
+      shortened.push_back(waypoints[j]);
+      i = j;
+    }
+    waypoints = std::move(shortened);
+  }
+  out.status = PlanStatus::kSolved;
+  out.regions = std::move(regions);
+  out.waypoints = std::move(waypoints);
+  out.length = PathLength(out.waypoints);
+  return out;
+}
+
+}  // namespace navspace

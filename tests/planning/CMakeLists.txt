@@ -1,0 +1,2 @@
+navspace_add_test(planning_region_index_test region_index_test.cpp)
+navspace_add_test(planning_region_graph_test region_graph_test.cpp)

@@ -1,0 +1,136 @@
+#include "navspace/planning/region_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <thread>
+
+#include "navspace/core/error.h"
+#include "planning_fixture.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+// The first pose and the pose farthest from it along the loop: the far-apart pair `navspace
+// plan` uses by default.
+std::pair<Vec3, Vec3> FarApart(const FreeSpaceMap& map) {
+  const Vec3 start = map.regions.front().seed;
+  Vec3 goal = start;
+  for (const Region& r : map.regions) {
+    if ((r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
+  }
+  return {start, goal};
+}
+
+void ExpectInsideByDenseSamples(const RegionIndex& index, const Points& path) {
+  for (size_t k = 1; k < path.size(); ++k) {
+    for (int s = 0; s <= 200; ++s) {
+      const Vec3 x = path[k - 1] + (s / 200.0) * (path[k] - path[k - 1]);
+      ASSERT_TRUE(index.Contains(x)) << "piece " << k << " sample " << s;
+    }
+  }
+}
+
+TEST(RegionGraph, PlansAcrossTheLoopInsideTheRegions) {
+  const auto& b = test::SquareLoop();
+  auto index = std::make_shared<RegionIndex>(b.map.regions);
+  const RegionGraph graph(b.map, index);
+  EXPECT_EQ(graph.num_nodes(), static_cast<int>(b.map.regions.size()));
+  EXPECT_GE(graph.num_edges(), static_cast<int>(b.map.regions.size()) - 1);
+  for (const RegionOverlap& o : graph.overlaps()) {
+    ASSERT_LT(o.a, o.b);
+    ASSERT_GT(o.radius, 0.0);
+    ASSERT_LE(index->eroded(o.a).SignedViolation(o.point), -o.radius + 1e-9);
+    ASSERT_LE(index->eroded(o.b).SignedViolation(o.point), -o.radius + 1e-9);
+  }
+  // The chain along the path keeps the whole loop in one component.
+  for (int c : graph.components()) EXPECT_EQ(c, graph.components().front());
+
+  const auto [start, goal] = FarApart(b.map);
+  for (bool shortcut : {false, true}) {
+    RegionPlanOptions o;
+    o.shortcut = shortcut;
+    const RegionPath path = graph.Plan(start, goal, o);
+    ASSERT_TRUE(path.solved()) << path.message;
+    EXPECT_EQ(path.waypoints.front(), start);
+    EXPECT_EQ(path.waypoints.back(), goal);
+    EXPECT_GE(path.length, (goal - start).norm());
+    // Consecutive regions overlap; without shortcuts each piece lies in one region.
+    for (size_t k = 1; k < path.regions.size(); ++k) {
+      EXPECT_GT(index->eroded(path.regions[k - 1]).SignedViolation(path.waypoints[k]), -1e300);
+    }
+    if (!shortcut) {
+      ASSERT_EQ(path.waypoints.size(), path.regions.size() + 1);
+      for (size_t k = 0; k < path.regions.size(); ++k) {
+        const Polytope& P = index->eroded(path.regions[k]);
+        EXPECT_LE(P.SignedViolation(path.waypoints[k]), 0.0) << k;
+        EXPECT_LE(P.SignedViolation(path.waypoints[k + 1]), 0.0) << k;
+      }
+    }
+    ExpectInsideByDenseSamples(*index, path.waypoints);
+  }
+  // Shortcuts only shorten.
+  RegionPlanOptions raw;
+  raw.shortcut = false;
+  EXPECT_LE(graph.Plan(start, goal).length, graph.Plan(start, goal, raw).length + 1e-12);
+}
+
+TEST(RegionGraph, StartOrGoalOutsideGivesTheNearestRegion) {
+  const auto& b = test::SquareLoop();
+  auto index = std::make_shared<RegionIndex>(b.map.regions);
+  const RegionGraph graph(b.map, index);
+  const Vec3 inside = b.map.regions.front().seed;
+  const Vec3 far = index->bounds().max() + Vec3(3.0, 0.0, 0.0);
+  const RegionPath a = graph.Plan(far, inside);
+  EXPECT_EQ(a.status, PlanStatus::kStartOutside);
+  EXPECT_GE(a.nearest.region, 0);
+  EXPECT_GT(a.nearest.distance, 2.9);
+  EXPECT_NEAR(a.nearest.distance, DistanceToPolytope(index->eroded(a.nearest.region), far), 1e-9);
+  EXPECT_NE(a.message.find("nearest is region"), std::string::npos) << a.message;
+  const RegionPath g = graph.Plan(inside, far);
+  EXPECT_EQ(g.status, PlanStatus::kGoalOutside);
+  EXPECT_TRUE(g.waypoints.empty());
+  EXPECT_THROW(graph.Plan(Vec3(std::nan(""), 0, 0), inside), InputError);
+}
+
+TEST(RegionGraph, DisconnectedRegionsHaveNoPath) {
+  FreeSpaceMap map;
+  for (double x0 : {0.0, 5.0}) {
+    Region r;
+    r.polytope = Polytope::Box(Vec3(x0, 0, 0), Vec3(x0 + 1, 1, 1));
+    r.ellipsoid.d = Vec3(x0 + 0.5, 0.5, 0.5);
+    r.ellipsoid.C = 0.1 * Mat3::Identity();
+    r.vertices = {Vec3(x0, 0, 0), Vec3(x0 + 1, 1, 1)};
+    map.regions.push_back(r);
+  }
+  auto index = std::make_shared<RegionIndex>(map.regions);
+  const RegionGraph graph(map, index);
+  EXPECT_EQ(graph.num_edges(), 0);
+  const RegionPath p = graph.Plan(Vec3(0.5, 0.5, 0.5), Vec3(5.5, 0.5, 0.5));
+  EXPECT_EQ(p.status, PlanStatus::kNoPath);
+  // Within one region: the straight segment.
+  const RegionPath q = graph.Plan(Vec3(0.1, 0.5, 0.5), Vec3(0.9, 0.5, 0.5));
+  ASSERT_TRUE(q.solved());
+  EXPECT_EQ(q.waypoints.size(), 2u);
+  EXPECT_NEAR(q.length, 0.8, 1e-12);
+}
+
+// Planning from many threads at once gives the same answers (queries are const).
+TEST(RegionGraph, ThreadSafePlanning) {
+  const auto& b = test::SquareLoop();
+  auto index = std::make_shared<RegionIndex>(b.map.regions);
+  const RegionGraph graph(b.map, index);
+  const auto [start, goal] = FarApart(b.map);
+  const double expected = graph.Plan(start, goal).length;
+  std::vector<double> lengths(8);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] { lengths[t] = graph.Plan(start, goal).length; });
+  }
+  for (auto& th : threads) th.join();
+  for (double l : lengths) EXPECT_EQ(l, expected);
+}
+
+}  // namespace
+}  // namespace navspace
