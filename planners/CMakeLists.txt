@@ -1,1 +1,3 @@
 add_subdirectory(ipopt)
+add_subdirectory(fcl)
+add_subdirectory(ompl)

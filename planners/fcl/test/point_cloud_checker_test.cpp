@@ -1,0 +1,104 @@
+#include "navspace/fcl/point_cloud_checker.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "navspace/core/error.h"
+#include "test_util.h"
+
+namespace navspace::planners {
+namespace {
+
+double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) {
+  const Vec3 d = q - p;
+  const double t = d.squaredNorm() > 0 ? std::clamp((x - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p + t * d - x).norm();
+}
+
+Points RandomCloud(int n, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  Points pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(u(*rng), u(*rng), u(*rng));
+  return pts;
+}
+
+// Against brute force over the points: a sphere is free iff every point is farther than its
+// radius (boxes of 1e-6 of the extent: exact away from a thin shell).
+TEST(PointCloudChecker, SphereAgreesWithBruteForce) {
+  std::mt19937_64 rng(1);
+  const Points cloud = RandomCloud(300, &rng);
+  const PointCloudChecker checker(cloud);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), ur(0.05, 0.6);
+  int free = 0, hit = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 c(u(rng), u(rng), u(rng));
+    const double r = ur(rng);
+    double nearest = 1e300;
+    for (const Vec3& p : cloud) nearest = std::min(nearest, (p - c).norm());
+    if (std::abs(nearest - r) < 1e-4) continue;  // the shell the cubes blur
+    const bool expected = nearest > r;
+    ASSERT_EQ(checker.SphereFree(c, r), expected) << "nearest " << nearest << " r " << r;
+    (expected ? free : hit)++;
+  }
+  EXPECT_GT(free, 200);
+  EXPECT_GT(hit, 200);
+}
+
+TEST(PointCloudChecker, SweptSphereAndClearanceAgreeWithBruteForce) {
+  std::mt19937_64 rng(2);
+  const Points cloud = RandomCloud(200, &rng);
+  const PointCloudChecker checker(cloud);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  int free = 0, hit = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Points path{Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng))};
+    double nearest = 1e300;
+    for (const Vec3& p : cloud) {
+      nearest = std::min({nearest, SegmentDistance(p, path[0], path[1]), SegmentDistance(p, path[1], path[2])});
+    }
+    ASSERT_NEAR(checker.PathClearance(path), nearest, 1e-5);
+    const double r = 0.1;
+    if (std::abs(nearest - r) < 1e-4) continue;
+    ASSERT_EQ(checker.PathFree(path, r), nearest > r);
+    (nearest > r ? free : hit)++;
+  }
+  EXPECT_GT(free, 20);
+  EXPECT_GT(hit, 20);
+}
+
+// OctoMap leaves: a point occupies its whole leaf, so a sphere clear of the point by less than
+// a leaf may collide, one clear by more than a leaf diagonal never does.
+TEST(PointCloudChecker, OcTreeLeavesBlurByTheirSize) {
+  PointCloudCheckerOptions o;
+  o.representation = PointCloudCheckerOptions::Representation::kOcTree;
+  o.resolution = 0.05;
+  const PointCloudChecker checker({Vec3(0.0, 0.0, 0.0)}, o);
+  EXPECT_FALSE(checker.SphereFree(Vec3(0.02, 0.0, 0.0), 0.05));
+  EXPECT_TRUE(checker.SphereFree(Vec3(0.5, 0.0, 0.0), 0.5 - 0.05 * std::sqrt(3.0) - 1e-3));
+  EXPECT_FALSE(checker.PathFree({Vec3(-1, 0.0, 0.0), Vec3(1, 0.0, 0.0)}, 0.01));
+  EXPECT_TRUE(checker.PathFree({Vec3(-1, 0.3, 0.0), Vec3(1, 0.3, 0.0)}, 0.1));
+}
+
+TEST(PointCloudChecker, BoxRobotRespectsOrientation) {
+  const PointCloudChecker checker({Vec3(0.0, 0.45, 0.0)});
+  const RobotShape box = RobotShape::Box(Vec3(1.0, 0.1, 0.1));
+  EXPECT_TRUE(checker.Free(box, Vec3::Zero()));
+  // Turned a quarter about z, the long side reaches the point.
+  const Eigen::Quaterniond turned(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+  EXPECT_FALSE(checker.Free(box, Vec3::Zero(), turned));
+}
+
+TEST(PointCloudChecker, BadInput) {
+  NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker(Points{}), InputError, "empty");
+  NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3(0, std::nan(""), 0)}), InputError, "point 0");
+  PointCloudCheckerOptions o;
+  o.resolution = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3::Zero()}, o), OptionError, "resolution");
+  const PointCloudChecker ok({Vec3::Zero()});
+  NAVSPACE_EXPECT_THROW_MESSAGE(ok.Free(RobotShape::Sphere(-1.0), Vec3::Ones()), OptionError, "radius");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ok.PathFree({Vec3::Ones()}, std::nan("")), OptionError, "radius");
+}
+
+}  // namespace
+}  // namespace navspace::planners

@@ -1,0 +1,166 @@
+#include "navspace/ompl/region_validity.h"
+
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "navspace/core/error.h"
+
+namespace navspace::planners {
+
+namespace ob = ompl::base;
+
+StateReader::StateReader(const ob::StateSpacePtr& space) {
+  if (space->getType() == ob::STATE_SPACE_SE3) {
+    se3_ = true;
+  } else if (space->getType() == ob::STATE_SPACE_REAL_VECTOR && space->getDimension() == 3) {
+    se3_ = false;
+  } else {
+    throw std::invalid_argument("navspace regions check states of R^3 (RealVectorStateSpace(3)) "
+                                "or SE(3) only, not of space '" + space->getName() + "'");
+  }
+}
+
+Vec3 StateReader::Position(const ob::State* state) const {
+  if (se3_) {
+    const auto* s = state->as<ob::SE3StateSpace::StateType>();
+    return Vec3(s->getX(), s->getY(), s->getZ());
+  }
+  const double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+  return Vec3(v[0], v[1], v[2]);
+}
+
+Eigen::Quaterniond StateReader::Orientation(const ob::State* state) const {
+  if (!se3_) return Eigen::Quaterniond::Identity();
+  const auto& r = state->as<ob::SE3StateSpace::StateType>()->rotation();
+  return Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized();
+}
+
+RegionQueries::RegionQueries(const FreeSpaceMap& map, const RobotShape& shape) : shape_(shape) {
+  shape.Validate();
+  RegionIndexOptions o;
+  o.robot_radius = shape.kind == RobotShape::Kind::kSphere ? shape.radius : 0.0;
+  index_ = std::make_shared<RegionIndex>(map.regions, o);
+  if (shape.kind == RobotShape::Kind::kBox) {
+    RegionIndexOptions m;
+    m.robot_radius = shape.BoundingRadius();
+    motion_index_ = std::make_shared<RegionIndex>(map.regions, m);
+  } else {
+    motion_index_ = index_;
+  }
+}
+
+namespace {
+// The rotated box's support along each face normal: h(a) = sum_k e_k |a . R u_k|.
+Eigen::VectorXd BoxSupport(const Polytope& P, const Mat3& R, const Vec3& half) {
+  return ((P.A() * R).cwiseAbs() * half);
+}
+}  // namespace
+
+bool RegionQueries::Valid(const Vec3& x, const Eigen::Quaterniond& q) const {
+  if (shape_.kind != RobotShape::Kind::kBox) return index_->Contains(x);
+  if (!x.allFinite()) return false;
+  const Mat3 R = q.toRotationMatrix();
+  for (int i : index_->Candidates(x)) {
+    const Polytope& P = index_->eroded(i);
+    if (((P.A() * x - P.b() + BoxSupport(P, R, shape_.half_extents)).array() <= 0.0).all()) return true;
+  }
+  return false;
+}
+
+double RegionQueries::Clearance(const Vec3& x, const Eigen::Quaterniond& q) const {
+  if (shape_.kind != RobotShape::Kind::kBox) return index_->Clearance(x);
+  const Mat3 R = q.toRotationMatrix();
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i : index_->Candidates(x)) {
+    const Polytope& P = index_->eroded(i);
+    best = std::max(best, -(P.A() * x - P.b() + BoxSupport(P, R, shape_.half_extents)).maxCoeff());
+  }
+  if (best >= 0.0) return best;
+  // Outside every box-eroded region: the regions' own lower bound, or 0 where x lies inside a
+  // region but the box does not fit (no better bound is known).
+  return std::min(0.0, index_->Clearance(x));
+}
+
+RegionValidityChecker::RegionValidityChecker(const ob::SpaceInformationPtr& si,
+                                             std::shared_ptr<const RegionQueries> queries)
+    : ob::StateValidityChecker(si), queries_(std::move(queries)), reader_(si->getStateSpace()) {
+  NAVSPACE_DEMAND(queries_ != nullptr, "RegionValidityChecker needs region queries");
+  specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::BOUNDED_APPROXIMATE;
+}
+
+bool RegionValidityChecker::isValid(const ob::State* state) const {
+  return si_->satisfiesBounds(state) &&
+         queries_->Valid(reader_.Position(state), reader_.Orientation(state));
+}
+
+double RegionValidityChecker::clearance(const ob::State* state) const {
+  return queries_->Clearance(reader_.Position(state), reader_.Orientation(state));
+}
+
+RegionMotionValidator::RegionMotionValidator(const ob::SpaceInformationPtr& si,
+                                             std::shared_ptr<const RegionQueries> queries)
+    : ob::MotionValidator(si), queries_(std::move(queries)), reader_(si->getStateSpace()) {
+  NAVSPACE_DEMAND(queries_ != nullptr, "RegionMotionValidator needs region queries");
+}
+
+const RegionIndex& RegionMotionValidator::Index() const { return queries_->motion_index(); }
+
+bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  const bool ok = si_->satisfiesBounds(s2) &&
+                  Index().SegmentInside(reader_.Position(s1), reader_.Position(s2));
+  if (ok) {
+    ++valid_;
+  } else {
+    ++invalid_;
+  }
+  return ok;
+}
+
+bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                        std::pair<ob::State*, double>& lastValid) const {
+  const SegmentCover c = Index().Cover(reader_.Position(s1), reader_.Position(s2));
+  if (c.whole() && si_->satisfiesBounds(s2)) {
+    ++valid_;
+    return true;
+  }
+  ++invalid_;
+  // The bounds are a box: the straight motion of the position leaves it at most once.
+  double t = c.start_inside ? c.t : 0.0;
+  if (!si_->satisfiesBounds(s2)) {
+    const ob::RealVectorBounds& b = reader_.is_se3()
+        ? si_->getStateSpace()->as<ob::SE3StateSpace>()->getBounds()
+        : si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+    const Polytope box = Polytope::Box(Vec3(b.low[0], b.low[1], b.low[2]),
+                                       Vec3(b.high[0], b.high[1], b.high[2]));
+    double t0 = 0.0, t1 = 0.0;
+    if (!box.ClipSegment(reader_.Position(s1), reader_.Position(s2), &t0, &t1) || t0 > 0.0) t1 = 0.0;
+    t = std::min(t, t1);
+  }
+  lastValid.second = t;
+  if (lastValid.first != nullptr) {
+    si_->getStateSpace()->interpolate(s1, s2, lastValid.second, lastValid.first);
+  }
+  return false;
+}
+
+void SetBoundsFromRegions(const RegionIndex& index, double pad, ob::StateSpace* space) {
+  ob::RealVectorBounds bounds(3);
+  Eigen::AlignedBox3d box = index.bounds();
+  if (box.isEmpty()) box = Eigen::AlignedBox3d(Vec3::Zero(), Vec3::Ones());
+  for (int k = 0; k < 3; ++k) {
+    bounds.setLow(k, box.min()[k] - pad);
+    bounds.setHigh(k, box.max()[k] + pad);
+  }
+  if (space->getType() == ob::STATE_SPACE_SE3) {
+    space->as<ob::SE3StateSpace>()->setBounds(bounds);
+  } else {
+    space->as<ob::RealVectorStateSpace>()->setBounds(bounds);
+  }
+}
+
+}  // namespace navspace::planners

@@ -1,0 +1,200 @@
+#include <gtest/gtest.h>
+
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <random>
+#include <thread>
+
+#include "navspace/ompl/region_graph_planner.h"
+#include "navspace/ompl/setup.h"
+#include "planning/planning_fixture.h"
+
+namespace navspace::planners {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+std::pair<Vec3, Vec3> FarApart(const FreeSpaceMap& map) {
+  const Vec3 start = map.regions.front().seed;
+  Vec3 goal = start;
+  for (const Region& r : map.regions) {
+    if ((r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
+  }
+  return {start, goal};
+}
+
+void SetPosition(const Vec3& x, ob::State* s, bool se3) {
+  if (se3) {
+    auto* t = s->as<ob::SE3StateSpace::StateType>();
+    t->setXYZ(x.x(), x.y(), x.z());
+    t->rotation().setIdentity();
+  } else {
+    double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    v[0] = x.x();
+    v[1] = x.y();
+    v[2] = x.z();
+  }
+}
+
+TEST(RegionValidityChecker, AgreesWithTheIndexAndReportsBoundedClearance) {
+  const auto& b = test::SquareLoop();
+  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05));
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  si->setup();
+  const auto& checker = *si->getStateValidityChecker();
+  EXPECT_EQ(checker.getSpecs().clearanceComputationType,
+            ob::StateValidityCheckerSpecs::BOUNDED_APPROXIMATE);
+  ob::StateSamplerPtr sampler = si->allocStateSampler();
+  ob::State* s = si->allocState();
+  int valid = 0;
+  for (int k = 0; k < 5000; ++k) {
+    sampler->sampleUniform(s);
+    const Vec3 x(s->as<ob::RealVectorStateSpace::StateType>()->values[0],
+                 s->as<ob::RealVectorStateSpace::StateType>()->values[1],
+                 s->as<ob::RealVectorStateSpace::StateType>()->values[2]);
+    const bool v = checker.isValid(s);
+    ASSERT_EQ(v, rs.queries->index().Contains(x));
+    ASSERT_EQ(v, checker.clearance(s) >= 0.0);
+    valid += v;
+  }
+  EXPECT_GT(valid, 500);
+  si->freeState(s);
+}
+
+TEST(RegionValidityChecker, RejectsUnsupportedSpaces) {
+  const auto& b = test::SquareLoop();
+  auto queries = std::make_shared<RegionQueries>(b.map, RobotShape::Point());
+  auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::RealVectorStateSpace>(2));
+  EXPECT_THROW(RegionValidityChecker(si, queries), std::invalid_argument);
+  EXPECT_THROW(RegionQueries(b.map, RobotShape::Sphere(-1.0)), OptionError);
+}
+
+// The exact validator against OMPL's discrete one at a resolution far finer than its default:
+// what the exact one accepts, the discrete one accepts; where the exact one cuts, the state
+// just past the cut is invalid and lastValid is valid.
+TEST(RegionMotionValidator, ExactAgainstFineDiscreteChecking) {
+  const auto& b = test::SquareLoop();
+  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05));
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  si->setStateValidityCheckingResolution(0.0005);
+  si->setup();
+  const auto exact = si->getMotionValidator();
+  ob::DiscreteMotionValidator discrete(si);
+  ob::StateSamplerPtr sampler = si->allocStateSampler();
+  ob::State* a = si->allocState();
+  ob::State* c = si->allocState();
+  ob::State* last = si->allocState();
+  const auto& checker = *si->getStateValidityChecker();
+  int accepted = 0, cut = 0, both_cut = 0;
+  for (int k = 0; k < 3000 && (accepted < 150 || cut < 150); ++k) {
+    sampler->sampleUniform(a);
+    if (!checker.isValid(a)) continue;
+    sampler->sampleUniformNear(c, a, 2.0);
+    if (!si->satisfiesBounds(c)) continue;
+    std::pair<ob::State*, double> lv(last, -1.0);
+    const bool ok = exact->checkMotion(a, c, lv);
+    if (ok) {
+      ++accepted;
+      ASSERT_TRUE(discrete.checkMotion(a, c));
+    } else {
+      ++cut;
+      ASSERT_GE(lv.second, 0.0);
+      ASSERT_LT(lv.second, 1.0);
+      ASSERT_TRUE(checker.isValid(last)) << "t " << lv.second;
+      both_cut += !discrete.checkMotion(a, c);
+    }
+  }
+  EXPECT_GE(accepted, 150);
+  EXPECT_GE(cut, 150);
+  // A discrete validator can step over a gap thinner than its resolution; the exact one
+  // cannot. Here the two disagree on few motions only.
+  EXPECT_GE(both_cut, cut * 95 / 100) << both_cut << " of " << cut;
+  si->freeState(a);
+  si->freeState(c);
+  si->freeState(last);
+}
+
+// OMPL's own planners through SimpleSetup, and the region graph as an OMPL planner: each finds
+// a path across the loop whose every motion the exact validator accepts.
+TEST(OmplPlanners, SolveAcrossTheLoop) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto& b = test::SquareLoop();
+  const auto [start_x, goal_x] = FarApart(b.map);
+  for (SpaceKind kind : {SpaceKind::kR3, SpaceKind::kSE3}) {
+    for (int p = 0; p < 4; ++p) {
+      const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05), kind);
+      const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+      ob::ScopedState<> start(si), goal(si);
+      SetPosition(start_x, start.get(), kind == SpaceKind::kSE3);
+      SetPosition(goal_x, goal.get(), kind == SpaceKind::kSE3);
+      rs.setup->setStartAndGoalStates(start, goal);
+      ob::PlannerPtr planner;
+      if (p == 0) planner = std::make_shared<RegionGraphPlanner>(si, b.map, rs.queries);
+      if (p == 1) planner = std::make_shared<og::RRTConnect>(si);
+      if (p == 2) planner = std::make_shared<og::RRTstar>(si);
+      if (p == 3) planner = std::make_shared<og::PRM>(si);
+      rs.setup->setPlanner(planner);
+      const ob::PlannerStatus status = rs.setup->solve(p == 2 || p == 3 ? 1.0 : 5.0);
+      ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner->getName();
+      const og::PathGeometric& path = rs.setup->getSolutionPath();
+      EXPECT_TRUE(path.check()) << planner->getName();
+      for (size_t k = 1; k < path.getStateCount(); ++k) {
+        ASSERT_TRUE(si->checkMotion(path.getState(k - 1), path.getState(k))) << planner->getName();
+      }
+    }
+  }
+}
+
+TEST(RegionGraphPlanner, StartOutsideIsInvalidStartWithTheNearestRegion) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& b = test::SquareLoop();
+  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Point(), SpaceKind::kR3, 5.0);
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  auto planner = std::make_shared<RegionGraphPlanner>(si, b.map, rs.queries);
+  ob::ScopedState<> start(si), goal(si);
+  SetPosition(rs.queries->index().bounds().max() + Vec3(2.0, 0, 0), start.get(), false);
+  SetPosition(b.map.regions.front().seed, goal.get(), false);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::INVALID_START);
+  EXPECT_EQ(planner->last_result().status, PlanStatus::kStartOutside);
+  EXPECT_GT(planner->last_result().nearest.distance, 1.9);
+}
+
+TEST(RegionValidityChecker, ThreadSafe) {
+  const auto& b = test::SquareLoop();
+  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Box(Vec3(0.1, 0.05, 0.05)), SpaceKind::kSE3);
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  si->setup();
+  std::vector<ob::State*> states(2000);
+  ob::StateSamplerPtr sampler = si->allocStateSampler();
+  for (auto& s : states) {
+    s = si->allocState();
+    sampler->sampleUniform(s);
+  }
+  const auto& checker = *si->getStateValidityChecker();
+  std::vector<char> serial(states.size());
+  for (size_t i = 0; i < states.size(); ++i) serial[i] = checker.isValid(states[i]);
+  std::vector<std::vector<char>> parallel(4, std::vector<char>(states.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (size_t i = 0; i < states.size(); ++i) parallel[t][i] = checker.isValid(states[i]);
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (const auto& p : parallel) EXPECT_EQ(p, serial);
+  for (auto* s : states) si->freeState(s);
+}
+
+}  // namespace
+}  // namespace navspace::planners
