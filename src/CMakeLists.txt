@@ -37,4 +37,4 @@ install(TARGETS navspace EXPORT navspaceTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-add_subdirectory(cli)
+# The command line tool (src/cli) is added by the top-level CMakeLists, after planners/.

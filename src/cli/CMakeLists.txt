@@ -2,4 +2,10 @@ add_executable(navspace_cli main.cpp build_command.cpp eval_command.cpp demo_dat
 set_target_properties(navspace_cli PROPERTIES OUTPUT_NAME navspace)
 target_link_libraries(navspace_cli PRIVATE navspace::navspace CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(navspace_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# `navspace plan` needs the planning integrations (planners/).
+if(TARGET navspace::ompl AND TARGET navspace::fcl)
+  target_sources(navspace_cli PRIVATE plan_command.cpp)
+  target_link_libraries(navspace_cli PRIVATE navspace::ompl navspace::fcl)
+  target_compile_definitions(navspace_cli PRIVATE NAVSPACE_WITH_PLAN=1)
+endif()
 install(TARGETS navspace_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

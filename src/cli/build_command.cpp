@@ -29,6 +29,17 @@ std::optional<double> ParseAutoLength(const std::string& field, const std::strin
   }
 }
 
+Vec3 ParseXyz(const std::string& field, const std::string& text) {
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !in.eof() ||
+      !v.allFinite()) {
+    throw OptionError(field, text, "x,y,z (three finite numbers separated by commas)");
+  }
+  return v;
+}
+
 void RegisterBuild(CLI::App& app, BuildArgs* a) {
   CLI::App* c = app.add_subcommand("build", "build certified free-space regions from map points "
                                             "and a trajectory (no inputs: the built-in world)");
@@ -77,15 +88,7 @@ int RunBuild(const BuildArgs& a) {
   o.observed_free.cell_size = ParseAutoLength("free_cell", a.free_cell);
   o.vertical.floor_height = ParseAutoLength("floor", a.floor);
   o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);
-  if (a.up != "auto") {
-    Vec3 up;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(a.up);
-    if (!(in >> up.x() >> c1 >> up.y() >> c2 >> up.z()) || c1 != ',' || c2 != ',' || !in.eof()) {
-      throw OptionError("up", a.up, "x,y,z (three numbers separated by commas), or auto");
-    }
-    o.vertical.up = up;
-  }
+  if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);
   o.Validate();
 
   MapPoints input;

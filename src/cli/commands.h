@@ -50,4 +50,19 @@ int RunDemoData(const DemoDataArgs& args);
 /// "auto" -> nullopt; a number -> that number; anything else throws OptionError for `field`.
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);
 
+/// "x,y,z" -> the vector; anything else (or a non-finite number) throws OptionError for `field`.
+Vec3 ParseXyz(const std::string& field, const std::string& text);
+
+struct PlanArgs {
+  std::string map;
+  std::string start, goal;  // empty: defaults
+  std::string planner = "regiongraph";
+  double robot_radius = 0.0;
+  double time = 1.0;
+  std::string out;  // empty: the map folder
+  bool no_shortcut = false;
+};
+void RegisterPlan(CLI::App& app, PlanArgs* args);
+int RunPlan(const PlanArgs& args);
+
 }  // namespace navspace::cli

@@ -139,6 +139,16 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
     out << "<circle cx=\"" << X(r.seed.x()) << "\" cy=\"" << Y(r.seed.y()) << "\" r=\"3\"/>\n";
   }
   out << "</g>\n";
+  for (const Points& path : options.paths) {
+    if (path.empty()) continue;
+    out << "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" stroke-linejoin=\"round\" points=\"";
+    for (const Vec3& p : path) out << X(p.x()) << "," << Y(p.y()) << " ";
+    out << "\"/>\n";
+    out << "<circle cx=\"" << X(path.front().x()) << "\" cy=\"" << Y(path.front().y())
+        << "\" r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n";
+    out << "<circle cx=\"" << X(path.back().x()) << "\" cy=\"" << Y(path.back().y())
+        << "\" r=\"6\" fill=\"#7b2cbf\"/>\n";
+  }
   // Legend and scale bar.
   const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
   const double ly = h + title_h + 16;
@@ -148,7 +158,8 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
       << "\" font-family=\"sans-serif\" font-size=\"12\">" << bar
       << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
          "orange: seeds"
-      << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space") << "</text>\n";
+      << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space")
+      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)") << "</text>\n";
   out << "</svg>\n";
   return out.str();
 }

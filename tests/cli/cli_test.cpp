@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "navspace/output/map_files.h"
 #include "test_util.h"
 
@@ -168,6 +170,49 @@ TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("regions.json"), std::string::npos) << run.output;
 }
+
+#ifdef NAVSPACE_WITH_PLAN
+// navspace plan on the built-in world: defaults (far-apart poses), path.json, picture, the FCL
+// figures; every planner; a start outside every region; bad options.
+TEST(Cli, PlanOnTheBuiltInWorld) {
+  const std::string map = test::ScratchDir("plan_map");
+  ASSERT_EQ(Navspace("build --out " + map).status, 0);
+  const CliRun run = Navspace("plan --map " + map);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("minimum clearance"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::exists(fs::path(map) / "top_view_path.svg"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(map + "/path.json"));
+  EXPECT_EQ(j["format"], "navspace.path/1");
+  EXPECT_EQ(j["status"], "solved");
+  ASSERT_GE(j["waypoints"].size(), 2u);
+  EXPECT_GT(j["length"].get<double>(), 5.0);  // across the loop
+  EXPECT_GT(j["min_clearance_kept_points"].get<double>(), 0.0);
+  EXPECT_TRUE(j["free_of_kept_points_by_fcl"].get<bool>());
+  EXPECT_NE(j["clearance_source"].get<std::string>().find("built-in world"), std::string::npos);
+
+  for (const char* planner : {"rrtconnect", "prm"}) {
+    const std::string out = test::ScratchDir(std::string("plan_") + planner);
+    const CliRun r = Navspace("plan --map " + map + " --planner " + planner + " --robot-radius 0.05 --time 2 --out " + out);
+    ASSERT_EQ(r.status, 0) << planner << "\n" << r.output;
+    const nlohmann::json p = nlohmann::json::parse(Slurp(out + "/path.json"));
+    EXPECT_EQ(p["status"], "solved") << planner;
+    EXPECT_GE(p["min_clearance_kept_points"].get<double>(), 0.05 - 1e-9) << planner;
+  }
+
+  const std::string out = test::ScratchDir("plan_outside");
+  const CliRun outside = Navspace("plan --map " + map + " --start 100,100,1 --out " + out);
+  EXPECT_EQ(outside.status, 3) << outside.output;
+  EXPECT_NE(outside.output.find("nearest is region"), std::string::npos) << outside.output;
+  const nlohmann::json o = nlohmann::json::parse(Slurp(out + "/path.json"));
+  EXPECT_EQ(o["status"], "start outside every region");
+  EXPECT_GT(o["nearest_region"]["distance"].get<double>(), 80.0);
+
+  EXPECT_EQ(Navspace("plan --map " + map + " --planner astar").status, 2);
+  EXPECT_EQ(Navspace("plan --map " + map + " --start 1,2").status, 2);
+  EXPECT_EQ(Navspace("plan --map " + map + " --robot-radius -1").status, 2);
+  EXPECT_EQ(Navspace("plan --map " + map + "/missing").status, 2);
+}
+#endif
 
 }  // namespace
 }  // namespace navspace

@@ -20,6 +20,9 @@ struct TopViewOptions {
   double frame_percentile = 99.0;
   /// Optional 2-D line segments drawn in red (e.g. the true walls): x0 y0 x1 y1 each.
   std::vector<std::array<double, 4>> reference_segments;
+  /// Optional planned paths (polylines), drawn in purple over everything, with the start as a
+  /// ring and the goal as a filled dot.
+  std::vector<Points> paths;
 };
 
 /// @param raw_points points drawn in grey (e.g. all input points); may be empty.

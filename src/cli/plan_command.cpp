@@ -1,0 +1,234 @@
+// navspace plan: a collision-free path through a built map's regions, checked against the raw
+// points with FCL, written as path.json and a top view.
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "navspace/core/error.h"
+#include "navspace/fcl/point_cloud_checker.h"
+#include "navspace/io/atomic_file.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/ompl/region_graph_planner.h"
+#include "navspace/ompl/setup.h"
+#include "navspace/output/map_files.h"
+#include "navspace/planning/region_graph.h"
+#include "navspace/render/top_view.h"
+#include "navspace/world/synthetic_world.h"
+
+namespace navspace::cli {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+void RegisterPlan(CLI::App& app, PlanArgs* a) {
+  CLI::App* c = app.add_subcommand("plan", "plan a collision-free path through a built map's "
+                                           "regions and check it against the raw points");
+  c->add_option("--map", a->map, "folder written by navspace build")->required();
+  c->add_option("--start", a->start, "start x,y,z (default: the first pose of the trajectory)");
+  c->add_option("--goal", a->goal, "goal x,y,z (default: the pose farthest from the start)");
+  c->add_option("--planner", a->planner, "regiongraph (A* over region overlaps), rrtconnect, "
+                                         "rrtstar or prm (OMPL, with exact motion checking)")
+      ->capture_default_str();
+  c->add_option("--robot-radius", a->robot_radius, "radius of a sphere robot, map units: the "
+                                                    "regions are eroded by it")->capture_default_str();
+  c->add_option("--time", a->time, "planning time limit of the OMPL planners, seconds")->capture_default_str();
+  c->add_option("--out", a->out, "folder for path.json and top_view_path.svg (default: --map)");
+  c->add_flag("--no-shortcut", a->no_shortcut, "regiongraph: keep the path through the overlap "
+                                               "points, no straight shortcuts");
+}
+
+namespace {
+
+// The raw points the map was built from, as its report.json names them; the kept points where
+// they cannot be found (with a note).
+Points RawPoints(const std::filesystem::path& dir, const Points& kept, std::string* source) {
+  std::ifstream in(dir / "report.json");
+  if (in) {
+    try {
+      const nlohmann::json inputs = nlohmann::json::parse(in).at("inputs");
+      if (inputs.contains("world")) {
+        *source = "raw points of the built-in world " + inputs["world"].get<std::string>();
+        return MakeBuiltInWorld(inputs["world"].get<std::string>(),
+                                inputs.value("world_seed", std::uint64_t{1})).map.points;
+      }
+      if (inputs.contains("points")) {
+        const std::string path = inputs["points"].get<std::string>();
+        if (std::filesystem::exists(path)) {
+          *source = "raw points of " + path;
+          return ReadMapPoints(path, ParsePointFormat(inputs.value("points_format", "auto"))).points;
+        }
+      }
+    } catch (const std::exception&) {
+      // fall through to the kept points
+    }
+  }
+  *source = "kept points (the raw input named in report.json was not found)";
+  return kept;
+}
+
+nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+int RunPlan(const PlanArgs& a) {
+  if (!(a.robot_radius >= 0.0) || !std::isfinite(a.robot_radius)) {
+    throw OptionError("robot-radius", std::to_string(a.robot_radius), "robot-radius >= 0 and finite");
+  }
+  if (!(a.time > 0.0) || !std::isfinite(a.time)) {
+    throw OptionError("time", std::to_string(a.time), "time > 0 and finite");
+  }
+  if (a.planner != "regiongraph" && a.planner != "rrtconnect" && a.planner != "rrtstar" &&
+      a.planner != "prm") {
+    throw OptionError("planner", a.planner, "one of: regiongraph, rrtconnect, rrtstar, prm");
+  }
+  const std::filesystem::path dir(a.map);
+  FreeSpaceMap map = ReadRegionsFile((dir / "regions.json").string());
+  if (map.regions.empty()) throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
+  const std::filesystem::path obstacles_ply = dir / "obstacles.ply";
+  if (std::filesystem::exists(obstacles_ply)) map.obstacles = ReadMapPoints(obstacles_ply.string()).points;
+  std::string raw_source;
+  const Points raw = RawPoints(dir, map.obstacles, &raw_source);
+
+  Vec3 start = map.trajectory.empty() ? map.regions.front().seed : map.trajectory.front().position;
+  if (!a.start.empty()) start = ParseXyz("start", a.start);
+  Vec3 goal = start;
+  if (a.goal.empty()) {
+    for (const Pose& p : map.trajectory) {
+      if ((p.position - start).norm() > (goal - start).norm()) goal = p.position;
+    }
+    for (const Region& r : map.regions) {
+      if (map.trajectory.empty() && (r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
+    }
+  } else {
+    goal = ParseXyz("goal", a.goal);
+  }
+
+  const planners::RobotShape shape = a.robot_radius > 0.0 ? planners::RobotShape::Sphere(a.robot_radius)
+                                                          : planners::RobotShape::Point();
+  using Clock = std::chrono::steady_clock;
+  Points waypoints;
+  std::string status;
+  std::vector<int> region_sequence;
+  NearestRegion nearest;
+  double plan_s = 0.0;
+  if (a.planner == "regiongraph") {
+    const auto t_build = Clock::now();
+    RegionIndexOptions io;
+    io.robot_radius = a.robot_radius;
+    auto index = std::make_shared<RegionIndex>(map.regions, io);
+    const RegionGraph graph(map, index);
+    const double build_s = std::chrono::duration<double>(Clock::now() - t_build).count();
+    RegionPlanOptions po;
+    po.shortcut = !a.no_shortcut;
+    const auto t0 = Clock::now();
+    const RegionPath path = graph.Plan(start, goal, po);
+    plan_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("region graph: %d regions, %d overlaps, index and graph built in %.1f ms\n",
+                graph.num_nodes(), graph.num_edges(), 1e3 * build_s);
+    status = ToString(path.status);
+    waypoints = path.waypoints;
+    region_sequence = path.regions;
+    nearest = path.nearest;
+    if (!path.solved()) std::fprintf(stderr, "navspace: %s\n", path.message.c_str());
+  } else {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const planners::RegionSetup rs = planners::MakeRegionSetup(map, shape);
+    const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+    ob::ScopedState<> s(si), g(si);
+    for (int k = 0; k < 3; ++k) {
+      s[k] = start[k];
+      g[k] = goal[k];
+    }
+    if (!si->isValid(s.get()) || !si->isValid(g.get())) {
+      const bool start_bad = !si->isValid(s.get());
+      nearest = rs.queries->index().Nearest(start_bad ? start : goal);
+      status = start_bad ? ToString(PlanStatus::kStartOutside) : ToString(PlanStatus::kGoalOutside);
+      std::fprintf(stderr, "navspace: the %s lies in no region; nearest is region %d at distance %g\n",
+                   start_bad ? "start" : "goal", nearest.region, nearest.distance);
+    } else {
+      rs.setup->setStartAndGoalStates(s, g);
+      if (a.planner == "rrtconnect") rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));
+      if (a.planner == "rrtstar") rs.setup->setPlanner(std::make_shared<og::RRTstar>(si));
+      if (a.planner == "prm") rs.setup->setPlanner(std::make_shared<og::PRM>(si));
+      const auto t0 = Clock::now();
+      const ob::PlannerStatus st = rs.setup->solve(a.time);
+      if (st == ob::PlannerStatus::EXACT_SOLUTION) rs.setup->simplifySolution();
+      plan_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      status = st == ob::PlannerStatus::EXACT_SOLUTION ? "solved" : st.asString();
+      if (st == ob::PlannerStatus::EXACT_SOLUTION) {
+        const og::PathGeometric& p = rs.setup->getSolutionPath();
+        for (size_t k = 0; k < p.getStateCount(); ++k) {
+          const double* v = p.getState(k)->as<ob::RealVectorStateSpace::StateType>()->values;
+          waypoints.emplace_back(v[0], v[1], v[2]);
+        }
+      }
+    }
+  }
+
+  const bool solved = status == "solved";
+  double length = PathLength(waypoints), clearance_raw = 0.0, clearance_kept = 0.0;
+  bool kept_free = false;
+  if (solved) {
+    const planners::PointCloudChecker raw_check(raw);
+    clearance_raw = raw_check.PathClearance(waypoints);
+    const planners::PointCloudChecker kept_check(map.obstacles.empty() ? raw : map.obstacles);
+    clearance_kept = kept_check.PathClearance(waypoints);
+    kept_free = kept_check.PathFree(waypoints, a.robot_radius + map.margin * (1.0 - 1e-9));
+  }
+
+  const std::filesystem::path out = a.out.empty() ? dir : std::filesystem::path(a.out);
+  std::filesystem::create_directories(out);
+  nlohmann::json j;
+  j["format"] = "navspace.path/1";
+  j["map"] = a.map;
+  j["planner"] = a.planner;
+  j["status"] = status;
+  j["start"] = ToJson(start);
+  j["goal"] = ToJson(goal);
+  j["robot_radius"] = a.robot_radius;
+  j["waypoints"] = nlohmann::json::array();
+  for (const Vec3& w : waypoints) j["waypoints"].push_back(ToJson(w));
+  j["regions"] = region_sequence;
+  j["length"] = length;
+  j["planning_time_s"] = plan_s;
+  if (solved) {
+    j["min_clearance_raw_points"] = clearance_raw;
+    j["min_clearance_kept_points"] = clearance_kept;
+    j["clearance_source"] = raw_source;
+    j["free_of_kept_points_by_fcl"] = kept_free;
+  } else if (nearest.region >= 0) {
+    j["nearest_region"] = {{"region", nearest.region}, {"distance", nearest.distance}};
+  }
+  TopViewOptions view;
+  view.title = "navspace plan (" + a.planner + "): " + status +
+               (solved ? ", length " + std::to_string(length).substr(0, 6) : std::string());
+  if (solved) view.paths.push_back(waypoints);
+  const std::string svg = RenderTopViewSvg(map, raw, view);
+  WriteTextFileAtomically((out / "top_view_path.svg").string(), svg);
+  WriteTextFileAtomically((out / "path.json").string(), j.dump(2) + "\n");
+
+  std::printf("planner %s: %s in %.3f ms\n", a.planner.c_str(), status.c_str(), 1e3 * plan_s);
+  if (solved) {
+    std::printf("path: %zu waypoints, length %.4g map units (straight line %.4g)\n", waypoints.size(),
+                length, (goal - start).norm());
+    std::printf("minimum clearance: %.4g to the %s, %.4g to the kept points (FCL)\n", clearance_raw,
+                raw_source.c_str(), clearance_kept);
+    std::printf("swept sphere of radius %g (robot + margin) free of the kept points: %s\n",
+                a.robot_radius + map.margin, kept_free ? "yes" : "NO");
+  }
+  std::printf("output: %s\n", out.string().c_str());
+  return solved ? 0 : 3;
+}
+
+}  // namespace navspace::cli
