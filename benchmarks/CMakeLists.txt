@@ -11,3 +11,10 @@ if(TARGET navspace::ipopt)
   target_link_libraries(bench_mvie PRIVATE navspace::ipopt benchmark::benchmark)
   target_include_directories(bench_mvie PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
+
+if(TARGET navspace::ompl AND TARGET navspace::fcl)
+  add_executable(bench_planning planning_bench.cpp)
+  target_link_libraries(bench_planning PRIVATE navspace::ompl navspace::fcl benchmark::benchmark)
+  target_compile_definitions(bench_planning PRIVATE
+    NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+endif()

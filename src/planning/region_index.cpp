@@ -1,6 +1,7 @@
 #include "navspace/planning/region_index.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -44,6 +45,7 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   eroded_.reserve(n);
   usable_.assign(n, 0);
   std::vector<Eigen::AlignedBox3d> boxes(n);
+  boxes_.assign(n, Eigen::AlignedBox3d());
   std::vector<double> smallest_sides;
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
@@ -62,13 +64,17 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     if (boxes[i].isEmpty()) continue;
     usable_[i] = 1;
     ++num_usable_;
+    // Slightly grown: the bound must not cut a region short by rounding.
+    boxes_[i] = boxes[i];
+    boxes_[i].extend(boxes[i].max() + Vec3::Constant(1e-9 * (1.0 + boxes[i].max().cwiseAbs().maxCoeff())));
+    boxes_[i].extend(boxes[i].min() - Vec3::Constant(1e-9 * (1.0 + boxes[i].min().cwiseAbs().maxCoeff())));
     bounds_.extend(boxes[i]);
     smallest_sides.push_back(boxes[i].sizes().minCoeff());
   }
   if (num_usable_ == 0) return;
 
   const Vec3 extent = bounds_.sizes().cwiseMax(1e-12);
-  cell_ = options.cell_size.value_or(Median(smallest_sides) / 3.0);
+  cell_ = options.cell_size.value_or(Median(smallest_sides) / 6.0);
   if (!(cell_ > 0.0)) cell_ = extent.maxCoeff() / 64.0;
   auto cells_for = [&](double c) {
     const Eigen::Array3d d = (extent.array() / c).ceil().max(1.0);
@@ -78,10 +84,15 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   dims_ = (extent.array() / cell_).ceil().max(1.0).cast<int>();
   const long num_cells = static_cast<long>(dims_.prod());
 
-  // Rasterise each region's box; keep the cells it can meet, note those it holds.
-  std::vector<std::vector<std::pair<double, int>>> lists(num_cells);
-  covering_.assign(num_cells, -1);
-  std::vector<double> covering_depth(num_cells, -kInf);
+  // Rasterise each region's box; keep the cells it can meet with the faces whose planes cross
+  // them (a face with the whole cell inside cannot reject a point of the cell), note the cells
+  // it holds.
+  struct Entry {
+    double depth;
+    int region;
+    std::vector<std::uint16_t> faces;
+  };
+  std::vector<std::vector<Entry>> lists(num_cells);
   const double h = 0.5 * cell_;
   for (int i = 0; i < n; ++i) {
     if (!usable_[i]) continue;
@@ -97,51 +108,81 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
           // Outside a face with all eight corners: the region misses the cell.
           if (((at_centre - h * l1).array() > 0.0).any()) continue;
           const long c = x + static_cast<long>(dims_.x()) * (y + static_cast<long>(dims_.y()) * z);
-          const double depth = -at_centre.maxCoeff();
-          lists[c].emplace_back(depth, i);
-          // All eight corners inside, with a little room for rounding: the cell is inside.
+          Entry e{-at_centre.maxCoeff(), i, {}};
+          // A face keeps the whole cell inside where all eight corners are, with a little room
+          // for rounding; the others are the ones a point of the cell must be tested against.
           const double slack = 1e-12 * (1.0 + centre.cwiseAbs().maxCoeff() + cell_);
-          if ((at_centre + h * l1).maxCoeff() <= -slack && depth > covering_depth[c]) {
-            covering_depth[c] = depth;
-            covering_[c] = i;
+          const Eigen::VectorXd at_corners = at_centre + h * l1;
+          for (int f = 0; f < P.num_faces(); ++f) {
+            if (at_corners(f) > -slack) e.faces.push_back(static_cast<std::uint16_t>(f));
           }
+          lists[c].push_back(std::move(e));
         }
       }
     }
   }
-  start_.assign(num_cells + 1, 0);
-  for (long c = 0; c < num_cells; ++c) start_[c + 1] = start_[c] + static_cast<int>(lists[c].size());
-  candidates_.reserve(start_.back());
-  for (auto& list : lists) {
-    std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) {
-      return a.first > b.first || (a.first == b.first && a.second < b.second);
-    });
-    for (const auto& [depth, i] : list) candidates_.push_back(i);
+  // Packed per cell: entries (region, first plane), a region holding the whole cell first, the
+  // others deepest at the cell centre first; the crossing planes of each entry contiguous.
+  cell_begin_.assign(num_cells + 1, 0);
+  for (long c = 0; c < num_cells; ++c) {
+    cell_begin_[c + 1] = cell_begin_[c] + static_cast<int>(lists[c].size());
   }
+  region_plane_begin_.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    region_plane_begin_[i] = static_cast<int>(planes_.size());
+    if (!usable_[i]) continue;
+    const Polytope& P = eroded_[i];
+    for (int f = 0; f < P.num_faces(); ++f) {
+      planes_.push_back({P.A()(f, 0), P.A()(f, 1), P.A()(f, 2), P.b()(f)});
+    }
+  }
+  region_plane_begin_[n] = static_cast<int>(planes_.size());
+  entries_.reserve(cell_begin_.back() + 1);
+  for (auto& list : lists) {
+    std::sort(list.begin(), list.end(), [](const Entry& a, const Entry& b) {
+      const bool ha = a.faces.empty(), hb = b.faces.empty();
+      if (ha != hb) return ha;
+      return a.depth > b.depth || (a.depth == b.depth && a.region < b.region);
+    });
+    for (const Entry& e : list) {
+      entries_.push_back({e.region, static_cast<int>(plane_ids_.size())});
+      plane_ids_.insert(plane_ids_.end(), e.faces.begin(), e.faces.end());
+    }
+  }
+  entries_.push_back({-1, static_cast<int>(plane_ids_.size())});  // sentinel
 }
 
 long RegionIndex::CellOf(const Vec3& x) const {
   if (num_usable_ == 0) return -1;
-  const Eigen::Array3d f = (x - bounds_.min()).array() / cell_;
-  if (!(f >= 0.0).all() || !f.allFinite()) return -1;
-  Eigen::Array3i c = f.floor().cast<int>();
-  // The far faces of the grid belong to the last cells.
+  long c[3];
   for (int k = 0; k < 3; ++k) {
-    if (c[k] >= dims_[k]) {
-      if (x[k] > bounds_.max()[k]) return -1;
+    const double f = (x[k] - bounds_.min()[k]) / cell_;
+    if (!(f >= 0.0)) return -1;  // below the grid, or NaN
+    if (!(f < dims_[k])) {
+      // The far faces of the grid belong to the last cells.
+      if (!(x[k] <= bounds_.max()[k])) return -1;
       c[k] = dims_[k] - 1;
+    } else {
+      c[k] = static_cast<long>(f);
     }
   }
-  return c.x() + static_cast<long>(dims_.x()) * (c.y() + static_cast<long>(dims_.y()) * c.z());
+  return c[0] + static_cast<long>(dims_.x()) * (c[1] + static_cast<long>(dims_.y()) * c[2]);
+}
+
+bool RegionIndex::InsideEntry(int e, const Vec3& x) const {
+  const Plane* planes = planes_.data() + region_plane_begin_[entries_[e].region];
+  for (int j = entries_[e].plane_begin; j < entries_[e + 1].plane_begin; ++j) {
+    const Plane& h = planes[plane_ids_[j]];
+    if (h.a0 * x.x() + h.a1 * x.y() + h.a2 * x.z() - h.b > 0.0) return false;
+  }
+  return true;
 }
 
 int RegionIndex::Find(const Vec3& x) const {
   const long c = CellOf(x);
   if (c < 0) return -1;
-  if (covering_[c] >= 0) return covering_[c];
-  for (int k = start_[c]; k < start_[c + 1]; ++k) {
-    const int i = candidates_[k];
-    if (eroded_[i].SignedViolationBelow(x, kAboveZero) <= 0.0) return i;
+  for (int e = cell_begin_[c]; e < cell_begin_[c + 1]; ++e) {
+    if (InsideEntry(e, x)) return entries_[e].region;
   }
   return -1;
 }
@@ -149,15 +190,17 @@ int RegionIndex::Find(const Vec3& x) const {
 std::vector<int> RegionIndex::Candidates(const Vec3& x) const {
   const long c = CellOf(x);
   if (c < 0) return {};
-  return std::vector<int>(candidates_.begin() + start_[c], candidates_.begin() + start_[c + 1]);
+  std::vector<int> out;
+  for (int e = cell_begin_[c]; e < cell_begin_[c + 1]; ++e) out.push_back(entries_[e].region);
+  return out;
 }
 
 double RegionIndex::Clearance(const Vec3& x) const {
   const long c = CellOf(x);
   double best = -kInf;
   if (c >= 0) {
-    for (int k = start_[c]; k < start_[c + 1]; ++k) {
-      best = std::max(best, -eroded_[candidates_[k]].SignedViolation(x));
+    for (int e = cell_begin_[c]; e < cell_begin_[c + 1]; ++e) {
+      best = std::max(best, -eroded_[entries_[e].region].SignedViolation(x));
     }
   }
   if (best >= 0.0) return best;
@@ -169,69 +212,10 @@ double RegionIndex::Clearance(const Vec3& x) const {
   return -lower;
 }
 
-template <class F>
-void RegionIndex::ForCellsOnSegment(const Vec3& p, const Vec3& q, F&& visit) const {
-  // The part of the segment inside the grid, then the cells it crosses (Amanatides-Woo).
-  const Polytope grid = Polytope::Box(bounds_.min(), bounds_.max());
-  double s0, s1;
-  if (!grid.ClipSegment(p, q, &s0, &s1)) return;
-  const Vec3 d = q - p;
-  const Vec3 entry = p + s0 * d;
-  Eigen::Array3i c = ((entry - bounds_.min()).array() / cell_).floor().cast<int>();
-  c = c.max(0).min(dims_ - 1);
-  Eigen::Array3i step;
-  Eigen::Array3d t_max, t_delta;
-  for (int k = 0; k < 3; ++k) {
-    step[k] = d[k] > 0.0 ? 1 : (d[k] < 0.0 ? -1 : 0);
-    if (step[k] == 0) {
-      t_max[k] = kInf;
-      t_delta[k] = kInf;
-      continue;
-    }
-    const double boundary = bounds_.min()[k] + cell_ * (c[k] + (step[k] > 0 ? 1 : 0));
-    t_max[k] = (boundary - p[k]) / d[k];
-    t_delta[k] = cell_ / std::abs(d[k]);
-  }
-  for (;;) {
-    visit(c.x() + static_cast<long>(dims_.x()) * (c.y() + static_cast<long>(dims_.y()) * c.z()));
-    int k;
-    t_max.minCoeff(&k);
-    if (!(t_max[k] <= s1)) break;
-    c[k] += step[k];
-    if (c[k] < 0 || c[k] >= dims_[k]) break;
-    t_max[k] += t_delta[k];
-  }
-}
-
 SegmentCover RegionIndex::Cover(const Vec3& p, const Vec3& q) const {
   SegmentCover out;
-  const int first = Find(p);
-  if (first < 0) return out;
-  out.start_inside = true;
-  // Convexity: a region holding both ends holds the segment.
-  if (eroded_[first].SignedViolationBelow(q, kAboveZero) <= 0.0) {
-    out.t = 1.0;
-    return out;
-  }
-  std::vector<int> ids;
-  ForCellsOnSegment(p, q, [&](long c) {
-    ids.insert(ids.end(), candidates_.begin() + start_[c], candidates_.begin() + start_[c + 1]);
-  });
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::vector<std::pair<double, double>> intervals;
-  intervals.reserve(ids.size());
-  for (int i : ids) {
-    double t0, t1;
-    if (eroded_[i].ClipSegment(p, q, &t0, &t1)) intervals.emplace_back(t0, t1);
-  }
-  std::sort(intervals.begin(), intervals.end());
-  // p is covered (t0 = 0 for the region found); sweep while the intervals overlap or touch.
-  double reach = 0.0;
-  for (const auto& [t0, t1] : intervals) {
-    if (t0 > reach) break;
-    reach = std::max(reach, t1);
-  }
+  const double reach = Reach(p, q, &out.start_inside);
+  if (!out.start_inside) return out;
   if (reach >= 1.0 && Contains(q)) {
     out.t = 1.0;
     return out;
@@ -248,6 +232,118 @@ SegmentCover RegionIndex::Cover(const Vec3& p, const Vec3& q) const {
   }
   out.t = t;
   return out;
+}
+
+bool RegionIndex::SegmentInside(const Vec3& p, const Vec3& q) const {
+  bool start_inside = false;
+  return Reach(p, q, &start_inside) >= 1.0 && start_inside && Contains(q);
+}
+
+double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) const {
+  *start_inside = false;
+  const long cp = CellOf(p);
+  if (cp < 0) return 0.0;
+  // Regions holding p, from p's cell (crossing planes only).
+  const int np = cell_begin_[cp + 1] - cell_begin_[cp];
+  std::array<char, 64> small{};
+  std::vector<char> large;
+  char* holds_p = small.data();
+  if (np > static_cast<int>(small.size())) {
+    large.assign(np, 0);
+    holds_p = large.data();
+  }
+  int first = -1;
+  for (int k = 0; k < np; ++k) {
+    holds_p[k] = InsideEntry(cell_begin_[cp] + k, p);
+    if (holds_p[k] && first < 0) first = entries_[cell_begin_[cp] + k].region;
+  }
+  if (first < 0) return 0.0;
+  *start_inside = true;
+  // Convexity: a region holding both ends holds the segment. Short motions usually stay in
+  // one region: match the regions holding q (from q's cell) against those holding p.
+  const long cq = CellOf(q);
+  if (cq >= 0) {
+    for (int e = cell_begin_[cq]; e < cell_begin_[cq + 1]; ++e) {
+      if (!InsideEntry(e, q)) continue;
+      for (int k = 0; k < np; ++k) {
+        if (holds_p[k] && entries_[cell_begin_[cp] + k].region == entries_[e].region) return 1.0;
+      }
+    }
+  }
+  // Furthest reach: the covered prefix [0, reach] grows by the region that holds the point at
+  // `reach` and leaves the segment last. Every such region is listed by that point's cell, so
+  // each step reads one cell; each region's exit is exact (convexity: it holds the segment from
+  // `reach` to its exit) and computed once per segment.
+  const Vec3 d = q - p;
+  struct Exit {
+    int region;
+    double t;
+  };
+  std::array<Exit, 64> memo;
+  int memo_size = 0;
+  // The segment leaves a region no later than it leaves the region's box: a bound that skips
+  // most regions once a good exit is known.
+  const Vec3 inv_d = d.cwiseInverse();
+  auto box_exit = [&](int region) {
+    const Eigen::AlignedBox3d& b = boxes_[region];
+    double t = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] > 0.0) t = std::min(t, (b.max()[k] - p[k]) * inv_d[k]);
+      if (d[k] < 0.0) t = std::min(t, (b.min()[k] - p[k]) * inv_d[k]);
+    }
+    return t;
+  };
+  auto exit_of = [&](int region) {
+    for (int m = 0; m < memo_size; ++m) {
+      if (memo[m].region == region) return memo[m].t;
+    }
+    // min over faces the segment moves towards of num / den, kept as a fraction (one division).
+    double best_num = 1.0, best_den = 1.0;
+    const Plane* h = planes_.data() + region_plane_begin_[region];
+    const Plane* end = planes_.data() + region_plane_begin_[region + 1];
+    for (; h != end; ++h) {
+      const double den = h->a0 * d.x() + h->a1 * d.y() + h->a2 * d.z();
+      if (!(den > 0.0)) continue;
+      const double num = h->b - (h->a0 * p.x() + h->a1 * p.y() + h->a2 * p.z());
+      if (num * best_den < best_num * den) {
+        best_num = num;
+        best_den = den;
+      }
+    }
+    const double t = best_num / best_den;
+    if (memo_size < static_cast<int>(memo.size())) memo[memo_size++] = {region, t};
+    return t;
+  };
+  double reach = 0.0;
+  for (int step = 0; step < size() + 1 && reach < 1.0; ++step) {
+    const Vec3 x = p + reach * d;
+    const long c = step == 0 ? cp : CellOf(x);
+    if (c < 0) break;
+    // Candidates by their box bound, latest first: once an exact exit is known, every
+    // candidate whose bound does not pass it is skipped.
+    std::array<std::pair<double, int>, 64> order;
+    int n = 0;
+    for (int e = cell_begin_[c]; e < cell_begin_[c + 1] && n < static_cast<int>(order.size()); ++e) {
+      const double bound = box_exit(entries_[e].region);
+      if (bound > reach) order[n++] = {bound, e};
+    }
+    std::sort(order.begin(), order.begin() + n, [](const auto& a, const auto& b) { return a.first > b.first; });
+    double next = reach;
+    for (int k = 0; k < n && order[k].first > next; ++k) {
+      const int e = order[k].second;
+      if (step == 0 ? !holds_p[e - cell_begin_[cp]] : !InsideEntry(e, x)) continue;
+      next = std::max(next, exit_of(entries_[e].region));
+    }
+    // A cell with more entries than the order holds: the rest the plain way.
+    for (int e = cell_begin_[c] + static_cast<int>(order.size()); e < cell_begin_[c + 1]; ++e) {
+      if (box_exit(entries_[e].region) <= next) continue;
+      if (step == 0 ? !holds_p[e - cell_begin_[cp]] : !InsideEntry(e, x)) continue;
+      next = std::max(next, exit_of(entries_[e].region));
+    }
+    if (!(next > reach)) break;
+    reach = next;
+  }
+  return reach;
 }
 
 double DistanceToPolytope(const Polytope& P, const Vec3& x) {

@@ -10,12 +10,14 @@
 ///
 /// The index is a uniform grid over the union's bounding box. Each cell lists the regions that
 /// can meet it (a vertex box overlaps the cell and no face has all eight corners beyond it),
-/// deepest at the cell centre first, and the region that holds the whole cell where there is
-/// one (convexity: holding its eight corners): inside such a cell a query costs one array read.
+/// deepest at the cell centre first, each with only the faces whose planes cross the cell (the
+/// others hold the whole cell), and the region that holds the whole cell where there is one
+/// (convexity: holding its eight corners): inside such a cell a query costs one array read.
 /// All queries are const and thread safe.
 
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -56,6 +58,18 @@ struct NearestRegion {
 };
 
 class RegionIndex {
+ private:
+  // Per cell c: entries [cell_begin_[c], cell_begin_[c + 1]); entry e tests the planes
+  // plane_ids_[entries_[e].plane_begin, entries_[e + 1].plane_begin) of its region (none: the
+  // region holds the cell), stored row by row from region_plane_begin_[region].
+  struct CellEntry {
+    int region;
+    int plane_begin;
+  };
+  struct Plane {
+    double a0, a1, a2, b;
+  };
+
  public:
   /// @throws OptionError on invalid options. A region left without interior by the erosion is
   /// skipped (see num_usable()), not an error.
@@ -79,34 +93,50 @@ class RegionIndex {
   /// lower bound on the distance from x to the union.
   double Clearance(const Vec3& x) const;
 
-  /// Exact cover of a straight segment: each convex region clips it to one interval, and the
-  /// intervals are swept from p. No resolution is involved.
+  /// Exact cover of a straight segment: each convex region clips it to one interval; from p the
+  /// covered prefix grows by the interval that holds its end and reaches furthest (found in the
+  /// cell of that end). No resolution is involved.
   SegmentCover Cover(const Vec3& p, const Vec3& q) const;
   /// True iff the whole segment lies in the union.
-  bool SegmentInside(const Vec3& p, const Vec3& q) const { return Cover(p, q).whole(); }
+  bool SegmentInside(const Vec3& p, const Vec3& q) const;
 
   /// The region nearest to x and the exact distance (0 if x is inside one).
   NearestRegion Nearest(const Vec3& x) const;
+
+  /// Heap bytes of the grid (cells, entries, planes).
+  size_t grid_bytes() const {
+    return cell_begin_.size() * sizeof(int) + entries_.size() * sizeof(CellEntry) +
+           plane_ids_.size() * sizeof(std::uint16_t) + planes_.size() * sizeof(Plane) +
+           region_plane_begin_.size() * sizeof(int);
+  }
+  /// Grid cells holding entries, and entries per such cell on average.
+  long num_cells() const { return static_cast<long>(cell_begin_.size()) - 1; }
+  long num_entries() const { return static_cast<long>(entries_.size()) - 1; }
 
   /// Regions a cell lists for x (empty outside the grid); for tests and diagnostics.
   std::vector<int> Candidates(const Vec3& x) const;
 
  private:
   long CellOf(const Vec3& x) const;  // -1 outside the grid
-  template <class F>
-  void ForCellsOnSegment(const Vec3& p, const Vec3& q, F&& visit) const;
+  // The raw end of the covered prefix (no rounding step-back); *start_inside false if p is out.
+  double Reach(const Vec3& p, const Vec3& q, bool* start_inside) const;
+  // x (in entry e's cell) against the planes of e's region that cross the cell; the region's
+  // other faces hold the whole cell.
+  bool InsideEntry(int e, const Vec3& x) const;
 
   std::vector<Polytope> eroded_;
+  std::vector<Eigen::AlignedBox3d> boxes_;  // vertex boxes of the regions, a bound on each
   std::vector<char> usable_;
   int num_usable_ = 0;
   double radius_ = 0.0;
   double cell_ = 1.0;
   Eigen::AlignedBox3d bounds_;
   Eigen::Array3i dims_ = Eigen::Array3i::Zero();
-  // Per cell: a region holding the whole cell or -1, and the range of its candidate list.
-  std::vector<int> covering_;
-  std::vector<int> start_;
-  std::vector<int> candidates_;
+  std::vector<int> cell_begin_;
+  std::vector<CellEntry> entries_;
+  std::vector<std::uint16_t> plane_ids_;
+  std::vector<Plane> planes_;  // every usable region's faces, row by row
+  std::vector<int> region_plane_begin_;
 };
 
 /// Euclidean distance from x to the polytope P (0 inside), by Dykstra's alternating projections
