@@ -85,6 +85,9 @@ bool PointCloudChecker::Free(const RobotShape& shape, const Vec3& position,
     case RobotShape::Kind::kBox:
       g = std::make_shared<fcl::Boxd>((2.0 * shape.half_extents).cwiseMax(tiny_));
       break;
+    case RobotShape::Kind::kCapsule:
+      g = std::make_shared<fcl::Capsuled>(std::max(shape.radius, tiny_), 2.0 * shape.half_length);
+      break;
   }
   const fcl::CollisionObjectd robot(g, Pose(position, q));
   fcl::CollisionRequestd request;
@@ -104,39 +107,46 @@ fcl::CollisionObjectd Swept(const Vec3& p, const Vec3& q, double r) {
 }
 }  // namespace
 
+namespace {
+// Calls visit(p, q) for each straight piece of the polyline (a single point: once, p == q).
+template <class F>
+void ForEachPiece(const Points& waypoints, F&& visit) {
+  const size_t pieces = std::max<size_t>(1, waypoints.size() - 1);
+  for (size_t k = 0; k < pieces; ++k) {
+    visit(waypoints[k], waypoints[std::min(k + 1, waypoints.size() - 1)]);
+  }
+}
+}  // namespace
+
 bool PointCloudChecker::PathFree(const Points& waypoints, double radius) const {
   if (!(radius >= 0.0) || !std::isfinite(radius)) {
     throw OptionError("radius", std::to_string(radius), "radius >= 0 and finite");
   }
   if (waypoints.empty()) return true;
   const double r = std::max(radius, tiny_);
-  const size_t pieces = std::max<size_t>(1, waypoints.size() - 1);
-  for (size_t k = 0; k < pieces; ++k) {
-    const Vec3& p = waypoints[k];
-    const Vec3& q = waypoints[std::min(k + 1, waypoints.size() - 1)];
+  bool free = true;
+  ForEachPiece(waypoints, [&](const Vec3& p, const Vec3& q) {
+    if (!free) return;
     const fcl::CollisionObjectd swept = Swept(p, q, r);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     fcl::collide(&swept, impl_->cloud.get(), request, result);
-    if (result.isCollision()) return false;
-  }
-  return true;
+    free = !result.isCollision();
+  });
+  return free;
 }
 
 double PointCloudChecker::PathClearance(const Points& waypoints) const {
   double best = std::numeric_limits<double>::infinity();
   if (waypoints.empty()) return best;
-  const size_t pieces = std::max<size_t>(1, waypoints.size() - 1);
-  for (size_t k = 0; k < pieces; ++k) {
-    const Vec3& p = waypoints[k];
-    const Vec3& q = waypoints[std::min(k + 1, waypoints.size() - 1)];
+  ForEachPiece(waypoints, [&](const Vec3& p, const Vec3& q) {
     const fcl::CollisionObjectd swept = Swept(p, q, tiny_);
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
     fcl::distance(&swept, impl_->cloud.get(), request, result);
     // The swept object has radius tiny_; a touching distance comes back as 0 or negative.
     best = std::min(best, std::max(0.0, result.min_distance + tiny_));
-  }
+  });
   return best;
 }
 

@@ -40,12 +40,19 @@ Eigen::Quaterniond StateReader::Orientation(const ob::State* state) const {
   return Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized();
 }
 
+namespace {
+// Robots whose extent depends on the orientation.
+bool Oriented(const RobotShape& s) {
+  return s.kind == RobotShape::Kind::kBox || s.kind == RobotShape::Kind::kCapsule;
+}
+}  // namespace
+
 RegionQueries::RegionQueries(const FreeSpaceMap& map, const RobotShape& shape) : shape_(shape) {
   shape.Validate();
   RegionIndexOptions o;
   o.robot_radius = shape.kind == RobotShape::Kind::kSphere ? shape.radius : 0.0;
   index_ = std::make_shared<RegionIndex>(map.regions, o);
-  if (shape.kind == RobotShape::Kind::kBox) {
+  if (Oriented(shape)) {
     RegionIndexOptions m;
     m.robot_radius = shape.BoundingRadius();
     motion_index_ = std::make_shared<RegionIndex>(map.regions, m);
@@ -55,30 +62,33 @@ RegionQueries::RegionQueries(const FreeSpaceMap& map, const RobotShape& shape) :
 }
 
 namespace {
-// The rotated box's support along each face normal: h(a) = sum_k e_k |a . R u_k|.
-Eigen::VectorXd BoxSupport(const Polytope& P, const Mat3& R, const Vec3& half) {
-  return ((P.A() * R).cwiseAbs() * half);
+// The rotated robot's support along each face normal a (how far it reaches beyond its position
+// along a): a box, sum_k e_k |a . R u_k|; a capsule, r + l |a . R z|. Taking it off b is the
+// exact erosion of the face by the robot in that orientation.
+Eigen::VectorXd Support(const Polytope& P, const Mat3& R, const RobotShape& shape) {
+  if (shape.kind == RobotShape::Kind::kBox) return (P.A() * R).cwiseAbs() * shape.half_extents;
+  return (shape.half_length * (P.A() * R.col(2)).cwiseAbs()).array() + shape.radius;
 }
 }  // namespace
 
 bool RegionQueries::Valid(const Vec3& x, const Eigen::Quaterniond& q) const {
-  if (shape_.kind != RobotShape::Kind::kBox) return index_->Contains(x);
+  if (!Oriented(shape_)) return index_->Contains(x);
   if (!x.allFinite()) return false;
   const Mat3 R = q.toRotationMatrix();
   for (int i : index_->Candidates(x)) {
     const Polytope& P = index_->eroded(i);
-    if (((P.A() * x - P.b() + BoxSupport(P, R, shape_.half_extents)).array() <= 0.0).all()) return true;
+    if (((P.A() * x - P.b() + Support(P, R, shape_)).array() <= 0.0).all()) return true;
   }
   return false;
 }
 
 double RegionQueries::Clearance(const Vec3& x, const Eigen::Quaterniond& q) const {
-  if (shape_.kind != RobotShape::Kind::kBox) return index_->Clearance(x);
+  if (!Oriented(shape_)) return index_->Clearance(x);
   const Mat3 R = q.toRotationMatrix();
   double best = -std::numeric_limits<double>::infinity();
   for (int i : index_->Candidates(x)) {
     const Polytope& P = index_->eroded(i);
-    best = std::max(best, -(P.A() * x - P.b() + BoxSupport(P, R, shape_.half_extents)).maxCoeff());
+    best = std::max(best, -(P.A() * x - P.b() + Support(P, R, shape_)).maxCoeff());
   }
   if (best >= 0.0) return best;
   // Outside every box-eroded region: the regions' own lower bound, or 0 where x lies inside a

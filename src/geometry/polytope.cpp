@@ -49,17 +49,8 @@ void Polytope::AddFace(const Vec3& a, double b) {
 }
 
 double Polytope::SignedViolation(const Vec3& x) const {
-  // A plain loop: no temporary vector, since this runs for every point of every certificate.
-  double worst = -std::numeric_limits<double>::infinity();
-  const Eigen::Index m = b_.size();
-  const double* a0 = A_.col(0).data();
-  const double* a1 = A_.col(1).data();
-  const double* a2 = A_.col(2).data();
-  const double* b = b_.data();
-  for (Eigen::Index i = 0; i < m; ++i) {
-    worst = std::max(worst, a0[i] * x.x() + a1[i] * x.y() + a2[i] * x.z() - b[i]);
-  }
-  return worst;
+  // No face reaches +inf: the full maximum, in the same arithmetic as the early-exit form.
+  return SignedViolationBelow(x, std::numeric_limits<double>::infinity());
 }
 
 double Polytope::SignedViolationBelow(const Vec3& x, double level) const {

@@ -126,24 +126,19 @@ RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal, const RegionPl
   if (!start.allFinite() || !goal.allFinite()) {
     throw InputError("plan: start and goal must be finite");
   }
+  // A start or goal in no region: say which region is nearest, and how far.
+  auto outside = [&](PlanStatus status, const char* what, const Vec3& x) {
+    out.status = status;
+    out.nearest = index_->Nearest(x);
+    out.message = std::string("the ") + what + " lies in no region; nearest is region " +
+                  std::to_string(out.nearest.region) + " at distance " +
+                  std::to_string(out.nearest.distance);
+    return out;
+  };
   const int s = index_->Find(start);
-  if (s < 0) {
-    out.status = PlanStatus::kStartOutside;
-    out.nearest = index_->Nearest(start);
-    out.message = "the start lies in no region; nearest is region " +
-                  std::to_string(out.nearest.region) + " at distance " +
-                  std::to_string(out.nearest.distance);
-    return out;
-  }
+  if (s < 0) return outside(PlanStatus::kStartOutside, "start", start);
   const int g = index_->Find(goal);
-  if (g < 0) {
-    out.status = PlanStatus::kGoalOutside;
-    out.nearest = index_->Nearest(goal);
-    out.message = "the goal lies in no region; nearest is region " +
-                  std::to_string(out.nearest.region) + " at distance " +
-                  std::to_string(out.nearest.distance);
-    return out;
-  }
+  if (g < 0) return outside(PlanStatus::kGoalOutside, "goal", goal);
   if (component_[s] != component_[g]) {
     out.status = PlanStatus::kNoPath;
     out.message = "start (region " + std::to_string(s) + ") and goal (region " +

@@ -1,6 +1,8 @@
 #pragma once
 // The built-in world's certified map, built once per test program.
 
+#include <utility>
+
 #include "navspace/builder.h"
 #include "navspace/world/synthetic_world.h"
 
@@ -29,6 +31,17 @@ inline const BuiltWorld& SquareLoop() {
 inline const BuiltWorld& SquareLoopWithMargin() {
   static const BuiltWorld b = BuildSquareLoop(0.1);
   return b;
+}
+
+/// The first region's seed and the seed farthest from it: two far-apart points on the loop
+/// (the pair `navspace plan` uses by default, up to seeds instead of poses).
+inline std::pair<Vec3, Vec3> FarApart(const FreeSpaceMap& map) {
+  const Vec3 start = map.regions.front().seed;
+  Vec3 goal = start;
+  for (const Region& r : map.regions) {
+    if ((r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
+  }
+  return {start, goal};
 }
 
 }  // namespace navspace::test

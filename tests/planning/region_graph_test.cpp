@@ -12,17 +12,6 @@
 namespace navspace {
 namespace {
 
-// The first pose and the pose farthest from it along the loop: the far-apart pair `navspace
-// plan` uses by default.
-std::pair<Vec3, Vec3> FarApart(const FreeSpaceMap& map) {
-  const Vec3 start = map.regions.front().seed;
-  Vec3 goal = start;
-  for (const Region& r : map.regions) {
-    if ((r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
-  }
-  return {start, goal};
-}
-
 void ExpectInsideByDenseSamples(const RegionIndex& index, const Points& path) {
   for (size_t k = 1; k < path.size(); ++k) {
     for (int s = 0; s <= 200; ++s) {
@@ -47,7 +36,7 @@ TEST(RegionGraph, PlansAcrossTheLoopInsideTheRegions) {
   // The chain along the path keeps the whole loop in one component.
   for (int c : graph.components()) EXPECT_EQ(c, graph.components().front());
 
-  const auto [start, goal] = FarApart(b.map);
+  const auto [start, goal] = test::FarApart(b.map);
   for (bool shortcut : {false, true}) {
     RegionPlanOptions o;
     o.shortcut = shortcut;
@@ -121,7 +110,7 @@ TEST(RegionGraph, ThreadSafePlanning) {
   const auto& b = test::SquareLoop();
   auto index = std::make_shared<RegionIndex>(b.map.regions);
   const RegionGraph graph(b.map, index);
-  const auto [start, goal] = FarApart(b.map);
+  const auto [start, goal] = test::FarApart(b.map);
   const double expected = graph.Plan(start, goal).length;
   std::vector<double> lengths(8);
   std::vector<std::thread> threads;

@@ -12,26 +12,40 @@
 namespace navspace::planners {
 
 struct RobotShape {
-  enum class Kind { kPoint, kSphere, kBox };
+  enum class Kind { kPoint, kSphere, kBox, kCapsule };
   Kind kind = Kind::kPoint;
-  /// kSphere: radius, map units.
+  /// kSphere, kCapsule: radius, map units.
   double radius = 0.0;
   /// kBox: half extents along the body axes, map units.
   Vec3 half_extents = Vec3::Zero();
+  /// kCapsule: half the length of its axis, the body z axis, map units.
+  double half_length = 0.0;
 
   static RobotShape Point() { return {}; }
-  static RobotShape Sphere(double r) { return {Kind::kSphere, r, Vec3::Zero()}; }
-  static RobotShape Box(const Vec3& half) { return {Kind::kBox, 0.0, half}; }
+  static RobotShape Sphere(double r) { return {Kind::kSphere, r, Vec3::Zero(), 0.0}; }
+  static RobotShape Box(const Vec3& half) { return {Kind::kBox, 0.0, half, 0.0}; }
+  static RobotShape Capsule(double r, double half_len) {
+    return {Kind::kCapsule, r, Vec3::Zero(), half_len};
+  }
 
   /// Radius of the smallest ball about the position holding the robot in any orientation.
   double BoundingRadius() const {
-    return kind == Kind::kSphere ? radius : (kind == Kind::kBox ? half_extents.norm() : 0.0);
+    switch (kind) {
+      case Kind::kSphere: return radius;
+      case Kind::kBox: return half_extents.norm();
+      case Kind::kCapsule: return radius + half_length;
+      case Kind::kPoint: break;
+    }
+    return 0.0;
   }
 
   /// Throws OptionError on a negative or non-finite size.
   void Validate() const {
     auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
-    if (kind == Kind::kSphere && bad(radius)) {
+    if (kind == Kind::kCapsule && bad(half_length)) {
+      throw OptionError("robot.half_length", std::to_string(half_length), "half_length >= 0 and finite");
+    }
+    if ((kind == Kind::kSphere || kind == Kind::kCapsule) && bad(radius)) {
       throw OptionError("robot.radius", std::to_string(radius), "radius >= 0 and finite");
     }
     if (kind == Kind::kBox && (bad(half_extents.x()) || bad(half_extents.y()) || bad(half_extents.z()))) {

@@ -89,6 +89,18 @@ TEST(PointCloudChecker, BoxRobotRespectsOrientation) {
   EXPECT_FALSE(checker.Free(box, Vec3::Zero(), turned));
 }
 
+TEST(PointCloudChecker, CapsuleAlongItsAxis) {
+  const PointCloudChecker checker({Vec3(0.0, 0.0, 0.45)});
+  const RobotShape capsule = RobotShape::Capsule(0.05, 0.3);  // axis: body z, reaches 0.35
+  EXPECT_TRUE(checker.Free(capsule, Vec3::Zero()));
+  EXPECT_FALSE(checker.Free(capsule, Vec3(0.0, 0.0, 0.1)));
+  // Lying along x, it keeps clear of the point above it.
+  const Eigen::Quaterniond lying(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
+  EXPECT_TRUE(checker.Free(capsule, Vec3(0.0, 0.0, 0.3), lying));
+  NAVSPACE_EXPECT_THROW_MESSAGE(checker.Free(RobotShape::Capsule(0.1, -1.0), Vec3::Zero()),
+                                OptionError, "half_length");
+}
+
 TEST(PointCloudChecker, BadInput) {
   NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker(Points{}), InputError, "empty");
   NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3(0, std::nan(""), 0)}), InputError, "point 0");

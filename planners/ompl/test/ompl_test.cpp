@@ -21,14 +21,6 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-std::pair<Vec3, Vec3> FarApart(const FreeSpaceMap& map) {
-  const Vec3 start = map.regions.front().seed;
-  Vec3 goal = start;
-  for (const Region& r : map.regions) {
-    if ((r.seed - start).norm() > (goal - start).norm()) goal = r.seed;
-  }
-  return {start, goal};
-}
 
 void SetPosition(const Vec3& x, ob::State* s, bool se3) {
   if (se3) {
@@ -126,7 +118,7 @@ TEST(RegionMotionValidator, ExactAgainstFineDiscreteChecking) {
 TEST(OmplPlanners, SolveAcrossTheLoop) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto& b = test::SquareLoop();
-  const auto [start_x, goal_x] = FarApart(b.map);
+  const auto [start_x, goal_x] = test::FarApart(b.map);
   for (SpaceKind kind : {SpaceKind::kR3, SpaceKind::kSE3}) {
     for (int p = 0; p < 4; ++p) {
       const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05), kind);

@@ -30,7 +30,8 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
   ASSERT_NEAR(margin, 0.1, 1e-12);
   const std::vector<Case> cases{{RobotShape::Sphere(0.05), SpaceKind::kR3},
                                 {RobotShape::Sphere(0.1), SpaceKind::kSE3},
-                                {RobotShape::Box(Vec3(0.2, 0.08, 0.05)), SpaceKind::kSE3}};
+                                {RobotShape::Box(Vec3(0.2, 0.08, 0.05)), SpaceKind::kSE3},
+                                {RobotShape::Capsule(0.05, 0.15), SpaceKind::kSE3}};
   for (const Case& c : cases) {
     const RegionSetup rs = MakeRegionSetup(b.map, c.shape, c.kind);
     const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
@@ -42,7 +43,9 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
     // The robot FCL checks: grown by the margin. A box grown by margin / sqrt(3) along each
     // axis lies inside the box swept by a ball of radius margin, which the certificate clears.
     RobotShape grown = c.shape;
-    if (grown.kind == RobotShape::Kind::kSphere) grown.radius += margin * (1.0 - 1e-6);
+    if (grown.kind == RobotShape::Kind::kSphere || grown.kind == RobotShape::Kind::kCapsule) {
+      grown.radius += margin * (1.0 - 1e-6);  // a capsule grown by a ball is a capsule
+    }
     if (grown.kind == RobotShape::Kind::kBox) {
       grown.half_extents.array() += margin / std::sqrt(3.0) * (1.0 - 1e-6);
     }

@@ -6,7 +6,8 @@
 ///
 /// State spaces: RealVectorStateSpace of dimension 3 (position) and SE3StateSpace (position and
 /// orientation). Robots: a point, a sphere (the regions are eroded by its radius, exactly), or an
-/// oriented box (exact per state: the support of the rotated box is taken off each face).
+/// oriented box or capsule (exact per state: the support of the rotated shape is taken off each
+/// face).
 /// Queries are const and thread safe, as OMPL requires.
 
 #include <ompl/base/MotionValidator.h>
@@ -44,13 +45,15 @@ class RegionQueries {
   /// Eroded by the sphere's radius (0 for points and boxes): exact for points and spheres.
   const RegionIndex& index() const { return *index_; }
   std::shared_ptr<const RegionIndex> shared_index() const { return index_; }
-  /// Eroded by the shape's bounding radius: what the motion validator uses for boxes.
+  /// Eroded by the shape's bounding radius: what the motion validator uses for boxes and
+  /// capsules.
   const RegionIndex& motion_index() const { return *motion_index_; }
 
   /// Exact validity of the robot at position x with orientation q.
   bool Valid(const Vec3& x, const Eigen::Quaterniond& q) const;
-  /// Certified lower bound on the clearance (see RegionIndex::Clearance); for boxes, the depth
-  /// of the box-eroded region holding x, or minus a lower bound on the distance to the union.
+  /// Certified lower bound on the clearance (see RegionIndex::Clearance); for boxes and capsules,
+  /// the depth of the shape-eroded region holding x, or minus a lower bound on the distance to
+  /// the union.
   double Clearance(const Vec3& x, const Eigen::Quaterniond& q) const;
 
  private:
@@ -76,8 +79,9 @@ class RegionValidityChecker : public ompl::base::StateValidityChecker {
 
 /// Exact motion checking, with no resolution: the straight motion of the position is valid iff
 /// the regions' clip intervals cover [0, 1] (each region is convex, so each interval is exact).
-/// Points and spheres: exact. Boxes: the regions are eroded by the box's bounding radius, so an
-/// accepted motion is valid in every orientation along it (conservative, never unsafe).
+/// Points and spheres: exact. Boxes and capsules: the regions are eroded by the shape's bounding
+/// radius, so an accepted motion is valid in every orientation along it (conservative, never
+/// unsafe).
 /// The end state must also satisfy the space's bounds.
 class RegionMotionValidator : public ompl::base::MotionValidator {
  public:
