@@ -8,6 +8,7 @@
 
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
 #include <filesystem>
@@ -39,6 +40,12 @@ struct Scene {
 };
 
 std::unique_ptr<Scene> MakeScene(navspace::FreeSpaceMap map) {
+  // The same states and motions in every run (OMPL seeds from the clock otherwise).
+  static const bool seeded = [] {
+    ompl::RNG::setSeed(1);
+    return true;
+  }();
+  (void)seeded;
   auto s = std::make_unique<Scene>();
   s->map = std::move(map);
   s->setup = navspace::planners::MakeRegionSetup(s->map, navspace::planners::RobotShape::Sphere(kRadius));

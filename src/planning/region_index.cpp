@@ -241,109 +241,67 @@ bool RegionIndex::SegmentInside(const Vec3& p, const Vec3& q) const {
 
 double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) const {
   *start_inside = false;
-  const long cp = CellOf(p);
-  if (cp < 0) return 0.0;
-  // Regions holding p, from p's cell (crossing planes only).
-  const int np = cell_begin_[cp + 1] - cell_begin_[cp];
-  std::array<char, 64> small{};
-  std::vector<char> large;
-  char* holds_p = small.data();
-  if (np > static_cast<int>(small.size())) {
-    large.assign(np, 0);
-    holds_p = large.data();
-  }
-  int first = -1;
-  for (int k = 0; k < np; ++k) {
-    holds_p[k] = InsideEntry(cell_begin_[cp] + k, p);
-    if (holds_p[k] && first < 0) first = entries_[cell_begin_[cp] + k].region;
-  }
-  if (first < 0) return 0.0;
+  const long first = CellOf(p);
+  if (first < 0 || Find(p) < 0) return 0.0;
   *start_inside = true;
-  // Convexity: a region holding both ends holds the segment. Short motions usually stay in
-  // one region: match the regions holding q (from q's cell) against those holding p.
-  const long cq = CellOf(q);
-  if (cq >= 0) {
-    for (int e = cell_begin_[cq]; e < cell_begin_[cq + 1]; ++e) {
-      if (!InsideEntry(e, q)) continue;
-      for (int k = 0; k < np; ++k) {
-        if (holds_p[k] && entries_[cell_begin_[cp] + k].region == entries_[e].region) return 1.0;
-      }
-    }
-  }
-  // Furthest reach: the covered prefix [0, reach] grows by the region that holds the point at
-  // `reach` and leaves the segment last. Every such region is listed by that point's cell, so
-  // each step reads one cell; each region's exit is exact (convexity: it holds the segment from
-  // `reach` to its exit) and computed once per segment.
+  // Walk the cells the segment crosses (Amanatides-Woo). Within a cell, a region's part of the
+  // segment is cut by the planes that cross the cell only (its other faces hold the whole
+  // cell), so each listed region gives one exact interval cheaply; the covered prefix grows
+  // through them, and a cell whose portion it cannot cover ends it.
   const Vec3 d = q - p;
-  struct Exit {
-    int region;
-    double t;
-  };
-  std::array<Exit, 64> memo;
-  int memo_size = 0;
-  // The segment leaves a region no later than it leaves the region's box: a bound that skips
-  // most regions once a good exit is known.
-  const Vec3 inv_d = d.cwiseInverse();
-  auto box_exit = [&](int region) {
-    const Eigen::AlignedBox3d& b = boxes_[region];
-    double t = 1.0;
-    for (int k = 0; k < 3; ++k) {
-      if (d[k] > 0.0) t = std::min(t, (b.max()[k] - p[k]) * inv_d[k]);
-      if (d[k] < 0.0) t = std::min(t, (b.min()[k] - p[k]) * inv_d[k]);
+  Eigen::Array3i c;
+  for (int k = 0; k < 3; ++k) {
+    c[k] = std::min(static_cast<int>((p[k] - bounds_.min()[k]) / cell_), dims_[k] - 1);
+  }
+  Eigen::Array3i step;
+  Eigen::Array3d t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    step[k] = d[k] > 0.0 ? 1 : (d[k] < 0.0 ? -1 : 0);
+    if (step[k] == 0) {
+      t_max[k] = kInf;
+      t_delta[k] = kInf;
+      continue;
     }
-    return t;
-  };
-  auto exit_of = [&](int region) {
-    for (int m = 0; m < memo_size; ++m) {
-      if (memo[m].region == region) return memo[m].t;
-    }
-    // min over faces the segment moves towards of num / den, kept as a fraction (one division).
-    double best_num = 1.0, best_den = 1.0;
-    const Plane* h = planes_.data() + region_plane_begin_[region];
-    const Plane* end = planes_.data() + region_plane_begin_[region + 1];
-    for (; h != end; ++h) {
-      const double den = h->a0 * d.x() + h->a1 * d.y() + h->a2 * d.z();
-      if (!(den > 0.0)) continue;
-      const double num = h->b - (h->a0 * p.x() + h->a1 * p.y() + h->a2 * p.z());
-      if (num * best_den < best_num * den) {
-        best_num = num;
-        best_den = den;
+    const double boundary = bounds_.min()[k] + cell_ * (c[k] + (step[k] > 0 ? 1 : 0));
+    t_max[k] = (boundary - p[k]) / d[k];
+    t_delta[k] = cell_ / std::abs(d[k]);
+  }
+  double ta = 0.0, reach = 0.0;
+  for (;;) {
+    int axis;
+    const double tb = std::min(1.0, t_max.minCoeff(&axis));
+    const long cell = c.x() + static_cast<long>(dims_.x()) * (c.y() + static_cast<long>(dims_.y()) * c.z());
+    // Passes over the cell's entries until the portion [ta, tb] is covered or nothing grows.
+    for (bool grew = true; grew && reach < tb;) {
+      grew = false;
+      for (int e = cell_begin_[cell]; e < cell_begin_[cell + 1] && reach < tb; ++e) {
+        double lo = ta, hi = tb;
+        const Plane* planes = planes_.data() + region_plane_begin_[entries_[e].region];
+        for (int j = entries_[e].plane_begin; j < entries_[e + 1].plane_begin && lo <= hi; ++j) {
+          const Plane& h = planes[plane_ids_[j]];
+          const double den = h.a0 * d.x() + h.a1 * d.y() + h.a2 * d.z();
+          const double num = h.b - (h.a0 * p.x() + h.a1 * p.y() + h.a2 * p.z());
+          if (den > 0.0) {
+            hi = std::min(hi, num / den);
+          } else if (den < 0.0) {
+            lo = std::max(lo, num / den);
+          } else if (num < 0.0) {
+            hi = -kInf;
+          }
+        }
+        if (lo <= reach && hi > reach) {
+          reach = hi;
+          grew = true;
+        }
       }
     }
-    const double t = best_num / best_den;
-    if (memo_size < static_cast<int>(memo.size())) memo[memo_size++] = {region, t};
-    return t;
-  };
-  double reach = 0.0;
-  for (int step = 0; step < size() + 1 && reach < 1.0; ++step) {
-    const Vec3 x = p + reach * d;
-    const long c = step == 0 ? cp : CellOf(x);
-    if (c < 0) break;
-    // Candidates by their box bound, latest first: once an exact exit is known, every
-    // candidate whose bound does not pass it is skipped.
-    std::array<std::pair<double, int>, 64> order;
-    int n = 0;
-    for (int e = cell_begin_[c]; e < cell_begin_[c + 1] && n < static_cast<int>(order.size()); ++e) {
-      const double bound = box_exit(entries_[e].region);
-      if (bound > reach) order[n++] = {bound, e};
-    }
-    std::sort(order.begin(), order.begin() + n, [](const auto& a, const auto& b) { return a.first > b.first; });
-    double next = reach;
-    for (int k = 0; k < n && order[k].first > next; ++k) {
-      const int e = order[k].second;
-      if (step == 0 ? !holds_p[e - cell_begin_[cp]] : !InsideEntry(e, x)) continue;
-      next = std::max(next, exit_of(entries_[e].region));
-    }
-    // A cell with more entries than the order holds: the rest the plain way.
-    for (int e = cell_begin_[c] + static_cast<int>(order.size()); e < cell_begin_[c + 1]; ++e) {
-      if (box_exit(entries_[e].region) <= next) continue;
-      if (step == 0 ? !holds_p[e - cell_begin_[cp]] : !InsideEntry(e, x)) continue;
-      next = std::max(next, exit_of(entries_[e].region));
-    }
-    if (!(next > reach)) break;
-    reach = next;
+    if (reach < tb || tb >= 1.0) return reach;
+    // Into the next cell; leaving the grid leaves every region.
+    c[axis] += step[axis];
+    if (c[axis] < 0 || c[axis] >= dims_[axis]) return reach;
+    t_max[axis] += t_delta[axis];
+    ta = tb;
   }
-  return reach;
 }
 
 double DistanceToPolytope(const Polytope& P, const Vec3& x) {

@@ -30,7 +30,7 @@ struct RegionIndexOptions {
   /// Radius of the robot (a sphere about the state's position), map units, >= 0. The regions
   /// are eroded by it.
   double robot_radius = 0.0;
-  /// Grid cell, map units. nullopt: auto, a third of the median smallest side of the regions'
+  /// Grid cell, map units. nullopt: auto, a sixth of the median smallest side of the regions'
   /// boxes, coarsened until the grid has at most `max_cells` cells.
   std::optional<double> cell_size;
   /// Upper bound on the number of grid cells, [1, 2^26].
@@ -93,9 +93,10 @@ class RegionIndex {
   /// lower bound on the distance from x to the union.
   double Clearance(const Vec3& x) const;
 
-  /// Exact cover of a straight segment: each convex region clips it to one interval; from p the
-  /// covered prefix grows by the interval that holds its end and reaches furthest (found in the
-  /// cell of that end). No resolution is involved.
+  /// Exact cover of a straight segment: walking the grid cells the segment crosses, each listed
+  /// region clips the cell's portion by the few planes that cross the cell (its other faces hold
+  /// the whole cell) to one exact interval, and the covered prefix grows through them. No
+  /// resolution is involved.
   SegmentCover Cover(const Vec3& p, const Vec3& q) const;
   /// True iff the whole segment lies in the union.
   bool SegmentInside(const Vec3& p, const Vec3& q) const;
