@@ -119,6 +119,17 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
 
 RegionGraph::~RegionGraph() = default;
 
+Polytope RegionGraph::OverlapPolytope(int i) const {
+  NAVSPACE_DEMAND(i >= 0 && i < num_edges(), "overlap index in range");
+  const Polytope& P = index_->eroded(overlaps_[i].a);
+  const Polytope& Q = index_->eroded(overlaps_[i].b);
+  Polytope::MatrixX3 A(P.num_faces() + Q.num_faces(), 3);
+  Eigen::VectorXd b(A.rows());
+  A << P.A(), Q.A();
+  b << P.b(), Q.b();
+  return Polytope(A, b);
+}
+
 int RegionGraph::num_nodes() const { return static_cast<int>(boost::num_vertices(impl_->graph)); }
 
 RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options) const {

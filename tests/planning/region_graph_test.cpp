@@ -27,9 +27,11 @@ TEST(RegionGraph, PlansAcrossTheLoopInsideTheRegions) {
   const RegionGraph graph(b.map, index);
   EXPECT_EQ(graph.num_nodes(), static_cast<int>(b.map.regions.size()));
   EXPECT_GE(graph.num_edges(), static_cast<int>(b.map.regions.size()) - 1);
-  for (const RegionOverlap& o : graph.overlaps()) {
+  for (int i = 0; i < graph.num_edges(); ++i) {
+    const RegionOverlap& o = graph.overlaps()[i];
     ASSERT_LT(o.a, o.b);
     ASSERT_GT(o.radius, 0.0);
+    ASSERT_LE(graph.OverlapPolytope(i).SignedViolation(o.point), -o.radius + 1e-9);
     ASSERT_LE(index->eroded(o.a).SignedViolation(o.point), -o.radius + 1e-9);
     ASSERT_LE(index->eroded(o.b).SignedViolation(o.point), -o.radius + 1e-9);
   }

@@ -68,6 +68,9 @@ class RegionGraph {
   int num_nodes() const;
   int num_edges() const { return static_cast<int>(overlaps_.size()); }
   const std::vector<RegionOverlap>& overlaps() const { return overlaps_; }
+  /// The intersection of the two (eroded) regions of overlap `i`, as one polytope (faces of
+  /// both, stacked).
+  Polytope OverlapPolytope(int i) const;
   const RegionIndex& index() const { return *index_; }
   /// Connected component of each region (-1 for regions the erosion left unusable).
   const std::vector<int>& components() const { return component_; }

@@ -6,7 +6,12 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <random>
 #include <thread>
@@ -14,6 +19,7 @@
 #include "navspace/ompl/region_graph_planner.h"
 #include "navspace/ompl/setup.h"
 #include "planning/planning_fixture.h"
+#include "test_util.h"
 
 namespace navspace::planners {
 namespace {
@@ -160,6 +166,36 @@ TEST(RegionGraphPlanner, StartOutsideIsInvalidStartWithTheNearestRegion) {
   EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::INVALID_START);
   EXPECT_EQ(planner->last_result().status, PlanStatus::kStartOutside);
   EXPECT_GT(planner->last_result().nearest.distance, 1.9);
+}
+
+// OMPL's benchmark tool runs the region graph beside RRTConnect and logs both.
+TEST(RegionGraphPlanner, RunsInOmplsBenchmarkTool) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto& b = test::SquareLoop();
+  const auto [start_x, goal_x] = test::FarApart(b.map);
+  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05));
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  ob::ScopedState<> start(si), goal(si);
+  SetPosition(start_x, start.get(), false);
+  SetPosition(goal_x, goal.get(), false);
+  rs.setup->setStartAndGoalStates(start, goal);
+  ompl::tools::Benchmark bench(*rs.setup, "navspace square loop");
+  bench.addPlanner(std::make_shared<RegionGraphPlanner>(si, b.map, rs.queries));
+  bench.addPlanner(std::make_shared<og::RRTConnect>(si));
+  ompl::tools::Benchmark::Request request(2.0, 1000.0, 3, 0.05, false, false, false);
+  bench.benchmark(request);
+  const std::string log = test::ScratchDir("ompl_benchmark") + "/run.log";
+  ASSERT_TRUE(bench.saveResultsToFile(log.c_str()));
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("RegionGraph"), std::string::npos);
+  EXPECT_NE(text.str().find("RRTConnect"), std::string::npos);
+  ASSERT_EQ(bench.getRecordedExperimentData().planners.size(), 2u);
+  for (const auto& planner : bench.getRecordedExperimentData().planners) {
+    ASSERT_EQ(planner.runs.size(), 3u) << planner.name;
+    for (const auto& run : planner.runs) EXPECT_EQ(run.at("solved BOOLEAN"), "1") << planner.name;
+  }
 }
 
 TEST(RegionValidityChecker, ThreadSafe) {
