@@ -29,7 +29,12 @@ find_package(CGAL REQUIRED)
 find_package(octomap REQUIRED)
 # Header-only Boost: Graph (A* over the region graph).
 find_package(Boost 1.71 REQUIRED)
-find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters io sample_consensus)
+find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters io sample_consensus surface)
+# The PCL libraries navspace links. Debian builds PCL with AVX and OMPL without; both export the
+# same Eigen template instances, and whichever loads first serves both. PCL's must win (PCL's
+# code crashes in OMPL's), so navspace::ompl puts these first among its consumers' libraries.
+set(NAVSPACE_PCL_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_io pcl_sample_consensus
+    pcl_surface)
 
 if(NAVSPACE_BUILD_TESTS OR NAVSPACE_BUILD_EXAMPLES)
   enable_testing()

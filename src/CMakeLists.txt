@@ -15,6 +15,7 @@ include(output/sources.cmake)
 include(structure/sources.cmake)
 include(carving/sources.cmake)
 include(planning/sources.cmake)
+include(regulation/sources.cmake)
 
 target_compile_features(navspace PUBLIC cxx_std_17)
 target_include_directories(navspace
@@ -26,11 +27,14 @@ target_include_directories(navspace
 target_link_libraries(navspace
   PUBLIC Eigen3::Eigen
   PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json TBB::tbb CGAL::CGAL Boost::headers
-          pcl_common pcl_kdtree pcl_search pcl_filters pcl_io pcl_sample_consensus octomap)
+          ${NAVSPACE_PCL_LIBRARIES} octomap)
 target_include_directories(navspace SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(navspace PRIVATE ${PCL_DEFINITIONS})
 target_compile_options(navspace PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
-set_target_properties(navspace PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# Inline functions (Eigen's template instances among them) stay inside the library: they never
+# stand in for another library's own (see NAVSPACE_PCL_LIBRARIES).
+set_target_properties(navspace PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                      VISIBILITY_INLINES_HIDDEN ON)
 
 install(TARGETS navspace EXPORT navspaceTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

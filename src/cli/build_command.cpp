@@ -43,6 +43,9 @@ Vec3 ParseXyz(const std::string& field, const std::string& text) {
 void RegisterBuild(CLI::App& app, BuildArgs* a) {
   CLI::App* c = app.add_subcommand("build", "build certified free-space regions from map points "
                                             "and a trajectory (no inputs: the built-in world)");
+  c->add_flag("--dense", a->dense, "also regulate the points onto the hulls and refine them into "
+                                   "a dense cloud (as navspace regulate)");
+  AddDenseOptions(c, &a->dense_options);
   c->add_option("--points", a->points, "map points file (PLY, PCD, xyz text, ORB-SLAM dump, BAL, COLMAP points3D.txt)");
   c->add_option("--trajectory", a->trajectory, "trajectory file (TUM, KITTI, xyz, COLMAP images.txt, BAL); defaults to --points for BAL");
   c->add_option("--points-format", a->points_format, "auto, ply, pcd, xyz, orbslam, bal, colmap")->capture_default_str();
@@ -156,9 +159,11 @@ int RunBuild(const BuildArgs& a) {
   WritePlyMesh((out / "hulls.ply").string(), hull_vertices, hull_triangles, &hull_colors);
   WriteTextFileAtomically((out / "top_view.svg").string(), svg);
   if (world) WriteTextFileAtomically((out / "truth.json").string(), GroundTruthToJson(world->truth));
+  std::cout << BuildSummary(report);
+  if (a.dense) RunDense(map, points, world ? &world->truth : nullptr, a.dense_options, out.string());
   WriteTextFileAtomically((out / "report.json").string(),
                           BuildReportToJson(report, o, map, inputs.dump()));
-  std::cout << BuildSummary(report) << "output: " << out.string() << "\n";
+  std::cout << "output: " << out.string() << "\n";
   if (report.certificate_violations > 0) {
     std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points inside regions (a bug)\n",
                  report.certificate_violations);

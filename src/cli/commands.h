@@ -8,9 +8,17 @@
 #include <vector>
 
 #include "navspace/builder.h"
+#include "navspace/world/ground_truth.h"
 
 namespace navspace::cli {
 
+/// Options of the dense reconstruction (navspace regulate, navspace build --dense).
+struct DenseArgs {
+  int k = 300;
+  std::string leaf = "auto", mls_radius = "auto", search_radius = "auto", edge_spacing = "auto";
+  bool no_voxel_grid = false, no_triangulate = false, no_interpolate = false, no_smooth = false;
+  bool pcd = false;
+};
 struct BuildArgs {
   std::string points, trajectory;
   std::string points_format = "auto", trajectory_format = "auto";
@@ -25,6 +33,9 @@ struct BuildArgs {
   BuildOptions options;
   bool no_sor = false, no_trajectory_filter = false, no_clearance_filter = false,
        no_segment = false;
+  /// --dense: also regulate and refine (see DenseArgs).
+  bool dense = false;
+  DenseArgs dense_options;
 };
 void RegisterBuild(CLI::App& app, BuildArgs* args);
 int RunBuild(const BuildArgs& args);
@@ -52,6 +63,28 @@ std::optional<double> ParseAutoLength(const std::string& field, const std::strin
 
 /// "x,y,z" -> the vector; anything else (or a non-finite number) throws OptionError for `field`.
 Vec3 ParseXyz(const std::string& field, const std::string& text);
+
+/// Registers the dense options on `c` (shared by build --dense and regulate).
+void AddDenseOptions(CLI::App* c, DenseArgs* args);
+/// Regulates and refines `map`'s points into `out`: regulated.ply, refined.ply,
+/// refined_mesh.ply (and .pcd with --pcd), dense_panels.svg, dense_report.json; prints a
+/// per-step table. `truth` (may be null) adds distances to the true walls.
+void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
+              const DenseArgs& args, const std::string& out);
+
+struct RegulateArgs {
+  std::string map;
+  std::string out;  // empty: the map folder
+  DenseArgs dense;
+};
+void RegisterRegulate(CLI::App& app, RegulateArgs* args);
+int RunRegulate(const RegulateArgs& args);
+
+/// A folder written by navspace build: regions.json with obstacles.ply.
+FreeSpaceMap ReadMapFolder(const std::string& dir);
+/// The raw points the map in `dir` was built from, as its report.json names them; `kept` where
+/// they cannot be found. *source says which.
+Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source);
 
 struct PlanArgs {
   std::string map;

@@ -2,6 +2,7 @@
 //   navspace build     [--points FILE] [--trajectory FILE] [--out DIR] ...   (no inputs: built-in world)
 //   navspace eval      --map DIR [--truth FILE]
 //   navspace demo-data --out DIR [--world NAME]
+//   navspace regulate  --map DIR [--leaf L] [--no-smooth] ...
 //   navspace plan      --map DIR [--start x,y,z] [--goal x,y,z] [--planner NAME]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   navspace::cli::RegisterEval(app, &eval_args);
   navspace::cli::DemoDataArgs demo_args;
   navspace::cli::RegisterDemoData(app, &demo_args);
+  navspace::cli::RegulateArgs regulate_args;
+  navspace::cli::RegisterRegulate(app, &regulate_args);
 #ifdef NAVSPACE_WITH_PLAN
   navspace::cli::PlanArgs plan_args;
   navspace::cli::RegisterPlan(app, &plan_args);
@@ -43,6 +46,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("build")) return navspace::cli::RunBuild(build_args);
     if (app.got_subcommand("eval")) return navspace::cli::RunEval(eval_args);
     if (app.got_subcommand("demo-data")) return navspace::cli::RunDemoData(demo_args);
+    if (app.got_subcommand("regulate")) return navspace::cli::RunRegulate(regulate_args);
 #ifdef NAVSPACE_WITH_PLAN
     if (app.got_subcommand("plan")) return navspace::cli::RunPlan(plan_args);
 #endif

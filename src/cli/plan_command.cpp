@@ -50,33 +50,6 @@ void RegisterPlan(CLI::App& app, PlanArgs* a) {
 
 namespace {
 
-// The raw points the map was built from, as its report.json names them; the kept points where
-// they cannot be found (with a note).
-Points RawPoints(const std::filesystem::path& dir, const Points& kept, std::string* source) {
-  std::ifstream in(dir / "report.json");
-  if (in) {
-    try {
-      const nlohmann::json inputs = nlohmann::json::parse(in).at("inputs");
-      if (inputs.contains("world")) {
-        *source = "raw points of the built-in world " + inputs["world"].get<std::string>();
-        return MakeBuiltInWorld(inputs["world"].get<std::string>(),
-                                inputs.value("world_seed", std::uint64_t{1})).map.points;
-      }
-      if (inputs.contains("points")) {
-        const std::string path = inputs["points"].get<std::string>();
-        if (std::filesystem::exists(path)) {
-          *source = "raw points of " + path;
-          return ReadMapPoints(path, ParsePointFormat(inputs.value("points_format", "auto"))).points;
-        }
-      }
-    } catch (const std::exception&) {
-      // fall through to the kept points
-    }
-  }
-  *source = "kept points (the raw input named in report.json was not found)";
-  return kept;
-}
-
 nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
@@ -93,12 +66,10 @@ int RunPlan(const PlanArgs& a) {
     throw OptionError("planner", a.planner, "one of: regiongraph, rrtconnect, rrtstar, prm");
   }
   const std::filesystem::path dir(a.map);
-  FreeSpaceMap map = ReadRegionsFile((dir / "regions.json").string());
+  FreeSpaceMap map = ReadMapFolder(a.map);
   if (map.regions.empty()) throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
-  const std::filesystem::path obstacles_ply = dir / "obstacles.ply";
-  if (std::filesystem::exists(obstacles_ply)) map.obstacles = ReadMapPoints(obstacles_ply.string()).points;
   std::string raw_source;
-  const Points raw = RawPoints(dir, map.obstacles, &raw_source);
+  const Points raw = RawPointsOf(a.map, map.obstacles, &raw_source);
 
   Vec3 start = map.trajectory.empty() ? map.regions.front().seed : map.trajectory.front().position;
   if (!a.start.empty()) start = ParseXyz("start", a.start);

@@ -1,1 +1,3 @@
-target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/top_view.cpp)
+target_sources(navspace PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/top_view.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dense_panels.cpp)

@@ -1,7 +1,7 @@
 navspace_add_test(cli_test cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE NAVSPACE_CLI="$<TARGET_FILE:navspace_cli>")
 add_dependencies(cli_test navspace_cli)
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET navspace::ompl AND TARGET navspace::fcl)
   target_compile_definitions(cli_test PRIVATE NAVSPACE_WITH_PLAN=1)
-  target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 endif()

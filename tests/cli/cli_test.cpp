@@ -171,6 +171,37 @@ TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_NE(run.output.find("regions.json"), std::string::npos) << run.output;
 }
 
+// navspace build --dense and navspace regulate: the clouds, the mesh, the panels, the report
+// with its per-step times and the distances to the true walls.
+TEST(Cli, DenseReconstructionOnTheBuiltInWorld) {
+  const std::string out = test::ScratchDir("dense");
+  const CliRun run = Navspace("build --dense --pcd --out " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("smoothing (MLS)"), std::string::npos) << run.output;
+  for (const char* f : {"regulated.ply", "refined.ply", "refined_mesh.ply", "regulated.pcd",
+                        "refined.pcd", "dense_panels.svg", "dense_report.json", "report.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/dense_report.json"));
+  EXPECT_EQ(j["format"], "navspace.dense/1");
+  EXPECT_GT(j["counts"]["regulated"].get<int>(), 1000);
+  EXPECT_GT(j["counts"]["refined"].get<int>(), j["counts"]["after_voxel_grid"].get<int>());
+  const auto& d = j["distance_to_true_walls"];
+  EXPECT_LT(d["refined"]["mean"].get<double>(), d["raw"]["mean"].get<double>());
+  EXPECT_LT(d["regulated"]["p95"].get<double>(), d["raw"]["p95"].get<double>());
+  EXPECT_GT(j["timings_s"]["total"].get<double>(), 0.0);
+
+  // The same from the map folder, with steps switched off.
+  const std::string again = test::ScratchDir("regulate");
+  const CliRun r = Navspace("regulate --map " + out + " --out " + again + " --no-smooth --no-interpolate");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json k = nlohmann::json::parse(Slurp(again + "/dense_report.json"));
+  EXPECT_EQ(k["counts"]["after_interpolation"], k["counts"]["after_voxel_grid"]);
+  EXPECT_EQ(k["counts"]["refined"], k["counts"]["after_voxel_grid"]);
+  EXPECT_EQ(Navspace("regulate --map " + out + " --leaf -1").status, 2);
+  EXPECT_EQ(Navspace("regulate --map " + out + "/missing").status, 2);
+}
+
 #ifdef NAVSPACE_WITH_PLAN
 // navspace plan on the built-in world: defaults (far-apart poses), path.json, picture, the FCL
 // figures; every planner; a start outside every region; bad options.

@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The paper's four panels as one SVG, each a top view (looking down z): (a) the raw map points,
+/// (b) the regions' outlines over the filtered points, (c) the regulated points, (d) the refined
+/// points; (c) and (d) coloured by height.
+
+#include <string>
+
+#include "navspace/free_space_map.h"
+
+namespace navspace {
+
+struct DensePanelsOptions {
+  /// Width of one panel in pixels.
+  int panel_px = 600;
+  std::string title;
+};
+
+std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
+                                 const Points& refined, const DensePanelsOptions& options = {});
+
+}  // namespace navspace

@@ -1,0 +1,195 @@
+// navspace regulate (and build --dense): regulated and refined clouds, their mesh, the four
+// panels, a per-step table.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "navspace/core/error.h"
+#include "navspace/io/atomic_file.h"
+#include "navspace/io/pcd.h"
+#include "navspace/io/ply.h"
+#include "navspace/regulation/regulation.h"
+#include "navspace/render/dense_panels.h"
+
+namespace navspace::cli {
+
+void AddDenseOptions(CLI::App* c, DenseArgs* a) {
+  c->add_option("--dense-k", a->k, "nearest kept points each seed projects onto its region")->capture_default_str();
+  c->add_option("--leaf", a->leaf, "voxel grid leaf, map units, or auto")->capture_default_str();
+  c->add_option("--gp3-radius", a->search_radius, "triangulation search radius, map units, or auto (3 x leaf)")->capture_default_str();
+  c->add_option("--edge-spacing", a->edge_spacing, "spacing of the points added on mesh edges, map units, or auto (leaf / 2)")->capture_default_str();
+  c->add_option("--mls-radius", a->mls_radius, "moving least squares radius, map units, or auto (2 x leaf)")->capture_default_str();
+  c->add_flag("--no-voxel-grid", a->no_voxel_grid, "skip the voxel grid down-sampling");
+  c->add_flag("--no-triangulate", a->no_triangulate, "skip the triangulation (and the interpolation)");
+  c->add_flag("--no-interpolate", a->no_interpolate, "skip the points on the mesh edges");
+  c->add_flag("--no-smooth", a->no_smooth, "skip the moving least squares smoothing");
+  c->add_flag("--pcd", a->pcd, "also write regulated.pcd and refined.pcd");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::array<uint8_t, 3> Palette(int i) {
+  static const std::array<uint8_t, 3> kPalette[] = {
+      {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
+      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+  return kPalette[static_cast<size_t>(i) % 10];
+}
+
+std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts) {
+  double lo = 1e300, hi = -1e300;
+  for (const Vec3& p : pts) {
+    lo = std::min(lo, p.z());
+    hi = std::max(hi, p.z());
+  }
+  std::vector<std::array<uint8_t, 3>> c;
+  c.reserve(pts.size());
+  for (const Vec3& p : pts) {
+    const double f = hi > lo ? (p.z() - lo) / (hi - lo) : 0.5;
+    c.push_back({static_cast<uint8_t>(40 + 215 * f), static_cast<uint8_t>(80 + 120 * (1.0 - std::abs(2 * f - 1))),
+                 static_cast<uint8_t>(255 - 215 * f)});
+  }
+  return c;
+}
+
+// Mean and 95th percentile distance to the true walls.
+std::pair<double, double> WallDistances(const GroundTruth& truth, const Points& pts) {
+  if (pts.empty()) return {0.0, 0.0};
+  std::vector<double> d;
+  d.reserve(pts.size());
+  double sum = 0.0;
+  for (const Vec3& p : pts) {
+    d.push_back(truth.DistanceToWalls(p));
+    sum += d.back();
+  }
+  const size_t k = std::min(d.size() - 1, static_cast<size_t>(0.95 * d.size()));
+  std::nth_element(d.begin(), d.begin() + k, d.end());
+  return {sum / pts.size(), d[k]};
+}
+
+}  // namespace
+
+void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
+              const DenseArgs& a, const std::string& out_dir) {
+  RegulationOptions ro;
+  ro.k_nearest = a.k;
+  RefinementOptions fo;
+  fo.leaf_size = ParseAutoLength("leaf", a.leaf);
+  fo.search_radius = ParseAutoLength("gp3-radius", a.search_radius);
+  fo.edge_spacing = ParseAutoLength("edge-spacing", a.edge_spacing);
+  fo.mls_radius = ParseAutoLength("mls-radius", a.mls_radius);
+  fo.voxel_grid = !a.no_voxel_grid;
+  fo.triangulate = !a.no_triangulate;
+  fo.interpolate = !a.no_interpolate && !a.no_triangulate;
+  fo.smooth = !a.no_smooth;
+  ro.Validate();
+  fo.Validate();
+
+  const auto t0 = Clock::now();
+  const RegulatedCloud regulated = RegulatePoints(map, ro);
+  const double regulate_s = Since(t0);
+  const RefinedCloud refined = RefinePoints(regulated, fo);
+  const double total_s = Since(t0);
+
+  const std::filesystem::path out(out_dir);
+  std::filesystem::create_directories(out);
+  std::vector<std::array<uint8_t, 3>> region_colours;
+  for (int r : regulated.region) region_colours.push_back(Palette(r));
+  WritePlyPoints((out / "regulated.ply").string(), regulated.points, &region_colours);
+  const auto height_colours = ByHeight(refined.points);
+  WritePlyPoints((out / "refined.ply").string(), refined.points, &height_colours);
+  const auto mesh_colours = ByHeight(refined.mesh_vertices);
+  WritePlyMesh((out / "refined_mesh.ply").string(), refined.mesh_vertices, refined.triangles, &mesh_colours);
+  if (a.pcd) {
+    WritePcdPoints((out / "regulated.pcd").string(), regulated.points);
+    WritePcdPoints((out / "refined.pcd").string(), refined.points);
+  }
+  DensePanelsOptions po;
+  po.title = "navspace: raw, regions, regulated and refined points";
+  WriteTextFileAtomically((out / "dense_panels.svg").string(),
+                          RenderDensePanelsSvg(map, raw, regulated.points, refined.points, po));
+
+  nlohmann::json j;
+  j["format"] = "navspace.dense/1";
+  j["counts"] = {{"raw", raw.size()},
+                 {"kept", map.obstacles.size()},
+                 {"projected", regulated.projected},
+                 {"culled", regulated.culled},
+                 {"regulated", regulated.points.size()},
+                 {"after_voxel_grid", refined.after_voxel_grid},
+                 {"mesh_triangles", refined.triangles.size()},
+                 {"after_interpolation", refined.after_interpolation},
+                 {"refined", refined.points.size()}};
+  j["resolved"] = {{"leaf_size", refined.leaf_size},
+                   {"gp3_search_radius", refined.search_radius},
+                   {"edge_spacing", refined.edge_spacing},
+                   {"mls_radius", refined.mls_radius}};
+  j["timings_s"] = {{"projection_and_culling", regulate_s},
+                    {"voxel_grid", refined.times.voxel_grid_s},
+                    {"triangulation", refined.times.triangulate_s},
+                    {"interpolation", refined.times.interpolate_s},
+                    {"smoothing", refined.times.smooth_s},
+                    {"total", total_s}};
+  std::printf("dense reconstruction: %zu raw -> %zu kept -> %d projected, %d culled -> %zu regulated\n",
+              raw.size(), map.obstacles.size(), regulated.projected, regulated.culled,
+              regulated.points.size());
+  std::printf("  -> %d after voxel grid (leaf %.4g) -> %zu triangles -> %d with edge points -> %zu refined\n",
+              refined.after_voxel_grid, refined.leaf_size, refined.triangles.size(),
+              refined.after_interpolation, refined.points.size());
+  std::printf("%-24s %10s\n", "step", "ms");
+  std::printf("%-24s %10.1f\n", "projection and culling", 1e3 * regulate_s);
+  std::printf("%-24s %10.1f\n", "voxel grid", 1e3 * refined.times.voxel_grid_s);
+  std::printf("%-24s %10.1f\n", "triangulation", 1e3 * refined.times.triangulate_s);
+  std::printf("%-24s %10.1f\n", "interpolation", 1e3 * refined.times.interpolate_s);
+  std::printf("%-24s %10.1f\n", "smoothing (MLS)", 1e3 * refined.times.smooth_s);
+  std::printf("%-24s %10.1f\n", "total", 1e3 * total_s);
+  if (truth != nullptr) {
+    nlohmann::json d;
+    std::printf("%-12s %12s %12s   (distance to the true walls)\n", "cloud", "mean", "95th pct");
+    const std::pair<const char*, const Points*> sets[] = {
+        {"raw", &raw}, {"filtered", &map.obstacles}, {"regulated", &regulated.points}, {"refined", &refined.points}};
+    for (const auto& [name, pts] : sets) {
+      const auto [mean, p95] = WallDistances(*truth, *pts);
+      d[name] = {{"mean", mean}, {"p95", p95}, {"points", pts->size()}};
+      std::printf("%-12s %12.4f %12.4f\n", name, mean, p95);
+    }
+    j["distance_to_true_walls"] = d;
+  }
+  WriteTextFileAtomically((out / "dense_report.json").string(), j.dump(2) + "\n");
+}
+
+void RegisterRegulate(CLI::App& app, RegulateArgs* a) {
+  CLI::App* c = app.add_subcommand("regulate", "regulate a built map's points onto its hull "
+                                               "surfaces and refine them into a dense cloud");
+  c->add_option("--map", a->map, "folder written by navspace build")->required();
+  c->add_option("--out", a->out, "output folder (default: --map)");
+  AddDenseOptions(c, &a->dense);
+}
+
+int RunRegulate(const RegulateArgs& a) {
+  const FreeSpaceMap map = ReadMapFolder(a.map);
+  std::string source;
+  const Points raw = RawPointsOf(a.map, map.obstacles, &source);
+  std::optional<GroundTruth> truth;
+  const std::filesystem::path truth_path = std::filesystem::path(a.map) / "truth.json";
+  if (std::filesystem::exists(truth_path)) {
+    std::ifstream in(truth_path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    truth = GroundTruthFromJson(text.str(), truth_path.string());
+  }
+  RunDense(map, raw, truth ? &*truth : nullptr, a.dense, a.out.empty() ? a.map : a.out);
+  std::printf("output: %s\n", (a.out.empty() ? a.map : a.out).c_str());
+  return 0;
+}
+
+}  // namespace navspace::cli

@@ -1,0 +1,47 @@
+// Reading back what navspace build wrote: the map, and the raw points it came from.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli/commands.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/output/map_files.h"
+#include "navspace/world/synthetic_world.h"
+
+namespace navspace::cli {
+
+FreeSpaceMap ReadMapFolder(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  FreeSpaceMap map = ReadRegionsFile((d / "regions.json").string());
+  const std::filesystem::path obstacles = d / "obstacles.ply";
+  if (std::filesystem::exists(obstacles)) map.obstacles = ReadMapPoints(obstacles.string()).points;
+  return map;
+}
+
+Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source) {
+  std::ifstream in(std::filesystem::path(dir) / "report.json");
+  if (in) {
+    try {
+      const nlohmann::json inputs = nlohmann::json::parse(in).at("inputs");
+      if (inputs.contains("world")) {
+        *source = "raw points of the built-in world " + inputs["world"].get<std::string>();
+        return MakeBuiltInWorld(inputs["world"].get<std::string>(),
+                                inputs.value("world_seed", std::uint64_t{1})).map.points;
+      }
+      if (inputs.contains("points")) {
+        const std::string path = inputs["points"].get<std::string>();
+        if (std::filesystem::exists(path)) {
+          *source = "raw points of " + path;
+          return ReadMapPoints(path, ParsePointFormat(inputs.value("points_format", "auto"))).points;
+        }
+      }
+    } catch (const std::exception&) {
+      // fall through to the kept points
+    }
+  }
+  *source = "kept points (the raw input named in report.json was not found)";
+  return kept;
+}
+
+}  // namespace navspace::cli

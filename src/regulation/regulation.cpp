@@ -1,0 +1,85 @@
+#include "navspace/regulation/regulation.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/kdtree_internal.h"
+#include "navspace/core/error.h"
+#include "navspace/planning/region_index.h"
+
+namespace navspace {
+
+void RegulationOptions::Validate() const {
+  if (k_nearest < 1 || k_nearest > 1000000) {
+    throw OptionError("regulation.k_nearest", std::to_string(k_nearest), "1 <= k_nearest <= 1000000");
+  }
+  if (!(surface_tolerance >= 0.0) || !std::isfinite(surface_tolerance)) {
+    throw OptionError("regulation.surface_tolerance", std::to_string(surface_tolerance),
+                      "surface_tolerance >= 0 and finite");
+  }
+}
+
+RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& options) {
+  options.Validate();
+  RegulatedCloud out;
+  if (map.regions.empty() || map.obstacles.empty()) return out;
+  const internal::KdTree tree(map.obstacles);
+  const RegionIndex index(map.regions);
+  // Per region in parallel, concatenated in region order: the result does not depend on the
+  // thread count.
+  std::vector<RegulatedCloud> per(map.regions.size());
+  tbb::parallel_for(size_t{0}, map.regions.size(), [&](size_t i) {
+    const Region& r = map.regions[i];
+    const Polytope& P = r.polytope;
+    RegulatedCloud& mine = per[i];
+    const Vec3& s = r.seed;
+    for (int j : tree.Nearest(s, static_cast<size_t>(options.k_nearest))) {
+      // The visibility line s -> p leaves the region at the first face it crosses.
+      const Vec3 d = map.obstacles[j] - s;
+      double t = std::numeric_limits<double>::infinity();
+      int face = -1;
+      for (int f = 0; f < P.num_faces(); ++f) {
+        const double den = P.A().row(f).dot(d);
+        if (!(den > 0.0)) continue;
+        const double tf = (P.b()(f) - P.A().row(f).dot(s)) / den;
+        if (tf < t) {
+          t = tf;
+          face = f;
+        }
+      }
+      // A kept point lies outside its regions (the certificate), so the exit comes before it.
+      if (face < 0 || !(t > 0.0) || !(t <= 1.0)) continue;
+      const Vec3 x = s + t * d;
+      ++mine.projected;
+      bool inside_other = false;
+      for (int c : index.Candidates(x)) {
+        if (c != static_cast<int>(i) && index.eroded(c).SignedViolation(x) < -options.surface_tolerance) {
+          inside_other = true;
+          break;
+        }
+      }
+      if (inside_other) {
+        ++mine.culled;
+        continue;
+      }
+      mine.points.push_back(x);
+      mine.region.push_back(static_cast<int>(i));
+      mine.source.push_back(j);
+      mine.normals.push_back(P.A().row(face).transpose());
+    }
+  });
+  for (RegulatedCloud& c : per) {
+    out.points.insert(out.points.end(), c.points.begin(), c.points.end());
+    out.region.insert(out.region.end(), c.region.begin(), c.region.end());
+    out.source.insert(out.source.end(), c.source.begin(), c.source.end());
+    out.normals.insert(out.normals.end(), c.normals.begin(), c.normals.end());
+    out.projected += c.projected;
+    out.culled += c.culled;
+  }
+  return out;
+}
+
+}  // namespace navspace

@@ -1,0 +1,3 @@
+target_sources(navspace PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/regulation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/refinement.cpp)

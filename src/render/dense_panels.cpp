@@ -1,0 +1,97 @@
+#include "navspace/render/dense_panels.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "navspace/render/top_view.h"
+
+namespace navspace {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+// Height colour: viridis-like ramp from dark blue (low) to yellow (high).
+std::string HeightColour(double f) {
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  f = std::clamp(f, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(f));
+  const double u = f - i;
+  char buf[8];
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", static_cast<int>(stops[i][0] + u * (stops[i + 1][0] - stops[i][0])),
+                static_cast<int>(stops[i][1] + u * (stops[i + 1][1] - stops[i][1])),
+                static_cast<int>(stops[i][2] + u * (stops[i + 1][2] - stops[i][2])));
+  return buf;
+}
+
+}  // namespace
+
+std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
+                                 const Points& refined, const DensePanelsOptions& options) {
+  // One frame for all panels: the kept points and the trajectory.
+  Eigen::AlignedBox2d frame;
+  for (const Vec3& p : map.obstacles) frame.extend(Vec2(p.x(), p.y()));
+  for (const Pose& p : map.trajectory) frame.extend(Vec2(p.position.x(), p.position.y()));
+  for (const Vec3& p : regulated) frame.extend(Vec2(p.x(), p.y()));
+  if (frame.isEmpty()) frame = Eigen::AlignedBox2d(Vec2::Zero(), Vec2::Ones());
+  const Vec2 pad = 0.03 * frame.sizes() + Vec2::Constant(1e-9);
+  frame.extend(frame.min() - pad);
+  frame.extend(frame.max() + pad);
+  const double w = options.panel_px;
+  const double s = w / frame.sizes().x();
+  const double h = frame.sizes().y() * s;
+  const double title_h = 28, label_h = 22;
+  double zmin = 1e300, zmax = -1e300;
+  for (const Points* set : {&regulated, &refined}) {
+    for (const Vec3& p : *set) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
+    }
+  }
+  const double zspan = zmax > zmin ? zmax - zmin : 1.0;
+  std::ostringstream out;
+  out.precision(6);
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << 2 * w << "\" height=\""
+      << title_h + 2 * (h + label_h) << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title << "</text>\n";
+  auto panel = [&](int k, const std::string& label, auto&& draw) {
+    const double ox = (k % 2) * w, oy = title_h + (k / 2) * (h + label_h);
+    out << "<g transform=\"translate(" << ox << "," << oy << ")\">\n"
+        << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"14\">" << label << "</text>\n"
+        << "<g transform=\"translate(0," << label_h << ")\">\n"
+        << "<rect width=\"" << w << "\" height=\"" << h << "\" fill=\"none\" stroke=\"#cccccc\"/>\n";
+    draw([&](double x) { return (x - frame.min().x()) * s; },
+         [&](double y) { return h - (y - frame.min().y()) * s; });
+    out << "</g></g>\n";
+  };
+  auto dots = [&](const Points& pts, const std::string& fixed, double r) {
+    return [&, fixed, r](auto X, auto Y) {
+      for (const Vec3& p : pts) {
+        if (!frame.contains(Vec2(p.x(), p.y()))) continue;
+        const std::string c = fixed.empty() ? HeightColour((p.z() - zmin) / zspan) : fixed;
+        out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"" << r << "\" fill=\"" << c << "\"/>\n";
+      }
+    };
+  };
+  panel(0, "(a) raw map points (" + std::to_string(raw.size()) + ")", dots(raw, "#444444", 0.9));
+  panel(1, "(b) regions over the filtered points", [&](auto X, auto Y) {
+    for (const Region& r : map.regions) {
+      const std::vector<Vec2> hull = ConvexHull2d(r.vertices);
+      if (hull.size() < 3) continue;
+      out << "<polygon fill=\"#1f77b4\" fill-opacity=\"0.08\" stroke=\"#1f77b4\" stroke-width=\"0.6\" points=\"";
+      for (const Vec2& p : hull) out << X(p.x()) << "," << Y(p.y()) << " ";
+      out << "\"/>\n";
+    }
+    dots(map.obstacles, "#222222", 0.9)(X, Y);
+  });
+  panel(2, "(c) regulated points (" + std::to_string(regulated.size()) + "), colour: height",
+        dots(regulated, "", 0.9));
+  panel(3, "(d) refined points (" + std::to_string(refined.size()) + "), colour: height",
+        dots(refined, "", 0.7));
+  out << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace navspace

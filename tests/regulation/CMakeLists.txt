@@ -1,0 +1,1 @@
+navspace_add_test(regulation_test regulation_test.cpp)
