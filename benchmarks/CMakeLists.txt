@@ -18,3 +18,8 @@ if(TARGET navspace::ompl AND TARGET navspace::fcl)
   target_compile_definitions(bench_planning PRIVATE
     NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
+
+add_executable(bench_dense dense_bench.cpp)
+target_link_libraries(bench_dense PRIVATE navspace::navspace benchmark::benchmark)
+target_compile_definitions(bench_dense PRIVATE
+  NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
