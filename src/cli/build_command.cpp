@@ -144,13 +144,9 @@ int RunBuild(const BuildArgs& a) {
   std::vector<std::array<uint8_t, 3>> hull_colors;
   for (const Region& r : map.regions) {
     const int base = static_cast<int>(hull_vertices.size());
-    // A colour per region, cycling through a qualitative palette.
-    static const std::array<uint8_t, 3> kPalette[] = {
-        {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
-        {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
     for (const Vec3& v : r.vertices) {
       hull_vertices.push_back(v);
-      hull_colors.push_back(kPalette[r.id % 10]);
+      hull_colors.push_back(RegionColour(r.id));
     }
     for (const auto& t : r.triangles) hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
   }

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +59,14 @@ struct DemoDataArgs {
 };
 void RegisterDemoData(CLI::App& app, DemoDataArgs* args);
 int RunDemoData(const DemoDataArgs& args);
+
+/// A colour per region, cycling through a qualitative palette (hulls.ply, regulated.ply).
+inline std::array<uint8_t, 3> RegionColour(int region) {
+  static const std::array<uint8_t, 3> kPalette[] = {
+      {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
+      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+  return kPalette[static_cast<size_t>(region) % 10];
+}
 
 /// "auto" -> nullopt; a number -> that number; anything else throws OptionError for `field`.
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);

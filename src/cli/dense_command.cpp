@@ -38,13 +38,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::array<uint8_t, 3> Palette(int i) {
-  static const std::array<uint8_t, 3> kPalette[] = {
-      {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
-      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
-  return kPalette[static_cast<size_t>(i) % 10];
-}
-
 std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts) {
   double lo = 1e300, hi = -1e300;
   for (const Vec3& p : pts) {
@@ -103,7 +96,7 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   const std::filesystem::path out(out_dir);
   std::filesystem::create_directories(out);
   std::vector<std::array<uint8_t, 3>> region_colours;
-  for (int r : regulated.region) region_colours.push_back(Palette(r));
+  for (int r : regulated.region) region_colours.push_back(RegionColour(r));
   WritePlyPoints((out / "regulated.ply").string(), regulated.points, &region_colours);
   const auto height_colours = ByHeight(refined.points);
   WritePlyPoints((out / "refined.ply").string(), refined.points, &height_colours);

@@ -66,12 +66,27 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, con
          [&](double y) { return h - (y - frame.min().y()) * s; });
     out << "</g></g>\n";
   };
+  // Seen from above, floor and ceiling points would hide the walls: those within 4% of the
+  // height range of its ends are drawn first, small and pale; the rest by height on top.
+  auto near_ends = [&](const Vec3& p) {
+    return p.z() < zmin + 0.04 * zspan || p.z() > zmax - 0.04 * zspan;
+  };
   auto dots = [&](const Points& pts, const std::string& fixed, double r) {
     return [&, fixed, r](auto X, auto Y) {
-      for (const Vec3& p : pts) {
-        if (!frame.contains(Vec2(p.x(), p.y()))) continue;
-        const std::string c = fixed.empty() ? HeightColour((p.z() - zmin) / zspan) : fixed;
-        out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"" << r << "\" fill=\"" << c << "\"/>\n";
+      for (int pass = 0; pass < (fixed.empty() ? 2 : 1); ++pass) {
+        for (const Vec3& p : pts) {
+          if (!frame.contains(Vec2(p.x(), p.y()))) continue;
+          if (!fixed.empty()) {
+            out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"" << r
+                << "\" fill=\"" << fixed << "\"/>\n";
+            continue;
+          }
+          const bool end = near_ends(p);
+          if (end != (pass == 0)) continue;
+          out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\""
+              << (end ? 0.5 * r : r) << "\" fill=\"" << (end ? "#d9d9d9" : HeightColour((p.z() - zmin) / zspan))
+              << "\"/>\n";
+        }
       }
     };
   };
@@ -86,9 +101,9 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, con
     }
     dots(map.obstacles, "#222222", 0.9)(X, Y);
   });
-  panel(2, "(c) regulated points (" + std::to_string(regulated.size()) + "), colour: height",
+  panel(2, "(c) regulated points (" + std::to_string(regulated.size()) + "), colour: height, floor and ceiling pale",
         dots(regulated, "", 0.9));
-  panel(3, "(d) refined points (" + std::to_string(refined.size()) + "), colour: height",
+  panel(3, "(d) refined points (" + std::to_string(refined.size()) + "), colour: height, floor and ceiling pale",
         dots(refined, "", 0.7));
   out << "</svg>\n";
   return out.str();

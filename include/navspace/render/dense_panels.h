@@ -2,7 +2,8 @@
 /// @file
 /// The paper's four panels as one SVG, each a top view (looking down z): (a) the raw map points,
 /// (b) the regions' outlines over the filtered points, (c) the regulated points, (d) the refined
-/// points; (c) and (d) coloured by height.
+/// points; (c) and (d) coloured by height, with the points at floor and ceiling height pale
+/// underneath (seen from above they would hide the walls).
 
 #include <string>
 
