@@ -27,7 +27,7 @@ struct Certificate {
   int points_checked = 0;
   /// Obstacle segments checked (the frontier walls of unknown space that can reach the region).
   int segments_checked = 0;
-  /// Points inside the region grown by (tolerance - margin), and segments meeting it: each one
+  /// Points inside the region grown by (margin - tolerance), and segments meeting it: each one
   /// is a bug, never silent.
   int violations = 0;
   /// min over checked points of max_i (a_i . p - b_i): the distance by which the nearest point

@@ -1,6 +1,5 @@
 #include "navspace/ompl/region_graph_planner.h"
 
-#include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
@@ -76,10 +75,6 @@ ob::PlannerStatus RegionGraphPlanner::solve(const ob::PlannerTerminationConditio
   }
   pdef_->addSolutionPath(path, false, 0.0, getName());
   return ob::PlannerStatus::EXACT_SOLUTION;
-}
-
-void RegionGraphPlanner::getPlannerData(ob::PlannerData& data) const {
-  ob::Planner::getPlannerData(data);
 }
 
 }  // namespace navspace::planners

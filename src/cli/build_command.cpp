@@ -93,6 +93,7 @@ int RunBuild(const BuildArgs& a) {
   o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);
   if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);
   o.Validate();
+  if (a.dense) ParseDense(a.dense_options);  // bad dense options fail before anything is built
 
   MapPoints input;
   Trajectory trajectory;
@@ -161,7 +162,7 @@ int RunBuild(const BuildArgs& a) {
                           BuildReportToJson(report, o, map, inputs.dump()));
   std::cout << "output: " << out.string() << "\n";
   if (report.certificate_violations > 0) {
-    std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points inside regions (a bug)\n",
+    std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points or frontier walls inside regions (a bug)\n",
                  report.certificate_violations);
     return 3;
   }

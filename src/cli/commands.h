@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
+#include <utility>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "navspace/builder.h"
+#include "navspace/regulation/regulation.h"
 #include "navspace/world/ground_truth.h"
 
 namespace navspace::cli {
@@ -74,6 +76,8 @@ std::optional<double> ParseAutoLength(const std::string& field, const std::strin
 /// "x,y,z" -> the vector; anything else (or a non-finite number) throws OptionError for `field`.
 Vec3 ParseXyz(const std::string& field, const std::string& text);
 
+/// The library options DenseArgs stand for, validated (OptionError naming field, value, rule).
+std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& args);
 /// Registers the dense options on `c` (shared by build --dense and regulate).
 void AddDenseOptions(CLI::App* c, DenseArgs* args);
 /// Regulates and refines `map`'s points into `out`: regulated.ply, refined.ply,

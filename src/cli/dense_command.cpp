@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "core/clock_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/io/pcd.h"
@@ -35,8 +36,8 @@ void AddDenseOptions(CLI::App* c, DenseArgs* a) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using internal::Clock;
+using internal::Seconds;
 
 std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts) {
   double lo = 1e300, hi = -1e300;
@@ -46,11 +47,7 @@ std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts) {
   }
   std::vector<std::array<uint8_t, 3>> c;
   c.reserve(pts.size());
-  for (const Vec3& p : pts) {
-    const double f = hi > lo ? (p.z() - lo) / (hi - lo) : 0.5;
-    c.push_back({static_cast<uint8_t>(40 + 215 * f), static_cast<uint8_t>(80 + 120 * (1.0 - std::abs(2 * f - 1))),
-                 static_cast<uint8_t>(255 - 215 * f)});
-  }
+  for (const Vec3& p : pts) c.push_back(HeightRgb(hi > lo ? (p.z() - lo) / (hi - lo) : 0.5));
   return c;
 }
 
@@ -71,8 +68,7 @@ std::pair<double, double> WallDistances(const GroundTruth& truth, const Points& 
 
 }  // namespace
 
-void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
-              const DenseArgs& a, const std::string& out_dir) {
+std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& a) {
   RegulationOptions ro;
   ro.k_nearest = a.k;
   RefinementOptions fo;
@@ -86,12 +82,17 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   fo.smooth = !a.no_smooth;
   ro.Validate();
   fo.Validate();
+  return {ro, fo};
+}
 
+void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
+              const DenseArgs& a, const std::string& out_dir) {
+  const auto [ro, fo] = ParseDense(a);
   const auto t0 = Clock::now();
   const RegulatedCloud regulated = RegulatePoints(map, ro);
-  const double regulate_s = Since(t0);
+  const double regulate_s = Seconds(t0);
   const RefinedCloud refined = RefinePoints(regulated, fo);
-  const double total_s = Since(t0);
+  const double total_s = Seconds(t0);
 
   const std::filesystem::path out(out_dir);
   std::filesystem::create_directories(out);

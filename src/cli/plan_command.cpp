@@ -11,20 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 
 #include "cli/commands.h"
 #include "navspace/core/error.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/atomic_file.h"
-#include "navspace/io/map_reader.h"
-#include "navspace/ompl/region_graph_planner.h"
 #include "navspace/ompl/setup.h"
-#include "navspace/output/map_files.h"
 #include "navspace/planning/region_graph.h"
 #include "navspace/render/top_view.h"
-#include "navspace/world/synthetic_world.h"
 
 namespace navspace::cli {
 

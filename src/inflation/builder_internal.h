@@ -2,20 +2,15 @@
 // Pieces of the pipeline shared by the batch builder and the incremental one, so that both
 // compute each region by the same function of the same inputs.
 
-#include <chrono>
 #include <string>
 #include <vector>
 
+#include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "navspace/builder.h"
 #include "navspace/seeding/seeds.h"
 
 namespace navspace::internal {
-
-using Clock = std::chrono::steady_clock;
-inline double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 inline Polytope Translate(const Polytope& P, const Vec3& by) {
   return Polytope(P.A(), P.b() + P.A() * by);
@@ -31,7 +26,7 @@ struct SeedProblem {
   double path_length = 0.0;
   bool has_next = false;
   Vec3 next = Vec3::Zero();
-  /// Kept points (and frontier obstacles) within the box grown by margin: the k_nearest nearest
+  /// Kept points within the box grown by margin: the k_nearest nearest
   /// first, in order (ties by index), then the rest by index.
   Points in_reach;
   /// Frontier walls that can meet the box grown by margin, by index.

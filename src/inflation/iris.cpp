@@ -262,6 +262,34 @@ bool SegmentMeets(const Polytope& P, const Segment& g, double grow) {
   return P.ClipSegment(g.a, g.b, &t0, &t1, grow);
 }
 
+// The certificate of P against points and segments; the violators (point i as i, segment j as
+// points.size() + j) go to *violators where given.
+Certificate Check(const Polytope& P, const Points& points, const Segments& segments, double margin,
+                  double tolerance, std::vector<int>* violators) {
+  Certificate c;
+  c.min_point_clearance = std::numeric_limits<double>::infinity();
+  const double violating = margin - tolerance;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    // Exact where it matters: a value at or above both levels changes neither the minimum nor
+    // the count.
+    const double v = P.SignedViolationBelow(points[i], std::max(c.min_point_clearance, violating));
+    c.min_point_clearance = std::min(c.min_point_clearance, v);
+    if (v < violating) {
+      ++c.violations;
+      if (violators != nullptr) violators->push_back(i);
+    }
+  }
+  for (int j = 0; j < static_cast<int>(segments.size()); ++j) {
+    if (SegmentMeets(P, segments[j], violating)) {
+      ++c.violations;
+      if (violators != nullptr) violators->push_back(static_cast<int>(points.size()) + j);
+    }
+  }
+  c.points_checked = static_cast<int>(points.size());
+  c.segments_checked = static_cast<int>(segments.size());
+  return c;
+}
+
 }  // namespace
 
 void InflationOptions::Validate() const {
@@ -289,22 +317,7 @@ void InflationOptions::Validate() const {
 
 Certificate CertifyRegion(const Polytope& P, const Points& points, const Segments& segments,
                           double margin, double tolerance) {
-  Certificate c;
-  c.min_point_clearance = std::numeric_limits<double>::infinity();
-  const double violating = margin - tolerance;
-  for (const Vec3& p : points) {
-    // Exact where it matters: a value at or above both levels changes neither the minimum nor
-    // the count.
-    const double v = P.SignedViolationBelow(p, std::max(c.min_point_clearance, violating));
-    ++c.points_checked;
-    c.min_point_clearance = std::min(c.min_point_clearance, v);
-    if (v < violating) ++c.violations;
-  }
-  for (const Segment& g : segments) {
-    ++c.segments_checked;
-    if (SegmentMeets(P, g, violating)) ++c.violations;
-  }
-  return c;
+  return Check(P, points, segments, margin, tolerance, nullptr);
 }
 
 Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance) {
@@ -393,7 +406,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       // Only possible where the seed is within margin of an obstacle: checked above for
       // certify_points and segments; obstacles outside that set can still block.
       result.status = RegionStatus::kSeedBlocked;
-      result.message = "an obstacle point lies within margin of the seed";
+      result.message = "an obstacle (point or frontier wall) lies within margin of the seed";
       return result;
     }
     const MvieResult mvie = SolveMvie(trial, seed, options.mvie, &E);
@@ -418,24 +431,10 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   // their own (they only shrink the region, so the seed and kept segment stay inside).
   // The pass that finds no violator is the certificate of the final polytope.
   bool certified = false;
-  const double violating = options.margin - options.certificate_tolerance;
   for (int round = 0; round < 8 && !certified; ++round) {
     std::vector<int> violators;
-    Certificate c;
-    c.min_point_clearance = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < static_cast<int>(certify_points.size()); ++i) {
-      const double v = P.SignedViolationBelow(certify_points[i],
-                                              std::max(c.min_point_clearance, violating));
-      c.min_point_clearance = std::min(c.min_point_clearance, v);
-      if (v < violating) violators.push_back(i);
-    }
-    for (int i = 0; i < static_cast<int>(segments.size()); ++i) {
-      if (SegmentMeets(P, segments[i], violating)) {
-        violators.push_back(static_cast<int>(certify_points.size()) + i);
-      }
-    }
-    c.points_checked = static_cast<int>(certify_points.size());
-    c.segments_checked = static_cast<int>(segments.size());
+    const Certificate c = Check(P, certify_points, segments, options.margin,
+                                options.certificate_tolerance, &violators);
     if (violators.empty()) {
       result.certificate = c;
       certified = true;

@@ -14,14 +14,13 @@
 namespace navspace {
 
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                    boost::property<boost::edge_weight_t, double,
-                                                    boost::property<boost::edge_index_t, int>>>;
+                                    boost::property<boost::edge_weight_t, double>>;
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 
 struct RegionGraph::Impl {
   Graph graph;
-  // Overlap index per (a, b) edge, looked up from the A* predecessor chain.
-  std::vector<std::vector<std::pair<int, int>>> incident;  // per vertex: (neighbour, overlap)
+  // Per vertex: (neighbour, overlap index), to find the overlap of each step of an A* path.
+  std::vector<std::vector<std::pair<int, int>>> incident;
 };
 
 namespace {
@@ -105,16 +104,14 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
     o.cost = (centres_[o.a] - o.point).norm() + (o.point - centres_[o.b]).norm();
     const int id = static_cast<int>(overlaps_.size());
     overlaps_.push_back(o);
-    boost::add_edge(o.a, o.b,
-                    Graph::edge_property_type(o.cost, boost::property<boost::edge_index_t, int>(id)),
-                    impl_->graph);
+    boost::add_edge(o.a, o.b, Graph::edge_property_type(o.cost), impl_->graph);
     impl_->incident[o.a].emplace_back(o.b, id);
     impl_->incident[o.b].emplace_back(o.a, id);
   }
   component_.assign(n, -1);
   std::vector<int> comp(n);
   boost::connected_components(impl_->graph, comp.data());
-  for (int i = 0; i < n; ++i) component_[i] = comp[i];
+  for (int i = 0; i < n; ++i) component_[i] = index_->eroded(i).num_faces() > 0 ? comp[i] : -1;
 }
 
 RegionGraph::~RegionGraph() = default;

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <string>
 
 #include "navspace/core/error.h"
@@ -15,8 +14,6 @@ namespace navspace {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// SignedViolationBelow(x, kAboveZero) >= kAboveZero exactly when x lies outside (v > 0).
-const double kAboveZero = std::nextafter(0.0, 1.0);
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -45,7 +42,6 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   eroded_.reserve(n);
   usable_.assign(n, 0);
   std::vector<Eigen::AlignedBox3d> boxes(n);
-  boxes_.assign(n, Eigen::AlignedBox3d());
   std::vector<double> smallest_sides;
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
@@ -64,10 +60,6 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     if (boxes[i].isEmpty()) continue;
     usable_[i] = 1;
     ++num_usable_;
-    // Slightly grown: the bound must not cut a region short by rounding.
-    boxes_[i] = boxes[i];
-    boxes_[i].extend(boxes[i].max() + Vec3::Constant(1e-9 * (1.0 + boxes[i].max().cwiseAbs().maxCoeff())));
-    boxes_[i].extend(boxes[i].min() - Vec3::Constant(1e-9 * (1.0 + boxes[i].min().cwiseAbs().maxCoeff())));
     bounds_.extend(boxes[i]);
     smallest_sides.push_back(boxes[i].sizes().minCoeff());
   }
@@ -115,6 +107,7 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
           const Eigen::VectorXd at_corners = at_centre + h * l1;
           for (int f = 0; f < P.num_faces(); ++f) {
             if (at_corners(f) > -slack) e.faces.push_back(static_cast<std::uint16_t>(f));
+            NAVSPACE_DEMAND(f <= 0xffff, "a region has at most 65535 faces");
           }
           lists[c].push_back(std::move(e));
         }
@@ -196,6 +189,7 @@ std::vector<int> RegionIndex::Candidates(const Vec3& x) const {
 }
 
 double RegionIndex::Clearance(const Vec3& x) const {
+  if (!x.allFinite()) return -kInf;
   const long c = CellOf(x);
   double best = -kInf;
   if (c >= 0) {
@@ -327,6 +321,10 @@ double DistanceToPolytope(const Polytope& P, const Vec3& x) {
 
 NearestRegion RegionIndex::Nearest(const Vec3& x) const {
   NearestRegion out;
+  if (!x.allFinite()) {
+    out.distance = kInf;
+    return out;
+  }
   const int inside = Find(x);
   if (inside >= 0) {
     out.region = inside;
@@ -347,7 +345,7 @@ NearestRegion RegionIndex::Nearest(const Vec3& x) const {
       out.region = i;
     }
   }
-  if (out.region < 0) out.distance = 0.0;
+  if (out.region < 0) out.distance = kInf;
   return out;
 }
 

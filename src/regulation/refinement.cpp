@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/regulation/regulation.h"
@@ -21,9 +22,8 @@ namespace navspace {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointNormal>;
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using internal::Clock;
+using internal::Seconds;
 
 pcl::PointNormal ToPcl(const Vec3& p, const Vec3& n) {
   pcl::PointNormal q;
@@ -119,7 +119,7 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     cloud = down;
   }
   out.after_voxel_grid = static_cast<int>(cloud->size());
-  out.times.voxel_grid_s = Since(t);
+  out.times.voxel_grid_s = Seconds(t);
 
   // 4. Greedy projection triangulation, with the hull faces' normals.
   t = Clock::now();
@@ -146,7 +146,7 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
                                static_cast<int>(poly.vertices[2])});
     }
   }
-  out.times.triangulate_s = Since(t);
+  out.times.triangulate_s = Seconds(t);
 
   // 5. Interpolation: points along every mesh edge, at most edge_spacing apart.
   t = Clock::now();
@@ -171,7 +171,7 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     }
   }
   out.after_interpolation = static_cast<int>(cloud->size());
-  out.times.interpolate_s = Since(t);
+  out.times.interpolate_s = Seconds(t);
 
   // 6. Moving least squares smoothing.
   t = Clock::now();
@@ -190,7 +190,7 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
   } else {
     for (const auto& q : *cloud) out.points.push_back(Position(q));
   }
-  out.times.smooth_s = Since(t);
+  out.times.smooth_s = Seconds(t);
   return out;
 }
 

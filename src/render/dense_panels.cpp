@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "navspace/render/top_view.h"
@@ -13,24 +14,29 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-// Height colour: viridis-like ramp from dark blue (low) to yellow (high).
 std::string HeightColour(double f) {
-  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-  f = std::clamp(f, 0.0, 1.0) * 4.0;
-  const int i = std::min(3, static_cast<int>(f));
-  const double u = f - i;
+  const std::array<std::uint8_t, 3> c = HeightRgb(f);
   char buf[8];
-  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", static_cast<int>(stops[i][0] + u * (stops[i + 1][0] - stops[i][0])),
-                static_cast<int>(stops[i][1] + u * (stops[i + 1][1] - stops[i][1])),
-                static_cast<int>(stops[i][2] + u * (stops[i + 1][2] - stops[i][2])));
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", c[0], c[1], c[2]);
   return buf;
 }
 
 }  // namespace
 
+std::array<std::uint8_t, 3> HeightRgb(double f) {
+  // A viridis-like ramp through five stops.
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  f = std::clamp(f, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(f));
+  const double u = f - i;
+  std::array<std::uint8_t, 3> c;
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(stops[i][k] + u * (stops[i + 1][k] - stops[i][k]));
+  return c;
+}
+
 std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
                                  const Points& refined, const DensePanelsOptions& options) {
-  // One frame for all panels: the kept points and the trajectory.
+  // One frame for all panels: the kept points, the trajectory and the regulated points.
   Eigen::AlignedBox2d frame;
   for (const Vec3& p : map.obstacles) frame.extend(Vec2(p.x(), p.y()));
   for (const Pose& p : map.trajectory) frame.extend(Vec2(p.position.x(), p.position.y()));

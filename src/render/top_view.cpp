@@ -105,16 +105,16 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   out << "</g>\n";
   // The frontier of unseen space (occupied policy), one dot per wall.
   if (!map.frontier_walls.empty()) {
-    std::vector<std::pair<double, double>> stacks;
-    for (const Segment& g : map.frontier_walls) stacks.emplace_back(X(g.a.x()), Y(g.a.y()));
-    std::sort(stacks.begin(), stacks.end());
-    stacks.erase(std::unique(stacks.begin(), stacks.end(),
+    std::vector<std::pair<double, double>> walls;
+    for (const Segment& g : map.frontier_walls) walls.emplace_back(X(g.a.x()), Y(g.a.y()));
+    std::sort(walls.begin(), walls.end());
+    walls.erase(std::unique(walls.begin(), walls.end(),
                              [](const auto& a, const auto& b) {
                                return std::abs(a.first - b.first) < 0.5 && std::abs(a.second - b.second) < 0.5;
                              }),
-                 stacks.end());
+                 walls.end());
     out << "<g fill=\"#e377c2\" fill-opacity=\"0.5\">\n";
-    for (const auto& [x, y] : stacks) {
+    for (const auto& [x, y] : walls) {
       out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"0.8\"/>\n";
     }
     out << "</g>\n";

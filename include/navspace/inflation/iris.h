@@ -56,7 +56,7 @@ struct InflationResult {
   RegionStatus status = RegionStatus::kConverged;
   int iterations = 0;
   bool contains_next_seed = false;
-  /// Obstacle points that produced at least one face.
+  /// Obstacles (points or segments) that produced at least one face.
   int active_points = 0;
   /// Faces added by certify-and-repair (points among certify_points that the k nearest missed).
   int repair_faces = 0;
@@ -84,7 +84,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
                               const Points& obstacles, const Points& certify_points,
                               const Segments& segments, const InflationOptions& options = {});
 
-/// Checks P against points: how many lie inside P grown by `tolerance - margin` and the
+/// Checks P against points: how many lie inside P grown by `margin - tolerance` and the
 /// smallest clearance max_i(a_i . p - b_i).
 Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance);
 

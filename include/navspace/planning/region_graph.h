@@ -58,8 +58,8 @@ struct RegionPlanOptions {
 class RegionGraph {
  public:
   /// Overlaps are computed for the map's adjacency pairs on the index's eroded polytopes; pairs
-  /// whose eroded overlap has no interior are dropped. `index` must be built from
-  /// `map.regions` and outlive the graph.
+  /// whose eroded overlap has no interior are dropped. `index` must be built from `map.regions`
+  /// (the graph shares it).
   RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index);
   ~RegionGraph();
   RegionGraph(const RegionGraph&) = delete;
@@ -72,7 +72,8 @@ class RegionGraph {
   /// both, stacked).
   Polytope OverlapPolytope(int i) const;
   const RegionIndex& index() const { return *index_; }
-  /// Connected component of each region (-1 for regions the erosion left unusable).
+  /// Connected component of each region (a region the erosion left without overlaps is a
+  /// component of its own; -1 for a region without faces).
   const std::vector<int>& components() const { return component_; }
 
   /// Thread safe.

@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -90,7 +91,7 @@ class RegionIndex {
 
   /// A certified lower bound on the clearance of x: inside, the largest depth of x in a region
   /// holding it (the ball of that radius lies in that region, so in the union); outside, minus a
-  /// lower bound on the distance from x to the union.
+  /// lower bound on the distance from x to the union; -inf for a non-finite x.
   double Clearance(const Vec3& x) const;
 
   /// Exact cover of a straight segment: walking the grid cells the segment crosses, each listed
@@ -101,7 +102,8 @@ class RegionIndex {
   /// True iff the whole segment lies in the union.
   bool SegmentInside(const Vec3& p, const Vec3& q) const;
 
-  /// The region nearest to x and the exact distance (0 if x is inside one).
+  /// The region nearest to x and the exact distance (0 if x is inside one; region -1 and an
+  /// infinite distance for a non-finite x or without usable regions).
   NearestRegion Nearest(const Vec3& x) const;
 
   /// Heap bytes of the grid (cells, entries, planes).
@@ -110,9 +112,9 @@ class RegionIndex {
            plane_ids_.size() * sizeof(std::uint16_t) + planes_.size() * sizeof(Plane) +
            region_plane_begin_.size() * sizeof(int);
   }
-  /// Grid cells holding entries, and entries per such cell on average.
-  long num_cells() const { return static_cast<long>(cell_begin_.size()) - 1; }
-  long num_entries() const { return static_cast<long>(entries_.size()) - 1; }
+  /// Grid cells, and (region, cell) entries over all of them; 0 without usable regions.
+  long num_cells() const { return std::max(0L, static_cast<long>(cell_begin_.size()) - 1); }
+  long num_entries() const { return std::max(0L, static_cast<long>(entries_.size()) - 1); }
 
   /// Regions a cell lists for x (empty outside the grid); for tests and diagnostics.
   std::vector<int> Candidates(const Vec3& x) const;
@@ -126,7 +128,6 @@ class RegionIndex {
   bool InsideEntry(int e, const Vec3& x) const;
 
   std::vector<Polytope> eroded_;
-  std::vector<Eigen::AlignedBox3d> boxes_;  // vertex boxes of the regions, a bound on each
   std::vector<char> usable_;
   int num_usable_ = 0;
   double radius_ = 0.0;

@@ -5,6 +5,8 @@
 /// points; (c) and (d) coloured by height, with the points at floor and ceiling height pale
 /// underneath (seen from above they would hide the walls).
 
+#include <array>
+#include <cstdint>
 #include <string>
 
 #include "navspace/free_space_map.h"
@@ -16,6 +18,9 @@ struct DensePanelsOptions {
   int panel_px = 600;
   std::string title;
 };
+
+/// The height ramp of the panels (and of refined.ply): f in [0, 1], dark blue to yellow.
+std::array<std::uint8_t, 3> HeightRgb(double f);
 
 std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
                                  const Points& refined, const DensePanelsOptions& options = {});

@@ -25,7 +25,6 @@ class RegionGraphPlanner : public ompl::base::Planner {
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   using ompl::base::Planner::solve;
   void clear() override;
-  void getPlannerData(ompl::base::PlannerData& data) const override;
 
   /// The region path of the last solve().
   const RegionPath& last_result() const { return last_; }

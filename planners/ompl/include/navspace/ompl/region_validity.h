@@ -8,7 +8,8 @@
 /// orientation). Robots: a point, a sphere (the regions are eroded by its radius, exactly), or an
 /// oriented box or capsule (exact per state: the support of the rotated shape is taken off each
 /// face).
-/// Queries are const and thread safe, as OMPL requires.
+/// Queries are const and thread safe, as OMPL requires (the motion validator's valid/invalid
+/// counts are OMPL's own plain counters, racy under concurrent calls as in OMPL's validators).
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
@@ -42,7 +43,8 @@ class RegionQueries {
  public:
   RegionQueries(const FreeSpaceMap& map, const RobotShape& shape);
   const RobotShape& shape() const { return shape_; }
-  /// Eroded by the sphere's radius (0 for points and boxes): exact for points and spheres.
+  /// Eroded by the sphere's radius (0 for points, boxes and capsules): exact for points and
+  /// spheres.
   const RegionIndex& index() const { return *index_; }
   std::shared_ptr<const RegionIndex> shared_index() const { return index_; }
   /// Eroded by the shape's bounding radius: what the motion validator uses for boxes and
