@@ -4,7 +4,10 @@
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/connected_components.hpp>
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <utility>
 
@@ -80,21 +83,24 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
   impl_->graph = Graph(n);
   impl_->incident.assign(n, {});
   const double r = index_->robot_radius();
-  for (const auto& [a, b] : map.adjacency) {
-    if (a < 0 || b < 0 || a >= n || b >= n || a == b) continue;
-    const Polytope& Pa = map.regions[a].polytope;
-    const Polytope& Pb = map.regions[b].polytope;
+  // The overlaps' Chebyshev balls in parallel (the costly part), then the edges in pair order:
+  // the graph does not depend on the thread count.
+  const auto& pairs = map.adjacency;
+  std::vector<std::optional<RegionOverlap>> found(pairs.size());
+  tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t k) {
+    const auto [a, b] = pairs[k];
+    if (a < 0 || b < 0 || a >= n || b >= n || a == b) return;
     // Erosion by r shrinks every face by r, so the eroded overlap's ball has radius - r. The
     // radius is the one the returned centre achieves (exact for it, even if the solver stops
     // early).
     const double scale = 1.0 + centres_[a].cwiseAbs().maxCoeff();
-    const ChebyshevBall ball =
-        ComputeIntersectionBall(Pa, Pb, 0.5 * (centres_[a] + centres_[b]), 1e-6 * scale);
-    if (!(ball.radius - r > 1e-9 * scale)) continue;
+    const ChebyshevBall ball = ComputeIntersectionBall(
+        map.regions[a].polytope, map.regions[b].polytope, 0.5 * (centres_[a] + centres_[b]), 1e-6 * scale);
+    if (!(ball.radius - r > 1e-9 * scale)) return;
     // The centre must lie inside both eroded polytopes (it does, by the radius; checked).
     if (index_->eroded(a).SignedViolation(ball.center) > 0.0 ||
         index_->eroded(b).SignedViolation(ball.center) > 0.0) {
-      continue;
+      return;
     }
     RegionOverlap o;
     o.a = std::min(a, b);
@@ -102,11 +108,15 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
     o.point = ball.center;
     o.radius = ball.radius - r;
     o.cost = (centres_[o.a] - o.point).norm() + (o.point - centres_[o.b]).norm();
+    found[k] = o;
+  });
+  for (const auto& o : found) {
+    if (!o) continue;
     const int id = static_cast<int>(overlaps_.size());
-    overlaps_.push_back(o);
-    boost::add_edge(o.a, o.b, Graph::edge_property_type(o.cost), impl_->graph);
-    impl_->incident[o.a].emplace_back(o.b, id);
-    impl_->incident[o.b].emplace_back(o.a, id);
+    overlaps_.push_back(*o);
+    boost::add_edge(o->a, o->b, Graph::edge_property_type(o->cost), impl_->graph);
+    impl_->incident[o->a].emplace_back(o->b, id);
+    impl_->incident[o->b].emplace_back(o->a, id);
   }
   component_.assign(n, -1);
   std::vector<int> comp(n);
