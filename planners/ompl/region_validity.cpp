@@ -121,10 +121,9 @@ RegionMotionValidator::RegionMotionValidator(const ob::SpaceInformationPtr& si,
 const RegionIndex& RegionMotionValidator::Index() const { return queries_->motion_index(); }
 
 bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  // The end state first (as OMPL's discrete validator does): most rejected motions end outside.
-  const Vec3 q = reader_.Position(s2);
-  const bool ok = si_->satisfiesBounds(s2) && Index().Contains(q) &&
-                  Index().SegmentInside(reader_.Position(s1), q);
+  // SegmentInside tests the end state first, as OMPL's discrete validator does.
+  const bool ok = si_->satisfiesBounds(s2) &&
+                  Index().SegmentInside(reader_.Position(s1), reader_.Position(s2));
   if (ok) {
     ++valid_;
   } else {

@@ -26,27 +26,6 @@ using internal::Clock;
 using internal::Seconds;
 using internal::Translate;
 
-
-void CheckFinite(const Points& points, const Trajectory& trajectory) {
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) {
-      throw InputError("map point " + std::to_string(i) + " is not finite");
-    }
-  }
-  for (size_t i = 0; i < trajectory.size(); ++i) {
-    if (!trajectory[i].position.allFinite()) {
-      throw InputError("trajectory pose " + std::to_string(i) + " is not finite");
-    }
-    const double n = trajectory[i].orientation.norm();
-    if (trajectory[i].has_orientation && !(std::abs(n - 1.0) <= 1e-6)) {
-      throw InputError("trajectory pose " + std::to_string(i) +
-                       " has an orientation that is not a rotation (quaternion norm " +
-                       std::to_string(n) + ", expected 1)");
-    }
-  }
-}
-
-
 }  // namespace
 
 void BuildOptions::Validate() const {
@@ -114,6 +93,26 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
 }
 
 namespace internal {
+
+void CheckInputs(const Points& points, const Trajectory& trajectory, const std::string& point,
+                 const std::string& pose) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw InputError(point + " " + std::to_string(i) + " is not finite");
+    }
+  }
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    if (!trajectory[i].position.allFinite()) {
+      throw InputError(pose + " " + std::to_string(i) + " is not finite");
+    }
+    const double n = trajectory[i].orientation.norm();
+    if (trajectory[i].has_orientation && !(std::abs(n - 1.0) <= 1e-6)) {
+      throw InputError(pose + " " + std::to_string(i) +
+                       " has an orientation that is not a rotation (quaternion norm " +
+                       std::to_string(n) + ", expected 1)");
+    }
+  }
+}
 
 namespace {
 Points Midpoints(const Segments& walls) {
@@ -460,7 +459,7 @@ FreeSpaceMap BuildFreeSpace(const MapPoints& input, const Trajectory& trajectory
   options.Validate();
   if (input.points.empty()) throw InputError("no map points: the cloud is empty");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
-  CheckFinite(input.points, trajectory);
+  internal::CheckInputs(input.points, trajectory, "map point", "trajectory pose");
   BuildReport report;
   internal::PipelineState state;
   std::vector<char> recomputed;

@@ -57,6 +57,11 @@ struct WallIndex {
   KdTree tree;
 };
 
+/// Throws InputError for a non-finite point or pose, or an orientation that is not a rotation;
+/// `point` and `pose` name them in the message ("map point 3 is not finite").
+void CheckInputs(const Points& points, const Trajectory& trajectory, const std::string& point,
+                 const std::string& pose);
+
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
                             const Points& obstacles, const WallIndex& walls, double h,
                             double margin, size_t nearest_ordered);

@@ -47,16 +47,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
                                                    const Points& new_points) {
   Impl& m = *impl_;
   const BuildOptions& o = m.options;
-  for (size_t i = 0; i < new_points.size(); ++i) {
-    if (!new_points[i].allFinite()) {
-      throw InputError("new map point " + std::to_string(i) + " is not finite");
-    }
-  }
-  for (size_t i = 0; i < new_poses.size(); ++i) {
-    if (!new_poses[i].position.allFinite()) {
-      throw InputError("new pose " + std::to_string(i) + " is not finite");
-    }
-  }
+  internal::CheckInputs(new_points, new_poses, "new map point", "new pose");
   Points points = m.points;
   points.insert(points.end(), new_points.begin(), new_points.end());
   Trajectory trajectory = m.trajectory;

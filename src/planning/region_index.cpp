@@ -229,8 +229,10 @@ SegmentCover RegionIndex::Cover(const Vec3& p, const Vec3& q) const {
 }
 
 bool RegionIndex::SegmentInside(const Vec3& p, const Vec3& q) const {
+  // The end first: most rejected segments end outside, and that costs one cell to tell.
+  if (!Contains(q)) return false;
   bool start_inside = false;
-  return Reach(p, q, &start_inside) >= 1.0 && start_inside && Contains(q);
+  return Reach(p, q, &start_inside) >= 1.0 && start_inside;
 }
 
 double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) const {

@@ -88,6 +88,12 @@ TEST(IncrementalBuilder, RejectsAutoLengthsAndKeepsStateOnError) {
   Trajectory one = {p};
   Points bad = {Vec3(1, 0, 0), Vec3(std::nan(""), 0, 0)};
   NAVSPACE_EXPECT_THROW_MESSAGE(inc.Add(one, bad), InputError, "point 1 is not finite");
+  // The same input rules as the batch build: orientations must be rotations.
+  Pose skewed;
+  skewed.has_orientation = true;
+  skewed.orientation = Eigen::Quaterniond(2.0, 0.0, 0.0, 0.0);
+  NAVSPACE_EXPECT_THROW_MESSAGE(inc.Add({skewed}, {Vec3(1, 0, 0)}), InputError,
+                                "new pose 0 has an orientation that is not a rotation");
   EXPECT_TRUE(inc.points().empty());
   EXPECT_TRUE(inc.map().regions.empty());
 }
