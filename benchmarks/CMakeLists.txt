@@ -23,3 +23,6 @@ add_executable(bench_dense dense_bench.cpp)
 target_link_libraries(bench_dense PRIVATE navspace::navspace benchmark::benchmark)
 target_compile_definitions(bench_dense PRIVATE
   NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_executable(bench_carving carving_bench.cpp)
+target_link_libraries(bench_carving PRIVATE navspace::navspace benchmark::benchmark)

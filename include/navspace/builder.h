@@ -15,6 +15,7 @@
 #include "navspace/filtering/filters.h"
 #include "navspace/free_space_map.h"
 #include "navspace/inflation/iris.h"
+#include "navspace/structure/body_frame.h"
 #include "navspace/structure/vertical.h"
 
 namespace navspace {
@@ -38,6 +39,11 @@ struct BuildOptions {
   /// stop at the frontier, so more of them are needed to fill seen space), the
   /// filters' robot_radius 0.5 x MapScale::local, the observed-free cell 0.25 x MapScale::local.
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
+  /// The body frame the trajectory's orientations are written in (structure/body_frame.h):
+  /// camera (x right, y down, z forward), robot (x forward, y left, z up), or auto, detected
+  /// from the direction of travel. The pipeline works in the camera convention, so the same
+  /// poses in either frame give the same regions.
+  BodyFrame body_frame = BodyFrame::kAuto;
   /// Up direction, floor and ceiling (used by the occupied policy: floor and ceiling bound
   /// every region).
   VerticalOptions vertical;
@@ -70,6 +76,8 @@ struct BuildReport {
   int num_threads = 0;
   FilterReport filters;
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
+  /// The body frame the trajectory was read in, and why.
+  BodyFrameEstimate body_frame;
   /// Filled for the occupied policy.
   VerticalEstimate vertical;
   ObservedFreeReport observed_free;

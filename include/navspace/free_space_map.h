@@ -73,6 +73,8 @@ struct FreeSpaceMap {
   /// ceiling on the edges between seen and unseen columns: regions are certified against these
   /// too (each whole segment).
   Segments frontier_walls;
+  /// The driven trajectory, orientations in the camera convention (x right, y down, z forward)
+  /// whatever body frame the input used (BuildReport::body_frame says which).
   Trajectory trajectory;
   /// The margin every kept point keeps outside every face, map units.
   double margin = 0.0;

@@ -5,13 +5,158 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
+#include <unordered_map>
 
 #include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "seeding/path_internal.h"
 
 namespace navspace {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The cells (OctoMap keys) holding a kept point: a bitmap over their bounding box where that is
+// at most 2^27 cells (16 MiB), else a hash set. Lookups are const and thread safe.
+class OccupiedCells {
+ public:
+  explicit OccupiedCells(const std::vector<octomap::OcTreeKey>& keys) {
+    if (keys.empty()) return;
+    lo_ = hi_ = keys.front();
+    for (const octomap::OcTreeKey& k : keys) {
+      for (int d = 0; d < 3; ++d) {
+        lo_[d] = std::min(lo_[d], k[d]);
+        hi_[d] = std::max(hi_[d], k[d]);
+      }
+    }
+    for (int d = 0; d < 3; ++d) size_[d] = static_cast<size_t>(hi_[d] - lo_[d]) + 1;
+    if (size_[0] * size_[1] * size_[2] <= (size_t{1} << 27)) {
+      bits_.assign(size_[0] * size_[1] * size_[2], false);
+      for (const octomap::OcTreeKey& k : keys) bits_[Index(k)] = true;
+    } else {
+      set_.insert(keys.begin(), keys.end());
+    }
+  }
+  bool Contains(const octomap::OcTreeKey& k) const {
+    if (bits_.empty()) return !set_.empty() && set_.count(k) > 0;
+    for (int d = 0; d < 3; ++d) {
+      if (k[d] < lo_[d] || k[d] > hi_[d]) return false;
+    }
+    return bits_[Index(k)];
+  }
+
+ private:
+  size_t Index(const octomap::OcTreeKey& k) const {
+    return (static_cast<size_t>(k[2] - lo_[2]) * size_[1] + static_cast<size_t>(k[1] - lo_[1])) * size_[0] +
+           static_cast<size_t>(k[0] - lo_[0]);
+  }
+  octomap::OcTreeKey lo_, hi_;
+  size_t size_[3] = {0, 0, 0};
+  std::vector<bool> bits_;
+  octomap::KeySet set_;
+};
+
+// Candidate viewpoints along the path: one every `spacing` of path length, interpolated between
+// the poses (positions linearly, orientations by slerp), plus every pose that has turned more
+// than 15 degrees since the last viewpoint (turning on the spot). A keyframe file and a 30 Hz
+// file of the same drive give much the same viewpoints. `arc` gets each one's path length.
+Trajectory Viewpoints(const Trajectory& trajectory, double spacing, std::vector<double>* arc) {
+  const double cos_turn = std::cos(15.0 * kPi / 180.0);
+  Trajectory out;
+  auto add = [&](const Pose& p, double s) {
+    out.push_back(p);
+    arc->push_back(s);
+  };
+  add(trajectory.front(), 0.0);
+  double s = 0.0;        // path length at pose i
+  double next = spacing;  // path length of the next interpolated viewpoint
+  for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+    const Pose& a = trajectory[i];
+    const Pose& b = trajectory[i + 1];
+    const double length = (b.position - a.position).norm();
+    for (; next < s + length; next += spacing) {
+      const double t = (next - s) / length;
+      Pose p;
+      p.timestamp = a.timestamp + t * (b.timestamp - a.timestamp);
+      p.position = a.position + t * (b.position - a.position);
+      p.has_orientation = a.has_orientation && b.has_orientation;
+      if (p.has_orientation) p.orientation = a.orientation.slerp(t, b.orientation);
+      add(p, next);
+    }
+    s += length;
+    const Pose& last = out.back();
+    const bool turned = b.has_orientation && last.has_orientation &&
+                        (b.orientation * Vec3::UnitZ()).dot(last.orientation * Vec3::UnitZ()) < cos_turn;
+    if (turned || i + 2 == trajectory.size()) add(b, s);
+  }
+  return out;
+}
+
+// Viewers of points that the input names none for, by geometry over the whole path: for each
+// kept point, the viewpoints within `max_range` that have it inside the field-of-view cone, of
+// which at most `max_inferred_viewers` spread evenly along the path length they cover.
+// Observation::pose indexes `viewpoints`.
+std::vector<Observation> InferViewers(const Points& points, const std::vector<int>& kept,
+                                      const Trajectory& viewpoints, const std::vector<double>& arc,
+                                      const ObservedFreeOptions& options, double max_range,
+                                      ObservedFreeReport* report) {
+  Points positions, axes;  // optical axes in the map frame; zero where a pose has no orientation
+  positions.reserve(viewpoints.size());
+  axes.reserve(viewpoints.size());
+  for (const Pose& p : viewpoints) {
+    positions.push_back(p.position);
+    axes.push_back(p.has_orientation ? Vec3(p.orientation * Vec3::UnitZ()) : Vec3::Zero());
+  }
+  const internal::KdTree pose_tree(positions);
+  const double cos_half_fov = std::cos(0.5 * options.field_of_view_deg * kPi / 180.0);
+  const size_t max_viewers = static_cast<size_t>(options.max_inferred_viewers);
+
+  std::vector<std::vector<Observation>> per_point(kept.size());
+  internal::ParallelFor(kept.size(), internal::ResolveThreads(options.num_threads), [&](size_t k) {
+    const int point = kept[k];
+    const Vec3& x = points[point];
+    std::vector<int> in_view;  // indices into viewpoints, by path length
+    for (int c : pose_tree.WithinRadius(x, max_range)) {
+      const Vec3 v = x - positions[c];
+      if (!(v.squaredNorm() > 0.0)) continue;
+      if (!axes[c].isZero() && !(axes[c].dot(v) >= cos_half_fov * v.norm())) continue;
+      in_view.push_back(c);
+    }
+    std::sort(in_view.begin(), in_view.end());
+    std::vector<Observation>& out = per_point[k];
+    if (in_view.size() <= max_viewers) {
+      for (int c : in_view) out.push_back({c, point});
+      return;
+    }
+    // Evenly spread targets along the covered path length; the candidate nearest each.
+    const double s0 = arc[in_view.front()], s1 = arc[in_view.back()];
+    size_t j = 0;
+    int previous = -1;
+    for (size_t t = 0; t < max_viewers; ++t) {
+      const double target = s0 + (s1 - s0) * static_cast<double>(t) / static_cast<double>(max_viewers - 1);
+      while (j + 1 < in_view.size() &&
+             std::abs(arc[in_view[j + 1]] - target) <= std::abs(arc[in_view[j]] - target)) {
+        ++j;
+      }
+      if (in_view[j] == previous) continue;
+      previous = in_view[j];
+      out.push_back({in_view[j], point});
+    }
+  });
+  std::vector<Observation> inferred;
+  for (const auto& v : per_point) {
+    inferred.insert(inferred.end(), v.begin(), v.end());
+    report->points_with_inferred_viewers += !v.empty();
+  }
+  report->inferred_observations = static_cast<int>(inferred.size());
+  report->candidate_viewers = static_cast<int>(viewpoints.size());
+  return inferred;
+}
+
+}  // namespace
 
 ObservedFreeMap::ObservedFreeMap(const Vec3& origin, const Vec3& up, double cell,
                                  double floor_height, double ceiling_height)
@@ -33,6 +178,12 @@ ObservedFreeMap::Column ObservedFreeMap::state(long i, long j) const {
 
 void ObservedFreeMap::MarkFree(long i, long j) {
   if (free_.insert(Key(i, j)).second) free_cells_.emplace_back(i, j);
+}
+
+void ObservedFreeMap::MarkFreeKey(long long key) {
+  if (free_.insert(key).second) {
+    free_cells_.emplace_back(static_cast<long>(key >> 32), static_cast<long>(static_cast<std::int32_t>(key & 0xffffffffLL)));
+  }
 }
 
 std::vector<std::pair<long, long>> ObservedFreeMap::FrontierColumns() const {
@@ -103,9 +254,29 @@ void ObservedFreeOptions::Validate() const {
     throw OptionError("observed_free.robot_radius", std::to_string(robot_radius),
                       "robot_radius >= 0 and finite");
   }
-  if (inferred_viewer_window < 0 || inferred_viewer_window > 100) {
-    throw OptionError("observed_free.inferred_viewer_window", std::to_string(inferred_viewer_window),
-                      "0 <= inferred_viewer_window <= 100");
+  if (!(field_of_view_deg > 0.0 && field_of_view_deg <= 180.0)) {
+    throw OptionError("observed_free.field_of_view_deg", std::to_string(field_of_view_deg),
+                      "0 < field_of_view_deg <= 180");
+  }
+  if (max_inferred_viewers < 1 || max_inferred_viewers > 64) {
+    throw OptionError("observed_free.max_inferred_viewers", std::to_string(max_inferred_viewers),
+                      "1 <= max_inferred_viewers <= 64");
+  }
+  if (viewer_spacing && !(*viewer_spacing > 0.0 && std::isfinite(*viewer_spacing))) {
+    throw OptionError("observed_free.viewer_spacing", std::to_string(*viewer_spacing),
+                      "viewer_spacing > 0 and finite, or auto");
+  }
+  if (!(max_blocked_share >= 0.0 && max_blocked_share <= 1.0)) {
+    throw OptionError("observed_free.max_blocked_share", std::to_string(max_blocked_share),
+                      "0 <= max_blocked_share <= 1");
+  }
+  if (min_points_per_column < 1 || min_points_per_column > 16) {
+    throw OptionError("observed_free.min_points_per_column", std::to_string(min_points_per_column),
+                      "1 <= min_points_per_column <= 16");
+  }
+  if (num_threads < 0 || num_threads > 1024) {
+    throw OptionError("observed_free.num_threads", std::to_string(num_threads),
+                      "0 <= num_threads <= 1024");
   }
   if (max_range && !(*max_range > 0.0 && std::isfinite(*max_range))) {
     throw OptionError("observed_free.max_range", std::to_string(*max_range),
@@ -113,14 +284,9 @@ void ObservedFreeOptions::Validate() const {
   }
 }
 
-ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,
-                                  const Trajectory& trajectory, const VerticalEstimate& vertical,
-                                  const MapScale& scale, const ObservedFreeOptions& options,
-                                  ObservedFreeReport* report_out) {
-  options.Validate();
-  if (trajectory.empty()) throw InputError("the trajectory has no poses");
-  const int n_poses = static_cast<int>(trajectory.size());
-  const int n_points = static_cast<int>(map.points.size());
+void CheckObservations(const MapPoints& map, size_t num_poses) {
+  const long long n_poses = static_cast<long long>(num_poses);
+  const long long n_points = static_cast<long long>(map.points.size());
   for (size_t k = 0; k < map.observations.size(); ++k) {
     const Observation& o = map.observations[k];
     if (o.pose < 0 || o.pose >= n_poses) {
@@ -133,6 +299,15 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
                        " points");
     }
   }
+}
+
+ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,
+                                  const Trajectory& trajectory, const VerticalEstimate& vertical,
+                                  const MapScale& scale, const ObservedFreeOptions& options,
+                                  ObservedFreeReport* report_out) {
+  options.Validate();
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  CheckObservations(map, trajectory.size());
   ObservedFreeReport report;
   const double cell = options.cell_size.value_or(0.25 * scale.local);
   const double min_stop = options.min_ray_stop.value_or(cell);
@@ -155,75 +330,119 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   const double floor_local = vertical.floor_height - up.dot(origin);
   const double ceiling_local = vertical.ceiling_height - up.dot(origin);
   octomap::OcTree tree(cell);
-  octomap::KeySet occupied;
-  std::vector<char> is_kept(map.points.size(), 0);
-  for (int i : kept) {
-    is_kept[i] = 1;
-    occupied.insert(tree.coordToKey(local(map.points[i])));
-  }
+  std::vector<octomap::OcTreeKey> kept_keys;
+  kept_keys.reserve(kept.size());
+  for (int i : kept) kept_keys.push_back(tree.coordToKey(local(map.points[i])));
+  const OccupiedCells occupied(kept_keys);
 
-  // Viewers: as the input says, or inferred from the trajectory.
+  // Viewers: as the input says, or inferred by geometry; grouped by point (stable, so each
+  // point's rays come in the input's order).
   std::vector<Observation> inferred;
+  Trajectory viewpoints;
   const std::vector<Observation>* observations = &map.observations;
+  const Trajectory* cameras = &trajectory;
   if (map.observations.empty()) {
-    Points positions;
-    for (const Pose& p : trajectory) positions.push_back(p.position);
-    const internal::KdTree pose_tree(positions);
-    const double cos_fov = std::cos(60.0 * 3.14159265358979323846 / 180.0);
-    for (int i : kept) {
-      const Vec3& x = map.points[i];
-      const int nearest = pose_tree.Nearest(x, 1)[0];
-      for (int k = std::max(0, nearest - options.inferred_viewer_window);
-           k <= std::min(n_poses - 1, nearest + options.inferred_viewer_window); ++k) {
-        const Pose& pose = trajectory[k];
-        const Vec3 v = x - pose.position;
-        if (v.norm() > max_range) continue;
-        if (pose.has_orientation) {
-          const Vec3 body = pose.orientation.inverse() * v;
-          if (!(body.z() > cos_fov * body.norm())) continue;
-        }
-        inferred.push_back({k, i});
-      }
-    }
-    report.inferred_observations = static_cast<int>(inferred.size());
+    std::vector<double> arc;
+    viewpoints = Viewpoints(trajectory, options.viewer_spacing.value_or(cell), &arc);
+    inferred = InferViewers(map.points, kept, viewpoints, arc, options, max_range, &report);
     observations = &inferred;
+    cameras = &viewpoints;
+  }
+  std::vector<int> first(map.points.size() + 1, 0);  // CSR: the rays of point i
+  for (const Observation& o : *observations) ++first[o.point + 1];
+  for (size_t i = 0; i < map.points.size(); ++i) first[i + 1] += first[i];
+  std::vector<int> viewer(observations->size());
+  {
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (const Observation& o : *observations) viewer[fill[o.point]++] = o.pose;
   }
 
-  // Viewing rays, stopped short of their points by the depth noise.
-  auto mark_key = [&](const octomap::OcTreeKey& key) {
-    const double z = tree.keyToCoord(key[2]);
-    if (z < floor_local || z > ceiling_local) return;
-    out.MarkFree(static_cast<long>(key[0]) - 32768, static_cast<long>(key[1]) - 32768);
+  // Viewing rays, stopped short of their points by the depth noise, per point in fixed chunks of
+  // points (so the order columns are first marked in does not depend on the thread count). Where
+  // viewers are inferred, a point whose rays are blocked more often than `max_blocked_share` lies
+  // behind a surface, seen through a gap or a stretch without features: none of its rays is
+  // trusted; and a column is seen free where trusted rays to at least `min_points_per_column`
+  // different points cross it (collected up to that many per column, in first-seen order).
+  // Observations the input gives are used as they are: each unblocked ray is trusted.
+  const bool inferring = map.observations.empty();
+  const size_t need = inferring ? static_cast<size_t>(options.min_points_per_column) : 1;
+  const double max_blocked_share = inferring ? options.max_blocked_share : 1.0;
+  struct ChunkResult {
+    std::vector<std::pair<long long, int>> marks;  // (column, point), each point's columns once
+    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0;
   };
-  octomap::KeyRay ray;
-  for (const Observation& o : *observations) {
-    if (!is_kept[o.point]) continue;  // filtered points are noise: they carve nothing
-    const Vec3& c = trajectory[o.pose].position;
-    const Vec3& x = map.points[o.point];
-    const double depth = (x - c).norm();
-    if (depth > max_range) continue;
-    const double stop = std::max(options.noise_sigmas * options.relative_depth_noise * depth, min_stop);
-    ++report.rays;
-    if (depth <= stop) {
-      ++report.rays_too_short;
-      continue;
-    }
-    const Vec3 end = c + (x - c) * (1.0 - stop / depth);
-    if (!tree.computeRayKeys(local(c), local(end), ray)) continue;
-    bool blocked = false;
-    for (const octomap::OcTreeKey& key : ray) {
-      if (occupied.count(key)) {
-        blocked = true;
-        break;
+  constexpr size_t kChunk = 64;
+  const size_t n_kept = kept.size();
+  std::vector<ChunkResult> chunks((n_kept + kChunk - 1) / kChunk);
+  internal::ParallelFor(chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
+    ChunkResult& r = chunks[c];
+    octomap::KeyRay ray;
+    std::vector<long long> columns;  // of the current point's unblocked rays
+    for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
+      const int point = kept[k];
+      const Vec3& x = map.points[point];
+      columns.clear();
+      int cast = 0, blocked_here = 0;
+      for (int v = first[point]; v < first[point + 1]; ++v) {
+        const Vec3& cam = (*cameras)[viewer[v]].position;
+        const double depth = (x - cam).norm();
+        if (depth > max_range) continue;
+        const double stop = std::max(options.noise_sigmas * options.relative_depth_noise * depth, min_stop);
+        ++r.rays;
+        if (depth <= stop) {
+          ++r.too_short;
+          continue;
+        }
+        const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
+        if (!tree.computeRayKeys(local(cam), local(end), ray)) continue;
+        ++cast;
+        bool blocked = false;
+        for (const octomap::OcTreeKey& key : ray) {
+          if (occupied.Contains(key)) {
+            blocked = true;
+            break;
+          }
+        }
+        if (blocked) {
+          ++blocked_here;
+          continue;
+        }
+        // (The cell holding the ray's end is left out: it may reach past the surface.)
+        for (const octomap::OcTreeKey& key : ray) {
+          const double z = tree.keyToCoord(key[2]);
+          if (z < floor_local || z > ceiling_local) continue;
+          columns.push_back(ObservedFreeMap::Key(static_cast<long>(key[0]) - 32768,
+                                                 static_cast<long>(key[1]) - 32768));
+        }
       }
+      r.blocked += blocked_here;
+      if (cast > 0 && blocked_here > max_blocked_share * cast) {
+        ++r.distrusted_points;
+        r.distrusted_rays += cast - blocked_here;
+        continue;
+      }
+      std::sort(columns.begin(), columns.end());
+      columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+      for (long long column : columns) r.marks.emplace_back(column, point);
     }
-    if (blocked) {
-      ++report.rays_blocked;
-      continue;
+  });
+  // Merged in chunk order: a column is free once `need` different points marked it.
+  std::unordered_map<long long, int> support;
+  size_t n_marks = 0;
+  for (const ChunkResult& r : chunks) n_marks += r.marks.size();
+  support.reserve(n_marks / 4 + 16);
+  for (const ChunkResult& r : chunks) {
+    report.rays += r.rays;
+    report.rays_blocked += r.blocked;
+    report.rays_too_short += r.too_short;
+    report.distrusted_points += r.distrusted_points;
+    report.rays_distrusted += r.distrusted_rays;
+    for (const auto& [column, point] : r.marks) {
+      // Each point marks a column at most once, so the count is of different points.
+      if (++support[column] == static_cast<int>(need)) out.MarkFreeKey(column);
     }
-    for (const octomap::OcTreeKey& key : ray) mark_key(key);
-    // (The cell holding the ray's end is left out: it may reach past the surface.)
   }
+  for (const auto& [column, n] : support) report.columns_unsupported += n < static_cast<int>(need);
 
   // The robot's swept volume along its path.
   const Points path = internal::PathPositions(trajectory);

@@ -58,12 +58,17 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
   c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
   c->add_option("--unknown", a->unknown, "what unseen space counts as: occupied (regions stay inside space the map has seen free) or free (the paper's behaviour)")->capture_default_str();
+  c->add_option("--body-frame", a->body_frame, "body frame of the trajectory's orientations: camera (x right, y down, z forward), robot (x forward, y left, z up), or auto (from the direction of travel)")->capture_default_str();
   c->add_option("--up", a->up, "up direction as x,y,z in the map frame, or auto (estimated)")->capture_default_str();
   c->add_option("--floor", a->floor, "floor height along up, map units, or auto (estimated)")->capture_default_str();
   c->add_option("--ceiling", a->ceiling, "ceiling height along up, map units, or auto (estimated)")->capture_default_str();
   c->add_option("--free-cell", a->free_cell, "cell of the observed-free grid (occupied policy), map units, or auto")->capture_default_str();
   c->add_option("--ray-noise-sigmas", a->options.observed_free.noise_sigmas, "viewing rays stop this many depth-noise sigmas short of their points")->capture_default_str();
   c->add_option("--depth-noise", a->options.observed_free.relative_depth_noise, "depth noise as a fraction of depth, for the viewing rays")->capture_default_str();
+  c->add_option("--field-of-view", a->options.observed_free.field_of_view_deg, "cameras' full field of view in degrees, (0, 180], for viewers inferred by geometry (inputs without observations)")->capture_default_str();
+  c->add_option("--max-viewers", a->options.observed_free.max_inferred_viewers, "inferred viewers per point at most, spread along the path")->capture_default_str();
+  c->add_option("--max-blocked-share", a->options.observed_free.max_blocked_share, "a point whose viewing rays are blocked more often than this share carves nothing (it lies behind a surface)")->capture_default_str();
+  c->add_option("--min-ray-points", a->options.observed_free.min_points_per_column, "a column is seen free where rays to at least this many points cross it")->capture_default_str();
   c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
   c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
   c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
@@ -88,6 +93,7 @@ int RunBuild(const BuildArgs& a) {
   o.filters.clearance_filter = !a.no_clearance_filter;
   o.inflation.keep_seed_segment = !a.no_segment;
   o.unknown = ParseUnknownPolicy(a.unknown);
+  o.body_frame = ParseBodyFrame(a.body_frame);
   o.observed_free.cell_size = ParseAutoLength("free_cell", a.free_cell);
   o.vertical.floor_height = ParseAutoLength("floor", a.floor);
   o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);

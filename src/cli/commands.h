@@ -30,6 +30,7 @@ struct BuildArgs {
   std::string world = "square_loop";
   std::uint64_t world_seed = 1;
   std::string unknown = "occupied";
+  std::string body_frame = "auto";
   std::string free_cell = "auto";
   std::string up = "auto", floor = "auto", ceiling = "auto";
   std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",
@@ -58,6 +59,8 @@ struct DemoDataArgs {
   std::string out;
   std::string world = "square_loop";
   std::uint64_t seed = 1;
+  /// Body frame of the orientations in trajectory_tum.txt and trajectory_kitti.txt.
+  std::string body_frame = "camera";
 };
 void RegisterDemoData(CLI::App& app, DemoDataArgs* args);
 int RunDemoData(const DemoDataArgs& args);

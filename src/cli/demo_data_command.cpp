@@ -5,9 +5,11 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/io/pcd.h"
 #include "navspace/io/ply.h"
+#include "navspace/structure/body_frame.h"
 #include "navspace/world/synthetic_world.h"
 
 namespace navspace::cli {
@@ -123,10 +125,20 @@ void RegisterDemoData(CLI::App& app, DemoDataArgs* a) {
   c->add_option("--out", a->out, "output folder")->required();
   c->add_option("--world", a->world, "world name")->capture_default_str();
   c->add_option("--seed", a->seed, "random seed")->capture_default_str();
+  c->add_option("--body-frame", a->body_frame, "body frame of the orientations in the TUM and KITTI "
+                                               "files: camera (x right, y down, z forward) or robot "
+                                               "(x forward, y left, z up, as ROS base_link)")
+      ->capture_default_str();
 }
 
 int RunDemoData(const DemoDataArgs& a) {
+  const BodyFrame frame = ParseBodyFrame(a.body_frame);
+  if (frame == BodyFrame::kAuto) throw OptionError("body_frame", a.body_frame, "one of: camera, robot");
   const SyntheticWorld w = MakeBuiltInWorld(a.world, a.seed);
+  // R_map_robot = R_map_camera * R_robot_camera^T.
+  const Eigen::Quaterniond to_body =
+      frame == BodyFrame::kRobot ? Eigen::Quaterniond(Mat3(RobotFromCamera().transpose()))
+                                 : Eigen::Quaterniond::Identity();
   std::filesystem::create_directories(a.out);
   const std::filesystem::path out(a.out);
 
@@ -135,9 +147,9 @@ int RunDemoData(const DemoDataArgs& a) {
   std::ostringstream xyz, tum, kitti, orb;
   xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ": x y z\n";
   for (const Vec3& p : w.map.points) xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
-  tum << "# timestamp tx ty tz qx qy qz qw (T_world_camera)\n";
+  tum << "# timestamp tx ty tz qx qy qz qw (T_world_" << (frame == BodyFrame::kRobot ? "robot: x forward, y left, z up" : "camera: x right, y down, z forward") << ")\n";
   for (const Pose& p : w.trajectory) {
-    const Eigen::Quaterniond& q = p.orientation;
+    const Eigen::Quaterniond q = (p.orientation * to_body).normalized();
     tum << Num(p.timestamp) << " " << Num(p.position.x()) << " " << Num(p.position.y()) << " "
         << Num(p.position.z()) << " " << Num(q.x()) << " " << Num(q.y()) << " " << Num(q.z())
         << " " << Num(q.w()) << "\n";

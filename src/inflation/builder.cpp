@@ -1,21 +1,17 @@
 #include "navspace/builder.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <functional>
-#include <thread>
 
 #include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
+#include "navspace/structure/body_frame.h"
 #include "inflation/builder_internal.h"
 #include "seeding/path_internal.h"
 
@@ -229,15 +225,6 @@ void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, Bu
   report->regions = static_cast<int>(map->regions.size());
 }
 
-void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body) {
-  tbb::task_arena arena(num_threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const auto& range) {
-      for (size_t i = range.begin(); i != range.end(); ++i) body(i);
-    });
-  });
-}
-
 namespace {
 
 // True iff the segment between the two ellipsoid centres holds a point `touch` deep inside both:
@@ -327,11 +314,6 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
   return outcomes;
 }
 
-int ResolveThreads(int requested) {
-  return requested > 0 ? requested
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
                                FilterReport* report) {
@@ -356,11 +338,14 @@ FilterOptions ResolvedFilters(const BuildOptions& options, const MapScale& scale
   return f;
 }
 
-FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
+FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_trajectory,
                          const BuildOptions& options, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
   const auto t_start = Clock::now();
   const Points& points = input.points;
+  // 0. Orientations in the camera convention, whatever body frame the input was written in.
+  report->body_frame = ResolveBodyFrame(input_trajectory, options.body_frame);
+  const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
   report->scale = EstimateScale(points, trajectory);
   report->unknown = options.unknown;
 
@@ -385,6 +370,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& trajectory,
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
     ObservedFreeOptions of = options.observed_free;
     of.robot_radius = report->filters.robot_radius;
+    of.num_threads = options.num_threads;
     if (!of.cell_size) of.cell_size = 0.25 * report->scale.local;
     const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
                                                        report->scale, of, &report->observed_free);
@@ -460,6 +446,7 @@ FreeSpaceMap BuildFreeSpace(const MapPoints& input, const Trajectory& trajectory
   if (input.points.empty()) throw InputError("no map points: the cloud is empty");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   internal::CheckInputs(input.points, trajectory, "map point", "trajectory pose");
+  CheckObservations(input, trajectory.size());  // under either policy
   BuildReport report;
   internal::PipelineState state;
   std::vector<char> recomputed;

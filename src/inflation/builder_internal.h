@@ -7,6 +7,7 @@
 
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
 #include "navspace/builder.h"
 #include "navspace/seeding/seeds.h"
 
@@ -76,7 +77,6 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
 /// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
 void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report);
-int ResolveThreads(int requested);
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
                                FilterReport* report);

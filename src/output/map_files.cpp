@@ -196,6 +196,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
   const FilterOptions& f = o.filters;
   root["options"] = {
       {"unknown", ToString(o.unknown)},
+      {"body_frame", ToString(o.body_frame)},
       {"seed_spacing", Optional(o.seed_spacing)},
       {"box_half_extent", Optional(o.box_half_extent)},
       {"k_nearest", o.k_nearest},
@@ -217,7 +218,18 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
         {"seed_clearance_fraction", o.inflation.seed_clearance_fraction},
         {"certificate_tolerance", o.inflation.certificate_tolerance},
         {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
-        {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}}};
+        {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}},
+      {"observed_free",
+       {{"cell_size", Optional(o.observed_free.cell_size)},
+        {"relative_depth_noise", o.observed_free.relative_depth_noise},
+        {"noise_sigmas", o.observed_free.noise_sigmas},
+        {"min_ray_stop", Optional(o.observed_free.min_ray_stop)},
+        {"max_range", Optional(o.observed_free.max_range)},
+        {"field_of_view_deg", o.observed_free.field_of_view_deg},
+        {"max_inferred_viewers", o.observed_free.max_inferred_viewers},
+        {"viewer_spacing", Optional(o.observed_free.viewer_spacing)},
+        {"max_blocked_share", o.observed_free.max_blocked_share},
+        {"min_points_per_column", o.observed_free.min_points_per_column}}}};
   root["resolved"] = {{"scale_local", r.scale.local},
                       {"scale_spread", r.scale.spread},
                       {"seed_spacing", r.seed_spacing},
@@ -231,6 +243,12 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                      {"removed_trajectory", r.filters.removed_trajectory},
                      {"removed_clearance", r.filters.removed_clearance},
                      {"kept_points", r.filters.kept_points}};
+  root["body_frame"] = {{"frame", ToString(r.body_frame.frame)},
+                        {"source", r.body_frame.source},
+                        {"travel_in_body", Vec(r.body_frame.travel_in_body)},
+                        {"steady_y", r.body_frame.steady_y},
+                        {"steady_z", r.body_frame.steady_z},
+                        {"steps", r.body_frame.steps}};
   root["counts"] = {{"seeds", r.seeds},
                     {"regions", r.regions},
                     {"blocked_seeds", r.blocked_seeds},
@@ -251,7 +269,12 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"rays", f.rays},
                              {"rays_blocked", f.rays_blocked},
                              {"rays_too_short", f.rays_too_short},
+                             {"distrusted_points", f.distrusted_points},
+                             {"rays_distrusted", f.rays_distrusted},
                              {"inferred_observations", f.inferred_observations},
+                             {"points_with_inferred_viewers", f.points_with_inferred_viewers},
+                             {"candidate_viewers", f.candidate_viewers},
+                             {"columns_unsupported", f.columns_unsupported},
                              {"free_columns", f.free_columns},
                              {"free_area", f.free_area},
                              {"unknown_area", f.unknown_area},
@@ -290,7 +313,16 @@ std::string BuildSummary(const BuildReport& r) {
         << " map units^2 in " << r.observed_free.free_columns << " columns, unknown around it "
         << r.observed_free.unknown_area << ", frontier "
         << r.observed_free.frontier_columns << " columns\n";
+    const ObservedFreeReport& f = r.observed_free;
+    out << "viewing rays: " << f.rays << " (" << f.rays_blocked << " blocked";
+    if (f.inferred_observations > 0 || f.candidate_viewers > 0) {
+      out << "; viewers inferred by geometry: " << f.inferred_observations << " for "
+          << f.points_with_inferred_viewers << " points among " << f.candidate_viewers
+          << " viewpoints, " << f.distrusted_points << " points behind a surface distrusted";
+    }
+    out << ")\n";
   }
+  out << "body frame: " << ToString(r.body_frame.frame) << " (" << r.body_frame.source << ")\n";
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
       << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
       << ", clearance -" << r.filters.removed_clearance << ")\n"

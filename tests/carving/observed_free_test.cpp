@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 #include "navspace/builder.h"
 #include "navspace/core/error.h"
+#include "navspace/structure/body_frame.h"
 #include "navspace/world/synthetic_world.h"
 #include "test_util.h"
 
@@ -117,7 +119,7 @@ TEST(ObservedFree, BlockedRaysAreNotTrusted) {
   EXPECT_FALSE(m.IsFree(Vec3(0.0, 3.0, 0.75)));  // only the blocked ray crossed it
 }
 
-// Without observations, viewers are inferred from the trajectory and carve much the same space.
+// Without observations, viewers are inferred by geometry and carve much the same space.
 TEST(ObservedFree, InferredViewersWhenTheInputHasNone) {
   Corridor c = MakeCorridor();
   ObservedFreeOptions o;
@@ -128,8 +130,136 @@ TEST(ObservedFree, InferredViewersWhenTheInputHasNone) {
   const ObservedFreeMap m =
       BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &without);
   EXPECT_GT(without.inferred_observations, 0);
-  EXPECT_GT(without.free_columns, with.free_columns / 2);
+  EXPECT_EQ(without.points_with_inferred_viewers, static_cast<int>(c.map.points.size()));
+  EXPECT_LE(without.inferred_observations, o.max_inferred_viewers * static_cast<int>(c.map.points.size()));
+  EXPECT_GT(without.free_columns, 0.8 * with.free_columns);
   EXPECT_FALSE(m.IsFree(Vec3(5.0, 1.5, 1.0)));
+  EXPECT_TRUE(m.IsFree(Vec3(5.0, 0.6, 1.0)));
+}
+
+// 51 poses along x from 0 to 10 at height 1, without orientations; floor 0, ceiling 2; 0.2 cells
+// and rays of at most 4.
+Trajectory StraightDrive() {
+  Trajectory t;
+  for (int i = 0; i <= 50; ++i) {
+    Pose p;
+    p.position = Vec3(0.2 * i, 0.0, 1.0);
+    t.push_back(p);
+  }
+  return t;
+}
+
+VerticalEstimate FloorAndCeiling() {
+  VerticalEstimate v;
+  v.floor_height = 0.0;
+  v.ceiling_height = 2.0;
+  return v;
+}
+
+ObservedFreeOptions ShortRange() {
+  ObservedFreeOptions o;
+  o.cell_size = 0.2;
+  o.max_range = 4.0;
+  return o;
+}
+
+// A camera looking straight down the corridor has the wall point beside it at 90 degrees: out
+// of view. Poses further back see it: viewers are searched over the whole path, by geometry.
+//
+//   wall  . . . . . . . x . . . . . .      y = 1
+//         o---o---o---o---o---o--->        cameras looking +x
+TEST(ObservedFree, ViewersComeFromWhereverThePointIsInView) {
+  MapPoints map;
+  map.points = {Vec3(5.0, 1.0, 1.0)};
+  Trajectory t = StraightDrive();
+  for (Pose& p : t) {
+    // Camera z along +x, x right (-y), y down (-z).
+    p.orientation = Eigen::Quaterniond(RobotFromCamera());
+    p.has_orientation = true;
+  }
+  const VerticalEstimate v = FloorAndCeiling();
+  ObservedFreeOptions o = ShortRange();
+  o.min_points_per_column = 1;
+  ObservedFreeReport rep;
+  const ObservedFreeMap m = BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
+  EXPECT_EQ(rep.points_with_inferred_viewers, 1);
+  EXPECT_EQ(rep.inferred_observations, o.max_inferred_viewers);
+  EXPECT_TRUE(m.IsFree(Vec3(4.5, 0.7, 1.0)));  // crossed by rays from behind
+  // Only poses that have it within 45 degrees of their axis: at least 1 m back, none ahead.
+  o.max_inferred_viewers = 64;
+  BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
+  const int in_view = rep.inferred_observations;
+  EXPECT_GT(in_view, 10);
+  o.field_of_view_deg = 30.0;
+  BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
+  EXPECT_LT(rep.inferred_observations, in_view);
+  EXPECT_GT(rep.inferred_observations, 0);
+}
+
+// The same drive sampled every 0.05, 0.2 or 0.8 along the path carves the same columns to within
+// a few per cent: candidate viewpoints come every cell of path length, not per pose.
+TEST(ObservedFree, CarveDoesNotDependOnPoseDensity) {
+  Corridor c = MakeCorridor();
+  c.map.observations.clear();
+  ObservedFreeOptions o;
+  o.cell_size = 0.2;
+  std::vector<int> free;
+  for (double step : {0.05, 0.2, 0.8}) {
+    Trajectory t;
+    for (double x = 0.0; x <= 10.0 + 1e-9; x += step) {
+      Pose p;
+      p.position = Vec3(x, 0.0, 1.0);
+      t.push_back(p);
+    }
+    ObservedFreeReport rep;
+    BuildObservedFree(c.map, All(c.map.points), t, c.vertical, {1.0, 1.0}, o, &rep);
+    EXPECT_NEAR(rep.candidate_viewers, 51, 2) << step;
+    free.push_back(rep.free_columns);
+  }
+  EXPECT_NEAR(free[0], free[1], 0.03 * free[1]);
+  EXPECT_NEAR(free[2], free[1], 0.03 * free[1]);
+}
+
+// Two far outliers behind a stretch of wall without features: the pose in front of the gap sees
+// them through it, every other pose's ray crosses the wall's points. Their rays are distrusted,
+// so the space behind the wall stays unknown; trusting every unblocked ray would carve it.
+//
+//              o o             outliers at y = 2.5
+//  y = 1 . . . . .   . . . . . wall, no features for x in [4.6, 5.4]
+//        ------------------->  path
+TEST(ObservedFree, PointsSeenOnlyThroughAGapAreDistrusted) {
+  MapPoints map;
+  for (double x = 0.0; x <= 10.0 + 1e-9; x += 0.1) {
+    if (x > 4.6 && x < 5.4) continue;
+    for (double z = 0.1; z < 2.0; z += 0.2) map.points.emplace_back(x, 1.0, z);
+  }
+  map.points.emplace_back(4.95, 2.5, 1.0);
+  map.points.emplace_back(5.05, 2.5, 1.1);
+  const Trajectory t = StraightDrive();
+  const VerticalEstimate v = FloorAndCeiling();
+  ObservedFreeOptions o = ShortRange();
+  ObservedFreeReport rep;
+  const ObservedFreeMap m = BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
+  EXPECT_GE(rep.distrusted_points, 2);
+  EXPECT_FALSE(m.IsFree(Vec3(5.0, 1.8, 1.0)));
+  o.max_blocked_share = 1.0;
+  const ObservedFreeMap trusting = BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
+  EXPECT_TRUE(trusting.IsFree(Vec3(5.0, 1.8, 1.0)));
+}
+
+TEST(ObservedFree, SameColumnsForAnyThreadCount) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  MapPoints map = w.map;
+  map.observations.clear();
+  const MapScale scale = EstimateScale(map.points, w.trajectory);
+  const VerticalEstimate v = EstimateVertical(map.points, w.trajectory, scale);
+  ObservedFreeOptions o;
+  o.num_threads = 1;
+  const ObservedFreeMap one = BuildObservedFree(map, All(map.points), w.trajectory, v, scale, o);
+  o.num_threads = 3;
+  const ObservedFreeMap three = BuildObservedFree(map, All(map.points), w.trajectory, v, scale, o);
+  EXPECT_GT(one.free_columns(), 1000);
+  EXPECT_EQ(one.free_list(), three.free_list());
 }
 
 // The built-in world turned so that y is up: the grid lies across y, and the corridor is seen.
@@ -171,6 +301,25 @@ TEST(ObservedFree, BadObservationsAreErrors) {
   ObservedFreeOptions o;
   o.relative_depth_noise = 1.5;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "relative_depth_noise");
+  for (double fov : {0.0, -10.0, 180.5, std::nan("")}) {
+    ObservedFreeOptions f;
+    f.field_of_view_deg = fov;
+    NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "0 < field_of_view_deg <= 180");
+  }
+  ObservedFreeOptions f;
+  f.field_of_view_deg = 180.0;
+  EXPECT_NO_THROW(f.Validate());
+  f.max_inferred_viewers = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "1 <= max_inferred_viewers <= 64");
+  f = {};
+  f.min_points_per_column = 0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "min_points_per_column");
+  f = {};
+  f.max_blocked_share = 1.5;
+  NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "max_blocked_share");
+  f = {};
+  f.viewer_spacing = 0.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "viewer_spacing");
 }
 
 }  // namespace

@@ -124,6 +124,33 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   }
 }
 
+// What most users have: demo-data's plain files (no observations), in the camera and in the
+// robot body frame, built under the default policy and evaluated against the truth.
+TEST(Cli, PlainFilesKeepCoverage) {
+  const std::string data = test::ScratchDir("plain_data");
+  ASSERT_EQ(Navspace("demo-data --out " + data).status, 0);
+  const std::string robot = test::ScratchDir("plain_robot");
+  ASSERT_EQ(Navspace("demo-data --body-frame robot --out " + robot).status, 0);
+  EXPECT_NE(Slurp(robot + "/trajectory_tum.txt").find("T_world_robot"), std::string::npos);
+  auto coverage = [&](const std::string& dir, const std::string& expect_frame) {
+    const std::string out = test::ScratchDir("plain_map");
+    const CliRun run = Navspace("build --points " + dir + "/points.ply --trajectory " + dir +
+                                "/trajectory_tum.txt --out " + out);
+    EXPECT_EQ(run.status, 0) << run.output;
+    EXPECT_NE(run.output.find("body frame: " + expect_frame), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("viewers inferred by geometry"), std::string::npos) << run.output;
+    EXPECT_EQ(Navspace("eval --map " + out + " --truth " + data + "/truth.json").status, 0);
+    const nlohmann::json eval = nlohmann::json::parse(Slurp(out + "/eval.json"));
+    return eval;
+  };
+  const nlohmann::json camera = coverage(data, "camera");
+  const nlohmann::json robot_eval = coverage(robot, "robot");
+  const double c = camera.at("volume").at("coverage").get<double>();
+  EXPECT_GE(c, 0.78);
+  EXPECT_LE(camera.at("volume").at("unsafe_share").get<double>(), 0.02);
+  EXPECT_NEAR(robot_eval.at("volume").at("coverage").get<double>(), c, 0.01);
+}
+
 // Options from a config file, a section per subcommand, land in report.json.
 TEST(Cli, ConfigFileSetsOptions) {
   const std::string out = test::ScratchDir("config");
@@ -165,6 +192,19 @@ TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   run = Navspace("build --seed-spacing banana --out " + out);
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("seed_spacing = banana"), std::string::npos) << run.output;
+
+  run = Navspace("build --body-frame base_link --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("one of: auto, camera, robot"), std::string::npos) << run.output;
+  run = Navspace("build --field-of-view 200 --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("0 < field_of_view_deg <= 180"), std::string::npos) << run.output;
+  const std::string good_points = test::WriteFile(out + "/good.xyz", "0 1 0\n1 1 0\n2 1 0\n1 -1 0\n");
+  run = Navspace("build --points " + good_points + " --trajectory " + traj +
+                 " --trajectory-format xyz --body-frame camera --out " + out);
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("no pose of the trajectory has an orientation"), std::string::npos)
+      << run.output;
 
   run = Navspace("eval --map " + out);
   EXPECT_EQ(run.status, 2) << run.output;

@@ -2,6 +2,8 @@
 // `navspace eval` measures them: a regression here is a regression of the product's main figure.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "navspace/builder.h"
 #include "navspace/evaluation/metrics.h"
 #include "navspace/world/synthetic_world.h"
@@ -29,6 +31,69 @@ TEST_P(BuiltInWorldTargets, SafeCoveredCertifiedAndChained) {
   paper.unknown = UnknownPolicy::kFree;
   const VolumeMetrics f = ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory, paper), w.truth);
   EXPECT_GT(f.unsafe_share, 5.0 * v.unsafe_share);
+}
+
+// What most users have: the points and the trajectory, no list of which pose saw which point.
+// Viewers are then inferred by geometry; the figures must not hang on the observation lists,
+// nor on how densely the trajectory is sampled, nor on the body frame it is written in.
+Trajectory EveryFourth(const Trajectory& t) {
+  Trajectory out;
+  for (size_t i = 0; i < t.size(); i += 4) out.push_back(t[i]);
+  if ((t.size() - 1) % 4 != 0) out.push_back(t.back());
+  return out;
+}
+
+Trajectory FourTimesDenser(const Trajectory& t) {
+  Trajectory out;
+  for (size_t i = 0; i + 1 < t.size(); ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const double s = 0.25 * k;
+      Pose p = t[i];
+      p.timestamp = (1 - s) * t[i].timestamp + s * t[i + 1].timestamp;
+      p.position = (1 - s) * t[i].position + s * t[i + 1].position;
+      p.orientation = t[i].orientation.slerp(s, t[i + 1].orientation);
+      out.push_back(p);
+    }
+  }
+  out.push_back(t.back());
+  return out;
+}
+
+Trajectory InRobotFrame(Trajectory t) {
+  const Eigen::Quaterniond camera_to_robot(Mat3(RobotFromCamera().transpose()));
+  for (Pose& p : t) p.orientation = (p.orientation * camera_to_robot).normalized();
+  return t;
+}
+
+TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
+  const SyntheticWorld w = MakeBuiltInWorld(GetParam(), 1);
+  const double with_observations = ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory), w.truth).coverage;
+  auto build = [&](const Trajectory& t, BuildReport* rep) {
+    const FreeSpaceMap map = BuildFreeSpace(w.map.points, t, {}, rep);
+    EXPECT_EQ(rep->certificate_violations, 0);
+    EXPECT_EQ(rep->certified_regions, rep->regions);
+    EXPECT_EQ(rep->consecutive_overlaps, rep->consecutive_pairs);
+    EXPECT_GT(rep->observed_free.inferred_observations, 0);
+    return ComputeVolumeMetrics(map, w.truth);
+  };
+  BuildReport rep;
+  const VolumeMetrics plain = build(w.trajectory, &rep);
+  EXPECT_EQ(rep.body_frame.frame, BodyFrame::kCamera);
+  EXPECT_GE(plain.coverage, 0.78);
+  EXPECT_LE(std::abs(plain.coverage - with_observations), 0.03);
+  EXPECT_LE(plain.unsafe_share, 0.02);
+  EXPECT_LE(plain.deep_unsafe_share, 0.005);
+
+  const VolumeMetrics thin = build(EveryFourth(w.trajectory), &rep);
+  EXPECT_LE(std::abs(thin.coverage - plain.coverage), 0.02);
+  EXPECT_LE(thin.unsafe_share, 0.02);
+  const VolumeMetrics dense = build(FourTimesDenser(w.trajectory), &rep);
+  EXPECT_LE(std::abs(dense.coverage - plain.coverage), 0.02);
+  EXPECT_LE(dense.unsafe_share, 0.02);
+  const VolumeMetrics robot = build(InRobotFrame(w.trajectory), &rep);
+  EXPECT_EQ(rep.body_frame.frame, BodyFrame::kRobot);
+  EXPECT_LE(std::abs(robot.coverage - plain.coverage), 0.01);
+  EXPECT_LE(robot.unsafe_share, 0.02);
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, BuiltInWorldTargets, ::testing::Values("square_loop", "two_loops"));

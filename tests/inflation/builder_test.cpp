@@ -144,6 +144,24 @@ TEST(Builder, BadInput) {
   bad.seed_spacing = -1.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, s.trajectory, bad), OptionError,
                                 "seed_spacing");
+  // Observations naming missing poses or points, under either policy.
+  for (UnknownPolicy policy : {UnknownPolicy::kFree, UnknownPolicy::kOccupied}) {
+    BuildOptions p;
+    p.unknown = policy;
+    MapPoints m;
+    m.points = s.points;
+    m.observations = {{0, 0}, {static_cast<int>(s.trajectory.size()), 1}};
+    NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(m, s.trajectory, p), InputError,
+                                  "observation 1 names pose");
+    m.observations = {{0, -1}};
+    NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(m, s.trajectory, p), InputError,
+                                  "observation 0 names point -1");
+  }
+  // A body frame asked for where the trajectory has no orientations.
+  bad = BuildOptions();
+  bad.body_frame = BodyFrame::kCamera;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, s.trajectory, bad), InputError,
+                                "no pose of the trajectory has an orientation");
 }
 
 }  // namespace

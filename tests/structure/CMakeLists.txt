@@ -1,1 +1,2 @@
 navspace_add_test(structure_vertical_test vertical_test.cpp)
+navspace_add_test(structure_body_frame_test body_frame_test.cpp)

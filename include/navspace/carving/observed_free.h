@@ -39,12 +39,35 @@ struct ObservedFreeOptions {
   std::optional<double> min_ray_stop;
   /// Radius of the robot's swept volume (map units), observed free along the path. >= 0.
   double robot_radius = 0.0;
-  /// Where the input names no viewers of a point: the poses within this many path indices of
-  /// the point's nearest pose that see it (in front, within 60 degrees of the optical axis where
-  /// orientations are known, and within `max_range`). [0, 100].
-  int inferred_viewer_window = 3;
+  /// Where the input names no viewers of a point (plain point clouds), its viewers are inferred
+  /// by geometry over the whole trajectory: the poses within `max_range` that have it in front
+  /// of the camera inside a cone of this full angle about the optical axis (body z; any
+  /// direction where a pose has no orientation), degrees, (0, 180]. 90 is about a common
+  /// camera's horizontal field of view; wider credits the point to poses that did not see it,
+  /// and their rays through walls without features carve space that was never seen.
+  double field_of_view_deg = 90.0;
+  /// ... at most this many per point, spread evenly along the path length over which the point
+  /// is in view, [1, 64]. The candidates are viewpoints every `viewer_spacing` of path length,
+  /// interpolated between the poses (and every pose that turned 15 degrees on the spot), so the
+  /// carve does not depend on how densely the trajectory is sampled (keyframes or 30 Hz).
+  int max_inferred_viewers = 8;
+  /// Path length between candidate viewpoints (map units). nullopt: auto, one cell.
+  std::optional<double> viewer_spacing;
   /// Longest trusted ray (map units). nullopt: auto, 4 x MapScale::spread.
   std::optional<double> max_range;
+  /// Two rules for inferred viewers only (rays of observations the input gives are trusted as
+  /// they are, unless blocked). A point whose inferred rays are blocked by other kept points more
+  /// often than this share lies behind a surface, seen through a gap or a stretch without
+  /// features (a far outlier beyond a wall, typically): none of its rays is trusted. [0, 1];
+  /// 1 trusts every unblocked ray.
+  double max_blocked_share = 1.0 / 3.0;
+  /// ... and a column is seen free where trusted rays to at least this many different points
+  /// cross it (or the robot drove through it), [1, 16]. With 1, rays to a lone outlier beyond a
+  /// wall without features carve a fan of free columns through the wall; rays to the points of
+  /// a real surface cross each other in front of it.
+  int min_points_per_column = 2;
+  /// Worker threads for the rays; 0 = all hardware threads. The result does not depend on it.
+  int num_threads = 0;
   void Validate() const;
 };
 
@@ -67,6 +90,12 @@ class ObservedFreeMap {
   std::pair<long, long> ColumnOf(const Vec3& x) const;
   Column state(long i, long j) const;
   void MarkFree(long i, long j);
+  /// The same for a column given by its Key.
+  void MarkFreeKey(long long key);
+  /// A column's key: (i, j) packed into one integer.
+  static long long Key(long i, long j) {
+    return (static_cast<long long>(i) << 32) ^ (static_cast<long long>(j) & 0xffffffffLL);
+  }
   bool IsFree(const Vec3& x) const {
     const auto c = ColumnOf(x);
     return state(c.first, c.second) == Column::kFree;
@@ -86,9 +115,6 @@ class ObservedFreeMap {
   Vec3 ColumnCentre(long i, long j, double h) const;
 
  private:
-  static long long Key(long i, long j) {
-    return (static_cast<long long>(i) << 32) ^ (static_cast<long long>(j) & 0xffffffffLL);
-  }
   Vec3 origin_ = Vec3::Zero(), up_ = Vec3::UnitZ(), e1_ = Vec3::UnitX(), e2_ = Vec3::UnitY();
   double cell_ = 1.0, floor_ = 0.0, ceiling_ = 1.0;
   std::unordered_set<long long> free_;
@@ -100,7 +126,17 @@ struct ObservedFreeReport {
   int rays = 0;
   int rays_blocked = 0;
   int rays_too_short = 0;
+  /// Points whose rays were mostly blocked (see max_blocked_share), and their unblocked rays,
+  /// which marked nothing.
+  int distrusted_points = 0;
+  int rays_distrusted = 0;
+  /// Viewers inferred by geometry (points without observations), the points that got at least
+  /// one, and the candidate viewpoints along the path they were chosen among.
   int inferred_observations = 0;
+  int points_with_inferred_viewers = 0;
+  int candidate_viewers = 0;
+  /// Columns crossed by rays to fewer than `min_points_per_column` points: left unknown.
+  int columns_unsupported = 0;
   int free_columns = 0;
   int frontier_columns = 0;
   /// Area seen free (map units^2), and the area of the grid's bounding rectangle around it that
@@ -108,6 +144,9 @@ struct ObservedFreeReport {
   double free_area = 0.0;
   double unknown_area = 0.0;
 };
+
+/// @throws InputError naming the first observation whose pose or point index is out of range.
+void CheckObservations(const MapPoints& map, size_t num_poses);
 
 /// Builds the observed-free map. `observations` may be empty: viewers are then inferred.
 /// @throws InputError if an observation names a pose or point that does not exist.
