@@ -92,6 +92,8 @@ struct BuildReport {
   int certified_regions = 0;
   /// Kept points inside some region (each one a bug; reported, never silent).
   int certificate_violations = 0;
+  /// Faces that keep regions under the lower ceilings (over the higher floors) of nearby tiles.
+  int height_limit_faces = 0;
   int adjacency_pairs = 0;
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;

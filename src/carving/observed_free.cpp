@@ -65,6 +65,12 @@ class OccupiedCells {
 // file of the same drive give much the same viewpoints. `arc` gets each one's path length.
 Trajectory Viewpoints(const Trajectory& trajectory, double spacing, std::vector<double>* arc) {
   const double cos_turn = std::cos(15.0 * kPi / 180.0);
+  // At most about a million viewpoints, whatever the path's length against the spacing.
+  double total = 0.0;
+  for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+    total += (trajectory[i + 1].position - trajectory[i].position).norm();
+  }
+  spacing = std::max(spacing, total * 1e-6);
   Trajectory out;
   auto add = [&](const Pose& p, double s) {
     out.push_back(p);
@@ -136,7 +142,9 @@ std::vector<Observation> InferViewers(const Points& points, const std::vector<in
     size_t j = 0;
     int previous = -1;
     for (size_t t = 0; t < max_viewers; ++t) {
-      const double target = s0 + (s1 - s0) * static_cast<double>(t) / static_cast<double>(max_viewers - 1);
+      const double target = max_viewers == 1 ? 0.5 * (s0 + s1)
+                                             : s0 + (s1 - s0) * static_cast<double>(t) /
+                                                        static_cast<double>(max_viewers - 1);
       while (j + 1 < in_view.size() &&
              std::abs(arc[in_view[j + 1]] - target) <= std::abs(arc[in_view[j]] - target)) {
         ++j;
@@ -316,7 +324,10 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
 
   // The grid is anchored at the first pose, so it stays put as keyframes are appended.
   const Vec3 origin = trajectory.front().position;
-  ObservedFreeMap out(origin, vertical.up, cell, vertical.floor_height, vertical.ceiling_height);
+  // Floor and ceiling over all tiles: frontier walls stand from the lowest floor to the highest
+  // ceiling, so no region passes over or under them where the local heights differ.
+  const double lowest_floor = vertical.LowestFloor(), highest_ceiling = vertical.HighestCeiling();
+  ObservedFreeMap out(origin, vertical.up, cell, lowest_floor, highest_ceiling);
 
   // The frame OctoMap works in: x, y across up, z along up, about `origin`.
   const Vec3 up = vertical.up.normalized();
@@ -327,8 +338,8 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     return octomap::point3d(static_cast<float>(e1.dot(d)), static_cast<float>(e2.dot(d)),
                             static_cast<float>(up.dot(d)));
   };
-  const double floor_local = vertical.floor_height - up.dot(origin);
-  const double ceiling_local = vertical.ceiling_height - up.dot(origin);
+  const double floor_local = lowest_floor - up.dot(origin);
+  const double ceiling_local = highest_ceiling - up.dot(origin);
   octomap::OcTree tree(cell);
   std::vector<octomap::OcTreeKey> kept_keys;
   kept_keys.reserve(kept.size());
@@ -368,7 +379,12 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   const size_t need = inferring ? static_cast<size_t>(options.min_points_per_column) : 1;
   const double max_blocked_share = inferring ? options.max_blocked_share : 1.0;
   struct ChunkResult {
-    std::vector<std::pair<long long, int>> marks;  // (column, point), each point's columns once
+    struct Mark {
+      long long column;
+      int point;
+      int viewers[2];  // up to two different viewpoints of the point's rays through the column
+    };
+    std::vector<Mark> marks;  // each point's columns once
     int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0;
   };
   constexpr size_t kChunk = 64;
@@ -377,7 +393,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   internal::ParallelFor(chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
     ChunkResult& r = chunks[c];
     octomap::KeyRay ray;
-    std::vector<long long> columns;  // of the current point's unblocked rays
+    std::vector<std::pair<long long, int>> columns;  // (column, viewer) of the point's unblocked rays
     for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
       const int point = kept[k];
       const Vec3& x = map.points[point];
@@ -411,8 +427,9 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
         for (const octomap::OcTreeKey& key : ray) {
           const double z = tree.keyToCoord(key[2]);
           if (z < floor_local || z > ceiling_local) continue;
-          columns.push_back(ObservedFreeMap::Key(static_cast<long>(key[0]) - 32768,
-                                                 static_cast<long>(key[1]) - 32768));
+          columns.emplace_back(ObservedFreeMap::Key(static_cast<long>(key[0]) - 32768,
+                                                    static_cast<long>(key[1]) - 32768),
+                               viewer[v]);
         }
       }
       r.blocked += blocked_here;
@@ -423,11 +440,23 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       }
       std::sort(columns.begin(), columns.end());
       columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
-      for (long long column : columns) r.marks.emplace_back(column, point);
+      for (size_t a = 0; a < columns.size();) {
+        size_t b = a + 1;
+        while (b < columns.size() && columns[b].first == columns[a].first) ++b;
+        r.marks.push_back({columns[a].first, point, {columns[a].second, b > a + 1 ? columns[a + 1].second : -1}});
+        a = b;
+      }
     }
   });
-  // Merged in chunk order: a column is free once `need` different points marked it.
-  std::unordered_map<long long, int> support;
+  // Merged in chunk order: a column is free once rays to `need` different points, from `need`
+  // different viewpoints, crossed it (rays of one viewpoint to points in a line cross nothing).
+  struct Support {
+    int points = 0;
+    int viewers[2] = {-1, -1};
+    int n_viewers = 0;
+    bool free = false;
+  };
+  std::unordered_map<long long, Support> support;
   size_t n_marks = 0;
   for (const ChunkResult& r : chunks) n_marks += r.marks.size();
   support.reserve(n_marks / 4 + 16);
@@ -437,12 +466,20 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     report.rays_too_short += r.too_short;
     report.distrusted_points += r.distrusted_points;
     report.rays_distrusted += r.distrusted_rays;
-    for (const auto& [column, point] : r.marks) {
-      // Each point marks a column at most once, so the count is of different points.
-      if (++support[column] == static_cast<int>(need)) out.MarkFreeKey(column);
+    for (const auto& m : r.marks) {
+      Support& c = support[m.column];
+      ++c.points;  // each point marks a column at most once: a count of different points
+      for (int v : m.viewers) {
+        if (v < 0 || c.n_viewers >= 2 || v == c.viewers[0]) continue;
+        c.viewers[c.n_viewers++] = v;
+      }
+      if (!c.free && c.points >= static_cast<int>(need) && c.n_viewers >= std::min<int>(2, static_cast<int>(need))) {
+        c.free = true;
+        out.MarkFreeKey(m.column);
+      }
     }
   }
-  for (const auto& [column, n] : support) report.columns_unsupported += n < static_cast<int>(need);
+  for (const auto& [column, c] : support) report.columns_unsupported += !c.free;
 
   // The robot's swept volume along its path.
   const Points path = internal::PathPositions(trajectory);

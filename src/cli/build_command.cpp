@@ -62,6 +62,8 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--up", a->up, "up direction as x,y,z in the map frame, or auto (estimated)")->capture_default_str();
   c->add_option("--floor", a->floor, "floor height along up, map units, or auto (estimated)")->capture_default_str();
   c->add_option("--ceiling", a->ceiling, "ceiling height along up, map units, or auto (estimated)")->capture_default_str();
+  c->add_flag("--no-local-heights", a->no_local_heights, "one floor and one ceiling for the whole map (no tiles with heights of their own)");
+  c->add_option("--tile-size", a->tile_size, "side of the tiles with a floor and ceiling of their own, map units, or auto")->capture_default_str();
   c->add_option("--free-cell", a->free_cell, "cell of the observed-free grid (occupied policy), map units, or auto")->capture_default_str();
   c->add_option("--ray-noise-sigmas", a->options.observed_free.noise_sigmas, "viewing rays stop this many depth-noise sigmas short of their points")->capture_default_str();
   c->add_option("--depth-noise", a->options.observed_free.relative_depth_noise, "depth noise as a fraction of depth, for the viewing rays")->capture_default_str();
@@ -95,6 +97,8 @@ int RunBuild(const BuildArgs& a) {
   o.unknown = ParseUnknownPolicy(a.unknown);
   o.body_frame = ParseBodyFrame(a.body_frame);
   o.observed_free.cell_size = ParseAutoLength("free_cell", a.free_cell);
+  o.vertical.local_heights = !a.no_local_heights;
+  o.vertical.tile_size = ParseAutoLength("tile_size", a.tile_size);
   o.vertical.floor_height = ParseAutoLength("floor", a.floor);
   o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);
   if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);

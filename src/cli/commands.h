@@ -31,6 +31,8 @@ struct BuildArgs {
   std::uint64_t world_seed = 1;
   std::string unknown = "occupied";
   std::string body_frame = "auto";
+  bool no_local_heights = false;
+  std::string tile_size = "auto";
   std::string free_cell = "auto";
   std::string up = "auto", floor = "auto", ceiling = "auto";
   std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",

@@ -180,14 +180,26 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   region.path_length = seed.path_length;
   // Mesh about the ellipsoid centre, or about the seed (always strictly inside) should the
   // ellipsoid step have failed and left a centre that is not.
-  const Vec3 interior = r.polytope.SignedViolation(r.ellipsoid.d) < 0.0 ? r.ellipsoid.d : Vec3::Zero();
-  const PolytopeMesh mesh = ComputePolytopeMesh(r.polytope, interior);
+  Polytope polytope = r.polytope;
+  Vec3 interior = polytope.SignedViolation(r.ellipsoid.d) < 0.0 ? r.ellipsoid.d : Vec3::Zero();
+  PolytopeMesh mesh = ComputePolytopeMesh(polytope, interior);
+  // Local ceilings and floors: a region reaching over a tile whose ceiling is lower (floor
+  // higher) than its seed's gets a face keeping it under (over) that tile. Faces only shrink the
+  // region, so one pass settles every tile and the certificate still holds.
+  for (const HeightLimit& tile : p.height_limits) {
+    if (HighestOverTile(polytope, mesh, tile) <= tile.limit) continue;
+    const auto [n, b] = HeightLimitFace(tile, p.has_next ? &p.next : nullptr, 1e-6 * h);
+    polytope.AddFace(n, b);
+    ++out.height_faces;
+    if (!(polytope.SignedViolation(interior) < 0.0)) interior = Vec3::Zero();
+    mesh = ComputePolytopeMesh(polytope, interior);
+  }
   region.vertices.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) region.vertices.push_back(v + p.origin);
   region.triangles = mesh.triangles;
   // In map coordinates, moved inward by a bound on the rounding of b + A origin and of later
   // evaluations of a . p - b, so the certificate holds there too (maps at UTM-like offsets).
-  region.polytope = Translate(r.polytope, p.origin);
+  region.polytope = Translate(polytope, p.origin);
   {
     const double scale = 1.0 + p.origin.cwiseAbs().sum() + h;
     Eigen::VectorXd b = region.polytope.b();
@@ -209,6 +221,7 @@ void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, Bu
   report->blocked.clear();
   report->certified_regions = 0;
   report->certificate_violations = 0;
+  report->height_limit_faces = 0;
   for (size_t s = 0; s < outcomes.size(); ++s) {
     if (outcomes[s].status == RegionStatus::kSeedBlocked) {
       report->blocked.push_back(static_cast<int>(s));
@@ -218,6 +231,7 @@ void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, Bu
     region.id = static_cast<int>(map->regions.size());
     report->certified_regions += region.certificate.certified();
     report->certificate_violations += region.certificate.violations;
+    report->height_limit_faces += outcomes[s].height_faces;
     map->regions.push_back(std::move(region));
   }
   report->seeds = static_cast<int>(outcomes.size());
@@ -338,6 +352,19 @@ FilterOptions ResolvedFilters(const BuildOptions& options, const MapScale& scale
   return f;
 }
 
+std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& origin, double reach,
+                                      double floor, double ceiling, double margin) {
+  std::vector<HeightLimit> out;
+  // The box's extent across up, along the tiles' axes, is at most sqrt(2) x its half side.
+  const double up_origin = v.up.dot(origin);
+  for (const VerticalEstimate::Patch& p : v.PatchesNear(origin, std::sqrt(2.0) * reach)) {
+    const Vec3 corner = p.corner - origin + up_origin * v.up;  // at height 0
+    if (p.ceiling_height < ceiling) out.push_back({corner, p.side1, p.side2, v.up, p.ceiling_height - margin - up_origin});
+    if (p.floor_height > floor) out.push_back({corner, p.side1, p.side2, -v.up, -(p.floor_height + margin - up_origin)});
+  }
+  return out;
+}
+
 FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_trajectory,
                          const BuildOptions& options, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
@@ -385,7 +412,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   report->seed_spacing = options.seed_spacing.value_or(
       (options.unknown == UnknownPolicy::kOccupied ? 0.35 : 1.0) * report->scale.local);
   // With floor and ceiling bounding regions, the box may reach both from any seed between them.
-  const double span = vertical ? vertical->ceiling_height - vertical->floor_height : 0.0;
+  const double span = vertical ? vertical->HighestCeiling() - vertical->LowestFloor() : 0.0;
   report->box_half_extent = options.box_half_extent.value_or(std::max(
       {3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span}));
   const double h = report->box_half_extent;
@@ -399,13 +426,16 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
                                          static_cast<size_t>(options.k_nearest));
     if (vertical) {
-      // Floor and ceiling bound the region, `margin` inside them, where the seed lies between.
+      // Floor and ceiling of the seed's tile bound the region, `margin` inside them, where the
+      // seed lies between; nearby tiles with a lower ceiling or higher floor limit it over them.
       SeedProblem& p = state->problems[s];
       const Vec3& up = vertical->up;
       const double height = up.dot(p.origin);
+      const double floor = vertical->FloorAt(p.origin), ceiling = vertical->CeilingAt(p.origin);
+      p.height_limits = HeightLimits(*vertical, p.origin, h + margin, floor, ceiling, margin);
       std::vector<std::pair<Vec3, double>> faces;
-      if (height > vertical->floor_height + margin) faces.emplace_back(-up, height - vertical->floor_height - margin);
-      if (height < vertical->ceiling_height - margin) faces.emplace_back(up, vertical->ceiling_height - margin - height);
+      if (height > floor + margin) faces.emplace_back(-up, height - floor - margin);
+      if (height < ceiling - margin) faces.emplace_back(up, ceiling - margin - height);
       p.extra_A.resize(static_cast<Eigen::Index>(faces.size()), 3);
       p.extra_b.resize(static_cast<Eigen::Index>(faces.size()));
       for (size_t f = 0; f < faces.size(); ++f) {

@@ -9,6 +9,7 @@
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
 #include "navspace/builder.h"
+#include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
 
 namespace navspace::internal {
@@ -19,6 +20,38 @@ inline Polytope Translate(const Polytope& P, const Vec3& by) {
 
 /// Regions count as adjacent when their intersection holds a ball deeper than this.
 inline double TouchTolerance(double box_half_extent) { return 1e-9 * box_half_extent; }
+
+/// A tile whose ceiling lies below (or floor above) the seed's own: over the tile, the region
+/// keeps direction . x <= limit (direction +up for a ceiling, -up for a floor, limit already
+/// `margin` inside). Coordinates centred on the seed.
+struct HeightLimit {
+  Vec3 corner = Vec3::Zero();  ///< a tile corner, at height 0 along up
+  Vec3 side1 = Vec3::Zero(), side2 = Vec3::Zero();  ///< the tile's sides, across up
+  Vec3 direction = Vec3::UnitZ();
+  double limit = 0.0;
+  bool operator==(const HeightLimit& o) const {
+    return corner == o.corner && side1 == o.side1 && side2 == o.side2 && direction == o.direction &&
+           limit == o.limit;
+  }
+};
+
+/// The largest direction . x over the part of `region` above or below the tile (exact: the
+/// maximum of a linear function over region and prism lies at a vertex of their intersection,
+/// and each such vertex is a vertex of the region, a mesh edge crossing a side of the prism,
+/// or an end of a vertical edge of the prism clipped by the region). -infinity where the
+/// region misses the prism.
+double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh, const HeightLimit& tile);
+
+/// A face that keeps the region below the limit over the whole tile: through the tile's edge
+/// facing the seed (at the origin), at the limit, tilted towards the seed by at most 45 degrees
+/// so that the seed and `next` (if given) stay `clearance` inside; horizontal, or vertical at
+/// the edge, where no tilt keeps them.
+std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* next, double clearance);
+
+/// The tiles near `origin` (within `reach` across up) whose ceiling lies below `ceiling` or
+/// whose floor lies above `floor`, as limits `margin` inside them, centred on `origin`.
+std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& origin, double reach,
+                                      double floor, double ceiling, double margin);
 
 /// Everything one seed's region depends on, in coordinates centred on the seed. Two equal
 /// problems give bit-identical regions.
@@ -35,17 +68,20 @@ struct SeedProblem {
   /// Extra bounding faces (floor and ceiling), in coordinates centred on the seed.
   Polytope::MatrixX3 extra_A;
   Eigen::VectorXd extra_b;
+  /// Nearby tiles with a lower ceiling or a higher floor than the seed's own.
+  std::vector<HeightLimit> height_limits;
   bool operator==(const SeedProblem& o) const {
     return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
            (!has_next || next == o.next) && in_reach == o.in_reach && walls_in_reach == o.walls_in_reach &&
-           extra_A == o.extra_A &&
-           extra_b == o.extra_b;
+           extra_A == o.extra_A && extra_b == o.extra_b && height_limits == o.height_limits;
   }
 };
 
 struct SeedOutcome {
   RegionStatus status = RegionStatus::kConverged;
   std::string message;
+  /// Faces added to keep the region under lower ceilings (over higher floors) of nearby tiles.
+  int height_faces = 0;
   Region region;  // id unset; valid unless status is kSeedBlocked
 };
 

@@ -229,7 +229,11 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
         {"max_inferred_viewers", o.observed_free.max_inferred_viewers},
         {"viewer_spacing", Optional(o.observed_free.viewer_spacing)},
         {"max_blocked_share", o.observed_free.max_blocked_share},
-        {"min_points_per_column", o.observed_free.min_points_per_column}}}};
+        {"min_points_per_column", o.observed_free.min_points_per_column}}},
+      {"vertical",
+       {{"local_heights", o.vertical.local_heights},
+        {"tile_size", Optional(o.vertical.tile_size)},
+        {"min_tile_support", o.vertical.min_tile_support}}}};
   root["resolved"] = {{"scale_local", r.scale.local},
                       {"scale_spread", r.scale.spread},
                       {"seed_spacing", r.seed_spacing},
@@ -254,6 +258,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                     {"blocked_seeds", r.blocked_seeds},
                     {"blocked", r.blocked},
                     {"adjacency_pairs", r.adjacency_pairs},
+                    {"height_limit_faces", r.height_limit_faces},
                     {"consecutive_overlaps", r.consecutive_overlaps},
                     {"consecutive_pairs", r.consecutive_pairs}};
   if (r.unknown == UnknownPolicy::kOccupied) {
@@ -264,7 +269,19 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                         {"floor_height", v.floor_height},
                         {"floor_from_points", v.floor_from_points},
                         {"ceiling_height", v.ceiling_height},
-                        {"ceiling_from_points", v.ceiling_from_points}};
+                        {"ceiling_from_points", v.ceiling_from_points},
+                        {"lowest_floor", v.LowestFloor()},
+                        {"highest_ceiling", v.HighestCeiling()},
+                        {"tile_size", v.tile_size},
+                        {"tile_origin", Vec(v.tile_origin)}};
+    json tiles = json::array();
+    for (const VerticalEstimate::Tile& t : v.tiles) {
+      tiles.push_back({{"i", t.i}, {"j", t.j}, {"floor_height", t.floor_height},
+                       {"ceiling_height", t.ceiling_height}, {"floor_support", t.floor_support},
+                       {"ceiling_support", t.ceiling_support},
+                       {"min", {t.min.x(), t.min.y()}}, {"max", {t.max.x(), t.max.y()}}});
+    }
+    root["vertical"]["tiles"] = tiles;
     root["observed_free"] = {{"cell_size", f.cell_size},
                              {"rays", f.rays},
                              {"rays_blocked", f.rays_blocked},
@@ -309,7 +326,10 @@ std::string BuildSummary(const BuildReport& r) {
   if (r.unknown == UnknownPolicy::kOccupied) {
     out << "unknown space occupied: up (" << r.vertical.up.transpose() << ") from "
         << r.vertical.up_source << ", floor " << r.vertical.floor_height << ", ceiling "
-        << r.vertical.ceiling_height << "; seen free " << r.observed_free.free_area
+        << r.vertical.ceiling_height << " (" << r.vertical.tiles.size() << " tiles of "
+        << r.vertical.tile_size << " with their own, ceilings up to " << r.vertical.HighestCeiling()
+        << ", floors down to " << r.vertical.LowestFloor() << ", " << r.height_limit_faces
+        << " faces under them); seen free " << r.observed_free.free_area
         << " map units^2 in " << r.observed_free.free_columns << " columns, unknown around it "
         << r.observed_free.unknown_area << ", frontier "
         << r.observed_free.frontier_columns << " columns\n";

@@ -134,7 +134,172 @@ Vec3 MedianPointAlong(const Points& pts, const Vec3& n) {
   return pts[h[h.size() / 2].second];
 }
 
+// A tile's own height from its column extremes (height along the surface's outward direction:
+// the ceiling's, or the floor's negated; and plane coordinates), or nothing where it keeps
+// `global`: the densest band of the extremes more than two tolerances beyond global, or of those
+// more than two inside it (see the header), with the rectangle its columns span.
+struct Extreme {
+  double h;
+  Eigen::Vector2d q;
+  bool operator<(const Extreme& o) const { return h < o.h; }
+};
+struct Band {
+  double height = 0.0;
+  int support = 0;
+  Eigen::Vector2d min, max;
+};
+// The densest band `width` wide among the sorted extremes with heights in [lo, hi], at its lower
+// quartile (a tile's surface errs inwards: its points carry the depth noise of a far view).
+std::optional<Band> DensestBand(const std::vector<Extreme>& sorted, double lo, double hi, double width) {
+  std::optional<Band> best;
+  size_t best_a = 0;
+  const auto first = std::lower_bound(sorted.begin(), sorted.end(), Extreme{lo, {}});
+  const auto last = std::upper_bound(sorted.begin(), sorted.end(), Extreme{hi, {}});
+  for (auto a = first, b = first; a != last; ++a) {
+    while (b != last && b->h - a->h <= width) ++b;
+    const int n = static_cast<int>(b - a);
+    if (!best || n > best->support) {
+      best = Band{(a + n / 4)->h, n, {}, {}};
+      best_a = static_cast<size_t>(a - sorted.begin());
+    }
+  }
+  if (best) {
+    best->min = best->max = sorted[best_a].q;
+    for (size_t k = best_a; k < best_a + static_cast<size_t>(best->support); ++k) {
+      best->min = best->min.cwiseMin(sorted[k].q);
+      best->max = best->max.cwiseMax(sorted[k].q);
+    }
+  }
+  return best;
+}
+
+std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tolerance, int min_support) {
+  std::sort(h.begin(), h.end());
+  const int n = static_cast<int>(h.size());
+  const int need = std::max(min_support, (n + 4) / 5);
+  const double inf = std::numeric_limits<double>::infinity();
+  int near = 0;
+  for (const Extreme& x : h) near += std::abs(x.h - global) <= 2.0 * tolerance;
+  auto count_beyond = [&](double level) {
+    return h.end() - std::upper_bound(h.begin(), h.end(), Extreme{level, {}});
+  };
+  // Bands three tolerances wide: a hall's surfaces are seen from afar, with depth noise.
+  const double width = 3.0 * tolerance;
+  if (const auto up = DensestBand(h, global + 2.0 * tolerance, inf, width)) {
+    if (up->support >= need && up->support > near && count_beyond(up->height + width + 2.0 * tolerance) <= 2) {
+      return up;
+    }
+  }
+  if (near >= 3) return std::nullopt;
+  // Inside the global height, a tight band of a third of the tile's columns with at most one
+  // beyond it: walls seen only part of the way up end at scattered heights, a ceiling in one.
+  if (const auto down = DensestBand(h, -inf, global - 2.0 * tolerance, tolerance)) {
+    if (down->support >= std::max(min_support, (n + 2) / 3) && count_beyond(down->height + 3.0 * tolerance) <= 1) {
+      return down;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+namespace {
+// The tiles' first axis: the map's x axis (else y) projected across up, so that tiles line up
+// with the map's axes where up is close to one of them.
+Vec3 TileAxis(const Vec3& up) {
+  for (const Vec3& a : {Vec3::UnitX(), Vec3::UnitY()}) {
+    const Vec3 e = a - a.dot(up) * up;
+    if (e.norm() > 0.5) return e.normalized();
+  }
+  return up.unitOrthogonal();
+}
+}  // namespace
+
+namespace {
+
+// Tile-plane coordinates of x: (e1, e2) . (x - tile_origin).
+Eigen::Vector2d PlaneCoordinates(const VerticalEstimate& v, const Vec3& x) {
+  const Vec3 e1 = TileAxis(v.up), e2 = v.up.cross(e1);
+  const Vec3 d = x - v.tile_origin;
+  return {e1.dot(d), e2.dot(d)};
+}
+
+const VerticalEstimate::Tile* FindTile(const VerticalEstimate& v, long i, long j) {
+  const auto it = std::lower_bound(v.tiles.begin(), v.tiles.end(), std::make_pair(i, j),
+                                   [](const VerticalEstimate::Tile& t, const std::pair<long, long>& k) {
+                                     return std::make_pair(t.i, t.j) < k;
+                                   });
+  return it != v.tiles.end() && it->i == i && it->j == j ? &*it : nullptr;
+}
+
+// The tile holding x, where its own rectangle covers x.
+const VerticalEstimate::Tile* TileOver(const VerticalEstimate& v, const Vec3& x) {
+  if (v.tiles.empty()) return nullptr;
+  const Eigen::Vector2d q = PlaneCoordinates(v, x);
+  const VerticalEstimate::Tile* t = FindTile(v, static_cast<long>(std::floor(q.x() / v.tile_size)),
+                                             static_cast<long>(std::floor(q.y() / v.tile_size)));
+  if (t == nullptr || (q.array() < t->min.array()).any() || (q.array() > t->max.array()).any()) return nullptr;
+  return t;
+}
+
+}  // namespace
+
+double VerticalEstimate::FloorAt(const Vec3& x) const {
+  const Tile* t = TileOver(*this, x);
+  return t ? t->floor_height : floor_height;
+}
+
+double VerticalEstimate::CeilingAt(const Vec3& x) const {
+  const Tile* t = TileOver(*this, x);
+  return t ? t->ceiling_height : ceiling_height;
+}
+
+double VerticalEstimate::LowestFloor() const {
+  double f = floor_height;
+  for (const Tile& t : tiles) f = std::min(f, t.floor_height);
+  return f;
+}
+
+double VerticalEstimate::HighestCeiling() const {
+  double c = ceiling_height;
+  for (const Tile& t : tiles) c = std::max(c, t.ceiling_height);
+  return c;
+}
+
+std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x, double reach) const {
+  std::vector<Patch> out;
+  if (tiles.empty()) return out;
+  const Vec3 e1 = TileAxis(up), e2 = up.cross(e1);
+  const Vec3 base = tile_origin - up.dot(tile_origin) * up;  // the plane's origin at height 0
+  auto add = [&](double u0, double v0, double u1, double v1, double floor, double ceiling) {
+    if (!(u1 > u0) || !(v1 > v0)) return;
+    out.push_back({base + u0 * e1 + v0 * e2, (u1 - u0) * e1, (v1 - v0) * e2, floor, ceiling});
+  };
+  const Eigen::Vector2d q = PlaneCoordinates(*this, x);
+  const long i0 = static_cast<long>(std::floor((q.x() - reach) / tile_size));
+  const long i1 = static_cast<long>(std::floor((q.x() + reach) / tile_size));
+  const long j0 = static_cast<long>(std::floor((q.y() - reach) / tile_size));
+  const long j1 = static_cast<long>(std::floor((q.y() + reach) / tile_size));
+  for (long i = i0; i <= i1; ++i) {
+    for (long j = j0; j <= j1; ++j) {
+      const double u0 = i * tile_size, u1 = u0 + tile_size, v0 = j * tile_size, v1 = v0 + tile_size;
+      const Tile* t = FindTile(*this, i, j);
+      if (t == nullptr) {
+        add(u0, v0, u1, v1, floor_height, ceiling_height);
+        continue;
+      }
+      const double a0 = std::max(u0, t->min.x()), a1 = std::min(u1, t->max.x());
+      const double b0 = std::max(v0, t->min.y()), b1 = std::min(v1, t->max.y());
+      add(a0, b0, a1, b1, t->floor_height, t->ceiling_height);
+      // The rest of the tile around its own rectangle: four strips.
+      add(u0, v0, a0, v1, floor_height, ceiling_height);
+      add(a1, v0, u1, v1, floor_height, ceiling_height);
+      add(a0, v0, a1, b0, floor_height, ceiling_height);
+      add(a0, b1, a1, v1, floor_height, ceiling_height);
+    }
+  }
+  return out;
+}
 
 void VerticalOptions::Validate() const {
   if (up && !(up->allFinite() && up->norm() > 1e-9)) {
@@ -155,6 +320,13 @@ void VerticalOptions::Validate() const {
   if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
     throw OptionError("vertical.min_plane_support", std::to_string(min_plane_support),
                       "0 < min_plane_support <= 1");
+  }
+  if (tile_size && !(*tile_size > 0.0 && std::isfinite(*tile_size))) {
+    throw OptionError("vertical.tile_size", std::to_string(*tile_size), "tile_size > 0 and finite, or auto");
+  }
+  if (min_tile_support < 3 || min_tile_support > 1000) {
+    throw OptionError("vertical.min_tile_support", std::to_string(min_tile_support),
+                      "3 <= min_tile_support <= 1000");
   }
   if (floor_height && ceiling_height && !(*floor_height < *ceiling_height)) {
     throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height),
@@ -269,6 +441,51 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     out.ceiling_from_points = ceiling.found;
     out.ceiling_support = ceiling.support;
     out.ceiling_height = ceiling.found ? ceiling.height : out.path_max_height + cap;
+  }
+
+  // Floor and ceiling per tile, from the same column extremes.
+  out.tile_size = options.tile_size.value_or(16.0 * tolerance);
+  out.tile_origin = trajectory.front().position;
+  if (options.local_heights) {
+    std::map<std::pair<long, long>, std::pair<std::vector<Extreme>, std::vector<Extreme>>> by_tile;
+    auto tile_of = [&](const Eigen::Vector2d& q) {
+      return std::make_pair(static_cast<long>(std::floor(q.x() / out.tile_size)),
+                            static_cast<long>(std::floor(q.y() / out.tile_size)));
+    };
+    if (!options.floor_height && out.floor_from_points) {
+      for (const Vec3& p : below) {
+        const Eigen::Vector2d q = PlaneCoordinates(out, p);
+        by_tile[tile_of(q)].first.push_back({-out.up.dot(p), q});
+      }
+    }
+    if (!options.ceiling_height && out.ceiling_from_points) {
+      for (const Vec3& p : above) {
+        const Eigen::Vector2d q = PlaneCoordinates(out, p);
+        by_tile[tile_of(q)].second.push_back({out.up.dot(p), q});
+      }
+    }
+    for (const auto& [key, extremes] : by_tile) {
+      VerticalEstimate::Tile tile{key.first, key.second, out.floor_height, out.ceiling_height, 0, 0, {}, {}};
+      bool any = false;
+      auto extend = [&](const Band& b) {
+        tile.min = any ? Eigen::Vector2d(tile.min.cwiseMin(b.min)) : b.min;
+        tile.max = any ? Eigen::Vector2d(tile.max.cwiseMax(b.max)) : b.max;
+        any = true;
+      };
+      if (const auto f = LocalBand(extremes.first, -out.floor_height, tolerance, options.min_tile_support)) {
+        tile.floor_height = -f->height;
+        tile.floor_support = f->support;
+        extend(*f);
+      }
+      if (const auto c = LocalBand(extremes.second, out.ceiling_height, tolerance, options.min_tile_support)) {
+        tile.ceiling_height = c->height;
+        tile.ceiling_support = c->support;
+        extend(*c);
+      }
+      // A tile keeps a local height only where it leaves room above its floor.
+      if (!any || !(tile.ceiling_height > tile.floor_height + tolerance)) continue;
+      out.tiles.push_back(tile);
+    }
   }
   return out;
 }

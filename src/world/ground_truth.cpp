@@ -76,8 +76,16 @@ bool GroundTruth::IsFree2D(const Vec2& q) const {
   return true;
 }
 
+double GroundTruth::CeilingAt(const Vec2& q) const {
+  for (const CeilingZone& z : ceiling_zones) {
+    if (PolygonContains(z.area, q)) return z.ceiling_z;
+  }
+  return ceiling_z;
+}
+
 bool GroundTruth::IsFree(const Vec3& p) const {
-  return p.z() >= floor_z && p.z() <= ceiling_z && IsFree2D(p.head<2>());
+  const Vec2 q = p.head<2>();
+  return p.z() >= floor_z && IsFree2D(q) && p.z() <= CeilingAt(q);
 }
 
 double GroundTruth::DistanceToEdges2D(const Vec2& q) const {
@@ -87,19 +95,49 @@ double GroundTruth::DistanceToEdges2D(const Vec2& q) const {
   return best;
 }
 
-double GroundTruth::DistanceToWalls(const Vec3& p) const {
+namespace {
+
+// Distance from p to the prism of the floor plan (or its boundary, from inside) between floor
+// and ceiling: walls over the polygon edges, floor and ceiling over the plan.
+double DistanceToPrism(const GroundTruth& t, const Vec3& p, double ceiling) {
   const Vec2 q = p.head<2>();
-  const double edge = DistanceToEdges2D(q);
-  // Walls: rectangles edge x [floor_z, ceiling_z].
-  const double dz_out = std::max({0.0, floor_z - p.z(), p.z() - ceiling_z});
+  const double edge = t.DistanceToEdges2D(q);
+  // Walls: rectangles edge x [floor_z, ceiling].
+  const double dz_out = std::max({0.0, t.floor_z - p.z(), p.z() - ceiling});
   const double to_walls = std::hypot(edge, dz_out);
-  // Floor and ceiling: the floor plan P at z = floor_z and z = ceiling_z. Outside P the nearest
+  // Floor and ceiling: the floor plan P at z = floor_z and z = ceiling. Outside P the nearest
   // point of P lies on its boundary, at distance `edge`.
-  const bool in_plan = IsFree2D(q);
-  const double plan = in_plan ? 0.0 : edge;
-  const double to_floor = std::hypot(plan, p.z() - floor_z);
-  const double to_ceiling = std::hypot(plan, p.z() - ceiling_z);
+  const double plan = t.IsFree2D(q) ? 0.0 : edge;
+  const double to_floor = std::hypot(plan, p.z() - t.floor_z);
+  const double to_ceiling = std::hypot(plan, p.z() - ceiling);
   return std::min({to_walls, to_floor, to_ceiling});
+}
+
+}  // namespace
+
+double GroundTruth::DistanceToWalls(const Vec3& p) const {
+  const double base = DistanceToPrism(*this, p, ceiling_z);
+  if (ceiling_zones.empty()) return base;
+  const Vec2 q = p.head<2>();
+  if (!IsFree(p)) {
+    // Outside F (so outside the base prism too): the distance to the nearest of the prisms F is
+    // the union of.
+    double best = base;
+    for (const CeilingZone& z : ceiling_zones) {
+      const double d2 = PolygonContains(z.area, q) ? 0.0 : PolygonEdgeDistance(z.area, q);
+      const double dz = std::max({0.0, floor_z - p.z(), p.z() - z.ceiling_z});
+      best = std::min(best, std::hypot(d2, dz));
+    }
+    return best;
+  }
+  for (const CeilingZone& z : ceiling_zones) {
+    if (!PolygonContains(z.area, q)) continue;
+    // Inside a zone: walls, floor, the zone's ceiling, and the step down to ceiling_z beyond
+    // the zone's edges (edges on walls are no nearer than the walls themselves).
+    const double step = std::hypot(PolygonEdgeDistance(z.area, q), std::max(0.0, ceiling_z - p.z()));
+    return std::min({DistanceToEdges2D(q), p.z() - floor_z, z.ceiling_z - p.z(), step});
+  }
+  return base;  // under ceiling_z, outside every zone
 }
 
 double GroundTruth::SignedDistance(const Vec3& p) const {
@@ -115,7 +153,9 @@ double GroundTruth::FreeVolume() const {
   double area = 0.0;
   for (const Polygon2& poly : outer_boundaries) area += PolygonArea(poly);
   for (const Polygon2& poly : obstacles) area -= PolygonArea(poly);
-  return area * (ceiling_z - floor_z);
+  double volume = area * (ceiling_z - floor_z);
+  for (const CeilingZone& z : ceiling_zones) volume += PolygonArea(z.area) * (z.ceiling_z - ceiling_z);
+  return volume;
 }
 
 void GroundTruth::UpdateBounds() {
@@ -125,6 +165,9 @@ void GroundTruth::UpdateBounds() {
       bounds.extend(Vec3(v.x(), v.y(), floor_z));
       bounds.extend(Vec3(v.x(), v.y(), ceiling_z));
     }
+  }
+  for (const CeilingZone& z : ceiling_zones) {
+    for (const Vec2& v : z.area) bounds.extend(Vec3(v.x(), v.y(), z.ceiling_z));
   }
 }
 
@@ -147,6 +190,28 @@ void GroundTruth::Validate(const std::string& source_name) const {
   };
   check_polygons(outer_boundaries, "outer_boundaries");
   check_polygons(obstacles, "obstacles");
+  for (size_t i = 0; i < ceiling_zones.size(); ++i) {
+    const CeilingZone& z = ceiling_zones[i];
+    const std::string where = "ceiling_zones[" + std::to_string(i) + "]";
+    check_polygons({z.area}, where + ".area");
+    if (!std::isfinite(z.ceiling_z) || !(z.ceiling_z > ceiling_z)) {
+      fail(where + ".ceiling_z = " + std::to_string(z.ceiling_z) +
+           ": must be finite and above ceiling_z");
+    }
+    Vec2 centre = Vec2::Zero();
+    for (const Vec2& v : z.area) centre += v;
+    centre /= static_cast<double>(z.area.size());
+    const size_t n = z.area.size();
+    double sign = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2 e = z.area[(k + 1) % n] - z.area[k], f = z.area[(k + 2) % n] - z.area[(k + 1) % n];
+      const double c = e.x() * f.y() - e.y() * f.x();
+      if (sign * c < 0.0) fail(where + ".area is not convex");
+      if (c != 0.0) sign = c;
+      // Each vertex, nudged towards the centre, in the floor plan.
+      if (!IsFree2D(z.area[k] + 1e-6 * (centre - z.area[k]))) fail(where + ".area leaves the floor plan");
+    }
+  }
   if (walls.empty()) fail("walls is empty: the boundary metric needs at least one wall");
   for (size_t i = 0; i < walls.size(); ++i) {
     const WallSegment& w = walls[i];

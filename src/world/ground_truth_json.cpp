@@ -113,6 +113,13 @@ std::string GroundTruthToJson(const GroundTruth& truth) {
                      {"band_depth", w.band_depth}});
   }
   j["walls"] = walls;
+  if (!truth.ceiling_zones.empty()) {
+    Json zones = Json::array();
+    for (const CeilingZone& z : truth.ceiling_zones) {
+      zones.push_back({{"area", PolygonsToJson({z.area})[0]}, {"ceiling_z", z.ceiling_z}});
+    }
+    j["ceiling_zones"] = zones;
+  }
   return j.dump(1) + "\n";
 }
 
@@ -150,6 +157,16 @@ GroundTruth GroundTruthFromJson(const std::string& text, const std::string& sour
     s.outer = r.Boolean(r.Field(w, "outer", p), p + ".outer");
     s.band_depth = r.Number(r.Field(w, "band_depth", p), p + ".band_depth");
     truth.walls.push_back(s);
+  }
+  if (j.contains("ceiling_zones")) {
+    const Json& zones = r.Array(j["ceiling_zones"], "ceiling_zones");
+    for (size_t i = 0; i < zones.size(); ++i) {
+      const std::string p = "ceiling_zones[" + std::to_string(i) + "]";
+      CeilingZone z;
+      z.area = r.Polygons(Json::array({r.Field(zones[i], "area", p)}), p + ".area")[0];
+      z.ceiling_z = r.Number(r.Field(zones[i], "ceiling_z", p), p + ".ceiling_z");
+      truth.ceiling_zones.push_back(std::move(z));
+    }
   }
   truth.Validate(source_name);
   truth.UpdateBounds();

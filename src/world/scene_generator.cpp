@@ -149,8 +149,10 @@ class Generator {
   SyntheticWorld Run() {
     MakeDrive();
     SampleWalls();
-    SamplePlan(truth_.floor_z, m_.floor_density);
-    SamplePlan(truth_.ceiling_z, m_.ceiling_density);
+    SampleSteps();
+    SamplePlan(false, m_.floor_density);
+    SamplePlan(true, m_.ceiling_density);
+    SampleZoneCeilings(m_.ceiling_density * (spec_.zone_ceiling_multiplier - 1.0));
     const int n_surface = static_cast<int>(gen_.size());
     const double rest = 1.0 - m_.far_outlier_fraction - m_.misleading_fraction;
     const int n_far = static_cast<int>(std::llround(m_.far_outlier_fraction * n_surface / rest));
@@ -202,9 +204,24 @@ class Generator {
            std::abs(v.y()) <= m_.tan_half_fov_y * v.z();
   }
 
-  /// True if the segment camera -> p crosses a wall before reaching p. The free space is a prism,
-  /// so only the x-y projection matters.
+  /// True if the segment camera -> p crosses a wall before reaching p (the x-y projection crosses
+  /// a polygon edge), or runs above ceiling_z outside a ceiling zone (through the slab over a
+  /// lower part: its part above ceiling_z must lie in one zone, which is convex).
   bool Occluded(const Vec3& c3, const Vec3& p3) const {
+    if (CrossesEdge(c3, p3)) return true;
+    const double top = std::max(c3.z(), p3.z());
+    if (truth_.ceiling_zones.empty() || top <= truth_.ceiling_z) return false;
+    const double t = (truth_.ceiling_z - c3.z()) / (p3.z() - c3.z());  // where z = ceiling_z
+    const double t0 = c3.z() > truth_.ceiling_z ? 0.0 : t, t1 = p3.z() > truth_.ceiling_z ? 1.0 : t;
+    // Ends nudged inwards: p may lie on a zone's edge (a point of the step).
+    const Vec2 q0 = (c3 + (t0 + 1e-9) * (p3 - c3)).head<2>(), q1 = (c3 + (t1 - 1e-9) * (p3 - c3)).head<2>();
+    for (const CeilingZone& z : truth_.ceiling_zones) {
+      if (PolygonContains(z.area, q0) && PolygonContains(z.area, q1)) return false;
+    }
+    return true;
+  }
+
+  bool CrossesEdge(const Vec3& c3, const Vec3& p3) const {
     const Vec2 c = c3.head<2>(), d = p3.head<2>() - c;
     for (const Edge& e : edges_) {
       const Vec2 f = e.b - e.a;
@@ -278,8 +295,10 @@ class Generator {
 
   void SampleWalls() {
     for (int i = 0; i < static_cast<int>(truth_.walls.size()); ++i) {
-      SampleWallRect(i, 0.0, truth_.walls[i].Length(), truth_.floor_z, truth_.ceiling_z,
-                     m_.wall_density);
+      // A wall under a ceiling zone reaches up to the zone's ceiling.
+      const WallSegment& w = truth_.walls[i];
+      const Vec2 inside = 0.5 * (w.a + w.b) + 1e-6 * w.InwardNormal();
+      SampleWallRect(i, 0.0, w.Length(), truth_.floor_z, truth_.CeilingAt(inside), m_.wall_density);
     }
     // Posters: extra candidates so the total density there is textured_multiplier times the wall's.
     for (const WallPatch& p : spec_.textured) {
@@ -288,7 +307,42 @@ class Generator {
     }
   }
 
-  void SamplePlan(double z, double density) {
+  /// The steps up to each ceiling zone: vertical faces from ceiling_z to the zone's ceiling over
+  /// the parts of its edges that lie inside the floor plan (not on a wall), as dense as walls.
+  void SampleSteps() {
+    for (const CeilingZone& zone : truth_.ceiling_zones) {
+      const size_t n = zone.area.size();
+      for (size_t k = 0; k < n; ++k) {
+        const Vec2 a = zone.area[k], b = zone.area[(k + 1) % n];
+        const double length = (b - a).norm(), height = zone.ceiling_z - truth_.ceiling_z;
+        const long count = std::lround(length * height * m_.wall_density);
+        for (long i = 0; i < count; ++i) {
+          const Vec2 q = a + rng_.Uniform() * (b - a);
+          const double z = rng_.Uniform(truth_.ceiling_z, zone.ceiling_z);
+          if (truth_.DistanceToEdges2D(q) < 1e-9) continue;  // on a wall: sampled with it
+          AddSurface(Vec3(q.x(), q.y(), z));
+        }
+      }
+    }
+  }
+
+  /// Extra ceiling candidates over each ceiling zone, `density` per m^2.
+  void SampleZoneCeilings(double density) {
+    for (const CeilingZone& zone : truth_.ceiling_zones) {
+      Eigen::AlignedBox2d box;
+      for (const Vec2& v : zone.area) box.extend(v);
+      const long count = std::lround(PolygonArea(zone.area) * density);
+      for (long i = 0; i < count;) {
+        const Vec2 q(rng_.Uniform(box.min().x(), box.max().x()), rng_.Uniform(box.min().y(), box.max().y()));
+        if (!PolygonContains(zone.area, q)) continue;
+        ++i;
+        AddSurface(Vec3(q.x(), q.y(), zone.ceiling_z));
+      }
+    }
+  }
+
+  /// Floor (false) or ceiling (true) points over the floor plan, the ceiling at its local height.
+  void SamplePlan(bool ceiling, double density) {
     double area = 0.0;
     for (const Polygon2& poly : truth_.outer_boundaries) area += PolygonArea(poly);
     for (const Polygon2& poly : truth_.obstacles) area -= PolygonArea(poly);
@@ -298,7 +352,7 @@ class Generator {
       const Vec2 q(rng_.Uniform(b.min().x(), b.max().x()), rng_.Uniform(b.min().y(), b.max().y()));
       if (!truth_.IsFree2D(q)) continue;
       ++i;
-      AddSurface(Vec3(q.x(), q.y(), z));
+      AddSurface(Vec3(q.x(), q.y(), ceiling ? truth_.CeilingAt(q) : truth_.floor_z));
     }
   }
 

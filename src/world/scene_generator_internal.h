@@ -21,6 +21,9 @@ struct SceneSpec {
   std::vector<Vec2> waypoints;
   std::vector<WallPatch> barren;
   std::vector<WallPatch> textured;
+  /// Density multiplier of the ceiling over ceiling zones (a hall's ceiling with beams and
+  /// lights), >= 1.
+  double zone_ceiling_multiplier = 1.0;
 };
 
 /// The sensor and defect model, world-independent (same meaning as in SquareLoopOptions).

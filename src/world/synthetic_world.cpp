@@ -25,9 +25,16 @@ SyntheticWorld MakeTwoLoopsWithSeed(std::uint64_t seed) {
   return MakeTwoLoopsWorld(options);
 }
 
+SyntheticWorld MakeHighHallWithSeed(std::uint64_t seed) {
+  SquareLoopOptions options;
+  options.seed = seed;
+  return MakeHighHallWorld(options);
+}
+
 constexpr BuiltIn kWorlds[] = {
     {"square_loop", &MakeSquareLoopWithSeed},
     {"two_loops", &MakeTwoLoopsWithSeed},
+    {"high_hall", &MakeHighHallWithSeed},
 };
 
 }  // namespace

@@ -29,12 +29,20 @@ constexpr double kLapHalf = 1.1;  // half side of the drive's lap in the room (0
 constexpr double kCeiling = 2.5;
 constexpr double kMaxTurnRadius = kLapHalf / 2.0;
 
-internal::SceneSpec TwoLoopsSpec(bool barren_stretches) {
+constexpr double kHallCeiling = 1.5 * kCeiling;  // the high_hall world's room
+
+internal::SceneSpec TwoLoopsSpec(bool barren_stretches, bool high_hall) {
   internal::SceneSpec spec;
   GroundTruth& t = spec.truth;
-  t.name = "two_loops";
+  t.name = high_hall ? "high_hall" : "two_loops";
   t.floor_z = 0.0;
   t.ceiling_z = kCeiling;
+  if (high_hall) {
+    t.ceiling_zones = {{{Vec2(kRoomX0, kRoomY0), Vec2(kRoomX1, kRoomY0), Vec2(kRoomX1, kRoomY1),
+                         Vec2(kRoomX0, kRoomY1)},
+                        kHallCeiling}};
+    spec.zone_ceiling_multiplier = 6.0;  // beams and lights: a textured hall ceiling
+  }
   // Corridor widths and half widths (band depths).
   const double a_south = kBlockAy0 / 2, a_west = kBlockAx0 / 2;
   const double vertical = (kAx1 - kBlockAx1) / 2;    // A east = B west, through the crossing
@@ -117,9 +125,7 @@ internal::SceneSpec TwoLoopsSpec(bool barren_stretches) {
   return spec;
 }
 
-}  // namespace
-
-SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& o) {
+SyntheticWorld MakeTwoLoops(const SquareLoopOptions& o, bool high_hall) {
   o.Validate();
   if (o.turn_radius > kMaxTurnRadius) {
     char buf[64];
@@ -127,7 +133,13 @@ SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& o) {
     throw OptionError("SquareLoopOptions.turn_radius", buf,
                       "0 <= turn_radius <= 0.55 in the two_loops world (the lap in the room)");
   }
-  return internal::GenerateWorld(TwoLoopsSpec(o.barren_stretches), internal::ToPointModel(o));
+  return internal::GenerateWorld(TwoLoopsSpec(o.barren_stretches, high_hall), internal::ToPointModel(o));
 }
+
+}  // namespace
+
+SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& o) { return MakeTwoLoops(o, false); }
+
+SyntheticWorld MakeHighHallWorld(const SquareLoopOptions& o) { return MakeTwoLoops(o, true); }
 
 }  // namespace navspace

@@ -194,6 +194,10 @@ TEST(ObservedFree, ViewersComeFromWhereverThePointIsInView) {
   BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
   EXPECT_LT(rep.inferred_observations, in_view);
   EXPECT_GT(rep.inferred_observations, 0);
+  o.max_inferred_viewers = 1;  // the one in the middle of where it is in view
+  BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
+  EXPECT_EQ(rep.inferred_observations, 1);
+  EXPECT_EQ(rep.rays, 1);
 }
 
 // The same drive sampled every 0.05, 0.2 or 0.8 along the path carves the same columns to within
@@ -238,13 +242,22 @@ TEST(ObservedFree, PointsSeenOnlyThroughAGapAreDistrusted) {
   const Trajectory t = StraightDrive();
   const VerticalEstimate v = FloorAndCeiling();
   ObservedFreeOptions o = ShortRange();
+  o.max_inferred_viewers = 64;  // every viewpoint in range: several see through the gap
   ObservedFreeReport rep;
   const ObservedFreeMap m = BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
   EXPECT_GE(rep.distrusted_points, 2);
-  EXPECT_FALSE(m.IsFree(Vec3(5.0, 1.8, 1.0)));
+  // Columns seen free behind the wall, between it and the outliers.
+  auto behind = [](const ObservedFreeMap& f) {
+    int n = 0;
+    for (double x = 4.6; x <= 5.4; x += 0.05) {
+      for (double y = 1.3; y <= 2.3; y += 0.05) n += f.IsFree(Vec3(x, y, 1.0));
+    }
+    return n;
+  };
+  EXPECT_EQ(behind(m), 0);
   o.max_blocked_share = 1.0;
   const ObservedFreeMap trusting = BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
-  EXPECT_TRUE(trusting.IsFree(Vec3(5.0, 1.8, 1.0)));
+  EXPECT_GT(behind(trusting), 0);
 }
 
 TEST(ObservedFree, SameColumnsForAnyThreadCount) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "navspace/builder.h"
 #include "navspace/evaluation/metrics.h"
@@ -97,6 +98,77 @@ TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, BuiltInWorldTargets, ::testing::Values("square_loop", "two_loops"));
+
+// Points sampled inside each region (uniform in its vertices' box, kept where inside) that lie
+// above the true ceiling of their column by more than the margin; and the share of the hall's
+// volume above the corridors' ceiling that the regions cover.
+struct CeilingCheck {
+  int regions_above = 0;
+  double hall_upper_covered = 0.0;
+};
+CeilingCheck CheckCeilings(const FreeSpaceMap& map, const GroundTruth& truth) {
+  CeilingCheck c;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const Region& r : map.regions) {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& v : r.vertices) box.extend(v);
+    bool above = false;
+    for (int k = 0; k < 3000 && !above; ++k) {
+      const Vec3 x = box.min() + (box.max() - box.min()).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+      if (!r.polytope.Contains(x, 0.0)) continue;
+      above = x.z() > truth.CeilingAt(x.head<2>()) + map.margin + 1e-9;
+    }
+    c.regions_above += above;
+  }
+  int in_hall = 0, covered = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 x(9.4 + 4.0 * u(rng), 11.1 + 4.0 * u(rng), truth.ceiling_z + 1.25 * u(rng));
+    ++in_hall;
+    for (const Region& r : map.regions) {
+      if (r.polytope.Contains(x, 0.0)) {
+        ++covered;
+        break;
+      }
+    }
+  }
+  c.hall_upper_covered = static_cast<double>(covered) / in_hall;
+  return c;
+}
+
+// The world with a hall 1.5 times as high as its corridors: the hall's own ceiling lets regions
+// up into it, no region rises above the true ceiling of any column it covers, and with one
+// global ceiling the hall's upper part stays empty.
+TEST(HighHallTargets, RegionsReachUpIntoTheHallAndNeverAboveATrueCeiling) {
+  const SyntheticWorld w = MakeBuiltInWorld("high_hall", 1);
+  BuildReport rep;
+  const FreeSpaceMap map = BuildFreeSpace(w.map, w.trajectory, {}, &rep);
+  EXPECT_EQ(rep.certificate_violations, 0);
+  EXPECT_EQ(rep.certified_regions, rep.regions);
+  EXPECT_EQ(rep.consecutive_overlaps, rep.consecutive_pairs);
+  EXPECT_FALSE(rep.vertical.tiles.empty());
+  EXPECT_GT(rep.height_limit_faces, 0);
+  const VolumeMetrics v = ComputeVolumeMetrics(map, w.truth);
+  EXPECT_GE(v.coverage, 0.75);
+  EXPECT_LE(v.unsafe_share, 0.02);
+  EXPECT_LE(v.deep_unsafe_share, 0.005);
+  const CeilingCheck c = CheckCeilings(map, w.truth);
+  EXPECT_EQ(c.regions_above, 0);
+  EXPECT_GT(c.hall_upper_covered, 0.0);
+
+  BuildOptions global;
+  global.vertical.local_heights = false;
+  const CeilingCheck g = CheckCeilings(BuildFreeSpace(w.map, w.trajectory, global), w.truth);
+  EXPECT_EQ(g.hall_upper_covered, 0.0);
+  EXPECT_EQ(g.regions_above, 0);
+
+  // Plain files: the same checks of safety.
+  BuildReport plain_rep;
+  const FreeSpaceMap plain = BuildFreeSpace(w.map.points, w.trajectory, {}, &plain_rep);
+  EXPECT_EQ(plain_rep.certified_regions, plain_rep.regions);
+  EXPECT_EQ(CheckCeilings(plain, w.truth).regions_above, 0);
+  EXPECT_LE(ComputeVolumeMetrics(plain, w.truth).unsafe_share, 0.02);
+}
 
 }  // namespace
 }  // namespace navspace

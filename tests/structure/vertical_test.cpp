@@ -9,6 +9,7 @@
 #include "navspace/world/synthetic_world.h"
 #include "test_util.h"
 
+#include <algorithm>
 #include <random>
 
 namespace navspace {
@@ -46,6 +47,55 @@ SyntheticWorld WorldWithCeiling(std::uint64_t seed) {
   o.seed = seed;
   o.ceiling_density = 12.0;
   return MakeSquareLoopWorld(o);
+}
+
+// The hall of the high_hall world gets a ceiling of its own, between the corridors' and its
+// true one; no tile outside the hall gets one, and the worlds of one height get none at all.
+TEST(Vertical, LocalCeilingOverTheHallOnly) {
+  const SyntheticWorld w = MakeBuiltInWorld("high_hall", 1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  const VerticalEstimate v = EstimateVertical(w.map.points, w.trajectory, scale);
+  EXPECT_NEAR(v.ceiling_height, 2.5, 0.1);
+  ASSERT_FALSE(v.tiles.empty());
+  const Vec3 e1 = Vec3::UnitX() - v.up.x() * v.up;  // the tiles' first axis, x across up
+  for (const VerticalEstimate::Tile& t : v.tiles) {
+    // The tile's own rectangle lies over the hall [9.4, 13.4] x [11.1, 15.1], to the noise of
+    // the points that span it (up to 0.3 at the hall's range): the rest of the tile, and the
+    // corridors beside the hall, keep the global ceiling.
+    auto at = [&](const Eigen::Vector2d& q) {
+      return Vec3(v.tile_origin + q.x() * e1.normalized() + q.y() * v.up.cross(e1.normalized()));
+    };
+    for (const Eigen::Vector2d& q : {t.min, t.max}) {
+      const Vec3 x = at(q);
+      EXPECT_GT(x.x(), 9.4 - 0.3) << t.i << " " << t.j;
+      EXPECT_LT(x.x(), 13.4 + 0.3) << t.i << " " << t.j;
+      EXPECT_GT(x.y(), 11.1 - 0.3) << t.i << " " << t.j;
+      EXPECT_LT(x.y(), 15.1 + 0.3) << t.i << " " << t.j;
+    }
+    EXPECT_EQ(v.CeilingAt(at(0.5 * (t.min + t.max))), t.ceiling_height);
+    EXPECT_GT(t.ceiling_height, v.ceiling_height + 0.5);
+    EXPECT_LT(t.ceiling_height, 3.75);  // errs low: walls end below the ceiling
+    EXPECT_EQ(t.floor_height, v.floor_height);
+  }
+  EXPECT_EQ(v.CeilingAt(Vec3(13.9, 13.1, 1.0)), v.ceiling_height);  // the corridor beside it
+  EXPECT_EQ(v.CeilingAt(Vec3(5.0, 0.75, 1.0)), v.ceiling_height);
+  EXPECT_EQ(v.HighestCeiling(), std::max_element(v.tiles.begin(), v.tiles.end(), [](const auto& a, const auto& b) {
+                                  return a.ceiling_height < b.ceiling_height;
+                                })->ceiling_height);
+  for (const char* name : {"square_loop", "two_loops"}) {
+    const SyntheticWorld flat = MakeBuiltInWorld(name, 1);
+    const VerticalEstimate f = EstimateVertical(flat.map.points, flat.trajectory,
+                                                EstimateScale(flat.map.points, flat.trajectory));
+    EXPECT_TRUE(f.tiles.empty()) << name;
+  }
+  VerticalOptions off;
+  off.local_heights = false;
+  EXPECT_TRUE(EstimateVertical(w.map.points, w.trajectory, scale, off).tiles.empty());
+  off.min_tile_support = 2;
+  NAVSPACE_EXPECT_THROW_MESSAGE(off.Validate(), OptionError, "3 <= min_tile_support <= 1000");
+  off = {};
+  off.tile_size = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(off.Validate(), OptionError, "tile_size > 0");
 }
 
 TEST(Vertical, BuiltInWorldUpFloorCeiling) {

@@ -66,7 +66,7 @@ double FreeRay(const GroundTruth& t, const Vec2& q, const Vec2& d, double limit)
 
 TEST(TwoLoopsWorld, RegistryAndOptions) {
   const std::vector<std::string> names = BuiltInWorldNames();
-  EXPECT_EQ(names, (std::vector<std::string>{"square_loop", "two_loops"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"square_loop", "two_loops", "high_hall"}));
   SquareLoopOptions o;
   o.seed = 5;
   const SyntheticWorld direct = MakeTwoLoopsWorld(o);
@@ -75,7 +75,7 @@ TEST(TwoLoopsWorld, RegistryAndOptions) {
   ASSERT_NO_FATAL_FAILURE(test::ExpectNamedWorldIsTheDirectOne(direct, named));
   NAVSPACE_EXPECT_THROW_MESSAGE(MakeBuiltInWorld("triangle", 1), OptionError,
                                 "^world = triangle\\. Violated constraint: one of: square_loop, "
-                                "two_loops$");
+                                "two_loops, high_hall$");
   SquareLoopOptions bad;
   bad.turn_radius = 0.6;
   NAVSPACE_EXPECT_THROW_MESSAGE(MakeTwoLoopsWorld(bad), OptionError,

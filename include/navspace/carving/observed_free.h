@@ -61,10 +61,11 @@ struct ObservedFreeOptions {
   /// features (a far outlier beyond a wall, typically): none of its rays is trusted. [0, 1];
   /// 1 trusts every unblocked ray.
   double max_blocked_share = 1.0 / 3.0;
-  /// ... and a column is seen free where trusted rays to at least this many different points
-  /// cross it (or the robot drove through it), [1, 16]. With 1, rays to a lone outlier beyond a
-  /// wall without features carve a fan of free columns through the wall; rays to the points of
-  /// a real surface cross each other in front of it.
+  /// ... and a column is seen free where trusted rays to at least this many different points,
+  /// from at least two different viewpoints (one where this is 1), cross it (or the robot drove
+  /// through it), [1, 16]. With 1, rays to a lone outlier beyond a wall without features carve a
+  /// fan of free columns through the wall, and rays from one viewpoint to outliers in a line a
+  /// thin wedge; rays to the points of a real surface cross each other in front of it.
   int min_points_per_column = 2;
   /// Worker threads for the rays; 0 = all hardware threads. The result does not depend on it.
   int num_threads = 0;

@@ -19,9 +19,23 @@
 /// across up, taken from the points below (above) the path: walls end at floor and ceiling, so
 /// their columns agree with them. Where too few columns support a plane, a height cap below
 /// (above) the path stands in, as outdoors on KITTI.
+///
+/// ## Local floor and ceiling
+/// One height is wrong where rooms differ (a hall higher than its corridors). The same column
+/// extremes, grouped by square tiles across up, give a tile a ceiling (floor) of its own where
+/// they show a surface there: a band, one plane tolerance wide, of at least `min_tile_support`
+/// columns (and a fifth of the tile's), more than two tolerances beyond (or inside) the global
+/// height, with at most two columns ending beyond the band. A band beyond the global height
+/// must also outnumber the tile's columns near it, and one inside needs fewer than three there:
+/// a tile straddling the step from a corridor into a hall keeps the corridor's height unless
+/// the hall dominates it. Every other tile keeps the global estimate. Regions are bounded by
+/// their seed's tile and kept under (over) the lower ceilings (higher floors) of the tiles they
+/// reach (inflation: exact, with one face per tile).
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "navspace/core/types.h"
 #include "navspace/filtering/filters.h"
@@ -45,6 +59,14 @@ struct VerticalOptions {
   /// A plane needs at least this share of the columns on its side of the path, and 20 of them.
   /// (0, 1].
   double min_plane_support = 0.1;
+  /// Estimate floor and ceiling per tile as well (see the file comment). Heights given as
+  /// options are global.
+  bool local_heights = true;
+  /// Side of the tiles (map units). nullopt: auto, 16 x the plane tolerance (4 x 4 columns of
+  /// the grid the extremes come from).
+  std::optional<double> tile_size;
+  /// Columns a tile's own band needs, [3, 1000].
+  int min_tile_support = 5;
   void Validate() const;
 };
 
@@ -62,6 +84,39 @@ struct VerticalEstimate {
   /// Heights of the lowest and highest pose.
   double path_min_height = 0.0;
   double path_max_height = 0.0;
+
+  /// Tiles with a floor or ceiling of their own: squares of `tile_size` across up, tile (i, j)
+  /// covering e1 . (x - tile_origin) in [i, i + 1) x tile_size and likewise along e2, with e1
+  /// the map's x axis projected across up (y where x is nearly up) and e2 = up x e1. Within a
+  /// tile its own heights hold over the rectangle its band's columns span (`min`, `max`, in
+  /// those coordinates): a tile straddling a hall's edge does not lend the hall's ceiling to
+  /// the corridor beside it. Sorted by (i, j); everywhere else the global heights hold.
+  struct Tile {
+    long i = 0, j = 0;
+    double floor_height = 0.0, ceiling_height = 0.0;
+    /// Columns of the tile's own band; 0 where it has the global height.
+    int floor_support = 0, ceiling_support = 0;
+    Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();
+  };
+  double tile_size = 0.0;
+  Vec3 tile_origin = Vec3::Zero();
+  std::vector<Tile> tiles;
+
+  /// Floor and ceiling over x.
+  double FloorAt(const Vec3& x) const;
+  double CeilingAt(const Vec3& x) const;
+  /// Over all tiles.
+  double LowestFloor() const;
+  double HighestCeiling() const;
+  /// A rectangle across up with one floor and one ceiling: corner (at height 0 along up) and
+  /// sides, in the map frame.
+  struct Patch {
+    Vec3 corner = Vec3::Zero(), side1 = Vec3::Zero(), side2 = Vec3::Zero();
+    double floor_height = 0.0, ceiling_height = 0.0;
+  };
+  /// Patches covering the tiles within `reach` of x across up (a tile's own rectangle, the rest
+  /// of the tile around it, whole tiles with the global heights).
+  std::vector<Patch> PatchesNear(const Vec3& x, double reach) const;
 };
 
 /// @throws InputError if there are no poses; OptionError on bad options.

@@ -5,10 +5,14 @@
 ///
 /// Frame and units: the world frame, z up, metres (map units of the synthetic worlds).
 ///
-/// Free space F = { p : p.xy in P, floor_z <= p.z <= ceiling_z }, with the floor plan
+/// Free space F = { p : p.xy in P, floor_z <= p.z <= CeilingAt(p.xy) }, with the floor plan
 /// P = (union of `outer_boundaries`) minus (union of `obstacles`). Every polygon is simple; the
-/// obstacles lie inside an outer boundary and do not overlap each other. The boundary of F is made
-/// of the floor, the ceiling and the vertical walls over the polygon edges.
+/// obstacles lie inside an outer boundary and do not overlap each other. CeilingAt is
+/// `ceiling_z`, or a ceiling zone's higher ceiling over that zone (a hall higher than its
+/// corridors): F is the prism of P from floor to ceiling_z joined with one prism per zone. The
+/// boundary of F is made of the floor, the ceilings, the vertical walls over the polygon edges
+/// and, where a zone's edge lies inside P, the vertical step from ceiling_z up to the zone's
+/// ceiling.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -49,8 +53,16 @@ struct WallSegment {
   }
 };
 
+/// A part of the floor plan with a higher ceiling: over the convex polygon `area` (inside the
+/// floor plan), free space reaches up to `ceiling_z`.
+struct CeilingZone {
+  Polygon2 area;
+  double ceiling_z = 0.0;
+};
+
 /// Exact ground truth of a world. Value type; all queries are const and thread-safe.
-/// Invariants (checked by Validate): ceiling_z > floor_z, every polygon has >= 3 finite vertices
+/// Invariants (checked by Validate): ceiling_z > floor_z, every zone convex, inside the floor plan
+/// and with a finite ceiling above ceiling_z, every polygon has >= 3 finite vertices
 /// and non-zero area, every wall has positive length, area >= 1, band_depth > 0, and free space
 /// just to the left of its midpoint. `walls` is what the boundary metric measures against; the
 /// geometric queries use the polygons (in the built-in worlds there is one wall per polygon edge).
@@ -63,9 +75,14 @@ struct GroundTruth {
   std::vector<WallSegment> walls;
   double floor_z = 0.0;
   double ceiling_z = 0.0;
-  /// Bounding box of the free space: outer boundaries x [floor_z, ceiling_z]. Set by UpdateBounds.
+  /// Higher ceilings over parts of the floor plan; they do not overlap each other.
+  std::vector<CeilingZone> ceiling_zones;
+  /// Bounding box of the free space: outer boundaries x [floor_z, highest ceiling]. Set by
+  /// UpdateBounds.
   Eigen::AlignedBox3d bounds;
 
+  /// The ceiling over q: a zone's where q lies in one, else ceiling_z.
+  double CeilingAt(const Vec2& q) const;
   /// True iff p lies in F (points exactly on the boundary may go either way).
   bool IsFree(const Vec3& p) const;
   /// True iff q lies in the floor plan P (ignores z).
@@ -79,7 +96,8 @@ struct GroundTruth {
   double DistanceToFreeSpace(const Vec3& p) const;
   /// Distance in the x-y plane from q to the nearest polygon edge.
   double DistanceToEdges2D(const Vec2& q) const;
-  /// Exact volume of F: area(P) * (ceiling_z - floor_z).
+  /// Exact volume of F: area(P) * (ceiling_z - floor_z) plus each zone's area times its extra
+  /// height.
   double FreeVolume() const;
   /// Recomputes `bounds` from the outer boundaries and floor/ceiling.
   void UpdateBounds();
@@ -94,7 +112,8 @@ bool PolygonContains(const Polygon2& polygon, const Vec2& q);
 
 /// Serializes to JSON text, format "navspace.truth/1":
 /// { "format", "name", "units": "m", "floor_z", "ceiling_z", "outer_boundaries": [[[x,y],..],..],
-///   "obstacles": [...], "walls": [{"a":[x,y], "b":[x,y], "area", "outer", "band_depth"}] }.
+///   "obstacles": [...], "walls": [{"a":[x,y], "b":[x,y], "area", "outer", "band_depth"}],
+///   "ceiling_zones": [{"area": [[x,y],..], "ceiling_z"}] (written only where there are zones) }.
 /// Numbers are written with full double precision, so a round trip is exact.
 std::string GroundTruthToJson(const GroundTruth& truth);
 

@@ -256,7 +256,16 @@ SyntheticWorld MakeSquareLoopWorld(const SquareLoopOptions& options = {});
 /// which the lap in the room does not allow).
 SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& options = {});
 
-/// Names accepted by MakeBuiltInWorld: {"square_loop", "two_loops"}.
+/// The "high_hall" world: the two_loops world with its room a hall 1.5 times as high as the
+/// corridors (ceiling 3.75 m over [9.4, 13.4] x [11.1, 15.1], a GroundTruth ceiling zone; the
+/// steps down to 2.5 m stand over the corridor's openings at x = 9.4 and x = 13.4). Same drive,
+/// point model and options; the room's walls reach up to 3.75 m, the steps carry wall points,
+/// the hall's ceiling is textured (beams and lights: 6 times the ceiling density), and a camera
+/// sees the hall's upper part only through the openings' clear height and from across the hall. Free volume
+/// 233.9 + 16 x 1.25 = 253.9 m^3.
+SyntheticWorld MakeHighHallWorld(const SquareLoopOptions& options = {});
+
+/// Names accepted by MakeBuiltInWorld: {"square_loop", "two_loops", "high_hall"}.
 std::vector<std::string> BuiltInWorldNames();
 
 /// The named world with default options and the given seed. Throws OptionError for an unknown
