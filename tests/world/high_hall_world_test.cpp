@@ -67,13 +67,8 @@ TEST(HighHallWorld, DistancesAcrossTheStep) {
 
 TEST(HighHallWorld, FreeVolumeMatchesMonteCarlo) {
   const GroundTruth& t = World().truth;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(-0.5, 16.5), uy(-0.5, 15.6), uz(-0.2, 4.0);
-  const double box = 17.0 * 16.1 * 4.2;
-  constexpr int kSamples = 400000;
-  int inside = 0;
-  for (int i = 0; i < kSamples; ++i) inside += t.IsFree(Vec3(ux(rng), uy(rng), uz(rng)));
-  EXPECT_NEAR(box * inside / kSamples, t.FreeVolume(), 3.0);  // standard error ~0.6 m^3
+  const Eigen::AlignedBox3d box(Vec3(-0.5, -0.5, -0.2), Vec3(16.5, 15.6, 4.0));
+  EXPECT_NEAR(test::MonteCarloFreeVolume(t, box, 400000), t.FreeVolume(), 3.0);  // std. error ~0.6 m^3
 }
 
 TEST(HighHallWorld, TruthRoundTripsWithItsZone) {

@@ -171,15 +171,9 @@ TEST(TwoLoopsWorld, Dimensions) {
 
 TEST(TwoLoopsWorld, FreeVolumeMatchesMonteCarlo) {
   const GroundTruth& t = World().truth;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(-0.5, 16.5), uy(-0.5, 15.6), uz(-0.2, 2.7);
-  const double box = 17.0 * 16.1 * 2.9;
-  constexpr int kSamples = 400000;
-  int inside = 0;
-  for (int i = 0; i < kSamples; ++i) inside += t.IsFree(Vec3(ux(rng), uy(rng), uz(rng)));
-  const double estimate = box * inside / kSamples;
+  const Eigen::AlignedBox3d box(Vec3(-0.5, -0.5, -0.2), Vec3(16.5, 15.6, 2.7));
   // Standard error ~0.5 m^3.
-  EXPECT_NEAR(estimate, t.FreeVolume(), 2.5);
+  EXPECT_NEAR(test::MonteCarloFreeVolume(t, box, 400000), t.FreeVolume(), 2.5);
   EXPECT_NEAR(t.FreeVolume(), kFreeArea * 2.5, 1e-9);
 }
 

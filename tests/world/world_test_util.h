@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -67,6 +69,17 @@ inline double TotalHeadingChange(const Trajectory& traj) {
     turn += std::atan2(f0.cross(f1).z(), f0.dot(f1));
   }
   return turn;
+}
+
+/// The free volume of `t` by Monte Carlo: `samples` points uniform in `box` (fixed seed).
+inline double MonteCarloFreeVolume(const GroundTruth& t, const Eigen::AlignedBox3d& box, int samples) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int inside = 0;
+  for (int i = 0; i < samples; ++i) {
+    inside += t.IsFree(box.min() + box.sizes().cwiseProduct(Vec3(u(rng), u(rng), u(rng))));
+  }
+  return box.volume() * inside / samples;
 }
 
 inline std::string WorldTrace(const SyntheticWorld& w) { return "world " + w.truth.name; }
