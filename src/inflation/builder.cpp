@@ -9,6 +9,7 @@
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
+#include "navspace/geometry/mvie.h"
 #include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
 #include "navspace/structure/body_frame.h"
@@ -194,6 +195,12 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
     if (!(polytope.SignedViolation(interior) < 0.0)) interior = Vec3::Zero();
     mesh = ComputePolytopeMesh(polytope, interior);
   }
+  // The ellipsoid stays inscribed in the final region (warm start from the inflation's).
+  Ellipsoid ellipsoid = r.ellipsoid;
+  if (out.height_faces > 0) {
+    const MvieResult mvie = SolveMvie(polytope, Vec3::Zero(), options.mvie, &ellipsoid);
+    if (std::isfinite(mvie.ellipsoid.LogDet())) ellipsoid = mvie.ellipsoid;
+  }
   region.vertices.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) region.vertices.push_back(v + p.origin);
   region.triangles = mesh.triangles;
@@ -206,11 +213,11 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
     b.array() -= 16.0 * std::numeric_limits<double>::epsilon() * scale;
     region.polytope = Polytope(region.polytope.A(), b);
   }
-  region.ellipsoid = {r.ellipsoid.C, r.ellipsoid.d + p.origin};
+  region.ellipsoid = {ellipsoid.C, ellipsoid.d + p.origin};
   region.status = r.status;
   region.iterations = r.iterations;
   region.obstacle_points = r.active_points + r.repair_faces;
-  region.contains_next_seed = r.contains_next_seed;
+  region.contains_next_seed = r.contains_next_seed && (!p.has_next || polytope.Contains(p.next, 0.0));
   region.certificate = r.certificate;
   region.time_s = Seconds(t_seed);
   return out;

@@ -148,6 +148,16 @@ TEST(HighHallTargets, RegionsReachUpIntoTheHallAndNeverAboveATrueCeiling) {
   EXPECT_EQ(rep.consecutive_overlaps, rep.consecutive_pairs);
   EXPECT_FALSE(rep.vertical.tiles.empty());
   EXPECT_GT(rep.height_limit_faces, 0);
+  // Faces added under lower ceilings leave every ellipsoid inscribed and every seed inside.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const Region& r : map.regions) {
+    EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << r.id;
+    for (int k = 0; k < 50; ++k) {
+      const Vec3 u = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      EXPECT_LE(r.polytope.SignedViolation(r.ellipsoid.C * u + r.ellipsoid.d), 1e-6) << r.id;
+    }
+  }
   const VolumeMetrics v = ComputeVolumeMetrics(map, w.truth);
   EXPECT_GE(v.coverage, 0.75);
   EXPECT_LE(v.unsafe_share, 0.02);
