@@ -373,7 +373,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   // viewers are inferred, a point whose rays are blocked more often than `max_blocked_share` lies
   // behind a surface, seen through a gap or a stretch without features: none of its rays is
   // trusted; and a column is seen free where trusted rays to at least `min_points_per_column`
-  // different points cross it (collected up to that many per column, in first-seen order).
+  // different points, from two different viewpoints, cross it.
   // Observations the input gives are used as they are: each unblocked ray is trusted.
   const bool inferring = map.observations.empty();
   const size_t need = inferring ? static_cast<size_t>(options.min_points_per_column) : 1;

@@ -135,10 +135,7 @@ int RunDemoData(const DemoDataArgs& a) {
   const BodyFrame frame = ParseBodyFrame(a.body_frame);
   if (frame == BodyFrame::kAuto) throw OptionError("body_frame", a.body_frame, "one of: camera, robot");
   const SyntheticWorld w = MakeBuiltInWorld(a.world, a.seed);
-  // R_map_robot = R_map_camera * R_robot_camera^T.
-  const Eigen::Quaterniond to_body =
-      frame == BodyFrame::kRobot ? Eigen::Quaterniond(Mat3(RobotFromCamera().transpose()))
-                                 : Eigen::Quaterniond::Identity();
+  const Trajectory written = FromCameraFrame(w.trajectory, frame);  // TUM and KITTI files
   std::filesystem::create_directories(a.out);
   const std::filesystem::path out(a.out);
 
@@ -148,8 +145,8 @@ int RunDemoData(const DemoDataArgs& a) {
   xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ": x y z\n";
   for (const Vec3& p : w.map.points) xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
   tum << "# timestamp tx ty tz qx qy qz qw (T_world_" << (frame == BodyFrame::kRobot ? "robot: x forward, y left, z up" : "camera: x right, y down, z forward") << ")\n";
-  for (const Pose& p : w.trajectory) {
-    const Eigen::Quaterniond q = (p.orientation * to_body).normalized();
+  for (const Pose& p : written) {
+    const Eigen::Quaterniond& q = p.orientation;
     tum << Num(p.timestamp) << " " << Num(p.position.x()) << " " << Num(p.position.y()) << " "
         << Num(p.position.z()) << " " << Num(q.x()) << " " << Num(q.y()) << " " << Num(q.z())
         << " " << Num(q.w()) << "\n";

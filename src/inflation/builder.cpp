@@ -187,13 +187,16 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   // Local ceilings and floors: a region reaching over a tile whose ceiling is lower (floor
   // higher) than its seed's gets a face keeping it under (over) that tile. Faces only shrink the
   // region, so one pass settles every tile and the certificate still holds.
+  std::vector<std::pair<int, int>> edges = p.height_limits.empty() ? std::vector<std::pair<int, int>>()
+                                                                    : MeshEdges(mesh);
   for (const HeightLimit& tile : p.height_limits) {
-    if (HighestOverTile(polytope, mesh, tile) <= tile.limit) continue;
+    if (HighestOverTile(polytope, mesh, edges, tile) <= tile.limit) continue;
     const auto [n, b] = HeightLimitFace(tile, p.has_next ? &p.next : nullptr, 1e-6 * h);
     polytope.AddFace(n, b);
     ++out.height_faces;
     if (!(polytope.SignedViolation(interior) < 0.0)) interior = Vec3::Zero();
     mesh = ComputePolytopeMesh(polytope, interior);
+    edges = MeshEdges(mesh);
   }
   // The ellipsoid stays inscribed in the final region (warm start from the inflation's).
   Ellipsoid ellipsoid = r.ellipsoid;

@@ -37,10 +37,14 @@ struct HeightLimit {
 
 /// The largest direction . x over the part of `region` above or below the tile (exact: the
 /// maximum of a linear function over region and prism lies at a vertex of their intersection,
-/// and each such vertex is a vertex of the region, a mesh edge crossing a side of the prism,
+/// and each such vertex is a vertex of the region, a mesh edge (`edges`, from MeshEdges)
+/// crossing a side of the prism,
 /// or an end of a vertical edge of the prism clipped by the region). -infinity where the
 /// region misses the prism.
-double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh, const HeightLimit& tile);
+double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh,
+                       const std::vector<std::pair<int, int>>& edges, const HeightLimit& tile);
+/// The mesh's edges (vertex index pairs, smaller first), each once.
+std::vector<std::pair<int, int>> MeshEdges(const PolytopeMesh& mesh);
 
 /// A face that keeps the region below the limit over the whole tile: through the tile's edge
 /// facing the seed (at the origin), at the limit, tilted towards the seed by at most 45 degrees

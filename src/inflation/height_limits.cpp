@@ -31,7 +31,16 @@ struct Prism {
 
 }  // namespace
 
-double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh, const HeightLimit& tile) {
+std::vector<std::pair<int, int>> MeshEdges(const PolytopeMesh& mesh) {
+  std::set<std::pair<int, int>> edges;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+  }
+  return {edges.begin(), edges.end()};
+}
+
+double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh,
+                       const std::vector<std::pair<int, int>>& edges, const HeightLimit& tile) {
   const Prism prism(tile);
   double scale = std::max(prism.length[0], prism.length[1]);
   for (const Vec3& v : mesh.vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
@@ -41,10 +50,6 @@ double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh, const H
     if (prism.Contains(v, tol)) best = std::max(best, tile.direction.dot(v));
   }
   // Mesh edges crossing a side plane of the prism.
-  std::set<std::pair<int, int>> edges;
-  for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
-  }
   for (const auto& [a, b] : edges) {
     const Vec3& p = mesh.vertices[a];
     const Vec3& q = mesh.vertices[b];

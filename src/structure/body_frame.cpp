@@ -87,14 +87,25 @@ BodyFrameEstimate ResolveBodyFrame(const Trajectory& trajectory, BodyFrame reque
   return out;
 }
 
-Trajectory ToCameraFrame(const Trajectory& trajectory, BodyFrame frame) {
+namespace {
+// Every orientation turned on the body side by q: R -> R q.
+Trajectory TurnedInBody(const Trajectory& trajectory, const Eigen::Quaterniond& q) {
   Trajectory out = trajectory;
-  if (frame != BodyFrame::kRobot) return out;
-  const Eigen::Quaterniond q(RobotFromCamera());
   for (Pose& p : out) {
     if (p.has_orientation) p.orientation = (p.orientation * q).normalized();
   }
   return out;
+}
+}  // namespace
+
+Trajectory ToCameraFrame(const Trajectory& trajectory, BodyFrame frame) {
+  if (frame != BodyFrame::kRobot) return trajectory;
+  return TurnedInBody(trajectory, Eigen::Quaterniond(RobotFromCamera()));
+}
+
+Trajectory FromCameraFrame(const Trajectory& trajectory, BodyFrame frame) {
+  if (frame != BodyFrame::kRobot) return trajectory;
+  return TurnedInBody(trajectory, Eigen::Quaterniond(Mat3(RobotFromCamera().transpose())));
 }
 
 }  // namespace navspace

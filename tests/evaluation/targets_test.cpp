@@ -60,12 +60,6 @@ Trajectory FourTimesDenser(const Trajectory& t) {
   return out;
 }
 
-Trajectory InRobotFrame(Trajectory t) {
-  const Eigen::Quaterniond camera_to_robot(Mat3(RobotFromCamera().transpose()));
-  for (Pose& p : t) p.orientation = (p.orientation * camera_to_robot).normalized();
-  return t;
-}
-
 TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
   const SyntheticWorld w = MakeBuiltInWorld(GetParam(), 1);
   const double with_observations = ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory), w.truth).coverage;
@@ -91,7 +85,7 @@ TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
   const VolumeMetrics dense = build(FourTimesDenser(w.trajectory), &rep);
   EXPECT_LE(std::abs(dense.coverage - plain.coverage), 0.02);
   EXPECT_LE(dense.unsafe_share, 0.02);
-  const VolumeMetrics robot = build(InRobotFrame(w.trajectory), &rep);
+  const VolumeMetrics robot = build(FromCameraFrame(w.trajectory, BodyFrame::kRobot), &rep);
   EXPECT_EQ(rep.body_frame.frame, BodyFrame::kRobot);
   EXPECT_LE(std::abs(robot.coverage - plain.coverage), 0.01);
   EXPECT_LE(robot.unsafe_share, 0.02);

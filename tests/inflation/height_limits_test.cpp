@@ -55,7 +55,7 @@ TEST(HeightLimits, HighestOverTileIsExact) {
     const Polytope P = test::RandomPolytope(&rng, 12);
     const PolytopeMesh mesh = ComputePolytopeMesh(P, Vec3::Zero());
     const HeightLimit t = RandomTile(&rng, trial % 2 ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ()));
-    const double exact = internal::HighestOverTile(P, mesh, t);
+    const double exact = internal::HighestOverTile(P, mesh, internal::MeshEdges(mesh), t);
     bool empty = true;
     const double reference = ClippedHighest(P, t, &empty);
     if (empty) continue;  // the region misses the tile, or only a sliver the samples miss

@@ -9,13 +9,6 @@
 namespace navspace {
 namespace {
 
-// The same poses with their orientations written in the robot convention (x forward, z up).
-Trajectory InRobotFrame(Trajectory t) {
-  const Eigen::Quaterniond camera_to_robot(Mat3(RobotFromCamera().transpose()));
-  for (Pose& p : t) p.orientation = (p.orientation * camera_to_robot).normalized();
-  return t;
-}
-
 TEST(BodyFrame, RobotFromCameraMapsTheAxes) {
   const Mat3 m = RobotFromCamera();
   EXPECT_TRUE(m.col(0).isApprox(-Vec3::UnitY()));  // camera right = robot -y (y is left)
@@ -30,7 +23,7 @@ TEST(BodyFrame, DetectsCameraAndRobotFromTheDirectionOfTravel) {
   EXPECT_EQ(c.frame, BodyFrame::kCamera);
   EXPECT_EQ(c.source, "direction of travel");
   EXPECT_GT(c.travel_in_body.z(), 0.95);
-  const Trajectory robot = InRobotFrame(camera);
+  const Trajectory robot = FromCameraFrame(camera, BodyFrame::kRobot);
   const BodyFrameEstimate r = ResolveBodyFrame(robot, BodyFrame::kAuto);
   EXPECT_EQ(r.frame, BodyFrame::kRobot);
   EXPECT_GT(r.travel_in_body.x(), 0.95);

@@ -136,7 +136,8 @@ struct ObservedFreeReport {
   int inferred_observations = 0;
   int points_with_inferred_viewers = 0;
   int candidate_viewers = 0;
-  /// Columns crossed by rays to fewer than `min_points_per_column` points: left unknown.
+  /// Columns crossed by trusted rays too few to see them free (fewer than
+  /// `min_points_per_column` points, or one viewpoint): left unknown.
   int columns_unsupported = 0;
   int free_columns = 0;
   int frontier_columns = 0;

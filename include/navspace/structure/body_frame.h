@@ -61,6 +61,10 @@ BodyFrameEstimate ResolveBodyFrame(const Trajectory& trajectory, BodyFrame reque
 /// stamps and poses without orientation unchanged). `frame` is kCamera or kRobot.
 Trajectory ToCameraFrame(const Trajectory& trajectory, BodyFrame frame);
 
+/// The inverse: camera-convention orientations written in `frame` (kCamera or kRobot), as a
+/// robot's trajectory file would hold them (R_map_robot = R_map_camera R_robot_camera^T).
+Trajectory FromCameraFrame(const Trajectory& trajectory, BodyFrame frame);
+
 /// R_robot_camera of the file comment: camera axes as columns in robot coordinates.
 Mat3 RobotFromCamera();
 
