@@ -1,13 +1,13 @@
-// The only translation unit that uses OctoMap (its ray traversal).
 #include "navspace/carving/observed_free.h"
 
-#include <octomap/OcTree.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
@@ -19,28 +19,52 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The cells (OctoMap keys) holding a kept point: a bitmap over their bounding box where that is
-// at most 2^27 cells (16 MiB), else a hash set. Lookups are const and thread safe.
+// A cell of the carve's 3-D grid: floor(coordinate / cell) along e1, e2 and up about the origin.
+using Cell = std::array<long long, 3>;
+
+// Cells beyond this many from the origin are not traversed (a ray there is not cast): far past
+// any map (about 1e8 map units at a 0.1 cell), and within the 32 bits a column key gives each
+// index.
+constexpr double kMaxCellIndex = 1073741824.0;  // 2^30
+
+struct CellHash {
+  size_t operator()(const Cell& c) const {
+    std::uint64_t h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ULL;
+    h ^= static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4FULL + (h >> 29);
+    h ^= static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ULL + (h >> 32);
+    return static_cast<size_t>(h);
+  }
+};
+
+// The cells holding a kept point: a bitmap over their bounding box where that is at most 2^27
+// cells (16 MiB), else a hash set. Lookups are const and thread safe.
 class OccupiedCells {
  public:
-  explicit OccupiedCells(const std::vector<octomap::OcTreeKey>& keys) {
-    if (keys.empty()) return;
-    lo_ = hi_ = keys.front();
-    for (const octomap::OcTreeKey& k : keys) {
+  explicit OccupiedCells(const std::vector<Cell>& cells) {
+    if (cells.empty()) return;
+    lo_ = hi_ = cells.front();
+    for (const Cell& k : cells) {
       for (int d = 0; d < 3; ++d) {
         lo_[d] = std::min(lo_[d], k[d]);
         hi_[d] = std::max(hi_[d], k[d]);
       }
     }
-    for (int d = 0; d < 3; ++d) size_[d] = static_cast<size_t>(hi_[d] - lo_[d]) + 1;
-    if (size_[0] * size_[1] * size_[2] <= (size_t{1} << 27)) {
+    double total = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      size_[d] = static_cast<size_t>(hi_[d] - lo_[d]) + 1;
+      total *= static_cast<double>(hi_[d] - lo_[d]) + 1.0;
+    }
+    stride_[0] = 1;
+    stride_[1] = static_cast<long long>(size_[0]);
+    stride_[2] = static_cast<long long>(size_[0] * size_[1]);
+    if (total <= static_cast<double>(size_t{1} << 27)) {
       bits_.assign(size_[0] * size_[1] * size_[2], false);
-      for (const octomap::OcTreeKey& k : keys) bits_[Index(k)] = true;
+      for (const Cell& k : cells) bits_[Index(k)] = true;
     } else {
-      set_.insert(keys.begin(), keys.end());
+      set_.insert(cells.begin(), cells.end());
     }
   }
-  bool Contains(const octomap::OcTreeKey& k) const {
+  bool Contains(const Cell& k) const {
     if (bits_.empty()) return !set_.empty() && set_.count(k) > 0;
     for (int d = 0; d < 3; ++d) {
       if (k[d] < lo_[d] || k[d] > hi_[d]) return false;
@@ -48,15 +72,220 @@ class OccupiedCells {
     return bits_[Index(k)];
   }
 
+  // A cell walked one axis step at a time, its bitmap index kept up to date (a ray's cells are
+  // looked up without recomputing the index or re-checking the untouched axes).
+  struct Cursor {
+    Cell cell;
+    long long index = 0;  // into the bitmap where `outside` is 0
+    int outside = 0;      // axes on which `cell` is beyond the bitmap's box
+  };
+  Cursor Start(const Cell& c) const {
+    Cursor k{c, 0, 0};
+    for (int d = 0; d < 3; ++d) {
+      k.outside += !(c[d] >= lo_[d] && c[d] <= hi_[d]);
+      k.index += (c[d] - lo_[d]) * stride_[d];  // the same linear index outside the box too
+    }
+    return k;
+  }
+  void Step(Cursor* k, int axis, int step) const {
+    const bool was_in = k->cell[axis] >= lo_[axis] && k->cell[axis] <= hi_[axis];
+    k->cell[axis] += step;
+    const bool is_in = k->cell[axis] >= lo_[axis] && k->cell[axis] <= hi_[axis];
+    k->outside += static_cast<int>(was_in) - static_cast<int>(is_in);
+    k->index += step * stride_[axis];
+  }
+  bool Contains(const Cursor& k) const {
+    if (bits_.empty()) return !set_.empty() && set_.count(k.cell) > 0;
+    return k.outside == 0 && bits_[static_cast<size_t>(k.index)];
+  }
+  // Whether every cell of the box [a, b] (per axis, either order) is in the bitmap.
+  bool BitmapHolds(const Cell& a, const Cell& b) const {
+    if (bits_.empty()) return false;
+    for (int d = 0; d < 3; ++d) {
+      if (std::min(a[d], b[d]) < lo_[d] || std::max(a[d], b[d]) > hi_[d]) return false;
+    }
+    return true;
+  }
+  long long Stride(int axis) const { return stride_[axis]; }
+  bool Bit(long long index) const { return bits_[static_cast<size_t>(index)]; }
+
  private:
-  size_t Index(const octomap::OcTreeKey& k) const {
+  size_t Index(const Cell& k) const {
     return (static_cast<size_t>(k[2] - lo_[2]) * size_[1] + static_cast<size_t>(k[1] - lo_[1])) * size_[0] +
            static_cast<size_t>(k[0] - lo_[0]);
   }
-  octomap::OcTreeKey lo_, hi_;
+  Cell lo_{}, hi_{};
   size_t size_[3] = {0, 0, 0};
+  long long stride_[3] = {0, 0, 0};
   std::vector<bool> bits_;
-  octomap::KeySet set_;
+  std::unordered_set<Cell, CellHash> set_;
+};
+
+Cell CellOf(const Vec3& local, double cell) {
+  return {static_cast<long long>(std::floor(local.x() / cell)), static_cast<long long>(std::floor(local.y() / cell)),
+          static_cast<long long>(std::floor(local.z() / cell))};
+}
+
+enum class RayResult { kClear, kBlocked, kNotCast };
+
+// Traces the segment a -> b (carve-frame coordinates) cell by cell, from a's cell up to but not
+// including b's (the cell holding the ray's end may reach past the surface), by a 3-D digital
+// differential analyser: one step per cell boundary crossed, each axis stepped at most as far as
+// b's cell, so the walk ends exactly there. kBlocked at the first cell holding a kept point; else
+// kClear with `columns` the columns (ObservedFreeMap keys) of the cells whose centre height
+// index lies in [z_lo, z_hi], consecutive repeats once. kNotCast where an end lies beyond
+// kMaxCellIndex cells or is not finite.
+RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCells& occupied,
+                   long long z_lo, long long z_hi, std::vector<long long>* columns) {
+  columns->clear();
+  const Vec3 ga = a / cell, gb = b / cell;
+  if (!(ga.cwiseAbs().maxCoeff() < kMaxCellIndex) || !(gb.cwiseAbs().maxCoeff() < kMaxCellIndex)) {
+    return RayResult::kNotCast;
+  }
+  const Vec3 d = gb - ga;
+  Cell c, end;
+  int step[3];
+  double t_max[3], t_delta[3];
+  long long remaining = 0;
+  for (int i = 0; i < 3; ++i) {
+    c[i] = static_cast<long long>(std::floor(ga[i]));
+    end[i] = static_cast<long long>(std::floor(gb[i]));
+    remaining += end[i] > c[i] ? end[i] - c[i] : c[i] - end[i];
+    if (end[i] > c[i]) {
+      step[i] = 1;
+      t_delta[i] = 1.0 / d[i];
+      t_max[i] = (static_cast<double>(c[i]) + 1.0 - ga[i]) * t_delta[i];
+    } else if (end[i] < c[i]) {
+      step[i] = -1;
+      t_delta[i] = -1.0 / d[i];
+      t_max[i] = (ga[i] - static_cast<double>(c[i])) * t_delta[i];
+    } else {
+      step[i] = 0;
+      t_delta[i] = t_max[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  // An axis that has reached b's cell steps no more.
+  for (int i = 0; i < 3; ++i) {
+    if (c[i] == end[i]) t_max[i] = std::numeric_limits<double>::infinity();
+  }
+  long long last = 0;
+  bool have_last = false;
+  auto visit_column = [&](const Cell& at) {
+    if (at[2] < z_lo || at[2] > z_hi) return;
+    const long long column = ObservedFreeMap::Key(static_cast<long>(at[0]), static_cast<long>(at[1]));
+    if (!have_last || column != last) {
+      columns->push_back(column);
+      last = column;
+      have_last = true;
+    }
+  };
+  auto next_axis = [&]() {
+    return t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+  };
+  if (occupied.BitmapHolds(c, end)) {
+    // The whole ray inside the bitmap (the usual case): its index moves by one stride per step.
+    // Scalars and selects rather than arrays and branches: the axis a ray steps next follows no
+    // pattern a branch predictor learns.
+    constexpr double kFar = 1e300;  // an axis done stepping (finite, so no inf - inf)
+    long long index = occupied.Start(c).index;
+    const long long jx = step[0] * occupied.Stride(0), jy = step[1] * occupied.Stride(1),
+                    jz = step[2] * occupied.Stride(2);
+    long long cx = c[0], cy = c[1], cz = c[2];
+    const long long ex = end[0], ey = end[1], ez = end[2];
+    double tx = std::min(t_max[0], kFar), ty = std::min(t_max[1], kFar), tz = std::min(t_max[2], kFar);
+    const double dx = step[0] ? t_delta[0] : 0.0, dy = step[1] ? t_delta[1] : 0.0, dz = step[2] ? t_delta[2] : 0.0;
+    for (; remaining > 0; --remaining) {
+      if (occupied.Bit(index)) return RayResult::kBlocked;
+      if (cz >= z_lo && cz <= z_hi) {
+        const long long column = ObservedFreeMap::Key(static_cast<long>(cx), static_cast<long>(cy));
+        if (!have_last || column != last) {
+          columns->push_back(column);
+          last = column;
+          have_last = true;
+        }
+      }
+      const bool x = tx <= ty && tx <= tz;
+      const bool y = !x && ty <= tz;
+      const bool z = !x && !y;
+      cx += x ? step[0] : 0;
+      cy += y ? step[1] : 0;
+      cz += z ? step[2] : 0;
+      index += x ? jx : (y ? jy : jz);
+      tx = x ? (cx == ex ? kFar : tx + dx) : tx;
+      ty = y ? (cy == ey ? kFar : ty + dy) : ty;
+      tz = z ? (cz == ez ? kFar : tz + dz) : tz;
+    }
+    return RayResult::kClear;
+  }
+  OccupiedCells::Cursor k = occupied.Start(c);
+  for (; remaining > 0; --remaining) {
+    if (occupied.Contains(k)) return RayResult::kBlocked;
+    visit_column(k.cell);
+    const int axis = next_axis();
+    occupied.Step(&k, axis, step[axis]);
+    t_max[axis] = k.cell[axis] == end[axis] ? std::numeric_limits<double>::infinity() : t_max[axis] + t_delta[axis];
+  }
+  return RayResult::kClear;
+}
+
+// The columns one point's rays cross, each once, with up to two different viewpoints of those
+// rays, in the order first crossed: an open-addressing table cleared per point by a stamp.
+class PointColumns {
+ public:
+  struct Entry {
+    long long column;
+    int viewers[2];
+  };
+  void Clear() {
+    entries_.clear();
+    if (++stamp_ == 0) {  // wrapped: forget every slot
+      for (Slot& s : slots_) s.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+  void Add(long long column, int viewer) {
+    if (2 * (entries_.size() + 1) > slots_.size()) Grow();
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = Hash(column) & mask;; i = (i + 1) & mask) {
+      Slot& s = slots_[i];
+      if (s.stamp != stamp_) {
+        s = {column, stamp_, static_cast<int>(entries_.size())};
+        entries_.push_back({column, {viewer, -1}});
+        return;
+      }
+      if (s.column == column) {
+        Entry& e = entries_[static_cast<size_t>(s.entry)];
+        if (e.viewers[1] < 0 && viewer != e.viewers[0]) e.viewers[1] = viewer;
+        return;
+      }
+    }
+  }
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  struct Slot {
+    long long column = 0;
+    std::uint32_t stamp = 0;
+    int entry = 0;
+  };
+  static size_t Hash(long long k) {
+    std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ULL;
+    return static_cast<size_t>(h ^ (h >> 31));
+  }
+  void Grow() {
+    slots_.assign(std::max<size_t>(1024, 2 * slots_.size()), Slot{});
+    ++stamp_;
+    if (stamp_ == 0) stamp_ = 1;
+    const size_t mask = slots_.size() - 1;
+    for (size_t e = 0; e < entries_.size(); ++e) {
+      size_t i = Hash(entries_[e].column) & mask;
+      while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
+      slots_[i] = {entries_[e].column, stamp_, static_cast<int>(e)};
+    }
+  }
+  std::vector<Slot> slots_;
+  std::uint32_t stamp_ = 1;
+  std::vector<Entry> entries_;
 };
 
 // Candidate viewpoints along the path: one every `spacing` of path length, interpolated between
@@ -329,22 +558,27 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   const double lowest_floor = vertical.LowestFloor(), highest_ceiling = vertical.HighestCeiling();
   ObservedFreeMap out(origin, vertical.up, cell, lowest_floor, highest_ceiling);
 
-  // The frame OctoMap works in: x, y across up, z along up, about `origin`.
+  // The carve frame: x, y across up, z along up, about `origin`.
   const Vec3 up = vertical.up.normalized();
   const Vec3 e1 = up.unitOrthogonal();
   const Vec3 e2 = up.cross(e1);
   auto local = [&](const Vec3& x) {
     const Vec3 d = x - origin;
-    return octomap::point3d(static_cast<float>(e1.dot(d)), static_cast<float>(e2.dot(d)),
-                            static_cast<float>(up.dot(d)));
+    return Vec3(e1.dot(d), e2.dot(d), up.dot(d));
   };
-  const double floor_local = lowest_floor - up.dot(origin);
-  const double ceiling_local = highest_ceiling - up.dot(origin);
-  octomap::OcTree tree(cell);
-  std::vector<octomap::OcTreeKey> kept_keys;
-  kept_keys.reserve(kept.size());
-  for (int i : kept) kept_keys.push_back(tree.coordToKey(local(map.points[i])));
-  const OccupiedCells occupied(kept_keys);
+  // Cells whose centre lies between the floor and the ceiling, by height index.
+  auto height_index = [&](double v) {
+    return static_cast<long long>(std::clamp(v, -2.0 * kMaxCellIndex, 2.0 * kMaxCellIndex));
+  };
+  const long long z_lo = height_index(std::ceil((lowest_floor - up.dot(origin)) / cell - 0.5));
+  const long long z_hi = height_index(std::floor((highest_ceiling - up.dot(origin)) / cell - 0.5));
+  std::vector<Cell> kept_cells;
+  kept_cells.reserve(kept.size());
+  for (int i : kept) {
+    const Vec3 g = local(map.points[i]);
+    if ((g / cell).cwiseAbs().maxCoeff() < kMaxCellIndex) kept_cells.push_back(CellOf(g, cell));
+  }
+  const OccupiedCells occupied(kept_cells);
 
   // Viewers: as the input says, or inferred by geometry; grouped by point (stable, so each
   // point's rays come in the input's order).
@@ -385,19 +619,19 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       int viewers[2];  // up to two different viewpoints of the point's rays through the column
     };
     std::vector<Mark> marks;  // each point's columns once
-    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0;
+    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0, skipped = 0;
   };
   constexpr size_t kChunk = 64;
   const size_t n_kept = kept.size();
   std::vector<ChunkResult> chunks((n_kept + kChunk - 1) / kChunk);
   internal::ParallelFor(chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
     ChunkResult& r = chunks[c];
-    octomap::KeyRay ray;
-    std::vector<std::pair<long long, int>> columns;  // (column, viewer) of the point's unblocked rays
+    PointColumns columns;           // the point's unblocked rays' columns
+    std::vector<long long> ray;     // one ray's columns between floor and ceiling
     for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
       const int point = kept[k];
       const Vec3& x = map.points[point];
-      columns.clear();
+      columns.Clear();
       int cast = 0, blocked_here = 0;
       for (int v = first[point]; v < first[point + 1]; ++v) {
         const Vec3& cam = (*cameras)[viewer[v]].position;
@@ -410,27 +644,20 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
           continue;
         }
         const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
-        if (!tree.computeRayKeys(local(cam), local(end), ray)) continue;
+        const RayResult traced = TraceRay(local(cam), local(end), cell, occupied, z_lo, z_hi, &ray);
+        if (traced == RayResult::kNotCast) continue;
         ++cast;
-        bool blocked = false;
-        for (const octomap::OcTreeKey& key : ray) {
-          if (occupied.Contains(key)) {
-            blocked = true;
+        if (traced == RayResult::kBlocked) {
+          ++blocked_here;
+          // Distrusted whatever the rays left to trace show: stop here.
+          const int left = first[point + 1] - v - 1;
+          if (blocked_here > max_blocked_share * (cast + left)) {
+            r.skipped += left;
             break;
           }
-        }
-        if (blocked) {
-          ++blocked_here;
           continue;
         }
-        // (The cell holding the ray's end is left out: it may reach past the surface.)
-        for (const octomap::OcTreeKey& key : ray) {
-          const double z = tree.keyToCoord(key[2]);
-          if (z < floor_local || z > ceiling_local) continue;
-          columns.emplace_back(ObservedFreeMap::Key(static_cast<long>(key[0]) - 32768,
-                                                    static_cast<long>(key[1]) - 32768),
-                               viewer[v]);
-        }
+        for (long long column : ray) columns.Add(column, viewer[v]);
       }
       r.blocked += blocked_here;
       if (cast > 0 && blocked_here > max_blocked_share * cast) {
@@ -438,13 +665,8 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
         r.distrusted_rays += cast - blocked_here;
         continue;
       }
-      std::sort(columns.begin(), columns.end());
-      columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
-      for (size_t a = 0; a < columns.size();) {
-        size_t b = a + 1;
-        while (b < columns.size() && columns[b].first == columns[a].first) ++b;
-        r.marks.push_back({columns[a].first, point, {columns[a].second, b > a + 1 ? columns[a + 1].second : -1}});
-        a = b;
+      for (const PointColumns::Entry& e : columns.entries()) {
+        r.marks.push_back({e.column, point, {e.viewers[0], e.viewers[1]}});
       }
     }
   });
@@ -466,6 +688,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     report.rays_too_short += r.too_short;
     report.distrusted_points += r.distrusted_points;
     report.rays_distrusted += r.distrusted_rays;
+    report.rays_skipped += r.skipped;
     for (const auto& m : r.marks) {
       Support& c = support[m.column];
       ++c.points;  // each point marks a column at most once: a count of different points

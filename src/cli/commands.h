@@ -20,6 +20,7 @@ namespace navspace::cli {
 struct DenseArgs {
   int k = 300;
   std::string leaf = "auto", mls_radius = "auto", search_radius = "auto", edge_spacing = "auto";
+  std::string max_shift = "auto";
   bool no_voxel_grid = false, no_triangulate = false, no_interpolate = false, no_smooth = false;
   bool pcd = false;
 };

@@ -23,6 +23,7 @@ namespace navspace::cli {
 
 void AddDenseOptions(CLI::App* c, DenseArgs* a) {
   c->add_option("--dense-k", a->k, "nearest kept points each seed projects onto its region")->capture_default_str();
+  c->add_option("--max-shift", a->max_shift, "drop a projection that moves its point farther than this, map units, inf, or auto (the median 4th-neighbour distance of the kept points)")->capture_default_str();
   c->add_option("--leaf", a->leaf, "voxel grid leaf, map units, or auto")->capture_default_str();
   c->add_option("--gp3-radius", a->search_radius, "triangulation search radius, map units, or auto (3 x leaf)")->capture_default_str();
   c->add_option("--edge-spacing", a->edge_spacing, "spacing of the points added on mesh edges, map units, or auto (leaf / 2)")->capture_default_str();
@@ -71,6 +72,7 @@ std::pair<double, double> WallDistances(const GroundTruth& truth, const Points& 
 std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& a) {
   RegulationOptions ro;
   ro.k_nearest = a.k;
+  ro.max_shift = ParseAutoLength("max-shift", a.max_shift);
   RefinementOptions fo;
   fo.leaf_size = ParseAutoLength("leaf", a.leaf);
   fo.search_radius = ParseAutoLength("gp3-radius", a.search_radius);
@@ -118,12 +120,14 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
                  {"kept", map.obstacles.size()},
                  {"projected", regulated.projected},
                  {"culled", regulated.culled},
+                 {"unsupported", regulated.unsupported},
                  {"regulated", regulated.points.size()},
                  {"after_voxel_grid", refined.after_voxel_grid},
                  {"mesh_triangles", refined.triangles.size()},
                  {"after_interpolation", refined.after_interpolation},
                  {"refined", refined.points.size()}};
-  j["resolved"] = {{"leaf_size", refined.leaf_size},
+  j["resolved"] = {{"max_shift", regulated.max_shift},
+                   {"leaf_size", refined.leaf_size},
                    {"gp3_search_radius", refined.search_radius},
                    {"edge_spacing", refined.edge_spacing},
                    {"mls_radius", refined.mls_radius}};
@@ -133,9 +137,9 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
                     {"interpolation", refined.times.interpolate_s},
                     {"smoothing", refined.times.smooth_s},
                     {"total", total_s}};
-  std::printf("dense reconstruction: %zu raw -> %zu kept -> %d projected, %d culled -> %zu regulated\n",
+  std::printf("dense reconstruction: %zu raw -> %zu kept -> %d projected, %d culled, %d moved over %.4g -> %zu regulated\n",
               raw.size(), map.obstacles.size(), regulated.projected, regulated.culled,
-              regulated.points.size());
+              regulated.unsupported, regulated.max_shift, regulated.points.size());
   std::printf("  -> %d after voxel grid (leaf %.4g) -> %zu triangles -> %d with edge points -> %zu refined\n",
               refined.after_voxel_grid, refined.leaf_size, refined.triangles.size(),
               refined.after_interpolation, refined.points.size());

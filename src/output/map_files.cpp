@@ -288,6 +288,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"rays_too_short", f.rays_too_short},
                              {"distrusted_points", f.distrusted_points},
                              {"rays_distrusted", f.rays_distrusted},
+                             {"rays_skipped", f.rays_skipped},
                              {"inferred_observations", f.inferred_observations},
                              {"points_with_inferred_viewers", f.points_with_inferred_viewers},
                              {"candidate_viewers", f.candidate_viewers},

@@ -7,6 +7,7 @@
 #include <pcl/surface/mls.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -40,15 +41,33 @@ pcl::PointNormal ToPcl(const Vec3& p, const Vec3& n) {
 Vec3 Position(const pcl::PointNormal& q) { return Vec3(q.x, q.y, q.z); }
 Vec3 Normal(const pcl::PointNormal& q) { return Vec3(q.normal_x, q.normal_y, q.normal_z); }
 
-// Median distance from a point to its 4th nearest neighbour (the auto leaf).
+// Median distance from a point to its 4th nearest neighbour (the auto leaf), over distinct
+// positions: a kept point that lies on the faces of several regions is regulated once per region
+// to the same place, and those copies say nothing about the surface's sampling.
 double TypicalSpacing(const Points& points) {
-  if (points.size() < 5) return 0.0;
-  const internal::KdTree tree(points);
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const double quantum = 1e-6 * std::max(box.sizes().maxCoeff(), 1e-300);
+  std::vector<std::array<long long, 3>> keys;
+  keys.reserve(points.size());
+  for (const Vec3& p : points) {
+    const Vec3 q = (p - box.min()) / quantum;
+    keys.push_back({std::llround(q.x()), std::llround(q.y()), std::llround(q.z())});
+  }
+  std::vector<size_t> order(points.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return keys[a] < keys[b]; });
+  Points distinct;
+  for (size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || keys[order[k]] != keys[order[k - 1]]) distinct.push_back(points[order[k]]);
+  }
+  if (distinct.size() < 5) return 0.0;
+  const internal::KdTree tree(distinct);
   std::vector<double> d;
-  const size_t stride = std::max<size_t>(1, points.size() / 2000);
-  for (size_t i = 0; i < points.size(); i += stride) {
+  const size_t stride = std::max<size_t>(1, distinct.size() / 2000);
+  for (size_t i = 0; i < distinct.size(); i += stride) {
     std::vector<double> d2;
-    tree.Nearest(points[i], 5, &d2);
+    tree.Nearest(distinct[i], 5, &d2);
     d.push_back(std::sqrt(d2.back()));
   }
   std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());

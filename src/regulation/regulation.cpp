@@ -2,9 +2,11 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/kdtree_internal.h"
 #include "navspace/core/error.h"
@@ -20,7 +22,31 @@ void RegulationOptions::Validate() const {
     throw OptionError("regulation.surface_tolerance", std::to_string(surface_tolerance),
                       "surface_tolerance >= 0 and finite");
   }
+  if (max_shift && !(*max_shift > 0.0)) {
+    throw OptionError("regulation.max_shift", std::to_string(*max_shift), "max_shift > 0 (or auto)");
+  }
 }
+
+namespace {
+
+// The median distance from a kept point to its 4th nearest neighbour (every point, or an
+// even sample of 20000 on big maps).
+double AutoMaxShift(const Points& obstacles, const internal::KdTree& tree) {
+  constexpr size_t kSample = 20000;
+  const size_t step = std::max<size_t>(1, obstacles.size() / kSample);
+  std::vector<double> d;
+  for (size_t i = 0; i < obstacles.size(); i += step) {
+    const std::vector<int> nn = tree.Nearest(obstacles[i], 5);  // itself and four more
+    if (nn.size() < 2) continue;
+    d.push_back((obstacles[nn.back()] - obstacles[i]).norm());
+  }
+  if (d.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double shift = d[d.size() / 2];
+  return shift > 0.0 ? shift : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
 
 RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& options) {
   options.Validate();
@@ -28,6 +54,7 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
   if (map.regions.empty() || map.obstacles.empty()) return out;
   const internal::KdTree tree(map.obstacles);
   const RegionIndex index(map.regions);
+  out.max_shift = options.max_shift ? *options.max_shift : AutoMaxShift(map.obstacles, tree);
   // Per region in parallel, concatenated in region order: the result does not depend on the
   // thread count.
   std::vector<RegulatedCloud> per(map.regions.size());
@@ -54,6 +81,10 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
       if (face < 0 || !(t > 0.0) || !(t <= 1.0)) continue;
       const Vec3 x = s + t * d;
       ++mine.projected;
+      if ((1.0 - t) * d.norm() > out.max_shift) {
+        ++mine.unsupported;
+        continue;
+      }
       bool inside_other = false;
       for (int c : index.Candidates(x)) {
         if (c != static_cast<int>(i) && index.eroded(c).SignedViolation(x) < -options.surface_tolerance) {
@@ -78,6 +109,7 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
     out.normals.insert(out.normals.end(), c.normals.begin(), c.normals.end());
     out.projected += c.projected;
     out.culled += c.culled;
+    out.unsupported += c.unsupported;
   }
   return out;
 }

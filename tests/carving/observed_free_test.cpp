@@ -180,10 +180,11 @@ TEST(ObservedFree, ViewersComeFromWhereverThePointIsInView) {
   const VerticalEstimate v = FloorAndCeiling();
   ObservedFreeOptions o = ShortRange();
   o.min_points_per_column = 1;
+  o.max_inferred_viewers = 8;
   ObservedFreeReport rep;
   const ObservedFreeMap m = BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, &rep);
   EXPECT_EQ(rep.points_with_inferred_viewers, 1);
-  EXPECT_EQ(rep.inferred_observations, o.max_inferred_viewers);
+  EXPECT_EQ(rep.inferred_observations, 8);
   EXPECT_TRUE(m.IsFree(Vec3(4.5, 0.7, 1.0)));  // crossed by rays from behind
   // Only poses that have it within 45 degrees of their axis: at least 1 m back, none ahead.
   o.max_inferred_viewers = 64;

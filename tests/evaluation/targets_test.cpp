@@ -2,11 +2,17 @@
 // `navspace eval` measures them: a regression here is a regression of the product's main figure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "navspace/builder.h"
 #include "navspace/evaluation/metrics.h"
+#include "navspace/regulation/regulation.h"
 #include "navspace/world/synthetic_world.h"
 
 namespace navspace {
@@ -60,11 +66,32 @@ Trajectory FourTimesDenser(const Trajectory& t) {
   return out;
 }
 
-TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
-  const SyntheticWorld w = MakeBuiltInWorld(GetParam(), 1);
+// Mean and 95th percentile distance of `pts` to the true walls.
+std::pair<double, double> WallDistances(const GroundTruth& truth, const Points& pts) {
+  std::vector<double> d;
+  double sum = 0.0;
+  for (const Vec3& p : pts) {
+    d.push_back(truth.DistanceToWalls(p));
+    sum += d.back();
+  }
+  const size_t k = static_cast<size_t>(0.95 * (d.size() - 1));
+  std::nth_element(d.begin(), d.begin() + k, d.end());
+  return {sum / d.size(), d[k]};
+}
+
+struct PlainCase {
+  const char* world;
+  double min_coverage;  // the high hall's upper part is seen from afar only: 75% there
+};
+
+class PlainInputTargets : public ::testing::TestWithParam<PlainCase> {};
+
+TEST_P(PlainInputTargets, PlainPointsAndTrajectory) {
+  const SyntheticWorld w = MakeBuiltInWorld(GetParam().world, 1);
   const double with_observations = ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory), w.truth).coverage;
+  FreeSpaceMap map;
   auto build = [&](const Trajectory& t, BuildReport* rep) {
-    const FreeSpaceMap map = BuildFreeSpace(w.map.points, t, {}, rep);
+    map = BuildFreeSpace(w.map.points, t, {}, rep);
     EXPECT_EQ(rep->certificate_violations, 0);
     EXPECT_EQ(rep->certified_regions, rep->regions);
     EXPECT_EQ(rep->consecutive_overlaps, rep->consecutive_pairs);
@@ -73,18 +100,33 @@ TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
   };
   BuildReport rep;
   const VolumeMetrics plain = build(w.trajectory, &rep);
+  std::printf("%s plain: coverage %.2f%% (with observations %.2f%%), unsafe %.2f%%, deeper %.2f%%\n",
+              GetParam().world, 100 * plain.coverage, 100 * with_observations, 100 * plain.unsafe_share,
+              100 * plain.deep_unsafe_share);
   EXPECT_EQ(rep.body_frame.frame, BodyFrame::kCamera);
-  EXPECT_GE(plain.coverage, 0.78);
+  EXPECT_GE(plain.coverage, GetParam().min_coverage);
   EXPECT_LE(std::abs(plain.coverage - with_observations), 0.03);
   EXPECT_LE(plain.unsafe_share, 0.02);
   EXPECT_LE(plain.deep_unsafe_share, 0.005);
 
+  // The dense reconstruction: closer to the true walls than the kept points.
+  const RefinedCloud refined = RefinePoints(RegulatePoints(map));
+  const auto kept_d = WallDistances(w.truth, map.obstacles);
+  const auto refined_d = WallDistances(w.truth, refined.points);
+  std::printf("  distance to the true walls, mean / 95th percentile: kept %.4f / %.4f, refined %.4f / %.4f\n",
+              kept_d.first, kept_d.second, refined_d.first, refined_d.second);
+  EXPECT_GT(refined.points.size(), map.obstacles.size());
+  EXPECT_LT(refined_d.first, kept_d.first);
+  EXPECT_LT(refined_d.second, kept_d.second);
+
   const VolumeMetrics thin = build(EveryFourth(w.trajectory), &rep);
   EXPECT_LE(std::abs(thin.coverage - plain.coverage), 0.02);
   EXPECT_LE(thin.unsafe_share, 0.02);
+  EXPECT_LE(thin.deep_unsafe_share, 0.005);
   const VolumeMetrics dense = build(FourTimesDenser(w.trajectory), &rep);
   EXPECT_LE(std::abs(dense.coverage - plain.coverage), 0.02);
   EXPECT_LE(dense.unsafe_share, 0.02);
+  EXPECT_LE(dense.deep_unsafe_share, 0.005);
   const VolumeMetrics robot = build(FromCameraFrame(w.trajectory, BodyFrame::kRobot), &rep);
   EXPECT_EQ(rep.body_frame.frame, BodyFrame::kRobot);
   EXPECT_LE(std::abs(robot.coverage - plain.coverage), 0.01);
@@ -92,6 +134,10 @@ TEST_P(BuiltInWorldTargets, PlainPointsAndTrajectory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, BuiltInWorldTargets, ::testing::Values("square_loop", "two_loops"));
+INSTANTIATE_TEST_SUITE_P(Worlds, PlainInputTargets,
+                         ::testing::Values(PlainCase{"square_loop", 0.78}, PlainCase{"two_loops", 0.78},
+                                           PlainCase{"high_hall", 0.75}),
+                         [](const ::testing::TestParamInfo<PlainCase>& i) { return std::string(i.param.world); });
 
 // Points sampled inside each region (uniform in its vertices' box, kept where inside) that lie
 // above the true ceiling of their column by more than the margin; and the share of the hall's

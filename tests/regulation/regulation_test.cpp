@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "core/kdtree_internal.h"
@@ -50,7 +51,8 @@ TEST(Regulation, PointsLieOnTheOuterSurfaceOfTheUnion) {
   const FreeSpaceMap& map = test::SquareLoop().map;
   const RegulatedCloud& c = BuiltInRegulated();
   ASSERT_GT(c.points.size(), 1000u);
-  EXPECT_EQ(c.projected, static_cast<int>(c.points.size()) + c.culled);
+  EXPECT_EQ(c.projected, static_cast<int>(c.points.size()) + c.culled + c.unsupported);
+  EXPECT_GT(c.unsupported, 0);  // projections onto the frontier of unseen space and the box
   EXPECT_GT(c.culled, 0);  // the regions overlap, so some projections fall inside neighbours
   for (size_t k = 0; k < c.points.size(); ++k) {
     const Vec3& x = c.points[k];
@@ -66,6 +68,7 @@ TEST(Regulation, PointsLieOnTheOuterSurfaceOfTheUnion) {
     const Vec3 s = map.regions[c.region[k]].seed, p = map.obstacles[c.source[k]];
     ASSERT_LT(((x - s).cross(p - s)).norm(), 1e-9 * (1.0 + (p - s).squaredNorm()));
     ASSERT_LE((x - s).norm(), (p - s).norm() + 1e-12);
+    ASSERT_LE((x - p).norm(), c.max_shift + 1e-12);
   }
 }
 
@@ -136,10 +139,64 @@ TEST(Regulation, SingleRegionKeepsEveryProjection) {
     const Vec3 p(u(rng), u(rng), u(rng));
     if (map.regions[0].polytope.SignedViolation(p) > 0.0) map.obstacles.push_back(p);
   }
-  const RegulatedCloud c = RegulatePoints(map);
+  RegulationOptions o;
+  o.max_shift = std::numeric_limits<double>::infinity();
+  const RegulatedCloud c = RegulatePoints(map, o);
   EXPECT_EQ(c.culled, 0);
+  EXPECT_EQ(c.unsupported, 0);
   EXPECT_EQ(c.points.size(), map.obstacles.size() < 300 ? map.obstacles.size() : 300u);
   for (const Vec3& x : c.points) EXPECT_NEAR(map.regions[0].polytope.SignedViolation(x), 0.0, 1e-12);
+}
+
+// A projection that moves its point farther than max_shift is dropped: the face it reaches does
+// not rest on that point. The auto value is the kept points' median 4th-neighbour distance, which
+// on a square grid of spacing h is h.
+//
+//   z = 1 + 0.05 + ...   grid of points, spacing 0.1, just above the box's top face (kept)
+//   z = 3                one far point above the middle of the box (dropped)
+TEST(Regulation, FarProjectionsAreDropped) {
+  FreeSpaceMap map;
+  map.regions.push_back(BoxRegion(Vec3::Zero(), Vec3::Ones()));
+  for (int i = 0; i < 9; ++i) {
+    for (int j = 0; j < 9; ++j) map.obstacles.emplace_back(0.1 + 0.1 * i, 0.1 + 0.1 * j, 1.05);
+  }
+  map.obstacles.emplace_back(0.5, 0.5, 3.0);
+  const RegulatedCloud c = RegulatePoints(map);
+  EXPECT_NEAR(c.max_shift, 0.1, 1e-9);
+  EXPECT_EQ(c.projected, 82);
+  EXPECT_EQ(c.unsupported, 1);
+  ASSERT_EQ(c.points.size(), 81u);
+  for (size_t k = 0; k < c.points.size(); ++k) {
+    EXPECT_NE(c.source[k], 81);
+    EXPECT_NEAR(c.points[k].z(), 1.0, 1e-12);
+  }
+  RegulationOptions o;
+  o.max_shift = 0.01;  // closer than any point: every projection dropped
+  EXPECT_EQ(RegulatePoints(map, o).points.size(), 0u);
+  o.max_shift = 5.0;
+  EXPECT_EQ(RegulatePoints(map, o).points.size(), 82u);
+}
+
+// Copies of one regulated point (a kept point on the faces of several regions) do not shrink the
+// auto leaf: it follows the distinct points' spacing.
+TEST(Refinement, CopiesDoNotShrinkTheAutoLeaf) {
+  RegulatedCloud once;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      once.points.emplace_back(0.1 * i, 0.1 * j, 0.0);
+      once.normals.emplace_back(0.0, 0.0, 1.0);
+    }
+  }
+  RegulatedCloud thrice = once;
+  for (int copy = 0; copy < 2; ++copy) {
+    thrice.points.insert(thrice.points.end(), once.points.begin(), once.points.end());
+    thrice.normals.insert(thrice.normals.end(), once.normals.begin(), once.normals.end());
+  }
+  RefinementOptions o;
+  o.triangulate = o.interpolate = o.smooth = false;
+  const double leaf = RefinePoints(once, o).leaf_size;
+  EXPECT_NEAR(leaf, 0.1, 1e-9);
+  EXPECT_NEAR(RefinePoints(thrice, o).leaf_size, leaf, 1e-12);
 }
 
 // A region nested inside another: every projection onto the inner one lies inside the outer one
@@ -192,6 +249,11 @@ TEST(Regulation, EmptyInputAndBadOptions) {
   o = {};
   o.surface_tolerance = -1.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "surface_tolerance");
+  o = {};
+  o.max_shift = 0.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "max_shift");
+  o.max_shift = std::nan("");
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "max_shift");
   RefinementOptions r;
   r.leaf_size = std::nan("");
   NAVSPACE_EXPECT_THROW_MESSAGE(RefinePoints(RegulatedCloud(), r), OptionError, "leaf_size");

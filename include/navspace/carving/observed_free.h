@@ -5,9 +5,9 @@
 /// centre to map point, stopped short of the point by its depth noise), is observed free; the
 /// rest is unknown. A column is free where any of its cells between floor and ceiling is: cameras
 /// near the floor rarely see the ceiling, so a full 3-D map would leave most of the corridor
-/// unknown. Rays are traversed with OctoMap's ray casting (computeRayKeys) in a frame whose z is
-/// up. A ray that passes through a cell holding another kept point before its end is not trusted
-/// and marks nothing.
+/// unknown. Rays are traversed cell by cell (a 3-D digital differential analyser, as OctoMap's
+/// computeRayKeys, without its 2^16-cell limit) in a frame whose z is up. A ray that passes
+/// through a cell holding another kept point before its end is not trusted and marks nothing.
 ///
 /// Unknown columns that border free ones are the frontier: the inflation treats vertical walls,
 /// floor to ceiling, on the edges they share with free columns as obstacle segments, so regions
@@ -50,7 +50,7 @@ struct ObservedFreeOptions {
   /// is in view, [1, 64]. The candidates are viewpoints every `viewer_spacing` of path length,
   /// interpolated between the poses (and every pose that turned 15 degrees on the spot), so the
   /// carve does not depend on how densely the trajectory is sampled (keyframes or 30 Hz).
-  int max_inferred_viewers = 8;
+  int max_inferred_viewers = 24;
   /// Path length between candidate viewpoints (map units). nullopt: auto, one cell.
   std::optional<double> viewer_spacing;
   /// Longest trusted ray (map units). nullopt: auto, 4 x MapScale::spread.
@@ -131,6 +131,9 @@ struct ObservedFreeReport {
   /// which marked nothing.
   int distrusted_points = 0;
   int rays_distrusted = 0;
+  /// Inferred rays of a point left untraced once enough of its others were blocked to distrust
+  /// it whatever they showed (not counted in `rays`).
+  int rays_skipped = 0;
   /// Viewers inferred by geometry (points without observations), the points that got at least
   /// one, and the candidate viewpoints along the path they were chosen among.
   int inferred_observations = 0;

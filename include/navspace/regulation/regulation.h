@@ -11,6 +11,11 @@
 ///      inside that region sits in the overlap of the two and is removed. A region's seed is
 ///      inside it, so by convexity that line lies inside exactly when the point does: culling
 ///      keeps the points that lie on the outer surface of the union of regions.
+///   3. Support: a point whose projection moved it farther than `max_shift` is dropped. The face
+///      its line left by does not rest on it: a frontier of unseen space, the seed box, a floor
+///      or ceiling limit, or a face another, nearer point supports (which is projected itself).
+///      Without this, inputs whose seen-free space stops short of the walls (plain clouds with
+///      inferred viewers) put part of the dense cloud on those frontiers, inside the free space.
 /// Refinement (PCL, as the paper does): voxel grid down-sampling, greedy projection
 /// triangulation, interpolation on the mesh edges, moving least squares smoothing. Each step has
 /// its options and can be switched off.
@@ -31,6 +36,11 @@ struct RegulationOptions {
   /// (map units, >= 0); points within it of another region's boundary lie on the union's
   /// surface and are kept.
   double surface_tolerance = 1e-9;
+  /// A projection that moves a point farther than this (map units, > 0) is dropped: the face it
+  /// reached does not rest on that point. nullopt: auto, the median distance from a kept
+  /// point to its 4th nearest neighbour (a point's own face lies within its noise of it, and the
+  /// points of a surface lie that close together). Infinity keeps every projection.
+  std::optional<double> max_shift;
   void Validate() const;
 };
 
@@ -43,6 +53,9 @@ struct RegulatedCloud {
   Points normals;
   int projected = 0;
   int culled = 0;
+  /// Projections dropped for moving their point farther than `max_shift`, and the value used.
+  int unsupported = 0;
+  double max_shift = 0.0;
 };
 
 /// Projection and culling over every region of `map` (against map.obstacles).
@@ -50,8 +63,8 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
 
 struct RefinementOptions {
   /// Voxel grid down-sampling (pcl::VoxelGrid): leaf side, map units; nullopt: auto, the
-  /// median distance from a regulated point to its 4th nearest neighbour. Off: skipped (the
-  /// auto lengths below still follow that leaf).
+  /// median distance from a regulated point to its 4th nearest neighbour (copies at one place
+  /// counted once). Off: skipped (the auto lengths below still follow that leaf).
   bool voxel_grid = true;
   std::optional<double> leaf_size;
   /// Greedy projection triangulation (pcl::GreedyProjectionTriangulation): neighbourhood radius
