@@ -55,6 +55,17 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
   const internal::KdTree tree(map.obstacles);
   const RegionIndex index(map.regions);
   out.max_shift = options.max_shift ? *options.max_shift : AutoMaxShift(map.obstacles, tree);
+  // Points of a surface: four others within twice max_shift. An isolated point (noise left in
+  // the free space) is no surface, and a face resting on it takes no far projection.
+  const double surface_radius = 2.0 * out.max_shift;
+  std::vector<char> surface_point(map.obstacles.size(), 1);
+  if (std::isfinite(surface_radius)) {
+    tbb::parallel_for(size_t{0}, map.obstacles.size(), [&](size_t j) {
+      std::vector<double> d2;
+      tree.Nearest(map.obstacles[j], 5, &d2);
+      surface_point[j] = d2.size() == 5 && d2.back() <= surface_radius * surface_radius;
+    });
+  }
   // Per region in parallel, concatenated in region order: the result does not depend on the
   // thread count.
   std::vector<RegulatedCloud> per(map.regions.size());
@@ -63,7 +74,20 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
     const Polytope& P = r.polytope;
     RegulatedCloud& mine = per[i];
     const Vec3& s = r.seed;
-    for (int j : tree.Nearest(s, static_cast<size_t>(options.k_nearest))) {
+    const std::vector<int> nearest = tree.Nearest(s, static_cast<size_t>(options.k_nearest));
+    // Faces that rest on one of these points of a surface (it lies on the face, pushed out by
+    // the margin): a surface of the map, whatever the noise behind it. The others (the seed box,
+    // the frontier of unseen space, floor and ceiling limits, faces resting on isolated points or
+    // on points farther away) take a projection only from a point within max_shift of them.
+    std::vector<char> rests(static_cast<size_t>(P.num_faces()), 0);
+    for (int j : nearest) {
+      const Vec3& p = map.obstacles[j];
+      for (int f = 0; f < P.num_faces(); ++f) {
+        const double gap = P.A().row(f).dot(p) - P.b()(f) - map.margin;
+        if (surface_point[j] && std::abs(gap) <= 1e-9 * (1.0 + std::abs(P.b()(f)) + p.norm())) rests[f] = 1;
+      }
+    }
+    for (int j : nearest) {
       // The visibility line s -> p leaves the region at the first face it crosses.
       const Vec3 d = map.obstacles[j] - s;
       double t = std::numeric_limits<double>::infinity();
@@ -81,7 +105,7 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
       if (face < 0 || !(t > 0.0) || !(t <= 1.0)) continue;
       const Vec3 x = s + t * d;
       ++mine.projected;
-      if ((1.0 - t) * d.norm() > out.max_shift) {
+      if (!rests[face] && (1.0 - t) * d.norm() > out.max_shift) {
         ++mine.unsupported;
         continue;
       }

@@ -68,7 +68,6 @@ TEST(Regulation, PointsLieOnTheOuterSurfaceOfTheUnion) {
     const Vec3 s = map.regions[c.region[k]].seed, p = map.obstacles[c.source[k]];
     ASSERT_LT(((x - s).cross(p - s)).norm(), 1e-9 * (1.0 + (p - s).squaredNorm()));
     ASSERT_LE((x - s).norm(), (p - s).norm() + 1e-12);
-    ASSERT_LE((x - p).norm(), c.max_shift + 1e-12);
   }
 }
 
@@ -148,8 +147,8 @@ TEST(Regulation, SingleRegionKeepsEveryProjection) {
   for (const Vec3& x : c.points) EXPECT_NEAR(map.regions[0].polytope.SignedViolation(x), 0.0, 1e-12);
 }
 
-// A projection that moves its point farther than max_shift is dropped: the face it reaches does
-// not rest on that point. The auto value is the kept points' median 4th-neighbour distance, which
+// A projection onto a face that rests on no point, moving its point farther than max_shift, is
+// dropped. The auto value is the kept points' median 4th-neighbour distance, which
 // on a square grid of spacing h is h.
 //
 //   z = 1 + 0.05 + ...   grid of points, spacing 0.1, just above the box's top face (kept)
@@ -175,6 +174,17 @@ TEST(Regulation, FarProjectionsAreDropped) {
   EXPECT_EQ(RegulatePoints(map, o).points.size(), 0u);
   o.max_shift = 5.0;
   EXPECT_EQ(RegulatePoints(map, o).points.size(), 82u);
+  // A point of the grid's surface on the top face: the face rests on it, a surface of the map,
+  // and takes the far point's projection too.
+  map.obstacles.emplace_back(0.5, 0.55, 1.0);
+  const RegulatedCloud on = RegulatePoints(map);
+  EXPECT_EQ(on.unsupported, 0);
+  EXPECT_EQ(on.points.size(), 83u);
+  // An isolated point on it instead (its 4th neighbour beyond 2 x max_shift) makes no surface.
+  map.obstacles.back() = Vec3(0.97, 0.97, 1.0);
+  const RegulatedCloud isolated = RegulatePoints(map);
+  EXPECT_EQ(isolated.unsupported, 1);
+  EXPECT_EQ(isolated.points.size(), 82u);
 }
 
 // Copies of one regulated point (a kept point on the faces of several regions) do not shrink the

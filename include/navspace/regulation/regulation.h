@@ -11,11 +11,13 @@
 ///      inside that region sits in the overlap of the two and is removed. A region's seed is
 ///      inside it, so by convexity that line lies inside exactly when the point does: culling
 ///      keeps the points that lie on the outer surface of the union of regions.
-///   3. Support: a point whose projection moved it farther than `max_shift` is dropped. The face
-///      its line left by does not rest on it: a frontier of unseen space, the seed box, a floor
-///      or ceiling limit, or a face another, nearer point supports (which is projected itself).
-///      Without this, inputs whose seen-free space stops short of the walls (plain clouds with
-///      inferred viewers) put part of the dense cloud on those frontiers, inside the free space.
+///   3. Support: a projection onto a face that rests on none of the seed's nearest points of a
+///      surface (the seed box, the frontier of unseen space, a floor or ceiling limit, a face
+///      resting on an isolated point: one without four others within 2 x `max_shift`) is dropped
+///      where it moved its point farther than `max_shift`: such a face is no surface of the map. Without
+///      this, maps whose seen-free space stops short of the walls (plain clouds with inferred
+///      viewers) put part of the dense cloud on those frontiers, inside the free space. Faces
+///      that rest on a point take every projection, however thick the noise behind them.
 /// Refinement (PCL, as the paper does): voxel grid down-sampling, greedy projection
 /// triangulation, interpolation on the mesh edges, moving least squares smoothing. Each step has
 /// its options and can be switched off.
@@ -36,10 +38,10 @@ struct RegulationOptions {
   /// (map units, >= 0); points within it of another region's boundary lie on the union's
   /// surface and are kept.
   double surface_tolerance = 1e-9;
-  /// A projection that moves a point farther than this (map units, > 0) is dropped: the face it
-  /// reached does not rest on that point. nullopt: auto, the median distance from a kept
-  /// point to its 4th nearest neighbour (a point's own face lies within its noise of it, and the
-  /// points of a surface lie that close together). Infinity keeps every projection.
+  /// A projection onto a face that rests on no point, moving its point farther than this (map
+  /// units, > 0), is dropped. nullopt: auto, the median distance from a kept point to its 4th
+  /// nearest neighbour (how close together the points of a surface lie). Infinity keeps every
+  /// projection.
   std::optional<double> max_shift;
   void Validate() const;
 };
@@ -53,7 +55,8 @@ struct RegulatedCloud {
   Points normals;
   int projected = 0;
   int culled = 0;
-  /// Projections dropped for moving their point farther than `max_shift`, and the value used.
+  /// Projections dropped for moving their point farther than `max_shift` onto a face resting on
+  /// no point, and the value used.
   int unsupported = 0;
   double max_shift = 0.0;
 };
