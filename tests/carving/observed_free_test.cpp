@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <random>
+#include <set>
 
 #include "navspace/builder.h"
 #include "navspace/core/error.h"
@@ -334,6 +336,64 @@ TEST(ObservedFree, BadObservationsAreErrors) {
   f = {};
   f.viewer_spacing = 0.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(f.Validate(), OptionError, "viewer_spacing");
+}
+
+// A ray marks exactly the columns its segment crosses, from the camera's cell up to the cell
+// holding its end (left out): the cell-by-cell traversal against dense sampling of the segment,
+// for rays in every direction (up, down, steep and shallow).
+TEST(ObservedFree, RayMarksTheColumnsItsSegmentCrosses) {
+  const double cell = 0.2;
+  VerticalEstimate v = FloorAndCeiling();
+  v.ceiling_height = 3.0;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), h(0.05, 2.95);
+  for (int trial = 0; trial < 40; ++trial) {
+    Trajectory t(2);
+    t[0].position = Vec3(0.031, 0.017, 1.013);
+    // The viewer off the grid's corners (the grid is anchored at the first pose, where a ray
+    // through the corner would pick one of the two columns beside it).
+    t[1].position = t[0].position + Vec3(0.013, 0.007, 0.011);
+    MapPoints map;
+    map.points = {Vec3(u(rng), u(rng), h(rng))};
+    map.observations = {{1, 0}};
+    ObservedFreeOptions o;
+    o.cell_size = cell;
+    o.max_range = 100.0;
+    o.robot_radius = 0.0;
+    const ObservedFreeMap m = BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, nullptr);
+
+    const Vec3 cam = t[1].position, x = map.points[0];
+    const double depth = (x - cam).norm();
+    const double stop = std::max(o.noise_sigmas * o.relative_depth_noise * depth, cell);
+    std::set<std::pair<long, long>> expected = {m.ColumnOf(t[0].position), m.ColumnOf(cam)};
+    if (depth > stop) {
+      const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
+      auto height_cell = [&](const Vec3& p) { return std::floor((p - t[0].position).z() / cell); };
+      for (int k = 0; k < 200000; ++k) {
+        const Vec3 p = cam + (end - cam) * (k / 200000.0);
+        if (m.ColumnOf(p) == m.ColumnOf(end) && height_cell(p) == height_cell(end)) continue;
+        expected.insert(m.ColumnOf(p));
+      }
+    }
+    const std::set<std::pair<long, long>> got(m.free_list().begin(), m.free_list().end());
+    EXPECT_EQ(got, expected) << "point " << x.transpose();
+  }
+}
+
+// Coordinates far beyond any map (1e20, where OctoMap's ray casting crashed): such a ray is not
+// cast, and the rest of the map is carved as usual.
+TEST(ObservedFree, FarCoordinatesCastNoRay) {
+  Corridor c = MakeCorridor();
+  ObservedFreeOptions o;
+  o.cell_size = 0.2;
+  const ObservedFreeMap reference = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, nullptr);
+  c.map.points.emplace_back(1e20, 0.0, 1.0);
+  c.map.observations.push_back({0, static_cast<int>(c.map.points.size()) - 1});
+  o.max_range = 1e300;
+  ObservedFreeReport rep;
+  const ObservedFreeMap m = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &rep);
+  EXPECT_EQ(m.free_columns(), reference.free_columns());
+  EXPECT_TRUE(m.IsFree(Vec3(5.0, 0.5, 1.0)));
 }
 
 }  // namespace

@@ -49,7 +49,10 @@ struct ObservedFreeOptions {
   /// ... at most this many per point, spread evenly along the path length over which the point
   /// is in view, [1, 64]. The candidates are viewpoints every `viewer_spacing` of path length,
   /// interpolated between the poses (and every pose that turned 15 degrees on the spot), so the
-  /// carve does not depend on how densely the trajectory is sampled (keyframes or 30 Hz).
+  /// carve does not depend on how densely the trajectory is sampled (keyframes or 30 Hz). 24
+  /// judges `max_blocked_share` on enough rays: with 8, outliers behind a featureless stretch of
+  /// wall pass it by chance and carve a wedge into the solid behind (high_hall, 4x denser poses:
+  /// 2.4% unsafe against 1.8%). The rays of a point already decided distrusted are not traced.
   int max_inferred_viewers = 24;
   /// Path length between candidate viewpoints (map units). nullopt: auto, one cell.
   std::optional<double> viewer_spacing;
