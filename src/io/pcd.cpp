@@ -85,9 +85,7 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
       }
       h.data = std::string(tok[1]);
       h.data_line = n;
-      const std::size_t end = static_cast<std::size_t>(line.data() - text.data()) + line.size();
-      h.body_offset = end < text.size() && text[end] == '\r' ? end + 1 : end;
-      if (h.body_offset < text.size()) ++h.body_offset;  // the '\n'
+      h.body_offset = lines.offset();  // through the DATA line's line end
       break;
     } else {
       throw InputError(path, n, "not a PCD header line: unknown keyword " + Quote(tok[0]));

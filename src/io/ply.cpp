@@ -80,12 +80,9 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
   }
   bool have_format = false;
   bool ended = false;
-  std::size_t consumed = line.size() + 1;  // bytes up to and including the current line's '\n'
+  std::size_t consumed = lines.offset();  // bytes through the current line's line end
   while (lines.Next(&line)) {
-    // Track the byte position of the body: the line plus its '\n' (and a '\r' LineReader cut).
-    consumed = static_cast<std::size_t>(line.data() - data.data()) + line.size();
-    if (consumed < data.size() && data[consumed] == '\r') ++consumed;
-    if (consumed < data.size() && data[consumed] == '\n') ++consumed;
+    consumed = lines.offset();
     const long n = lines.line_number();
     SplitWhitespace(line, &tok);
     if (tok.empty()) continue;

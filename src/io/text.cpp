@@ -63,13 +63,16 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
 
 bool LineReader::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
-  const std::size_t end = text_.find('\n', pos_);
+  const std::size_t end = text_.find_first_of("\r\n", pos_);
   const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
-  std::string_view out = text_.substr(pos_, stop - pos_);
-  if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+  *line = text_.substr(pos_, stop - pos_);
+  if (end == std::string_view::npos) {
+    pos_ = text_.size();
+  } else {
+    pos_ = end + 1;
+    if (text_[end] == '\r' && pos_ < text_.size() && text_[pos_] == '\n') ++pos_;  // "\r\n"
+  }
   ++line_number_;
-  *line = out;
   return true;
 }
 
@@ -159,7 +162,8 @@ void SplitWhitespace(std::string_view text, std::vector<std::string_view>* token
 bool Tokenizer::Next(std::string_view* token) {
   const std::size_t n = text_.size();
   while (pos_ < n && IsSpace(text_[pos_])) {
-    if (text_[pos_] == '\n') ++current_line_;
+    // A line ends at "\n", "\r\n" or a lone "\r", as for LineReader.
+    if (text_[pos_] == '\n' || (text_[pos_] == '\r' && (pos_ + 1 >= n || text_[pos_ + 1] != '\n'))) ++current_line_;
     ++pos_;
   }
   if (pos_ >= n) {
@@ -180,7 +184,7 @@ bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lin
                       std::vector<std::vector<double>>* out) {
   out->clear();
   if (truncated) {
-    const std::size_t last_newline = text.rfind('\n');
+    const std::size_t last_newline = text.find_last_of("\r\n");
     text = last_newline == std::string_view::npos ? std::string_view() : text.substr(0, last_newline);
   }
   LineReader lines(text);

@@ -20,7 +20,8 @@ std::string ReadWholeFile(const std::string& path);
 /// ReadWholeFile. `*truncated` (if given) tells whether the file is longer than what was read.
 std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated);
 
-/// Iterates over the lines of a buffer, without the '\n' and a trailing '\r'.
+/// Iterates over the lines of a buffer. A line ends at "\n", "\r\n" or a lone "\r" (files from
+/// old Mac tools, or edited on several systems), which is not part of it.
 class LineReader {
  public:
   explicit LineReader(std::string_view text) : text_(text) {}
@@ -29,6 +30,9 @@ class LineReader {
   bool Next(std::string_view* line);
   /// 1-based number of the line that Next() returned last.
   long line_number() const { return line_number_; }
+  /// Bytes from the start of the buffer through the end of the last line's line end (where a
+  /// binary body after a header starts).
+  std::size_t offset() const { return pos_; }
 
  private:
   std::string_view text_;

@@ -235,6 +235,27 @@ TEST(XyzReader, CommentsBlankLinesSeparatorsAndExtraColumns) {
   EXPECT_TRUE(m.observations.empty());
 }
 
+// Lines end at "\n", "\r\n" or a lone "\r", mixed in one file; a file with lone "\r" only
+// (longer than the prefix format detection reads) reads whole, by auto detection too.
+TEST(XyzReader, EveryLineEnding) {
+  const std::string dir = TestDir();
+  const MapPoints mixed =
+      ReadMapPoints(WriteFile(Join(dir, "mixed.txt"), "0 0 0\n1 1 1\r\n2 2 2\r3 3 3\r\r4 4 4"), PointFormat::kXyz);
+  ASSERT_EQ(mixed.points.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(mixed.points[i], Vec3::Constant(i)) << i;
+  std::string cr_only;
+  for (int i = 0; i < 6000; ++i) cr_only += std::to_string(i) + " 0.5 -0.25\r";
+  const std::string path = WriteFile(Join(dir, "cr_only.xyz"), cr_only);
+  for (PointFormat f : {PointFormat::kXyz, PointFormat::kAuto}) {
+    const MapPoints m = ReadMapPoints(path, f);
+    ASSERT_EQ(m.points.size(), 6000u);
+    EXPECT_EQ(m.points.back(), Vec3(5999, 0.5, -0.25));
+  }
+  // Line numbers count lone "\r" too.
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(WriteFile(Join(dir, "bad.xyz"), "1 2 3\r4 5 6\r7 x 9\r"), PointFormat::kXyz),
+                                InputError, ":3:");
+}
+
 // Writes values with 17 significant digits and checks they come back bit for bit.
 TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
   const std::string dir = TestDir();

@@ -59,6 +59,22 @@ TEST(TumReader, ValuesCommentsAndExtraColumns) {
   EXPECT_EQ(ReadTrajectory(path).size(), 3u);  // detected as TUM
 }
 
+// A TUM file with lone "\r" line ends (and one with "\r\n"): every pose, detected as TUM.
+TEST(TumReader, EveryLineEnding) {
+  const std::string dir = TestDir();
+  for (const char* end : {"\r", "\r\n"}) {
+    std::string text = std::string("# timestamp tx ty tz qx qy qz qw") + end;
+    for (int i = 0; i < 50; ++i) text += std::to_string(i) + ".5 " + std::to_string(i) + " 0 0 0 0 0 1" + end;
+    const std::string path = WriteFile(Join(dir, "traj.txt"), text);
+    for (TrajectoryFormat f : {TrajectoryFormat::kTum, TrajectoryFormat::kAuto}) {
+      const Trajectory t = ReadTrajectory(path, f);
+      ASSERT_EQ(t.size(), 50u);
+      EXPECT_EQ(t.back().position, Vec3(49, 0, 0));
+      EXPECT_EQ(t.back().timestamp, 49.5);
+    }
+  }
+}
+
 TEST(TumReader, BadInputNamesLine) {
   const std::string dir = TestDir();
   const auto tum = [&](const std::string& name, const std::string& text) {
