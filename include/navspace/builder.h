@@ -7,6 +7,7 @@
 /// computation depends only on the inputs). Each seed works in coordinates centred on itself, so
 /// maps far from the origin (offsets of 1e6) lose no accuracy.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,17 +56,37 @@ struct BuildOptions {
   /// Half side of the axis-aligned box about each seed that bounds its region (map units).
   /// nullopt: auto, max(3 x MapScale::local, MapScale::spread, 1.5 x seed_spacing), so the box
   /// holds the next seed and reaches the structure around the path; under the occupied policy
-  /// also at least the floor-to-ceiling height.
+  /// also at least the floor-to-ceiling height; at most the extent of the map points (their
+  /// bounding box's diagonal), which a given value may not exceed either (a seed is blocked by
+  /// points within a fraction of the box, so a box far beyond the map blocks every seed).
   std::optional<double> box_half_extent;
   /// Nearest kept points each seed's inflation works with. The region is still certified
   /// against every kept point in its box. [1, 1000000].
   int k_nearest = 1000;
+  /// At most this many seeds (so regions) along the path: a seed_spacing too fine for the
+  /// path's length is an OptionError naming both, instead of a build that runs for minutes and
+  /// gigabytes. [1, 10000000].
+  int max_seeds = 20000;
   InflationOptions inflation;
   /// Worker threads; 0 = all hardware threads. [0, 1024].
   int num_threads = 0;
   /// Throws OptionError naming field, value and rule.
   void Validate() const;
 };
+
+/// The coordinates a build supports (InputError beyond, before any work):
+/// - the points and the trajectory span at most kMaxMapExtent map units (PCL's filters work
+///   in float and square distances);
+/// - the local scale (MapScale::local) is at least kMinLocalScale map units (the geometric
+///   tolerances are absolute below it: give the coordinates in smaller units);
+/// - no coordinate exceeds kMaxCoordinateOverScale times the local scale (double precision
+///   would blur the map's detail: subtract an offset);
+/// - the trajectory is near the points (its typical distance to them within the points'
+///   extent) and has no step longer than the points' extent that is also 100 times its median
+///   step (a broken pose).
+inline constexpr double kMaxMapExtent = 1e15;
+inline constexpr double kMinLocalScale = 1e-6;
+inline constexpr double kMaxCoordinateOverScale = 1e12;
 
 struct BuildReport {
   /// The map's length scales; auto lengths are multiples of them, so unscaled (monocular) maps
@@ -86,9 +107,11 @@ struct BuildReport {
   int frontier_walls = 0;
   int seeds = 0;
   int regions = 0;
-  /// Seeds with a kept point within `margin`: no region for them (listed in `blocked`).
+  /// Seeds with a kept point within `margin`: no region for them (listed in `blocked`), and
+  /// how many seeds each reason blocked.
   int blocked_seeds = 0;
   std::vector<int> blocked;
+  std::map<std::string, int> blocked_reasons;
   int certified_regions = 0;
   /// Kept points inside some region (each one a bug; reported, never silent).
   int certificate_violations = 0;
@@ -118,5 +141,11 @@ FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
 /// The length scales used by the auto options (see MapScale).
 /// @throws InputError if there are no points or no poses.
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory);
+
+/// The limits above (kMaxMapExtent; kMinLocalScale, kMaxCoordinateOverScale and the
+/// trajectory's sanity, given the map's scale): InputError naming the value, the limit and what
+/// to do. BuildFreeSpace checks both; EstimateScale checks the extent first.
+void CheckMapExtent(const Points& points, const Trajectory& trajectory);
+void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale);
 
 }  // namespace navspace

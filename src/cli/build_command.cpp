@@ -73,6 +73,7 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--min-ray-points", a->options.observed_free.min_points_per_column, "a column is seen free where rays to at least this many points cross it")->capture_default_str();
   c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
   c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
+  c->add_option("--max-seeds", a->options.max_seeds, "at most this many seeds (regions) along the path; a finer seed spacing is an error")->capture_default_str();
   c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
   c->add_option("--growth-tolerance", a->options.inflation.volume_growth_tolerance, "stop when the ellipsoid volume grows less than this fraction")->capture_default_str();
   c->add_option("--sor-k", a->options.filters.sor_mean_k, "statistical outlier removal: neighbours")->capture_default_str();
@@ -136,6 +137,17 @@ int RunBuild(const BuildArgs& a) {
   BuildReport report;
   const FreeSpaceMap map = BuildFreeSpace(input, trajectory, o, &report);
   const Points& points = input.points;
+  if (map.regions.empty()) {
+    // Nothing navigable: a failure, with what blocked the seeds; nothing is written.
+    std::cout << BuildSummary(report);
+    std::string reasons;
+    for (const auto& [reason, count] : report.blocked_reasons) {
+      reasons += "\n  " + std::to_string(count) + " seed" + (count == 1 ? "" : "s") + ": " + reason;
+    }
+    std::fprintf(stderr, "navspace: no region could be built: all %d seeds blocked (margin %g, box half-extent %g)%s\n",
+                 report.seeds, o.inflation.margin, report.box_half_extent, reasons.c_str());
+    return 3;
+  }
 
   // Everything is computed before anything is written; each file is written atomically and
   // report.json last, so a folder with a report.json is complete.

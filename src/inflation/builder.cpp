@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/kdtree_internal.h"
@@ -44,11 +45,100 @@ void BuildOptions::Validate() const {
   if (num_threads < 0 || num_threads > 1024) {
     throw OptionError("num_threads", std::to_string(num_threads), "0 <= num_threads <= 1024");
   }
+  if (max_seeds < 1 || max_seeds > 10000000) {
+    throw OptionError("max_seeds", std::to_string(max_seeds), "1 <= max_seeds <= 10000000");
+  }
+}
+
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// The element with the largest coordinate (for the message), and that coordinate.
+std::string LargestCoordinate(const Points& points, const Trajectory& trajectory, double* largest) {
+  std::string where;
+  *largest = -1.0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double a = points[i].cwiseAbs().maxCoeff();
+    if (a > *largest) {
+      *largest = a;
+      where = "map point " + std::to_string(i);
+    }
+  }
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const double a = trajectory[i].position.cwiseAbs().maxCoeff();
+    if (a > *largest) {
+      *largest = a;
+      where = "trajectory pose " + std::to_string(i);
+    }
+  }
+  return where;
+}
+
+}  // namespace
+
+void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  for (const Pose& p : trajectory) box.extend(p.position);
+  const double extent = (box.max() - box.min()).cwiseAbs().maxCoeff();
+  if (!(extent <= kMaxMapExtent)) {
+    double largest = 0.0;
+    const std::string where = LargestCoordinate(points, trajectory, &largest);
+    throw InputError("the map spans " + Num(extent) + " map units (points and trajectory), beyond the " +
+                     Num(kMaxMapExtent) + " navspace supports; the largest coordinate is " + Num(largest) +
+                     " (" + where + "): other units, or a far outlier or broken pose?");
+  }
+}
+
+void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const double points_extent = box.diagonal().norm();
+  if (!(scale.local >= kMinLocalScale)) {
+    throw InputError("map too small for navspace's tolerances: its local scale (median distance from a pose to "
+                     "its 10th nearest point) is " + Num(scale.local) + " map units, below " + Num(kMinLocalScale) +
+                     ": give the coordinates in smaller units (metres rather than kilometres)");
+  }
+  double largest = 0.0;
+  const std::string where = LargestCoordinate(points, trajectory, &largest);
+  if (!(largest <= kMaxCoordinateOverScale * scale.local)) {
+    throw InputError("map too large for its detail: coordinates reach " + Num(largest) + " map units (" + where +
+                     ") against a local scale of " + Num(scale.local) + ", more than " + Num(kMaxCoordinateOverScale) +
+                     " times it: subtract an offset (the first pose, say) from points and trajectory");
+  }
+  if (points_extent > 0.0 && scale.local > points_extent) {
+    throw InputError("the trajectory lies far from the map points: its poses are typically " + Num(scale.local) +
+                     " map units from their 10th nearest point, beyond the points' whole extent (" +
+                     Num(points_extent) + "): are points and trajectory in the same frame and units?");
+  }
+  if (trajectory.size() >= 3) {
+    std::vector<double> steps;
+    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+      steps.push_back((trajectory[i + 1].position - trajectory[i].position).norm());
+    }
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median_step = sorted[sorted.size() / 2];
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
+        throw InputError("trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
+                         " map units from pose " + std::to_string(i) + ": beyond the map points' extent (" +
+                         Num(points_extent) + ") and " + Num(steps[i] / std::max(median_step, 1e-300)) +
+                         " times the median step; a broken pose? Remove it, or split the trajectory there");
+      }
+    }
+  }
 }
 
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  CheckMapExtent(points, trajectory);
   auto median = [](std::vector<double>* v) {
     std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
     return (*v)[v->size() / 2];
@@ -229,12 +319,14 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report) {
   map->regions.clear();
   report->blocked.clear();
+  report->blocked_reasons.clear();
   report->certified_regions = 0;
   report->certificate_violations = 0;
   report->height_limit_faces = 0;
   for (size_t s = 0; s < outcomes.size(); ++s) {
     if (outcomes[s].status == RegionStatus::kSeedBlocked) {
       report->blocked.push_back(static_cast<int>(s));
+      ++report->blocked_reasons[outcomes[s].message];
       continue;
     }
     Region region = outcomes[s].region;
@@ -384,6 +476,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   report->body_frame = ResolveBodyFrame(input_trajectory, options.body_frame);
   const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
   report->scale = EstimateScale(points, trajectory);
+  CheckMapScale(points, trajectory, report->scale);
   report->unknown = options.unknown;
 
   // 1. Filters.
@@ -405,6 +498,20 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   if (options.unknown == UnknownPolicy::kOccupied) {
     t = Clock::now();
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
+    // A floor or ceiling given beyond the trajectory leaves every seed outside: say so.
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (const Pose& pose : trajectory) {
+      lowest = std::min(lowest, vertical->up.dot(pose.position));
+      highest = std::max(highest, vertical->up.dot(pose.position));
+    }
+    if (options.vertical.ceiling_height && !(*options.vertical.ceiling_height > highest)) {
+      throw OptionError("vertical.ceiling_height", Num(*options.vertical.ceiling_height),
+                        "above the trajectory (its highest pose at height " + Num(highest) + ")");
+    }
+    if (options.vertical.floor_height && !(*options.vertical.floor_height < lowest)) {
+      throw OptionError("vertical.floor_height", Num(*options.vertical.floor_height),
+                        "below the trajectory (its lowest pose at height " + Num(lowest) + ")");
+    }
     ObservedFreeOptions of = options.observed_free;
     of.robot_radius = report->filters.robot_radius;
     of.num_threads = options.num_threads;
@@ -423,9 +530,29 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       (options.unknown == UnknownPolicy::kOccupied ? 0.35 : 1.0) * report->scale.local);
   // With floor and ceiling bounding regions, the box may reach both from any seed between them.
   const double span = vertical ? vertical->HighestCeiling() - vertical->LowestFloor() : 0.0;
-  report->box_half_extent = options.box_half_extent.value_or(std::max(
-      {3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span}));
+  Eigen::AlignedBox3d point_box;
+  for (const Vec3& q : points) point_box.extend(q);
+  const double points_extent = std::max(point_box.diagonal().norm(), report->scale.local);
+  if (options.box_half_extent && *options.box_half_extent > points_extent) {
+    throw OptionError("box_half_extent", Num(*options.box_half_extent),
+                      "at most the extent of the map points (" + Num(points_extent) + " map units)");
+  }
+  report->box_half_extent = options.box_half_extent.value_or(std::min(
+      points_extent, std::max({3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span})));
   const double h = report->box_half_extent;
+  {
+    double length = 0.0;
+    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+      length += (trajectory[i + 1].position - trajectory[i].position).norm();
+    }
+    const double needed = std::floor(length / report->seed_spacing) + 2.0;
+    if (needed > options.max_seeds) {
+      throw OptionError("seed_spacing", Num(report->seed_spacing),
+                        "at most max_seeds = " + std::to_string(options.max_seeds) + " seeds along the path, which is " +
+                            Num(length) + " map units long and would need about " + Num(needed) +
+                            ": a spacing of at least " + Num(length / (options.max_seeds - 1)) + ", or a larger max_seeds");
+    }
+  }
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
   const KdTree tree(obstacles);
   const WallIndex walls(map.frontier_walls);

@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
+#include "navspace/core/error.h"
 #include "seeding/path_internal.h"
 
 namespace navspace::internal {
@@ -22,6 +24,15 @@ PathSamples DensifyPath(const Points& path, double step) {
     s.points.push_back(path[0]);
     s.segment.push_back(0);
     return s;
+  }
+  // At most kMaxPathSamples samples, whatever the path's length against the step.
+  constexpr double kMaxPathSamples = 1e8;
+  double total = 0.0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) total += std::ceil((path[i + 1] - path[i]).norm() / step);
+  if (!(total <= kMaxPathSamples)) {
+    throw InputError("the trajectory is too long for its sampling step: it needs " + std::to_string(total) +
+                     " samples at " + std::to_string(step) + " map units, more than " +
+                     std::to_string(kMaxPathSamples));
   }
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const double len = (path[i + 1] - path[i]).norm();

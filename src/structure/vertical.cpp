@@ -71,13 +71,15 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
                             double tolerance, double max_tilt_rad, int min_support) {
   Plane plane;
   if (static_cast<int>(pts.size()) < std::max(3, min_support)) return plane;
-  const auto cloud = internal::ToPclCloud(pts, origin);
+  // In units of the tolerance: PCL's sample checks use absolute thresholds, so a map in other
+  // units would otherwise find other planes (or none).
+  const auto cloud = internal::ToPclCloud(pts, origin, 1.0 / tolerance);
   // Deterministic: PCL seeds its sampler with a fixed value unless asked for a random one.
   auto model = pcl::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(cloud);
   model->setAxis(up.cast<float>());
   model->setEpsAngle(max_tilt_rad);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
-  ransac.setDistanceThreshold(tolerance);
+  ransac.setDistanceThreshold(1.0);
   ransac.setMaxIterations(500);
   if (!ransac.computeModel()) return plane;
   pcl::Indices inliers;
@@ -109,10 +111,10 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
 // The normal of the plane that most points lie on, where at least a fifth of them do.
 std::optional<Vec3> DominantPlaneNormal(const Points& pts, const Vec3& origin, double tolerance) {
   if (pts.size() < 20) return std::nullopt;
-  const auto cloud = internal::ToPclCloud(pts, origin);
+  const auto cloud = internal::ToPclCloud(pts, origin, 1.0 / tolerance);  // as above
   auto model = pcl::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(cloud);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
-  ransac.setDistanceThreshold(tolerance);
+  ransac.setDistanceThreshold(1.0);
   ransac.setMaxIterations(500);
   if (!ransac.computeModel()) return std::nullopt;
   pcl::Indices inliers;
@@ -207,7 +209,7 @@ namespace {
 // The tiles' first axis: the map's x axis (else y) projected across up, so that tiles line up
 // with the map's axes where up is close to one of them.
 Vec3 TileAxis(const Vec3& up) {
-  for (const Vec3& a : {Vec3::UnitX(), Vec3::UnitY()}) {
+  for (const Vec3 a : {Vec3::UnitX(), Vec3::UnitY()}) {
     const Vec3 e = a - a.dot(up) * up;
     if (e.norm() > 0.5) return e.normalized();
   }
@@ -302,6 +304,12 @@ std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x
 }
 
 void VerticalOptions::Validate() const {
+  if (floor_height && !std::isfinite(*floor_height)) {
+    throw OptionError("vertical.floor_height", std::to_string(*floor_height), "a finite height, or auto");
+  }
+  if (ceiling_height && !std::isfinite(*ceiling_height)) {
+    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height), "a finite height, or auto");
+  }
   if (up && !(up->allFinite() && up->norm() > 1e-9)) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
   }
@@ -362,7 +370,9 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   for (const Pose& p : trajectory) cov += (p.position - mean) * (p.position - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
   const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
-  const bool planar = trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 0.0) && ev(1) > 0.0;
+  // Planar: the middle axis well above the smallest, and above the solver's rounding (relative
+  // to the largest), so a straight path is not planar in any units.
+  const bool planar = trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 1e-12 * ev(2)) && ev(1) > 0.0;
   Vec3 plane_up = eig.eigenvectors().col(0).normalized();
 
   if (options.up) {

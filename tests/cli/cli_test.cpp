@@ -211,6 +211,70 @@ TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_NE(run.output.find("regions.json"), std::string::npos) << run.output;
 }
 
+// Hostile but realistic inputs on the demo-data files: each a clear exit 2 naming the problem
+// (or exit 3 where nothing navigable can be built), nothing written; or a correct result.
+TEST(Cli, HostileInputsAreClearErrors) {
+  const std::string dir = test::ScratchDir("hostile");
+  ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
+  const std::string pts = dir + "/d/points.xyz", tum = dir + "/d/trajectory_tum.txt";
+  const std::string out = dir + "/out";
+  auto expect = [&](const std::string& args, int status, const std::string& says) {
+    const CliRun run = Navspace("build " + args + " --out " + out);
+    EXPECT_EQ(run.status, status) << args << "\n" << run.output;
+    EXPECT_NE(run.output.find(says), std::string::npos) << args << "\n" << run.output;
+    EXPECT_FALSE(fs::exists(fs::path(out) / "regions.json")) << args;
+  };
+  const std::string points_and_tum = "--points " + pts + " --trajectory " + tum;
+  // Coordinates beyond the supported extent (squared distances overflow at 1e154).
+  test::WriteFile(dir + "/far.xyz", Slurp(pts) + "1.35e154 0 0\n");
+  expect("--points " + dir + "/far.xyz --trajectory " + tum, 2, "beyond the 1e+15 navspace supports");
+  test::WriteFile(dir + "/t200.xyz", "0 0 0\n1e200 0 0\n");
+  expect("--points " + pts + " --trajectory " + dir + "/t200.xyz --trajectory-format xyz", 2, "trajectory pose 1");
+  // One pose 1000 units away, and the whole trajectory shifted 1000 units.
+  std::string jumped, shifted;
+  {
+    std::istringstream in(Slurp(tum));
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream f(line);
+      double v[8];
+      for (double& x : v) f >> x;
+      char buf[256];
+      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0], n == 60 ? 1000.0 : v[1],
+                    v[2], v[3], v[4], v[5], v[6], v[7]);
+      jumped += buf;
+      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0], v[1] + 1000.0, v[2],
+                    v[3], v[4], v[5], v[6], v[7]);
+      shifted += buf;
+      ++n;
+    }
+  }
+  expect("--points " + pts + " --trajectory " + test::WriteFile(dir + "/jump.txt", jumped), 2,
+         "trajectory pose 60 lies");
+  expect("--points " + pts + " --trajectory " + test::WriteFile(dir + "/shift.txt", shifted), 2,
+         "far from the map points");
+  // Options the map cannot hold.
+  expect(points_and_tum + " --seed-spacing 1e-3", 2, "max_seeds = 20000");
+  expect(points_and_tum + " --box-half-extent 5000", 2, "at most the extent of the map points");
+  expect(points_and_tum + " --ceiling inf", 2, "ceiling_height = inf");
+  expect(points_and_tum + " --floor nan", 2, "floor_height = nan");
+  expect(points_and_tum + " --floor 5", 2, "below the trajectory");
+  expect(points_and_tum + " --ceiling -1", 2, "above the trajectory");
+  // Every seed blocked: nothing navigable is a failure, with the reason.
+  expect(points_and_tum + " --margin 1", 3, "a kept point lies within margin of the seed");
+  // A file whose lines end in lone CRs reads whole.
+  std::string cr = Slurp(pts);
+  for (char& c : cr) {
+    if (c == '\n') c = '\r';
+  }
+  const CliRun run = Navspace("build --points " + test::WriteFile(dir + "/cr.xyz", cr) + " --trajectory " + tum +
+                              " --out " + out);
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("4656 points"), std::string::npos) << run.output;
+}
+
 // navspace build --dense and navspace regulate: the clouds, the mesh, the panels, the report
 // with its per-step times and the distances to the true walls.
 TEST(Cli, DenseReconstructionOnTheBuiltInWorld) {

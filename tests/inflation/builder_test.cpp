@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "inflation/corridor_scene.h"
 #include "navspace/core/error.h"
 #include "test_util.h"
@@ -72,8 +74,8 @@ TEST(Builder, LargeOffsetLosesNothing) {
   for (size_t i = 0; i < a.regions.size(); ++i) {
     EXPECT_NEAR(a.regions[i].ellipsoid.LogDet(), b.regions[i].ellipsoid.LogDet(), 1e-4);
   }
-  // With carving (the default) the frontier is computed in single precision about the path,
-  // so regions agree to the ellipsoid tolerance, and the certificate holds in map coordinates.
+  // With carving (the default) the frontier is computed about the first pose, so regions agree
+  // to the ellipsoid tolerance, and the certificate holds in map coordinates.
   o.unknown = UnknownPolicy::kOccupied;
   const FreeSpaceMap c = BuildFreeSpace(s0.points, s0.trajectory, o);
   const FreeSpaceMap d = BuildFreeSpace(s1.points, s1.trajectory, o);
@@ -82,6 +84,48 @@ TEST(Builder, LargeOffsetLosesNothing) {
   for (size_t i = 0; i < c.regions.size(); ++i) {
     EXPECT_NEAR(c.regions[i].ellipsoid.LogDet(), d.regions[i].ellipsoid.LogDet(), 1e-2);
   }
+}
+
+// The scale ladder: the same corridor in other units gives the same regions (scaled) within the
+// supported range (the floor, ceiling and up estimates included: PCL's plane fits work in units
+// of their tolerance), and a clear InputError beyond it (too small for the tolerances, too
+// large for PCL's float filters, or too far from the origin for its detail).
+TEST(Builder, ScaleLadder) {
+  const test::CorridorScene s0 = test::MakeCorridor(3);
+  auto scaled = [&](double k, const Vec3& offset, Points* points, Trajectory* trajectory) {
+    *points = s0.points;
+    for (Vec3& p : *points) p = k * p + offset;
+    *trajectory = s0.trajectory;
+    for (Pose& p : *trajectory) p.position = k * p.position + offset;
+  };
+  BuildOptions o;
+  o.num_threads = 1;
+  const FreeSpaceMap reference = BuildFreeSpace(s0.points, s0.trajectory, o);
+  for (double k : {1e-5, 1e-2, 1e3, 1e10}) {
+    Points pts;
+    Trajectory traj;
+    scaled(k, Vec3::Zero(), &pts, &traj);
+    const FreeSpaceMap m = BuildFreeSpace(pts, traj, o);
+    ASSERT_EQ(m.regions.size(), reference.regions.size()) << k;
+    ExpectCertified(m, 0.0);
+    for (size_t i = 0; i < m.regions.size(); ++i) {
+      EXPECT_NEAR(m.regions[i].ellipsoid.LogDet() - 3.0 * std::log(k), reference.regions[i].ellipsoid.LogDet(), 1e-2)
+          << k << " region " << i;
+    }
+  }
+  Points pts;
+  Trajectory traj;
+  scaled(1e-9, Vec3::Zero(), &pts, &traj);
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "map too small");
+  scaled(1e16, Vec3::Zero(), &pts, &traj);
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "beyond the 1e\\+15");
+  scaled(1.0, Vec3(1e14, 0.0, 0.0), &pts, &traj);
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "map too large for its detail");
+  scaled(1.0, Vec3::Zero(), &pts, &traj);
+  traj[traj.size() / 2].position.x() += 1e4;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");
+  o.seed_spacing = 1e-4;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError, "max_seeds");
 }
 
 TEST(Builder, OnePoseTrajectoryGivesOneRegion) {
