@@ -77,6 +77,11 @@ inline std::array<uint8_t, 3> RegionColour(int region) {
 }
 
 /// "auto" -> nullopt; a number -> that number; anything else throws OptionError for `field`.
+/// Checks a --config file against the options `app` registers: InputError naming the file and
+/// line for an unknown section or option, a line that is not `name = value`, a byte order mark
+/// or control characters.
+void CheckConfigFile(const CLI::App& app, const std::string& path);
+
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);
 
 /// "x,y,z" -> the vector; anything else (or a non-finite number) throws OptionError for `field`.

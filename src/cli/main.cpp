@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 #include "cli/commands.h"
 #include "navspace/core/error.h"
@@ -36,6 +37,19 @@ int main(int argc, char** argv) {
   navspace::cli::PlanArgs plan_args;
   navspace::cli::RegisterPlan(app, &plan_args);
 #endif
+  try {
+    // The config file first, strictly (CLI11 skips what it does not know).
+    for (int i = 1; i + 1 < argc; ++i) {
+      if (std::string(argv[i]) == "--config") navspace::cli::CheckConfigFile(app, argv[i + 1]);
+    }
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.rfind("--config=", 0) == 0) navspace::cli::CheckConfigFile(app, a.substr(9));
+    }
+  } catch (const navspace::InputError& e) {
+    std::fprintf(stderr, "navspace: config error: %s\n", e.what());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -67,6 +67,14 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
     if (key == "fields") {
       h.fields.assign(tok.begin() + 1, tok.end());
       fields_line = n;
+      for (std::size_t i = 0; i < h.fields.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+          // "_" names padding (PCL writes several); any other name twice is ambiguous.
+          if (h.fields[i] == h.fields[j] && h.fields[i] != "_") {
+            throw InputError(path, n, "FIELDS names " + Quote(h.fields[i]) + " twice");
+          }
+        }
+      }
     } else if (key == "size") {
       ints(n, &h.size);
     } else if (key == "type") {
@@ -98,10 +106,20 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
     throw InputError(path, fields_line, "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
   }
   if (h.width < 0) throw InputError(path, h.data_line, "PCD header has no WIDTH");
-  if (h.points < 0) h.points = h.width * h.height;
-  if (h.points != h.width * h.height) {
+  // Products of declared counts, checked against overflow: a header may declare anything.
+  const auto product = [&](long long a, long long b, const char* what) {
+    long long r = 0;
+    if (__builtin_mul_overflow(a, b, &r)) {
+      throw InputError(path, h.data_line, std::string("PCD header: ") + what + " overflows (" + std::to_string(a) +
+                                              " x " + std::to_string(b) + "), more than any file holds");
+    }
+    return r;
+  };
+  const long long width_height = product(h.width, h.height, "WIDTH * HEIGHT");
+  if (h.points < 0) h.points = width_height;
+  if (h.points != width_height) {
     throw InputError(path, h.data_line, "PCD header: POINTS = " + std::to_string(h.points) +
-                                            " but WIDTH * HEIGHT = " + std::to_string(h.width * h.height));
+                                            " but WIDTH * HEIGHT = " + std::to_string(width_height));
   }
   for (const char* axis : {"x", "y", "z"}) {
     bool found = false;
@@ -115,17 +133,32 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
     if (!found) throw InputError(path, fields_line, std::string("PCD file has no field '") + axis + "'");
   }
   if (h.points == 0) throw InputError(path, h.data_line, "no points: the PCD header declares 0 points");
-  if (h.data == "binary") {
-    long long point_bytes = 0;
-    for (std::size_t i = 0; i < h.fields.size(); ++i) point_bytes += h.size[i] * h.count[i];
-    const long long need = point_bytes * h.points;
-    const long long have = static_cast<long long>(text.size() - h.body_offset);
-    if (have < need) {
-      throw InputError(path, 0, "truncated binary PCD: " + std::to_string(have) + " data bytes, " +
-                                    std::to_string(need) + " needed for " + std::to_string(h.points) + " points");
+  long long point_bytes = 0;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    if (__builtin_add_overflow(point_bytes, product(h.size[i], h.count[i], "SIZE * COUNT"), &point_bytes)) {
+      throw InputError(path, fields_line, "PCD header: the point size overflows");
     }
-  } else if (h.data == "binary_compressed" && text.size() - h.body_offset < 8) {
-    throw InputError(path, 0, "truncated binary_compressed PCD: no size header after DATA");
+  }
+  const long long need = product(point_bytes, h.points, "the data size");
+  const long long have = static_cast<long long>(text.size() - h.body_offset);
+  if (h.data == "binary" && have < need) {
+    throw InputError(path, 0, "truncated binary PCD: " + std::to_string(have) + " data bytes, " +
+                                  std::to_string(need) + " needed for " + std::to_string(h.points) + " points");
+  }
+  if (h.data == "binary_compressed") {
+    // Two sizes, then the LZF data: checked here, before PCL allocates what they declare.
+    if (have < 8) throw InputError(path, 0, "truncated binary_compressed PCD: no size header after DATA");
+    std::uint32_t sizes[2];
+    std::memcpy(sizes, text.data() + h.body_offset, 8);
+    if (static_cast<long long>(sizes[0]) > have - 8) {
+      throw InputError(path, 0, "truncated binary_compressed PCD: " + std::to_string(sizes[0]) +
+                                    " compressed bytes declared, " + std::to_string(have - 8) + " in the file");
+    }
+    if (static_cast<long long>(sizes[1]) != need) {
+      throw InputError(path, 0, "binary_compressed PCD: " + std::to_string(sizes[1]) +
+                                    " uncompressed bytes declared, the header's fields and points need " +
+                                    std::to_string(need));
+    }
   }
   return h;
 }

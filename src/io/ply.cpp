@@ -141,6 +141,12 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
         throw InputError(path, n, "bad property line, expected 'property TYPE NAME' or "
                                   "'property list COUNT_TYPE ITEM_TYPE NAME'");
       }
+      for (const PlyProperty& q : header.elements.back().properties) {
+        if (q.name == p.name) {
+          throw InputError(path, n, "property " + Quote(p.name) + " appears twice in element " +
+                                        Quote(header.elements.back().name));
+        }
+      }
       header.elements.back().properties.push_back(std::move(p));
       continue;
     }
@@ -244,6 +250,16 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
       // Never trust the count for the allocation: a corrupt header must not exhaust memory.
       points.reserve(static_cast<std::size_t>(std::min<long long>(e.count, static_cast<long long>(size / 12 + 1))));
     }
+    // Each element takes at least this many bytes: a count the rest of the file cannot hold is
+    // an error at once, and an element without properties is skipped whatever its count.
+    std::size_t min_bytes = 0;
+    for (const PlyProperty& p : e.properties) min_bytes += p.is_list ? p.count_type.size : p.type.size;
+    if (min_bytes == 0) continue;
+    if (static_cast<unsigned long long>(e.count) > (size - pos) / min_bytes) {
+      throw InputError(path, e.line, "truncated binary PLY: element " + Quote(e.name) + " declares " +
+                                         std::to_string(e.count) + " entries of at least " + std::to_string(min_bytes) +
+                                         " bytes, the file has " + std::to_string(size - pos) + " bytes left");
+    }
     for (long long k = 0; k < e.count; ++k) {
       double xyz[3] = {0, 0, 0};
       for (std::size_t j = 0; j < e.properties.size(); ++j) {
@@ -282,6 +298,15 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
         }
         points.emplace_back(xyz[0], xyz[1], xyz[2]);
       }
+    }
+  }
+  // The vertex element last: what follows it is data the header does not declare.
+  if (layout.element + 1 == header.elements.size()) {
+    std::size_t rest = pos;
+    while (rest < size && (data[rest] == '\n' || data[rest] == '\r' || data[rest] == ' ')) ++rest;
+    if (rest < size) {
+      throw InputError(path, 0, std::to_string(size - pos) + " bytes after the " + std::to_string(points.size()) +
+                                    " vertices the header declares: a wrong vertex count?");
     }
   }
   return points;
@@ -350,6 +375,16 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
                                                 " values, expected " + std::to_string(t));
         }
         points.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
+    }
+  }
+  // The vertex element last: a further data line is one the header does not declare.
+  if (layout.element + 1 == header.elements.size()) {
+    while (lines.Next(&line)) {
+      SplitWhitespace(line, &tok);
+      if (!tok.empty()) {
+        throw InputError(path, line_no(), "more data lines than the " + std::to_string(points.size()) +
+                                              " vertices the header declares");
       }
     }
   }

@@ -42,8 +42,16 @@ std::string ReadWholeFile(const std::string& path) {
     in.read(data.data(), size);
     if (in.gcount() != size) throw InputError(path, 0, "cannot read file (read error)");
   } else {
-    // Not seekable (a pipe) or empty: read what is there.
-    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // Not seekable (a pipe or a device) or empty: read what is there, up to kMaxStreamBytes
+    // (/dev/zero never ends).
+    constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
+    char buf[1 << 16];
+    while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+      data.append(buf, static_cast<std::size_t>(in.gcount()));
+      if (data.size() > kMaxStreamBytes) {
+        throw InputError(path, 0, "more than 1 GiB read from a stream without an end (a pipe or device): not a map file?");
+      }
+    }
   }
   if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
   return data;

@@ -168,6 +168,25 @@ TEST(Cli, ConfigFileSetsOptions) {
   EXPECT_EQ(failed.status, 2) << failed.output;
   EXPECT_NE(failed.output.find("zero"), std::string::npos) << failed.output;
   EXPECT_EQ(Navspace("build --help").status, 0);
+
+  // What CLI11 alone would skip silently: errors naming the file, the line and the reason.
+  const std::pair<std::string, std::string> strict[] = {
+      {"[build]\nseed-spacing = 0.9\nseed-spacin = 0.5\n", "strict.ini:3: unknown option 'seed-spacin' in [build]"},
+      {"[build]\nseed_spacing = 0.5\n", "strict.ini:2: unknown option 'seed_spacing' in [build] (options are spelled as on the command line: seed-spacing)"},
+      {"[build]\nseed-spacing 0.5\n", "strict.ini:2: expected 'name = value'"},
+      {"[buld]\nk = 5\n", "strict.ini:1: unknown section [buld]: expected one of"},
+      {"[build\nk = 5\n", "strict.ini:1: unclosed section"},
+      {"\xEF\xBB\xBF[build]\nk = 5\n", "strict.ini:1: the config file starts with a byte order mark"},
+      {std::string("[build]\nk = 5\n\x01\x02\x03\x00\xff", 17), "strict.ini:3: control characters"},
+      {"k = 5\n", "strict.ini:1: option k outside any section"},
+  };
+  for (const auto& [text, says] : strict) {
+    const std::string file = test::WriteFile(out + "/strict.ini", text);
+    const CliRun r = Navspace("build --config " + file + " --out " + out + "/strict");
+    EXPECT_EQ(r.status, 2) << text << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << text << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out + "/strict/report.json"));
+  }
 }
 
 TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {

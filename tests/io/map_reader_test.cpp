@@ -61,13 +61,15 @@ TEST(PlyReader, AsciiAnyPropertyOrderExtraPropertiesAndElements) {
                                      "property list uchar float extra\n"
                                      "property double y\n"
                                      "property float nx\n"
+                                     "element face 1\n"
+                                     "property list uchar int vertex_indices\n"
                                      "end_header\n"
                                      "7.5 2 10 11\n"
                                      "3 255 1 0 2 0.25\n"
                                      "-2.5e-3 0 0.5 2 9 9 1000000.125 0\n"
                                      "\n"
                                      "6 17 -4 1 8 -0.75 1\n"
-                                     "element face follows and is ignored\n");
+                                     "3 0 1 2\n");  // the face: not read
   const MapPoints m = ReadMapPoints(path, PointFormat::kPly);
   ASSERT_EQ(m.points.size(), 3u);
   EXPECT_EQ(m.points[0], Vec3(1, 2, 3));
@@ -116,10 +118,40 @@ TEST(PlyReader, TruncatedBinaryIsAnError) {
   const std::string full = BinaryPly(false, 2);
   const std::string one = WriteFile(Join(dir, "one.ply"), BinaryPly(false, 1));
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(one), InputError,
-                                Escaped(one) + ": truncated binary PLY.*vertex 1 of 2");
+                                Escaped(one) + ":5: truncated binary PLY: element 'vertex' declares 2 entries");
   // Cut inside the last vertex's last byte.
   const std::string cut = WriteFile(Join(dir, "cut.ply"), full.substr(0, full.size() - 1));
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(cut), InputError, "cut.ply: truncated binary PLY");
+}
+
+// Hostile headers: a huge element without properties is skipped at no cost, one with properties
+// is checked against the bytes left before any work; names twice, and data beyond the declared
+// vertices, are errors.
+TEST(PlyReader, DeclaredCountsAreCheckedAgainstTheFile) {
+  const std::string dir = TestDir();
+  const std::string vertices = "element vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  std::string body;
+  for (float v : {1.f, 2.f, 3.f, 4.f, 5.f, 6.f}) AppendBytes<float>(&body, v);
+  const std::string head = "ply\nformat binary_little_endian 1.0\n";
+  const MapPoints skipped = ReadMapPoints(
+      WriteFile(Join(dir, "junk.ply"), head + "element junk 9000000000000000000\n" + vertices + body));
+  ASSERT_EQ(skipped.points.size(), 2u);
+  EXPECT_EQ(skipped.points[1], Vec3(4, 5, 6));
+  const std::string huge = WriteFile(Join(dir, "huge.ply"),
+                                     head + "element junk 9000000000000000000\nproperty uchar a\n" + vertices + body);
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(huge), InputError,
+                                "huge.ply:3: truncated binary PLY: element 'junk' declares 9000000000000000000 entries");
+  const std::string twice = WriteFile(Join(dir, "twice.ply"),
+                                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\n"
+                                      "property float y\nproperty float z\nend_header\n1 2 3 4\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError, "twice.ply:5: property 'x' appears twice");
+  const std::string more = WriteFile(Join(dir, "more.ply"),
+                                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                     "property float z\nend_header\n1 2 3\n4 5 6\n\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(more), InputError, "more.ply:9: more data lines than the 1 vertices");
+  const std::string extra = WriteFile(Join(dir, "extra.ply"), head + vertices + body + body);
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(extra), InputError, "extra.ply: 24 bytes after the 2 vertices");
+  EXPECT_EQ(ReadMapPoints(WriteFile(Join(dir, "newline.ply"), head + vertices + body + "\n")).points.size(), 2u);
 }
 
 TEST(PlyReader, HeaderErrorsNameFileAndLine) {
@@ -139,7 +171,7 @@ TEST(PlyReader, HeaderErrorsNameFileAndLine) {
                                       "ply\nformat binary_little_endian 1.0\nelement vertex 5\n"
                                       "property float x\nproperty float y\nproperty float z\nend_header\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(header_only), InputError,
-                                "header_only.ply: truncated binary PLY.*vertex 0 of 5");
+                                "header_only.ply:3: truncated binary PLY: element 'vertex' declares 5 entries");
 
   const std::string no_y = ply("no_y.ply",
                                "ply\nformat ascii 1.0\ncomment c\nelement vertex 1\nproperty float x\n"
@@ -176,7 +208,7 @@ TEST(Readers, HugeDeclaredCountsFailFast) {
   const std::string ply = WriteFile(Join(dir, "huge.ply"),
                                     "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
                                     "property double x\nproperty double y\nproperty double z\nend_header\n0123456789");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(ply), InputError, "huge.ply: truncated binary PLY.*vertex 0 of 4000000000000");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(ply), InputError, "huge.ply:3: truncated binary PLY: element 'vertex' declares 4000000000000 entries");
   const std::string bal = WriteFile(Join(dir, "huge_bal.txt"), "1 1999999999 1999999999\n0 0 1 2\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bal, PointFormat::kBal), InputError,
                                 "huge_bal.txt:2: truncated BAL file: it ends before observation 1 camera index");
@@ -623,6 +655,30 @@ TEST(PcdReader, FieldCountsAndOrganisedBinary) {
   EXPECT_EQ(r.points[0], Vec3(1, 2, 3));
   EXPECT_EQ(r.points[1], Vec3(0.25, -0.5, 4));
   EXPECT_EQ(r.points[2], Vec3(7, 8, 9));
+}
+
+// Hostile headers: a field named twice, counts whose products overflow, a compressed body
+// declaring more than the file holds: errors before PCL allocates anything.
+TEST(PcdReader, DeclaredSizesAreCheckedAgainstTheFile) {
+  const std::string dir = TestDir();
+  const auto pcd = [&](const std::string& name, const std::string& text) { return WriteFile(Join(dir, name), text); };
+  const std::string twice = pcd("twice.pcd", "FIELDS x x y z\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError, "twice.pcd:1: FIELDS names 'x' twice");
+  const std::string count = pcd("count.pcd", "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1000000000000000000\n"
+                                             "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" + std::string(300, 'a'));
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(count), InputError, "count.pcd:8: PCD header: the data size overflows");
+  std::string compressed = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary_compressed\n";
+  AppendBytes<std::uint32_t>(&compressed, 4000000000u);
+  AppendBytes<std::uint32_t>(&compressed, 120u);
+  compressed += std::string(300, 'z');
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pcd("lzf.pcd", compressed)), InputError,
+                                "lzf.pcd: truncated binary_compressed PCD: 4000000000 compressed bytes declared, 300 in the file");
+  std::string wrong = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary_compressed\n";
+  AppendBytes<std::uint32_t>(&wrong, 10u);
+  AppendBytes<std::uint32_t>(&wrong, 4000000000u);
+  wrong += std::string(10, 'z');
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pcd("size.pcd", wrong)), InputError,
+                                "size.pcd: binary_compressed PCD: 4000000000 uncompressed bytes declared.* need 120");
 }
 
 TEST(PcdReader, BadFilesAreErrorsNotCrashes) {
