@@ -121,6 +121,17 @@ std::vector<AreaError> ComputeBoundaryErrors(const FreeSpaceMap& map, const Grou
   std::vector<std::vector<double>> best(n_walls);  // per wall, per cell: smallest offset s
   std::vector<std::vector<Vec2>> best_point(n_walls);
   std::vector<double> cell_len(n_walls);
+  {
+    // Cells along every wall: at most kMaxCells, whatever cell_length asks for.
+    constexpr double kMaxCells = 1e7;
+    double total = 0.0;
+    for (const WallSegment& wall : truth.walls) total += wall.Length() / options.cell_length;
+    if (!(total <= kMaxCells)) {
+      throw OptionError("EvaluationOptions.cell_length", FormatValue(options.cell_length),
+                        "at most 1e7 cells along the walls (" + FormatValue(total) + " asked): cell_length >= " +
+                            FormatValue(options.cell_length * total / kMaxCells));
+    }
+  }
   for (int w = 0; w < n_walls; ++w) {
     const WallSegment& wall = truth.walls[w];
     const int cells =

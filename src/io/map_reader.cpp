@@ -94,7 +94,13 @@ PointFormat DetectPointFormat(const std::string& path) {
                               "numeric); pass the format explicitly");
   }
   if (lines.empty()) throw InputError(path, 0, "no points: the file has no data lines");
-  if (internal::LooksLikeOrbSlam(lines)) return PointFormat::kOrbSlam;
+  long unordered = 0;
+  if (internal::LooksLikeOrbSlam(lines, &unordered)) return PointFormat::kOrbSlam;
+  if (unordered != 0) {
+    throw InputError(path, 0, "looks like an ORB-SLAM MapPointsInKeyFrames dump (a timestamp, then x y z "
+                              "triples, different counts per line) but its timestamps decrease at data line " +
+                              std::to_string(unordered) + ": sort its lines by time, or pass the format explicitly");
+  }
   if (internal::AllTwelve(lines) && internal::LooksLikeKitti(lines)) {
     throw InputError(path, 0, "looks like a KITTI trajectory (12 numbers with a rotation per line), "
                               "not map points; pass the format explicitly if it is xyz");

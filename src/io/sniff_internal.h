@@ -53,18 +53,25 @@ inline bool LooksLikeKitti(const NumberLines& lines) {
 /// time stamp) non-decreasing, and either the counts vary between lines (keyframes see different
 /// numbers of points) or every first column is a Unix time (> 1e8 s, later than 1973), which a
 /// fixed-width xyz file with extra columns would not have.
-inline bool LooksLikeOrbSlam(const NumberLines& lines) {
+inline bool LooksLikeOrbSlam(const NumberLines& lines, long* unordered_line = nullptr) {
   if (lines.empty()) return false;
   std::set<std::size_t> counts;
   bool unix_times = true;
+  long unordered = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const auto& v = lines[i];
     if (v.size() < 7 || (v.size() - 1) % 3 != 0) return false;
-    if (i > 0 && v[0] < lines[i - 1][0]) return false;
+    if (i > 0 && v[0] < lines[i - 1][0] && unordered == 0) unordered = static_cast<long>(i) + 1;
     counts.insert(v.size());
     unix_times = unix_times && v[0] > 1e8;
   }
-  return counts.size() > 1 || unix_times;
+  if (!(counts.size() > 1 || unix_times)) return false;
+  // The structure of a dump, with its timestamps out of order: say so rather than read it as xyz.
+  if (unordered != 0) {
+    if (unordered_line != nullptr) *unordered_line = unordered;
+    return false;
+  }
+  return true;
 }
 
 /// Every line has at least / exactly `n` numbers (false for no lines).

@@ -283,6 +283,11 @@ TEST(Cli, HostileInputsAreClearErrors) {
   expect(points_and_tum + " --ceiling -1", 2, "above the trajectory");
   // Every seed blocked: nothing navigable is a failure, with the reason.
   expect(points_and_tum + " --margin 1", 3, "a kept point lies within margin of the seed");
+  // An evaluation cell so fine its cells would not fit in memory.
+  ASSERT_EQ(Navspace("build --out " + dir + "/m").status, 0);
+  const CliRun cell = Navspace("eval --map " + dir + "/m --cell 1e-6");
+  EXPECT_EQ(cell.status, 2) << cell.output;
+  EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos) << cell.output;
   // A file whose lines end in lone CRs reads whole.
   std::string cr = Slurp(pts);
   for (char& c : cr) {

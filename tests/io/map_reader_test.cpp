@@ -288,6 +288,17 @@ TEST(XyzReader, EveryLineEnding) {
                                 InputError, ":3:");
 }
 
+// An ORB-SLAM dump with its lines out of time order has the dump's structure: an error saying
+// so, not 3 points per line read as xyz.
+TEST(OrbSlamReader, LinesOutOfTimeOrderAreNamedNotReadAsXyz) {
+  const std::string dir = TestDir();
+  const std::string path = WriteFile(Join(dir, "MapPoints.txt"),
+                                     "2.0 1 2 3 4 5 6 7 8 9\n"
+                                     "1.0 1 2 3 4 5 6\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(path), InputError, "timestamps decrease at data line 2");
+  EXPECT_EQ(ReadMapPoints(path, PointFormat::kXyz).points.size(), 2u);  // explicit xyz still reads
+}
+
 // Writes values with 17 significant digits and checks they come back bit for bit.
 TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
   const std::string dir = TestDir();
@@ -752,9 +763,12 @@ TEST(DetectPointFormat, ByExtensionNameAndContent) {
             PointFormat::kXyz);
   // Integers on the first line are not a BAL header when no observation line follows.
   EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "ints.txt"), "1 2 3\n4 5 6\n")), PointFormat::kXyz);
-  // Decreasing first column: not ORB-SLAM time stamps.
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "dec.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")),
-            PointFormat::kXyz);
+  // A dump's structure (1 + 3k numbers, counts varying) with a decreasing first column: not
+  // read as xyz, an error naming the line (a fixed column count stays xyz, below).
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "dec.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")), InputError,
+      "timestamps decrease at data line 2");
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "dec7.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6\n")), PointFormat::kXyz);
 }
 
 TEST(DetectPointFormat, RefusesWhatItCannotTell) {
