@@ -310,7 +310,7 @@ void VerticalOptions::Validate() const {
   if (ceiling_height && !std::isfinite(*ceiling_height)) {
     throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height), "a finite height, or auto");
   }
-  if (up && !(up->allFinite() && up->norm() > 1e-9)) {
+  if (up && !(up->allFinite() && up->norm() > 1e-9 && std::isfinite(up->norm()))) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
   }
   if (plane_tolerance && !(*plane_tolerance > 0.0 && std::isfinite(*plane_tolerance))) {

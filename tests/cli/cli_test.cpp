@@ -281,6 +281,7 @@ TEST(Cli, HostileInputsAreClearErrors) {
   expect(points_and_tum + " --floor nan", 2, "floor_height = nan");
   expect(points_and_tum + " --floor 5", 2, "below the trajectory");
   expect(points_and_tum + " --ceiling -1", 2, "above the trajectory");
+  expect(points_and_tum + " --up 1e308,1e308,1e308", 2, "vertical.up");
   // Every seed blocked: nothing navigable is a failure, with the reason.
   expect(points_and_tum + " --margin 1", 3, "a kept point lies within margin of the seed");
   // An evaluation cell so fine its cells would not fit in memory.
