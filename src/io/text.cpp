@@ -45,6 +45,7 @@ std::string ReadWholeFile(const std::string& path) {
     // Not seekable (a pipe or a device) or empty: read what is there, up to kMaxStreamBytes
     // (/dev/zero never ends).
     constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
+    in.clear();  // the failed seek on a pipe set failbit; nothing was consumed
     char buf[1 << 16];
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));

@@ -23,8 +23,9 @@ struct CliRun {
   std::string output;  // stdout and stderr
 };
 
-CliRun Navspace(const std::string& args) {
-  const std::string cmd = std::string(NAVSPACE_CLI) + " " + args + " 2>&1";
+// `before` is a shell prefix, such as "cat FILE | " to give the tool a pipe.
+CliRun Navspace(const std::string& args, const std::string& before = "") {
+  const std::string cmd = before + std::string(NAVSPACE_CLI) + " " + args + " 2>&1";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) {
@@ -289,6 +290,14 @@ TEST(Cli, HostileInputsAreClearErrors) {
   const CliRun cell = Navspace("eval --map " + dir + "/m --cell 1e-6");
   EXPECT_EQ(cell.status, 2) << cell.output;
   EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos) << cell.output;
+  // A pipe: read once with its format given; without, a clear error.
+  const CliRun piped = Navspace("build --points /dev/stdin --points-format xyz --trajectory " + tum + " --out " + out +
+                                "/pipe", "cat " + pts + " | ");
+  EXPECT_EQ(piped.status, 0) << piped.output;
+  EXPECT_NE(piped.output.find("4656 points"), std::string::npos) << piped.output;
+  const CliRun unnamed = Navspace("build --points /dev/stdin --trajectory " + tum + " --out " + out + "/pipe2", "cat " + pts + " | ");
+  EXPECT_EQ(unnamed.status, 2) << unnamed.output;
+  EXPECT_NE(unnamed.output.find("pass the format explicitly (--points-format)"), std::string::npos) << unnamed.output;
   // A file whose lines end in lone CRs reads whole.
   std::string cr = Slurp(pts);
   for (char& c : cr) {
