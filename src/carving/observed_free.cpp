@@ -64,14 +64,6 @@ class OccupiedCells {
       set_.insert(cells.begin(), cells.end());
     }
   }
-  bool Contains(const Cell& k) const {
-    if (bits_.empty()) return !set_.empty() && set_.count(k) > 0;
-    for (int d = 0; d < 3; ++d) {
-      if (k[d] < lo_[d] || k[d] > hi_[d]) return false;
-    }
-    return bits_[Index(k)];
-  }
-
   // A cell walked one axis step at a time, its bitmap index kept up to date (a ray's cells are
   // looked up without recomputing the index or re-checking the untouched axes).
   struct Cursor {
@@ -121,12 +113,85 @@ class OccupiedCells {
   std::unordered_set<Cell, CellHash> set_;
 };
 
+// Whether a point (carve-frame coordinates) lies within kMaxCellIndex cells of the origin.
+bool WithinGrid(const Vec3& local, double cell) { return (local / cell).cwiseAbs().maxCoeff() < kMaxCellIndex; }
+
 Cell CellOf(const Vec3& local, double cell) {
   return {static_cast<long long>(std::floor(local.x() / cell)), static_cast<long long>(std::floor(local.y() / cell)),
           static_cast<long long>(std::floor(local.z() / cell))};
 }
 
 enum class RayResult { kClear, kBlocked, kNotCast };
+
+// How TraceRay looks a ray's cells up as it walks. Inside the bitmap's box (the usual case) the
+// index moves by one stride per step; elsewhere (a ray leaving the box, or the hash set) a cursor
+// keeps count of the axes outside it.
+class BitmapWalk {
+ public:
+  BitmapWalk(const OccupiedCells& occupied, const Cell& start, const int step[3])
+      : occupied_(occupied), index_(occupied.Start(start).index),
+        jump_{step[0] * occupied.Stride(0), step[1] * occupied.Stride(1), step[2] * occupied.Stride(2)} {}
+  bool Occupied() const { return occupied_.Bit(index_); }
+  void Step(bool x, bool y) { index_ += x ? jump_[0] : (y ? jump_[1] : jump_[2]); }
+
+ private:
+  const OccupiedCells& occupied_;
+  long long index_;
+  long long jump_[3];
+};
+
+class CursorWalk {
+ public:
+  CursorWalk(const OccupiedCells& occupied, const Cell& start, const int step[3])
+      : occupied_(occupied), k_(occupied.Start(start)), step_{step[0], step[1], step[2]} {}
+  bool Occupied() const { return occupied_.Contains(k_); }
+  void Step(bool x, bool y) {
+    const int axis = x ? 0 : (y ? 1 : 2);
+    occupied_.Step(&k_, axis, step_[axis]);
+  }
+
+ private:
+  const OccupiedCells& occupied_;
+  OccupiedCells::Cursor k_;
+  int step_[3];
+};
+
+// The walk itself, in scalars and selects rather than arrays and branches: the axis a ray steps
+// next follows no pattern a branch predictor learns. `t` are the ray parameters of the next
+// boundary per axis, kFar for an axis already at the end cell's.
+constexpr double kFar = 1e300;  // finite, so no inf - inf
+
+template <class Walk>
+RayResult WalkRay(Walk walk, const Cell& start, const Cell& end, const int step[3], const double t[3],
+                  const double dt[3], long long remaining, long long z_lo, long long z_hi,
+                  std::vector<long long>* columns) {
+  long long cx = start[0], cy = start[1], cz = start[2];
+  double tx = t[0], ty = t[1], tz = t[2];
+  long long last = 0;
+  bool have_last = false;
+  for (; remaining > 0; --remaining) {
+    if (walk.Occupied()) return RayResult::kBlocked;
+    if (cz >= z_lo && cz <= z_hi) {
+      const long long column = ObservedFreeMap::Key(static_cast<long>(cx), static_cast<long>(cy));
+      if (!have_last || column != last) {
+        columns->push_back(column);
+        last = column;
+        have_last = true;
+      }
+    }
+    const bool x = tx <= ty && tx <= tz;
+    const bool y = !x && ty <= tz;
+    const bool z = !x && !y;
+    cx += x ? step[0] : 0;
+    cy += y ? step[1] : 0;
+    cz += z ? step[2] : 0;
+    walk.Step(x, y);
+    tx = x ? (cx == end[0] ? kFar : tx + dt[0]) : tx;
+    ty = y ? (cy == end[1] ? kFar : ty + dt[1]) : ty;
+    tz = z ? (cz == end[2] ? kFar : tz + dt[2]) : tz;
+  }
+  return RayResult::kClear;
+}
 
 // Traces the segment a -> b (carve-frame coordinates) cell by cell, from a's cell up to but not
 // including b's (the cell holding the ray's end may reach past the surface), by a 3-D digital
@@ -138,14 +203,12 @@ enum class RayResult { kClear, kBlocked, kNotCast };
 RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCells& occupied,
                    long long z_lo, long long z_hi, std::vector<long long>* columns) {
   columns->clear();
+  if (!WithinGrid(a, cell) || !WithinGrid(b, cell)) return RayResult::kNotCast;
   const Vec3 ga = a / cell, gb = b / cell;
-  if (!(ga.cwiseAbs().maxCoeff() < kMaxCellIndex) || !(gb.cwiseAbs().maxCoeff() < kMaxCellIndex)) {
-    return RayResult::kNotCast;
-  }
   const Vec3 d = gb - ga;
   Cell c, end;
   int step[3];
-  double t_max[3], t_delta[3];
+  double t[3], dt[3];
   long long remaining = 0;
   for (int i = 0; i < 3; ++i) {
     c[i] = static_cast<long long>(std::floor(ga[i]));
@@ -153,79 +216,22 @@ RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCell
     remaining += end[i] > c[i] ? end[i] - c[i] : c[i] - end[i];
     if (end[i] > c[i]) {
       step[i] = 1;
-      t_delta[i] = 1.0 / d[i];
-      t_max[i] = (static_cast<double>(c[i]) + 1.0 - ga[i]) * t_delta[i];
+      dt[i] = 1.0 / d[i];
+      t[i] = (static_cast<double>(c[i]) + 1.0 - ga[i]) * dt[i];
     } else if (end[i] < c[i]) {
       step[i] = -1;
-      t_delta[i] = -1.0 / d[i];
-      t_max[i] = (ga[i] - static_cast<double>(c[i])) * t_delta[i];
-    } else {
+      dt[i] = -1.0 / d[i];
+      t[i] = (ga[i] - static_cast<double>(c[i])) * dt[i];
+    } else {  // already at the end cell's index: steps no more
       step[i] = 0;
-      t_delta[i] = t_max[i] = std::numeric_limits<double>::infinity();
+      dt[i] = 0.0;
+      t[i] = kFar;
     }
   }
-  // An axis that has reached b's cell steps no more.
-  for (int i = 0; i < 3; ++i) {
-    if (c[i] == end[i]) t_max[i] = std::numeric_limits<double>::infinity();
-  }
-  long long last = 0;
-  bool have_last = false;
-  auto visit_column = [&](const Cell& at) {
-    if (at[2] < z_lo || at[2] > z_hi) return;
-    const long long column = ObservedFreeMap::Key(static_cast<long>(at[0]), static_cast<long>(at[1]));
-    if (!have_last || column != last) {
-      columns->push_back(column);
-      last = column;
-      have_last = true;
-    }
-  };
-  auto next_axis = [&]() {
-    return t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-  };
   if (occupied.BitmapHolds(c, end)) {
-    // The whole ray inside the bitmap (the usual case): its index moves by one stride per step.
-    // Scalars and selects rather than arrays and branches: the axis a ray steps next follows no
-    // pattern a branch predictor learns.
-    constexpr double kFar = 1e300;  // an axis done stepping (finite, so no inf - inf)
-    long long index = occupied.Start(c).index;
-    const long long jx = step[0] * occupied.Stride(0), jy = step[1] * occupied.Stride(1),
-                    jz = step[2] * occupied.Stride(2);
-    long long cx = c[0], cy = c[1], cz = c[2];
-    const long long ex = end[0], ey = end[1], ez = end[2];
-    double tx = std::min(t_max[0], kFar), ty = std::min(t_max[1], kFar), tz = std::min(t_max[2], kFar);
-    const double dx = step[0] ? t_delta[0] : 0.0, dy = step[1] ? t_delta[1] : 0.0, dz = step[2] ? t_delta[2] : 0.0;
-    for (; remaining > 0; --remaining) {
-      if (occupied.Bit(index)) return RayResult::kBlocked;
-      if (cz >= z_lo && cz <= z_hi) {
-        const long long column = ObservedFreeMap::Key(static_cast<long>(cx), static_cast<long>(cy));
-        if (!have_last || column != last) {
-          columns->push_back(column);
-          last = column;
-          have_last = true;
-        }
-      }
-      const bool x = tx <= ty && tx <= tz;
-      const bool y = !x && ty <= tz;
-      const bool z = !x && !y;
-      cx += x ? step[0] : 0;
-      cy += y ? step[1] : 0;
-      cz += z ? step[2] : 0;
-      index += x ? jx : (y ? jy : jz);
-      tx = x ? (cx == ex ? kFar : tx + dx) : tx;
-      ty = y ? (cy == ey ? kFar : ty + dy) : ty;
-      tz = z ? (cz == ez ? kFar : tz + dz) : tz;
-    }
-    return RayResult::kClear;
+    return WalkRay(BitmapWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi, columns);
   }
-  OccupiedCells::Cursor k = occupied.Start(c);
-  for (; remaining > 0; --remaining) {
-    if (occupied.Contains(k)) return RayResult::kBlocked;
-    visit_column(k.cell);
-    const int axis = next_axis();
-    occupied.Step(&k, axis, step[axis]);
-    t_max[axis] = k.cell[axis] == end[axis] ? std::numeric_limits<double>::infinity() : t_max[axis] + t_delta[axis];
-  }
-  return RayResult::kClear;
+  return WalkRay(CursorWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi, columns);
 }
 
 // The columns one point's rays cross, each once, with up to two different viewpoints of those
@@ -576,7 +582,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   kept_cells.reserve(kept.size());
   for (int i : kept) {
     const Vec3 g = local(map.points[i]);
-    if ((g / cell).cwiseAbs().maxCoeff() < kMaxCellIndex) kept_cells.push_back(CellOf(g, cell));
+    if (WithinGrid(g, cell)) kept_cells.push_back(CellOf(g, cell));
   }
   const OccupiedCells occupied(kept_cells);
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "navspace/core/error.h"
@@ -32,6 +33,7 @@ void CheckConfigFile(const CLI::App& app, const std::string& path) {
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) {
     throw InputError(path, 1, "the config file starts with a byte order mark: save it as plain UTF-8 or ASCII");
   }
+  const std::vector<const CLI::App*> subcommands = app.get_subcommands([](const CLI::App*) { return true; });
   const CLI::App* section = nullptr;  // options before any section belong to no subcommand
   std::istringstream lines(text);
   std::string raw;
@@ -50,14 +52,12 @@ void CheckConfigFile(const CLI::App& app, const std::string& path) {
       if (line.back() != ']') throw InputError(path, n, "unclosed section " + line + ": expected [name]");
       const std::string name = Trimmed(line.substr(1, line.size() - 2));
       section = nullptr;
-      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      for (const CLI::App* sub : subcommands) {
         if (sub->get_name() == name) section = sub;
       }
       if (section == nullptr) {
         std::string names;
-        for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-          names += (names.empty() ? "" : ", ") + sub->get_name();
-        }
+        for (const CLI::App* sub : subcommands) names += (names.empty() ? "" : ", ") + sub->get_name();
         throw InputError(path, n, "unknown section [" + name + "]: expected one of " + names);
       }
       continue;

@@ -77,13 +77,8 @@ PointFormat DetectPointFormat(const std::string& path) {
   if (ext == ".pcd") return PointFormat::kPcd;
   if (name == "points3d.txt") return PointFormat::kColmap;
 
-  // A pipe or device can be read once: telling its format by content would consume it.
-  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
-    throw InputError(path, 0, "is a pipe or device: its format cannot be told by content without consuming it; "
-                              "pass the format explicitly (--points-format)");
-  }
   bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated);
+  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--points-format");
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
   if (StartsWith(text, "ply\n") || StartsWith(text, "ply\r\n")) return PointFormat::kPly;
   if (LooksLikePcd(text)) return PointFormat::kPcd;

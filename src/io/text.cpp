@@ -58,7 +58,14 @@ std::string ReadWholeFile(const std::string& path) {
   return data;
 }
 
-std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated) {
+std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated,
+                           const std::string& format_option) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec) &&
+      !std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "is a pipe or device: its format cannot be told by content without consuming it; "
+                              "pass the format explicitly (" + format_option + ")");
+  }
   std::ifstream in = OpenForReading(path);
   std::string data(max_bytes, '\0');
   in.read(data.data(), static_cast<std::streamsize>(max_bytes));

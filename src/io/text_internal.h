@@ -17,8 +17,11 @@ namespace navspace::internal {
 std::string ReadWholeFile(const std::string& path);
 
 /// At most `max_bytes` from the start of the file (for format sniffing). Same errors as
-/// ReadWholeFile. `*truncated` (if given) tells whether the file is longer than what was read.
-std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated);
+/// ReadWholeFile, and InputError for a pipe or device, which such a read would consume (the
+/// message asks for the format, naming `format_option`). `*truncated` (if given) tells whether
+/// the file is longer than what was read.
+std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated,
+                           const std::string& format_option);
 
 /// Iterates over the lines of a buffer. A line ends at "\n", "\r\n" or a lone "\r" (files from
 /// old Mac tools, or edited on several systems), which is not part of it.

@@ -61,13 +61,8 @@ TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
     throw InputError(path, 0, "is a COLMAP points3D.txt (points); the poses are in images.txt");
   }
 
-  // A pipe or device can be read once: telling its format by content would consume it.
-  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
-    throw InputError(path, 0, "is a pipe or device: its format cannot be told by content without consuming it; "
-                              "pass the format explicitly (--trajectory-format)");
-  }
   bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated);
+  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--trajectory-format");
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
   if (internal::LooksLikeColmapImages(text)) return TrajectoryFormat::kColmap;
   if (internal::LooksLikeBal(text)) return TrajectoryFormat::kBal;

@@ -27,44 +27,44 @@ void RegulationOptions::Validate() const {
   }
 }
 
-namespace {
-
-// The median distance from a kept point to its 4th nearest neighbour (every point, or an
-// even sample of 20000 on big maps).
-double AutoMaxShift(const Points& obstacles, const internal::KdTree& tree) {
-  constexpr size_t kSample = 20000;
-  const size_t step = std::max<size_t>(1, obstacles.size() / kSample);
-  std::vector<double> d;
-  for (size_t i = 0; i < obstacles.size(); i += step) {
-    const std::vector<int> nn = tree.Nearest(obstacles[i], 5);  // itself and four more
-    if (nn.size() < 2) continue;
-    d.push_back((obstacles[nn.back()] - obstacles[i]).norm());
-  }
-  if (d.empty()) return std::numeric_limits<double>::infinity();
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  const double shift = d[d.size() / 2];
-  return shift > 0.0 ? shift : std::numeric_limits<double>::infinity();
-}
-
-}  // namespace
-
 RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& options) {
   options.Validate();
   RegulatedCloud out;
   if (map.regions.empty() || map.obstacles.empty()) return out;
   const internal::KdTree tree(map.obstacles);
   const RegionIndex index(map.regions);
-  out.max_shift = options.max_shift ? *options.max_shift : AutoMaxShift(map.obstacles, tree);
+  // Each kept point's distance to its 4th nearest neighbour (the farthest it has, on maps of
+  // fewer than five points), once: the auto max_shift and the surface test below both use it.
+  const size_t n = map.obstacles.size();
+  std::vector<double> fourth(n);
+  std::vector<int> neighbours(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t j) {
+    std::vector<double> d2;
+    tree.Nearest(map.obstacles[j], 5, &d2);  // itself and four more
+    fourth[j] = std::sqrt(d2.back());
+    neighbours[j] = static_cast<int>(d2.size()) - 1;
+  });
+  if (options.max_shift) {
+    out.max_shift = *options.max_shift;
+  } else {
+    // Auto: the median of them (over an even sample of 20000 on big maps).
+    const size_t step = std::max<size_t>(1, n / 20000);
+    std::vector<double> d;
+    for (size_t j = 0; j < n; j += step) {
+      if (neighbours[j] >= 1) d.push_back(fourth[j]);
+    }
+    out.max_shift = std::numeric_limits<double>::infinity();
+    if (!d.empty()) {
+      std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+      if (d[d.size() / 2] > 0.0) out.max_shift = d[d.size() / 2];
+    }
+  }
   // Points of a surface: four others within twice max_shift. An isolated point (noise left in
   // the free space) is no surface, and a face resting on it takes no far projection.
   const double surface_radius = 2.0 * out.max_shift;
-  std::vector<char> surface_point(map.obstacles.size(), 1);
+  std::vector<char> surface_point(n, 1);
   if (std::isfinite(surface_radius)) {
-    tbb::parallel_for(size_t{0}, map.obstacles.size(), [&](size_t j) {
-      std::vector<double> d2;
-      tree.Nearest(map.obstacles[j], 5, &d2);
-      surface_point[j] = d2.size() == 5 && d2.back() <= surface_radius * surface_radius;
-    });
+    for (size_t j = 0; j < n; ++j) surface_point[j] = neighbours[j] == 4 && fourth[j] <= surface_radius;
   }
   // Per region in parallel, concatenated in region order: the result does not depend on the
   // thread count.
@@ -81,10 +81,11 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
     // on points farther away) take a projection only from a point within max_shift of them.
     std::vector<char> rests(static_cast<size_t>(P.num_faces()), 0);
     for (int j : nearest) {
+      if (!surface_point[j]) continue;
       const Vec3& p = map.obstacles[j];
       for (int f = 0; f < P.num_faces(); ++f) {
         const double gap = P.A().row(f).dot(p) - P.b()(f) - map.margin;
-        if (surface_point[j] && std::abs(gap) <= 1e-9 * (1.0 + std::abs(P.b()(f)) + p.norm())) rests[f] = 1;
+        if (std::abs(gap) <= 1e-9 * (1.0 + std::abs(P.b()(f)) + p.norm())) rests[f] = 1;
       }
     }
     for (int j : nearest) {
