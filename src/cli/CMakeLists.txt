@@ -1,5 +1,5 @@
 add_executable(navspace_cli main.cpp build_command.cpp eval_command.cpp demo_data_command.cpp
-               dense_command.cpp map_folder.cpp config_check.cpp)
+               dense_command.cpp map_folder.cpp config_check.cpp output_folder.cpp)
 set_target_properties(navspace_cli PROPERTIES OUTPUT_NAME navspace)
 target_link_libraries(navspace_cli PRIVATE navspace::navspace CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(navspace_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/output_folder.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/io/map_reader.h"
@@ -105,6 +106,7 @@ int RunBuild(const BuildArgs& a) {
   if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);
   o.Validate();
   if (a.dense) ParseDense(a.dense_options);  // bad dense options fail before anything is built
+  OutputFolder out(a.out);                    // so does an output folder that cannot be written
 
   MapPoints input;
   Trajectory trajectory;
@@ -130,7 +132,8 @@ int RunBuild(const BuildArgs& a) {
       tf = TrajectoryFormat::kBal;
     }
     trajectory = ReadTrajectory(traj_path, tf);
-    inputs = {{"points", a.points}, {"trajectory", traj_path},
+    // Input paths relative to the map folder, so the map finds them from any working folder.
+    inputs = {{"points", PathFromFolder(a.points, a.out)}, {"trajectory", PathFromFolder(traj_path, a.out)},
               {"points_format", a.points_format}, {"trajectory_format", a.trajectory_format}};
   }
 
@@ -149,10 +152,8 @@ int RunBuild(const BuildArgs& a) {
     return 3;
   }
 
-  // Everything is computed before anything is written; each file is written atomically and
-  // report.json last, so a folder with a report.json is complete.
-  std::filesystem::create_directories(a.out);
-  const std::filesystem::path out(a.out);
+  // Everything is computed (dense included) before the folder changes: the files are staged and
+  // moved into place together, report.json last, and what an earlier build left is removed.
   TopViewOptions view;
   view.title = "navspace: " + std::to_string(map.regions.size()) + " regions, " +
                std::to_string(report.filters.kept_points) + " kept points";
@@ -173,16 +174,17 @@ int RunBuild(const BuildArgs& a) {
     }
     for (const auto& t : r.triangles) hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
   }
-  WriteTextFileAtomically((out / "regions.json").string(), RegionsToJson(map));
-  WritePlyPoints((out / "obstacles.ply").string(), map.obstacles);
-  WritePlyMesh((out / "hulls.ply").string(), hull_vertices, hull_triangles, &hull_colors);
-  WriteTextFileAtomically((out / "top_view.svg").string(), svg);
-  if (world) WriteTextFileAtomically((out / "truth.json").string(), GroundTruthToJson(world->truth));
+  WriteTextFileAtomically(out.Stage("regions.json"), RegionsToJson(map));
+  WritePlyPoints(out.Stage("obstacles.ply"), map.obstacles);
+  WritePlyMesh(out.Stage("hulls.ply"), hull_vertices, hull_triangles, &hull_colors);
+  WriteTextFileAtomically(out.Stage("top_view.svg"), svg);
+  if (world) WriteTextFileAtomically(out.Stage("truth.json"), GroundTruthToJson(world->truth));
   std::cout << BuildSummary(report);
-  if (a.dense) RunDense(map, points, world ? &world->truth : nullptr, a.dense_options, out.string());
-  WriteTextFileAtomically((out / "report.json").string(),
+  if (a.dense) RunDense(map, points, world ? &world->truth : nullptr, a.dense_options, out);
+  WriteTextFileAtomically(out.Stage("report.json"),
                           BuildReportToJson(report, o, map, inputs.dump()));
-  std::cout << "output: " << out.string() << "\n";
+  out.Commit(MapFolderFiles(), "report.json");
+  std::cout << "output: " << out.dir() << "\n";
   if (report.certificate_violations > 0) {
     std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points or frontier walls inside regions (a bug)\n",
                  report.certificate_violations);

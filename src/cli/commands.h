@@ -16,6 +16,8 @@
 
 namespace navspace::cli {
 
+class OutputFolder;
+
 /// Options of the dense reconstruction (navspace regulate, navspace build --dense).
 struct DenseArgs {
   int k = 300;
@@ -91,11 +93,11 @@ Vec3 ParseXyz(const std::string& field, const std::string& text);
 std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& args);
 /// Registers the dense options on `c` (shared by build --dense and regulate).
 void AddDenseOptions(CLI::App* c, DenseArgs* args);
-/// Regulates and refines `map`'s points into `out`: regulated.ply, refined.ply,
+/// Regulates and refines `map`'s points into `out` (staged, see OutputFolder): regulated.ply, refined.ply,
 /// refined_mesh.ply (and .pcd with --pcd), dense_panels.svg, dense_report.json; prints a
 /// per-step table. `truth` (may be null) adds distances to the true walls.
 void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
-              const DenseArgs& args, const std::string& out);
+              const DenseArgs& args, OutputFolder& out);
 
 struct RegulateArgs {
   std::string map;
@@ -107,7 +109,10 @@ int RunRegulate(const RegulateArgs& args);
 
 /// A folder written by navspace build: regions.json with obstacles.ply.
 FreeSpaceMap ReadMapFolder(const std::string& dir);
-/// The raw points the map in `dir` was built from, as its report.json names them; `kept` where
+/// `file` as a path relative to `folder` (what report.json stores), absolute where none exists.
+std::string PathFromFolder(const std::string& file, const std::string& folder);
+/// The raw points the map in `dir` was built from, as its report.json names them (a relative
+/// path is relative to `dir`); `kept` where
 /// they cannot be found. *source says which.
 Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source);
 

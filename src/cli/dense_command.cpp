@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/output_folder.h"
 #include "core/clock_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
@@ -88,7 +89,7 @@ std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& a) {
 }
 
 void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
-              const DenseArgs& a, const std::string& out_dir) {
+              const DenseArgs& a, OutputFolder& out) {
   const auto [ro, fo] = ParseDense(a);
   const auto t0 = Clock::now();
   const RegulatedCloud regulated = RegulatePoints(map, ro);
@@ -96,22 +97,20 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   const RefinedCloud refined = RefinePoints(regulated, fo);
   const double total_s = Seconds(t0);
 
-  const std::filesystem::path out(out_dir);
-  std::filesystem::create_directories(out);
   std::vector<std::array<uint8_t, 3>> region_colours;
   for (int r : regulated.region) region_colours.push_back(RegionColour(r));
-  WritePlyPoints((out / "regulated.ply").string(), regulated.points, &region_colours);
+  WritePlyPoints(out.Stage("regulated.ply"), regulated.points, &region_colours);
   const auto height_colours = ByHeight(refined.points);
-  WritePlyPoints((out / "refined.ply").string(), refined.points, &height_colours);
+  WritePlyPoints(out.Stage("refined.ply"), refined.points, &height_colours);
   const auto mesh_colours = ByHeight(refined.mesh_vertices);
-  WritePlyMesh((out / "refined_mesh.ply").string(), refined.mesh_vertices, refined.triangles, &mesh_colours);
+  WritePlyMesh(out.Stage("refined_mesh.ply"), refined.mesh_vertices, refined.triangles, &mesh_colours);
   if (a.pcd) {
-    WritePcdPoints((out / "regulated.pcd").string(), regulated.points);
-    WritePcdPoints((out / "refined.pcd").string(), refined.points);
+    WritePcdPoints(out.Stage("regulated.pcd"), regulated.points);
+    WritePcdPoints(out.Stage("refined.pcd"), refined.points);
   }
   DensePanelsOptions po;
   po.title = "navspace: raw, regions, regulated and refined points";
-  WriteTextFileAtomically((out / "dense_panels.svg").string(),
+  WriteTextFileAtomically(out.Stage("dense_panels.svg"),
                           RenderDensePanelsSvg(map, raw, regulated.points, refined.points, po));
 
   nlohmann::json j;
@@ -162,7 +161,7 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
     }
     j["distance_to_true_walls"] = d;
   }
-  WriteTextFileAtomically((out / "dense_report.json").string(), j.dump(2) + "\n");
+  WriteTextFileAtomically(out.Stage("dense_report.json"), j.dump(2) + "\n");
 }
 
 void RegisterRegulate(CLI::App& app, RegulateArgs* a) {
@@ -174,7 +173,9 @@ void RegisterRegulate(CLI::App& app, RegulateArgs* a) {
 }
 
 int RunRegulate(const RegulateArgs& a) {
+  ParseDense(a.dense);  // bad options fail before anything is read
   const FreeSpaceMap map = ReadMapFolder(a.map);
+  OutputFolder out(a.out.empty() ? a.map : a.out);
   std::string source;
   const Points raw = RawPointsOf(a.map, map.obstacles, &source);
   std::optional<GroundTruth> truth;
@@ -185,8 +186,9 @@ int RunRegulate(const RegulateArgs& a) {
     text << in.rdbuf();
     truth = GroundTruthFromJson(text.str(), truth_path.string());
   }
-  RunDense(map, raw, truth ? &*truth : nullptr, a.dense, a.out.empty() ? a.map : a.out);
-  std::printf("output: %s\n", (a.out.empty() ? a.map : a.out).c_str());
+  RunDense(map, raw, truth ? &*truth : nullptr, a.dense, out);
+  out.Commit(DenseFiles(), "dense_report.json");
+  std::printf("output: %s\n", out.dir().c_str());
   return 0;
 }
 

@@ -19,6 +19,16 @@ FreeSpaceMap ReadMapFolder(const std::string& dir) {
   return map;
 }
 
+std::string PathFromFolder(const std::string& file, const std::string& folder) {
+  // Symbolic links resolved on both sides, so ".." steps are the file system's, not the text's.
+  std::error_code ec;
+  const std::filesystem::path f = std::filesystem::weakly_canonical(file, ec);
+  if (ec) return file;
+  const std::filesystem::path d = std::filesystem::weakly_canonical(folder, ec);
+  const std::filesystem::path rel = ec ? std::filesystem::path() : f.lexically_relative(d);
+  return rel.empty() ? f.string() : rel.string();
+}
+
 Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source) {
   std::ifstream in(std::filesystem::path(dir) / "report.json");
   if (in) {
@@ -30,10 +40,11 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
                                 inputs.value("world_seed", std::uint64_t{1})).map.points;
       }
       if (inputs.contains("points")) {
-        const std::string path = inputs["points"].get<std::string>();
+        std::filesystem::path path = inputs["points"].get<std::string>();
+        if (path.is_relative()) path = std::filesystem::path(dir) / path;  // relative to the map folder
         if (std::filesystem::exists(path)) {
-          *source = "raw points of " + path;
-          return ReadMapPoints(path, ParsePointFormat(inputs.value("points_format", "auto"))).points;
+          *source = "raw points of " + path.lexically_normal().string();
+          return ReadMapPoints(path.string(), ParsePointFormat(inputs.value("points_format", "auto"))).points;
         }
       }
     } catch (const std::exception&) {

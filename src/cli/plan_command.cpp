@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/output_folder.h"
 #include "navspace/core/error.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/atomic_file.h"
@@ -62,6 +63,7 @@ int RunPlan(const PlanArgs& a) {
   const std::filesystem::path dir(a.map);
   FreeSpaceMap map = ReadMapFolder(a.map);
   if (map.regions.empty()) throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
+  OutputFolder out(a.out.empty() ? a.map : a.out);
   std::string raw_source;
   const Points raw = RawPointsOf(a.map, map.obstacles, &raw_source);
 
@@ -152,8 +154,6 @@ int RunPlan(const PlanArgs& a) {
     kept_free = kept_check.PathFree(waypoints, a.robot_radius + map.margin * (1.0 - 1e-9));
   }
 
-  const std::filesystem::path out = a.out.empty() ? dir : std::filesystem::path(a.out);
-  std::filesystem::create_directories(out);
   nlohmann::json j;
   j["format"] = "navspace.path/1";
   j["map"] = a.map;
@@ -180,8 +180,9 @@ int RunPlan(const PlanArgs& a) {
                (solved ? ", length " + std::to_string(length).substr(0, 6) : std::string());
   if (solved) view.paths.push_back(waypoints);
   const std::string svg = RenderTopViewSvg(map, raw, view);
-  WriteTextFileAtomically((out / "top_view_path.svg").string(), svg);
-  WriteTextFileAtomically((out / "path.json").string(), j.dump(2) + "\n");
+  WriteTextFileAtomically(out.Stage("top_view_path.svg"), svg);
+  WriteTextFileAtomically(out.Stage("path.json"), j.dump(2) + "\n");
+  out.Commit({}, "path.json");
 
   std::printf("planner %s: %s in %.3f ms\n", a.planner.c_str(), status.c_str(), 1e3 * plan_s);
   if (solved) {
@@ -192,7 +193,7 @@ int RunPlan(const PlanArgs& a) {
     std::printf("swept sphere of radius %g (robot + margin) free of the kept points: %s\n",
                 a.robot_radius + map.margin, kept_free ? "yes" : "NO");
   }
-  std::printf("output: %s\n", out.string().c_str());
+  std::printf("output: %s\n", out.dir().c_str());
   return solved ? 0 : 3;
 }
 

@@ -63,6 +63,28 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   if (hull.number_of_faces() < 4) {
     throw std::invalid_argument("ComputePolytopeMesh: polytope is unbounded (dual hull is flat)");
   }
+  // Bounded iff the face normals positively span space: the origin strictly inside the dual
+  // hull, on the same side of every facet as the dual points' centroid (exact predicates).
+  {
+    double cx = 0, cy = 0, cz = 0;
+    for (const Point3& p : dual) {
+      cx += p.x();
+      cy += p.y();
+      cz += p.z();
+    }
+    const Point3 centroid(cx / m, cy / m, cz / m);
+    const Point3 origin(0.0, 0.0, 0.0);
+    for (Mesh::Face_index f : hull.faces()) {
+      Point3 q[3];
+      int n = 0;
+      for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) q[n++] = hull.point(v);
+      const CGAL::Orientation o = CGAL::orientation(q[0], q[1], q[2], origin);
+      if (o == CGAL::COPLANAR || o != CGAL::orientation(q[0], q[1], q[2], centroid)) {
+        throw std::invalid_argument("ComputePolytopeMesh: polytope is unbounded (its face normals do "
+                                    "not positively span space)");
+      }
+    }
+  }
 
   PolytopeMesh out;
   // One primal vertex per dual facet: the point where its three faces meet.

@@ -2,10 +2,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "navspace/core/error.h"
+#include "navspace/geometry/chebyshev.h"
+#include "navspace/geometry/vertices.h"
 
 namespace navspace {
 namespace {
@@ -16,12 +21,105 @@ json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json Optional(const std::optional<double>& v) { return v ? json(*v) : json("auto"); }
 
+std::string FormatNumber(double x);
+std::string FormatVec(const Vec3& v);
+
 Vec3 ReadVec(const json& j, const std::string& source, const std::string& field) {
   if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
       !j[2].is_number()) {
     throw InputError(source, 0, "field '" + field + "' must be an array of 3 numbers");
   }
-  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  const Vec3 v(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMapExtent) {
+    throw InputError(source, 0, "field '" + field + "' holds a coordinate that is not finite or beyond " +
+                                    FormatNumber(kMaxMapExtent));
+  }
+  return v;
+}
+
+std::string FormatNumber(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string FormatVec(const Vec3& v) {
+  return "(" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + ")";
+}
+
+// A region read from a file is what the planners and the certificate trust: bounded, with an
+// interior, its seed and ellipsoid inside, its vertices those of {A x <= b}. Tolerances are
+// relative to the region's size (and to the coordinates' magnitude, for maps far from the origin).
+void CheckRegion(const Region& r, bool has_ellipsoid, const std::string& source, const std::string& where) {
+  const Polytope& P = r.polytope;
+  // Solved about the seed, so maps far from the origin keep their precision.
+  const Polytope local(P.A(), P.b() - P.A() * r.seed);
+  const double reach = local.b().cwiseAbs().maxCoeff();
+  const ChebyshevBall ball = ComputeChebyshevBall(local, Vec3::Zero(), 1e-6 * reach);
+  if (!ball.ok) {
+    // Unbounded or empty: inside a box far larger than the region, an empty set stays empty and
+    // an unbounded one gets an interior.
+    Polytope boxed = local;
+    for (int k = 0; k < 3; ++k) {
+      boxed.AddFace(Vec3::Unit(k), 1e6 * reach);
+      boxed.AddFace(-Vec3::Unit(k), 1e6 * reach);
+    }
+    const ChebyshevBall big = ComputeChebyshevBall(boxed, Vec3::Zero(), 1e-6 * reach);
+    throw InputError(source, 0, where + (big.ok && big.radius > 0.0
+                                             ? ": A and b do not bound a region (the polytope is unbounded)"
+                                             : ": A and b leave no interior (the polytope is empty or flat)"));
+  }
+  if (!(ball.radius > 0.0)) {
+    throw InputError(source, 0, where + ": A and b leave no interior (the polytope is empty or flat)");
+  }
+  PolytopeMesh mesh;
+  try {
+    mesh = ComputePolytopeMesh(local, ball.center, 1e-9 * ball.radius);
+  } catch (const std::invalid_argument&) {
+    throw InputError(source, 0, where + ": A and b do not bound a region (the polytope is unbounded)");
+  }
+  for (Vec3& v : mesh.vertices) v += r.seed;
+  Vec3 lo = mesh.vertices.front(), hi = lo;
+  for (const Vec3& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const double size = (hi - lo).norm();
+  const double magnitude = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  const double tol = 1e-6 * size + 1e-12 * magnitude;
+  if (P.SignedViolation(r.seed) > tol) {
+    throw InputError(source, 0, where + ": its seed " + FormatVec(r.seed) + " lies outside it by " +
+                                    FormatNumber(P.SignedViolation(r.seed)));
+  }
+  if (!r.vertices.empty()) {  // optional in the file
+    for (const Vec3& v : r.vertices) {
+      if (P.SignedViolation(v) > tol) {
+        throw InputError(source, 0, where + ".vertices: " + FormatVec(v) + " lies outside A x <= b by " +
+                                        FormatNumber(P.SignedViolation(v)));
+      }
+    }
+    for (const Vec3& v : mesh.vertices) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Vec3& w : r.vertices) nearest = std::min(nearest, (v - w).norm());
+      if (nearest > tol) {
+        throw InputError(source, 0, where + ".vertices: A and b have a vertex at " + FormatVec(v) +
+                                        " that is not listed (nearest listed vertex " + FormatNumber(nearest) +
+                                        " away): A, b and the vertices do not describe the same region");
+      }
+    }
+  }
+  const Mat3& C = r.ellipsoid.C;
+  if (has_ellipsoid && (!C.allFinite() || !r.ellipsoid.d.allFinite() || !(C.determinant() > 0.0))) {
+    throw InputError(source, 0, where + ".ellipsoid: C must be finite and positive definite");
+  }
+  for (int i = 0; has_ellipsoid && i < P.num_faces(); ++i) {
+    const Vec3 a = P.A().row(i).transpose();
+    const double reach = (C.transpose() * a).norm() + a.dot(r.ellipsoid.d) - P.b()(i);
+    if (reach > tol) {
+      throw InputError(source, 0, where + ".ellipsoid: reaches " + FormatNumber(reach) +
+                                      " beyond face " + std::to_string(i));
+    }
+  }
 }
 
 const json& Require(const json& j, const char* key, const std::string& source,
@@ -93,7 +191,12 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
     throw InputError(source, 0, "format is '" + format.dump() + "', expected 'navspace.regions/1'");
   }
   FreeSpaceMap map;
-  if (root.contains("margin")) map.margin = root["margin"].get<double>();
+  if (root.contains("margin")) {
+    map.margin = root["margin"].get<double>();
+    if (!std::isfinite(map.margin) || map.margin < 0.0) {
+      throw InputError(source, 0, "margin must be finite and >= 0, not " + FormatNumber(map.margin));
+    }
+  }
   const json& regions = Require(root, "regions", source, "top level");
   if (!regions.is_array()) throw InputError(source, 0, "field 'regions' must be an array");
   for (size_t k = 0; k < regions.size(); ++k) {
@@ -113,6 +216,10 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
       Am.row(i) = ReadVec(A[i], source, where + ".A").transpose();
       if (!b[i].is_number()) throw InputError(source, 0, where + ".b: entries must be numbers");
       bv(i) = b[i].get<double>();
+      if (!std::isfinite(bv(i)) || std::abs(bv(i)) > kMaxMapExtent) {
+        throw InputError(source, 0, where + ".b: entry " + std::to_string(i) + " is not finite or beyond " +
+                                        FormatNumber(kMaxMapExtent));
+      }
     }
     try {
       r.polytope = Polytope(Am, bv);
@@ -153,12 +260,14 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
       r.certificate.violations = c.value("violations", 0);
       r.certificate.min_point_clearance = c.value("min_point_clearance", 0.0);
     }
+    CheckRegion(r, jr.contains("ellipsoid"), source, where);
     map.regions.push_back(std::move(r));
   }
   if (root.contains("adjacency")) {
     for (const json& e : root["adjacency"]) {
       const auto pair = e.get<std::array<int, 2>>();
       const int n = static_cast<int>(map.regions.size());
+      if (pair[0] == pair[1]) throw InputError(source, 0, "adjacency pairs region " + std::to_string(pair[0]) + " with itself");
       if (pair[0] < 0 || pair[1] < 0 || pair[0] >= n || pair[1] >= n) {
         throw InputError(source, 0, "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
                                         " of " + std::to_string(n));

@@ -340,6 +340,71 @@ TEST(Cli, DenseReconstructionOnTheBuiltInWorld) {
   EXPECT_EQ(Navspace("regulate --map " + out + "/missing").status, 2);
 }
 
+// A build replaces a map folder whole: nothing changes until everything is computed, files of
+// an earlier build that this one does not write are removed, and the inputs are found from any
+// working folder.
+TEST(Cli, MapFolderIsReplacedWholeAndFindsItsInputs) {
+  const std::string data = test::ScratchDir("replace_data");
+  ASSERT_EQ(Navspace("demo-data --out " + data).status, 0);
+  const std::string map = test::ScratchDir("replace_map");
+  const std::string inputs = " --points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt";
+  CliRun run = Navspace("build --dense --pcd" + inputs + " --out " + map);
+  ASSERT_EQ(run.status, 0) << run.output;
+  for (const char* f : {"refined.ply", "refined.pcd", "dense_report.json"}) EXPECT_TRUE(fs::exists(fs::path(map) / f)) << f;
+  // Paths relative to the map folder: run from elsewhere, regulate still reads the raw points.
+  const nlohmann::json report = nlohmann::json::parse(Slurp(map + "/report.json"));
+  EXPECT_EQ(report["inputs"]["points"], "../replace_data/points.ply");
+  run = Navspace("regulate --map " + map, "cd / && ");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("dense reconstruction: 4656 raw"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(fs::path(map) / "refined.pcd"));  // regulate without --pcd replaces the dense set
+#ifdef NAVSPACE_WITH_PLAN
+  run = Navspace("plan --map " + map, "cd / && ");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(nlohmann::json::parse(Slurp(map + "/path.json"))["clearance_source"].get<std::string>().find(
+                "replace_data/points.ply"),
+            std::string::npos);
+#endif
+  test::WriteFile(map + "/path.json", "{}");
+  test::WriteFile(map + "/eval.json", "{}");
+  // A killed run's staging folder (its process gone) is cleared by the next run.
+  fs::create_directories(fs::path(map) / ".navspace-staging.2147483646");
+
+  // A build that fails (nothing navigable) leaves the folder as it was.
+  const std::string before = Slurp(map + "/regions.json");
+  run = Navspace("build" + inputs + " --margin 1e6 --out " + map);
+  EXPECT_EQ(run.status, 3) << run.output;
+  EXPECT_EQ(Slurp(map + "/regions.json"), before);
+  EXPECT_TRUE(fs::exists(fs::path(map) / "refined.ply"));
+
+  // A build without --dense removes the dense files, the old path and evaluation.
+  run = Navspace("build --unknown free" + inputs + " --out " + map);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(Slurp(map + "/regions.json"), before);
+  for (const char* f : {"refined.ply", "regulated.ply", "refined_mesh.ply", "dense_panels.svg",
+                        "dense_report.json", "path.json", "eval.json"}) {
+    EXPECT_FALSE(fs::exists(fs::path(map) / f)) << f;
+  }
+  for (const auto& entry : fs::directory_iterator(map)) {
+    EXPECT_EQ(entry.path().filename().string().rfind(".navspace", 0), std::string::npos) << entry.path();
+  }
+
+  // An output folder that cannot be written fails before anything is computed.
+  run = Navspace("build --out " + data + "/points.ply");
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("a folder (this is a file)"), std::string::npos) << run.output;
+  run = Navspace("build --out " + data + "/points.ply/sub");
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("points.ply is a file"), std::string::npos) << run.output;
+  run = Navspace("build --out ''");
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_NE(run.output.find("an output folder"), std::string::npos) << run.output;
+  // A build that fails leaves no folder it created.
+  run = Navspace("build --points /nonexistent.ply --trajectory /nonexistent.txt --out " + map + "/new/deeper");
+  EXPECT_EQ(run.status, 2) << run.output;
+  EXPECT_FALSE(fs::exists(fs::path(map) / "new"));
+}
+
 #ifdef NAVSPACE_WITH_PLAN
 // navspace plan on the built-in world: defaults (far-apart poses), path.json, picture, the FCL
 // figures; every planner; a start outside every region; bad options.

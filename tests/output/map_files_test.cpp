@@ -1,6 +1,9 @@
 #include "navspace/output/map_files.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <functional>
 
 #include "inflation/corridor_scene.h"
 #include "navspace/core/error.h"
@@ -35,6 +38,91 @@ TEST(MapFiles, MalformedRegionsRejected) {
       InputError, "region 0.seed");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadRegionsFile("/nonexistent/regions.json"), InputError,
                                 "cannot open");
+}
+
+// A hand-edited or damaged regions.json is refused with the region and the reason: the planners
+// and the certificate trust what it says.
+TEST(MapFiles, InconsistentRegionsRejected) {
+  const test::CorridorScene s = test::MakeCorridor(9, 1500);
+  const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory);
+  ASSERT_GE(map.regions.size(), 2u);
+  const nlohmann::json good = nlohmann::json::parse(RegionsToJson(map));
+  EXPECT_EQ(RegionsFromJson(good.dump(), "r.json").regions.size(), map.regions.size());
+  auto expect_refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& message) {
+    nlohmann::json j = good;
+    edit(j);
+    NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(j.dump(), "r.json"), InputError, message);
+  };
+  // Unbounded: every face whose normal points up dropped.
+  expect_refused([](nlohmann::json& j) {
+    nlohmann::json& r = j["regions"][1];
+    nlohmann::json A = nlohmann::json::array(), b = nlohmann::json::array();
+    for (size_t i = 0; i < r["A"].size(); ++i) {
+      if (r["A"][i][2].get<double>() <= 0.0) {
+        A.push_back(r["A"][i]);
+        b.push_back(r["b"][i]);
+      }
+    }
+    r["A"] = A;
+    r["b"] = b;
+  }, "region 1: A and b do not bound a region");
+  // Empty: a face moved behind its opposite.
+  expect_refused([](nlohmann::json& j) {
+    nlohmann::json& r = j["regions"][0];
+    r["A"].push_back({0.0, 0.0, 1.0});
+    r["b"].push_back(-1e6);
+  }, "region 0: A and b leave no interior");
+  // A face moved outwards: the listed vertices no longer match (the region grew unchecked).
+  expect_refused([](nlohmann::json& j) {
+    nlohmann::json& r = j["regions"][0];
+    for (auto& b : r["b"]) b = b.get<double>() + 0.5;
+  }, "region 0.vertices: A and b have a vertex at");
+  // A face moved inwards: listed vertices outside.
+  expect_refused([](nlohmann::json& j) {
+    nlohmann::json& r = j["regions"][1];
+    r["b"][0] = r["b"][0].get<double>() - 0.01;
+  }, "region 1.vertices: \\(.* lies outside A x <= b");
+  expect_refused([](nlohmann::json& j) { j["regions"][0]["b"][2] = 1e308; }, "region 0.b: entry 2 is not finite or beyond");
+  expect_refused([](nlohmann::json& j) { j["regions"][0]["seed"] = {1e6, 0, 0}; }, "region 0: its seed \\(1e\\+06, 0, 0\\) lies outside it");
+  expect_refused([](nlohmann::json& j) { j["regions"][0]["seed"] = {0, 0, nullptr}; }, "region 0.seed' must be an array of 3 numbers");
+  expect_refused([](nlohmann::json& j) {
+    auto& C = j["regions"][0]["ellipsoid"]["C"];
+    for (auto& row : C) for (auto& c : row) c = c.get<double>() * 3.0;
+  }, "region 0.ellipsoid: reaches");
+  expect_refused([](nlohmann::json& j) { j["regions"][0]["ellipsoid"]["C"][0] = {0, 0, 0}; }, "positive definite");
+  expect_refused([](nlohmann::json& j) { j["margin"] = -1; }, "margin must be finite and >= 0");
+  expect_refused([](nlohmann::json& j) { j["adjacency"].push_back({1, 1}); }, "adjacency pairs region 1 with itself");
+  // Without vertices and ellipsoid (optional), the rest is still checked.
+  nlohmann::json bare = good;
+  for (auto& r : bare["regions"]) {
+    r.erase("vertices");
+    r.erase("triangles");
+    r.erase("ellipsoid");
+  }
+  EXPECT_EQ(RegionsFromJson(bare.dump(), "r.json").regions.size(), map.regions.size());
+  bare["regions"][0]["seed"] = {1e6, 0, 0};
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(bare.dump(), "r.json"), InputError, "lies outside it");
+}
+
+// The checks are relative: the same map scaled far down, far up and moved far off still loads.
+TEST(MapFiles, RegionChecksHoldAtEveryScale) {
+  const test::CorridorScene s = test::MakeCorridor(9, 1500);
+  for (const auto& [scale, offset] : {std::pair{1e-5, 0.0}, std::pair{1e9, 0.0}, std::pair{1.0, 1e7}}) {
+    SCOPED_TRACE("scale " + std::to_string(scale) + ", offset " + std::to_string(offset));
+    Points pts = s.points;
+    Trajectory traj = s.trajectory;
+    for (Vec3& p : pts) p = p * scale + Vec3::Constant(offset);
+    for (Pose& p : traj) p.position = p.position * scale + Vec3::Constant(offset);
+    const FreeSpaceMap map = BuildFreeSpace(pts, traj);
+    ASSERT_FALSE(map.regions.empty()) << scale << " " << offset;
+    FreeSpaceMap back;
+    try {
+      back = RegionsFromJson(RegionsToJson(map), "r.json");
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+    EXPECT_EQ(back.regions.size(), map.regions.size());
+  }
 }
 
 TEST(MapFiles, ReportNamesEveryOption) {
