@@ -78,8 +78,9 @@ Mat3 RodriguesToMatrix(const Vec3& r) {
   return Eigen::AngleAxisd(theta, r / theta).toRotationMatrix();
 }
 
-BalProblem ReadBal(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+BalProblem ReadBal(const std::string& path) { return ParseBal(ReadWholeFile(path), path); }
+
+BalProblem ParseBal(const std::string& text, const std::string& path) {
   if (Trim(text).empty()) throw InputError(path, 0, "empty file");
   BalParser p(path, text);
   constexpr long long kMaxCount = 2'000'000'000;  // observations and points index into int32
@@ -142,6 +143,32 @@ BalProblem ReadBal(const std::string& path) {
   problem.points.observations.reserve(obs.size());
   for (const auto& [cam, pt] : obs) problem.points.observations.push_back({path_index[cam], pt});
   return problem;
+}
+
+long LooksLikeBalWithBadHeader(std::string_view text) {
+  LineReader lines(text);
+  std::string_view line;
+  std::vector<std::string_view> tok;
+  long header_line = 0;
+  int observations = 0;
+  while (lines.Next(&line) && observations < 50) {
+    SplitWhitespace(line, &tok);
+    if (tok.empty()) continue;
+    if (header_line == 0) {
+      header_line = lines.line_number();
+      if (tok.size() == 4) return 0;  // then it is like the lines below it: no header at all
+      continue;
+    }
+    long long cam = 0, pt = 0;
+    double x = 0, y = 0;
+    if (!(tok.size() == 4 && ParseIntToken(tok[0], &cam) && ParseIntToken(tok[1], &pt) && cam >= 0 &&
+          pt >= 0 && ParseDoubleToken(tok[2], &x) && ParseDoubleToken(tok[3], &y))) {
+      break;
+    }
+    ++observations;
+  }
+  // Observation lines follow: a real header would have been read by LooksLikeBal.
+  return observations >= 3 && !LooksLikeBal(text) ? header_line : 0;
 }
 
 bool LooksLikeBal(std::string_view text) {

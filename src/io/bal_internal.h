@@ -24,11 +24,18 @@ struct BalProblem {
 /// Throws InputError(file, line, reason) for bad counts, indices out of range, non-numeric or
 /// non-finite values, truncation and trailing data.
 BalProblem ReadBal(const std::string& path);
+/// The same from the file's bytes in memory (a pipe read once, a fuzzer's input); `path`
+/// names the source in errors (and, for COLMAP points, where images.txt is looked for).
+BalProblem ParseBal(const std::string& text, const std::string& path);
 
 /// True if `text` starts like a BAL file: a first data line of exactly 3 non-negative integers
 /// (cameras and points > 0), followed by an observation line of 4 numbers whose first two are
 /// integer indices below the counts (or by camera data if there are no observations).
 bool LooksLikeBal(std::string_view text);
+/// The line of a BAL problem's header where lines "camera point x y" (at least 3, integers >= 0
+/// first) follow a first line that is not a valid header and has not 4 tokens itself (so an xyz
+/// file with 4 columns is never taken for one); 0 otherwise.
+long LooksLikeBalWithBadHeader(std::string_view text);
 
 /// R(r) for the angle-axis vector r (Rodrigues), exact to rounding also for tiny angles.
 Mat3 RodriguesToMatrix(const Vec3& r);

@@ -54,8 +54,9 @@ std::string ColmapFile(const std::string& path, const char* name) {
   return path;
 }
 
-ColmapImages ReadColmapImages(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+ColmapImages ReadColmapImages(const std::string& path) { return ParseColmapImages(ReadWholeFile(path), path); }
+
+ColmapImages ParseColmapImages(const std::string& text, const std::string& path) {
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -106,8 +107,9 @@ ColmapImages ReadColmapImages(const std::string& path) {
   return out;
 }
 
-MapPoints ReadColmapPoints(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+MapPoints ReadColmapPoints(const std::string& path) { return ParseColmapPoints(ReadWholeFile(path), path); }
+
+MapPoints ParseColmapPoints(const std::string& text, const std::string& path) {
   std::unordered_map<long long, std::int32_t> image_index;
   const std::string images = (fs::path(path).parent_path() / "images.txt").string();
   std::error_code ec;

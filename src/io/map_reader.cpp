@@ -10,6 +10,7 @@
 #include "navspace/core/error.h"
 
 #include <filesystem>
+#include <optional>
 
 namespace navspace {
 namespace {
@@ -64,7 +65,10 @@ const char* ToString(PointFormat format) {
   return "unknown";
 }
 
-PointFormat DetectPointFormat(const std::string& path) {
+namespace {
+
+// By what the path says: a folder, an extension, a name. nullopt where the content must decide.
+std::optional<PointFormat> PointFormatFromName(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     if (fs::exists(fs::path(path) / "points3D.txt", ec)) return PointFormat::kColmap;
@@ -76,22 +80,33 @@ PointFormat DetectPointFormat(const std::string& path) {
   if (ext == ".ply") return PointFormat::kPly;
   if (ext == ".pcd") return PointFormat::kPcd;
   if (name == "points3d.txt") return PointFormat::kColmap;
+  return std::nullopt;
+}
 
-  bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--points-format");
+PointFormat PointFormatFromContent(const std::string& path, std::string_view text, bool truncated) {
+  const std::string name = internal::ToLower(fs::path(path).filename().string());
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
-  if (StartsWith(text, "ply\n") || StartsWith(text, "ply\r\n")) return PointFormat::kPly;
+  if (StartsWith(text, "ply\n") || StartsWith(text, "ply\r\n") || StartsWith(text, "ply\r")) return PointFormat::kPly;
   if (LooksLikePcd(text)) return PointFormat::kPcd;
   if (internal::LooksLikeColmapPoints(text)) return PointFormat::kColmap;
   if (name == "images.txt" || internal::LooksLikeColmapImages(text)) {
     throw InputError(path, 0, "is a COLMAP images.txt (poses); the map points are in points3D.txt");
   }
   if (internal::LooksLikeBal(text)) return PointFormat::kBal;
+  const long bal_header = internal::LooksLikeBalWithBadHeader(text);
+  if (bal_header > 0) {
+    throw InputError(path, bal_header, "looks like a BAL problem (lines 'camera point x y') but this line is not "
+                                       "its header 'cameras points observations' (3 counts); fix it, or pass "
+                                       "the format explicitly");
+  }
 
   internal::NumberLines lines;
-  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines)) {
-    throw InputError(path, 0, "cannot tell the map-point format from the content (a line is not "
-                              "numeric); pass the format explicitly");
+  std::string why;
+  long why_line = 0;
+  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why, &why_line)) {
+    // What every text reader would say of that line, so it is the same error with the format given.
+    throw InputError(path, why_line, why + " (found while telling the map-point format "
+                                           "from the content)");
   }
   if (lines.empty()) throw InputError(path, 0, "no points: the file has no data lines");
   long unordered = 0;
@@ -110,31 +125,59 @@ PointFormat DetectPointFormat(const std::string& path) {
                               "not map points; pass the format explicitly if it is xyz");
   }
   if (internal::AllCountsAtLeast(lines, 3)) return PointFormat::kXyz;
-  throw InputError(path, 0, "cannot tell the map-point format from the content (a line has fewer "
-                            "than 3 numbers); pass the format explicitly");
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].size() < 3) {
+      throw InputError(path, 0, "cannot tell the map-point format from the content (data line " +
+                                    std::to_string(i + 1) + " has " + std::to_string(lines[i].size()) +
+                                    " numbers, fewer than x y z); pass the format explicitly");
+    }
+  }
+  throw InputError(path, 0, "cannot tell the map-point format from the content; pass the format explicitly");
+}
+
+}  // namespace
+
+PointFormat DetectPointFormat(const std::string& path) {
+  if (const auto by_name = PointFormatFromName(path)) return *by_name;
+  bool truncated = false;
+  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--points-format");
+  return PointFormatFromContent(path, text, truncated);
 }
 
 MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
-  if (format == PointFormat::kAuto) format = DetectPointFormat(path);
+  // A pipe or device is read once: detection and the reader share its bytes.
+  const std::optional<std::string> stream = internal::ReadIfStream(path);
+  if (format == PointFormat::kAuto) {
+    if (!stream) {
+      format = DetectPointFormat(path);
+    } else if (const auto by_name = PointFormatFromName(path)) {
+      format = *by_name;
+    } else {
+      bool truncated = false;
+      const std::string_view prefix = internal::SniffPrefix(*stream, internal::kSniffBytes, &truncated);
+      format = PointFormatFromContent(path, prefix, truncated);
+    }
+  }
   MapPoints out;
   switch (format) {
     case PointFormat::kPly:
-      out.points = internal::ReadPlyPoints(path);
+      out.points = stream ? internal::ParsePlyPoints(*stream, path) : internal::ReadPlyPoints(path);
       break;
     case PointFormat::kPcd:
-      out.points = internal::ReadPcdPoints(path).points;
+      out.points = (stream ? internal::ParsePcdPoints(*stream, path) : internal::ReadPcdPoints(path)).points;
       break;
     case PointFormat::kXyz:
-      out.points = internal::ReadXyzPoints(path);
+      out.points = stream ? internal::ParseXyzPoints(*stream, path) : internal::ReadXyzPoints(path);
       break;
     case PointFormat::kOrbSlam:
-      out = internal::ReadOrbSlamPoints(path);
+      out = stream ? internal::ParseOrbSlamPoints(*stream, path) : internal::ReadOrbSlamPoints(path);
       break;
     case PointFormat::kBal:
-      out = std::move(internal::ReadBal(path).points);
+      out = std::move((stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path)).points);
       break;
     case PointFormat::kColmap:
-      out = internal::ReadColmapPoints(internal::ColmapFile(path, "points3D.txt"));
+      out = stream ? internal::ParseColmapPoints(*stream, path)
+                   : internal::ReadColmapPoints(internal::ColmapFile(path, "points3D.txt"));
       break;
     case PointFormat::kAuto:
       break;

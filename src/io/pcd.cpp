@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <exception>
 
 namespace navspace::internal {
@@ -227,8 +228,9 @@ PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, co
 
 }  // namespace
 
-PcdReadResult ReadPcdPoints(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+PcdReadResult ReadPcdPoints(const std::string& path) { return ParsePcdPoints(ReadWholeFile(path), path); }
+
+PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
   if (Trim(text).empty()) throw InputError(path, 0, "empty file");
   const PcdHeader header = ParsePcdHeader(path, text);  // throws on what PCL would crash on
   if (header.data == "ascii") {
@@ -240,16 +242,34 @@ PcdReadResult ReadPcdPoints(const std::string& path) {
     return result;
   }
 
+  // Binary bodies by PCL, from the bytes in memory (the sizes were checked above, so PCL reads
+  // nothing beyond them).
   pcl::PCLPointCloud2 cloud;
   int status = -1;
   try {
-    status = pcl::io::loadPCDFile(path, cloud);
+    pcl::PCDReader reader;
+    std::istringstream stream(text, std::ios::binary);
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, data_type = 0;
+    unsigned int data_idx = 0;
+    status = reader.readHeader(stream, cloud, origin, orientation, version, data_type, data_idx);
+    if (status == 0 && (data_type == 0 || data_idx != header.body_offset)) {
+      throw InputError(path, 0, "PCL reads this PCD header differently (body at byte " + std::to_string(data_idx) +
+                                    ", expected " + std::to_string(header.body_offset) + ")");
+    }
+    if (status == 0) {
+      status = reader.readBodyBinary(reinterpret_cast<const unsigned char*>(text.data()), cloud, version,
+                                     data_type == 2, data_idx);
+    }
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw InputError(path, 0, std::string("PCL cannot read the PCD file: ") + e.what());
   }
   if (status < 0) {
-    throw InputError(path, 0, "PCL cannot read the PCD file (loadPCDFile returned " +
-                                  std::to_string(status) + "; see PCL's message above)");
+    throw InputError(path, 0, "PCL cannot read the PCD file (status " + std::to_string(status) +
+                                  "; see PCL's message above)");
   }
   const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
   for (const auto& f : cloud.fields) {

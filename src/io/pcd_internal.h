@@ -22,5 +22,8 @@ struct PcdReadResult {
 /// file (and header line) for header errors, if PCL cannot read the body, a coordinate is +-Inf, or
 /// no finite point is left.
 PcdReadResult ReadPcdPoints(const std::string& path);
+/// The same from the file's bytes in memory (a pipe read once, a fuzzer's input); `path`
+/// names the source in errors (and, for COLMAP points, where images.txt is looked for).
+PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path);
 
 }  // namespace navspace::internal

@@ -393,8 +393,9 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
 
 }  // namespace
 
-Points ReadPlyPoints(const std::string& path) {
-  const std::string data = ReadWholeFile(path);
+Points ReadPlyPoints(const std::string& path) { return ParsePlyPoints(ReadWholeFile(path), path); }
+
+Points ParsePlyPoints(const std::string& data, const std::string& path) {
   if (data.empty()) throw InputError(path, 0, "empty file");
   const PlyHeader header = ParseHeader(path, data);
   const VertexLayout layout = FindVertexLayout(path, header);

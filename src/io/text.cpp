@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -67,14 +68,47 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
                               "pass the format explicitly (" + format_option + ")");
   }
   std::ifstream in = OpenForReading(path);
-  std::string data(max_bytes, '\0');
-  in.read(data.data(), static_cast<std::streamsize>(max_bytes));
-  data.resize(static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
-  if (truncated != nullptr) {
-    *truncated = data.size() == max_bytes && in.peek() != std::char_traits<char>::eof();
+  std::string data;
+  // At least max_bytes, and more where no line has ended yet (an ORB-SLAM keyframe line can be
+  // longer than the prefix), up to kMaxFirstLine.
+  constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
+  std::size_t want = max_bytes;
+  while (true) {
+    const std::size_t have = data.size();
+    data.resize(want);
+    in.read(data.data() + have, static_cast<std::streamsize>(want - have));
+    data.resize(have + static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
+    const bool more = data.size() == want && in.peek() != std::char_traits<char>::eof();
+    if (truncated != nullptr) *truncated = more;
+    if (!more || data.find_first_of("\r\n") != std::string::npos) break;
+    if (want >= kMaxFirstLine) {
+      throw InputError(path, 1, "no line end in the first 16 MiB: not a text file of lines, or pass "
+                                "the format explicitly (" + format_option + ")");
+    }
+    want = std::min(kMaxFirstLine, want * 4);
   }
   return data;
+}
+
+std::optional<std::string> ReadIfStream(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status) || std::filesystem::is_regular_file(status) ||
+      std::filesystem::is_directory(status)) {
+    return std::nullopt;
+  }
+  return ReadWholeFile(path);
+}
+
+std::string_view SniffPrefix(std::string_view bytes, std::size_t max_bytes, bool* truncated) {
+  std::size_t n = std::min(bytes.size(), max_bytes);
+  if (n < bytes.size() && bytes.substr(0, n).find_first_of("\r\n") == std::string_view::npos) {
+    const std::size_t end = bytes.find_first_of("\r\n");
+    n = end == std::string_view::npos ? bytes.size() : end + 1;
+  }
+  *truncated = n < bytes.size();
+  return bytes.substr(0, n);
 }
 
 bool LineReader::Next(std::string_view* line) {
@@ -136,6 +170,9 @@ bool ParseIntToken(std::string_view token, long long* value) {
 void ParseNumberLine(std::string_view text, const std::string& file, long line,
                      std::vector<double>* numbers) {
   numbers->clear();
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") {
+    throw InputError(file, line, "starts with a UTF-8 byte order mark: save the file without it");
+  }
   const std::size_t hash = text.find('#');
   if (hash != std::string_view::npos) text = text.substr(0, hash);
   std::size_t i = 0;
@@ -197,7 +234,7 @@ bool Tokenizer::Next(std::string_view* token) {
 }
 
 bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lines,
-                      std::vector<std::vector<double>>* out) {
+                      std::vector<std::vector<double>>* out, std::string* why, long* why_line) {
   out->clear();
   if (truncated) {
     const std::size_t last_newline = text.find_last_of("\r\n");
@@ -210,7 +247,9 @@ bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lin
     if (IsBlankOrComment(line)) continue;
     try {
       ParseNumberLine(line, "", lines.line_number(), &numbers);
-    } catch (const InputError&) {
+    } catch (const InputError& e) {
+      if (why != nullptr) *why = e.reason();
+      if (why_line != nullptr) *why_line = lines.line_number();
       return false;
     }
     out->push_back(numbers);

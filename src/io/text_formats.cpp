@@ -50,8 +50,9 @@ struct TripleEqual {
 
 }  // namespace
 
-Points ReadXyzPoints(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+Points ReadXyzPoints(const std::string& path) { return ParseXyzPoints(ReadWholeFile(path), path); }
+
+Points ParseXyzPoints(const std::string& text, const std::string& path) {
   Points points;
   points.reserve(text.size() / 24 + 1);
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
@@ -62,8 +63,9 @@ Points ReadXyzPoints(const std::string& path) {
   return points;
 }
 
-MapPoints ReadOrbSlamPoints(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+MapPoints ReadOrbSlamPoints(const std::string& path) { return ParseOrbSlamPoints(ReadWholeFile(path), path); }
+
+MapPoints ParseOrbSlamPoints(const std::string& text, const std::string& path) {
   MapPoints out;
   std::unordered_map<Vec3, std::int32_t, TripleHash, TripleEqual> index;
   std::int32_t keyframe = 0;
@@ -86,8 +88,9 @@ MapPoints ReadOrbSlamPoints(const std::string& path) {
   return out;
 }
 
-Trajectory ReadTumTrajectory(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+Trajectory ReadTumTrajectory(const std::string& path) { return ParseTumTrajectory(ReadWholeFile(path), path); }
+
+Trajectory ParseTumTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
     RequireColumns(v, 8, "timestamp tx ty tz qx qy qz qw", path, line);
@@ -102,8 +105,9 @@ Trajectory ReadTumTrajectory(const std::string& path) {
   return poses;
 }
 
-Trajectory ReadKittiTrajectory(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+Trajectory ReadKittiTrajectory(const std::string& path) { return ParseKittiTrajectory(ReadWholeFile(path), path); }
+
+Trajectory ParseKittiTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
     if (v.size() != 12) {
@@ -122,8 +126,9 @@ Trajectory ReadKittiTrajectory(const std::string& path) {
   return poses;
 }
 
-Trajectory ReadXyzTrajectory(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+Trajectory ReadXyzTrajectory(const std::string& path) { return ParseXyzTrajectory(ReadWholeFile(path), path); }
+
+Trajectory ParseXyzTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
     RequireColumns(v, 3, "x y z", path, line);

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,12 +17,21 @@ namespace navspace::internal {
 /// unreadable.
 std::string ReadWholeFile(const std::string& path);
 
-/// At most `max_bytes` from the start of the file (for format sniffing). Same errors as
-/// ReadWholeFile, and InputError for a pipe or device, which such a read would consume (the
-/// message asks for the format, naming `format_option`). `*truncated` (if given) tells whether
-/// the file is longer than what was read.
+/// At least `max_bytes` from the start of the file (for format sniffing), more where no line has
+/// ended by then (up to 16 MiB, then InputError). Same errors as ReadWholeFile, and InputError
+/// for a pipe or device, which such a read would consume (the message asks for the format,
+/// naming `format_option`). `*truncated` (if given) tells whether the file is longer than what
+/// was read.
 std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool* truncated,
                            const std::string& format_option);
+
+/// The whole content of a pipe or device, read once (bounded as ReadWholeFile), so detection and
+/// reading share it; nullopt for a regular file, a folder or a missing path.
+std::optional<std::string> ReadIfStream(const std::string& path);
+
+/// The prefix of `bytes` DetectPointFormat and DetectTrajectoryFormat look at: `max_bytes`, or
+/// through the first line end where that comes later. *truncated: bytes go on after it.
+std::string_view SniffPrefix(std::string_view bytes, std::size_t max_bytes, bool* truncated);
 
 /// Iterates over the lines of a buffer. A line ends at "\n", "\r\n" or a lone "\r" (files from
 /// old Mac tools, or edited on several systems), which is not part of it.
@@ -86,9 +96,11 @@ class Tokenizer {
 
 /// The numbers of the first `max_lines` data lines of a file prefix (comments and blank lines
 /// skipped; the last line is dropped if `truncated`, since it may be cut). False if a line does
-/// not parse as finite numbers: the caller then cannot tell the format from content.
+/// not parse as finite numbers: the caller then cannot tell the format from content; *why and
+/// *why_line (if given) then say why and which line.
 bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lines,
-                      std::vector<std::vector<double>>* lines);
+                      std::vector<std::vector<double>>* lines, std::string* why = nullptr,
+                      long* why_line = nullptr);
 
 /// Lower-case ASCII copy.
 std::string ToLower(std::string_view s);

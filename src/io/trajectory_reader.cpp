@@ -8,6 +8,7 @@
 #include "navspace/core/error.h"
 
 #include <filesystem>
+#include <optional>
 
 namespace navspace {
 namespace {
@@ -44,7 +45,9 @@ const char* ToString(TrajectoryFormat format) {
   return "unknown";
 }
 
-TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
+namespace {
+
+std::optional<TrajectoryFormat> TrajectoryFormatFromName(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     if (fs::exists(fs::path(path) / "images.txt", ec)) return TrajectoryFormat::kColmap;
@@ -60,46 +63,80 @@ TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
   if (name == "points3d.txt") {
     throw InputError(path, 0, "is a COLMAP points3D.txt (points); the poses are in images.txt");
   }
+  return std::nullopt;
+}
 
-  bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--trajectory-format");
+TrajectoryFormat TrajectoryFormatFromContent(const std::string& path, std::string_view text, bool truncated) {
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
   if (internal::LooksLikeColmapImages(text)) return TrajectoryFormat::kColmap;
   if (internal::LooksLikeBal(text)) return TrajectoryFormat::kBal;
+  const long bal_header = internal::LooksLikeBalWithBadHeader(text);
+  if (bal_header > 0) {
+    throw InputError(path, bal_header, "looks like a BAL problem (lines 'camera point x y') but this line is not "
+                                       "its header 'cameras points observations' (3 counts); fix it, or pass "
+                                       "the format explicitly");
+  }
 
   internal::NumberLines lines;
-  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines)) {
-    throw InputError(path, 0, "cannot tell the trajectory format from the content (a line is not "
-                              "numeric); pass the format explicitly");
+  std::string why;
+  long why_line = 0;
+  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why, &why_line)) {
+    // What every text reader would say of that line, so it is the same error with the format given.
+    throw InputError(path, why_line, why + " (found while telling the trajectory format "
+                                           "from the content)");
   }
   if (lines.empty()) throw InputError(path, 0, "no poses: the file has no data lines");
   if (internal::LooksLikeKitti(lines)) return TrajectoryFormat::kKitti;
   if (internal::LooksLikeTum(lines)) return TrajectoryFormat::kTum;
   if (internal::AllTwelve(lines)) return TrajectoryFormat::kKitti;  // the reader names the bad line
   if (internal::AllCountsExactly(lines, 3)) return TrajectoryFormat::kXyz;
-  throw InputError(path, 0, "cannot tell the trajectory format from the content (not 12 numbers "
-                            "per line (KITTI), not >= 8 with a unit quaternion (TUM), not 3 (xyz)); "
-                            "pass the format explicitly");
+  std::string counts;
+  for (std::size_t i = 0; i < lines.size() && i < 3; ++i) counts += (i ? ", " : "") + std::to_string(lines[i].size());
+  throw InputError(path, 0, "cannot tell the trajectory format from the content (the first data lines have " +
+                                counts + " numbers: not 12 per line (KITTI), not >= 8 with a unit quaternion "
+                                "(TUM), not 3 (xyz)); pass the format explicitly");
+}
+
+}  // namespace
+
+TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
+  if (const auto by_name = TrajectoryFormatFromName(path)) return *by_name;
+  bool truncated = false;
+  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--trajectory-format");
+  return TrajectoryFormatFromContent(path, text, truncated);
 }
 
 Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
-  if (format == TrajectoryFormat::kAuto) format = DetectTrajectoryFormat(path);
+  const std::optional<std::string> stream = internal::ReadIfStream(path);
+  if (format == TrajectoryFormat::kAuto) {
+    if (!stream) {
+      format = DetectTrajectoryFormat(path);
+    } else if (const auto by_name = TrajectoryFormatFromName(path)) {
+      format = *by_name;
+    } else {
+      bool truncated = false;
+      const std::string_view prefix = internal::SniffPrefix(*stream, internal::kSniffBytes, &truncated);
+      format = TrajectoryFormatFromContent(path, prefix, truncated);
+    }
+  }
   Trajectory out;
   switch (format) {
     case TrajectoryFormat::kTum:
-      out = internal::ReadTumTrajectory(path);
+      out = stream ? internal::ParseTumTrajectory(*stream, path) : internal::ReadTumTrajectory(path);
       break;
     case TrajectoryFormat::kKitti:
-      out = internal::ReadKittiTrajectory(path);
+      out = stream ? internal::ParseKittiTrajectory(*stream, path) : internal::ReadKittiTrajectory(path);
       break;
     case TrajectoryFormat::kXyz:
-      out = internal::ReadXyzTrajectory(path);
+      out = stream ? internal::ParseXyzTrajectory(*stream, path) : internal::ReadXyzTrajectory(path);
       break;
     case TrajectoryFormat::kColmap:
-      out = std::move(internal::ReadColmapImages(internal::ColmapFile(path, "images.txt")).poses);
+      out = std::move((stream ? internal::ParseColmapImages(*stream, path)
+                              : internal::ReadColmapImages(internal::ColmapFile(path, "images.txt")))
+                          .poses);
       break;
     case TrajectoryFormat::kBal:
-      out = std::move(internal::ReadBal(path).cameras);
+      out = std::move((stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path)).cameras);
       break;
     case TrajectoryFormat::kAuto:
       break;

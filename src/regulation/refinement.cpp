@@ -19,12 +19,21 @@
 #include "navspace/core/error.h"
 #include "navspace/regulation/regulation.h"
 
+#include <cstdio>
+#include <string>
+
 namespace navspace {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointNormal>;
 using internal::Clock;
 using internal::Seconds;
+
+std::string FormatLength(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
 
 pcl::PointNormal ToPcl(const Vec3& p, const Vec3& n) {
   pcl::PointNormal q;
@@ -178,6 +187,17 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
       }
     }
     const Cloud vertices = *cloud;
+    // Bounded before anything is added: an edge spacing far below the edges' lengths would add
+    // more points than memory holds.
+    double added = 0.0;
+    for (const auto& [a, b] : edges) {
+      added += std::floor((Position(vertices[b]) - Position(vertices[a])).norm() / out.edge_spacing);
+    }
+    if (added > kMaxRefinedPoints) {
+      throw OptionError("refinement.edge_spacing", FormatLength(out.edge_spacing),
+                        "at most " + FormatLength(kMaxRefinedPoints) + " points on the mesh edges (this spacing adds " +
+                            FormatLength(added) + ")");
+    }
     for (const auto& [a, b] : edges) {
       const Vec3 pa = Position(vertices[a]), pb = Position(vertices[b]);
       const Vec3 na = Normal(vertices[a]), nb = Normal(vertices[b]);
@@ -197,6 +217,23 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
   if (options.smooth && cloud->size() >= 3) {
     auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointNormal>>();
     pcl::MovingLeastSquares<pcl::PointNormal, pcl::PointNormal> mls;
+    // The smoothing's cost grows with the points in each query's radius: checked on a sample
+    // first, so an absurd radius is an error, not minutes of work.
+    tree->setInputCloud(cloud);
+    std::vector<int> index;
+    std::vector<float> sqr;
+    double neighbours = 0.0;
+    const std::size_t samples = std::min<std::size_t>(32, cloud->size());
+    for (std::size_t k = 0; k < samples; ++k) {
+      neighbours += tree->radiusSearch((*cloud)[k * cloud->size() / samples], out.mls_radius, index, sqr);
+    }
+    neighbours /= static_cast<double>(samples);
+    if (neighbours > kMaxMlsNeighbours) {
+      throw OptionError("refinement.mls_radius", FormatLength(out.mls_radius),
+                        "at most " + FormatLength(kMaxMlsNeighbours) + " points within the radius (this one holds " +
+                            FormatLength(neighbours) + " on average; the default is 2 leaves, " +
+                            FormatLength(2.0 * out.leaf_size) + ")");
+    }
     mls.setInputCloud(cloud);
     mls.setSearchMethod(tree);
     mls.setSearchRadius(out.mls_radius);

@@ -285,19 +285,30 @@ TEST(Cli, HostileInputsAreClearErrors) {
   expect(points_and_tum + " --up 1e308,1e308,1e308", 2, "vertical.up");
   // Every seed blocked: nothing navigable is a failure, with the reason.
   expect(points_and_tum + " --margin 1", 3, "a kept point lies within margin of the seed");
+  // Dense lengths that would ask for minutes or gigabytes.
+  expect("--dense --mls-radius 1000", 2, "at most 2000 points within the radius");
+  expect("--dense --edge-spacing 1e-7", 2, "at most 1e+07 points on the mesh edges");
   // An evaluation cell so fine its cells would not fit in memory.
   ASSERT_EQ(Navspace("build --out " + dir + "/m").status, 0);
   const CliRun cell = Navspace("eval --map " + dir + "/m --cell 1e-6");
   EXPECT_EQ(cell.status, 2) << cell.output;
   EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos) << cell.output;
-  // A pipe: read once with its format given; without, a clear error.
+  // A pipe is read once: with its format given or detected from the same bytes, for points and
+  // trajectory alike (PLY included, a binary format).
   const CliRun piped = Navspace("build --points /dev/stdin --points-format xyz --trajectory " + tum + " --out " + out +
                                 "/pipe", "cat " + pts + " | ");
   EXPECT_EQ(piped.status, 0) << piped.output;
   EXPECT_NE(piped.output.find("4656 points"), std::string::npos) << piped.output;
-  const CliRun unnamed = Navspace("build --points /dev/stdin --trajectory " + tum + " --out " + out + "/pipe2", "cat " + pts + " | ");
-  EXPECT_EQ(unnamed.status, 2) << unnamed.output;
-  EXPECT_NE(unnamed.output.find("pass the format explicitly (--points-format)"), std::string::npos) << unnamed.output;
+  for (const std::string& file : {pts, fs::path(pts).replace_extension(".ply").string()}) {
+    const CliRun unnamed = Navspace("build --points /dev/stdin --trajectory " + tum + " --out " + out + "/pipe2",
+                                    "cat " + file + " | ");
+    EXPECT_EQ(unnamed.status, 0) << unnamed.output;
+    EXPECT_NE(unnamed.output.find("4656 points"), std::string::npos) << unnamed.output;
+  }
+  const CliRun traj_pipe = Navspace("build --points " + pts + " --trajectory /dev/stdin --out " + out + "/pipe3",
+                                    "cat " + tum + " | ");
+  EXPECT_EQ(traj_pipe.status, 0) << traj_pipe.output;
+  EXPECT_NE(traj_pipe.output.find("167 regions"), std::string::npos) << traj_pipe.output;
   // A file whose lines end in lone CRs reads whole.
   std::string cr = Slurp(pts);
   for (char& c : cr) {

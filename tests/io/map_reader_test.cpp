@@ -774,9 +774,9 @@ TEST(DetectPointFormat, ByExtensionNameAndContent) {
 TEST(DetectPointFormat, RefusesWhatItCannotTell) {
   const std::string dir = TestDir();
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "two.txt"), "1 2\n3 4\n")),
-                                InputError, "two.txt: cannot tell .*fewer than 3 numbers");
+                                InputError, "two.txt: cannot tell .*data line 1 has 2 numbers, fewer than x y z");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "words.txt"), "x y z\n1 2 3\n")),
-                                InputError, "words.txt: cannot tell .*not numeric.*explicitly");
+                                InputError, "words.txt:1: column 1: non-numeric token 'x' \\(found while telling");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "empty.txt"), "")), InputError,
                                 "empty.txt: empty file");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "tum.txt"), "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n")),
@@ -787,6 +787,43 @@ TEST(DetectPointFormat, RefusesWhatItCannotTell) {
                                 InputError, "images.txt: is a COLMAP images.txt");
   // The explicit format overrides detection.
   EXPECT_EQ(ReadMapPoints(Join(dir, "tum.txt"), PointFormat::kXyz).points.size(), 2u);
+  // A line that is not numbers: named with its line and column, as the reader would.
+  for (const char* bad : {"nan", "inf", "1e400"}) {
+    const std::string f = WriteFile(Join(dir, "bad.txt"), std::string("0 0 0\n1 1 1\n2 ") + bad + " 2\n3 3 3\n");
+    NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(f), InputError,
+                                  std::string("bad.txt:3: column 2: non-finite value '") + bad + "'");
+  }
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bom.txt"), "\xEF\xBB\xBF" "0 0 0\n1 1 1\n")),
+                                InputError, "bom.txt:1: starts with a UTF-8 byte order mark");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(Join(dir, "bom.txt"), PointFormat::kXyz), InputError,
+                                "bom.txt:1: starts with a UTF-8 byte order mark");
+  // A BAL problem whose header is broken is not read as xyz (its observation lines have 4 numbers).
+  std::string bal = SmallBal();
+  const std::string broken = "3 -5 7" + bal.substr(bal.find('\n'));
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bal.txt"), broken)), InputError,
+                                "bal.txt:1: looks like a BAL problem .* not its header");
+  // An xyz file with 4 columns is still xyz.
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "xyzi.txt"), "0 0 1.5 7\n1 2 2.5 8\n3 4 3.5 9\n5 6 4.5 1\n")),
+            PointFormat::kXyz);
+}
+
+// A first line longer than the sniffed prefix (an ORB-SLAM keyframe seeing thousands of points)
+// is read whole before the format is told.
+TEST(DetectPointFormat, FirstLineLongerThanThePrefix) {
+  const std::string dir = TestDir();
+  std::string text;
+  for (int k = 0; k < 3; ++k) {
+    text += std::to_string(1e9 + k);
+    const int n = k == 0 ? 4000 : 10 + k;
+    for (int i = 0; i < 3 * n; ++i) text += " " + std::to_string(i * 0.001 + k);
+    text += "\n";
+  }
+  ASSERT_GT(text.find('\n'), 64u * 1024u);
+  const std::string f = WriteFile(Join(dir, "orb.txt"), text);
+  EXPECT_EQ(DetectPointFormat(f), PointFormat::kOrbSlam);
+  EXPECT_EQ(ReadMapPoints(f).observations.size(), 4000u + 11u + 12u);
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "noline.txt"), std::string(17 << 20, '1'))),
+                                InputError, "noline.txt:1: no line end in the first 16 MiB");
 }
 
 TEST(DetectPointFormat, AutoReadsLikeTheExplicitFormat) {

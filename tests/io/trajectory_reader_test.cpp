@@ -205,7 +205,7 @@ TEST(DetectTrajectoryFormat, RefusesWhatItCannotTell) {
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "eight.txt"), "1 2 3 4 5 6 7 8\n")),
                                 InputError, "eight.txt: cannot tell the trajectory format");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "words.txt"), "t x y z\n")), InputError,
-                                "words.txt: cannot tell the trajectory format .*not numeric");
+                                "words.txt:1: column 1: non-numeric token 't' \\(found while telling the trajectory format");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "empty.txt"), "  \n")), InputError,
                                 "empty.txt: empty file");
   NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(dir), InputError, "folder without a COLMAP images.txt");

@@ -104,6 +104,12 @@ struct RefinedCloud {
   RefinementStepTimes times;
 };
 
+/// Bounds on the work lengths can ask for (RefinePoints throws OptionError beyond them): points
+/// added on the mesh edges, and the mean number of points within the smoothing radius (measured
+/// on a sample before smoothing; the default radius holds tens).
+inline constexpr double kMaxRefinedPoints = 1e7;
+inline constexpr double kMaxMlsNeighbours = 2000;
+
 /// Refines a regulated cloud (positions and their face normals). Empty input gives empty output.
 RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptions& options = {});
 
