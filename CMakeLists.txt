@@ -8,6 +8,12 @@ option(NAVSPACE_BUILD_EXAMPLES "Build the examples" ON)
 option(NAVSPACE_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(NAVSPACE_BUILD_PLANNERS "Build planners/ (Ipopt, OMPL, FCL integrations)" ON)
 option(BUILD_SHARED_LIBS "Build navspace as a shared library" ON)
+# Fuzzing (libFuzzer, needs Clang: CXX=clang++-16) and sanitizers; see "Fuzzing and sanitizers" in
+# the README. Without NAVSPACE_BUILD_FUZZERS the fuzz targets still build, as replay programs
+# that the test suite runs over the kept corpus and every past crash.
+option(NAVSPACE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
+set(NAVSPACE_SANITIZE "" CACHE STRING
+    "Sanitizers for every target: empty, 'address,undefined' or 'thread'")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -15,6 +21,22 @@ endif()
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NAVSPACE_SANITIZE)
+  if(NOT NAVSPACE_SANITIZE MATCHES "^(address,undefined|undefined,address|address|undefined|thread)$")
+    message(FATAL_ERROR "NAVSPACE_SANITIZE='${NAVSPACE_SANITIZE}': use 'address,undefined' or 'thread'")
+  endif()
+  # Every finding stops the program (a test fails), frames kept for readable reports.
+  add_compile_options(-fsanitize=${NAVSPACE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${NAVSPACE_SANITIZE})
+endif()
+if(NAVSPACE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NAVSPACE_BUILD_FUZZERS needs Clang (libFuzzer): configure with CC=clang-16 CXX=clang++-16")
+  endif()
+  # Coverage for libFuzzer in everything the targets call; the targets link the fuzzer driver.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -50,6 +72,9 @@ endif()
 add_subdirectory(src/cli)
 if(NAVSPACE_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(NAVSPACE_BUILD_TESTS OR NAVSPACE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(NAVSPACE_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -83,6 +83,8 @@ inline std::array<uint8_t, 3> RegionColour(int region) {
 /// line for an unknown section or option, a line that is not `name = value`, a byte order mark
 /// or control characters.
 void CheckConfigFile(const CLI::App& app, const std::string& path);
+/// The same check on the file's text (`path` names it in errors).
+void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path);
 
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);
 

@@ -29,7 +29,10 @@ void CheckConfigFile(const CLI::App& app, const std::string& path) {
   if (!in) throw InputError(path, 0, "cannot open the config file");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
+  CheckConfigText(app, ss.str(), path);
+}
+
+void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path) {
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) {
     throw InputError(path, 1, "the config file starts with a byte order mark: save it as plain UTF-8 or ASCII");
   }

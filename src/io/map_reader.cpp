@@ -7,6 +7,7 @@
 #include "io/sniff_internal.h"
 #include "io/text_formats_internal.h"
 #include "io/text_internal.h"
+#include "io/bytes_internal.h"
 #include "navspace/core/error.h"
 
 #include <filesystem>
@@ -144,46 +145,63 @@ PointFormat DetectPointFormat(const std::string& path) {
   return PointFormatFromContent(path, text, truncated);
 }
 
-MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
-  // A pipe or device is read once: detection and the reader share its bytes.
-  const std::optional<std::string> stream = internal::ReadIfStream(path);
-  if (format == PointFormat::kAuto) {
-    if (!stream) {
-      format = DetectPointFormat(path);
-    } else if (const auto by_name = PointFormatFromName(path)) {
-      format = *by_name;
-    } else {
-      bool truncated = false;
-      const std::string_view prefix = internal::SniffPrefix(*stream, internal::kSniffBytes, &truncated);
-      format = PointFormatFromContent(path, prefix, truncated);
-    }
-  }
+namespace {
+
+// Reads `path` in `format`, from `bytes` where given (then `path` only names the source).
+MapPoints ReadPointsAs(PointFormat format, const std::string& path, const std::string* bytes) {
   MapPoints out;
   switch (format) {
     case PointFormat::kPly:
-      out.points = stream ? internal::ParsePlyPoints(*stream, path) : internal::ReadPlyPoints(path);
+      out.points = bytes ? internal::ParsePlyPoints(*bytes, path) : internal::ReadPlyPoints(path);
       break;
     case PointFormat::kPcd:
-      out.points = (stream ? internal::ParsePcdPoints(*stream, path) : internal::ReadPcdPoints(path)).points;
+      out.points = (bytes ? internal::ParsePcdPoints(*bytes, path) : internal::ReadPcdPoints(path)).points;
       break;
     case PointFormat::kXyz:
-      out.points = stream ? internal::ParseXyzPoints(*stream, path) : internal::ReadXyzPoints(path);
+      out.points = bytes ? internal::ParseXyzPoints(*bytes, path) : internal::ReadXyzPoints(path);
       break;
     case PointFormat::kOrbSlam:
-      out = stream ? internal::ParseOrbSlamPoints(*stream, path) : internal::ReadOrbSlamPoints(path);
+      out = bytes ? internal::ParseOrbSlamPoints(*bytes, path) : internal::ReadOrbSlamPoints(path);
       break;
     case PointFormat::kBal:
-      out = std::move((stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path)).points);
+      out = std::move((bytes ? internal::ParseBal(*bytes, path) : internal::ReadBal(path)).points);
       break;
     case PointFormat::kColmap:
-      out = stream ? internal::ParseColmapPoints(*stream, path)
-                   : internal::ReadColmapPoints(internal::ColmapFile(path, "points3D.txt"));
+      out = bytes ? internal::ParseColmapPoints(*bytes, path)
+                  : internal::ReadColmapPoints(internal::ColmapFile(path, "points3D.txt"));
       break;
     case PointFormat::kAuto:
       break;
   }
   NAVSPACE_DEMAND(!out.points.empty(), "a reader returned no points without throwing: " + path);
   return out;
+}
+
+}  // namespace
+
+namespace internal {
+
+MapPoints ReadMapPointsFromBytes(const std::string& bytes, const std::string& name, PointFormat format) {
+  if (format == PointFormat::kAuto) {
+    if (const auto by_name = PointFormatFromName(name)) {
+      format = *by_name;
+    } else {
+      bool truncated = false;
+      const std::string_view prefix = SniffPrefix(bytes, kSniffBytes, &truncated);
+      format = PointFormatFromContent(name, prefix, truncated);
+    }
+  }
+  return ReadPointsAs(format, name, &bytes);
+}
+
+}  // namespace internal
+
+MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
+  // A pipe or device is read once: detection and the reader share its bytes.
+  if (const std::optional<std::string> stream = internal::ReadIfStream(path)) {
+    return internal::ReadMapPointsFromBytes(*stream, path, format);
+  }
+  return ReadPointsAs(format == PointFormat::kAuto ? DetectPointFormat(path) : format, path, nullptr);
 }
 
 }  // namespace navspace

@@ -5,6 +5,7 @@
 #include "io/sniff_internal.h"
 #include "io/text_formats_internal.h"
 #include "io/text_internal.h"
+#include "io/bytes_internal.h"
 #include "navspace/core/error.h"
 
 #include <filesystem>
@@ -106,43 +107,59 @@ TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
   return TrajectoryFormatFromContent(path, text, truncated);
 }
 
-Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
-  const std::optional<std::string> stream = internal::ReadIfStream(path);
-  if (format == TrajectoryFormat::kAuto) {
-    if (!stream) {
-      format = DetectTrajectoryFormat(path);
-    } else if (const auto by_name = TrajectoryFormatFromName(path)) {
-      format = *by_name;
-    } else {
-      bool truncated = false;
-      const std::string_view prefix = internal::SniffPrefix(*stream, internal::kSniffBytes, &truncated);
-      format = TrajectoryFormatFromContent(path, prefix, truncated);
-    }
-  }
+namespace {
+
+Trajectory ReadTrajectoryAs(TrajectoryFormat format, const std::string& path, const std::string* bytes) {
   Trajectory out;
   switch (format) {
     case TrajectoryFormat::kTum:
-      out = stream ? internal::ParseTumTrajectory(*stream, path) : internal::ReadTumTrajectory(path);
+      out = bytes ? internal::ParseTumTrajectory(*bytes, path) : internal::ReadTumTrajectory(path);
       break;
     case TrajectoryFormat::kKitti:
-      out = stream ? internal::ParseKittiTrajectory(*stream, path) : internal::ReadKittiTrajectory(path);
+      out = bytes ? internal::ParseKittiTrajectory(*bytes, path) : internal::ReadKittiTrajectory(path);
       break;
     case TrajectoryFormat::kXyz:
-      out = stream ? internal::ParseXyzTrajectory(*stream, path) : internal::ReadXyzTrajectory(path);
+      out = bytes ? internal::ParseXyzTrajectory(*bytes, path) : internal::ReadXyzTrajectory(path);
       break;
     case TrajectoryFormat::kColmap:
-      out = std::move((stream ? internal::ParseColmapImages(*stream, path)
-                              : internal::ReadColmapImages(internal::ColmapFile(path, "images.txt")))
+      out = std::move((bytes ? internal::ParseColmapImages(*bytes, path)
+                             : internal::ReadColmapImages(internal::ColmapFile(path, "images.txt")))
                           .poses);
       break;
     case TrajectoryFormat::kBal:
-      out = std::move((stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path)).cameras);
+      out = std::move((bytes ? internal::ParseBal(*bytes, path) : internal::ReadBal(path)).cameras);
       break;
     case TrajectoryFormat::kAuto:
       break;
   }
   NAVSPACE_DEMAND(!out.empty(), "a reader returned no poses without throwing: " + path);
   return out;
+}
+
+}  // namespace
+
+namespace internal {
+
+Trajectory ReadTrajectoryFromBytes(const std::string& bytes, const std::string& name, TrajectoryFormat format) {
+  if (format == TrajectoryFormat::kAuto) {
+    if (const auto by_name = TrajectoryFormatFromName(name)) {
+      format = *by_name;
+    } else {
+      bool truncated = false;
+      const std::string_view prefix = SniffPrefix(bytes, kSniffBytes, &truncated);
+      format = TrajectoryFormatFromContent(name, prefix, truncated);
+    }
+  }
+  return ReadTrajectoryAs(format, name, &bytes);
+}
+
+}  // namespace internal
+
+Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
+  if (const std::optional<std::string> stream = internal::ReadIfStream(path)) {
+    return internal::ReadTrajectoryFromBytes(*stream, path, format);
+  }
+  return ReadTrajectoryAs(format == TrajectoryFormat::kAuto ? DetectTrajectoryFormat(path) : format, path, nullptr);
 }
 
 }  // namespace navspace

@@ -50,7 +50,7 @@ std::string FormatVec(const Vec3& v) {
 // A region read from a file is what the planners and the certificate trust: bounded, with an
 // interior, its seed and ellipsoid inside, its vertices those of {A x <= b}. Tolerances are
 // relative to the region's size (and to the coordinates' magnitude, for maps far from the origin).
-void CheckRegion(const Region& r, bool has_ellipsoid, const std::string& source, const std::string& where) {
+void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const std::string& where) {
   const Polytope& P = r.polytope;
   // Solved about the seed, so maps far from the origin keep their precision.
   const Polytope local(P.A(), P.b() - P.A() * r.seed);
@@ -79,6 +79,13 @@ void CheckRegion(const Region& r, bool has_ellipsoid, const std::string& source,
     throw InputError(source, 0, where + ": A and b do not bound a region (the polytope is unbounded)");
   }
   for (Vec3& v : mesh.vertices) v += r.seed;
+  // What the file may leave out is filled in from A and b: the vertices and triangles, and as
+  // the ellipsoid the largest ball (inscribed, though not of maximum volume).
+  const bool has_vertices = !r.vertices.empty();
+  if (!has_ellipsoid) {
+    r.ellipsoid.C = ball.radius * Mat3::Identity();
+    r.ellipsoid.d = ball.center + r.seed;
+  }
   Vec3 lo = mesh.vertices.front(), hi = lo;
   for (const Vec3& v : mesh.vertices) {
     lo = lo.cwiseMin(v);
@@ -91,7 +98,7 @@ void CheckRegion(const Region& r, bool has_ellipsoid, const std::string& source,
     throw InputError(source, 0, where + ": its seed " + FormatVec(r.seed) + " lies outside it by " +
                                     FormatNumber(P.SignedViolation(r.seed)));
   }
-  if (!r.vertices.empty()) {  // optional in the file
+  if (has_vertices) {  // optional in the file
     for (const Vec3& v : r.vertices) {
       if (P.SignedViolation(v) > tol) {
         throw InputError(source, 0, where + ".vertices: " + FormatVec(v) + " lies outside A x <= b by " +
@@ -119,6 +126,10 @@ void CheckRegion(const Region& r, bool has_ellipsoid, const std::string& source,
       throw InputError(source, 0, where + ".ellipsoid: reaches " + FormatNumber(reach) +
                                       " beyond face " + std::to_string(i));
     }
+  }
+  if (!has_vertices) {
+    r.vertices = std::move(mesh.vertices);
+    r.triangles = std::move(mesh.triangles);
   }
 }
 

@@ -99,7 +99,15 @@ TEST(MapFiles, InconsistentRegionsRejected) {
     r.erase("triangles");
     r.erase("ellipsoid");
   }
-  EXPECT_EQ(RegionsFromJson(bare.dump(), "r.json").regions.size(), map.regions.size());
+  const FreeSpaceMap filled = RegionsFromJson(bare.dump(), "r.json");
+  ASSERT_EQ(filled.regions.size(), map.regions.size());
+  for (size_t i = 0; i < map.regions.size(); ++i) {
+    EXPECT_EQ(filled.regions[i].vertices.size(), map.regions[i].vertices.size());
+    EXPECT_TRUE(filled.regions[i].polytope.Contains(filled.regions[i].ellipsoid.d));
+    EXPECT_GT(filled.regions[i].ellipsoid.Volume(), 0.0);
+  }
+  // And what is filled in writes and reads back.
+  EXPECT_EQ(RegionsFromJson(RegionsToJson(filled), "again.json").regions.size(), map.regions.size());
   bare["regions"][0]["seed"] = {1e6, 0, 0};
   NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(bare.dump(), "r.json"), InputError, "lies outside it");
 }

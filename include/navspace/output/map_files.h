@@ -21,6 +21,11 @@ namespace navspace {
 
 std::string RegionsToJson(const FreeSpaceMap& map);
 
+/// Every region is checked (InputError naming the region and the reason): bounded with an
+/// interior, finite, its seed and ellipsoid inside, its vertices those of A x <= b (to 1e-6 of
+/// its size); adjacency pairs distinct and in range, margin finite and >= 0. "vertices",
+/// "triangles" and "ellipsoid" may be left out: they are computed from A and b (the ellipsoid
+/// then is the largest inscribed ball).
 /// @throws InputError naming `source` and the offending field.
 FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source);
 
