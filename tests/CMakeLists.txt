@@ -12,4 +12,7 @@ add_subdirectory(carving)
 add_subdirectory(planning)
 add_subdirectory(regulation)
 add_subdirectory(cli)
-add_subdirectory(cmake_export)
+# The downstream project builds with the default compiler and no sanitizer runtime: plain builds only.
+if(NOT NAVSPACE_SANITIZE AND NOT NAVSPACE_BUILD_FUZZERS)
+  add_subdirectory(cmake_export)
+endif()

@@ -94,8 +94,12 @@ int CountContaining(const std::vector<RegionBox>& regions, const Vec3& x, bool s
 }
 
 Vec3 UniformInBox(internal::Rng& rng, const Eigen::AlignedBox3d& box) {
-  return Vec3(rng.Uniform(box.min().x(), box.max().x()), rng.Uniform(box.min().y(), box.max().y()),
-              rng.Uniform(box.min().z(), box.max().z()));
+  // One draw after the other (z, y, x, the order GCC evaluated the arguments in): arguments of
+  // one call are evaluated in an unspecified order, which made the samples compiler-dependent.
+  const double z = rng.Uniform(box.min().z(), box.max().z());
+  const double y = rng.Uniform(box.min().y(), box.max().y());
+  const double x = rng.Uniform(box.min().x(), box.max().x());
+  return Vec3(x, y, z);
 }
 
 }  // namespace

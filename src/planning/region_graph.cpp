@@ -1,10 +1,11 @@
 #include "navspace/planning/region_graph.h"
 
+#include "core/parallel_internal.h"
+
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/connected_components.hpp>
 
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <optional>
@@ -87,7 +88,7 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
   // the graph does not depend on the thread count.
   const auto& pairs = map.adjacency;
   std::vector<std::optional<RegionOverlap>> found(pairs.size());
-  tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t k) {
+  internal::ParallelFor(pairs.size(), 0, [&](size_t k) {
     const auto [a, b] = pairs[k];
     if (a < 0 || b < 0 || a >= n || b >= n || a == b) return;
     // Erosion by r shrinks every face by r, so the eroded overlap's ball has radius - r. The

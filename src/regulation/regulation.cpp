@@ -1,6 +1,7 @@
 #include "navspace/regulation/regulation.h"
 
-#include <tbb/parallel_for.h>
+#include "core/parallel_internal.h"
+
 
 #include <algorithm>
 #include <cmath>
@@ -38,7 +39,7 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
   const size_t n = map.obstacles.size();
   std::vector<double> fourth(n);
   std::vector<int> neighbours(n);
-  tbb::parallel_for(size_t{0}, n, [&](size_t j) {
+  internal::ParallelFor(n, 0, [&](size_t j) {
     std::vector<double> d2;
     tree.Nearest(map.obstacles[j], 5, &d2);  // itself and four more
     fourth[j] = std::sqrt(d2.back());
@@ -69,7 +70,7 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
   // Per region in parallel, concatenated in region order: the result does not depend on the
   // thread count.
   std::vector<RegulatedCloud> per(map.regions.size());
-  tbb::parallel_for(size_t{0}, map.regions.size(), [&](size_t i) {
+  internal::ParallelFor(map.regions.size(), 0, [&](size_t i) {
     const Region& r = map.regions[i];
     const Polytope& P = r.polytope;
     RegulatedCloud& mine = per[i];

@@ -51,7 +51,12 @@ class Rng {
   /// Uniform direction on the unit sphere.
   Vec3 UnitVector() {
     for (;;) {
-      const Vec3 v(Normal(), Normal(), Normal());
+      // Drawn in a fixed order (arguments of one call are evaluated in an unspecified order,
+      // which made the worlds differ between compilers): z, y, x, as GCC evaluated them.
+      const double z = Normal();
+      const double y = Normal();
+      const double x = Normal();
+      const Vec3 v(x, y, z);
       const double n = v.norm();
       if (n > 1e-12) return v / n;
     }

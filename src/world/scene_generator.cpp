@@ -333,7 +333,8 @@ class Generator {
       for (const Vec2& v : zone.area) box.extend(v);
       const long count = std::lround(PolygonArea(zone.area) * density);
       for (long i = 0; i < count;) {
-        const Vec2 q(rng_.Uniform(box.min().x(), box.max().x()), rng_.Uniform(box.min().y(), box.max().y()));
+        const double y = rng_.Uniform(box.min().y(), box.max().y());  // y first: see Rng::UnitVector
+        const Vec2 q(rng_.Uniform(box.min().x(), box.max().x()), y);
         if (!PolygonContains(zone.area, q)) continue;
         ++i;
         AddSurface(Vec3(q.x(), q.y(), zone.ceiling_z));
@@ -349,7 +350,8 @@ class Generator {
     const long count = std::lround(area * density);
     const Eigen::AlignedBox3d& b = truth_.bounds;
     for (long i = 0; i < count;) {
-      const Vec2 q(rng_.Uniform(b.min().x(), b.max().x()), rng_.Uniform(b.min().y(), b.max().y()));
+      const double y = rng_.Uniform(b.min().y(), b.max().y());  // y first: see Rng::UnitVector
+      const Vec2 q(rng_.Uniform(b.min().x(), b.max().x()), y);
       if (!truth_.IsFree2D(q)) continue;
       ++i;
       AddSurface(Vec3(q.x(), q.y(), ceiling ? truth_.CeilingAt(q) : truth_.floor_z));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 #include <thread>
 
@@ -47,9 +49,13 @@ TEST(RegionGraph, PlansAcrossTheLoopInsideTheRegions) {
     EXPECT_EQ(path.waypoints.front(), start);
     EXPECT_EQ(path.waypoints.back(), goal);
     EXPECT_GE(path.length, (goal - start).norm());
-    // Consecutive regions overlap; without shortcuts each piece lies in one region.
+    // Consecutive regions overlap (an edge of the graph); without shortcuts each piece lies in
+    // one region.
     for (size_t k = 1; k < path.regions.size(); ++k) {
-      EXPECT_GT(index->eroded(path.regions[k - 1]).SignedViolation(path.waypoints[k]), -1e300);
+      const int a = std::min(path.regions[k - 1], path.regions[k]), c = std::max(path.regions[k - 1], path.regions[k]);
+      EXPECT_TRUE(std::any_of(graph.overlaps().begin(), graph.overlaps().end(),
+                              [&](const RegionOverlap& o) { return o.a == a && o.b == c; }))
+          << a << " " << c;
     }
     if (!shortcut) {
       ASSERT_EQ(path.waypoints.size(), path.regions.size() + 1);

@@ -98,7 +98,9 @@ class ObservedFreeMap {
   void MarkFreeKey(long long key);
   /// A column's key: (i, j) packed into one integer.
   static long long Key(long i, long j) {
-    return (static_cast<long long>(i) << 32) ^ (static_cast<long long>(j) & 0xffffffffLL);
+    // Shifted as unsigned: a negative i shifted as signed is undefined before C++20.
+    return static_cast<long long>((static_cast<unsigned long long>(i) << 32) ^
+                                  (static_cast<unsigned long long>(j) & 0xffffffffULL));
   }
   bool IsFree(const Vec3& x) const {
     const auto c = ColumnOf(x);
