@@ -1,24 +1,19 @@
-// The one io/ translation unit that includes PCL.
-//
-// The header is validated here before PCL sees the file: PCL 1.13.0 dereferences an empty field
-// list (PCL issue #5854) and so crashes on a PCD without FIELDS, and it cannot name a line.
-// ASCII bodies are parsed here too: PCL only warns about a short line or a non-numeric token and
-// returns success with made-up values. Binary bodies go through pcl::io::loadPCDFile into a
-// pcl::PCLPointCloud2, and x, y, z are copied out by their declared type rather than through
-// pcl::PointXYZ: PointXYZ's field matching silently leaves x, y, z at zero when the file stores
-// them as double, and would round doubles to float.
+// PCD, read here without PCL: the header is validated line by line (PCL 1.13.0 dereferences an
+// empty field list, PCL issue #5854, and cannot name a line), ASCII bodies parsed with line
+// numbers (PCL only warns about a short line and returns made-up values), binary and
+// binary_compressed (LZF) bodies decoded with every offset checked against the bytes the file
+// holds (PCL's reader crashed on a fuzzed binary file). x, y, z keep their declared type, float
+// or double. PCL's reader stays the reference in the tests.
 #include "io/pcd_internal.h"
 
 #include "io/text_internal.h"
 #include "navspace/core/error.h"
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-
 #include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <sstream>
-#include <exception>
+#include <functional>
+#include <vector>
 
 namespace navspace::internal {
 namespace {
@@ -164,16 +159,38 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
   return h;
 }
 
-double ReadField(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField& f, std::size_t i) {
-  const std::uint8_t* p = cloud.data.data() + i * cloud.point_step + f.offset;
-  if (f.datatype == pcl::PCLPointField::FLOAT64) {
-    double v;
-    std::memcpy(&v, p, sizeof(v));
-    return v;
+// LZF decompression (the format of liblzf, which PCL's binary_compressed uses), every read and
+// write bounds-checked: exactly `out_size` bytes must come out of `in_size` bytes.
+void LzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size, unsigned char* out,
+                   std::size_t out_size) {
+  const auto bad = [&](const char* what) {
+    throw InputError(path, 0, std::string("binary_compressed PCD: corrupt LZF data (") + what + ")");
+  };
+  std::size_t ip = 0, op = 0;
+  while (ip < in_size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      const std::size_t len = ctrl + 1;
+      if (ip + len > in_size) bad("a literal run past the end of the input");
+      if (op + len > out_size) bad("more output than declared");
+      std::memcpy(out + op, in + ip, len);
+      ip += len;
+      op += len;
+      continue;
+    }
+    std::size_t len = ctrl >> 5;  // a back reference
+    if (len == 7) {
+      if (ip >= in_size) bad("a length past the end of the input");
+      len += in[ip++];
+    }
+    if (ip >= in_size) bad("an offset past the end of the input");
+    const std::size_t back = ((ctrl & 0x1f) << 8) + in[ip++] + 1;
+    len += 2;
+    if (back > op) bad("a reference before the start of the output");
+    if (op + len > out_size) bad("more output than declared");
+    for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];  // may overlap itself
   }
-  float v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
+  if (op != out_size) bad("less output than declared");
 }
 
 PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, const PcdHeader& h) {
@@ -242,53 +259,56 @@ PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
     return result;
   }
 
-  // Binary bodies by PCL, from the bytes in memory (the sizes were checked above, so PCL reads
-  // nothing beyond them).
-  pcl::PCLPointCloud2 cloud;
-  int status = -1;
-  try {
-    pcl::PCDReader reader;
-    std::istringstream stream(text, std::ios::binary);
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_idx = 0;
-    status = reader.readHeader(stream, cloud, origin, orientation, version, data_type, data_idx);
-    if (status == 0 && (data_type == 0 || data_idx != header.body_offset)) {
-      throw InputError(path, 0, "PCL reads this PCD header differently (body at byte " + std::to_string(data_idx) +
-                                    ", expected " + std::to_string(header.body_offset) + ")");
-    }
-    if (status == 0) {
-      status = reader.readBodyBinary(reinterpret_cast<const unsigned char*>(text.data()), cloud, version,
-                                     data_type == 2, data_idx);
-    }
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(path, 0, std::string("PCL cannot read the PCD file: ") + e.what());
-  }
-  if (status < 0) {
-    throw InputError(path, 0, "PCL cannot read the PCD file (status " + std::to_string(status) +
-                                  "; see PCL's message above)");
-  }
-  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
-  for (const auto& f : cloud.fields) {
-    for (int a = 0; a < 3; ++a) {
-      if (f.name == std::string(1, "xyz"[a]) &&
-          (f.datatype == pcl::PCLPointField::FLOAT32 || f.datatype == pcl::PCLPointField::FLOAT64)) {
-        xyz[a] = &f;
+  // Binary bodies decoded here, from the bytes in memory (sizes checked by the header parse):
+  // binary is point after point; binary_compressed is LZF of the fields one after the other
+  // (all of the first field, then all of the second, ...), as PCL writes it.
+  std::size_t field_offset[3] = {0, 0, 0}, field_size[3] = {0, 0, 0}, point_bytes = 0;
+  std::vector<std::size_t> offsets(header.fields.size());
+  for (std::size_t i = 0; i < header.fields.size(); ++i) {
+    offsets[i] = point_bytes;
+    for (int k = 0; k < 3; ++k) {
+      if (header.fields[i] == std::string(1, "xyz"[k])) {
+        field_offset[k] = i;
+        field_size[k] = static_cast<std::size_t>(header.size[i]);
       }
     }
+    point_bytes += static_cast<std::size_t>(header.size[i] * header.count[i]);
   }
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (xyz[0] == nullptr || xyz[1] == nullptr || xyz[2] == nullptr ||
-      cloud.data.size() < n * cloud.point_step) {
-    throw InputError(path, 0, "PCL returned a cloud without float x, y, z data");
+  const std::size_t n = static_cast<std::size_t>(header.points);
+  const unsigned char* body = reinterpret_cast<const unsigned char*>(text.data()) + header.body_offset;
+  std::vector<unsigned char> unpacked;
+  // Where coordinate k of point i starts.
+  std::function<const unsigned char*(int, std::size_t)> at;
+  if (header.data == "binary") {
+    at = [&](int k, std::size_t i) { return body + i * point_bytes + offsets[field_offset[k]]; };
+  } else {
+    std::uint32_t sizes[2];
+    std::memcpy(sizes, body, 8);
+    unpacked.resize(sizes[1]);
+    LzfDecompress(path, body + 8, sizes[0], unpacked.data(), unpacked.size());
+    std::vector<std::size_t> starts(header.fields.size());
+    std::size_t start = 0;
+    for (std::size_t f = 0; f < header.fields.size(); ++f) {
+      starts[f] = start;
+      start += n * static_cast<std::size_t>(header.size[f] * header.count[f]);
+    }
+    at = [&, starts](int k, std::size_t i) {
+      return unpacked.data() + starts[field_offset[k]] + i * field_size[k];
+    };
   }
   PcdReadResult result;
   result.points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 p(ReadField(cloud, *xyz[0], i), ReadField(cloud, *xyz[1], i), ReadField(cloud, *xyz[2], i));
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) {
+      if (field_size[k] == 8) {
+        std::memcpy(&p[k], at(k, i), 8);
+      } else {
+        float v;
+        std::memcpy(&v, at(k, i), 4);
+        p[k] = v;
+      }
+    }
     if (p.hasNaN()) {
       ++result.dropped_nan;
       continue;

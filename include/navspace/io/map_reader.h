@@ -52,12 +52,16 @@ const char* ToString(PointFormat format);
 /// COLMAP's "# 3D point list" header, BAL (a first line of exactly 3 non-negative integers followed
 /// by an observation line "cam point x y"), ORB-SLAM (every line 1 + 3n numbers, n >= 2, with
 /// varying counts or Unix-time first columns), then plain xyz (every line >= 3 numbers). Looks at
-/// the first 64 KiB only. Throws InputError if the file is unreadable or fits none of these
-/// (pass the format explicitly then).
+/// the first 64 KiB only (more where the first line is longer, up to 16 MiB). A BAL problem
+/// whose header line is broken is an error naming that line, not xyz. Throws InputError if the
+/// file is unreadable or fits none of these (pass the format explicitly then); a line that is not
+/// numbers is named with its line and column, as the readers would. A pipe or device: InputError
+/// (detection would consume it; ReadMapPoints reads it once and detects on the same bytes).
 PointFormat DetectPointFormat(const std::string& path);
 
-/// Reads the map points of `path` in `format` (kAuto: DetectPointFormat). Never returns an empty
-/// point set. Throws InputError as described at the top of this file.
+/// Reads the map points of `path` in `format` (kAuto: DetectPointFormat). A pipe or device
+/// (/dev/stdin) is read once, up to 1 GiB, and its format told from those bytes. Never returns an
+/// empty point set. Throws InputError as described at the top of this file.
 MapPoints ReadMapPoints(const std::string& path, PointFormat format = PointFormat::kAuto);
 
 }  // namespace navspace

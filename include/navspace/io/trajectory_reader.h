@@ -62,7 +62,8 @@ const char* ToString(TrajectoryFormat format);
 TrajectoryFormat DetectTrajectoryFormat(const std::string& path);
 
 /// Reads the poses of `path` in `format` (kAuto: DetectTrajectoryFormat), in file order (TUM,
-/// KITTI, xyz), IMAGE_ID order (COLMAP) or path order (BAL). Never returns an empty trajectory.
+/// KITTI, xyz), IMAGE_ID order (COLMAP) or path order (BAL); a pipe or device is read once and its
+/// format told from those bytes. Never returns an empty trajectory.
 /// Throws InputError as described at the top of this file.
 Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format = TrajectoryFormat::kAuto);
 
