@@ -3,11 +3,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "io/text_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
@@ -21,8 +21,11 @@ json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json Optional(const std::optional<double>& v) { return v ? json(*v) : json("auto"); }
 
-std::string FormatNumber(double x);
-std::string FormatVec(const Vec3& v);
+using internal::FormatNumber;
+
+std::string FormatVec(const Vec3& v) {
+  return "(" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + ")";
+}
 
 Vec3 ReadVec(const json& j, const std::string& source, const std::string& field) {
   if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
@@ -35,16 +38,6 @@ Vec3 ReadVec(const json& j, const std::string& source, const std::string& field)
                                     FormatNumber(kMaxMapExtent));
   }
   return v;
-}
-
-std::string FormatNumber(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
-std::string FormatVec(const Vec3& v) {
-  return "(" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + ")";
 }
 
 // A region read from a file is what the planners and the certificate trust: bounded, with an
@@ -94,9 +87,9 @@ void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const
   const double size = (hi - lo).norm();
   const double magnitude = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
   const double tol = 1e-6 * size + 1e-12 * magnitude;
-  if (P.SignedViolation(r.seed) > tol) {
+  if (const double out = P.SignedViolation(r.seed); out > tol) {
     throw InputError(source, 0, where + ": its seed " + FormatVec(r.seed) + " lies outside it by " +
-                                    FormatNumber(P.SignedViolation(r.seed)));
+                                    FormatNumber(out));
   }
   if (has_vertices) {  // optional in the file
     for (const Vec3& v : r.vertices) {
@@ -121,9 +114,9 @@ void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const
   }
   for (int i = 0; has_ellipsoid && i < P.num_faces(); ++i) {
     const Vec3 a = P.A().row(i).transpose();
-    const double reach = (C.transpose() * a).norm() + a.dot(r.ellipsoid.d) - P.b()(i);
-    if (reach > tol) {
-      throw InputError(source, 0, where + ".ellipsoid: reaches " + FormatNumber(reach) +
+    const double beyond = (C.transpose() * a).norm() + a.dot(r.ellipsoid.d) - P.b()(i);
+    if (beyond > tol) {
+      throw InputError(source, 0, where + ".ellipsoid: reaches " + FormatNumber(beyond) +
                                       " beyond face " + std::to_string(i));
     }
   }
