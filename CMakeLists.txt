@@ -28,6 +28,14 @@ if(NAVSPACE_SANITIZE)
   endif()
   # Every finding stops the program (a test fails), frames kept for readable reports.
   add_compile_options(-fsanitize=${NAVSPACE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  if(NAVSPACE_SANITIZE MATCHES "address")
+    # Under ASan, Eigen stops trusting glibc's 16-byte aligned malloc and switches to its own
+    # aligned allocator (the pointer kept in front of each block). PCL, OMPL and FCL are not
+    # rebuilt: a block their inlined Eigen code allocates would be freed by ours and the other way
+    # round (heap-buffer-overflow in VectorXf's destructor, "free on address not malloc()-ed" for
+    # a PointCloud). Keep the allocator the libraries were built with.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
   add_link_options(-fsanitize=${NAVSPACE_SANITIZE})
 endif()
 if(NAVSPACE_BUILD_FUZZERS)
