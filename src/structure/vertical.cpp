@@ -148,20 +148,20 @@ struct Extreme {
 struct Band {
   double height = 0.0;
   int support = 0;
-  Eigen::Vector2d min, max;
+  Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();  // its extent
 };
 // The densest band `width` wide among the sorted extremes with heights in [lo, hi], at its lower
 // quartile (a tile's surface errs inwards: its points carry the depth noise of a far view).
 std::optional<Band> DensestBand(const std::vector<Extreme>& sorted, double lo, double hi, double width) {
   std::optional<Band> best;
   size_t best_a = 0;
-  const auto first = std::lower_bound(sorted.begin(), sorted.end(), Extreme{lo, {}});
-  const auto last = std::upper_bound(sorted.begin(), sorted.end(), Extreme{hi, {}});
+  const auto first = std::lower_bound(sorted.begin(), sorted.end(), Extreme{lo, Eigen::Vector2d::Zero()});
+  const auto last = std::upper_bound(sorted.begin(), sorted.end(), Extreme{hi, Eigen::Vector2d::Zero()});
   for (auto a = first, b = first; a != last; ++a) {
     while (b != last && b->h - a->h <= width) ++b;
     const int n = static_cast<int>(b - a);
     if (!best || n > best->support) {
-      best = Band{(a + n / 4)->h, n, {}, {}};
+      best = Band{(a + n / 4)->h, n};
       best_a = static_cast<size_t>(a - sorted.begin());
     }
   }

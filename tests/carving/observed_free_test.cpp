@@ -12,6 +12,7 @@
 #include "navspace/structure/body_frame.h"
 #include "navspace/world/synthetic_world.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -354,7 +355,7 @@ TEST(ObservedFree, RayMarksTheColumnsItsSegmentCrosses) {
     // through the corner would pick one of the two columns beside it).
     t[1].position = t[0].position + Vec3(0.013, 0.007, 0.011);
     MapPoints map;
-    map.points = {Vec3(u(rng), u(rng), h(rng))};
+    map.points = {test::Draw3(u, u, h, rng)};
     map.observations = {{1, 0}};
     ObservedFreeOptions o;
     o.cell_size = cell;

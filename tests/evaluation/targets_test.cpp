@@ -14,6 +14,7 @@
 #include "navspace/evaluation/metrics.h"
 #include "navspace/regulation/regulation.h"
 #include "navspace/world/synthetic_world.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -155,7 +156,7 @@ CeilingCheck CheckCeilings(const FreeSpaceMap& map, const GroundTruth& truth) {
     for (const Vec3& v : r.vertices) box.extend(v);
     bool above = false;
     for (int k = 0; k < 3000 && !above; ++k) {
-      const Vec3 x = box.min() + (box.max() - box.min()).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+      const Vec3 x = box.min() + (box.max() - box.min()).cwiseProduct(test::Draw3(u, rng));
       if (!r.polytope.Contains(x, 0.0)) continue;
       above = x.z() > truth.CeilingAt(x.head<2>()) + map.margin + 1e-9;
     }
@@ -163,7 +164,7 @@ CeilingCheck CheckCeilings(const FreeSpaceMap& map, const GroundTruth& truth) {
   }
   int in_hall = 0, covered = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Vec3 x(9.4 + 4.0 * u(rng), 11.1 + 4.0 * u(rng), truth.ceiling_z + 1.25 * u(rng));
+    const Vec3 x = Vec3(9.4, 11.1, truth.ceiling_z) + Vec3(4.0, 4.0, 1.25).cwiseProduct(test::Draw3(u, rng));
     ++in_hall;
     for (const Region& r : map.regions) {
       if (r.polytope.Contains(x, 0.0)) {
@@ -194,7 +195,7 @@ TEST(HighHallTargets, RegionsReachUpIntoTheHallAndNeverAboveATrueCeiling) {
   for (const Region& r : map.regions) {
     EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << r.id;
     for (int k = 0; k < 50; ++k) {
-      const Vec3 u = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      const Vec3 u = test::Draw3(normal, rng).normalized();
       EXPECT_LE(r.polytope.SignedViolation(r.ellipsoid.C * u + r.ellipsoid.d), 1e-6) << r.id;
     }
   }

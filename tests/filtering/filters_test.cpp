@@ -7,6 +7,7 @@
 
 #include "navspace/core/error.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -26,7 +27,10 @@ Scene MakeScene() {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scene s;
-  for (int i = 0; i < 2000; ++i) s.points.emplace_back(10.0 * u(rng), 1.0 + 0.01 * u(rng), 2.0 * u(rng) - 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 r = test::Draw3(u, rng);
+    s.points.emplace_back(10.0 * r.x(), 1.0 + 0.01 * r.y(), 2.0 * r.z() - 1.0);
+  }
   s.near_path = static_cast<int>(s.points.size());
   s.points.emplace_back(5.0, 0.05, 0.0);
   s.far = static_cast<int>(s.points.size());
@@ -80,7 +84,10 @@ TEST(Filters, ClearanceFilterMatchesBruteForce) {
   Scene s = MakeScene();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
-  for (int i = 0; i < 500; ++i) s.points.emplace_back(10.0 * (u(rng) + 0.5), u(rng), u(rng));
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 r = test::Draw3(u, rng);
+    s.points.emplace_back(10.0 * (r.x() + 0.5), r.y(), r.z());
+  }
   FilterOptions o;
   o.statistical_outlier_removal = false;
   o.trajectory_filter = false;

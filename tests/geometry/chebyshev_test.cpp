@@ -5,6 +5,7 @@
 #include <random>
 
 #include "geometry/random_polytopes.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -41,11 +42,11 @@ TEST(Chebyshev, OptimalAgainstSampling) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   for (int trial = 0; trial < 20; ++trial) {
     const Polytope P = test::RandomPolytope(&rng, 12);
-    const ChebyshevBall ball = ComputeChebyshevBall(P, Vec3(u(rng), u(rng), u(rng)));
+    const ChebyshevBall ball = ComputeChebyshevBall(P, test::Draw3(u, rng));
     ASSERT_TRUE(ball.ok);
     EXPECT_NEAR(-P.SignedViolation(ball.center), ball.radius, 1e-12);
     for (int s = 0; s < 2000; ++s) {
-      EXPECT_LE(-P.SignedViolation(Vec3(u(rng), u(rng), u(rng))), ball.radius + 1e-8);
+      EXPECT_LE(-P.SignedViolation(test::Draw3(u, rng)), ball.radius + 1e-8);
     }
   }
 }

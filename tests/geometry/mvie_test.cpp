@@ -9,6 +9,7 @@
 #include "geometry/random_polytopes.h"
 #include "navspace/core/error.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -62,7 +63,7 @@ TEST(Mvie, AffineEquivariance) {
     for (int i = 0; i < 9; ++i) M(i) = n(rng);
     M += 2.0 * Mat3::Identity();
     if (std::abs(M.determinant()) < 0.2) continue;
-    const Vec3 c(n(rng), n(rng), n(rng));
+    const Vec3 c = test::Draw3(n, rng);
     // T(P) = {y | A M^-1 (y - c) <= b}.
     const Mat3 Minv = M.inverse();
     const Polytope::MatrixX3 A2 = P.A() * Minv;
@@ -92,7 +93,7 @@ TEST(Mvie, EllipsoidInsidePolytope) {
       EXPECT_LE((r.ellipsoid.C * a).norm() + a.dot(r.ellipsoid.d), P.b()(i) + 1e-9);
     }
     for (int s = 0; s < 200; ++s) {
-      Vec3 u(n(rng), n(rng), n(rng));
+      Vec3 u = test::Draw3(n, rng);
       u.normalize();
       EXPECT_TRUE(P.Contains(r.ellipsoid.C * u + r.ellipsoid.d, 1e-9));
     }

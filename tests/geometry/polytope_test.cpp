@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -38,7 +39,8 @@ TEST(Polytope, ClipSegmentMatchesSampling) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-2.5, 2.5);
   for (int trial = 0; trial < 200; ++trial) {
-    const Vec3 p(u(rng), u(rng), u(rng)), q(u(rng), u(rng), u(rng));
+    const Vec3 p = test::Draw3(u, rng);
+    const Vec3 q = test::Draw3(u, rng);
     double t0 = 0, t1 = 0;
     const bool hit = box.ClipSegment(p, q, &t0, &t1);
     constexpr int kSamples = 2000;

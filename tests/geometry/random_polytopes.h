@@ -4,6 +4,7 @@
 #include <random>
 
 #include "navspace/geometry/polytope.h"
+#include "random_draws.h"
 
 namespace navspace::test {
 
@@ -15,7 +16,7 @@ inline Polytope RandomPolytope(std::mt19937_64* rng, int faces, const Vec3& cent
   std::uniform_real_distribution<double> r(r_min, r_max);
   Polytope P = Polytope::Box(centre - Vec3::Constant(box_half), centre + Vec3::Constant(box_half));
   for (int i = 0; i < faces; ++i) {
-    Vec3 a(n(*rng), n(*rng), n(*rng));
+    Vec3 a = test::Draw3(n, *rng);
     a.normalize();
     P.AddFace(a, a.dot(centre) + r(*rng));
   }

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "geometry/random_polytopes.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -57,7 +58,7 @@ TEST(Vertices, MatchesBruteForce) {
     std::uniform_real_distribution<double> u(-3.0, 3.0);
     int inside = 0;
     constexpr int kSamples = 20000;
-    for (int s = 0; s < kSamples; ++s) inside += P.Contains(Vec3(u(rng), u(rng), u(rng)), 0.0);
+    for (int s = 0; s < kSamples; ++s) inside += P.Contains(test::Draw3(u, rng), 0.0);
     const double p = static_cast<double>(inside) / kSamples;
     const double sigma = 216.0 * std::sqrt(p * (1 - p) / kSamples);
     EXPECT_NEAR(mesh.volume, 216.0 * p, 4.0 * sigma + 1e-9) << "trial " << trial;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "navspace/core/types.h"
+#include "random_draws.h"
 
 namespace navspace::test {
 
@@ -32,7 +33,7 @@ inline CorridorScene MakeCorridor(std::uint64_t seed, int n_points = 3000, doubl
       case 2: p = Vec3(x, 2.0 * u(rng) - 1.0, 0.0); break;
       default: p = Vec3(x, 2.0 * u(rng) - 1.0, 2.0); break;
     }
-    s.points.push_back(p + Vec3(g(rng), g(rng), g(rng)) + offset);
+    s.points.push_back(p + test::Draw3(g, rng) + offset);
   }
   for (int i = 0; i <= 100; ++i) {
     Pose pose;

@@ -7,6 +7,7 @@
 #include "geometry/random_polytopes.h"
 #include "inflation/builder_internal.h"
 #include "navspace/geometry/vertices.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -16,7 +17,8 @@ using internal::HeightLimit;
 HeightLimit RandomTile(std::mt19937_64* rng, const Vec3& direction) {
   std::uniform_real_distribution<double> c(-3.0, 2.0), s(0.3, 2.0), l(-1.0, 2.0);
   HeightLimit t;
-  t.corner = Vec3(c(*rng), c(*rng), 0.0);
+  const double y = c(*rng);
+  t.corner = Vec3(c(*rng), y, 0.0);
   t.side1 = Vec3(s(*rng), 0.0, 0.0);
   t.side2 = Vec3(0.0, s(*rng), 0.0);
   t.direction = direction;
@@ -35,7 +37,8 @@ double ClippedHighest(Polytope P, const HeightLimit& t, bool* empty) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.05, 0.95), h(-4.0, 4.0);
   for (int i = 0; i < 200000; ++i) {
-    const Vec3 x = t.corner + u(rng) * t.side1 + u(rng) * t.side2 + h(rng) * t.direction;
+    const Vec3 r = test::Draw3(u, u, h, rng);
+    const Vec3 x = t.corner + r.x() * t.side1 + r.y() * t.side2 + r.z() * t.direction;
     if (P.SignedViolation(x) < -1e-6) {
       const PolytopeMesh m = ComputePolytopeMesh(P, x);
       double best = -std::numeric_limits<double>::infinity();
@@ -81,13 +84,15 @@ TEST(HeightLimits, FaceKeepsTheSeedsAndShutsTheSlabOut) {
     }
     t.limit = std::abs(t.limit) + 0.2;
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    const Vec3 next = t.corner + u(rng) * t.side1 + u(rng) * t.side2 + 0.1 * (u(rng) - 1.0) * t.direction;
+    const Vec3 r = test::Draw3(u, rng);
+    const Vec3 next = t.corner + r.x() * t.side1 + r.y() * t.side2 + 0.1 * (r.z() - 1.0) * t.direction;
     const auto [n, b] = internal::HeightLimitFace(t, &next, 1e-6);
     EXPECT_LE(n.dot(Vec3::Zero()), b) << trial;
     if (n.dot(next) <= b) ++tilted;
     // Every point of the slab over the tile, beyond the limit, is beyond the face.
     for (int k = 0; k < 200; ++k) {
-      const Vec3 x = t.corner + u(rng) * t.side1 + u(rng) * t.side2 + (t.limit + 3.0 * u(rng)) * t.direction;
+      const Vec3 r = test::Draw3(u, rng);
+      const Vec3 x = t.corner + r.x() * t.side1 + r.y() * t.side2 + (t.limit + 3.0 * r.z()) * t.direction;
       EXPECT_GE(n.dot(x), b - 1e-12) << trial;
     }
   }

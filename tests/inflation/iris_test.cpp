@@ -7,6 +7,7 @@
 #include "navspace/core/error.h"
 #include "obstacle_check.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 Points RandomCloud(std::mt19937_64* rng, int n, double half) {
   std::uniform_real_distribution<double> u(-half, half);
   Points pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(u(*rng), u(*rng), u(*rng));
+  for (int i = 0; i < n; ++i) pts.push_back(test::Draw3(u, *rng));
   return pts;
 }
 
@@ -179,7 +180,7 @@ TEST(Iris, SegmentObstaclesCertifiedWhole) {
     }
     Points pts;
     for (const Vec3& p : RandomCloud(&rng, 40, 2.0)) if (p.norm() > 0.3 + o.margin) pts.push_back(p);
-    const Vec3 next(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng));
+    const Vec3 next = 0.1 * test::Draw3(u, rng);
     const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, pts, pts, walls, o);
     ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
     EXPECT_TRUE(r.certificate.certified());

@@ -8,6 +8,7 @@
 #include <random>
 #include "obstacle_check.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -137,7 +138,7 @@ TEST(UnknownPolicy, RegionsReachNoDeeperThanTheFrontierCell) {
     std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()),
         uy(box.min().y(), box.max().y()), uz(box.min().z(), box.max().z());
     for (int k = 0; k < 400; ++k) {
-      const Vec3 p(ux(rng), uy(rng), uz(rng));
+      const Vec3 p = test::Draw3(ux, uy, uz, rng);
       if (!r.polytope.Contains(p, 0.0)) continue;
       ++inside;
       const auto [i, j] = seen.ColumnOf(p);

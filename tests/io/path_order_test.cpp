@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 #include <random>
+#include "random_draws.h"
 
 namespace navspace::internal {
 namespace {
@@ -56,7 +57,10 @@ TEST(OrderAlongPath, NoisyStraightStreet) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 0.01);
   Points truth;
-  for (int i = 0; i < 60; ++i) truth.emplace_back(0.3 * noise(rng), 0.1 * i + noise(rng), 0.5 + noise(rng));
+  for (int i = 0; i < 60; ++i) {
+    const Vec3 r = test::Draw3(noise, rng);
+    truth.emplace_back(0.3 * r.x(), 0.1 * i + r.y(), 0.5 + r.z());
+  }
   ExpectRecovered(truth, 11);
 }
 
@@ -89,7 +93,7 @@ TEST(OrderAlongPath, DeterministicAndNotLongerThanEitherCandidateWouldBe) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
   Points pts;
-  for (int i = 0; i < 80; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 80; ++i) pts.push_back(test::Draw3(u, rng));
   const std::vector<int> a = OrderAlongPath(pts);
   EXPECT_EQ(a, OrderAlongPath(pts));
   ASSERT_TRUE(IsPermutation(a, 80));

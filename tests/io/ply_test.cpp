@@ -15,6 +15,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -49,7 +50,10 @@ Points RandomPoints(int n, unsigned seed, double offset) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-100, 100);
   Points pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(offset + u(rng), offset + u(rng), u(rng) / 3.0);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 r = test::Draw3(u, rng);
+    pts.emplace_back(offset + r.x(), offset + r.y(), r.z() / 3.0);
+  }
   return pts;
 }
 

@@ -7,6 +7,7 @@
 #include "navspace/core/error.h"
 #include "planning_fixture.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -31,7 +32,7 @@ bool BruteContains(const RegionIndex& index, const Vec3& x) {
 
 Vec3 Uniform(std::mt19937_64* rng, const Eigen::AlignedBox3d& box) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  return box.min() + box.sizes().cwiseProduct(Vec3(u(*rng), u(*rng), u(*rng)));
+  return box.min() + box.sizes().cwiseProduct(test::Draw3(u, *rng));
 }
 
 // Property on the built-in world: the grid answers exactly as testing every region would, for
@@ -93,7 +94,7 @@ TEST(RegionIndex, ClearanceIsALowerBound) {
       ++inside;
       ASSERT_GE(c, 0.0);
       for (int s = 0; s < 20; ++s) {
-        const Vec3 dir = Vec3(g(rng), g(rng), g(rng)).normalized();
+        const Vec3 dir = test::Draw3(g, rng).normalized();
         ASSERT_TRUE(index.Contains(x + c * (1.0 - 1e-9) * dir)) << x.transpose() << " c " << c;
       }
     } else {
@@ -123,7 +124,8 @@ TEST(RegionIndex, SegmentCoverIsExact) {
       EXPECT_FALSE(index.Cover(p, p + Vec3(0.1, 0, 0)).start_inside);
       continue;
     }
-    const Vec3 q = p + (0.2 + 3.0 * std::abs(g(rng))) * Vec3(g(rng), g(rng), 0.3 * g(rng)).normalized();
+    const Vec3 dir = Vec3(1.0, 1.0, 0.3).cwiseProduct(test::Draw3(g, rng)).normalized();
+    const Vec3 q = p + (0.2 + 3.0 * std::abs(g(rng))) * dir;
     const SegmentCover c = index.Cover(p, q);
     ASSERT_TRUE(c.start_inside);
     for (int s = 0; s <= 400; ++s) {

@@ -11,6 +11,7 @@
 #include "navspace/core/error.h"
 #include "planning/planning_fixture.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -135,7 +136,7 @@ TEST(Regulation, SingleRegionKeepsEveryProjection) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 2.0);
   for (int i = 0; i < 400; ++i) {
-    const Vec3 p(u(rng), u(rng), u(rng));
+    const Vec3 p = test::Draw3(u, rng);
     if (map.regions[0].polytope.SignedViolation(p) > 0.0) map.obstacles.push_back(p);
   }
   RegulationOptions o;
@@ -230,7 +231,8 @@ TEST(Refinement, CoplanarPointsStayOnTheirPlane) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 2.0);
   for (int i = 0; i < 2000; ++i) {
-    c.points.emplace_back(u(rng), u(rng), 1.0);
+    const double y = u(rng);
+    c.points.emplace_back(u(rng), y, 1.0);
     c.normals.emplace_back(0, 0, 1);
     c.region.push_back(0);
     c.source.push_back(i);

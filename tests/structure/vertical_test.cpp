@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <random>
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -144,12 +145,16 @@ TEST(Vertical, NoCeilingGivesAHeightCap) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scene s;
-  for (int i = 0; i < 3000; ++i) s.points.emplace_back(60.0 * u(rng), 16.0 * u(rng) - 8.0, 0.01 * u(rng));
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 r = test::Draw3(u, rng);
+    s.points.emplace_back(60.0 * r.x(), 16.0 * r.y() - 8.0, 0.01 * r.z());
+  }
   for (int tree = 0; tree < 60; ++tree) {
-    const Vec3 base(60.0 * u(rng), (tree % 2 ? 1 : -1) * (4.0 + 4.0 * u(rng)), 0.0);
+    const double side = u(rng);
+    const Vec3 base(60.0 * u(rng), (tree % 2 ? 1 : -1) * (4.0 + 4.0 * side), 0.0);
     const double height = 2.0 + 10.0 * u(rng);
     for (int k = 0; k < 40; ++k) {
-      s.points.push_back(base + Vec3(0.3 * u(rng), 0.3 * u(rng), height * u(rng)));
+      s.points.push_back(base + Vec3(0.3, 0.3, height).cwiseProduct(test::Draw3(u, rng)));
     }
   }
   for (int i = 0; i <= 120; ++i) {

@@ -10,6 +10,7 @@
 #include "navspace/world/synthetic_world.h"
 #include "test_util.h"
 #include "world/world_test_util.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -87,7 +88,7 @@ TEST(GroundTruth, DistanceToFreeSpaceMatchesSampling) {
         if (t.IsFree(Vec3(x, y, z)) || t.DistanceToWalls(Vec3(x, y, z)) < 1e-9)
           free.emplace_back(x, y, z);
   for (int trial = 0; trial < 40; ++trial) {
-    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    const Vec3 p = test::Draw3(ux, uy, uz, rng);
     double best = 1e9;
     for (const Vec3& q : free) best = std::min(best, (p - q).norm());
     // The grid's z step is 0.25 so brute force overestimates by at most ~0.13 (half diagonal).

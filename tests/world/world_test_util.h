@@ -17,6 +17,7 @@
 
 #include "navspace/world/ground_truth.h"
 #include "navspace/world/synthetic_world.h"
+#include "random_draws.h"
 
 namespace navspace::test {
 
@@ -77,7 +78,7 @@ inline double MonteCarloFreeVolume(const GroundTruth& t, const Eigen::AlignedBox
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int inside = 0;
   for (int i = 0; i < samples; ++i) {
-    inside += t.IsFree(box.min() + box.sizes().cwiseProduct(Vec3(u(rng), u(rng), u(rng))));
+    inside += t.IsFree(box.min() + box.sizes().cwiseProduct(test::Draw3(u, rng)));
   }
   return box.volume() * inside / samples;
 }

@@ -6,6 +6,7 @@
 
 #include "navspace/core/error.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace::planners {
 namespace {
@@ -19,7 +20,7 @@ double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) {
 Points RandomCloud(int n, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   Points pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(u(*rng), u(*rng), u(*rng));
+  for (int i = 0; i < n; ++i) pts.push_back(test::Draw3(u, *rng));
   return pts;
 }
 
@@ -32,7 +33,7 @@ TEST(PointCloudChecker, SphereAgreesWithBruteForce) {
   std::uniform_real_distribution<double> u(-2.0, 2.0), ur(0.05, 0.6);
   int free = 0, hit = 0;
   for (int k = 0; k < 2000; ++k) {
-    const Vec3 c(u(rng), u(rng), u(rng));
+    const Vec3 c = test::Draw3(u, rng);
     const double r = ur(rng);
     double nearest = 1e300;
     for (const Vec3& p : cloud) nearest = std::min(nearest, (p - c).norm());
@@ -52,7 +53,7 @@ TEST(PointCloudChecker, SweptSphereAndClearanceAgreeWithBruteForce) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   int free = 0, hit = 0;
   for (int k = 0; k < 500; ++k) {
-    const Points path{Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng))};
+    const Points path{test::Draw3(u, rng), test::Draw3(u, rng), test::Draw3(u, rng)};
     double nearest = 1e300;
     for (const Vec3& p : cloud) {
       nearest = std::min({nearest, SegmentDistance(p, path[0], path[1]), SegmentDistance(p, path[1], path[2])});

@@ -7,6 +7,7 @@
 #include "geometry/random_polytopes.h"
 #include "navspace/geometry/mvie.h"
 #include "navspace/ipopt/mvie_ipopt.h"
+#include "random_draws.h"
 
 namespace navspace {
 namespace {
@@ -15,7 +16,7 @@ TEST(MvieCompare, FastSolverMatchesIpopt) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 60; ++trial) {
-    const Vec3 centre(5 * u(rng), 5 * u(rng), 5 * u(rng));
+    const Vec3 centre = 5.0 * test::Draw3(u, rng);
     const Polytope P = test::RandomPolytope(&rng, 4 + trial, centre, 0.1 + 0.5 * (trial % 3), 3.0);
     const MvieResult ours = SolveMvie(P, centre);
     const MvieResult ref = ipopt::SolveMvieIpopt(P, centre);

@@ -14,6 +14,7 @@
 #include "mvie_ipopt_internal.h"
 #include "navspace/core/error.h"
 #include "test_util.h"
+#include "random_draws.h"
 
 namespace navspace::ipopt {
 namespace {
@@ -29,13 +30,14 @@ constexpr double kAffineTol = 1e-6;
 
 Mat3 RandomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  const double z = n(rng), y = n(rng), x = n(rng), w = n(rng);  // in GCC's order, as tuned
+  Eigen::Quaterniond q(w, x, y, z);
   return q.normalized().toRotationMatrix();
 }
 
 Vec3 RandomUnit(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  return Vec3(n(rng), n(rng), n(rng)).normalized();
+  return test::Draw3(n, rng).normalized();
 }
 
 // `num_planes` random tangent planes of the sphere (centre, radius), intersected with the cube of
@@ -130,12 +132,14 @@ TEST(MvieIpopt, AffineInvariance) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::uniform_real_distribution<double> scale(0.5, 2.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Vec3 centre(u(rng), u(rng), u(rng));
+    const Vec3 centre = test::Draw3(u, rng);
     const Polytope P = RandomTangentPolytope(rng, centre, scale(rng), 20);
-    Mat3 M = RandomRotation(rng) * Vec3(scale(rng), scale(rng), scale(rng)).asDiagonal() *
-             RandomRotation(rng);
+    // Drawn in GCC's order (right to left), as tuned.
+    const Mat3 right = RandomRotation(rng);
+    const Vec3 scales = test::Draw3(scale, rng);
+    Mat3 M = RandomRotation(rng) * scales.asDiagonal() * right;
     if (trial % 2 == 1) M.col(0) *= -1.0;  // orientation-reversing maps too
-    const Vec3 c(u(rng), u(rng), u(rng));
+    const Vec3 c = test::Draw3(u, rng);
 
     // T P = {y | A M^-1 y <= b + A M^-1 c}; the Polytope constructor renormalizes rows.
     const Polytope::MatrixX3 A2 = P.A() * M.inverse();
@@ -161,7 +165,7 @@ TEST(MvieIpopt, EllipsoidIsInsidePolytope) {
   std::uniform_real_distribution<double> u(-5.0, 5.0);
   std::uniform_real_distribution<double> radius(0.2, 3.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Vec3 centre(u(rng), u(rng), u(rng));
+    const Vec3 centre = test::Draw3(u, rng);
     const Polytope P = RandomTangentPolytope(rng, centre, radius(rng), 20);
     const MvieResult r = SolveMvieIpopt(P, centre);
     ASSERT_TRUE(r.converged) << r.message;
