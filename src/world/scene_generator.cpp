@@ -268,8 +268,11 @@ class Generator {
     const Vec3 e2 = dir.cross(e1);
     const double sigma_lat = m_.lateral_noise * range * k_noise;
     g.true_p = p;
-    g.measured = c + measured_range * dir + sigma_lat * rng_.TruncatedNormal(kTruncation) * e1 +
-                 sigma_lat * rng_.TruncatedNormal(kTruncation) * e2;
+    // One draw per statement, e2's first (the order GCC happened to use): the operands of + are
+    // unsequenced, and Clang drew them the other way round, a different world.
+    const double lat2 = rng_.TruncatedNormal(kTruncation);
+    const double lat1 = rng_.TruncatedNormal(kTruncation);
+    g.measured = c + measured_range * dir + sigma_lat * lat1 * e1 + sigma_lat * lat2 * e2;
     g.kind = PointKind::kSurface;
     gen_.push_back(std::move(g));
   }

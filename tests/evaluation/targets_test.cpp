@@ -84,6 +84,8 @@ struct PlainCase {
   const char* world;
   double min_coverage;  // the high hall's upper part is seen from afar only: 75% there
 };
+// Printed by name in test logs (gtest would dump the bytes, a pointer among them).
+void PrintTo(const PlainCase& c, std::ostream* os) { *os << c.world << " (coverage >= " << c.min_coverage << ")"; }
 
 class PlainInputTargets : public ::testing::TestWithParam<PlainCase> {};
 

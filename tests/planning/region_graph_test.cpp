@@ -118,7 +118,8 @@ TEST(RegionGraph, ThreadSafePlanning) {
   const auto& b = test::SquareLoop();
   auto index = std::make_shared<RegionIndex>(b.map.regions);
   const RegionGraph graph(b.map, index);
-  const auto [start, goal] = test::FarApart(b.map);
+  const auto ends = test::FarApart(b.map);  // a pair, not bindings: lambdas capture it (C++17)
+  const Vec3 start = ends.first, goal = ends.second;
   const double expected = graph.Plan(start, goal).length;
   std::vector<double> lengths(8);
   std::vector<std::thread> threads;
