@@ -14,6 +14,8 @@ class BalParser {
  public:
   BalParser(const std::string& path, std::string_view text) : path_(path), tok_(text) {}
 
+  long line() const { return tok_.line(); }
+
   long long Int(const std::string& what, long long min_value, long long max_value) {
     const std::string_view t = Token(what);
     long long v = 0;
@@ -64,7 +66,8 @@ class BalParser {
 }  // namespace
 
 Mat3 RodriguesToMatrix(const Vec3& r) {
-  const double theta = r.norm();
+  // stableNorm: the squared norm of a finite vector overflows beyond 1.3e154 (a fuzzed file).
+  const double theta = r.stableNorm();
   if (theta < 1e-12) {
     Mat3 R = Mat3::Identity();
     R(0, 1) = -r.z();
@@ -111,7 +114,12 @@ BalProblem ParseBal(const std::string& text, const std::string& path) {
     for (int i = 0; i < 9; ++i) v[i] = p.Real("camera " + std::to_string(c) + " " + kNames[i]);
     const Mat3 R = RodriguesToMatrix(Vec3(v[0], v[1], v[2]));  // world -> camera
     const Vec3 t(v[3], v[4], v[5]);
-    centres.push_back(-R.transpose() * t);
+    const Vec3 centre = -R.transpose() * t;
+    if (!centre.allFinite()) {
+      throw InputError(path, p.line(), "camera " + std::to_string(c) +
+                                           ": its centre -R^T t is not finite (t too large)");
+    }
+    centres.push_back(centre);
     // Body frame in the convention every navspace trajectory uses (x right, y down, z forward):
     // BAL's camera frame (looks down -z, y up) is that frame turned half a turn about x.
     R_body_to_map.push_back(R.transpose() * Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal());

@@ -187,106 +187,111 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond the doubles
     throw InputError(source, 0, std::string("not valid JSON: ") + e.what());
   }
-  const json& format = Require(root, "format", source, "top level");
-  if (format != "navspace.regions/1") {
-    throw InputError(source, 0, "format is '" + format.dump() + "', expected 'navspace.regions/1'");
-  }
-  FreeSpaceMap map;
-  if (root.contains("margin")) {
-    map.margin = root["margin"].get<double>();
-    if (!std::isfinite(map.margin) || map.margin < 0.0) {
-      throw InputError(source, 0, "margin must be finite and >= 0, not " + FormatNumber(map.margin));
+  // The typed reads below (get, value) throw nlohmann's type errors on a field of the wrong kind.
+  try {
+    const json& format = Require(root, "format", source, "top level");
+    if (format != "navspace.regions/1") {
+      throw InputError(source, 0, "format is '" + format.dump() + "', expected 'navspace.regions/1'");
     }
-  }
-  const json& regions = Require(root, "regions", source, "top level");
-  if (!regions.is_array()) throw InputError(source, 0, "field 'regions' must be an array");
-  for (size_t k = 0; k < regions.size(); ++k) {
-    const json& jr = regions[k];
-    const std::string where = "region " + std::to_string(k);
-    Region r;
-    r.id = static_cast<int>(k);
-    r.seed = ReadVec(Require(jr, "seed", source, where), source, where + ".seed");
-    const json& A = Require(jr, "A", source, where);
-    const json& b = Require(jr, "b", source, where);
-    if (!A.is_array() || !b.is_array() || A.size() != b.size() || A.size() < 4) {
-      throw InputError(source, 0, where + ": 'A' and 'b' must be arrays of equal length >= 4");
-    }
-    Polytope::MatrixX3 Am(A.size(), 3);
-    Eigen::VectorXd bv(b.size());
-    for (size_t i = 0; i < A.size(); ++i) {
-      Am.row(i) = ReadVec(A[i], source, where + ".A").transpose();
-      if (!b[i].is_number()) throw InputError(source, 0, where + ".b: entries must be numbers");
-      bv(i) = b[i].get<double>();
-      if (!std::isfinite(bv(i)) || std::abs(bv(i)) > kMaxMapExtent) {
-        throw InputError(source, 0, where + ".b: entry " + std::to_string(i) + " is not finite or beyond " +
-                                        FormatNumber(kMaxMapExtent));
+    FreeSpaceMap map;
+    if (root.contains("margin")) {
+      map.margin = root["margin"].get<double>();
+      if (!std::isfinite(map.margin) || map.margin < 0.0) {
+        throw InputError(source, 0, "margin must be finite and >= 0, not " + FormatNumber(map.margin));
       }
     }
-    try {
-      r.polytope = Polytope(Am, bv);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(source, 0, where + ": " + e.what());
-    }
-    if (jr.contains("ellipsoid")) {
-      const json& C = Require(jr["ellipsoid"], "C", source, where + ".ellipsoid");
-      if (!C.is_array() || C.size() != 3) {
-        throw InputError(source, 0, where + ".ellipsoid.C must be 3 rows of 3 numbers");
+    const json& regions = Require(root, "regions", source, "top level");
+    if (!regions.is_array()) throw InputError(source, 0, "field 'regions' must be an array");
+    for (size_t k = 0; k < regions.size(); ++k) {
+      const json& jr = regions[k];
+      const std::string where = "region " + std::to_string(k);
+      Region r;
+      r.id = static_cast<int>(k);
+      r.seed = ReadVec(Require(jr, "seed", source, where), source, where + ".seed");
+      const json& A = Require(jr, "A", source, where);
+      const json& b = Require(jr, "b", source, where);
+      if (!A.is_array() || !b.is_array() || A.size() != b.size() || A.size() < 4) {
+        throw InputError(source, 0, where + ": 'A' and 'b' must be arrays of equal length >= 4");
       }
-      for (int i = 0; i < 3; ++i) {
-        r.ellipsoid.C.row(i) = ReadVec(C[i], source, where + ".ellipsoid.C").transpose();
-      }
-      r.ellipsoid.d = ReadVec(Require(jr["ellipsoid"], "d", source, where + ".ellipsoid"), source,
-                              where + ".ellipsoid.d");
-    }
-    if (jr.contains("vertices")) {
-      for (const json& v : jr["vertices"]) r.vertices.push_back(ReadVec(v, source, where + ".vertices"));
-    }
-    if (jr.contains("triangles")) {
-      for (const json& t : jr["triangles"]) {
-        std::array<int, 3> tri = t.get<std::array<int, 3>>();
-        for (int i : tri) {
-          if (i < 0 || i >= static_cast<int>(r.vertices.size())) {
-            throw InputError(source, 0, where + ".triangles: index " + std::to_string(i) +
-                                            " out of range");
-          }
+      Polytope::MatrixX3 Am(A.size(), 3);
+      Eigen::VectorXd bv(b.size());
+      for (size_t i = 0; i < A.size(); ++i) {
+        Am.row(i) = ReadVec(A[i], source, where + ".A").transpose();
+        if (!b[i].is_number()) throw InputError(source, 0, where + ".b: entries must be numbers");
+        bv(i) = b[i].get<double>();
+        if (!std::isfinite(bv(i)) || std::abs(bv(i)) > kMaxMapExtent) {
+          throw InputError(source, 0, where + ".b: entry " + std::to_string(i) + " is not finite or beyond " +
+                                          FormatNumber(kMaxMapExtent));
         }
-        r.triangles.push_back(tri);
+      }
+      try {
+        r.polytope = Polytope(Am, bv);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(source, 0, where + ": " + e.what());
+      }
+      if (jr.contains("ellipsoid")) {
+        const json& C = Require(jr["ellipsoid"], "C", source, where + ".ellipsoid");
+        if (!C.is_array() || C.size() != 3) {
+          throw InputError(source, 0, where + ".ellipsoid.C must be 3 rows of 3 numbers");
+        }
+        for (int i = 0; i < 3; ++i) {
+          r.ellipsoid.C.row(i) = ReadVec(C[i], source, where + ".ellipsoid.C").transpose();
+        }
+        r.ellipsoid.d = ReadVec(Require(jr["ellipsoid"], "d", source, where + ".ellipsoid"), source,
+                                where + ".ellipsoid.d");
+      }
+      if (jr.contains("vertices")) {
+        for (const json& v : jr["vertices"]) r.vertices.push_back(ReadVec(v, source, where + ".vertices"));
+      }
+      if (jr.contains("triangles")) {
+        for (const json& t : jr["triangles"]) {
+          std::array<int, 3> tri = t.get<std::array<int, 3>>();
+          for (int i : tri) {
+            if (i < 0 || i >= static_cast<int>(r.vertices.size())) {
+              throw InputError(source, 0, where + ".triangles: index " + std::to_string(i) +
+                                              " out of range");
+            }
+          }
+          r.triangles.push_back(tri);
+        }
+      }
+      if (jr.contains("path_length")) r.path_length = jr["path_length"].get<double>();
+      if (jr.contains("certificate")) {
+        const json& c = jr["certificate"];
+        r.certificate.points_checked = c.value("points_checked", 0);
+        r.certificate.segments_checked = c.value("segments_checked", 0);
+        r.certificate.violations = c.value("violations", 0);
+        r.certificate.min_point_clearance = c.value("min_point_clearance", 0.0);
+      }
+      CheckRegion(r, jr.contains("ellipsoid"), source, where);
+      map.regions.push_back(std::move(r));
+    }
+    if (root.contains("adjacency")) {
+      for (const json& e : root["adjacency"]) {
+        const auto pair = e.get<std::array<int, 2>>();
+        const int n = static_cast<int>(map.regions.size());
+        if (pair[0] == pair[1]) throw InputError(source, 0, "adjacency pairs region " + std::to_string(pair[0]) + " with itself");
+        if (pair[0] < 0 || pair[1] < 0 || pair[0] >= n || pair[1] >= n) {
+          throw InputError(source, 0, "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
+                                          " of " + std::to_string(n));
+        }
+        map.adjacency.emplace_back(pair[0], pair[1]);
       }
     }
-    if (jr.contains("path_length")) r.path_length = jr["path_length"].get<double>();
-    if (jr.contains("certificate")) {
-      const json& c = jr["certificate"];
-      r.certificate.points_checked = c.value("points_checked", 0);
-      r.certificate.segments_checked = c.value("segments_checked", 0);
-      r.certificate.violations = c.value("violations", 0);
-      r.certificate.min_point_clearance = c.value("min_point_clearance", 0.0);
-    }
-    CheckRegion(r, jr.contains("ellipsoid"), source, where);
-    map.regions.push_back(std::move(r));
-  }
-  if (root.contains("adjacency")) {
-    for (const json& e : root["adjacency"]) {
-      const auto pair = e.get<std::array<int, 2>>();
-      const int n = static_cast<int>(map.regions.size());
-      if (pair[0] == pair[1]) throw InputError(source, 0, "adjacency pairs region " + std::to_string(pair[0]) + " with itself");
-      if (pair[0] < 0 || pair[1] < 0 || pair[0] >= n || pair[1] >= n) {
-        throw InputError(source, 0, "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
-                                        " of " + std::to_string(n));
+    if (root.contains("trajectory")) {
+      for (const json& p : root["trajectory"]) {
+        Pose pose;
+        pose.position = ReadVec(p, source, "trajectory");
+        map.trajectory.push_back(pose);
       }
-      map.adjacency.emplace_back(pair[0], pair[1]);
     }
+    return map;
+  } catch (const json::exception& e) {
+    throw InputError(source, 0, std::string("malformed regions file: ") + e.what());
   }
-  if (root.contains("trajectory")) {
-    for (const json& p : root["trajectory"]) {
-      Pose pose;
-      pose.position = ReadVec(p, source, "trajectory");
-      map.trajectory.push_back(pose);
-    }
-  }
-  return map;
 }
 
 FreeSpaceMap ReadRegionsFile(const std::string& path) {

@@ -130,6 +130,8 @@ GroundTruth GroundTruthFromJson(const std::string& text, const std::string& sour
   } catch (const Json::parse_error& e) {
     throw InputError(source_name, LineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
                      std::string("invalid JSON: ") + e.what());
+  } catch (const Json::exception& e) {  // out_of_range: a number beyond the doubles
+    throw InputError(source_name, 0, std::string("invalid JSON: ") + e.what());
   }
   const Reader r(source_name);
   if (!j.is_object()) r.Fail("top level must be a JSON object");

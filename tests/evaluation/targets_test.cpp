@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -142,9 +143,15 @@ INSTANTIATE_TEST_SUITE_P(Worlds, PlainInputTargets,
                                            PlainCase{"high_hall", 0.75}),
                          [](const ::testing::TestParamInfo<PlainCase>& i) { return std::string(i.param.world); });
 
+// How far a region may rise above a true ceiling: the ceiling is estimated from the points, so by
+// their noise (the worlds' depth noise is 1 cm + 0.5 cm/m^2 of range, 3 cm at 2 m). Measured on
+// the high hall from plain files, seeds 1 to 8: at most 1.7 cm above (the test once demanded
+// 0 and held for seed 1 alone; the same world drawn in another order went 1 cm over).
+constexpr double kCeilingSlack = 0.03;
+
 // Points sampled inside each region (uniform in its vertices' box, kept where inside) that lie
-// above the true ceiling of their column by more than the margin; and the share of the hall's
-// volume above the corridors' ceiling that the regions cover.
+// above the true ceiling of their column by more than the margin and the slack; and the share of
+// the hall's volume above the corridors' ceiling (and its slack) that the regions cover.
 struct CeilingCheck {
   int regions_above = 0;
   double hall_upper_covered = 0.0;
@@ -160,13 +167,14 @@ CeilingCheck CheckCeilings(const FreeSpaceMap& map, const GroundTruth& truth) {
     for (int k = 0; k < 3000 && !above; ++k) {
       const Vec3 x = box.min() + (box.max() - box.min()).cwiseProduct(test::Draw3(u, rng));
       if (!r.polytope.Contains(x, 0.0)) continue;
-      above = x.z() > truth.CeilingAt(x.head<2>()) + map.margin + 1e-9;
+      above = x.z() > truth.CeilingAt(x.head<2>()) + map.margin + kCeilingSlack;
     }
     c.regions_above += above;
   }
   int in_hall = 0, covered = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Vec3 x = Vec3(9.4, 11.1, truth.ceiling_z) + Vec3(4.0, 4.0, 1.25).cwiseProduct(test::Draw3(u, rng));
+    const Vec3 x = Vec3(9.4, 11.1, truth.ceiling_z + kCeilingSlack) +
+                   Vec3(4.0, 4.0, 1.25 - kCeilingSlack).cwiseProduct(test::Draw3(u, rng));
     ++in_hall;
     for (const Region& r : map.regions) {
       if (r.polytope.Contains(x, 0.0)) {
@@ -221,6 +229,18 @@ TEST(HighHallTargets, RegionsReachUpIntoTheHallAndNeverAboveATrueCeiling) {
   EXPECT_EQ(plain_rep.certified_regions, plain_rep.regions);
   EXPECT_EQ(CheckCeilings(plain, w.truth).regions_above, 0);
   EXPECT_LE(ComputeVolumeMetrics(plain, w.truth).unsafe_share, 0.02);
+}
+
+// Other draws of the same world, from plain points (the realisations that went highest with no
+// slack): the ceilings hold to the noise there too.
+TEST(HighHallTargets, OtherRealisationsStayUnderTheTrueCeilings) {
+  for (const std::uint64_t seed : {2, 4}) {
+    const SyntheticWorld w = MakeBuiltInWorld("high_hall", seed);
+    BuildReport rep;
+    const FreeSpaceMap map = BuildFreeSpace(w.map.points, w.trajectory, {}, &rep);
+    EXPECT_EQ(rep.certified_regions, rep.regions) << seed;
+    EXPECT_EQ(CheckCeilings(map, w.truth).regions_above, 0) << seed;
+  }
 }
 
 }  // namespace

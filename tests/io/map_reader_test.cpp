@@ -503,6 +503,21 @@ TEST(BalReader, BadInputNamesLineAndReason) {
                                 "no_cams.txt:1: the camera count = 0 is out of range \\[1,");
   const std::string empty = bal("empty.txt", "\n\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty, PointFormat::kBal), InputError, "empty.txt: empty file");
+  // A centre -R^T t beyond the doubles (the file's numbers are each finite).
+  const std::string far = bal("far.txt", "1 1 0\n0.5 0 0 1.5e308 1.5e308 1.5e308 1 0 0\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(far, TrajectoryFormat::kBal), InputError,
+                                "far.txt:2: camera 0: its centre -R\\^T t is not finite");
+}
+
+// A rotation vector whose squared norm overflows (found by fuzz_bal): still a rotation, the pose
+// finite with a unit orientation (it was NaN).
+TEST(BalReader, HugeRotationVectorIsARotation) {
+  const std::string path = WriteFile(Join(TestDir(), "huge_r.txt"), "1 1 0\n0.2 6e160 0.03 1 2 3 500 0 0\n1 2 3\n");
+  const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kBal);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_TRUE(t[0].position.allFinite()) << t[0].position.transpose();
+  EXPECT_NEAR(t[0].position.norm(), std::sqrt(14.0), 1e-9);  // a rotation keeps |t|
+  EXPECT_NEAR(t[0].orientation.norm(), 1.0, 1e-12);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -31,6 +31,13 @@ TEST(MapFiles, RegionsJsonRoundTripIsExact) {
 
 TEST(MapFiles, MalformedRegionsRejected) {
   NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson("{", "r.json"), InputError, "r.json: not valid JSON");
+  // A number beyond the doubles is nlohmann's out_of_range, not a parse_error (found by fuzzing).
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson("{\"format\": 1e999}", "r.json"), InputError,
+                                "r.json: not valid JSON: .*number overflow");
+  // A field of the wrong kind is nlohmann's type_error from a typed read (found by fuzzing).
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      RegionsFromJson("{\"format\": \"navspace.regions/1\", \"margin\": \"0.1\", \"regions\": []}", "r.json"),
+      InputError, "r.json: malformed regions file: .*type must be number");
   NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(R"({"format":"other/1","regions":[]})", "r.json"),
                                 InputError, "expected 'navspace.regions/1'");
   NAVSPACE_EXPECT_THROW_MESSAGE(

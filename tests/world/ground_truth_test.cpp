@@ -119,6 +119,8 @@ std::string Edited(const std::string& from, const std::string& to) {
 TEST(GroundTruthJson, BadInputNamesSourceAndRule) {
   NAVSPACE_EXPECT_THROW_MESSAGE(GroundTruthFromJson("{\n \"format\": \n", "truth.json"), InputError,
                                 "^truth\\.json:[0-9]+: invalid JSON");
+  NAVSPACE_EXPECT_THROW_MESSAGE(GroundTruthFromJson("{\"floor_z\": 1e999}", "big.json"), InputError,
+                                "^big\\.json: invalid JSON: .*number overflow");
   NAVSPACE_EXPECT_THROW_MESSAGE(GroundTruthFromJson("[1, 2]", "t.json"), InputError,
                                 "^t\\.json: top level must be a JSON object");
   NAVSPACE_EXPECT_THROW_MESSAGE(
