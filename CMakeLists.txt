@@ -3,11 +3,19 @@ cmake_minimum_required(VERSION 3.16)
 project(navspace VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Navigable free space from sparse noisy SLAM map points")
 
-option(NAVSPACE_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(NAVSPACE_BUILD_EXAMPLES "Build the examples" ON)
-option(NAVSPACE_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+# Tests and examples by default only where navspace is the top-level project (not inside another
+# project's add_subdirectory or FetchContent); benchmarks only on request (scripts/test asks).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_navspace_top ON)
+else()
+  set(_navspace_top OFF)
+endif()
+option(NAVSPACE_BUILD_TESTS "Build the GoogleTest suite" ${_navspace_top})
+option(NAVSPACE_BUILD_EXAMPLES "Build the examples" ${_navspace_top})
+option(NAVSPACE_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(NAVSPACE_BUILD_PLANNERS "Build planners/ (Ipopt, OMPL, FCL integrations)" ON)
-option(BUILD_SHARED_LIBS "Build navspace as a shared library" ON)
+option(NAVSPACE_BUILD_CLI "Build the navspace command line tool (needs CLI11)" ON)
+option(BUILD_SHARED_LIBS "Build the navspace libraries shared" ON)
 # Fuzzing (libFuzzer, needs Clang: CXX=clang++-16) and sanitizers; see "Fuzzing and sanitizers" in
 # the README. Without NAVSPACE_BUILD_FUZZERS the fuzz targets still build, as replay programs
 # that the test suite runs over the kept corpus and every past crash.
@@ -49,22 +57,46 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Installed programs and libraries find navspace's libraries beside them (RUNPATH), without
+# LD_LIBRARY_PATH; a path given by the user wins.
+if(NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+
 # Public dependency: Eigen only. Everything else is private to the implementation.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
-find_package(octomap REQUIRED)
 # Header-only Boost: Graph (A* over the region graph).
 find_package(Boost 1.71 REQUIRED)
-find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters io sample_consensus surface)
-# The PCL libraries navspace links. Debian builds PCL with AVX and OMPL without; both export the
-# same Eigen template instances, and whichever loads first serves both. PCL's must win (PCL's
-# code crashes in OMPL's), so navspace::ompl puts these first among its consumers' libraries.
-set(NAVSPACE_PCL_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_io pcl_sample_consensus
-    pcl_surface)
+# pcl_io only for the test that keeps PCL's PCD reader as the reference for ours.
+set(_navspace_pcl_components common kdtree search filters sample_consensus surface)
+if(NAVSPACE_BUILD_TESTS)
+  list(APPEND _navspace_pcl_components io)
+endif()
+find_package(PCL 1.10 REQUIRED COMPONENTS ${_navspace_pcl_components})
+# The PCL libraries each navspace library links: the core's load without VTK, the dense ones'
+# (surface) with it.
+set(NAVSPACE_PCL_CORE_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_sample_consensus)
+set(NAVSPACE_PCL_DENSE_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_surface)
+
+# navspace_load_pcl_first(TARGET): for a program of this build that loads both navspace::dense
+# and OMPL (the CLI's commands, tests of both). Debian builds PCL with AVX and OMPL without; both
+# export the same Eigen template instances, and whichever library loads first serves both. PCL's
+# surface code crashes in OMPL's instances, so PCL must load first: its libraries go ahead of
+# every other on the program's link line, kept even where nothing references them directly.
+# Call it before any other target_link_libraries for TARGET. It is never part of an exported
+# target (a consumer that links navspace::dense and navspace::ompl does the same: README,
+# "Using the package").
+function(navspace_load_pcl_first target)
+  set(files)
+  foreach(lib ${NAVSPACE_PCL_DENSE_LIBRARIES})
+    list(APPEND files "$<TARGET_LINKER_FILE:${lib}>")
+  endforeach()
+  target_link_libraries(${target} PRIVATE "-Wl,--no-as-needed" ${files} "-Wl,--as-needed")
+endfunction()
 
 if(NAVSPACE_BUILD_TESTS OR NAVSPACE_BUILD_EXAMPLES)
   enable_testing()
@@ -77,7 +109,10 @@ add_subdirectory(src)
 if(NAVSPACE_BUILD_PLANNERS)
   add_subdirectory(planners)
 endif()
-add_subdirectory(src/cli)
+if(NAVSPACE_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(src/cli)
+endif()
 if(NAVSPACE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
@@ -95,6 +130,16 @@ endif()
 install(DIRECTORY include/navspace DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT navspaceTargets NAMESPACE navspace::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/navspace)
+# What the config must find again in a consumer: Eigen always; OMPL (its types are in
+# navspace::ompl's headers) where the planners are built; for static libraries the private
+# dependencies the linker needs.
+if(BUILD_SHARED_LIBS)
+  set(NAVSPACE_STATIC_LIBS OFF)
+else()
+  set(NAVSPACE_STATIC_LIBS ON)
+endif()
+set(NAVSPACE_WITH_OMPL ${NAVSPACE_BUILD_PLANNERS})
+install(FILES cmake/navspaceOmplTarget.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/navspace)
 configure_package_config_file(cmake/navspaceConfig.cmake.in
         ${CMAKE_CURRENT_BINARY_DIR}/navspaceConfig.cmake
         INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/navspace)

@@ -12,7 +12,8 @@ set(NAVSPACE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 # as NAME.Suite.Case, so `ctest -R NAME` selects one executable and names never collide.
 function(navspace_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE navspace::navspace GTest::gtest GTest::gtest_main)
+  # Every test may use the built-in worlds (navspace::sim); navspace::dense is added where used.
+  target_link_libraries(${name} PRIVATE navspace::navspace navspace::sim GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NAVSPACE_SHARED_DATA_DIR="${NAVSPACE_SHARED_DATA_DIR}"

@@ -7,7 +7,10 @@
 set(NAVSPACE_FUZZ_SECONDS 3 CACHE STRING "Seconds each fuzzer runs in the test suite")
 set(NAVSPACE_FUZZ_READERS ply pcd xyz orbslam bal colmap_points colmap_images tum kitti
     xyz_trajectory points_auto trajectory_auto)
-set(NAVSPACE_FUZZ_TARGETS ${NAVSPACE_FUZZ_READERS} regions_json config build)
+set(NAVSPACE_FUZZ_TARGETS ${NAVSPACE_FUZZ_READERS} regions_json build)
+if(TARGET navspace_cli_commands)
+  list(APPEND NAVSPACE_FUZZ_TARGETS config)
+endif()
 
 foreach(t IN LISTS NAVSPACE_FUZZ_TARGETS)
   if(t STREQUAL "config")

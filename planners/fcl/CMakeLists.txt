@@ -1,5 +1,6 @@
 # navspace::fcl: the independent check of robot shapes and swept paths against raw map points.
 find_package(fcl 0.6 REQUIRED)
+find_package(octomap REQUIRED)
 
 navspace_planner_library(navspace_fcl fcl point_cloud_checker.cpp)
 # FCL stays private: the public header shows Eigen and navspace types only.

@@ -1,20 +1,12 @@
 # navspace::ompl: OMPL validity checking, exact motion validation and the region-graph planner
-# on navspace regions. OMPL ships an old-style config (variables, no imported target).
+# on navspace regions. OMPL ships an old-style config (variables, no imported target):
+# cmake/navspaceOmplTarget.cmake makes ompl::ompl from it, here and in consumers.
 find_package(ompl 1.5 REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/navspaceOmplTarget.cmake)
 
 navspace_planner_library(navspace_ompl ompl region_validity.cpp region_graph_planner.cpp setup.cpp)
 # OMPL types appear in the public headers, so OMPL is a public dependency of this target.
-target_include_directories(navspace_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-set(NAVSPACE_PCL_LINKER_FILES)
-foreach(lib ${NAVSPACE_PCL_LIBRARIES})
-  list(APPEND NAVSPACE_PCL_LINKER_FILES "$<TARGET_LINKER_FILE:${lib}>")
-endforeach()
-# PCL ahead of OMPL in every consumer, kept even where nothing references it directly (see
-# NAVSPACE_PCL_LIBRARIES in the top-level CMakeLists).
-target_link_libraries(navspace_ompl
-  PUBLIC navspace::navspace
-  INTERFACE "-Wl,--no-as-needed" ${NAVSPACE_PCL_LINKER_FILES} "-Wl,--as-needed"
-  PUBLIC ${OMPL_LIBRARIES})
+target_link_libraries(navspace_ompl PUBLIC navspace::navspace ompl::ompl)
 
 if(NAVSPACE_BUILD_TESTS)
   navspace_add_test(ompl_region_test test/ompl_test.cpp)

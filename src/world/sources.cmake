@@ -1,4 +1,4 @@
-target_sources(navspace PRIVATE
+target_sources(navspace_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/ground_truth.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ground_truth_json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_generator.cpp
