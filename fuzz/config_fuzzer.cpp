@@ -7,21 +7,15 @@
 #include <sstream>
 #include <string>
 
-#include "cli/commands.h"
+#include "cli/args.h"
 #include "fuzz_check.h"
 #include "navspace/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static CLI::App* app = [] {
     auto* a = new CLI::App("navspace");
-    static navspace::cli::BuildArgs build;
-    static navspace::cli::EvalArgs eval;
-    static navspace::cli::DemoDataArgs demo;
-    static navspace::cli::RegulateArgs regulate;
-    navspace::cli::RegisterBuild(*a, &build);
-    navspace::cli::RegisterEval(*a, &eval);
-    navspace::cli::RegisterDemoData(*a, &demo);
-    navspace::cli::RegisterRegulate(*a, &regulate);
+    static navspace::cli::CommandArgs args;
+    navspace::cli::RegisterCommands(*a, &args);
     return a;
   }();
   const std::string text(reinterpret_cast<const char*>(data), size);

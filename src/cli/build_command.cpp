@@ -41,51 +41,6 @@ Vec3 ParseXyz(const std::string& field, const std::string& text) {
   return v;
 }
 
-void RegisterBuild(CLI::App& app, BuildArgs* a) {
-  CLI::App* c = app.add_subcommand("build", "build certified free-space regions from map points "
-                                            "and a trajectory (no inputs: the built-in world)");
-  c->add_flag("--dense", a->dense, "also regulate the points onto the hulls and refine them into "
-                                   "a dense cloud (as navspace regulate)");
-  AddDenseOptions(c, &a->dense_options);
-  c->add_option("--points", a->points, "map points file (PLY, PCD, xyz text, ORB-SLAM dump, BAL, COLMAP points3D.txt)");
-  c->add_option("--trajectory", a->trajectory, "trajectory file (TUM, KITTI, xyz, COLMAP images.txt, BAL); defaults to --points for BAL");
-  c->add_option("--points-format", a->points_format, "auto, ply, pcd, xyz, orbslam, bal, colmap")->capture_default_str();
-  c->add_option("--trajectory-format", a->trajectory_format, "auto, tum, kitti, xyz, colmap, bal")->capture_default_str();
-  c->add_option("--out", a->out, "output folder")->capture_default_str();
-  c->add_option("--world", a->world, "built-in world used when no --points is given")->capture_default_str();
-  c->add_option("--world-seed", a->world_seed, "random seed of the built-in world")->capture_default_str();
-  c->add_option("--seed-spacing", a->seed_spacing, "arc length between seeds, map units, or auto")->capture_default_str();
-  c->add_option("--box-half-extent", a->box_half_extent, "half side of each seed's bounding box, map units, or auto")->capture_default_str();
-  c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
-  c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
-  c->add_option("--unknown", a->unknown, "what unseen space counts as: occupied (regions stay inside space the map has seen free) or free (the paper's behaviour)")->capture_default_str();
-  c->add_option("--body-frame", a->body_frame, "body frame of the trajectory's orientations: camera (x right, y down, z forward), robot (x forward, y left, z up), or auto (from the direction of travel)")->capture_default_str();
-  c->add_option("--up", a->up, "up direction as x,y,z in the map frame, or auto (estimated)")->capture_default_str();
-  c->add_option("--floor", a->floor, "floor height along up, map units, or auto (estimated)")->capture_default_str();
-  c->add_option("--ceiling", a->ceiling, "ceiling height along up, map units, or auto (estimated)")->capture_default_str();
-  c->add_flag("--no-local-heights", a->no_local_heights, "one floor and one ceiling for the whole map (no tiles with heights of their own)");
-  c->add_option("--tile-size", a->tile_size, "side of the tiles with a floor and ceiling of their own, map units, or auto")->capture_default_str();
-  c->add_option("--free-cell", a->free_cell, "cell of the observed-free grid (occupied policy), map units, or auto")->capture_default_str();
-  c->add_option("--ray-noise-sigmas", a->options.observed_free.noise_sigmas, "viewing rays stop this many depth-noise sigmas short of their points")->capture_default_str();
-  c->add_option("--depth-noise", a->options.observed_free.relative_depth_noise, "depth noise as a fraction of depth, for the viewing rays")->capture_default_str();
-  c->add_option("--field-of-view", a->options.observed_free.field_of_view_deg, "cameras' full field of view in degrees, (0, 180], for viewers inferred by geometry (inputs without observations)")->capture_default_str();
-  c->add_option("--max-viewers", a->options.observed_free.max_inferred_viewers, "inferred viewers per point at most, spread along the path")->capture_default_str();
-  c->add_option("--max-blocked-share", a->options.observed_free.max_blocked_share, "a point whose viewing rays are blocked more often than this share carves nothing (it lies behind a surface)")->capture_default_str();
-  c->add_option("--min-ray-points", a->options.observed_free.min_points_per_column, "a column is seen free where rays to at least this many points cross it")->capture_default_str();
-  c->add_option("--margin", a->options.inflation.margin, "distance every kept point keeps outside every region, map units")->capture_default_str();
-  c->add_option("--k", a->options.k_nearest, "nearest points per seed")->capture_default_str();
-  c->add_option("--max-seeds", a->options.max_seeds, "at most this many seeds (regions) along the path; a finer seed spacing is an error")->capture_default_str();
-  c->add_option("--max-iterations", a->options.inflation.max_iterations, "IRIS iterations per seed")->capture_default_str();
-  c->add_option("--growth-tolerance", a->options.inflation.volume_growth_tolerance, "stop when the ellipsoid volume grows less than this fraction")->capture_default_str();
-  c->add_option("--sor-k", a->options.filters.sor_mean_k, "statistical outlier removal: neighbours")->capture_default_str();
-  c->add_option("--sor-stddev", a->options.filters.sor_stddev_mul, "statistical outlier removal: standard deviations")->capture_default_str();
-  c->add_option("--threads", a->options.num_threads, "worker threads, 0 = all cores")->capture_default_str();
-  c->add_flag("--no-sor", a->no_sor, "switch statistical outlier removal off");
-  c->add_flag("--no-trajectory-filter", a->no_trajectory_filter, "switch the trajectory-aware filter off");
-  c->add_flag("--no-clearance-filter", a->no_clearance_filter, "switch the clearance filter off");
-  c->add_flag("--no-segment", a->no_segment, "do not keep the segment to the next seed inside (plain IRIS)");
-}
-
 int RunBuild(const BuildArgs& a) {
   BuildOptions o = a.options;
   o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);

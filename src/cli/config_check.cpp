@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.h"
+#include "cli/args.h"
 #include "navspace/core/error.h"
 
 namespace navspace::cli {

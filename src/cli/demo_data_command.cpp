@@ -119,18 +119,6 @@ std::string BalProblem(const SyntheticWorld& w) {
 
 }  // namespace
 
-void RegisterDemoData(CLI::App& app, DemoDataArgs* a) {
-  CLI::App* c = app.add_subcommand("demo-data", "write a built-in world as files in the formats "
-                                                "navspace reads, with its ground truth");
-  c->add_option("--out", a->out, "output folder")->required();
-  c->add_option("--world", a->world, "world name")->capture_default_str();
-  c->add_option("--seed", a->seed, "random seed")->capture_default_str();
-  c->add_option("--body-frame", a->body_frame, "body frame of the orientations in the TUM and KITTI "
-                                               "files: camera (x right, y down, z forward) or robot "
-                                               "(x forward, y left, z up, as ROS base_link)")
-      ->capture_default_str();
-}
-
 int RunDemoData(const DemoDataArgs& a) {
   const BodyFrame frame = ParseBodyFrame(a.body_frame);
   if (frame == BodyFrame::kAuto) throw OptionError("body_frame", a.body_frame, "one of: camera, robot");

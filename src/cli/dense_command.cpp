@@ -22,20 +22,6 @@
 
 namespace navspace::cli {
 
-void AddDenseOptions(CLI::App* c, DenseArgs* a) {
-  c->add_option("--dense-k", a->k, "nearest kept points each seed projects onto its region")->capture_default_str();
-  c->add_option("--max-shift", a->max_shift, "drop a projection that moves its point farther than this, map units, inf, or auto (the median 4th-neighbour distance of the kept points)")->capture_default_str();
-  c->add_option("--leaf", a->leaf, "voxel grid leaf, map units, or auto")->capture_default_str();
-  c->add_option("--gp3-radius", a->search_radius, "triangulation search radius, map units, or auto (3 x leaf)")->capture_default_str();
-  c->add_option("--edge-spacing", a->edge_spacing, "spacing of the points added on mesh edges, map units, or auto (leaf / 2)")->capture_default_str();
-  c->add_option("--mls-radius", a->mls_radius, "moving least squares radius, map units, or auto (2 x leaf)")->capture_default_str();
-  c->add_flag("--no-voxel-grid", a->no_voxel_grid, "skip the voxel grid down-sampling");
-  c->add_flag("--no-triangulate", a->no_triangulate, "skip the triangulation (and the interpolation)");
-  c->add_flag("--no-interpolate", a->no_interpolate, "skip the points on the mesh edges");
-  c->add_flag("--no-smooth", a->no_smooth, "skip the moving least squares smoothing");
-  c->add_flag("--pcd", a->pcd, "also write regulated.pcd and refined.pcd");
-}
-
 namespace {
 
 using internal::Clock;
@@ -162,14 +148,6 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
     j["distance_to_true_walls"] = d;
   }
   WriteTextFileAtomically(out.Stage("dense_report.json"), j.dump(2) + "\n");
-}
-
-void RegisterRegulate(CLI::App& app, RegulateArgs* a) {
-  CLI::App* c = app.add_subcommand("regulate", "regulate a built map's points onto its hull "
-                                               "surfaces and refine them into a dense cloud");
-  c->add_option("--map", a->map, "folder written by navspace build")->required();
-  c->add_option("--out", a->out, "output folder (default: --map)");
-  AddDenseOptions(c, &a->dense);
 }
 
 int RunRegulate(const RegulateArgs& a) {

@@ -15,17 +15,6 @@
 
 namespace navspace::cli {
 
-void RegisterEval(CLI::App& app, EvalArgs* a) {
-  CLI::App* c = app.add_subcommand("eval", "metrics of a built map against ground truth: the "
-                                           "paper's boundary error, coverage, unsafe volume");
-  c->add_option("--map", a->maps, "folder written by navspace build; give several (e.g. one per "
-                                  "--unknown policy) for a side-by-side table")->required();
-  c->add_option("--truth", a->truth, "ground truth JSON (default: MAP/truth.json)");
-  c->add_option("--samples", a->samples, "Monte Carlo samples for the volume metrics")->capture_default_str();
-  c->add_option("--seed", a->seed, "random seed of the sampling")->capture_default_str();
-  c->add_option("--cell", a->cell, "cell length of the boundary metric, map units")->capture_default_str();
-}
-
 namespace {
 
 // The policy a map was built with, from its report.json ("?" where that cannot be read).

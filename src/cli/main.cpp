@@ -4,39 +4,69 @@
 //   navspace demo-data --out DIR [--world NAME]
 //   navspace regulate  --map DIR [--leaf L] [--no-smooth] ...
 //   navspace plan      --map DIR [--start x,y,z] [--goal x,y,z] [--planner NAME]
+//
+// The program itself parses the command line, prints help and checks a --config file (args.h,
+// no navspace library); it loads the commands library, which links PCL, OMPL, FCL and the rest,
+// only to run a subcommand. So `navspace --help` or a typo costs a few milliseconds, not the
+// 80 ms of loading those libraries.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
+#include <dlfcn.h>
+#include <unistd.h>
 
+#include <climits>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 #include <string>
+#include <vector>
 
-#include "cli/commands.h"
+#include "cli/args.h"
 #include "navspace/core/error.h"
+
+namespace {
+
+// The folder of this program (/proc/self/exe), with a trailing '/'.
+std::string ProgramFolder() {
+  std::vector<char> buf(PATH_MAX + 1, '\0');
+  const ssize_t n = readlink("/proc/self/exe", buf.data(), PATH_MAX);
+  if (n <= 0) return "";
+  const std::string path(buf.data(), static_cast<size_t>(n));
+  return path.substr(0, path.rfind('/') + 1);
+}
+
+using RunFunction = int (*)(const char*, const void*);
+
+// The commands library: beside the program (the build tree), else where it is installed
+// (NAVSPACE_COMMANDS_FROM_BIN, relative to the program's folder).
+RunFunction LoadCommands() {
+  const std::string folder = ProgramFolder();
+  const std::string candidates[] = {folder + "navspace_commands.so",
+                                    folder + NAVSPACE_COMMANDS_FROM_BIN "/navspace_commands.so"};
+  std::string errors;
+  for (const std::string& path : candidates) {
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      errors += std::string("\n  ") + dlerror();
+      continue;
+    }
+    if (void* run = dlsym(handle, "navspace_cli_run_v1")) return reinterpret_cast<RunFunction>(run);
+    errors += "\n  " + path + ": no navspace_cli_run_v1 (a commands library of another version)";
+  }
+  std::fprintf(stderr, "navspace: cannot load the commands library:%s\n", errors.c_str());
+  return nullptr;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
+  app.set_version_flag("--version", NAVSPACE_VERSION);
   app.require_subcommand(1);
   // Options from a file: INI or TOML, a section per subcommand ([build], [eval], ...) holding
   // `name = value` lines named as the long options. Accepted after the subcommand too.
   app.set_config("--config", "", "read options from an INI or TOML file: [build] then lines like "
                                  "seed-spacing = 0.5");
   app.fallthrough();
-  navspace::cli::BuildArgs build_args;
-  navspace::cli::RegisterBuild(app, &build_args);
-  navspace::cli::EvalArgs eval_args;
-  navspace::cli::RegisterEval(app, &eval_args);
-  navspace::cli::DemoDataArgs demo_args;
-  navspace::cli::RegisterDemoData(app, &demo_args);
-  navspace::cli::RegulateArgs regulate_args;
-  navspace::cli::RegisterRegulate(app, &regulate_args);
-#ifdef NAVSPACE_WITH_PLAN
-  navspace::cli::PlanArgs plan_args;
-  navspace::cli::RegisterPlan(app, &plan_args);
-#endif
+  navspace::cli::CommandArgs args;
+  navspace::cli::RegisterCommands(app, &args);
   try {
     // The config file first, strictly (CLI11 skips what it does not know).
     for (int i = 1; i + 1 < argc; ++i) {
@@ -56,23 +86,11 @@ int main(int argc, char** argv) {
     // --help is a ParseError with status 0; every other one is bad input, status 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
-  try {
-    if (app.got_subcommand("build")) return navspace::cli::RunBuild(build_args);
-    if (app.got_subcommand("eval")) return navspace::cli::RunEval(eval_args);
-    if (app.got_subcommand("demo-data")) return navspace::cli::RunDemoData(demo_args);
-    if (app.got_subcommand("regulate")) return navspace::cli::RunRegulate(regulate_args);
-#ifdef NAVSPACE_WITH_PLAN
-    if (app.got_subcommand("plan")) return navspace::cli::RunPlan(plan_args);
-#endif
-  } catch (const navspace::InputError& e) {
-    std::fprintf(stderr, "navspace: input error: %s\n", e.what());
-    return 2;
-  } catch (const navspace::OptionError& e) {
-    std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "navspace: error: %s\n", e.what());
-    return 1;
+  for (const char* command : {"build", "eval", "demo-data", "regulate", "plan"}) {
+    if (std::string(command) == "plan" && !navspace::cli::HasPlanCommand()) continue;
+    if (!app.got_subcommand(command)) continue;
+    const RunFunction run = LoadCommands();
+    return run == nullptr ? 1 : run(command, &args);
   }
   return 1;
 }

@@ -26,23 +26,6 @@ namespace navspace::cli {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-void RegisterPlan(CLI::App& app, PlanArgs* a) {
-  CLI::App* c = app.add_subcommand("plan", "plan a collision-free path through a built map's "
-                                           "regions and check it against the raw points");
-  c->add_option("--map", a->map, "folder written by navspace build")->required();
-  c->add_option("--start", a->start, "start x,y,z (default: the first pose of the trajectory)");
-  c->add_option("--goal", a->goal, "goal x,y,z (default: the pose farthest from the start)");
-  c->add_option("--planner", a->planner, "regiongraph (A* over region overlaps), rrtconnect, "
-                                         "rrtstar or prm (OMPL, with exact motion checking)")
-      ->capture_default_str();
-  c->add_option("--robot-radius", a->robot_radius, "radius of a sphere robot, map units: the "
-                                                    "regions are eroded by it")->capture_default_str();
-  c->add_option("--time", a->time, "planning time limit of the OMPL planners, seconds")->capture_default_str();
-  c->add_option("--out", a->out, "folder for path.json and top_view_path.svg (default: --map)");
-  c->add_flag("--no-shortcut", a->no_shortcut, "regiongraph: keep the path through the overlap "
-                                               "points, no straight shortcuts");
-}
-
 namespace {
 
 nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }

@@ -47,6 +47,25 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+// The program answers --help, --version and a bad command line without loading the libraries
+// (PCL, OMPL, FCL, VTK and navspace's own): only the commands library, loaded to run a
+// subcommand, links them.
+TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
+  for (const char* args : {"--help", "--version", "build --help", "plan --help", "build --no-such-option"}) {
+    const CliRun run = Navspace(args, "LD_DEBUG=files ");
+    EXPECT_EQ(run.status, std::string(args).find("no-such") == std::string::npos ? 0 : 2) << args;
+    for (const char* lib : {"libpcl_", "libompl", "libfcl", "libvtk", "libnavspace", "navspace_commands"}) {
+      EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib;
+    }
+  }
+  const CliRun version = Navspace("--version");
+  EXPECT_NE(version.output.find("0."), std::string::npos) << version.output;
+  // A subcommand does load them.
+  const CliRun data = Navspace("demo-data --out " + test::ScratchDir("loads"), "LD_DEBUG=files ");
+  ASSERT_EQ(data.status, 0) << data.output;
+  EXPECT_NE(data.output.find("navspace_commands"), std::string::npos);
+}
+
 TEST(Cli, BuildAndEvalOnBuiltInWorld) {
   const std::string out = test::ScratchDir("builtin");
   const CliRun build = Navspace("build --out " + out);

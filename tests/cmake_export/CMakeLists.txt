@@ -22,10 +22,12 @@ endfunction()
 navspace_downstream_test(downstream ${_prefix} navspace_installed)
 
 if(TARGET navspace_cli)
-  # The installed tool starts without LD_LIBRARY_PATH.
-  add_test(NAME cmake_export.installed_cli COMMAND ${_prefix}/${CMAKE_INSTALL_BINDIR}/navspace --help)
+  # The installed tool runs a subcommand (it loads its commands library from the install, which
+  # finds the navspace libraries) without LD_LIBRARY_PATH.
+  add_test(NAME cmake_export.installed_cli
+           COMMAND ${_prefix}/${CMAKE_INSTALL_BINDIR}/navspace demo-data --out ${CMAKE_CURRENT_BINARY_DIR}/installed_cli_data)
   set_tests_properties(cmake_export.installed_cli PROPERTIES FIXTURES_REQUIRED navspace_installed
-                       PASS_REGULAR_EXPRESSION "Subcommands:")
+                       PASS_REGULAR_EXPRESSION "wrote world")
 endif()
 
 # The static package: the same sources, libraries only.

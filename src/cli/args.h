@@ -1,0 +1,100 @@
+#pragma once
+// The options of the navspace tool's subcommands and their registration with CLI11. This part
+// needs no navspace library: the tool parses its command line, prints its help and checks a
+// --config file with it alone, and loads the commands library (commands.h) only to run one.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "navspace/builder.h"
+
+namespace navspace::cli {
+
+/// Options of the dense reconstruction (navspace regulate, navspace build --dense).
+struct DenseArgs {
+  int k = 300;
+  std::string leaf = "auto", mls_radius = "auto", search_radius = "auto", edge_spacing = "auto";
+  std::string max_shift = "auto";
+  bool no_voxel_grid = false, no_triangulate = false, no_interpolate = false, no_smooth = false;
+  bool pcd = false;
+};
+struct BuildArgs {
+  std::string points, trajectory;
+  std::string points_format = "auto", trajectory_format = "auto";
+  std::string out = "navspace-out";
+  std::string world = "square_loop";
+  std::uint64_t world_seed = 1;
+  std::string unknown = "occupied";
+  std::string body_frame = "auto";
+  bool no_local_heights = false;
+  std::string tile_size = "auto";
+  std::string free_cell = "auto";
+  std::string up = "auto", floor = "auto", ceiling = "auto";
+  std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",
+              trajectory_distance = "auto";
+  BuildOptions options;
+  bool no_sor = false, no_trajectory_filter = false, no_clearance_filter = false,
+       no_segment = false;
+  /// --dense: also regulate and refine (see DenseArgs).
+  bool dense = false;
+  DenseArgs dense_options;
+};
+
+struct EvalArgs {
+  std::vector<std::string> maps;
+  std::string truth;
+  int samples = 200000;
+  std::uint64_t seed = 1;
+  double cell = 0.25;
+};
+
+struct DemoDataArgs {
+  std::string out;
+  std::string world = "square_loop";
+  std::uint64_t seed = 1;
+  /// Body frame of the orientations in trajectory_tum.txt and trajectory_kitti.txt.
+  std::string body_frame = "camera";
+};
+
+struct RegulateArgs {
+  std::string map;
+  std::string out;  // empty: the map folder
+  DenseArgs dense;
+};
+
+struct PlanArgs {
+  std::string map;
+  std::string start, goal;  // empty: defaults
+  std::string planner = "regiongraph";
+  double robot_radius = 0.0;
+  double time = 1.0;
+  std::string out;  // empty: the map folder
+  bool no_shortcut = false;
+};
+
+/// Every subcommand's options, filled by parsing.
+struct CommandArgs {
+  BuildArgs build;
+  EvalArgs eval;
+  DemoDataArgs demo_data;
+  RegulateArgs regulate;
+  PlanArgs plan;
+};
+
+/// Registers the subcommands build, eval, demo-data, regulate and (where the tool has the
+/// planners) plan on `app`, bound to `args`.
+void RegisterCommands(CLI::App& app, CommandArgs* args);
+/// Whether this build of the tool has `navspace plan` (the planners/ integrations).
+bool HasPlanCommand();
+
+/// Checks a --config file against the options `app` registers: InputError naming the file and
+/// line for an unknown section or option, a line that is not `name = value`, a byte order mark
+/// or control characters.
+void CheckConfigFile(const CLI::App& app, const std::string& path);
+/// The same check on the file's text (`path` names it in errors).
+void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path);
+
+}  // namespace navspace::cli

@@ -1,0 +1,35 @@
+// The entry point of the commands library (navspace_commands.so), which the tool loads to run a
+// parsed subcommand. Every exception ends here as a message and an exit status: nothing crosses
+// the library boundary but the status.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "cli/commands.h"
+#include "navspace/core/error.h"
+
+extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const char* command,
+                                                                          const void* parsed) {
+  const auto& args = *static_cast<const navspace::cli::CommandArgs*>(parsed);
+  const std::string c = command;
+  try {
+    if (c == "build") return navspace::cli::RunBuild(args.build);
+    if (c == "eval") return navspace::cli::RunEval(args.eval);
+    if (c == "demo-data") return navspace::cli::RunDemoData(args.demo_data);
+    if (c == "regulate") return navspace::cli::RunRegulate(args.regulate);
+#ifdef NAVSPACE_WITH_PLAN
+    if (c == "plan") return navspace::cli::RunPlan(args.plan);
+#endif
+    std::fprintf(stderr, "navspace: no command '%s' in this build\n", command);
+    return 2;
+  } catch (const navspace::InputError& e) {
+    std::fprintf(stderr, "navspace: input error: %s\n", e.what());
+    return 2;
+  } catch (const navspace::OptionError& e) {
+    std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navspace: error: %s\n", e.what());
+    return 1;
+  }
+}
