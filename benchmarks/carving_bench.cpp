@@ -4,7 +4,7 @@
 // floor and ceiling estimate, the carve, the frontier walls), as the build report times it.
 #include <benchmark/benchmark.h>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/carving/observed_free.h"
 #include "navspace/world/synthetic_world.h"
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"
 #include "navspace/regulation/regulation.h"

@@ -7,8 +7,8 @@
 #include <new>
 #include <random>
 
-#include "inflation/corridor_scene.h"
-#include "navspace/builder.h"
+#include "corridor_scene.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/inflation/iris.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"

@@ -15,7 +15,7 @@
 #include <memory>
 #include <random>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"

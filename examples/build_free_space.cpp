@@ -1,5 +1,5 @@
 // Builds certified free space on the built-in square corridor loop and prints a one-line summary.
-#include <navspace/builder.h>
+#include <navspace/pipeline/build.h>
 #include <navspace/world/synthetic_world.h>
 
 #include <cstdio>

@@ -1,6 +1,6 @@
 // Feeds the built-in world to the incremental builder a few keyframes at a time, as a SLAM
 // system would, and prints how many regions each step created, changed and reused.
-#include <navspace/incremental_builder.h>
+#include <navspace/pipeline/incremental_builder.h>
 #include <navspace/world/synthetic_world.h>
 
 #include <cstdio>

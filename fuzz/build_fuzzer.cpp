@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "fuzz_check.h"
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

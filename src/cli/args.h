@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 
 namespace navspace::cli {
 

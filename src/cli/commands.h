@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cli/args.h"
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/regulation/regulation.h"
 #include "navspace/world/ground_truth.h"
 

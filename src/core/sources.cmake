@@ -1,4 +1,3 @@
 target_sources(navspace PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/error.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/free_space_map.cpp
   ${CMAKE_CURRENT_LIST_DIR}/parallel.cpp)

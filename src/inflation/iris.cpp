@@ -469,4 +469,13 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   return result;
 }
 
+const char* ToString(RegionStatus status) {
+  switch (status) {
+    case RegionStatus::kConverged: return "converged";
+    case RegionStatus::kIterationLimit: return "iteration_limit";
+    case RegionStatus::kSeedBlocked: return "seed_blocked";
+  }
+  return "unknown";
+}
+
 }  // namespace navspace

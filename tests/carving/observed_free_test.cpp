@@ -7,7 +7,7 @@
 #include <random>
 #include <set>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/core/error.h"
 #include "navspace/structure/body_frame.h"
 #include "navspace/world/synthetic_world.h"

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/evaluation/metrics.h"
 #include "navspace/regulation/regulation.h"
 #include "navspace/world/synthetic_world.h"

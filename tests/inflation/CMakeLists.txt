@@ -1,6 +1,1 @@
 navspace_add_test(inflation_iris_test iris_test.cpp)
-navspace_add_test(inflation_builder_test builder_test.cpp)
-navspace_add_test(inflation_real_data_test real_data_test.cpp)
-navspace_add_test(inflation_incremental_test incremental_builder_test.cpp)
-navspace_add_test(inflation_unknown_policy_test unknown_policy_test.cpp)
-navspace_add_test(inflation_height_limits_test height_limits_test.cpp)

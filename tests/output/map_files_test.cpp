@@ -5,7 +5,7 @@
 
 #include <functional>
 
-#include "inflation/corridor_scene.h"
+#include "corridor_scene.h"
 #include "navspace/core/error.h"
 #include "navspace/render/top_view.h"
 #include "test_util.h"

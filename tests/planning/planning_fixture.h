@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/world/synthetic_world.h"
 
 namespace navspace::test {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/core/error.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "navspace/core/types.h"
-#include "navspace/filtering/filters.h"
+#include "navspace/core/map_scale.h"
 #include "navspace/structure/vertical.h"
 
 namespace navspace {

@@ -40,7 +40,7 @@
 #include <string>
 #include <vector>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 #include "navspace/world/ground_truth.h"
 
 namespace navspace {

@@ -12,18 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "navspace/core/map_scale.h"
 #include "navspace/core/types.h"
 
 namespace navspace {
-
-/// Length scales of a map, for the `auto` lengths (maps from monocular SLAM have no metric scale).
-struct MapScale {
-  /// Median over path samples of the distance to the 10th nearest map point: how close the
-  /// nearest structure comes to the path.
-  double local = 1.0;
-  /// Median over map points of their distance to the path: how far the map spreads around it.
-  double spread = 1.0;
-};
 
 struct FilterOptions {
   bool statistical_outlier_removal = true;

@@ -18,10 +18,34 @@
 #include <optional>
 #include <string>
 
-#include "navspace/free_space_map.h"
+#include "navspace/core/types.h"
 #include "navspace/geometry/mvie.h"
+#include "navspace/geometry/polytope.h"
 
 namespace navspace {
+
+/// How the growth of one region ended.
+enum class RegionStatus {
+  kConverged,       ///< Volume growth fell below the threshold.
+  kIterationLimit,  ///< Stopped at max_iterations; the region is still valid and certified.
+  kSeedBlocked,     ///< A kept point lies within `margin` of the seed: no region can hold the seed.
+};
+const char* ToString(RegionStatus status);
+
+/// Result of checking one region against every kept point (and, later, other obstacles).
+struct Certificate {
+  /// Kept points checked (all those in the region's bounding box; the others are outside it).
+  int points_checked = 0;
+  /// Obstacle segments checked (the frontier walls of unknown space that can reach the region).
+  int segments_checked = 0;
+  /// Points inside the region grown by (margin - tolerance), and segments meeting it: each one
+  /// is a bug, never silent.
+  int violations = 0;
+  /// min over checked points of max_i (a_i . p - b_i): the distance by which the nearest point
+  /// stays outside a face plane. At least `margin - tolerance` when certified.
+  double min_point_clearance = 0.0;
+  bool certified() const { return violations == 0; }
+};
 
 struct InflationOptions {
   /// IRIS iterations (plane step + ellipsoid step). [1, 100].

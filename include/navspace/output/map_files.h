@@ -14,8 +14,8 @@
 
 #include <string>
 
-#include "navspace/builder.h"
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/build.h"
+#include "navspace/pipeline/free_space_map.h"
 
 namespace navspace {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 #include "navspace/planning/region_index.h"
 
 namespace navspace {

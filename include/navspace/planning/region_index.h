@@ -22,7 +22,7 @@
 #include <optional>
 #include <vector>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 #include "navspace/geometry/polytope.h"
 
 namespace navspace {

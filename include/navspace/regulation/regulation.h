@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 
 namespace navspace {
 

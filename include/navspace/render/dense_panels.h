@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 
 namespace navspace {
 

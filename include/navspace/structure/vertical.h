@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "navspace/core/types.h"
-#include "navspace/filtering/filters.h"
+#include "navspace/core/map_scale.h"
 
 namespace navspace {
 

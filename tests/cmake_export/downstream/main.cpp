@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <random>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/ompl/setup.h"
 

@@ -19,7 +19,7 @@
 
 #include <memory>
 
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 #include "navspace/planning/region_index.h"
 #include "navspace/planning/robot_shape.h"
 

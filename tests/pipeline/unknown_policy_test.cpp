@@ -1,7 +1,7 @@
 // The unknown-space policy: under `occupied`, regions stay inside space the map has seen free.
 #include <gtest/gtest.h>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/core/error.h"
 #include "navspace/world/synthetic_world.h"
 

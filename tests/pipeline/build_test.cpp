@@ -1,10 +1,10 @@
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "inflation/corridor_scene.h"
+#include "corridor_scene.h"
 #include "navspace/core/error.h"
 #include "test_util.h"
 

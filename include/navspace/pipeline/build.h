@@ -14,7 +14,7 @@
 
 #include "navspace/carving/observed_free.h"
 #include "navspace/filtering/filters.h"
-#include "navspace/free_space_map.h"
+#include "navspace/pipeline/free_space_map.h"
 #include "navspace/inflation/iris.h"
 #include "navspace/structure/body_frame.h"
 #include "navspace/structure/vertical.h"

@@ -1,6 +1,6 @@
-#include "navspace/incremental_builder.h"
+#include "navspace/pipeline/incremental_builder.h"
 
-#include "inflation/builder_internal.h"
+#include "pipeline/pipeline_internal.h"
 #include "navspace/core/error.h"
 
 namespace navspace {

@@ -7,7 +7,7 @@
 #include <set>
 #include <utility>
 
-#include "inflation/builder_internal.h"
+#include "pipeline/pipeline_internal.h"
 
 namespace navspace::internal {
 namespace {

@@ -1,4 +1,4 @@
-#include "navspace/incremental_builder.h"
+#include "navspace/pipeline/incremental_builder.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The result of the pipeline: convex regions of certified free space along the trajectory.
+/// The result of the pipeline: convex regions of certified free space along the trajectory, and
+/// which of them overlap.
 
 #include <array>
 #include <string>
@@ -10,31 +11,9 @@
 #include "navspace/core/types.h"
 #include "navspace/geometry/ellipsoid.h"
 #include "navspace/geometry/polytope.h"
+#include "navspace/inflation/iris.h"
 
 namespace navspace {
-
-/// How the growth of one region ended.
-enum class RegionStatus {
-  kConverged,       ///< Volume growth fell below the threshold.
-  kIterationLimit,  ///< Stopped at max_iterations; the region is still valid and certified.
-  kSeedBlocked,     ///< A kept point lies within `margin` of the seed: no region can hold the seed.
-};
-const char* ToString(RegionStatus status);
-
-/// Result of checking one region against every kept point (and, later, other obstacles).
-struct Certificate {
-  /// Kept points checked (all those in the region's bounding box; the others are outside it).
-  int points_checked = 0;
-  /// Obstacle segments checked (the frontier walls of unknown space that can reach the region).
-  int segments_checked = 0;
-  /// Points inside the region grown by (margin - tolerance), and segments meeting it: each one
-  /// is a bug, never silent.
-  int violations = 0;
-  /// min over checked points of max_i (a_i . p - b_i): the distance by which the nearest point
-  /// stays outside a face plane. At least `margin - tolerance` when certified.
-  double min_point_clearance = 0.0;
-  bool certified() const { return violations == 0; }
-};
 
 /// One convex region grown from one seed.
 struct Region {

@@ -2,7 +2,7 @@
 // (checked here again by brute force against every kept point) and consecutive regions overlap.
 #include <gtest/gtest.h>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"
 #include "obstacle_check.h"

@@ -8,7 +8,7 @@
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
 

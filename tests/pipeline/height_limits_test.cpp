@@ -5,7 +5,7 @@
 #include <random>
 
 #include "geometry/random_polytopes.h"
-#include "inflation/builder_internal.h"
+#include "pipeline/pipeline_internal.h"
 #include "navspace/geometry/vertices.h"
 #include "random_draws.h"
 

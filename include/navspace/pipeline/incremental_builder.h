@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "navspace/builder.h"
+#include "navspace/pipeline/build.h"
 
 namespace navspace {
 

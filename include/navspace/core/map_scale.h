@@ -1,0 +1,17 @@
+#pragma once
+/// @file
+/// The length scales of a map. Every `auto` length of the options is a multiple of one of them
+/// (pipeline/options.h, ResolveOptions), so maps without metric scale (monocular SLAM) work.
+
+namespace navspace {
+
+/// Length scales of a map, for the `auto` lengths (maps from monocular SLAM have no metric scale).
+struct MapScale {
+  /// Median over path samples of the distance to the 10th nearest map point: how close the
+  /// nearest structure comes to the path.
+  double local = 1.0;
+  /// Median over map points of their distance to the path: how far the map spreads around it.
+  double spread = 1.0;
+};
+
+}  // namespace navspace

@@ -1,0 +1,236 @@
+// The pipeline: body frame, scale, filters, (occupied policy) vertical structure and observed free
+// space, seeds and their problems, the seeds solved, the map assembled, adjacency.
+#include "navspace/pipeline/build.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
+#include "navspace/core/error.h"
+#include "navspace/seeding/seeds.h"
+#include "navspace/structure/body_frame.h"
+#include "pipeline/pipeline_internal.h"
+
+namespace navspace {
+namespace internal {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+void CheckInputs(const Points& points, const Trajectory& trajectory, const std::string& point,
+                 const std::string& pose) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw InputError(point + " " + std::to_string(i) + " is not finite");
+    }
+  }
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    if (!trajectory[i].position.allFinite()) {
+      throw InputError(pose + " " + std::to_string(i) + " is not finite");
+    }
+    const double n = trajectory[i].orientation.norm();
+    if (trajectory[i].has_orientation && !(std::abs(n - 1.0) <= 1e-6)) {
+      throw InputError(pose + " " + std::to_string(i) +
+                       " has an orientation that is not a rotation (quaternion norm " +
+                       std::to_string(n) + ", expected 1)");
+    }
+  }
+}
+
+std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
+                               const MapScale& scale, const FilterOptions& options,
+                               FilterReport* report) {
+  std::vector<int> kept = FilterPoints(points, trajectory, scale, options, report);
+  if (kept.empty()) {
+    const FilterReport& f = *report;
+    throw InputError("every map point was filtered away (" + std::to_string(f.input_points) +
+                     " in: statistical removed " + std::to_string(f.removed_statistical) +
+                     ", trajectory " + std::to_string(f.removed_trajectory) + ", clearance " +
+                     std::to_string(f.removed_clearance) + ")");
+  }
+  return kept;
+}
+
+// The filter options with the policy's auto robot radius: regions kept inside seen space are
+// smaller, so seeds come closer together and the swept path counts for more.
+FilterOptions ResolvedFilters(const BuildOptions& options, const MapScale& scale) {
+  FilterOptions f = options.filters;
+  if (!f.robot_radius && options.unknown == UnknownPolicy::kOccupied) {
+    f.robot_radius = 0.5 * scale.local;
+  }
+  return f;
+}
+
+FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_trajectory,
+                         const BuildOptions& options, const PipelineState* previous,
+                         PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
+  const auto t_start = Clock::now();
+  const Points& points = input.points;
+  // 0. Orientations in the camera convention, whatever body frame the input was written in.
+  report->body_frame = ResolveBodyFrame(input_trajectory, options.body_frame);
+  const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
+  report->scale = EstimateScale(points, trajectory);
+  CheckMapScale(points, trajectory, report->scale);
+  report->unknown = options.unknown;
+
+  // 1. Filters.
+  auto t = Clock::now();
+  const std::vector<int> kept_idx =
+      FilterOrThrow(points, trajectory, report->scale, ResolvedFilters(options, report->scale),
+                    &report->filters);
+  FreeSpaceMap map;
+  map.trajectory = trajectory;
+  map.margin = options.inflation.margin;
+  map.obstacles.reserve(kept_idx.size());
+  for (int i : kept_idx) map.obstacles.push_back(points[i]);
+  report->filter_s = Seconds(t);
+
+  // 1b. Unknown space as occupied: the frontier of what the map has seen free, floor, ceiling.
+  const double margin = options.inflation.margin;
+  const Points& obstacles = map.obstacles;
+  std::optional<VerticalEstimate> vertical;
+  if (options.unknown == UnknownPolicy::kOccupied) {
+    t = Clock::now();
+    vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
+    // A floor or ceiling given beyond the trajectory leaves every seed outside: say so.
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (const Pose& pose : trajectory) {
+      lowest = std::min(lowest, vertical->up.dot(pose.position));
+      highest = std::max(highest, vertical->up.dot(pose.position));
+    }
+    if (options.vertical.ceiling_height && !(*options.vertical.ceiling_height > highest)) {
+      throw OptionError("vertical.ceiling_height", Num(*options.vertical.ceiling_height),
+                        "above the trajectory (its highest pose at height " + Num(highest) + ")");
+    }
+    if (options.vertical.floor_height && !(*options.vertical.floor_height < lowest)) {
+      throw OptionError("vertical.floor_height", Num(*options.vertical.floor_height),
+                        "below the trajectory (its lowest pose at height " + Num(lowest) + ")");
+    }
+    ObservedFreeOptions of = options.observed_free;
+    of.robot_radius = report->filters.robot_radius;
+    of.num_threads = options.num_threads;
+    if (!of.cell_size) of.cell_size = 0.25 * report->scale.local;
+    const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
+                                                       report->scale, of, &report->observed_free);
+    map.frontier_walls = observed.FrontierWalls();
+    report->vertical = *vertical;
+    report->frontier_walls = static_cast<int>(map.frontier_walls.size());
+    report->carve_s = Seconds(t);
+  }
+
+  // 2. Seeds, and what each seed's region depends on.
+  t = Clock::now();
+  report->seed_spacing = options.seed_spacing.value_or(
+      (options.unknown == UnknownPolicy::kOccupied ? 0.35 : 1.0) * report->scale.local);
+  // With floor and ceiling bounding regions, the box may reach both from any seed between them.
+  const double span = vertical ? vertical->HighestCeiling() - vertical->LowestFloor() : 0.0;
+  Eigen::AlignedBox3d point_box;
+  for (const Vec3& q : points) point_box.extend(q);
+  const double points_extent = std::max(point_box.diagonal().norm(), report->scale.local);
+  if (options.box_half_extent && *options.box_half_extent > points_extent) {
+    throw OptionError("box_half_extent", Num(*options.box_half_extent),
+                      "at most the extent of the map points (" + Num(points_extent) + " map units)");
+  }
+  report->box_half_extent = options.box_half_extent.value_or(std::min(
+      points_extent, std::max({3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span})));
+  const double h = report->box_half_extent;
+  {
+    double length = 0.0;
+    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+      length += (trajectory[i + 1].position - trajectory[i].position).norm();
+    }
+    const double needed = std::floor(length / report->seed_spacing) + 2.0;
+    if (needed > options.max_seeds) {
+      throw OptionError("seed_spacing", Num(report->seed_spacing),
+                        "at most max_seeds = " + std::to_string(options.max_seeds) + " seeds along the path, which is " +
+                            Num(length) + " map units long and would need about " + Num(needed) +
+                            ": a spacing of at least " + Num(length / (options.max_seeds - 1)) + ", or a larger max_seeds");
+    }
+  }
+  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
+  const KdTree tree(obstacles);
+  const WallIndex walls(map.frontier_walls);
+  state->problems.resize(seeds.size());
+  recomputed->assign(seeds.size(), 1);
+  report->num_threads = ResolveThreads(options.num_threads);
+  ParallelFor(seeds.size(), report->num_threads, [&](size_t s) {
+    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
+                                         static_cast<size_t>(options.k_nearest));
+    if (vertical) {
+      // Floor and ceiling of the seed's tile bound the region, `margin` inside them, where the
+      // seed lies between; nearby tiles with a lower ceiling or higher floor limit it over them.
+      SeedProblem& p = state->problems[s];
+      const Vec3& up = vertical->up;
+      const double height = up.dot(p.origin);
+      const double floor = vertical->FloorAt(p.origin), ceiling = vertical->CeilingAt(p.origin);
+      p.height_limits = HeightLimits(*vertical, p.origin, h + margin, floor, ceiling, margin);
+      std::vector<std::pair<Vec3, double>> faces;
+      if (height > floor + margin) faces.emplace_back(-up, height - floor - margin);
+      if (height < ceiling - margin) faces.emplace_back(up, ceiling - margin - height);
+      p.extra_A.resize(static_cast<Eigen::Index>(faces.size()), 3);
+      p.extra_b.resize(static_cast<Eigen::Index>(faces.size()));
+      for (size_t f = 0; f < faces.size(); ++f) {
+        p.extra_A.row(f) = faces[f].first.transpose();
+        p.extra_b(f) = faces[f].second;
+      }
+    }
+    if (previous != nullptr && s < previous->problems.size()) {
+      (*recomputed)[s] = !(state->problems[s] == previous->problems[s]);
+    }
+  });
+  report->seeding_s = Seconds(t);
+
+  // 3-5. Per seed, in parallel, in coordinates centred on the seed: inflate, certify, mesh.
+  t = Clock::now();
+  std::vector<SeedOutcome> outcomes = previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
+  outcomes.resize(seeds.size());
+  state->outcomes = SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
+                                         options.inflation, report->num_threads, std::move(outcomes));
+  report->inflation_s = Seconds(t);
+  t = Clock::now();
+  AssembleMap(state->outcomes, &map, report);
+  report->assemble_s = Seconds(t);
+
+  // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
+  t = Clock::now();
+  ComputeAdjacency(TouchTolerance(h), report->num_threads, &map, report);
+  report->adjacency_s = Seconds(t);
+  report->total_s = Seconds(t_start);
+  return map;
+}
+
+}  // namespace internal
+
+FreeSpaceMap BuildFreeSpace(const MapPoints& input, const Trajectory& trajectory,
+                            const BuildOptions& options, BuildReport* report_out) {
+  options.Validate();
+  if (input.points.empty()) throw InputError("no map points: the cloud is empty");
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  internal::CheckInputs(input.points, trajectory, "map point", "trajectory pose");
+  CheckObservations(input, trajectory.size());  // under either policy
+  BuildReport report;
+  internal::PipelineState state;
+  std::vector<char> recomputed;
+  FreeSpaceMap map =
+      internal::RunPipeline(input, trajectory, options, nullptr, &state, &recomputed, &report);
+  if (report_out) *report_out = std::move(report);
+  return map;
+}
+
+FreeSpaceMap BuildFreeSpace(const Points& points, const Trajectory& trajectory,
+                            const BuildOptions& options, BuildReport* report_out) {
+  MapPoints input;
+  input.points = points;
+  return BuildFreeSpace(input, trajectory, options, report_out);
+}
+
+}  // namespace navspace

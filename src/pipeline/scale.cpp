@@ -1,0 +1,144 @@
+// The map's length scales (what auto lengths are multiples of) and the coordinates a build
+// supports.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/kdtree_internal.h"
+#include "navspace/core/error.h"
+#include "navspace/pipeline/build.h"
+#include "seeding/path_internal.h"
+
+namespace navspace {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// The element with the largest coordinate (for the message), and that coordinate.
+std::string LargestCoordinate(const Points& points, const Trajectory& trajectory, double* largest) {
+  std::string where;
+  *largest = -1.0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double a = points[i].cwiseAbs().maxCoeff();
+    if (a > *largest) {
+      *largest = a;
+      where = "map point " + std::to_string(i);
+    }
+  }
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const double a = trajectory[i].position.cwiseAbs().maxCoeff();
+    if (a > *largest) {
+      *largest = a;
+      where = "trajectory pose " + std::to_string(i);
+    }
+  }
+  return where;
+}
+
+}  // namespace
+
+void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  for (const Pose& p : trajectory) box.extend(p.position);
+  const double extent = (box.max() - box.min()).cwiseAbs().maxCoeff();
+  if (!(extent <= kMaxMapExtent)) {
+    double largest = 0.0;
+    const std::string where = LargestCoordinate(points, trajectory, &largest);
+    throw InputError("the map spans " + Num(extent) + " map units (points and trajectory), beyond the " +
+                     Num(kMaxMapExtent) + " navspace supports; the largest coordinate is " + Num(largest) +
+                     " (" + where + "): other units, or a far outlier or broken pose?");
+  }
+}
+
+void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const double points_extent = box.diagonal().norm();
+  if (!(scale.local >= kMinLocalScale)) {
+    throw InputError("map too small for navspace's tolerances: its local scale (median distance from a pose to "
+                     "its 10th nearest point) is " + Num(scale.local) + " map units, below " + Num(kMinLocalScale) +
+                     ": give the coordinates in smaller units (metres rather than kilometres)");
+  }
+  double largest = 0.0;
+  const std::string where = LargestCoordinate(points, trajectory, &largest);
+  if (!(largest <= kMaxCoordinateOverScale * scale.local)) {
+    throw InputError("map too large for its detail: coordinates reach " + Num(largest) + " map units (" + where +
+                     ") against a local scale of " + Num(scale.local) + ", more than " + Num(kMaxCoordinateOverScale) +
+                     " times it: subtract an offset (the first pose, say) from points and trajectory");
+  }
+  if (points_extent > 0.0 && scale.local > points_extent) {
+    throw InputError("the trajectory lies far from the map points: its poses are typically " + Num(scale.local) +
+                     " map units from their 10th nearest point, beyond the points' whole extent (" +
+                     Num(points_extent) + "): are points and trajectory in the same frame and units?");
+  }
+  if (trajectory.size() >= 3) {
+    std::vector<double> steps;
+    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+      steps.push_back((trajectory[i + 1].position - trajectory[i].position).norm());
+    }
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median_step = sorted[sorted.size() / 2];
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
+        throw InputError("trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
+                         " map units from pose " + std::to_string(i) + ": beyond the map points' extent (" +
+                         Num(points_extent) + ") and " + Num(steps[i] / std::max(median_step, 1e-300)) +
+                         " times the median step; a broken pose? Remove it, or split the trajectory there");
+      }
+    }
+  }
+}
+
+MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
+  if (points.empty()) throw InputError("no map points");
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  CheckMapExtent(points, trajectory);
+  auto median = [](std::vector<double>* v) {
+    std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
+    return (*v)[v->size() / 2];
+  };
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  const double fallback = std::max(box.diagonal().norm() * 0.05, 1e-6);
+  MapScale scale;
+  {
+    const internal::KdTree tree(points);
+    constexpr size_t kNeighbour = 10;
+    constexpr size_t kMaxSamples = 256;
+    const size_t stride = std::max<size_t>(1, trajectory.size() / kMaxSamples);
+    std::vector<double> d;
+    for (size_t i = 0; i < trajectory.size(); i += stride) {
+      std::vector<double> d2;
+      tree.Nearest(trajectory[i].position, kNeighbour, &d2);
+      d.push_back(std::sqrt(d2.back()));
+    }
+    scale.local = median(&d);
+  }
+  {
+    const Points path = internal::PathPositions(trajectory);
+    const double step = std::max(1e-9, 0.25 * scale.local);
+    const internal::PathSamples samples = internal::DensifyPath(path, step);
+    const internal::KdTree sample_tree(samples.points);
+    constexpr size_t kMaxPoints = 4096;
+    const size_t stride = std::max<size_t>(1, points.size() / kMaxPoints);
+    std::vector<double> d;
+    for (size_t i = 0; i < points.size(); i += stride) {
+      d.push_back(internal::DistanceToPath(path, sample_tree, samples, points[i]));
+    }
+    scale.spread = median(&d);
+  }
+  // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
+  if (!(scale.local > 0.0)) scale.local = fallback;
+  if (!(scale.spread > 0.0)) scale.spread = fallback;
+  return scale;
+}
+
+}  // namespace navspace

@@ -1,0 +1,5 @@
+navspace_add_test(pipeline_build_test build_test.cpp)
+navspace_add_test(pipeline_real_data_test real_data_test.cpp)
+navspace_add_test(pipeline_incremental_test incremental_builder_test.cpp)
+navspace_add_test(pipeline_unknown_policy_test unknown_policy_test.cpp)
+navspace_add_test(pipeline_height_limits_test height_limits_test.cpp)
