@@ -544,6 +544,15 @@ void CheckObservations(const MapPoints& map, size_t num_poses) {
   }
 }
 
+ObservedFreeOptions ResolveObservedFreeOptions(const ObservedFreeOptions& options, const MapScale& scale) {
+  ObservedFreeOptions o = options;
+  if (!o.cell_size) o.cell_size = 0.25 * scale.local;
+  if (!o.min_ray_stop) o.min_ray_stop = *o.cell_size;
+  if (!o.viewer_spacing) o.viewer_spacing = *o.cell_size;
+  if (!o.max_range) o.max_range = 4.0 * scale.spread;
+  return o;
+}
+
 ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,
                                   const Trajectory& trajectory, const VerticalEstimate& vertical,
                                   const MapScale& scale, const ObservedFreeOptions& options,
@@ -552,9 +561,10 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckObservations(map, trajectory.size());
   ObservedFreeReport report;
-  const double cell = options.cell_size.value_or(0.25 * scale.local);
-  const double min_stop = options.min_ray_stop.value_or(cell);
-  const double max_range = options.max_range.value_or(4.0 * scale.spread);
+  const ObservedFreeOptions resolved = ResolveObservedFreeOptions(options, scale);
+  const double cell = *resolved.cell_size;
+  const double min_stop = *resolved.min_ray_stop;
+  const double max_range = *resolved.max_range;
   report.cell_size = cell;
 
   // The grid is anchored at the first pose, so it stays put as keyframes are appended.
@@ -594,7 +604,7 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   const Trajectory* cameras = &trajectory;
   if (map.observations.empty()) {
     std::vector<double> arc;
-    viewpoints = Viewpoints(trajectory, options.viewer_spacing.value_or(cell), &arc);
+    viewpoints = Viewpoints(trajectory, *resolved.viewer_spacing, &arc);
     inferred = InferViewers(map.points, kept, viewpoints, arc, options, max_range, &report);
     observations = &inferred;
     cameras = &viewpoints;

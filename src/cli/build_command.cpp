@@ -103,7 +103,7 @@ int RunBuild(const BuildArgs& a) {
       reasons += "\n  " + std::to_string(count) + " seed" + (count == 1 ? "" : "s") + ": " + reason;
     }
     std::fprintf(stderr, "navspace: no region could be built: all %d seeds blocked (margin %g, box half-extent %g)%s\n",
-                 report.seeds, o.inflation.margin, report.box_half_extent, reasons.c_str());
+                 report.seeds, o.inflation.margin, report.options.box_half_extent.value_or(0.0), reasons.c_str());
     return 3;
   }
 

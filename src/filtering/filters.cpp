@@ -31,14 +31,25 @@ void FilterOptions::Validate() const {
   }
 }
 
+FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale& scale) {
+  FilterOptions o = options;
+  if (!o.trajectory_distance && (o.trajectory_filter || o.clearance_filter)) {
+    o.trajectory_distance = 3.0 * scale.spread;
+  }
+  // Both set the path sampling step of both filters.
+  if (!o.robot_radius && (o.trajectory_filter || o.clearance_filter)) o.robot_radius = 0.25 * scale.local;
+  return o;
+}
+
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,
-                              const FilterOptions& options, FilterReport* report) {
-  options.Validate();
+                              const FilterOptions& given, FilterReport* report) {
+  given.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  const FilterOptions options = ResolveFilterOptions(given, scale);
   FilterReport rep;
   rep.input_points = static_cast<int>(points.size());
-  rep.trajectory_distance = options.trajectory_distance.value_or(3.0 * scale.spread);
-  rep.robot_radius = options.robot_radius.value_or(0.25 * scale.local);
+  rep.trajectory_distance = options.trajectory_distance.value_or(0.0);
+  rep.robot_radius = options.robot_radius.value_or(0.0);
 
   std::vector<char> keep(points.size(), 1);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -71,6 +82,14 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
       }
     }
   }
+
+  auto finish = [&]() {
+    std::vector<int> kept = surviving();
+    rep.kept_points = static_cast<int>(kept.size());
+    if (report) *report = rep;
+    return kept;
+  };
+  if (!options.trajectory_filter && !options.clearance_filter) return finish();
 
   // Path samples: the trajectory densified so no sample is further than a fraction of the
   // filter lengths from the path.
@@ -123,10 +142,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     }
   }
 
-  std::vector<int> kept = surviving();
-  rep.kept_points = static_cast<int>(kept.size());
-  if (report) *report = rep;
-  return kept;
+  return finish();
 }
 
 }  // namespace navspace

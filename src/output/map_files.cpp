@@ -19,7 +19,6 @@ using nlohmann::json;
 
 json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-json Optional(const std::optional<double>& v) { return v ? json(*v) : json("auto"); }
 
 using internal::FormatNumber;
 
@@ -306,17 +305,18 @@ FreeSpaceMap ReadRegionsFile(const std::string& path) {
   }
 }
 
-std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const FreeSpaceMap& map,
-                              const std::string& inputs_json) {
-  json root;
-  root["format"] = "navspace.report/1";
-  root["inputs"] = json::parse(inputs_json.empty() ? "{}" : inputs_json);
+// Every option of a build; an unset optional as `unset` ("auto" for what was given, null for
+// what a build resolved and did not use).
+json OptionsJson(const BuildOptions& o, const json& unset) {
+  auto opt = [&](const std::optional<double>& v) { return v ? json(*v) : unset; };
   const FilterOptions& f = o.filters;
-  root["options"] = {
+  const VerticalOptions& v = o.vertical;
+  const ObservedFreeOptions& of = o.observed_free;
+  return {
       {"unknown", ToString(o.unknown)},
       {"body_frame", ToString(o.body_frame)},
-      {"seed_spacing", Optional(o.seed_spacing)},
-      {"box_half_extent", Optional(o.box_half_extent)},
+      {"seed_spacing", opt(o.seed_spacing)},
+      {"box_half_extent", opt(o.box_half_extent)},
       {"k_nearest", o.k_nearest},
       {"max_seeds", o.max_seeds},
       {"num_threads", o.num_threads},
@@ -325,10 +325,10 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
         {"sor_mean_k", f.sor_mean_k},
         {"sor_stddev_mul", f.sor_stddev_mul},
         {"trajectory_filter", f.trajectory_filter},
-        {"trajectory_distance", Optional(f.trajectory_distance)},
+        {"trajectory_distance", opt(f.trajectory_distance)},
         {"trajectory_centroid_k", f.trajectory_centroid_k},
         {"clearance_filter", f.clearance_filter},
-        {"robot_radius", Optional(f.robot_radius)}}},
+        {"robot_radius", opt(f.robot_radius)}}},
       {"inflation",
        {{"max_iterations", o.inflation.max_iterations},
         {"volume_growth_tolerance", o.inflation.volume_growth_tolerance},
@@ -339,27 +339,45 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
         {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
         {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}},
       {"observed_free",
-       {{"cell_size", Optional(o.observed_free.cell_size)},
-        {"relative_depth_noise", o.observed_free.relative_depth_noise},
-        {"noise_sigmas", o.observed_free.noise_sigmas},
-        {"min_ray_stop", Optional(o.observed_free.min_ray_stop)},
-        {"max_range", Optional(o.observed_free.max_range)},
-        {"field_of_view_deg", o.observed_free.field_of_view_deg},
-        {"max_inferred_viewers", o.observed_free.max_inferred_viewers},
-        {"viewer_spacing", Optional(o.observed_free.viewer_spacing)},
-        {"max_blocked_share", o.observed_free.max_blocked_share},
-        {"min_points_per_column", o.observed_free.min_points_per_column}}},
+       {{"cell_size", opt(of.cell_size)},
+        {"relative_depth_noise", of.relative_depth_noise},
+        {"noise_sigmas", of.noise_sigmas},
+        {"min_ray_stop", opt(of.min_ray_stop)},
+        {"robot_radius", of.robot_radius},
+        {"field_of_view_deg", of.field_of_view_deg},
+        {"max_inferred_viewers", of.max_inferred_viewers},
+        {"viewer_spacing", opt(of.viewer_spacing)},
+        {"max_range", opt(of.max_range)},
+        {"max_blocked_share", of.max_blocked_share},
+        {"min_points_per_column", of.min_points_per_column},
+        {"num_threads", of.num_threads}}},
       {"vertical",
-       {{"local_heights", o.vertical.local_heights},
-        {"tile_size", Optional(o.vertical.tile_size)},
-        {"min_tile_support", o.vertical.min_tile_support}}}};
-  root["resolved"] = {{"scale_local", r.scale.local},
-                      {"scale_spread", r.scale.spread},
-                      {"seed_spacing", r.seed_spacing},
-                      {"box_half_extent", r.box_half_extent},
-                      {"trajectory_distance", r.filters.trajectory_distance},
-                      {"robot_radius", r.filters.robot_radius},
-                      {"num_threads", r.num_threads}};
+       {{"up", v.up ? json(Vec(*v.up)) : unset},
+        {"floor_height", opt(v.floor_height)},
+        {"ceiling_height", opt(v.ceiling_height)},
+        {"plane_tolerance", opt(v.plane_tolerance)},
+        {"height_cap", opt(v.height_cap)},
+        {"max_plane_tilt_deg", v.max_plane_tilt_deg},
+        {"min_plane_support", v.min_plane_support},
+        {"local_heights", v.local_heights},
+        {"tile_size", opt(v.tile_size)},
+        {"min_tile_support", v.min_tile_support}}}};
+}
+
+std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const FreeSpaceMap& map,
+                              const std::string& inputs_json) {
+  json root;
+  root["format"] = "navspace.report/1";
+  root["inputs"] = json::parse(inputs_json.empty() ? "{}" : inputs_json);
+  root["options"] = OptionsJson(o, "auto");
+  // The same options as the build resolved them: every length it used a number, the body frame
+  // it read the trajectory in; null where it used none (the vertical and observed-free lengths
+  // under the free policy, say) and for what it estimates (up, floor and ceiling: "vertical").
+  root["resolved"] = OptionsJson(r.options, nullptr);
+  root["resolved"]["scale"] = {{"local", r.scale.local},
+                               {"spread", r.scale.spread},
+                               {"extent", r.scale.extent},
+                               {"height", r.scale.height}};
   root["filters"] = {{"input_points", r.filters.input_points},
                      {"removed_non_finite", r.filters.removed_non_finite},
                      {"removed_statistical", r.filters.removed_statistical},
@@ -467,9 +485,9 @@ std::string BuildSummary(const BuildReport& r) {
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
       << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
       << ", clearance -" << r.filters.removed_clearance << ")\n"
-      << r.seeds << " seeds every " << r.seed_spacing << " map units (scale: local "
+      << r.seeds << " seeds every " << r.options.seed_spacing.value_or(0.0) << " map units (scale: local "
       << r.scale.local << ", spread " << r.scale.spread << "), box half-extent "
-      << r.box_half_extent << "\n"
+      << r.options.box_half_extent.value_or(0.0) << "\n"
       << r.regions << " regions, " << r.blocked_seeds << " seeds blocked, " << r.adjacency_pairs
       << " adjacent pairs, consecutive overlap " << r.consecutive_overlaps << "/"
       << r.consecutive_pairs << "\n"
@@ -478,7 +496,7 @@ std::string BuildSummary(const BuildReport& r) {
       << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", carve "
       << 1e3 * r.carve_s << ", seeding " << 1e3 * r.seeding_s << ", inflation and mesh "
       << 1e3 * r.inflation_s << ", assemble " << 1e3 * r.assemble_s << ", adjacency " << 1e3 * r.adjacency_s
-      << ") on " << r.num_threads << " threads\n";
+      << ") on " << r.options.num_threads << " threads\n";
   return out.str();
 }
 

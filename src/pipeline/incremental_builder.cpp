@@ -16,21 +16,13 @@ struct IncrementalBuilder::Impl {
 
 IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_unique<Impl>()) {
   options.Validate();
-  auto require = [](const std::optional<double>& v, const char* field) {
-    if (!v) {
-      throw OptionError(field, "auto",
-                        "an explicit length: incremental results may not depend on data that "
-                        "has not arrived yet");
-    }
-  };
-  require(options.seed_spacing, "seed_spacing");
-  require(options.box_half_extent, "box_half_extent");
-  if (options.filters.trajectory_filter || options.filters.clearance_filter) {
-    require(options.filters.trajectory_distance, "filters.trajectory_distance");
-  }
-  if (options.filters.clearance_filter) require(options.filters.robot_radius, "filters.robot_radius");
-  if (options.unknown == UnknownPolicy::kOccupied) {
-    require(options.observed_free.cell_size, "observed_free.cell_size");
+  const std::vector<std::string> from_data = LengthsFromData(options);
+  if (!from_data.empty()) {
+    std::string names;
+    for (const std::string& n : from_data) names += (names.empty() ? "" : ", ") + n;
+    throw OptionError(names, "auto",
+                      "explicit lengths: these would be taken from the map's scale, and incremental "
+                      "results may not depend on data that has not arrived yet");
   }
   impl_->options = std::move(options);
 }

@@ -1,9 +1,14 @@
 // The build options: their rules (Validate) and the unknown-space policy's names.
 #include "navspace/pipeline/build.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <string>
+#include <vector>
 
+#include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 
 namespace navspace {
@@ -30,6 +35,80 @@ void BuildOptions::Validate() const {
   if (max_seeds < 1 || max_seeds > 10000000) {
     throw OptionError("max_seeds", std::to_string(max_seeds), "1 <= max_seeds <= 10000000");
   }
+}
+
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// Every optional length of the options, by its report.json name.
+void ForEachLength(BuildOptions& o, const std::function<void(const char*, std::optional<double>&)>& f) {
+  f("seed_spacing", o.seed_spacing);
+  f("box_half_extent", o.box_half_extent);
+  f("filters.trajectory_distance", o.filters.trajectory_distance);
+  f("filters.robot_radius", o.filters.robot_radius);
+  f("vertical.floor_height", o.vertical.floor_height);
+  f("vertical.ceiling_height", o.vertical.ceiling_height);
+  f("vertical.plane_tolerance", o.vertical.plane_tolerance);
+  f("vertical.height_cap", o.vertical.height_cap);
+  f("vertical.tile_size", o.vertical.tile_size);
+  f("observed_free.cell_size", o.observed_free.cell_size);
+  f("observed_free.min_ray_stop", o.observed_free.min_ray_stop);
+  f("observed_free.viewer_spacing", o.observed_free.viewer_spacing);
+  f("observed_free.max_range", o.observed_free.max_range);
+}
+
+}  // namespace
+
+BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) {
+  options.Validate();
+  BuildOptions o = options;
+  const bool occupied = o.unknown == UnknownPolicy::kOccupied;
+  o.num_threads = internal::ResolveThreads(o.num_threads);
+  // Under the occupied policy the robot radius is also the observed-free sweep's, and larger:
+  // regions kept inside seen space are smaller, so seeds come closer and the swept path counts
+  // for more.
+  if (occupied && !o.filters.robot_radius) o.filters.robot_radius = 0.5 * scale.local;
+  o.filters = ResolveFilterOptions(o.filters, scale);
+  if (occupied) {
+    o.vertical = ResolveVerticalOptions(o.vertical, scale);
+    o.observed_free = ResolveObservedFreeOptions(o.observed_free, scale);
+    o.observed_free.robot_radius = o.filters.robot_radius.value_or(0.0);
+    o.observed_free.num_threads = o.num_threads;
+  }
+  if (!o.seed_spacing) o.seed_spacing = (occupied ? 0.35 : 1.0) * scale.local;
+  const double extent = std::max(scale.extent, scale.local);
+  if (o.box_half_extent && *o.box_half_extent > extent) {
+    throw OptionError("box_half_extent", Num(*o.box_half_extent),
+                      "at most the extent of the map points (" + Num(extent) + " map units)");
+  }
+  // The box holds the next seed and reaches the structure around the path; with floor and
+  // ceiling bounding regions, both from any seed between them.
+  if (!o.box_half_extent) {
+    o.box_half_extent = std::min(extent, std::max({3.0 * scale.local, scale.spread,
+                                                   1.5 * *o.seed_spacing, scale.height}));
+  }
+  return o;
+}
+
+std::vector<std::string> LengthsFromData(const BuildOptions& options) {
+  // Resolved for two maps of different scales: a length that differs came from the data.
+  MapScale a, b;
+  a.local = 1.0, a.spread = 1.0, a.extent = 1e12, a.height = 1.0;
+  b.local = 2.0, b.spread = 3.0, b.extent = 2e12, b.height = 50.0;
+  BuildOptions ra = ResolveOptions(options, a), rb = ResolveOptions(options, b);
+  std::vector<std::optional<double>> values;
+  ForEachLength(ra, [&](const char*, std::optional<double>& v) { values.push_back(v); });
+  std::vector<std::string> out;
+  size_t i = 0;
+  ForEachLength(rb, [&](const char* name, std::optional<double>& v) {
+    if (v != values[i++]) out.push_back(name);
+  });
+  return out;
 }
 
 const char* ToString(UnknownPolicy policy) {

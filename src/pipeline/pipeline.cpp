@@ -60,33 +60,24 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
   return kept;
 }
 
-// The filter options with the policy's auto robot radius: regions kept inside seen space are
-// smaller, so seeds come closer together and the swept path counts for more.
-FilterOptions ResolvedFilters(const BuildOptions& options, const MapScale& scale) {
-  FilterOptions f = options.filters;
-  if (!f.robot_radius && options.unknown == UnknownPolicy::kOccupied) {
-    f.robot_radius = 0.5 * scale.local;
-  }
-  return f;
-}
-
 FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_trajectory,
-                         const BuildOptions& options, const PipelineState* previous,
+                         const BuildOptions& given, const PipelineState* previous,
                          PipelineState* state, std::vector<char>* recomputed, BuildReport* report) {
   const auto t_start = Clock::now();
   const Points& points = input.points;
   // 0. Orientations in the camera convention, whatever body frame the input was written in.
-  report->body_frame = ResolveBodyFrame(input_trajectory, options.body_frame);
+  report->body_frame = ResolveBodyFrame(input_trajectory, given.body_frame);
   const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
   report->scale = EstimateScale(points, trajectory);
   CheckMapScale(points, trajectory, report->scale);
-  report->unknown = options.unknown;
+  report->unknown = given.unknown;
+  // Every auto length a number, once (the box again below, once the height is known).
+  BuildOptions options = ResolveOptions(given, report->scale);
 
   // 1. Filters.
   auto t = Clock::now();
   const std::vector<int> kept_idx =
-      FilterOrThrow(points, trajectory, report->scale, ResolvedFilters(options, report->scale),
-                    &report->filters);
+      FilterOrThrow(points, trajectory, report->scale, options.filters, &report->filters);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;
@@ -115,12 +106,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       throw OptionError("vertical.floor_height", Num(*options.vertical.floor_height),
                         "below the trajectory (its lowest pose at height " + Num(lowest) + ")");
     }
-    ObservedFreeOptions of = options.observed_free;
-    of.robot_radius = report->filters.robot_radius;
-    of.num_threads = options.num_threads;
-    if (!of.cell_size) of.cell_size = 0.25 * report->scale.local;
-    const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical,
-                                                       report->scale, of, &report->observed_free);
+    const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical, report->scale,
+                                                       options.observed_free, &report->observed_free);
     map.frontier_walls = observed.FrontierWalls();
     report->vertical = *vertical;
     report->frontier_walls = static_cast<int>(map.frontier_walls.size());
@@ -129,40 +116,34 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
-  report->seed_spacing = options.seed_spacing.value_or(
-      (options.unknown == UnknownPolicy::kOccupied ? 0.35 : 1.0) * report->scale.local);
   // With floor and ceiling bounding regions, the box may reach both from any seed between them.
-  const double span = vertical ? vertical->HighestCeiling() - vertical->LowestFloor() : 0.0;
-  Eigen::AlignedBox3d point_box;
-  for (const Vec3& q : points) point_box.extend(q);
-  const double points_extent = std::max(point_box.diagonal().norm(), report->scale.local);
-  if (options.box_half_extent && *options.box_half_extent > points_extent) {
-    throw OptionError("box_half_extent", Num(*options.box_half_extent),
-                      "at most the extent of the map points (" + Num(points_extent) + " map units)");
+  if (vertical) {
+    report->scale.height = vertical->HighestCeiling() - vertical->LowestFloor();
+    options = ResolveOptions(given, report->scale);
   }
-  report->box_half_extent = options.box_half_extent.value_or(std::min(
-      points_extent, std::max({3.0 * report->scale.local, report->scale.spread, 1.5 * report->seed_spacing, span})));
-  const double h = report->box_half_extent;
+  report->options = options;
+  report->options.body_frame = report->body_frame.frame;
+  const double spacing = *options.seed_spacing;
+  const double h = *options.box_half_extent;
   {
     double length = 0.0;
     for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
       length += (trajectory[i + 1].position - trajectory[i].position).norm();
     }
-    const double needed = std::floor(length / report->seed_spacing) + 2.0;
+    const double needed = std::floor(length / spacing) + 2.0;
     if (needed > options.max_seeds) {
-      throw OptionError("seed_spacing", Num(report->seed_spacing),
+      throw OptionError("seed_spacing", Num(spacing),
                         "at most max_seeds = " + std::to_string(options.max_seeds) + " seeds along the path, which is " +
                             Num(length) + " map units long and would need about " + Num(needed) +
                             ": a spacing of at least " + Num(length / (options.max_seeds - 1)) + ", or a larger max_seeds");
     }
   }
-  const std::vector<Seed> seeds = PlaceSeeds(trajectory, report->seed_spacing);
+  const std::vector<Seed> seeds = PlaceSeeds(trajectory, spacing);
   const KdTree tree(obstacles);
   const WallIndex walls(map.frontier_walls);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
-  report->num_threads = ResolveThreads(options.num_threads);
-  ParallelFor(seeds.size(), report->num_threads, [&](size_t s) {
+  ParallelFor(seeds.size(), options.num_threads, [&](size_t s) {
     state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
                                          static_cast<size_t>(options.k_nearest));
     if (vertical) {
@@ -194,7 +175,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   std::vector<SeedOutcome> outcomes = previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
   outcomes.resize(seeds.size());
   state->outcomes = SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
-                                         options.inflation, report->num_threads, std::move(outcomes));
+                                         options.inflation, options.num_threads, std::move(outcomes));
   report->inflation_s = Seconds(t);
   t = Clock::now();
   AssembleMap(state->outcomes, &map, report);
@@ -202,7 +183,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
   t = Clock::now();
-  ComputeAdjacency(TouchTolerance(h), report->num_threads, &map, report);
+  ComputeAdjacency(TouchTolerance(h), options.num_threads, &map, report);
   report->adjacency_s = Seconds(t);
   report->total_s = Seconds(t_start);
   return map;

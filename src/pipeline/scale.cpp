@@ -138,6 +138,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
   if (!(scale.local > 0.0)) scale.local = fallback;
   if (!(scale.spread > 0.0)) scale.spread = fallback;
+  scale.extent = std::max(box.diagonal().norm(), scale.local);
   return scale;
 }
 

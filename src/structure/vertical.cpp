@@ -342,6 +342,16 @@ void VerticalOptions::Validate() const {
   }
 }
 
+VerticalOptions ResolveVerticalOptions(const VerticalOptions& options, const MapScale& scale) {
+  VerticalOptions o = options;
+  // With floor and ceiling given nothing is fitted: no length is used.
+  if (o.floor_height && o.ceiling_height) return o;
+  if (!o.plane_tolerance) o.plane_tolerance = 0.1 * scale.spread;
+  if (!o.height_cap) o.height_cap = 1.5 * scale.spread;
+  if (!o.tile_size && o.local_heights) o.tile_size = 16.0 * *o.plane_tolerance;
+  return o;
+}
+
 VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
                                   const MapScale& scale, const VerticalOptions& options) {
   options.Validate();
@@ -419,8 +429,10 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     out.path_min_height = std::min(out.path_min_height, h);
     out.path_max_height = std::max(out.path_max_height, h);
   }
-  const double tolerance = options.plane_tolerance.value_or(0.1 * scale.spread);
-  const double cap = options.height_cap.value_or(1.5 * scale.spread);
+  const VerticalOptions resolved = ResolveVerticalOptions(options, scale);
+  const bool fitted = !options.floor_height || !options.ceiling_height;
+  const double tolerance = resolved.plane_tolerance.value_or(0.0);
+  const double cap = resolved.height_cap.value_or(0.0);
   Points below, above;
   for (const Vec3& p : points) {
     const double h = out.up.dot(p);
@@ -434,8 +446,10 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   // Planes are fitted to the outermost point of each column, not to all points: a wall is as
   // dense at every height, and a horizontal slab through it would outvote a sparse ceiling.
   const double cell = 4.0 * tolerance;
-  below = ColumnExtremes(below, -out.up, cell);
-  above = ColumnExtremes(above, out.up, cell);
+  if (fitted) {
+    below = ColumnExtremes(below, -out.up, cell);
+    above = ColumnExtremes(above, out.up, cell);
+  }
   if (options.floor_height) {
     out.floor_height = *options.floor_height;
   } else {
@@ -454,7 +468,7 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   }
 
   // Floor and ceiling per tile, from the same column extremes.
-  out.tile_size = options.tile_size.value_or(16.0 * tolerance);
+  out.tile_size = resolved.tile_size.value_or(0.0);  // 0: no tiles
   out.tile_origin = trajectory.front().position;
   if (options.local_heights) {
     std::map<std::pair<long, long>, std::pair<std::vector<Extreme>, std::vector<Extreme>>> by_tile;

@@ -3,3 +3,6 @@ navspace_add_test(pipeline_real_data_test real_data_test.cpp)
 navspace_add_test(pipeline_incremental_test incremental_builder_test.cpp)
 navspace_add_test(pipeline_unknown_policy_test unknown_policy_test.cpp)
 navspace_add_test(pipeline_height_limits_test height_limits_test.cpp)
+navspace_add_test(pipeline_options_test options_test.cpp)
+# The test reads report.json back; nlohmann-json is only a private dependency of navspace.
+target_link_libraries(pipeline_options_test PRIVATE nlohmann_json::nlohmann_json)

@@ -80,8 +80,13 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
 }
 
 TEST(IncrementalBuilder, RejectsAutoLengthsAndKeepsStateOnError) {
+  // Every length taken from the data is named, in one message.
   NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{BuildOptions()}, OptionError,
-                                "seed_spacing = auto");
+                                "^seed_spacing, box_half_extent, filters.trajectory_distance, "
+                                "filters.robot_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
+  BuildOptions no_range = ExplicitOptions();
+  no_range.observed_free.max_range.reset();
+  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{no_range}, OptionError, "^observed_free.max_range = auto");
   IncrementalBuilder inc(ExplicitOptions());
   NAVSPACE_EXPECT_THROW_MESSAGE(inc.Add({}, {Vec3(1, 2, 3)}), InputError, "no poses");
   Pose p;

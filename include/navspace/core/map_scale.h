@@ -12,6 +12,11 @@ struct MapScale {
   double local = 1.0;
   /// Median over map points of their distance to the path: how far the map spreads around it.
   double spread = 1.0;
+  /// The diagonal of the map points' bounding box (at least `local`): no box grows beyond it.
+  double extent = 1.0;
+  /// Floor to ceiling (the highest ceiling above the lowest floor) under the occupied policy,
+  /// once the vertical structure is estimated; 0 before and under the free policy.
+  double height = 0.0;
 };
 
 }  // namespace navspace

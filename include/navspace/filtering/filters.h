@@ -52,7 +52,14 @@ struct FilterReport {
   double robot_radius = 0.0;
 };
 
-/// Filters `points` and returns the indices of the kept points, in input order.
+/// `options` with the auto lengths as numbers for a map of `scale`, where the trajectory or the
+/// clearance filter is on (both lengths set the path sampling of both): trajectory_distance
+/// 3 x MapScale::spread, robot_radius 0.25 x MapScale::local. Given lengths stay; with both
+/// filters off they stay nullopt.
+FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale& scale);
+
+/// Filters `points` and returns the indices of the kept points, in input order. Auto lengths are
+/// resolved as ResolveFilterOptions does.
 /// @param scale the map's length scales (for auto lengths), both > 0.
 /// @throws InputError if the trajectory is empty.
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,

@@ -22,10 +22,11 @@ namespace navspace {
 
 class IncrementalBuilder {
  public:
-  /// @throws OptionError if options are invalid or a length the pipeline uses is auto
-  ///         (seed_spacing, box_half_extent, the filter lengths of enabled filters, and under
-  ///         the occupied policy the observed-free cell size). The points carry no observations
-  ///         here: viewers are inferred.
+  /// @throws OptionError if options are invalid or a length the build uses is auto: those
+  ///         LengthsFromData names (seed_spacing, box_half_extent, the filter lengths where a
+  ///         filter is on, and under the occupied policy the filters' robot radius and the
+  ///         vertical and observed-free lengths), all named in one message. The points carry no
+  ///         observations here: viewers are inferred.
   explicit IncrementalBuilder(BuildOptions options);
 
   /// What one Add() changed. Region ids refer to map() after the call.

@@ -120,6 +120,12 @@ struct VerticalEstimate {
 };
 
 /// @throws InputError if there are no poses; OptionError on bad options.
+/// `options` with the auto lengths as numbers for a map of `scale`, where a floor or ceiling is
+/// fitted (not both given): plane_tolerance 0.1 x MapScale::spread, height_cap
+/// 1.5 x MapScale::spread, and with local heights tile_size 16 x plane_tolerance.
+VerticalOptions ResolveVerticalOptions(const VerticalOptions& options, const MapScale& scale);
+
+/// Auto lengths are resolved as ResolveVerticalOptions does.
 VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
                                   const MapScale& scale, const VerticalOptions& options = {});
 
