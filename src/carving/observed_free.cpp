@@ -1,3 +1,4 @@
+#include "navspace/core/primitives.h"
 #include "navspace/carving/observed_free.h"
 
 #include <algorithm>
@@ -12,12 +13,11 @@
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
-#include "seeding/path_internal.h"
+#include "core/path_internal.h"
 
 namespace navspace {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // A cell of the carve's 3-D grid: floor(coordinate / cell) along e1, e2 and up about the origin.
 using Cell = std::array<long long, 3>;
@@ -299,7 +299,7 @@ class PointColumns {
 // than 15 degrees since the last viewpoint (turning on the spot). A keyframe file and a 30 Hz
 // file of the same drive give much the same viewpoints. `arc` gets each one's path length.
 Trajectory Viewpoints(const Trajectory& trajectory, double spacing, std::vector<double>* arc) {
-  const double cos_turn = std::cos(15.0 * kPi / 180.0);
+  const double cos_turn = std::cos(15.0 * kDegree);
   // At most about a million viewpoints, whatever the path's length against the spacing.
   double total = 0.0;
   for (size_t i = 0; i + 1 < trajectory.size(); ++i) {

@@ -1,3 +1,4 @@
+#include "navspace/core/primitives.h"
 #include "navspace/evaluation/metrics.h"
 
 #include <Eigen/LU>
@@ -8,7 +9,7 @@
 #include <string>
 
 #include "navspace/core/error.h"
-#include "world/random_internal.h"
+#include "core/random_internal.h"
 
 namespace navspace {
 namespace {
@@ -23,10 +24,7 @@ std::string FormatValue(double v) {
 }
 
 double SegmentDistance(const Vec2& q, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
+  return DistanceToSegment(q, a, b);
 }
 
 /// Vertices of a bounded polytope by brute force over face triples (for regions built by hand

@@ -5,7 +5,7 @@
 
 #include "core/kdtree_internal.h"
 #include "navspace/core/error.h"
-#include "seeding/path_internal.h"
+#include "core/path_internal.h"
 
 namespace navspace {
 

@@ -1,3 +1,4 @@
+#include "navspace/core/primitives.h"
 #include "navspace/inflation/iris.h"
 
 #include <Eigen/Cholesky>
@@ -32,10 +33,7 @@ bool RotateToKeep(Vec3* a, const Vec3& p, const Vec3& target, double required) {
 }
 
 double SquaredDistanceToSegment(const Vec3& x, const Vec3& p, const Vec3& q) {
-  const Vec3 d = q - p;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((x - p).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (p + t * d - x).squaredNorm();
+  return (ClosestPointOnSegment(x, p, q) - x).squaredNorm();
 }
 
 // Closest points of the segments [p0, p1] and [q0, q1]: *x on the first, *y on the second.
@@ -120,10 +118,7 @@ bool SegmentNormal(const Segment& g, const Vec3& p, const PlaneContext& ctx, dou
     return std::min(n.dot(g.a - x), n.dot(g.b - x));
   };
   if (!RotateToKeep(a, p, ctx.seed, need) || clear_of(*a, ctx.seed) < need) {
-    const Vec3 d = g.b - g.a;
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((ctx.seed - g.a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const Vec3 c = g.a + t * d - ctx.seed;
+    const Vec3 c = ClosestPointOnSegment(ctx.seed, g.a, g.b) - ctx.seed;
     if (!(c.norm() > need)) return false;
     *a = c.normalized();
     if (clear_of(*a, ctx.seed) < need * (1.0 - 1e-12)) return false;
@@ -221,10 +216,7 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::ve
           // The normal from the segment's nearest point to p keeps the whole segment `need`
           // away whenever the segment is free (which keep_next guarantees), so it always works
           // where the smallest rotation does not.
-          const Vec3 d = *ctx.keep_next - ctx.seed;
-          const double len2 = d.squaredNorm();
-          const double tt = len2 > 0.0 ? std::clamp((p - ctx.seed).dot(d) / len2, 0.0, 1.0) : 0.0;
-          const Vec3 c = p - (ctx.seed + tt * d);
+          const Vec3 c = p - ClosestPointOnSegment(p, ctx.seed, *ctx.keep_next);
           if (c.norm() > 0.0 && c.normalized().dot(p - ctx.seed) >= need &&
               c.normalized().dot(p - *ctx.keep_next) >= need) {
             a = c.normalized();

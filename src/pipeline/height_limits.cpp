@@ -9,6 +9,8 @@
 
 #include "pipeline/pipeline_internal.h"
 
+#include "navspace/core/primitives.h"
+
 namespace navspace::internal {
 namespace {
 
@@ -100,7 +102,7 @@ std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* nex
   };
   if (outside > 0.0) {
     for (double deg : {45.0, 30.0, 15.0}) {
-      const double th = deg * 3.14159265358979323846 / 180.0;
+      const double th = deg * kDegree;
       const Vec3 n = std::cos(th) * tile.direction + std::sin(th) * inward;
       if (keeps(n, n.dot(e))) return {n, n.dot(e)};
     }

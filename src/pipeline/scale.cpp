@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "core/kdtree_internal.h"
+#include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
 #include "navspace/pipeline/build.h"
-#include "seeding/path_internal.h"
+#include "core/path_internal.h"
 
 namespace navspace {
 namespace {
@@ -83,9 +84,7 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
     for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
       steps.push_back((trajectory[i + 1].position - trajectory[i].position).norm());
     }
-    std::vector<double> sorted = steps;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double median_step = sorted[sorted.size() / 2];
+    const double median_step = Median(steps);
     for (size_t i = 0; i < steps.size(); ++i) {
       if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
         throw InputError("trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
@@ -101,10 +100,6 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckMapExtent(points, trajectory);
-  auto median = [](std::vector<double>* v) {
-    std::nth_element(v->begin(), v->begin() + v->size() / 2, v->end());
-    return (*v)[v->size() / 2];
-  };
   Eigen::AlignedBox3d box;
   for (const Vec3& p : points) box.extend(p);
   const double fallback = std::max(box.diagonal().norm() * 0.05, 1e-6);
@@ -120,7 +115,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
       tree.Nearest(trajectory[i].position, kNeighbour, &d2);
       d.push_back(std::sqrt(d2.back()));
     }
-    scale.local = median(&d);
+    scale.local = Median(std::move(d));
   }
   {
     const Points path = internal::PathPositions(trajectory);
@@ -133,7 +128,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
     for (size_t i = 0; i < points.size(); i += stride) {
       d.push_back(internal::DistanceToPath(path, sample_tree, samples, points[i]));
     }
-    scale.spread = median(&d);
+    scale.spread = Median(std::move(d));
   }
   // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
   if (!(scale.local > 0.0)) scale.local = fallback;

@@ -68,12 +68,6 @@ const char* ToString(PlanStatus status) {
   return "?";
 }
 
-double PathLength(const Points& waypoints) {
-  double length = 0.0;
-  for (size_t i = 1; i < waypoints.size(); ++i) length += (waypoints[i] - waypoints[i - 1]).norm();
-  return length;
-}
-
 RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index)
     : impl_(std::make_unique<Impl>()), index_(std::move(index)) {
   NAVSPACE_DEMAND(index_ != nullptr, "RegionGraph needs an index");

@@ -1,3 +1,4 @@
+#include "navspace/core/primitives.h"
 #include "navspace/planning/region_index.h"
 
 #include <algorithm>
@@ -14,12 +15,6 @@ namespace navspace {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
+#include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
 #include "navspace/regulation/regulation.h"
 
@@ -79,8 +80,7 @@ double TypicalSpacing(const Points& points) {
     tree.Nearest(distinct[i], 5, &d2);
     d.push_back(std::sqrt(d2.back()));
   }
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  return Median(std::move(d));
 }
 
 void CheckLength(const char* field, const std::optional<double>& v) {

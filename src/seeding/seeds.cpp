@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "navspace/core/error.h"
-#include "seeding/path_internal.h"
+#include "core/path_internal.h"
 
 namespace navspace {
 

@@ -1,3 +1,2 @@
 target_sources(navspace PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/path.cpp
   ${CMAKE_CURRENT_LIST_DIR}/seeds.cpp)

@@ -1,4 +1,5 @@
 // The only translation unit that instantiates PCL's sample consensus.
+#include "navspace/core/primitives.h"
 #include "navspace/structure/vertical.h"
 
 #include <pcl/console/print.h>
@@ -24,7 +25,6 @@
 namespace navspace {
 namespace {
 
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 struct Plane {
   bool found = false;
@@ -96,9 +96,7 @@ Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origi
     for (double x : h) {
       if (std::abs(x - centre) <= half_width) near.push_back(x);
     }
-    if (near.empty()) return centre;
-    std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
-    return near[near.size() / 2];
+    return Median(std::move(near), centre);
   };
   double height = median_within(0.0, std::numeric_limits<double>::infinity());
   for (int round = 0; round < 4; ++round) height = median_within(height, 0.5 * tolerance);
@@ -399,12 +397,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
         const double h = plane_up.dot(p - mean);
         (h < 0.0 ? below : above).push_back(std::abs(h));
       }
-      auto median = [](std::vector<double> v) {
-        if (v.empty()) return std::numeric_limits<double>::infinity();
-        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-        return v[v.size() / 2];
-      };
-      if (median(above) < median(below)) plane_up = -plane_up;
+      constexpr double kNone = std::numeric_limits<double>::infinity();
+      if (Median(above, kNone) < Median(below, kNone)) plane_up = -plane_up;
     }
     out.up = plane_up;
     out.up_source = "motion plane";

@@ -6,14 +6,14 @@
 #include <utility>
 #include <vector>
 
+#include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
-#include "world/random_internal.h"
+#include "core/random_internal.h"
 #include "world/scene_generator_internal.h"
 
 namespace navspace::internal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinObservedDepth = 0.1;
 constexpr double kTruncation = 3.0;
 constexpr double kFarFactorMin = 1.3, kFarFactorMax = 3.0;
@@ -381,10 +381,7 @@ class Generator {
   double PathDistance(const Vec3& p) const {
     double best = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k + 1 < cams_.size(); ++k) {
-      const Vec3 a = cams_[k].c, ab = cams_[k + 1].c - a;
-      const double len2 = ab.squaredNorm();
-      const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-      best = std::min(best, (a + t * ab - p).norm());
+      best = std::min(best, DistanceToSegment(p, cams_[k].c, cams_[k + 1].c));
     }
     return best;
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "navspace/core/primitives.h"
 #include "navspace/pipeline/free_space_map.h"
 #include "navspace/planning/region_index.h"
 
@@ -88,7 +89,5 @@ class RegionGraph {
   std::vector<int> component_;
 };
 
-/// Length of a polyline.
-double PathLength(const Points& waypoints);
 
 }  // namespace navspace

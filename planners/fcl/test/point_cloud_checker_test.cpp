@@ -1,3 +1,4 @@
+#include "navspace/core/primitives.h"
 #include "navspace/fcl/point_cloud_checker.h"
 
 #include <gtest/gtest.h>
@@ -11,11 +12,7 @@
 namespace navspace::planners {
 namespace {
 
-double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) {
-  const Vec3 d = q - p;
-  const double t = d.squaredNorm() > 0 ? std::clamp((x - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (p + t * d - x).norm();
-}
+double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) { return DistanceToSegment(x, p, q); }
 
 Points RandomCloud(int n, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);

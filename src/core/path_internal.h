@@ -23,6 +23,4 @@ PathSamples DensifyPath(const Points& path, double step);
 double DistanceToPath(const Points& path, const KdTree& sample_tree, const PathSamples& samples,
                       const Vec3& x);
 
-double PathLength(const Points& path);
-
 }  // namespace navspace::internal

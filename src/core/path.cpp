@@ -3,8 +3,9 @@
 #include <limits>
 #include <string>
 
+#include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
-#include "seeding/path_internal.h"
+#include "core/path_internal.h"
 
 namespace navspace::internal {
 
@@ -54,19 +55,10 @@ double DistanceToPath(const Points& path, const KdTree& sample_tree, const PathS
   for (int s : sample_tree.Nearest(x, 4)) {
     const int seg = samples.segment[s];
     for (int j = std::max(0, seg - 1); j <= std::min<int>(seg + 1, path.size() - 2); ++j) {
-      const Vec3 d = path[j + 1] - path[j];
-      const double len2 = d.squaredNorm();
-      const double t = len2 > 0 ? std::clamp((x - path[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
-      best = std::min(best, (path[j] + t * d - x).norm());
+      best = std::min(best, DistanceToSegment(x, path[j], path[j + 1]));
     }
   }
   return best;
-}
-
-double PathLength(const Points& path) {
-  double len = 0.0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) len += (path[i + 1] - path[i]).norm();
-  return len;
 }
 
 }  // namespace navspace::internal
