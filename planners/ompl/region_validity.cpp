@@ -20,7 +20,7 @@ StateReader::StateReader(const ob::StateSpacePtr& space) {
   } else if (space->getType() == ob::STATE_SPACE_REAL_VECTOR && space->getDimension() == 3) {
     se3_ = false;
   } else {
-    throw std::invalid_argument("navspace regions check states of R^3 (RealVectorStateSpace(3)) "
+    throw InputError("navspace regions check states of R^3 (RealVectorStateSpace(3)) "
                                 "or SE(3) only, not of space '" + space->getName() + "'");
   }
 }
@@ -99,7 +99,7 @@ double RegionQueries::Clearance(const Vec3& x, const Eigen::Quaterniond& q) cons
 RegionValidityChecker::RegionValidityChecker(const ob::SpaceInformationPtr& si,
                                              std::shared_ptr<const RegionQueries> queries)
     : ob::StateValidityChecker(si), queries_(std::move(queries)), reader_(si->getStateSpace()) {
-  NAVSPACE_DEMAND(queries_ != nullptr, "RegionValidityChecker needs region queries");
+  if (queries_ == nullptr) throw InputError("RegionValidityChecker: the region queries are null");
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::BOUNDED_APPROXIMATE;
 }
 
@@ -115,7 +115,7 @@ double RegionValidityChecker::clearance(const ob::State* state) const {
 RegionMotionValidator::RegionMotionValidator(const ob::SpaceInformationPtr& si,
                                              std::shared_ptr<const RegionQueries> queries)
     : ob::MotionValidator(si), queries_(std::move(queries)), reader_(si->getStateSpace()) {
-  NAVSPACE_DEMAND(queries_ != nullptr, "RegionMotionValidator needs region queries");
+  if (queries_ == nullptr) throw InputError("RegionMotionValidator: the region queries are null");
 }
 
 const RegionIndex& RegionMotionValidator::Index() const { return queries_->motion_index(); }

@@ -28,6 +28,9 @@ extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const 
   } catch (const navspace::OptionError& e) {
     std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
     return 2;
+  } catch (const navspace::OutputError& e) {
+    std::fprintf(stderr, "navspace: cannot write: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "navspace: error: %s\n", e.what());
     return 1;

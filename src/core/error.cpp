@@ -23,6 +23,9 @@ OptionError::OptionError(const std::string& field, const std::string& value,
                          const std::string& rule)
     : std::invalid_argument(field + " = " + value + ". Violated constraint: " + rule) {}
 
+OutputError::OutputError(const std::string& path, const std::string& reason)
+    : std::runtime_error(path.empty() ? reason : path + ": " + reason), path_(path) {}
+
 namespace internal {
 void DemandFailed(const char* condition, const char* file, int line, const std::string& message) {
   std::fprintf(stderr, "navspace: internal invariant failed at %s:%d: %s (%s)\n", file, line,

@@ -1,5 +1,7 @@
 #include "navspace/geometry/polytope.h"
 
+#include "navspace/core/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,13 +12,13 @@ namespace navspace {
 Polytope::Polytope(const Eigen::Ref<const MatrixX3>& A, const Eigen::Ref<const Eigen::VectorXd>& b)
     : A_(A), b_(b) {
   if (A.rows() != b.size()) {
-    throw std::invalid_argument("Polytope: A has " + std::to_string(A.rows()) +
+    throw InputError("Polytope: A has " + std::to_string(A.rows()) +
                                 " rows but b has " + std::to_string(b.size()) + " entries");
   }
   for (int i = 0; i < A_.rows(); ++i) {
     const double n = A_.row(i).norm();
     if (!(n > 0.0) || !std::isfinite(n)) {
-      throw std::invalid_argument("Polytope: row " + std::to_string(i) +
+      throw InputError("Polytope: row " + std::to_string(i) +
                                   " of A is zero or not finite");
     }
     // Rows already unit to round-off are kept bit for bit, so reading back a written polytope
@@ -39,7 +41,7 @@ Polytope Polytope::Box(const Vec3& lower, const Vec3& upper) {
 void Polytope::AddFace(const Vec3& a, double b) {
   const double n = a.norm();
   if (!(n > 0.0) || !std::isfinite(n)) {
-    throw std::invalid_argument("Polytope::AddFace: normal is zero or not finite");
+    throw InputError("Polytope::AddFace: normal is zero or not finite");
   }
   const int r = num_faces();
   A_.conservativeResize(r + 1, Eigen::NoChange);

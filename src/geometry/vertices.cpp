@@ -1,6 +1,8 @@
 // The only translation unit that instantiates CGAL's convex hull.
 #include "navspace/geometry/vertices.h"
 
+#include "navspace/core/error.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
@@ -47,7 +49,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   const int m = P.num_faces();
   const double slack = -P.SignedViolation(interior);
   if (!(slack > 0.0)) {
-    throw std::invalid_argument("ComputePolytopeMesh: interior point is not strictly inside (slack " +
+    throw InputError("ComputePolytopeMesh: interior point is not strictly inside (slack " +
                                 std::to_string(slack) + ")");
   }
   std::vector<Point3> dual(m);
@@ -61,7 +63,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   Mesh hull;
   CGAL::convex_hull_3(dual.begin(), dual.end(), hull);
   if (hull.number_of_faces() < 4) {
-    throw std::invalid_argument("ComputePolytopeMesh: polytope is unbounded (dual hull is flat)");
+    throw InputError("ComputePolytopeMesh: polytope is unbounded (dual hull is flat)");
   }
   // Bounded iff the face normals positively span space: the origin strictly inside the dual
   // hull, on the same side of every facet as the dual points' centroid (exact predicates).
@@ -80,7 +82,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
       for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) q[n++] = hull.point(v);
       const CGAL::Orientation o = CGAL::orientation(q[0], q[1], q[2], origin);
       if (o == CGAL::COPLANAR || o != CGAL::orientation(q[0], q[1], q[2], centroid)) {
-        throw std::invalid_argument("ComputePolytopeMesh: polytope is unbounded (its face normals do "
+        throw InputError("ComputePolytopeMesh: polytope is unbounded (its face normals do "
                                     "not positively span space)");
       }
     }

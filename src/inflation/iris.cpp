@@ -325,9 +325,13 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
 InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
                               const Points& obstacles, const Points& certify_points,
                               const Segments& segments, const InflationOptions& options) {
+  options.Validate();
   InflationResult result;
   const double bound_slack = -bounds.SignedViolation(seed);
-  NAVSPACE_DEMAND(bound_slack > 0.0, "the seed must be strictly inside its bounding box");
+  if (!(bound_slack > 0.0)) {
+    throw InputError("InflateRegion: the seed must lie strictly inside its bounds (it is " +
+                     std::to_string(-bound_slack) + " outside a face)");
+  }
 
   // Scale of the problem: the largest distance from the seed to a bounding face.
   double half_extent = 0.0;

@@ -31,14 +31,14 @@ void RemoveQuietly(const std::string& path) {
 }  // namespace
 
 AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_path)) {
-  if (final_path_.empty()) throw InputError("output path is empty");
+  if (final_path_.empty()) throw OutputError("", "output path is empty");
   const fs::path parent = fs::path(final_path_).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec)) {
-    throw InputError(final_path_, 0, "cannot write: folder '" + parent.string() + "' does not exist");
+    throw OutputError(final_path_, "cannot write: folder '" + parent.string() + "' does not exist");
   }
   if (fs::is_directory(final_path_, ec)) {
-    throw InputError(final_path_, 0, "cannot write: the path is a folder");
+    throw OutputError(final_path_, "cannot write: the path is a folder");
   }
   temp_path_ = TempPathFor(final_path_);
   errno = 0;
@@ -46,7 +46,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_pat
   if (!out_) {
     const int err = errno;
     RemoveQuietly(temp_path_);
-    throw InputError(final_path_, 0, std::string("cannot create temporary file '") + temp_path_ +
+    throw OutputError(final_path_, std::string("cannot create temporary file '") + temp_path_ +
                                          "': " + (err != 0 ? std::strerror(err) : "unknown error"));
   }
 }
@@ -70,7 +70,7 @@ void AtomicFile::Commit() {
   const auto fail = [this](const std::string& reason) {
     if (out_.is_open()) out_.close();
     RemoveQuietly(temp_path_);
-    throw InputError(final_path_, 0, reason);
+    throw OutputError(final_path_, reason);
   };
   errno = 0;
   out_.flush();

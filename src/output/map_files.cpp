@@ -11,6 +11,7 @@
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
+#include "navspace/pipeline/build.h"
 
 namespace navspace {
 namespace {

@@ -70,9 +70,12 @@ const char* ToString(PlanStatus status) {
 
 RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index)
     : impl_(std::make_unique<Impl>()), index_(std::move(index)) {
-  NAVSPACE_DEMAND(index_ != nullptr, "RegionGraph needs an index");
+  if (index_ == nullptr) throw InputError("RegionGraph: the index is null");
   const int n = static_cast<int>(map.regions.size());
-  NAVSPACE_DEMAND(index_->size() == n, "the index must be built from the map's regions");
+  if (index_->size() != n) {
+    throw InputError("RegionGraph: the index holds " + std::to_string(index_->size()) +
+                     " regions, the map " + std::to_string(n) + ": build the index from the map's regions");
+  }
   centres_.resize(n);
   for (int i = 0; i < n; ++i) centres_[i] = map.regions[i].ellipsoid.d;
   impl_->graph = Graph(n);

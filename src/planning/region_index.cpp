@@ -40,6 +40,10 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   std::vector<double> smallest_sides;
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
+    if (r.polytope.num_faces() > 0xffff) {
+      throw InputError("region " + std::to_string(i) + " has " + std::to_string(r.polytope.num_faces()) +
+                       " faces; the index takes at most 65535 per region");
+    }
     Eigen::VectorXd b = r.polytope.b();
     b.array() -= radius_;
     eroded_.emplace_back(r.polytope.A(), b);

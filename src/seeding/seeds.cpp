@@ -8,7 +8,9 @@
 namespace navspace {
 
 std::vector<Seed> PlaceSeeds(const Trajectory& trajectory, double spacing) {
-  NAVSPACE_DEMAND(spacing > 0.0, "seed spacing must be positive");
+  if (!(spacing > 0.0) || !std::isfinite(spacing)) {
+    throw OptionError("spacing", std::to_string(spacing), "spacing > 0 and finite");
+  }
   const Points path = internal::PathPositions(trajectory);
   std::vector<Seed> seeds;
   if (path.empty()) return seeds;

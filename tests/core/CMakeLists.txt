@@ -1,0 +1,1 @@
+navspace_add_test(core_error_policy_test error_policy_test.cpp)

@@ -85,12 +85,12 @@ TEST(AtomicFile, TwoWritersOfOneNameUseDifferentTemporaries) {
   EXPECT_EQ(FileCount(dir), 1u);
 }
 
-TEST(AtomicFile, UnwritablePlacesAreInputErrors) {
+TEST(AtomicFile, UnwritablePlacesAreOutputErrors) {
   const std::string dir = TestDir();
-  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile(Join(Join(dir, "nope"), "x.txt")), InputError,
+  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile(Join(Join(dir, "nope"), "x.txt")), OutputError,
                                 "nope/x.txt: cannot write: folder '.*nope' does not exist");
-  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile{dir}, InputError, "cannot write: the path is a folder");
-  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile(""), InputError, "output path is empty");
+  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile{dir}, OutputError, "cannot write: the path is a folder");
+  NAVSPACE_EXPECT_THROW_MESSAGE(AtomicFile(""), OutputError, "output path is empty");
   EXPECT_EQ(FileCount(dir), 0u);
 }
 

@@ -153,7 +153,7 @@ TEST(PlyWriter, BadArgumentsThrowAndLeaveNoFile) {
                                 "out.ply: cannot write PLY mesh: triangle 0 has index 2, valid range is \\[0, 2\\)");
   NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyMesh(path, pts, {{0, -1, 1}}), InputError, "triangle 0 has index -1");
   const std::string nowhere = Join(Join(dir, "missing_folder"), "out.ply");
-  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(nowhere, pts), InputError, "missing_folder.* does not exist");
+  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(nowhere, pts), OutputError, "missing_folder.* does not exist");
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 

@@ -1,4 +1,5 @@
 #include "navspace/output/map_files.h"
+#include "navspace/pipeline/build.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

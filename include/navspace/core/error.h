@@ -1,9 +1,16 @@
 #pragma once
 /// @file
-/// Error types. Bad user input (files, options) throws one of these, once, at the boundary, with a
-/// message naming file, line, field, value and rule. Expected outcomes (a seed that cannot grow, a
-/// certificate violation) are results, not exceptions. Broken internal invariants abort through
-/// NAVSPACE_DEMAND.
+/// Error types, and the one error policy of navspace's public functions:
+/// - a caller's mistake throws, once, at the boundary, with a message naming file, line, field,
+///   value and rule: InputError for bad data (files, points, poses, regions, a null or
+///   mismatched argument), OptionError for an option out of range, OutputError where a result
+///   cannot be written;
+/// - expected outcomes (a seed that cannot grow, a certificate violation, a query point outside
+///   every region, no path) are results, not exceptions; queries on a non-finite point answer
+///   "not free" / "no region" and never throw (their headers say so);
+/// - only a broken internal invariant aborts (NAVSPACE_DEMAND): a bug, never the caller's input.
+/// All three error types derive from std::invalid_argument or std::runtime_error, so a caller
+/// may catch them by those too.
 
 #include <stdexcept>
 #include <string>
@@ -32,6 +39,17 @@ class InputError : public std::invalid_argument {
 class OptionError : public std::invalid_argument {
  public:
   OptionError(const std::string& field, const std::string& value, const std::string& rule);
+};
+
+/// A result that cannot be written: folder missing or not writable, disk full. what() reads
+/// "PATH: reason".
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(const std::string& path, const std::string& reason);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
 };
 
 namespace internal {

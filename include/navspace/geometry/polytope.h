@@ -19,7 +19,7 @@ class Polytope {
   using MatrixX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
   Polytope() = default;
-  /// @pre A.rows() == b.size(); every row of A nonzero (throws std::invalid_argument otherwise).
+  /// @pre A.rows() == b.size(); every row of A nonzero (throws InputError otherwise).
   Polytope(const Eigen::Ref<const MatrixX3>& A, const Eigen::Ref<const Eigen::VectorXd>& b);
 
   /// The axis-aligned box [lower, upper] as six faces. @pre lower <= upper componentwise.

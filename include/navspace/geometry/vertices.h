@@ -23,7 +23,7 @@ struct PolytopeMesh {
 /// Vertex enumeration by duality: the faces become the points a_i / (b_i - a_i . c) about an
 /// interior point c, whose convex hull (CGAL) has one facet per polytope vertex. Redundant faces
 /// drop out.
-/// @pre P bounded and `interior` strictly inside it (throws std::invalid_argument otherwise).
+/// @pre P bounded and `interior` strictly inside it (throws InputError otherwise).
 /// @param merge_tolerance vertices closer than this (map units) are merged.
 PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior,
                                  double merge_tolerance = 1e-9);

@@ -89,12 +89,13 @@ struct InflationResult {
 };
 
 /// Grows one region.
-/// @param seed the seed; must be strictly inside `bounds`.
+/// @param seed the seed; strictly inside `bounds` (InputError otherwise).
 /// @param next_seed the next seed along the path, or nullptr for the last one.
 /// @param bounds the bounding box (or any bounded polytope) the region stays in.
 /// @param obstacles the points the inflation works with (typically the seed's k nearest).
 /// @param certify_points every kept point that can lie in `bounds`; the region is certified and
 ///        repaired against these. May alias `obstacles`.
+/// @throws InputError for a seed not strictly inside `bounds`, OptionError for invalid options.
 InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
                               const Points& obstacles, const Points& certify_points,
                               const InflationOptions& options = {});

@@ -16,7 +16,7 @@ namespace navspace {
 /// Writes one file atomically. Not copyable or movable; not thread-safe (one writer per object).
 class AtomicFile {
  public:
-  /// Creates and opens the temporary file (binary mode). Throws InputError naming `final_path` if
+  /// Creates and opens the temporary file (binary mode). Throws OutputError naming `final_path` if
   /// its folder does not exist or is not writable.
   explicit AtomicFile(std::string final_path);
   /// Removes the temporary file if Commit() was not called (or failed). Never throws.
@@ -27,7 +27,7 @@ class AtomicFile {
   /// The stream to write to. Must not be used after Commit() (aborts through NAVSPACE_DEMAND).
   std::ostream& stream();
 
-  /// Flushes, closes and renames the temporary file to the final path. Throws InputError naming
+  /// Flushes, closes and renames the temporary file to the final path. Throws OutputError naming
   /// the final path if any write failed (disk full, ...) or the rename fails; the temporary file
   /// is then removed and the final path left untouched. Call at most once.
   void Commit();
@@ -43,7 +43,7 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// Writes `text` to `path` through AtomicFile. Throws InputError as AtomicFile does.
+/// Writes `text` to `path` through AtomicFile. Throws OutputError as AtomicFile does.
 void WriteTextFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace navspace

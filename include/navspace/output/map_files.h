@@ -14,8 +14,8 @@
 
 #include <string>
 
-#include "navspace/pipeline/build.h"
 #include "navspace/pipeline/free_space_map.h"
+#include "navspace/pipeline/report.h"
 
 namespace navspace {
 

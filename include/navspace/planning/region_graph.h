@@ -60,7 +60,8 @@ class RegionGraph {
  public:
   /// Overlaps are computed for the map's adjacency pairs on the index's eroded polytopes; pairs
   /// whose eroded overlap has no interior are dropped. `index` must be built from `map.regions`
-  /// (the graph shares it).
+  /// (the graph shares it). @throws InputError for a null index or one of another number of
+  /// regions.
   RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index);
   ~RegionGraph();
   RegionGraph(const RegionGraph&) = delete;
@@ -77,7 +78,8 @@ class RegionGraph {
   /// component of its own; -1 for a region without faces).
   const std::vector<int>& components() const { return component_; }
 
-  /// Thread safe.
+  /// Thread safe. A start or goal outside every region, or no connection, is a result
+  /// (RegionPath::status), never an exception. @throws InputError for a non-finite start or goal.
   RegionPath Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options = {}) const;
 
  private:

@@ -85,6 +85,10 @@ class RegionIndex {
   /// Region i eroded by the robot radius.
   const Polytope& eroded(int i) const { return eroded_[i]; }
 
+  /// The queries below never throw: they run inside planners' inner loops. A non-finite point
+  /// (or segment end) is in no region: Find -1, Contains and SegmentInside false, Clearance
+  /// -inf, Nearest region -1 at infinite distance, Cover covering nothing.
+  ///
   /// A region whose eroded polytope holds x (the deepest-ranked one found first), or -1.
   int Find(const Vec3& x) const;
   bool Contains(const Vec3& x) const { return Find(x) >= 0; }

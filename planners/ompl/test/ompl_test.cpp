@@ -70,8 +70,12 @@ TEST(RegionValidityChecker, RejectsUnsupportedSpaces) {
   const auto& b = test::SquareLoop();
   auto queries = std::make_shared<RegionQueries>(b.map, RobotShape::Point());
   auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::RealVectorStateSpace>(2));
-  EXPECT_THROW(RegionValidityChecker(si, queries), std::invalid_argument);
+  EXPECT_THROW(RegionValidityChecker(si, queries), InputError);
   EXPECT_THROW(RegionQueries(b.map, RobotShape::Sphere(-1.0)), OptionError);
+  // Null queries are the caller's mistake: an exception, not an abort.
+  auto r3 = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::RealVectorStateSpace>(3));
+  EXPECT_THROW(RegionValidityChecker(r3, nullptr), InputError);
+  EXPECT_THROW(RegionMotionValidator(r3, nullptr), InputError);
 }
 
 // The exact validator against OMPL's discrete one at a resolution far finer than its default:

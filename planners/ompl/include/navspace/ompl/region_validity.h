@@ -26,7 +26,7 @@
 namespace navspace::planners {
 
 /// Position (and orientation, identity for R^3) of an OMPL state of the supported spaces.
-/// @throws std::invalid_argument for other state spaces.
+/// @throws InputError (a std::invalid_argument) for other state spaces.
 class StateReader {
  public:
   explicit StateReader(const ompl::base::StateSpacePtr& space);
