@@ -43,6 +43,9 @@ target_compile_definitions(navspace_cli PRIVATE NAVSPACE_VERSION="${PROJECT_VERS
 add_dependencies(navspace_cli navspace_commands)
 set_target_properties(navspace_commands PROPERTIES INSTALL_RPATH "$ORIGIN/..")
 # Every symbol resolved at link time: a missing source is a build error, not a failure at load.
-target_link_options(navspace_commands PRIVATE -Wl,--no-undefined)
+# (Not in sanitizer builds: there the runtime's symbols come from the program.)
+if(NOT NAVSPACE_SANITIZE AND NOT NAVSPACE_BUILD_FUZZERS)
+  target_link_options(navspace_commands PRIVATE -Wl,--no-undefined)
+endif()
 install(TARGETS navspace_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS navspace_commands LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/navspace)
