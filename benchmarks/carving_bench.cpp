@@ -28,9 +28,9 @@ Input Prepare(const benchmark::State& state) {
   in.trajectory = w.trajectory;
   in.scale = navspace::EstimateScale(in.map.points, in.trajectory);
   navspace::FilterOptions f;
-  f.robot_radius = 0.5 * in.scale.local;  // as the builder resolves it under the occupied policy
+  f.swept_radius = 0.5 * in.scale.local;  // as the builder resolves it under the occupied policy
   in.kept = navspace::FilterPoints(in.map.points, in.trajectory, in.scale, f, nullptr);
-  in.options.robot_radius = *f.robot_radius;
+  in.options.swept_radius = *f.swept_radius;
   in.options.num_threads = static_cast<int>(state.range(2));
   return in;
 }

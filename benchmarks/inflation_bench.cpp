@@ -126,7 +126,7 @@ void BM_BuildGrowingMap(benchmark::State& state) {
   o.seed_spacing = 0.5;
   o.box_half_extent = 1.5;
   o.filters.trajectory_distance = 3.0;
-  o.filters.robot_radius = 0.2;
+  o.filters.swept_radius = 0.2;
   long long peak = 0;
   int seeds = 1;
   for (auto _ : state) {

@@ -20,7 +20,7 @@ int main() {
   options.seed_spacing = 0.6;
   options.box_half_extent = 1.8;
   options.filters.trajectory_distance = 3.0;
-  options.filters.robot_radius = 0.15;
+  options.filters.swept_radius = 0.15;
   options.observed_free.cell_size = 0.15;
   // Fixed up, floor and ceiling let regions far from new data be reused.
   options.vertical.up = navspace::Vec3::UnitZ();

@@ -493,9 +493,9 @@ void ObservedFreeOptions::Validate() const {
     throw OptionError("observed_free.min_ray_stop", std::to_string(*min_ray_stop),
                       "min_ray_stop >= 0 and finite, or auto");
   }
-  if (!(robot_radius >= 0.0 && std::isfinite(robot_radius))) {
-    throw OptionError("observed_free.robot_radius", std::to_string(robot_radius),
-                      "robot_radius >= 0 and finite");
+  if (!(swept_radius >= 0.0 && std::isfinite(swept_radius))) {
+    throw OptionError("observed_free.swept_radius", std::to_string(swept_radius),
+                      "swept_radius >= 0 and finite");
   }
   if (!(field_of_view_deg > 0.0 && field_of_view_deg <= 180.0)) {
     throw OptionError("observed_free.field_of_view_deg", std::to_string(field_of_view_deg),
@@ -723,13 +723,13 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   // The robot's swept volume along its path.
   const Points path = internal::PathPositions(trajectory);
   const internal::PathSamples samples = internal::DensifyPath(path, 0.5 * cell);
-  const long reach = static_cast<long>(std::ceil(options.robot_radius / cell));
+  const long reach = static_cast<long>(std::ceil(options.swept_radius / cell));
   for (const Vec3& s : samples.points) {
     const auto [ci, cj] = out.ColumnOf(s);
     for (long di = -reach; di <= reach; ++di) {
       for (long dj = -reach; dj <= reach; ++dj) {
         const Vec3 centre = out.ColumnCentre(ci + di, cj + dj, up.dot(s));
-        if ((di == 0 && dj == 0) || (centre - s).norm() <= options.robot_radius) {
+        if ((di == 0 && dj == 0) || (centre - s).norm() <= options.swept_radius) {
           out.MarkFree(ci + di, cj + dj);
         }
       }

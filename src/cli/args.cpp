@@ -35,7 +35,15 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
   c->add_option("--world-seed", a->world_seed, "random seed of the built-in world")->capture_default_str();
   c->add_option("--seed-spacing", a->seed_spacing, "arc length between seeds, map units, or auto")->capture_default_str();
   c->add_option("--box-half-extent", a->box_half_extent, "half side of each seed's bounding box, map units, or auto")->capture_default_str();
-  c->add_option("--robot-radius", a->robot_radius, "clearance filter radius, map units, or auto")->capture_default_str();
+  c->add_option("--swept-radius", a->swept_radius, "radius of the body that drove the path, map units, or auto: no "
+                "point within it of the path is an obstacle (clearance filter), and the space it swept counts as "
+                "seen free")->capture_default_str();
+  // The old name, which `plan --robot-radius` (the planning robot) made ambiguous: a clear error.
+  c->add_option_function<std::string>("--robot-radius", [](const std::string&) {
+     throw CLI::ValidationError("--robot-radius",
+                                "build's --robot-radius is now --swept-radius (the radius of the body that drove "
+                                "the path); plan --robot-radius is the planning robot");
+   })->group("");
   c->add_option("--trajectory-distance", a->trajectory_distance, "trajectory filter distance, map units, or auto")->capture_default_str();
   c->add_option("--unknown", a->unknown, "what unseen space counts as: occupied (regions stay inside space the map has seen free) or free (the paper's behaviour)")->capture_default_str();
   c->add_option("--body-frame", a->body_frame, "body frame of the trajectory's orientations: camera (x right, y down, z forward), robot (x forward, y left, z up), or auto (from the direction of travel)")->capture_default_str();

@@ -33,7 +33,7 @@ struct BuildArgs {
   std::string tile_size = "auto";
   std::string free_cell = "auto";
   std::string up = "auto", floor = "auto", ceiling = "auto";
-  std::string seed_spacing = "auto", box_half_extent = "auto", robot_radius = "auto",
+  std::string seed_spacing = "auto", box_half_extent = "auto", swept_radius = "auto",
               trajectory_distance = "auto";
   BuildOptions options;
   bool no_sor = false, no_trajectory_filter = false, no_clearance_filter = false,

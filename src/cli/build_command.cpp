@@ -45,7 +45,7 @@ int RunBuild(const BuildArgs& a) {
   BuildOptions o = a.options;
   o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);
   o.box_half_extent = ParseAutoLength("box_half_extent", a.box_half_extent);
-  o.filters.robot_radius = ParseAutoLength("robot_radius", a.robot_radius);
+  o.filters.swept_radius = ParseAutoLength("swept_radius", a.swept_radius);
   o.filters.trajectory_distance = ParseAutoLength("trajectory_distance", a.trajectory_distance);
   o.filters.statistical_outlier_removal = !a.no_sor;
   o.filters.trajectory_filter = !a.no_trajectory_filter;

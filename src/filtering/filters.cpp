@@ -25,9 +25,9 @@ void FilterOptions::Validate() const {
     throw OptionError("filters.trajectory_centroid_k", std::to_string(trajectory_centroid_k),
                       "1 <= trajectory_centroid_k <= 10000");
   }
-  if (robot_radius && (!(*robot_radius >= 0.0) || !std::isfinite(*robot_radius))) {
-    throw OptionError("filters.robot_radius", std::to_string(*robot_radius),
-                      "robot_radius >= 0 and finite, or auto");
+  if (swept_radius && (!(*swept_radius >= 0.0) || !std::isfinite(*swept_radius))) {
+    throw OptionError("filters.swept_radius", std::to_string(*swept_radius),
+                      "swept_radius >= 0 and finite, or auto");
   }
 }
 
@@ -37,7 +37,7 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
     o.trajectory_distance = 3.0 * scale.spread;
   }
   // Both set the path sampling step of both filters.
-  if (!o.robot_radius && (o.trajectory_filter || o.clearance_filter)) o.robot_radius = 0.25 * scale.local;
+  if (!o.swept_radius && (o.trajectory_filter || o.clearance_filter)) o.swept_radius = 0.25 * scale.local;
   return o;
 }
 
@@ -49,7 +49,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   FilterReport rep;
   rep.input_points = static_cast<int>(points.size());
   rep.trajectory_distance = options.trajectory_distance.value_or(0.0);
-  rep.robot_radius = options.robot_radius.value_or(0.0);
+  rep.swept_radius = options.swept_radius.value_or(0.0);
 
   std::vector<char> keep(points.size(), 1);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -96,9 +96,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   const Points path = internal::PathPositions(trajectory);
   // (From the resolved lengths alone, so explicit options give results independent of the data's
   // scale, as the incremental builder needs.)
-  const double finest = rep.robot_radius > 0.0 ? std::min(rep.robot_radius, rep.trajectory_distance)
+  const double finest = rep.swept_radius > 0.0 ? std::min(rep.swept_radius, rep.trajectory_distance)
                                                 : rep.trajectory_distance;
-  // Never finer than a thousandth of the filter distance: a tiny robot radius must not ask for
+  // Never finer than a thousandth of the filter distance: a tiny swept radius must not ask for
   // billions of path samples.
   const double step = std::max(1e-3 * rep.trajectory_distance, 0.25 * finest);
   const internal::PathSamples samples = internal::DensifyPath(path, step);
@@ -133,9 +133,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     }
   }
 
-  if (options.clearance_filter && rep.robot_radius > 0.0) {
+  if (options.clearance_filter && rep.swept_radius > 0.0) {
     for (int i : surviving()) {
-      if (internal::DistanceToPath(path, sample_tree, samples, points[i]) < rep.robot_radius) {
+      if (internal::DistanceToPath(path, sample_tree, samples, points[i]) < rep.swept_radius) {
         keep[i] = 0;
         ++rep.removed_clearance;
       }

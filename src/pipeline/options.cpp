@@ -50,7 +50,7 @@ void ForEachLength(BuildOptions& o, const std::function<void(const char*, std::o
   f("seed_spacing", o.seed_spacing);
   f("box_half_extent", o.box_half_extent);
   f("filters.trajectory_distance", o.filters.trajectory_distance);
-  f("filters.robot_radius", o.filters.robot_radius);
+  f("filters.swept_radius", o.filters.swept_radius);
   f("vertical.floor_height", o.vertical.floor_height);
   f("vertical.ceiling_height", o.vertical.ceiling_height);
   f("vertical.plane_tolerance", o.vertical.plane_tolerance);
@@ -72,12 +72,12 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   // Under the occupied policy the robot radius is also the observed-free sweep's, and larger:
   // regions kept inside seen space are smaller, so seeds come closer and the swept path counts
   // for more.
-  if (occupied && !o.filters.robot_radius) o.filters.robot_radius = 0.5 * scale.local;
+  if (occupied && !o.filters.swept_radius) o.filters.swept_radius = 0.5 * scale.local;
   o.filters = ResolveFilterOptions(o.filters, scale);
   if (occupied) {
     o.vertical = ResolveVerticalOptions(o.vertical, scale);
     o.observed_free = ResolveObservedFreeOptions(o.observed_free, scale);
-    o.observed_free.robot_radius = o.filters.robot_radius.value_or(0.0);
+    o.observed_free.swept_radius = o.filters.swept_radius.value_or(0.0);
     o.observed_free.num_threads = o.num_threads;
   }
   if (!o.seed_spacing) o.seed_spacing = (occupied ? 0.35 : 1.0) * scale.local;

@@ -63,7 +63,7 @@ TEST(ObservedFree, RaysCarveTheCorridorAndNothingBehindWalls) {
   const Corridor c = MakeCorridor();
   ObservedFreeOptions o;
   o.cell_size = 0.2;
-  o.robot_radius = 0.2;
+  o.swept_radius = 0.2;
   ObservedFreeReport rep;
   const ObservedFreeMap m = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical,
                                               {1.0, 1.0}, o, &rep);
@@ -360,7 +360,7 @@ TEST(ObservedFree, RayMarksTheColumnsItsSegmentCrosses) {
     ObservedFreeOptions o;
     o.cell_size = cell;
     o.max_range = 100.0;
-    o.robot_radius = 0.0;
+    o.swept_radius = 0.0;
     const ObservedFreeMap m = BuildObservedFree(map, {0}, t, v, {1.0, 1.0}, o, nullptr);
 
     const Vec3 cam = t[1].position, x = map.points[0];

@@ -66,6 +66,20 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   EXPECT_NE(data.output.find("navspace_commands"), std::string::npos);
 }
 
+// One name per concept: build's radius of the body that drove the path is --swept-radius; the
+// old --robot-radius (plan's planning robot) is refused with the new name.
+TEST(Cli, BuildTakesTheSweptRadiusAndRefusesTheOldName) {
+  const CliRun old = Navspace("build --robot-radius 0.1 --out " + test::ScratchDir("old_radius"));
+  EXPECT_EQ(old.status, 2) << old.output;
+  EXPECT_NE(old.output.find("--swept-radius"), std::string::npos) << old.output;
+  const std::string out = test::ScratchDir("swept_radius");
+  const CliRun run = Navspace("build --swept-radius 0.1 --out " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json report = nlohmann::json::parse(Slurp(out + "/report.json"));
+  EXPECT_EQ(report["options"]["filters"]["swept_radius"].get<double>(), 0.1);
+  EXPECT_EQ(report["resolved"]["observed_free"]["swept_radius"].get<double>(), 0.1);
+}
+
 TEST(Cli, BuildAndEvalOnBuiltInWorld) {
   const std::string out = test::ScratchDir("builtin");
   const CliRun build = Navspace("build --out " + out);

@@ -51,7 +51,7 @@ TEST(Filters, EachFilterRemovesWhatItShouldAndReportsIt) {
   const Scene s = MakeScene();
   const MapScale scale{1.0, 1.0};
   FilterOptions o;
-  o.robot_radius = 0.2;
+  o.swept_radius = 0.2;
   o.trajectory_distance = 5.0;
   FilterReport rep;
   const std::vector<int> kept = FilterPoints(s.points, s.trajectory, scale, o, &rep);
@@ -91,7 +91,7 @@ TEST(Filters, ClearanceFilterMatchesBruteForce) {
   FilterOptions o;
   o.statistical_outlier_removal = false;
   o.trajectory_filter = false;
-  o.robot_radius = 0.3;
+  o.swept_radius = 0.3;
   const std::vector<int> kept = FilterPoints(s.points, s.trajectory, {1.0, 1.0}, o, nullptr);
   for (int i = 0; i < static_cast<int>(s.points.size()); ++i) {
     const Vec3& p = s.points[i];
@@ -119,8 +119,8 @@ TEST(Filters, TinyCloudsAndBadOptions) {
   bad.sor_mean_k = 0;
   NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "filters.sor_mean_k = 0");
   bad = FilterOptions();
-  bad.robot_radius = -1.0;
-  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "robot_radius");
+  bad.swept_radius = -1.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "swept_radius");
 }
 
 }  // namespace

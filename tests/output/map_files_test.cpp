@@ -148,7 +148,7 @@ TEST(MapFiles, ReportNamesEveryOption) {
   const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory, o, &rep);
   const std::string json = BuildReportToJson(rep, o, map, "{}");
   for (const char* key : {"\"seed_spacing\": \"auto\"", "\"k_nearest\"", "\"margin\"",
-                          "\"all_certified\": true", "\"per_region\"", "\"robot_radius\""}) {
+                          "\"all_certified\": true", "\"per_region\"", "\"swept_radius\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
 }

@@ -176,7 +176,7 @@ TEST(Builder, BadInput) {
   Points near_path;
   for (int i = 0; i < 50; ++i) near_path.emplace_back(0.1 * i, 0.01, 1.0);
   BuildOptions o;
-  o.filters.robot_radius = 0.5;
+  o.filters.swept_radius = 0.5;
   o.filters.statistical_outlier_removal = false;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(near_path, s.trajectory, o), InputError,
                                 "every map point was filtered away");

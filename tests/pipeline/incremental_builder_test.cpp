@@ -16,7 +16,7 @@ BuildOptions ExplicitOptions() {
   o.seed_spacing = 0.6;
   o.box_half_extent = 1.8;
   o.filters.trajectory_distance = 3.0;
-  o.filters.robot_radius = 0.15;
+  o.filters.swept_radius = 0.15;
   o.observed_free.cell_size = 0.15;
   // Up, floor and ceiling fixed: estimated afresh from each chunk they would move a little and
   // touch every region (still equal to the batch build, but nothing could be reused).
@@ -83,7 +83,7 @@ TEST(IncrementalBuilder, RejectsAutoLengthsAndKeepsStateOnError) {
   // Every length taken from the data is named, in one message.
   NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{BuildOptions()}, OptionError,
                                 "^seed_spacing, box_half_extent, filters.trajectory_distance, "
-                                "filters.robot_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
+                                "filters.swept_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
   BuildOptions no_range = ExplicitOptions();
   no_range.observed_free.max_range.reset();
   NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{no_range}, OptionError, "^observed_free.max_range = auto");

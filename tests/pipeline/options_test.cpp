@@ -31,7 +31,7 @@ TEST(ResolveOptions, AutoLengthsFollowTheScaleUnderTheOccupiedPolicy) {
   EXPECT_DOUBLE_EQ(*r.seed_spacing, 0.35 * 2.0);
   EXPECT_DOUBLE_EQ(*r.box_half_extent, 6.0);  // max(3 local, spread, 1.5 spacing, height)
   EXPECT_DOUBLE_EQ(*r.filters.trajectory_distance, 9.0);
-  EXPECT_DOUBLE_EQ(*r.filters.robot_radius, 1.0);  // 0.5 local under the occupied policy
+  EXPECT_DOUBLE_EQ(*r.filters.swept_radius, 1.0);  // 0.5 local under the occupied policy
   EXPECT_DOUBLE_EQ(*r.vertical.plane_tolerance, 0.3);
   EXPECT_DOUBLE_EQ(*r.vertical.height_cap, 4.5);
   EXPECT_DOUBLE_EQ(*r.vertical.tile_size, 4.8);
@@ -39,7 +39,7 @@ TEST(ResolveOptions, AutoLengthsFollowTheScaleUnderTheOccupiedPolicy) {
   EXPECT_DOUBLE_EQ(*r.observed_free.min_ray_stop, 0.5);
   EXPECT_DOUBLE_EQ(*r.observed_free.viewer_spacing, 0.5);
   EXPECT_DOUBLE_EQ(*r.observed_free.max_range, 12.0);
-  EXPECT_DOUBLE_EQ(r.observed_free.robot_radius, 1.0);
+  EXPECT_DOUBLE_EQ(r.observed_free.swept_radius, 1.0);
   EXPECT_GE(r.num_threads, 1);
   EXPECT_EQ(r.observed_free.num_threads, r.num_threads);
   // The height of the map can set the box; the extent caps it.
@@ -55,14 +55,14 @@ TEST(ResolveOptions, WhatABuildDoesNotUseStaysUnset) {
   o.unknown = UnknownPolicy::kFree;
   const BuildOptions r = ResolveOptions(o, Scale());
   EXPECT_DOUBLE_EQ(*r.seed_spacing, 2.0);
-  EXPECT_DOUBLE_EQ(*r.filters.robot_radius, 0.5);  // 0.25 local
+  EXPECT_DOUBLE_EQ(*r.filters.swept_radius, 0.5);  // 0.25 local
   EXPECT_FALSE(r.vertical.plane_tolerance);
   EXPECT_FALSE(r.observed_free.cell_size);
   EXPECT_FALSE(r.observed_free.max_range);
   o.filters.trajectory_filter = o.filters.clearance_filter = false;
   const BuildOptions off = ResolveOptions(o, Scale());
   EXPECT_FALSE(off.filters.trajectory_distance);
-  EXPECT_FALSE(off.filters.robot_radius);
+  EXPECT_FALSE(off.filters.swept_radius);
   // Floor and ceiling given: nothing vertical is fitted, no vertical length used.
   BuildOptions heights;
   heights.vertical.floor_height = 0.0;
@@ -75,12 +75,12 @@ TEST(ResolveOptions, WhatABuildDoesNotUseStaysUnset) {
 TEST(ResolveOptions, GivenLengthsStayAndResolvingTwiceChangesNothing) {
   BuildOptions o;
   o.seed_spacing = 0.25;
-  o.filters.robot_radius = 0.125;
+  o.filters.swept_radius = 0.125;
   o.observed_free.cell_size = 0.1;
   const BuildOptions r = ResolveOptions(o, Scale());
   EXPECT_EQ(*r.seed_spacing, 0.25);
-  EXPECT_EQ(*r.filters.robot_radius, 0.125);
-  EXPECT_EQ(r.observed_free.robot_radius, 0.125);
+  EXPECT_EQ(*r.filters.swept_radius, 0.125);
+  EXPECT_EQ(r.observed_free.swept_radius, 0.125);
   EXPECT_EQ(*r.observed_free.cell_size, 0.1);
   EXPECT_EQ(*r.observed_free.min_ray_stop, 0.1);  // follows the given cell
   const BuildOptions again = ResolveOptions(r, Scale());
@@ -103,7 +103,7 @@ TEST(ResolveOptions, RefusesABoxBeyondTheMapAndInvalidOptions) {
 TEST(LengthsFromData, NamesExactlyTheAutoLengthsABuildUses) {
   EXPECT_EQ(LengthsFromData(BuildOptions()),
             (std::vector<std::string>{"seed_spacing", "box_half_extent", "filters.trajectory_distance",
-                                      "filters.robot_radius", "vertical.plane_tolerance",
+                                      "filters.swept_radius", "vertical.plane_tolerance",
                                       "vertical.height_cap", "vertical.tile_size",
                                       "observed_free.cell_size", "observed_free.min_ray_stop",
                                       "observed_free.viewer_spacing", "observed_free.max_range"}));
@@ -131,14 +131,14 @@ TEST(ResolveOptions, ABuildReportsWhatItResolved) {
     const BuildOptions expected = ResolveOptions(o, report.scale);
     EXPECT_EQ(report.options.seed_spacing, expected.seed_spacing);
     EXPECT_EQ(report.options.box_half_extent, expected.box_half_extent);
-    EXPECT_EQ(report.options.filters.robot_radius, expected.filters.robot_radius);
+    EXPECT_EQ(report.options.filters.swept_radius, expected.filters.swept_radius);
     EXPECT_EQ(report.options.observed_free.max_range, expected.observed_free.max_range);
     EXPECT_EQ(report.options.vertical.tile_size, expected.vertical.tile_size);
     EXPECT_EQ(policy == UnknownPolicy::kOccupied, report.scale.height > 0.0);
     const nlohmann::json j = nlohmann::json::parse(BuildReportToJson(report, o, map, "{}"));
     EXPECT_EQ(j["options"]["seed_spacing"], "auto");
     EXPECT_EQ(j["resolved"]["seed_spacing"].get<double>(), *report.options.seed_spacing);
-    EXPECT_EQ(j["resolved"]["filters"]["robot_radius"].get<double>(), *report.options.filters.robot_radius);
+    EXPECT_EQ(j["resolved"]["filters"]["swept_radius"].get<double>(), *report.options.filters.swept_radius);
     EXPECT_EQ(j["resolved"]["scale"]["local"].get<double>(), report.scale.local);
     EXPECT_EQ(j["resolved"].dump().find("\"auto\""), std::string::npos) << j["resolved"].dump();
     if (policy == UnknownPolicy::kOccupied) {

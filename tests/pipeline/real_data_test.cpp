@@ -78,7 +78,7 @@ TEST(RealDataBuild, OrbSlam2WithMargin) {
   const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
   BuildOptions o;
   o.inflation.margin = 0.02;
-  o.filters.robot_radius = 0.03;
+  o.filters.swept_radius = 0.03;
   BuildReport rep;
   const FreeSpaceMap map = BuildFreeSpace(pts.points, traj, o, &rep);
   EXPECT_EQ(rep.certificate_violations, 0);

@@ -51,7 +51,7 @@ BuildOptions Options(UnknownPolicy policy) {
   o.seed_spacing = 0.5;
   o.box_half_extent = 2.5;
   o.filters.statistical_outlier_removal = false;
-  o.filters.robot_radius = 0.2;
+  o.filters.swept_radius = 0.2;
   o.filters.trajectory_distance = 5.0;
   o.observed_free.cell_size = 0.2;
   o.vertical.up = Vec3::UnitZ();  // a straight path without orientations cannot tell
@@ -123,11 +123,11 @@ TEST(UnknownPolicy, RegionsReachNoDeeperThanTheFrontierCell) {
   std::vector<int> kept;
   {
     FilterOptions f = o.filters;
-    f.robot_radius = rep.filters.robot_radius;
+    f.swept_radius = rep.filters.swept_radius;
     kept = FilterPoints(w.map.points, w.trajectory, scale, f, nullptr);
   }
   ObservedFreeOptions of = o.observed_free;
-  of.robot_radius = rep.filters.robot_radius;
+  of.swept_radius = rep.filters.swept_radius;
   const ObservedFreeMap seen = BuildObservedFree(w.map, kept, w.trajectory, rep.vertical, scale, of);
   ASSERT_EQ(seen.free_columns(), rep.observed_free.free_columns);
   std::mt19937_64 rng(4);

@@ -38,7 +38,7 @@ struct ObservedFreeOptions {
   /// ... and at least this short (map units). nullopt: auto, one cell.
   std::optional<double> min_ray_stop;
   /// Radius of the robot's swept volume (map units), observed free along the path. >= 0.
-  double robot_radius = 0.0;
+  double swept_radius = 0.0;
   /// Where the input names no viewers of a point (plain point clouds), its viewers are inferred
   /// by geometry over the whole trajectory: the poses within `max_range` that have it in front
   /// of the camera inside a cone of this full angle about the optical axis (body z; any

@@ -5,7 +5,7 @@
 ///     neighbours exceeds the cloud's mean by `sor_stddev_mul` standard deviations is noise.
 ///  2. Trajectory-aware (the paper): a point far from both its nearest trajectory sample and the
 ///     centroid of the points around that sample is noise.
-///  3. Clearance: a point closer to the driven path than `robot_radius` cannot be an obstacle,
+///  3. Clearance: a point closer to the driven path than `swept_radius` cannot be an obstacle,
 ///     the robot was there.
 
 #include <optional>
@@ -32,8 +32,10 @@ struct FilterOptions {
   int trajectory_centroid_k = 50;
 
   bool clearance_filter = true;
-  /// Robot radius for the clearance filter (map units). nullopt: auto, 0.25 x MapScale::local.
-  std::optional<double> robot_radius;
+  /// Radius of the body that drove the path (map units): the clearance filter drops points within
+  /// it of the path. nullopt: auto, 0.25 x MapScale::local. (Not the planning robot's radius:
+  /// that is RegionIndexOptions::robot_radius.)
+  std::optional<double> swept_radius;
 
   void Validate() const;
 };
@@ -49,12 +51,12 @@ struct FilterReport {
   int kept_points = 0;
   /// The resolved lengths (auto replaced by values), map units.
   double trajectory_distance = 0.0;
-  double robot_radius = 0.0;
+  double swept_radius = 0.0;
 };
 
 /// `options` with the auto lengths as numbers for a map of `scale`, where the trajectory or the
 /// clearance filter is on (both lengths set the path sampling of both): trajectory_distance
-/// 3 x MapScale::spread, robot_radius 0.25 x MapScale::local. Given lengths stay; with both
+/// 3 x MapScale::spread, swept_radius 0.25 x MapScale::local. Given lengths stay; with both
 /// filters off they stay nullopt.
 FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale& scale);
 

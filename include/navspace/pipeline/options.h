@@ -34,7 +34,7 @@ struct BuildOptions {
   /// See UnknownPolicy. The safe kOccupied is the default; kFree is the paper's behaviour.
   /// Under kOccupied the auto lengths are finer: seed_spacing 0.35 x MapScale::local (regions
   /// stop at the frontier, so more of them are needed to fill seen space), the
-  /// filters' robot_radius 0.5 x MapScale::local, the observed-free cell 0.25 x MapScale::local.
+  /// filters' swept_radius 0.5 x MapScale::local, the observed-free cell 0.25 x MapScale::local.
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// The body frame the trajectory's orientations are written in (structure/body_frame.h):
   /// camera (x right, y down, z forward), robot (x forward, y left, z up), or auto, detected
@@ -44,7 +44,7 @@ struct BuildOptions {
   /// Up direction, floor and ceiling (used by the occupied policy: floor and ceiling bound
   /// every region).
   VerticalOptions vertical;
-  /// Observed free space (occupied policy). Its robot_radius and num_threads are resolved from
+  /// Observed free space (occupied policy). Its swept_radius and num_threads are resolved from
   /// the filters' robot radius and num_threads (ResolveOptions).
   ObservedFreeOptions observed_free;
   /// Arc length between seeds (map units). nullopt: auto, 1 x MapScale::local (0.35 x under the
@@ -79,17 +79,17 @@ struct BuildOptions {
 /// - seed_spacing: 1 x local (0.35 x local under kOccupied: regions stop at the frontier, so more
 ///   of them are needed to fill seen space);
 /// - box_half_extent: max(3 x local, spread, 1.5 x seed_spacing, height), at most the extent;
-/// - filters (ResolveFilterOptions): trajectory_distance 3 x spread, robot_radius 0.25 x local
+/// - filters (ResolveFilterOptions): trajectory_distance 3 x spread, swept_radius 0.25 x local
 ///   (0.5 x local under kOccupied, where it is also the observed-free sweep's radius);
 /// - vertical (ResolveVerticalOptions): plane_tolerance 0.1 x spread, height_cap 1.5 x spread,
 ///   tile_size 16 x plane_tolerance;
 /// - observed_free (ResolveObservedFreeOptions): cell_size 0.25 x local, min_ray_stop and
-///   viewer_spacing 1 x cell_size, max_range 4 x spread; robot_radius and num_threads from the
+///   viewer_spacing 1 x cell_size, max_range 4 x spread; swept_radius and num_threads from the
 ///   filters' and the build's.
 /// @throws OptionError for invalid options (Validate), or a box_half_extent beyond the extent.
 BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale);
 
-/// The names (as in report.json: "seed_spacing", "filters.robot_radius", ...) of the auto
+/// The names (as in report.json: "seed_spacing", "filters.swept_radius", ...) of the auto
 /// lengths that ResolveOptions would take from the data: the ones that depend on a map's
 /// scale. Empty when every length the build uses is given.
 std::vector<std::string> LengthsFromData(const BuildOptions& options);
