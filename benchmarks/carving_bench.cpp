@@ -37,11 +37,12 @@ Input Prepare(const benchmark::State& state) {
 
 void BM_Carve(benchmark::State& state) {
   const Input in = Prepare(state);
-  const navspace::VerticalEstimate vertical = navspace::EstimateVertical(in.map.points, in.trajectory, in.scale);
+  const navspace::VerticalEstimate vertical =
+      navspace::EstimateVertical(in.map.points, in.trajectory, in.scale);
   navspace::ObservedFreeReport report;
   for (auto _ : state) {
-    const navspace::ObservedFreeMap m =
-        navspace::BuildObservedFree(in.map, in.kept, in.trajectory, vertical, in.scale, in.options, &report);
+    const navspace::ObservedFreeMap m = navspace::BuildObservedFree(
+        in.map, in.kept, in.trajectory, vertical, in.scale, in.options, &report);
     benchmark::DoNotOptimize(m.free_columns());
   }
   state.counters["rays"] = report.rays;
@@ -51,17 +52,24 @@ void BM_Carve(benchmark::State& state) {
 void BM_CarveStage(benchmark::State& state) {
   const Input in = Prepare(state);
   for (auto _ : state) {
-    const navspace::VerticalEstimate vertical = navspace::EstimateVertical(in.map.points, in.trajectory, in.scale);
-    const navspace::ObservedFreeMap m =
-        navspace::BuildObservedFree(in.map, in.kept, in.trajectory, vertical, in.scale, in.options, nullptr);
+    const navspace::VerticalEstimate vertical =
+        navspace::EstimateVertical(in.map.points, in.trajectory, in.scale);
+    const navspace::ObservedFreeMap m = navspace::BuildObservedFree(
+        in.map, in.kept, in.trajectory, vertical, in.scale, in.options, nullptr);
     benchmark::DoNotOptimize(m.FrontierWalls());
   }
 }
 
-#define NAVSPACE_CARVE_ARGS                                                                    \
-  ArgNames({"world", "observations", "threads"})                                               \
-      ->Args({0, 1, 2})->Args({0, 0, 2})->Args({1, 1, 2})->Args({1, 0, 2})->Args({2, 1, 2})     \
-      ->Args({2, 0, 2})->Args({1, 0, 1})->Unit(benchmark::kMillisecond)
+#define NAVSPACE_CARVE_ARGS                      \
+  ArgNames({"world", "observations", "threads"}) \
+      ->Args({0, 1, 2})                          \
+      ->Args({0, 0, 2})                          \
+      ->Args({1, 1, 2})                          \
+      ->Args({1, 0, 2})                          \
+      ->Args({2, 1, 2})                          \
+      ->Args({2, 0, 2})                          \
+      ->Args({1, 0, 1})                          \
+      ->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Carve)->NAVSPACE_CARVE_ARGS;
 BENCHMARK(BM_CarveStage)->NAVSPACE_CARVE_ARGS;
 

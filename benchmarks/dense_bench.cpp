@@ -22,9 +22,9 @@ const navspace::FreeSpaceMap* Map(int which) {
   static const auto orb = []() -> std::unique_ptr<navspace::FreeSpaceMap> {
     const std::string dir = NAVSPACE_SHARED_DATA_DIR "/orbslam2_mono_keyframes_mappoints/";
     if (!std::filesystem::exists(dir)) return nullptr;
-    return std::make_unique<navspace::FreeSpaceMap>(navspace::BuildFreeSpace(
-        navspace::ReadMapPoints(dir + "MapPointsInKeyFrames.txt"),
-        navspace::ReadTrajectory(dir + "KeyFrameTrajectory.txt")));
+    return std::make_unique<navspace::FreeSpaceMap>(
+        navspace::BuildFreeSpace(navspace::ReadMapPoints(dir + "MapPointsInKeyFrames.txt"),
+                                 navspace::ReadTrajectory(dir + "KeyFrameTrajectory.txt")));
   }();
   return which == 0 ? &world : orb.get();
 }
@@ -60,6 +60,10 @@ void BM_DenseReconstruction(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_DenseReconstruction)->ArgName("orbslam2")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DenseReconstruction)
+    ->ArgName("orbslam2")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

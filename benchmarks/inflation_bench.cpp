@@ -48,12 +48,14 @@ void BM_InflateSeed(benchmark::State& state) {
   const navspace::Vec3 seed(1.5, 0.0, 1.0);
   navspace::Points pts;
   for (const auto& p : s.points) pts.push_back(p - seed);
-  const auto box = navspace::Polytope::Box(navspace::Vec3::Constant(-1.5), navspace::Vec3::Constant(1.5));
+  const auto box =
+      navspace::Polytope::Box(navspace::Vec3::Constant(-1.5), navspace::Vec3::Constant(1.5));
   std::vector<std::pair<double, int>> order;
   for (int i = 0; i < static_cast<int>(pts.size()); ++i) order.emplace_back(pts[i].norm(), i);
   std::sort(order.begin(), order.end());
   navspace::Points near;
-  for (int i = 0; i < k && i < static_cast<int>(order.size()); ++i) near.push_back(pts[order[i].second]);
+  for (int i = 0; i < k && i < static_cast<int>(order.size()); ++i)
+    near.push_back(pts[order[i].second]);
   const navspace::Vec3 next(0.5, 0.0, 0.0);
   for (auto _ : state) {
     auto r = navspace::InflateRegion(navspace::Vec3::Zero(), &next, box, near, near);
@@ -61,7 +63,12 @@ void BM_InflateSeed(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(near.size());
 }
-BENCHMARK(BM_InflateSeed)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
+BENCHMARK(BM_InflateSeed)
+    ->Arg(100)
+    ->Arg(300)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
 // A built-in world from loaded points to certified regions; second argument 1 for the
@@ -83,11 +90,15 @@ void BM_BuildBuiltInWorld(benchmark::State& state) { BuildWorld(state, "square_l
 void BM_BuildTwoLoopsWorld(benchmark::State& state) { BuildWorld(state, "two_loops"); }
 BENCHMARK(BM_BuildTwoLoopsWorld)
     ->ArgNames({"threads", "occupied"})
-    ->Args({2, 0})->Args({2, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildBuiltInWorld)
     ->ArgNames({"threads", "occupied"})
-    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond);
 
 // The real ORB-SLAM2 map from ../shared/data, loaded points to certified regions.
@@ -111,7 +122,10 @@ void BM_BuildOrbSlam2Map(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildOrbSlam2Map)
     ->ArgNames({"threads", "occupied"})
-    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond);
 
 // As the map grows: a corridor of growing length at constant point density. Time per seed
@@ -140,8 +154,9 @@ void BM_BuildGrowingMap(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(s.points.size());
   state.counters["peak_bytes_per_point"] = static_cast<double>(peak) / s.points.size();
-  state.counters["us_per_seed"] = benchmark::Counter(
-      static_cast<double>(seeds), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_seed"] =
+      benchmark::Counter(static_cast<double>(seeds), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_BuildGrowingMap)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond);
 

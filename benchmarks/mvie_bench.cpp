@@ -1,5 +1,6 @@
 // Our barrier-Newton inscribed ellipsoid against the Ipopt formulation, side by side on the same
-// random polytopes. Reports the ratio Ipopt / ours through the two timings and checks equal results.
+// random polytopes. Reports the ratio Ipopt / ours through the two timings and checks equal
+// results.
 #include <benchmark/benchmark.h>
 
 #include <chrono>

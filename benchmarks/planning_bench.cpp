@@ -35,7 +35,7 @@ struct Scene {
   navspace::FreeSpaceMap map;
   navspace::planners::RegionSetup setup;
   std::unique_ptr<navspace::planners::PointCloudChecker> octree;
-  std::vector<ob::State*> states;            // uniform in the regions' box
+  std::vector<ob::State*> states;                          // uniform in the regions' box
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid start, RRT-like extension
 };
 
@@ -48,7 +48,8 @@ std::unique_ptr<Scene> MakeScene(navspace::FreeSpaceMap map) {
   (void)seeded;
   auto s = std::make_unique<Scene>();
   s->map = std::move(map);
-  s->setup = navspace::planners::MakeRegionSetup(s->map, navspace::planners::RobotShape::Sphere(kRadius));
+  s->setup =
+      navspace::planners::MakeRegionSetup(s->map, navspace::planners::RobotShape::Sphere(kRadius));
   const ob::SpaceInformationPtr& si = s->setup.setup->getSpaceInformation();
   si->setup();
   navspace::planners::PointCloudCheckerOptions o;
@@ -170,7 +171,8 @@ void BM_CheckMotionSpeedup(benchmark::State& state) {
     ours += std::chrono::duration<double>(t1 - t0).count();
     theirs += std::chrono::duration<double>(t2 - t1).count();
   }
-  for (const auto& [a, b] : s->motions) agree += exact->checkMotion(a, b) == discrete.checkMotion(a, b);
+  for (const auto& [a, b] : s->motions)
+    agree += exact->checkMotion(a, b) == discrete.checkMotion(a, b);
   benchmark::DoNotOptimize(sink);
   const double n = static_cast<double>(state.iterations() * s->motions.size());
   state.counters["exact_ns"] = 1e9 * ours / n;
@@ -211,7 +213,11 @@ void BM_RegionGraphPlan(benchmark::State& state) {
 BENCHMARK(BM_IsValidRegions)->ArgName("orbslam2")->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_IsValidFclOcTree)->ArgName("orbslam2")->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_IsValidSpeedup)->ArgName("orbslam2")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CheckMotionSpeedup)->ArgName("orbslam2")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CheckMotionSpeedup)
+    ->ArgName("orbslam2")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegionGraphPlan)->ArgName("shortcut")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

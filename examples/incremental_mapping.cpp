@@ -44,8 +44,9 @@ int main() {
     reused += update.reused;
   }
   const navspace::BuildReport& r = builder.report();
-  std::printf("incremental_mapping: %d steps, %d regions (%d created, %d recomputed, %d reused), "
-              "%d violations\n", steps, r.regions, created, changed, reused,
-              r.certificate_violations);
+  std::printf(
+      "incremental_mapping: %d steps, %d regions (%d created, %d recomputed, %d reused), "
+      "%d violations\n",
+      steps, r.regions, created, changed, reused, r.certificate_violations);
   return r.regions > 0 && r.certificate_violations == 0 ? 0 : 1;
 }

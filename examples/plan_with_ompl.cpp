@@ -50,7 +50,9 @@ int main() {
     }
     rs.setup->setStartAndGoalStates(s, g);
     const std::string n = name;
-    if (n == "RegionGraph") rs.setup->setPlanner(std::make_shared<navspace::planners::RegionGraphPlanner>(si, map, rs.queries));
+    if (n == "RegionGraph")
+      rs.setup->setPlanner(
+          std::make_shared<navspace::planners::RegionGraphPlanner>(si, map, rs.queries));
     if (n == "RRTConnect") rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));
     if (n == "RRTstar") rs.setup->setPlanner(std::make_shared<og::RRTstar>(si));
     if (n == "PRM") rs.setup->setPlanner(std::make_shared<og::PRM>(si));
@@ -67,9 +69,10 @@ int main() {
       waypoints.emplace_back(v[0], v[1], v[2]);
     }
     const bool free = fcl.PathFree(waypoints, radius + map.margin * (1.0 - 1e-9));
-    std::printf("%-12s solved in %7.2f ms, length %6.3f, clearance to kept points %.3f, FCL free: %s\n",
-                name, 1e3 * rs.setup->getLastPlanComputationTime(), path.length(),
-                fcl.PathClearance(waypoints), free ? "yes" : "NO");
+    std::printf(
+        "%-12s solved in %7.2f ms, length %6.3f, clearance to kept points %.3f, FCL free: %s\n",
+        name, 1e3 * rs.setup->getLastPlanComputationTime(), path.length(),
+        fcl.PathClearance(waypoints), free ? "yes" : "NO");
     failures += !free;
   }
   return failures == 0 ? 0 : 1;

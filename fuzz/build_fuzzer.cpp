@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto next = [&](navspace::Vec3* v) {
     if (at + 3 > size) return false;
     *v = navspace::Vec3(static_cast<std::int8_t>(data[at]), static_cast<std::int8_t>(data[at + 1]),
-                        static_cast<std::int8_t>(data[at + 2])) / 16.0;
+                        static_cast<std::int8_t>(data[at + 2])) /
+         16.0;
     at += 3;
     return true;
   };
@@ -39,7 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   navspace::BuildOptions options;
   options.num_threads = 1;
-  options.unknown = (flags & 1) ? navspace::UnknownPolicy::kFree : navspace::UnknownPolicy::kOccupied;
+  options.unknown =
+      (flags & 1) ? navspace::UnknownPolicy::kFree : navspace::UnknownPolicy::kOccupied;
   options.filters.statistical_outlier_removal = !(flags & 2);
   options.vertical.local_heights = !(flags & 4);
   navspace::FreeSpaceMap map;
@@ -55,7 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double level = map.margin - options.inflation.certificate_tolerance;
   for (const navspace::Region& r : map.regions) {
     NAVSPACE_FUZZ_CHECK(r.polytope.Contains(r.seed, 1e-9));
-    for (const navspace::Vec3& p : map.obstacles) NAVSPACE_FUZZ_CHECK(r.polytope.SignedViolation(p) >= level);
+    for (const navspace::Vec3& p : map.obstacles)
+      NAVSPACE_FUZZ_CHECK(r.polytope.SignedViolation(p) >= level);
   }
   return 0;
 }

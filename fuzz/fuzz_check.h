@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define NAVSPACE_FUZZ_CHECK(condition)                                                   \
-  do {                                                                                   \
-    if (!(condition)) {                                                                  \
+#define NAVSPACE_FUZZ_CHECK(condition)                                                        \
+  do {                                                                                        \
+    if (!(condition)) {                                                                       \
       std::fprintf(stderr, "%s:%d: fuzz check failed: %s\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                      \
-    }                                                                                    \
+      std::abort();                                                                           \
+    }                                                                                         \
   } while (0)

@@ -41,27 +41,42 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Names without an extension, in a folder that does not exist (COLMAP looks for images.txt
   // beside its points3D.txt): the format is the one asked for, or the content's.
   try {
-    if (reader == "ply") CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kPly));
-    if (reader == "pcd") CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kPcd));
-    if (reader == "xyz") CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kXyz));
-    if (reader == "orbslam") CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kOrbSlam));
+    if (reader == "ply")
+      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kPly));
+    if (reader == "pcd")
+      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kPcd));
+    if (reader == "xyz")
+      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kXyz));
+    if (reader == "orbslam")
+      CheckPoints(
+          navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kOrbSlam));
     if (reader == "bal") {
       CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in", PointFormat::kBal));
-      CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kBal));
+      CheckPoses(
+          navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kBal));
     }
     if (reader == "colmap_points") {
-      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/points3D.txt", PointFormat::kColmap));
+      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/points3D.txt",
+                                                             PointFormat::kColmap));
     }
     if (reader == "colmap_images") {
-      CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/images.txt", TrajectoryFormat::kColmap));
+      CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/images.txt",
+                                                             TrajectoryFormat::kColmap));
     }
-    if (reader == "tum") CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kTum));
-    if (reader == "kitti") CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kKitti));
+    if (reader == "tum")
+      CheckPoses(
+          navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kTum));
+    if (reader == "kitti")
+      CheckPoses(
+          navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kKitti));
     if (reader == "xyz_trajectory") {
-      CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kXyz));
+      CheckPoses(
+          navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in", TrajectoryFormat::kXyz));
     }
-    if (reader == "points_auto") CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in"));
-    if (reader == "trajectory_auto") CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in"));
+    if (reader == "points_auto")
+      CheckPoints(navspace::internal::ReadMapPointsFromBytes(bytes, "/fuzz/in"));
+    if (reader == "trajectory_auto")
+      CheckPoses(navspace::internal::ReadTrajectoryFromBytes(bytes, "/fuzz/in"));
   } catch (const navspace::InputError&) {
     // The documented way to refuse an input.
   }

@@ -17,9 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   for (const auto& r : map.regions) {
-    NAVSPACE_FUZZ_CHECK(r.polytope.Contains(r.seed, 1e-3 * (1.0 + r.polytope.b().cwiseAbs().maxCoeff())));
+    NAVSPACE_FUZZ_CHECK(
+        r.polytope.Contains(r.seed, 1e-3 * (1.0 + r.polytope.b().cwiseAbs().maxCoeff())));
   }
-  const navspace::FreeSpaceMap back = navspace::RegionsFromJson(navspace::RegionsToJson(map), "again.json");
+  const navspace::FreeSpaceMap back =
+      navspace::RegionsFromJson(navspace::RegionsToJson(map), "again.json");
   NAVSPACE_FUZZ_CHECK(back.regions.size() == map.regions.size());
   NAVSPACE_FUZZ_CHECK(back.adjacency == map.adjacency);
   return 0;

@@ -28,10 +28,18 @@ inline CorridorScene MakeCorridor(std::uint64_t seed, int n_points = 3000, doubl
     const int side = static_cast<int>(4 * u(rng));
     Vec3 p;
     switch (side) {
-      case 0: p = Vec3(x, -1.0, 2.0 * u(rng)); break;
-      case 1: p = Vec3(x, 1.0, 2.0 * u(rng)); break;
-      case 2: p = Vec3(x, 2.0 * u(rng) - 1.0, 0.0); break;
-      default: p = Vec3(x, 2.0 * u(rng) - 1.0, 2.0); break;
+      case 0:
+        p = Vec3(x, -1.0, 2.0 * u(rng));
+        break;
+      case 1:
+        p = Vec3(x, 1.0, 2.0 * u(rng));
+        break;
+      case 2:
+        p = Vec3(x, 2.0 * u(rng) - 1.0, 0.0);
+        break;
+      default:
+        p = Vec3(x, 2.0 * u(rng) - 1.0, 2.0);
+        break;
     }
     s.points.push_back(p + test::Draw3(g, rng) + offset);
   }

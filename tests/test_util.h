@@ -35,20 +35,20 @@ inline std::string WriteFile(const std::string& path, const std::string& text) {
 }  // namespace navspace::test
 
 /// Skips the test with a clear message where ../shared/data is absent.
-#define NAVSPACE_REQUIRE_SHARED_DATA(var)                                              \
-  const std::string var = ::navspace::test::SharedDataDir();                           \
-  if (var.empty()) {                                                                   \
+#define NAVSPACE_REQUIRE_SHARED_DATA(var)                                                   \
+  const std::string var = ::navspace::test::SharedDataDir();                                \
+  if (var.empty()) {                                                                        \
     GTEST_SKIP() << "real data folder ../shared/data not found (set NAVSPACE_SHARED_DATA)"; \
   }
 
 /// Expects `statement` to throw `type` with what() matching the ECMAScript regex `pattern`.
-#define NAVSPACE_EXPECT_THROW_MESSAGE(statement, type, pattern)                      \
-  do {                                                                               \
-    try {                                                                            \
-      statement;                                                                     \
-      ADD_FAILURE() << "expected " #type " matching '" << (pattern) << "'";         \
-    } catch (const type& e) {                                                        \
-      EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex(pattern)))     \
-          << "message '" << e.what() << "' does not match '" << (pattern) << "'";   \
-    }                                                                                \
+#define NAVSPACE_EXPECT_THROW_MESSAGE(statement, type, pattern)                   \
+  do {                                                                            \
+    try {                                                                         \
+      statement;                                                                  \
+      ADD_FAILURE() << "expected " #type " matching '" << (pattern) << "'";       \
+    } catch (const type& e) {                                                     \
+      EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex(pattern)))  \
+          << "message '" << e.what() << "' does not match '" << (pattern) << "'"; \
+    }                                                                             \
   } while (0)

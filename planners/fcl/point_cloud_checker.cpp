@@ -20,7 +20,8 @@ struct PointCloudChecker::Impl {
 
 void PointCloudCheckerOptions::Validate() const {
   if (resolution && !(*resolution > 0.0 && std::isfinite(*resolution))) {
-    throw OptionError("resolution", std::to_string(*resolution), "resolution > 0 and finite, or auto");
+    throw OptionError("resolution", std::to_string(*resolution),
+                      "resolution > 0 and finite, or auto");
   }
 }
 
@@ -30,8 +31,9 @@ namespace {
 void AddCube(const Vec3& p, double h, fcl::BVHModel<fcl::OBBRSSd>* model) {
   Vec3 c[8];
   for (int k = 0; k < 8; ++k) c[k] = p + h * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-  static const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
-                                   {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+  static const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5},
+                                   {0, 4, 5}, {0, 5, 1}, {2, 3, 7}, {2, 7, 6},
+                                   {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
   for (const auto& f : faces) model->addTriangle(c[f[0]], c[f[1]], c[f[2]]);
 }
 
@@ -69,7 +71,8 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
     tree->updateInnerOccupancy();
     impl_->geometry = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   }
-  impl_->cloud = std::make_unique<fcl::CollisionObjectd>(impl_->geometry, fcl::Transform3d::Identity());
+  impl_->cloud =
+      std::make_unique<fcl::CollisionObjectd>(impl_->geometry, fcl::Transform3d::Identity());
   impl_->cloud->computeAABB();
 }
 
@@ -80,8 +83,12 @@ bool PointCloudChecker::Free(const RobotShape& shape, const Vec3& position,
   shape.Validate();
   std::shared_ptr<fcl::CollisionGeometryd> g;
   switch (shape.kind) {
-    case RobotShape::Kind::kPoint: g = std::make_shared<fcl::Sphered>(tiny_); break;
-    case RobotShape::Kind::kSphere: g = std::make_shared<fcl::Sphered>(std::max(shape.radius, tiny_)); break;
+    case RobotShape::Kind::kPoint:
+      g = std::make_shared<fcl::Sphered>(tiny_);
+      break;
+    case RobotShape::Kind::kSphere:
+      g = std::make_shared<fcl::Sphered>(std::max(shape.radius, tiny_));
+      break;
     case RobotShape::Kind::kBox:
       g = std::make_shared<fcl::Boxd>((2.0 * shape.half_extents).cwiseMax(tiny_));
       break;
@@ -101,9 +108,12 @@ namespace {
 fcl::CollisionObjectd Swept(const Vec3& p, const Vec3& q, double r) {
   const Vec3 d = q - p;
   const double length = d.norm();
-  if (!(length > 0.0)) return fcl::CollisionObjectd(std::make_shared<fcl::Sphered>(r), Pose(p, Eigen::Quaterniond::Identity()));
+  if (!(length > 0.0))
+    return fcl::CollisionObjectd(std::make_shared<fcl::Sphered>(r),
+                                 Pose(p, Eigen::Quaterniond::Identity()));
   const Eigen::Quaterniond rot = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / length);
-  return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(r, length), Pose(0.5 * (p + q), rot));
+  return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(r, length),
+                               Pose(0.5 * (p + q), rot));
 }
 }  // namespace
 

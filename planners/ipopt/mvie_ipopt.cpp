@@ -37,9 +37,7 @@ constexpr Basis kBasis[6] = {
 Eigen::Matrix<double, 3, 6> CaJacobian(const Vec3& a) {
   Eigen::Matrix<double, 3, 6> J;
   //   C00   C11   C22   C01   C02   C12
-  J << a(0), 0,    0,    a(1), a(2), 0,
-       0,    a(1), 0,    a(0), 0,    a(2),
-       0,    0,    a(2), 0,    a(0), a(1);
+  J << a(0), 0, 0, a(1), a(2), 0, 0, a(1), 0, a(0), 0, a(2), 0, 0, a(2), 0, a(0), a(1);
   return J;
 }
 
@@ -58,9 +56,7 @@ bool InverseAndLogDet(const Mat3& C, Mat3* W, double* log_det) {
 
 Mat3 UnpackC(const double* x) {
   Mat3 C;
-  C << x[0], x[3], x[4],
-       x[3], x[1], x[5],
-       x[4], x[5], x[2];
+  C << x[0], x[3], x[4], x[3], x[1], x[5], x[4], x[5], x[2];
   return C;
 }
 
@@ -94,8 +90,8 @@ bool MvieTnlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Numbe
   return true;
 }
 
-bool MvieTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*,
-                                  Number*, Index, bool init_lambda, Number*) {
+bool MvieTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*,
+                                  Index, bool init_lambda, Number*) {
   NAVSPACE_DEMAND(n == kNumVars && init_x && !init_z && !init_lambda,
                   "only a primal start is provided");
   x[0] = start_C_(0, 0);
@@ -244,25 +240,44 @@ std::string Format(double v) {
 
 const char* StatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown Ipopt status";
 }

@@ -20,8 +20,10 @@ StateReader::StateReader(const ob::StateSpacePtr& space) {
   } else if (space->getType() == ob::STATE_SPACE_REAL_VECTOR && space->getDimension() == 3) {
     se3_ = false;
   } else {
-    throw InputError("navspace regions check states of R^3 (RealVectorStateSpace(3)) "
-                                "or SE(3) only, not of space '" + space->getName() + "'");
+    throw InputError(
+        "navspace regions check states of R^3 (RealVectorStateSpace(3)) "
+        "or SE(3) only, not of space '" +
+        space->getName() + "'");
   }
 }
 
@@ -122,8 +124,8 @@ const RegionIndex& RegionMotionValidator::Index() const { return queries_->motio
 
 bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   // SegmentInside tests the end state first, as OMPL's discrete validator does.
-  const bool ok = si_->satisfiesBounds(s2) &&
-                  Index().SegmentInside(reader_.Position(s1), reader_.Position(s2));
+  const bool ok =
+      si_->satisfiesBounds(s2) && Index().SegmentInside(reader_.Position(s1), reader_.Position(s2));
   if (ok) {
     ++valid_;
   } else {
@@ -143,13 +145,14 @@ bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
   // The bounds are a box: the straight motion of the position leaves it at most once.
   double t = c.start_inside ? c.t : 0.0;
   if (!si_->satisfiesBounds(s2)) {
-    const ob::RealVectorBounds& b = reader_.is_se3()
-        ? si_->getStateSpace()->as<ob::SE3StateSpace>()->getBounds()
-        : si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
-    const Polytope box = Polytope::Box(Vec3(b.low[0], b.low[1], b.low[2]),
-                                       Vec3(b.high[0], b.high[1], b.high[2]));
+    const ob::RealVectorBounds& b =
+        reader_.is_se3() ? si_->getStateSpace()->as<ob::SE3StateSpace>()->getBounds()
+                         : si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+    const Polytope box =
+        Polytope::Box(Vec3(b.low[0], b.low[1], b.low[2]), Vec3(b.high[0], b.high[1], b.high[2]));
     double t0 = 0.0, t1 = 0.0;
-    if (!box.ClipSegment(reader_.Position(s1), reader_.Position(s2), &t0, &t1) || t0 > 0.0) t1 = 0.0;
+    if (!box.ClipSegment(reader_.Position(s1), reader_.Position(s2), &t0, &t1) || t0 > 0.0)
+      t1 = 0.0;
     t = std::min(t, t1);
   }
   lastValid.second = t;

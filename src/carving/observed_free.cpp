@@ -18,7 +18,6 @@
 namespace navspace {
 namespace {
 
-
 // A cell of the carve's 3-D grid: floor(coordinate / cell) along e1, e2 and up about the origin.
 using Cell = std::array<long long, 3>;
 
@@ -103,7 +102,8 @@ class OccupiedCells {
 
  private:
   size_t Index(const Cell& k) const {
-    return (static_cast<size_t>(k[2] - lo_[2]) * size_[1] + static_cast<size_t>(k[1] - lo_[1])) * size_[0] +
+    return (static_cast<size_t>(k[2] - lo_[2]) * size_[1] + static_cast<size_t>(k[1] - lo_[1])) *
+               size_[0] +
            static_cast<size_t>(k[0] - lo_[0]);
   }
   Cell lo_{}, hi_{};
@@ -114,10 +114,13 @@ class OccupiedCells {
 };
 
 // Whether a point (carve-frame coordinates) lies within kMaxCellIndex cells of the origin.
-bool WithinGrid(const Vec3& local, double cell) { return (local / cell).cwiseAbs().maxCoeff() < kMaxCellIndex; }
+bool WithinGrid(const Vec3& local, double cell) {
+  return (local / cell).cwiseAbs().maxCoeff() < kMaxCellIndex;
+}
 
 Cell CellOf(const Vec3& local, double cell) {
-  return {static_cast<long long>(std::floor(local.x() / cell)), static_cast<long long>(std::floor(local.y() / cell)),
+  return {static_cast<long long>(std::floor(local.x() / cell)),
+          static_cast<long long>(std::floor(local.y() / cell)),
           static_cast<long long>(std::floor(local.z() / cell))};
 }
 
@@ -129,8 +132,10 @@ enum class RayResult { kClear, kBlocked, kNotCast };
 class BitmapWalk {
  public:
   BitmapWalk(const OccupiedCells& occupied, const Cell& start, const int step[3])
-      : occupied_(occupied), index_(occupied.Start(start).index),
-        jump_{step[0] * occupied.Stride(0), step[1] * occupied.Stride(1), step[2] * occupied.Stride(2)} {}
+      : occupied_(occupied),
+        index_(occupied.Start(start).index),
+        jump_{step[0] * occupied.Stride(0), step[1] * occupied.Stride(1),
+              step[2] * occupied.Stride(2)} {}
   bool Occupied() const { return occupied_.Bit(index_); }
   void Step(bool x, bool y) { index_ += x ? jump_[0] : (y ? jump_[1] : jump_[2]); }
 
@@ -162,9 +167,9 @@ class CursorWalk {
 constexpr double kFar = 1e300;  // finite, so no inf - inf
 
 template <class Walk>
-RayResult WalkRay(Walk walk, const Cell& start, const Cell& end, const int step[3], const double t[3],
-                  const double dt[3], long long remaining, long long z_lo, long long z_hi,
-                  std::vector<long long>* columns) {
+RayResult WalkRay(Walk walk, const Cell& start, const Cell& end, const int step[3],
+                  const double t[3], const double dt[3], long long remaining, long long z_lo,
+                  long long z_hi, std::vector<long long>* columns) {
   long long cx = start[0], cy = start[1], cz = start[2];
   double tx = t[0], ty = t[1], tz = t[2];
   long long last = 0;
@@ -229,9 +234,11 @@ RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCell
     }
   }
   if (occupied.BitmapHolds(c, end)) {
-    return WalkRay(BitmapWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi, columns);
+    return WalkRay(BitmapWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi,
+                   columns);
   }
-  return WalkRay(CursorWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi, columns);
+  return WalkRay(CursorWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi,
+                 columns);
 }
 
 // The columns one point's rays cross, each once, with up to two different viewpoints of those
@@ -312,7 +319,7 @@ Trajectory Viewpoints(const Trajectory& trajectory, double spacing, std::vector<
     arc->push_back(s);
   };
   add(trajectory.front(), 0.0);
-  double s = 0.0;        // path length at pose i
+  double s = 0.0;         // path length at pose i
   double next = spacing;  // path length of the next interpolated viewpoint
   for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
     const Pose& a = trajectory[i];
@@ -329,8 +336,9 @@ Trajectory Viewpoints(const Trajectory& trajectory, double spacing, std::vector<
     }
     s += length;
     const Pose& last = out.back();
-    const bool turned = b.has_orientation && last.has_orientation &&
-                        (b.orientation * Vec3::UnitZ()).dot(last.orientation * Vec3::UnitZ()) < cos_turn;
+    const bool turned =
+        b.has_orientation && last.has_orientation &&
+        (b.orientation * Vec3::UnitZ()).dot(last.orientation * Vec3::UnitZ()) < cos_turn;
     if (turned || i + 2 == trajectory.size()) add(b, s);
   }
   return out;
@@ -403,7 +411,10 @@ std::vector<Observation> InferViewers(const Points& points, const std::vector<in
 
 ObservedFreeMap::ObservedFreeMap(const Vec3& origin, const Vec3& up, double cell,
                                  double floor_height, double ceiling_height)
-    : origin_(origin), up_(up.normalized()), cell_(cell), floor_(floor_height),
+    : origin_(origin),
+      up_(up.normalized()),
+      cell_(cell),
+      floor_(floor_height),
       ceiling_(ceiling_height) {
   e1_ = up_.unitOrthogonal();
   e2_ = up_.cross(e1_);
@@ -425,7 +436,8 @@ void ObservedFreeMap::MarkFree(long i, long j) {
 
 void ObservedFreeMap::MarkFreeKey(long long key) {
   if (free_.insert(key).second) {
-    free_cells_.emplace_back(static_cast<long>(key >> 32), static_cast<long>(static_cast<std::int32_t>(key & 0xffffffffLL)));
+    free_cells_.emplace_back(static_cast<long>(key >> 32),
+                             static_cast<long>(static_cast<std::int32_t>(key & 0xffffffffLL)));
   }
 }
 
@@ -442,8 +454,7 @@ std::vector<std::pair<long, long>> ObservedFreeMap::FrontierColumns() const {
 }
 
 Vec3 ObservedFreeMap::ColumnCentre(long i, long j, double h) const {
-  return origin_ + (i + 0.5) * cell_ * e1_ + (j + 0.5) * cell_ * e2_ +
-         (h - up_.dot(origin_)) * up_;
+  return origin_ + (i + 0.5) * cell_ * e1_ + (j + 0.5) * cell_ * e2_ + (h - up_.dot(origin_)) * up_;
 }
 
 Segments ObservedFreeMap::FrontierWalls() const {
@@ -461,16 +472,29 @@ Segments ObservedFreeMap::FrontierWalls() const {
   for (const auto& [i, j] : FrontierColumns()) {
     const long x = 2 * i, y = 2 * j;
     bool side = false;
-    if (state(i - 1, j) == Column::kFree) { edge(x, y, x, y + 2); side = true; }
-    if (state(i + 1, j) == Column::kFree) { edge(x + 2, y, x + 2, y + 2); side = true; }
-    if (state(i, j - 1) == Column::kFree) { edge(x, y, x + 2, y); side = true; }
-    if (state(i, j + 1) == Column::kFree) { edge(x, y + 2, x + 2, y + 2); side = true; }
+    if (state(i - 1, j) == Column::kFree) {
+      edge(x, y, x, y + 2);
+      side = true;
+    }
+    if (state(i + 1, j) == Column::kFree) {
+      edge(x + 2, y, x + 2, y + 2);
+      side = true;
+    }
+    if (state(i, j - 1) == Column::kFree) {
+      edge(x, y, x + 2, y);
+      side = true;
+    }
+    if (state(i, j + 1) == Column::kFree) {
+      edge(x, y + 2, x + 2, y + 2);
+      side = true;
+    }
     if (!side) places.emplace(x + 1, y + 1);
   }
   Segments out;
   out.reserve(places.size());
   for (const auto& [X, Y] : places) {
-    const Vec3 foot = origin_ + 0.5 * X * cell_ * e1_ + 0.5 * Y * cell_ * e2_ - up_.dot(origin_) * up_;
+    const Vec3 foot =
+        origin_ + 0.5 * X * cell_ * e1_ + 0.5 * Y * cell_ * e2_ - up_.dot(origin_) * up_;
     out.push_back({foot + floor_ * up_, foot + ceiling_ * up_});
   }
   return out;
@@ -533,8 +557,9 @@ void CheckObservations(const MapPoints& map, size_t num_poses) {
   for (size_t k = 0; k < map.observations.size(); ++k) {
     const Observation& o = map.observations[k];
     if (o.pose < 0 || o.pose >= n_poses) {
-      throw InputError("observation " + std::to_string(k) + " names pose " + std::to_string(o.pose) +
-                       ", but the trajectory has " + std::to_string(n_poses) + " poses");
+      throw InputError("observation " + std::to_string(k) + " names pose " +
+                       std::to_string(o.pose) + ", but the trajectory has " +
+                       std::to_string(n_poses) + " poses");
     }
     if (o.point < 0 || o.point >= n_points) {
       throw InputError("observation " + std::to_string(k) + " names point " +
@@ -544,7 +569,8 @@ void CheckObservations(const MapPoints& map, size_t num_poses) {
   }
 }
 
-ObservedFreeOptions ResolveObservedFreeOptions(const ObservedFreeOptions& options, const MapScale& scale) {
+ObservedFreeOptions ResolveObservedFreeOptions(const ObservedFreeOptions& options,
+                                               const MapScale& scale) {
   ObservedFreeOptions o = options;
   if (!o.cell_size) o.cell_size = 0.25 * scale.local;
   if (!o.min_ray_stop) o.min_ray_stop = *o.cell_size;
@@ -635,57 +661,61 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       int viewers[2];  // up to two different viewpoints of the point's rays through the column
     };
     std::vector<Mark> marks;  // each point's columns once
-    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0, skipped = 0;
+    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0,
+        skipped = 0;
   };
   constexpr size_t kChunk = 64;
   const size_t n_kept = kept.size();
   std::vector<ChunkResult> chunks((n_kept + kChunk - 1) / kChunk);
-  internal::ParallelFor(chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
-    ChunkResult& r = chunks[c];
-    PointColumns columns;           // the point's unblocked rays' columns
-    std::vector<long long> ray;     // one ray's columns between floor and ceiling
-    for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
-      const int point = kept[k];
-      const Vec3& x = map.points[point];
-      columns.Clear();
-      int cast = 0, blocked_here = 0;
-      for (int v = first[point]; v < first[point + 1]; ++v) {
-        const Vec3& cam = (*cameras)[viewer[v]].position;
-        const double depth = (x - cam).norm();
-        if (depth > max_range) continue;
-        const double stop = std::max(options.noise_sigmas * options.relative_depth_noise * depth, min_stop);
-        ++r.rays;
-        if (depth <= stop) {
-          ++r.too_short;
-          continue;
-        }
-        const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
-        const RayResult traced = TraceRay(local(cam), local(end), cell, occupied, z_lo, z_hi, &ray);
-        if (traced == RayResult::kNotCast) continue;
-        ++cast;
-        if (traced == RayResult::kBlocked) {
-          ++blocked_here;
-          // Distrusted whatever the rays left to trace show: stop here.
-          const int left = first[point + 1] - v - 1;
-          if (blocked_here > max_blocked_share * (cast + left)) {
-            r.skipped += left;
-            break;
+  internal::ParallelFor(
+      chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
+        ChunkResult& r = chunks[c];
+        PointColumns columns;        // the point's unblocked rays' columns
+        std::vector<long long> ray;  // one ray's columns between floor and ceiling
+        for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
+          const int point = kept[k];
+          const Vec3& x = map.points[point];
+          columns.Clear();
+          int cast = 0, blocked_here = 0;
+          for (int v = first[point]; v < first[point + 1]; ++v) {
+            const Vec3& cam = (*cameras)[viewer[v]].position;
+            const double depth = (x - cam).norm();
+            if (depth > max_range) continue;
+            const double stop =
+                std::max(options.noise_sigmas * options.relative_depth_noise * depth, min_stop);
+            ++r.rays;
+            if (depth <= stop) {
+              ++r.too_short;
+              continue;
+            }
+            const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
+            const RayResult traced =
+                TraceRay(local(cam), local(end), cell, occupied, z_lo, z_hi, &ray);
+            if (traced == RayResult::kNotCast) continue;
+            ++cast;
+            if (traced == RayResult::kBlocked) {
+              ++blocked_here;
+              // Distrusted whatever the rays left to trace show: stop here.
+              const int left = first[point + 1] - v - 1;
+              if (blocked_here > max_blocked_share * (cast + left)) {
+                r.skipped += left;
+                break;
+              }
+              continue;
+            }
+            for (long long column : ray) columns.Add(column, viewer[v]);
           }
-          continue;
+          r.blocked += blocked_here;
+          if (cast > 0 && blocked_here > max_blocked_share * cast) {
+            ++r.distrusted_points;
+            r.distrusted_rays += cast - blocked_here;
+            continue;
+          }
+          for (const PointColumns::Entry& e : columns.entries()) {
+            r.marks.push_back({e.column, point, {e.viewers[0], e.viewers[1]}});
+          }
         }
-        for (long long column : ray) columns.Add(column, viewer[v]);
-      }
-      r.blocked += blocked_here;
-      if (cast > 0 && blocked_here > max_blocked_share * cast) {
-        ++r.distrusted_points;
-        r.distrusted_rays += cast - blocked_here;
-        continue;
-      }
-      for (const PointColumns::Entry& e : columns.entries()) {
-        r.marks.push_back({e.column, point, {e.viewers[0], e.viewers[1]}});
-      }
-    }
-  });
+      });
   // Merged in chunk order: a column is free once rays to `need` different points, from `need`
   // different viewpoints, crossed it (rays of one viewpoint to points in a line cross nothing).
   struct Support {
@@ -712,7 +742,8 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
         if (v < 0 || c.n_viewers >= 2 || v == c.viewers[0]) continue;
         c.viewers[c.n_viewers++] = v;
       }
-      if (!c.free && c.points >= static_cast<int>(need) && c.n_viewers >= std::min<int>(2, static_cast<int>(need))) {
+      if (!c.free && c.points >= static_cast<int>(need) &&
+          c.n_viewers >= std::min<int>(2, static_cast<int>(need))) {
         c.free = true;
         out.MarkFreeKey(m.column);
       }
@@ -747,7 +778,8 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       j0 = std::min(j0, j);
       j1 = std::max(j1, j);
     }
-    report.unknown_area = static_cast<double>((i1 - i0 + 1) * (j1 - j0 + 1)) * cell * cell - report.free_area;
+    report.unknown_area =
+        static_cast<double>((i1 - i0 + 1) * (j1 - j0 + 1)) * cell * cell - report.free_area;
   }
   if (report_out) *report_out = report;
   return out;

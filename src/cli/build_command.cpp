@@ -61,14 +61,15 @@ int RunBuild(const BuildArgs& a) {
   if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);
   o.Validate();
   if (a.dense) ParseDense(a.dense_options);  // bad dense options fail before anything is built
-  OutputFolder out(a.out);                    // so does an output folder that cannot be written
+  OutputFolder out(a.out);                   // so does an output folder that cannot be written
 
   MapPoints input;
   Trajectory trajectory;
   nlohmann::json inputs;
   std::optional<SyntheticWorld> world;
   if (a.points.empty()) {
-    if (!a.trajectory.empty()) throw OptionError("trajectory", a.trajectory, "--trajectory needs --points");
+    if (!a.trajectory.empty())
+      throw OptionError("trajectory", a.trajectory, "--trajectory needs --points");
     world = MakeBuiltInWorld(a.world, a.world_seed);
     input = world->map;
     trajectory = world->trajectory;
@@ -81,15 +82,18 @@ int RunBuild(const BuildArgs& a) {
     if (traj_path.empty()) {
       const PointFormat used = pf == PointFormat::kAuto ? DetectPointFormat(a.points) : pf;
       if (used != PointFormat::kBal) {
-        throw OptionError("trajectory", "(none)", "--trajectory is required unless --points is a BAL file");
+        throw OptionError("trajectory", "(none)",
+                          "--trajectory is required unless --points is a BAL file");
       }
       traj_path = a.points;
       tf = TrajectoryFormat::kBal;
     }
     trajectory = ReadTrajectory(traj_path, tf);
     // Input paths relative to the map folder, so the map finds them from any working folder.
-    inputs = {{"points", PathFromFolder(a.points, a.out)}, {"trajectory", PathFromFolder(traj_path, a.out)},
-              {"points_format", a.points_format}, {"trajectory_format", a.trajectory_format}};
+    inputs = {{"points", PathFromFolder(a.points, a.out)},
+              {"trajectory", PathFromFolder(traj_path, a.out)},
+              {"points_format", a.points_format},
+              {"trajectory_format", a.trajectory_format}};
   }
 
   BuildReport report;
@@ -102,8 +106,11 @@ int RunBuild(const BuildArgs& a) {
     for (const auto& [reason, count] : report.blocked_reasons) {
       reasons += "\n  " + std::to_string(count) + " seed" + (count == 1 ? "" : "s") + ": " + reason;
     }
-    std::fprintf(stderr, "navspace: no region could be built: all %d seeds blocked (margin %g, box half-extent %g)%s\n",
-                 report.seeds, o.inflation.margin, report.options.box_half_extent.value_or(0.0), reasons.c_str());
+    std::fprintf(stderr,
+                 "navspace: no region could be built: all %d seeds blocked (margin %g, box "
+                 "half-extent %g)%s\n",
+                 report.seeds, o.inflation.margin, report.options.box_half_extent.value_or(0.0),
+                 reasons.c_str());
     return 3;
   }
 
@@ -127,7 +134,8 @@ int RunBuild(const BuildArgs& a) {
       hull_vertices.push_back(v);
       hull_colors.push_back(RegionColour(r.id));
     }
-    for (const auto& t : r.triangles) hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
+    for (const auto& t : r.triangles)
+      hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
   }
   WriteTextFileAtomically(out.Stage("regions.json"), RegionsToJson(map));
   WritePlyPoints(out.Stage("obstacles.ply"), map.obstacles);
@@ -141,8 +149,10 @@ int RunBuild(const BuildArgs& a) {
   out.Commit(MapFolderFiles(), "report.json");
   std::cout << "output: " << out.dir() << "\n";
   if (report.certificate_violations > 0) {
-    std::fprintf(stderr, "navspace: CERTIFICATE VIOLATED: %d kept points or frontier walls inside regions (a bug)\n",
-                 report.certificate_violations);
+    std::fprintf(
+        stderr,
+        "navspace: CERTIFICATE VIOLATED: %d kept points or frontier walls inside regions (a bug)\n",
+        report.certificate_violations);
     return 3;
   }
   return 0;

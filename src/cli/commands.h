@@ -27,11 +27,10 @@ int RunDemoData(const DemoDataArgs& args);
 /// A colour per region, cycling through a qualitative palette (hulls.ply, regulated.ply).
 inline std::array<uint8_t, 3> RegionColour(int region) {
   static const std::array<uint8_t, 3> kPalette[] = {
-      {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
+      {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
       {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
   return kPalette[static_cast<size_t>(region) % 10];
 }
-
 
 /// "auto" -> nullopt; a number -> that number; anything else throws OptionError for `field`.
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);
@@ -41,9 +40,9 @@ Vec3 ParseXyz(const std::string& field, const std::string& text);
 
 /// The library options DenseArgs stand for, validated (OptionError naming field, value, rule).
 std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& args);
-/// Regulates and refines `map`'s points into `out` (staged, see OutputFolder): regulated.ply, refined.ply,
-/// refined_mesh.ply (and .pcd with --pcd), dense_panels.svg, dense_report.json; prints a
-/// per-step table. `truth` (may be null) adds distances to the true walls.
+/// Regulates and refines `map`'s points into `out` (staged, see OutputFolder): regulated.ply,
+/// refined.ply, refined_mesh.ply (and .pcd with --pcd), dense_panels.svg, dense_report.json; prints
+/// a per-step table. `truth` (may be null) adds distances to the true walls.
 void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
               const DenseArgs& args, OutputFolder& out);
 

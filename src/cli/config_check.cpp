@@ -34,9 +34,11 @@ void CheckConfigFile(const CLI::App& app, const std::string& path) {
 
 void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path) {
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) {
-    throw InputError(path, 1, "the config file starts with a byte order mark: save it as plain UTF-8 or ASCII");
+    throw InputError(
+        path, 1, "the config file starts with a byte order mark: save it as plain UTF-8 or ASCII");
   }
-  const std::vector<const CLI::App*> subcommands = app.get_subcommands([](const CLI::App*) { return true; });
+  const std::vector<const CLI::App*> subcommands =
+      app.get_subcommands([](const CLI::App*) { return true; });
   const CLI::App* section = nullptr;  // options before any section belong to no subcommand
   std::istringstream lines(text);
   std::string raw;
@@ -52,7 +54,8 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
     const std::string line = Trimmed(raw);
     if (line.empty() || line[0] == '#' || line[0] == ';') continue;
     if (line[0] == '[') {
-      if (line.back() != ']') throw InputError(path, n, "unclosed section " + line + ": expected [name]");
+      if (line.back() != ']')
+        throw InputError(path, n, "unclosed section " + line + ": expected [name]");
       const std::string name = Trimmed(line.substr(1, line.size() - 2));
       section = nullptr;
       for (const CLI::App* sub : subcommands) {
@@ -60,7 +63,8 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
       }
       if (section == nullptr) {
         std::string names;
-        for (const CLI::App* sub : subcommands) names += (names.empty() ? "" : ", ") + sub->get_name();
+        for (const CLI::App* sub : subcommands)
+          names += (names.empty() ? "" : ", ") + sub->get_name();
         throw InputError(path, n, "unknown section [" + name + "]: expected one of " + names);
       }
       continue;
@@ -70,9 +74,11 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
       throw InputError(path, n, "expected 'name = value', found " + line);
     }
     std::string key = Trimmed(line.substr(0, eq));
-    if (key.size() >= 2 && key.front() == '"' && key.back() == '"') key = key.substr(1, key.size() - 2);
+    if (key.size() >= 2 && key.front() == '"' && key.back() == '"')
+      key = key.substr(1, key.size() - 2);
     if (section == nullptr) {
-      throw InputError(path, n, "option " + key + " outside any section: put it under [build], [eval], ...");
+      throw InputError(path, n,
+                       "option " + key + " outside any section: put it under [build], [eval], ...");
     }
     if (section->get_option_no_throw("--" + key) == nullptr) {
       std::string hint;
@@ -81,7 +87,8 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
       if (dashed != key && section->get_option_no_throw("--" + dashed) != nullptr) {
         hint = " (options are spelled as on the command line: " + dashed + ")";
       }
-      throw InputError(path, n, "unknown option '" + key + "' in [" + section->get_name() + "]" + hint);
+      throw InputError(path, n,
+                       "unknown option '" + key + "' in [" + section->get_name() + "]" + hint);
     }
   }
 }

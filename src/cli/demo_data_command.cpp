@@ -42,13 +42,14 @@ void WriteColmap(const SyntheticWorld& w, const std::filesystem::path& dir) {
     Vec3 t;
     WorldToCamera(w.trajectory[o.pose], &R, &t);
     const Vec3 p = R * w.map.points[o.point] + t;
-    const Eigen::Vector2d px(kFocal * p.x() / p.z() + kWidth / 2.0, kFocal * p.y() / p.z() + kHeight / 2.0);
+    const Eigen::Vector2d px(kFocal * p.x() / p.z() + kWidth / 2.0,
+                             kFocal * p.y() / p.z() + kHeight / 2.0);
     track[o.point].emplace_back(o.pose + 1, static_cast<int>(seen[o.pose].size()));
     seen[o.pose].emplace_back(o.point + 1, px);
   }
   std::ostringstream cameras, images, points;
-  cameras << "# CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]\n1 PINHOLE " << kWidth << " " << kHeight << " "
-          << kFocal << " " << kFocal << " " << kWidth / 2.0 << " " << kHeight / 2.0 << "\n";
+  cameras << "# CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]\n1 PINHOLE " << kWidth << " " << kHeight
+          << " " << kFocal << " " << kFocal << " " << kWidth / 2.0 << " " << kHeight / 2.0 << "\n";
   images << "# IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME\n# POINTS2D[] as (X, Y, POINT3D_ID)\n";
   for (size_t i = 0; i < w.trajectory.size(); ++i) {
     Mat3 R;
@@ -56,8 +57,8 @@ void WriteColmap(const SyntheticWorld& w, const std::filesystem::path& dir) {
     WorldToCamera(w.trajectory[i], &R, &t);
     const Eigen::Quaterniond q(R);
     images << i + 1 << " " << Num(q.w()) << " " << Num(q.x()) << " " << Num(q.y()) << " "
-           << Num(q.z()) << " " << Num(t.x()) << " " << Num(t.y()) << " " << Num(t.z()) << " 1 frame"
-           << i << ".png\n";
+           << Num(q.z()) << " " << Num(t.x()) << " " << Num(t.y()) << " " << Num(t.z())
+           << " 1 frame" << i << ".png\n";
     for (size_t k = 0; k < seen[i].size(); ++k) {
       images << (k ? " " : "") << Num(seen[i][k].second.x()) << " " << Num(seen[i][k].second.y())
              << " " << seen[i][k].first;
@@ -68,7 +69,8 @@ void WriteColmap(const SyntheticWorld& w, const std::filesystem::path& dir) {
   for (size_t i = 0; i < w.map.points.size(); ++i) {
     if (track[i].empty()) continue;  // COLMAP keeps only triangulated, observed points
     const Vec3& p = w.map.points[i];
-    points << i + 1 << " " << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << " 128 128 128 1.0";
+    points << i + 1 << " " << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z())
+           << " 128 128 128 1.0";
     for (const auto& [image, idx] : track[i]) points << " " << image << " " << idx;
     points << "\n";
   }
@@ -121,7 +123,8 @@ std::string BalProblem(const SyntheticWorld& w) {
 
 int RunDemoData(const DemoDataArgs& a) {
   const BodyFrame frame = ParseBodyFrame(a.body_frame);
-  if (frame == BodyFrame::kAuto) throw OptionError("body_frame", a.body_frame, "one of: camera, robot");
+  if (frame == BodyFrame::kAuto)
+    throw OptionError("body_frame", a.body_frame, "one of: camera, robot");
   const SyntheticWorld w = MakeBuiltInWorld(a.world, a.seed);
   const Trajectory written = FromCameraFrame(w.trajectory, frame);  // TUM and KITTI files
   std::filesystem::create_directories(a.out);
@@ -131,13 +134,17 @@ int RunDemoData(const DemoDataArgs& a) {
   WritePcdPoints((out / "points.pcd").string(), w.map.points);
   std::ostringstream xyz, tum, kitti, orb;
   xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ": x y z\n";
-  for (const Vec3& p : w.map.points) xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
-  tum << "# timestamp tx ty tz qx qy qz qw (T_world_" << (frame == BodyFrame::kRobot ? "robot: x forward, y left, z up" : "camera: x right, y down, z forward") << ")\n";
+  for (const Vec3& p : w.map.points)
+    xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
+  tum << "# timestamp tx ty tz qx qy qz qw (T_world_"
+      << (frame == BodyFrame::kRobot ? "robot: x forward, y left, z up"
+                                     : "camera: x right, y down, z forward")
+      << ")\n";
   for (const Pose& p : written) {
     const Eigen::Quaterniond& q = p.orientation;
     tum << Num(p.timestamp) << " " << Num(p.position.x()) << " " << Num(p.position.y()) << " "
-        << Num(p.position.z()) << " " << Num(q.x()) << " " << Num(q.y()) << " " << Num(q.z())
-        << " " << Num(q.w()) << "\n";
+        << Num(p.position.z()) << " " << Num(q.x()) << " " << Num(q.y()) << " " << Num(q.z()) << " "
+        << Num(q.w()) << "\n";
     const Mat3 R = q.toRotationMatrix();
     for (int r = 0; r < 3; ++r) {
       kitti << Num(R(r, 0)) << " " << Num(R(r, 1)) << " " << Num(R(r, 2)) << " "

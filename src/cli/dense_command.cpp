@@ -89,7 +89,8 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   const auto height_colours = ByHeight(refined.points);
   WritePlyPoints(out.Stage("refined.ply"), refined.points, &height_colours);
   const auto mesh_colours = ByHeight(refined.mesh_vertices);
-  WritePlyMesh(out.Stage("refined_mesh.ply"), refined.mesh_vertices, refined.triangles, &mesh_colours);
+  WritePlyMesh(out.Stage("refined_mesh.ply"), refined.mesh_vertices, refined.triangles,
+               &mesh_colours);
   if (a.pcd) {
     WritePcdPoints(out.Stage("regulated.pcd"), regulated.points);
     WritePcdPoints(out.Stage("refined.pcd"), refined.points);
@@ -122,12 +123,16 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
                     {"interpolation", refined.times.interpolate_s},
                     {"smoothing", refined.times.smooth_s},
                     {"total", total_s}};
-  std::printf("dense reconstruction: %zu raw -> %zu kept -> %d projected, %d culled, %d moved over %.4g -> %zu regulated\n",
-              raw.size(), map.obstacles.size(), regulated.projected, regulated.culled,
-              regulated.unsupported, regulated.max_shift, regulated.points.size());
-  std::printf("  -> %d after voxel grid (leaf %.4g) -> %zu triangles -> %d with edge points -> %zu refined\n",
-              refined.after_voxel_grid, refined.leaf_size, refined.triangles.size(),
-              refined.after_interpolation, refined.points.size());
+  std::printf(
+      "dense reconstruction: %zu raw -> %zu kept -> %d projected, %d culled, %d moved over %.4g -> "
+      "%zu regulated\n",
+      raw.size(), map.obstacles.size(), regulated.projected, regulated.culled,
+      regulated.unsupported, regulated.max_shift, regulated.points.size());
+  std::printf(
+      "  -> %d after voxel grid (leaf %.4g) -> %zu triangles -> %d with edge points -> %zu "
+      "refined\n",
+      refined.after_voxel_grid, refined.leaf_size, refined.triangles.size(),
+      refined.after_interpolation, refined.points.size());
   std::printf("%-24s %10s\n", "step", "ms");
   std::printf("%-24s %10.1f\n", "projection and culling", 1e3 * regulate_s);
   std::printf("%-24s %10.1f\n", "voxel grid", 1e3 * refined.times.voxel_grid_s);
@@ -138,8 +143,10 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   if (truth != nullptr) {
     nlohmann::json d;
     std::printf("%-12s %12s %12s   (distance to the true walls)\n", "cloud", "mean", "95th pct");
-    const std::pair<const char*, const Points*> sets[] = {
-        {"raw", &raw}, {"filtered", &map.obstacles}, {"regulated", &regulated.points}, {"refined", &refined.points}};
+    const std::pair<const char*, const Points*> sets[] = {{"raw", &raw},
+                                                          {"filtered", &map.obstacles},
+                                                          {"regulated", &regulated.points},
+                                                          {"refined", &refined.points}};
     for (const auto& [name, pts] : sets) {
       const auto [mean, p95] = WallDistances(*truth, *pts);
       d[name] = {{"mean", mean}, {"p95", p95}, {"points", pts->size()}};

@@ -44,8 +44,9 @@ int RunEval(const EvalArgs& a) {
     const std::string truth_path = a.truth.empty() ? (dir / "truth.json").string() : a.truth;
     std::ifstream in(truth_path, std::ios::binary);
     if (!in) {
-      throw InputError(truth_path, 0, "cannot open ground truth (maps of the built-in world carry "
-                                      "truth.json; for others pass --truth)");
+      throw InputError(truth_path, 0,
+                       "cannot open ground truth (maps of the built-in world carry "
+                       "truth.json; for others pass --truth)");
     }
     std::stringstream text;
     text << in.rdbuf();
@@ -58,17 +59,20 @@ int RunEval(const EvalArgs& a) {
   }
   if (reports.size() > 1) {
     std::printf("%-34s", "side by side");
-    for (size_t k = 0; k < reports.size(); ++k) std::printf(" %16s", ("unknown=" + policies[k]).c_str());
+    for (size_t k = 0; k < reports.size(); ++k)
+      std::printf(" %16s", ("unknown=" + policies[k]).c_str());
     std::printf("\n");
     auto row = [&](const char* name, auto value) {
       std::printf("%-34s", name);
-      for (const EvaluationReport& r : reports) std::printf(" %16.4f", static_cast<double>(value(r)));
+      for (const EvaluationReport& r : reports)
+        std::printf(" %16.4f", static_cast<double>(value(r)));
       std::printf("\n");
     };
     row("regions", [](const EvaluationReport& r) { return r.regions; });
     row("coverage", [](const EvaluationReport& r) { return r.volume.coverage; });
     row("unsafe share", [](const EvaluationReport& r) { return r.volume.unsafe_share; });
-    row("unsafe deeper than 0.25", [](const EvaluationReport& r) { return r.volume.deep_unsafe_share; });
+    row("unsafe deeper than 0.25",
+        [](const EvaluationReport& r) { return r.volume.deep_unsafe_share; });
     row("union volume", [](const EvaluationReport& r) { return r.volume.union_volume; });
     row("boundary MSE, outer areas", [](const EvaluationReport& r) { return r.outer.mse; });
     row("boundary MSE, inner areas", [](const EvaluationReport& r) { return r.inner.mse; });

@@ -1,7 +1,6 @@
 // navspace: the command line tool, a thin shell over the library.
-//   navspace build     [--points FILE] [--trajectory FILE] [--out DIR] ...   (no inputs: built-in world)
-//   navspace eval      --map DIR [--truth FILE]
-//   navspace demo-data --out DIR [--world NAME]
+//   navspace build     [--points FILE] [--trajectory FILE] [--out DIR] ...   (no inputs: built-in
+//   world) navspace eval      --map DIR [--truth FILE] navspace demo-data --out DIR [--world NAME]
 //   navspace regulate  --map DIR [--leaf L] [--no-smooth] ...
 //   navspace plan      --map DIR [--start x,y,z] [--goal x,y,z] [--planner NAME]
 //
@@ -62,8 +61,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // Options from a file: INI or TOML, a section per subcommand ([build], [eval], ...) holding
   // `name = value` lines named as the long options. Accepted after the subcommand too.
-  app.set_config("--config", "", "read options from an INI or TOML file: [build] then lines like "
-                                 "seed-spacing = 0.5");
+  app.set_config("--config", "",
+                 "read options from an INI or TOML file: [build] then lines like "
+                 "seed-spacing = 0.5");
   app.fallthrough();
   navspace::cli::CommandArgs args;
   navspace::cli::RegisterCommands(app, &args);

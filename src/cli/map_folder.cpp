@@ -37,14 +37,18 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
       if (inputs.contains("world")) {
         *source = "raw points of the built-in world " + inputs["world"].get<std::string>();
         return MakeBuiltInWorld(inputs["world"].get<std::string>(),
-                                inputs.value("world_seed", std::uint64_t{1})).map.points;
+                                inputs.value("world_seed", std::uint64_t{1}))
+            .map.points;
       }
       if (inputs.contains("points")) {
         std::filesystem::path path = inputs["points"].get<std::string>();
-        if (path.is_relative()) path = std::filesystem::path(dir) / path;  // relative to the map folder
+        if (path.is_relative())
+          path = std::filesystem::path(dir) / path;  // relative to the map folder
         if (std::filesystem::exists(path)) {
           *source = "raw points of " + path.lexically_normal().string();
-          return ReadMapPoints(path.string(), ParsePointFormat(inputs.value("points_format", "auto"))).points;
+          return ReadMapPoints(path.string(),
+                               ParsePointFormat(inputs.value("points_format", "auto")))
+              .points;
         }
       }
     } catch (const std::exception&) {

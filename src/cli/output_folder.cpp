@@ -54,7 +54,8 @@ OutputFolder::OutputFolder(std::string dir) : dir_(std::move(dir)) {
     }
     if (!fs::create_directory(*it, ec) && ec) {
       RemoveCreated();
-      throw OptionError("out", dir_, "a folder this user can create (" + *it + ": " + ec.message() + ")");
+      throw OptionError("out", dir_,
+                        "a folder this user can create (" + *it + ": " + ec.message() + ")");
     }
   }
   if (!fs::is_directory(p, ec)) throw OptionError("out", dir_, "a folder (this is a file)");
@@ -92,18 +93,24 @@ void OutputFolder::Commit(const std::vector<std::string>& stale, const std::stri
   const fs::path dir(dir_);
   std::error_code ec;
   fs::remove(dir / marker, ec);
-  if (ec) throw InputError((dir / marker).string(), 0, "cannot remove the old file: " + ec.message());
+  if (ec)
+    throw InputError((dir / marker).string(), 0, "cannot remove the old file: " + ec.message());
   auto move = [&](const std::string& name) {
     fs::rename(fs::path(staging_) / name, dir / name, ec);
-    if (ec) throw InputError((dir / name).string(), 0, "cannot move the new file into place: " + ec.message());
+    if (ec)
+      throw InputError((dir / name).string(), 0,
+                       "cannot move the new file into place: " + ec.message());
   };
   for (const std::string& name : staged_) {
     if (name != marker) move(name);
   }
   for (const std::string& name : stale) {
-    if (name == marker || std::find(staged_.begin(), staged_.end(), name) != staged_.end()) continue;
+    if (name == marker || std::find(staged_.begin(), staged_.end(), name) != staged_.end())
+      continue;
     fs::remove(dir / name, ec);
-    if (ec) throw InputError((dir / name).string(), 0, "cannot remove a file of the earlier run: " + ec.message());
+    if (ec)
+      throw InputError((dir / name).string(), 0,
+                       "cannot remove a file of the earlier run: " + ec.message());
   }
   if (std::find(staged_.begin(), staged_.end(), marker) != staged_.end()) move(marker);
   committed_ = true;
@@ -112,16 +119,16 @@ void OutputFolder::Commit(const std::vector<std::string>& stale, const std::stri
 
 const std::vector<std::string>& DenseFiles() {
   static const std::vector<std::string> files = {
-      "regulated.ply", "refined.ply", "refined_mesh.ply", "regulated.pcd",
+      "regulated.ply", "refined.ply",      "refined_mesh.ply", "regulated.pcd",
       "refined.pcd",   "dense_panels.svg", "dense_report.json"};
   return files;
 }
 
 const std::vector<std::string>& MapFolderFiles() {
   static const std::vector<std::string> files = [] {
-    std::vector<std::string> f = {"regions.json", "obstacles.ply", "hulls.ply", "top_view.svg",
-                                  "truth.json",   "report.json",   "path.json", "top_view_path.svg",
-                                  "eval.json"};
+    std::vector<std::string> f = {"regions.json", "obstacles.ply",     "hulls.ply",
+                                  "top_view.svg", "truth.json",        "report.json",
+                                  "path.json",    "top_view_path.svg", "eval.json"};
     f.insert(f.end(), DenseFiles().begin(), DenseFiles().end());
     return f;
   }();

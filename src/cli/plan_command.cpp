@@ -34,7 +34,8 @@ nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 int RunPlan(const PlanArgs& a) {
   if (!(a.robot_radius >= 0.0) || !std::isfinite(a.robot_radius)) {
-    throw OptionError("robot-radius", std::to_string(a.robot_radius), "robot-radius >= 0 and finite");
+    throw OptionError("robot-radius", std::to_string(a.robot_radius),
+                      "robot-radius >= 0 and finite");
   }
   if (!(a.time > 0.0) || !std::isfinite(a.time)) {
     throw OptionError("time", std::to_string(a.time), "time > 0 and finite");
@@ -45,7 +46,8 @@ int RunPlan(const PlanArgs& a) {
   }
   const std::filesystem::path dir(a.map);
   FreeSpaceMap map = ReadMapFolder(a.map);
-  if (map.regions.empty()) throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
+  if (map.regions.empty())
+    throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
   OutputFolder out(a.out.empty() ? a.map : a.out);
   std::string raw_source;
   const Points raw = RawPointsOf(a.map, map.obstacles, &raw_source);
@@ -64,8 +66,9 @@ int RunPlan(const PlanArgs& a) {
     goal = ParseXyz("goal", a.goal);
   }
 
-  const planners::RobotShape shape = a.robot_radius > 0.0 ? planners::RobotShape::Sphere(a.robot_radius)
-                                                          : planners::RobotShape::Point();
+  const planners::RobotShape shape = a.robot_radius > 0.0
+                                         ? planners::RobotShape::Sphere(a.robot_radius)
+                                         : planners::RobotShape::Point();
   using Clock = std::chrono::steady_clock;
   Points waypoints;
   std::string status;
@@ -104,7 +107,8 @@ int RunPlan(const PlanArgs& a) {
       const bool start_bad = !si->isValid(s.get());
       nearest = rs.queries->index().Nearest(start_bad ? start : goal);
       status = start_bad ? ToString(PlanStatus::kStartOutside) : ToString(PlanStatus::kGoalOutside);
-      std::fprintf(stderr, "navspace: the %s lies in no region; nearest is region %d at distance %g\n",
+      std::fprintf(stderr,
+                   "navspace: the %s lies in no region; nearest is region %d at distance %g\n",
                    start_bad ? "start" : "goal", nearest.region, nearest.distance);
     } else {
       rs.setup->setStartAndGoalStates(s, g);
@@ -169,8 +173,8 @@ int RunPlan(const PlanArgs& a) {
 
   std::printf("planner %s: %s in %.3f ms\n", a.planner.c_str(), status.c_str(), 1e3 * plan_s);
   if (solved) {
-    std::printf("path: %zu waypoints, length %.4g map units (straight line %.4g)\n", waypoints.size(),
-                length, (goal - start).norm());
+    std::printf("path: %zu waypoints, length %.4g map units (straight line %.4g)\n",
+                waypoints.size(), length, (goal - start).norm());
     std::printf("minimum clearance: %.4g to the %s, %.4g to the kept points (FCL)\n", clearance_raw,
                 raw_source.c_str(), clearance_kept);
     std::printf("swept sphere of radius %g (robot + margin) free of the kept points: %s\n",

@@ -14,7 +14,10 @@ std::string Compose(const std::string& file, long line, const std::string& reaso
 }  // namespace
 
 InputError::InputError(const std::string& file, long line, const std::string& reason)
-    : std::invalid_argument(Compose(file, line, reason)), file_(file), line_(line), reason_(reason) {}
+    : std::invalid_argument(Compose(file, line, reason)),
+      file_(file),
+      line_(line),
+      reason_(reason) {}
 
 InputError::InputError(const std::string& reason)
     : std::invalid_argument(reason), reason_(reason) {}

@@ -13,7 +13,8 @@ namespace navspace::internal {
 
 class KdTree {
  public:
-  explicit KdTree(const Points& points) : adaptor_{points}, index_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+  explicit KdTree(const Points& points)
+      : adaptor_{points}, index_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
     if (!points.empty()) index_.buildIndex();
   }
 

@@ -29,11 +29,12 @@ PathSamples DensifyPath(const Points& path, double step) {
   // At most kMaxPathSamples samples, whatever the path's length against the step.
   constexpr double kMaxPathSamples = 1e8;
   double total = 0.0;
-  for (size_t i = 0; i + 1 < path.size(); ++i) total += std::ceil((path[i + 1] - path[i]).norm() / step);
+  for (size_t i = 0; i + 1 < path.size(); ++i)
+    total += std::ceil((path[i + 1] - path[i]).norm() / step);
   if (!(total <= kMaxPathSamples)) {
-    throw InputError("the trajectory is too long for its sampling step: it needs " + std::to_string(total) +
-                     " samples at " + std::to_string(step) + " map units, more than " +
-                     std::to_string(kMaxPathSamples));
+    throw InputError("the trajectory is too long for its sampling step: it needs " +
+                     std::to_string(total) + " samples at " + std::to_string(step) +
+                     " map units, more than " + std::to_string(kMaxPathSamples));
   }
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const double len = (path[i + 1] - path[i]).norm();

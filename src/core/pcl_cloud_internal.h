@@ -10,7 +10,8 @@ namespace navspace::internal {
 
 /// `pts - origin` as a float cloud: PCL works in single precision, so subtracting a point near
 /// the data keeps maps far from the origin (UTM-like offsets) precise.
-inline pcl::PointCloud<pcl::PointXYZ>::Ptr ToPclCloud(const Points& pts, const Vec3& origin, double scale = 1.0) {
+inline pcl::PointCloud<pcl::PointXYZ>::Ptr ToPclCloud(const Points& pts, const Vec3& origin,
+                                                      double scale = 1.0) {
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->reserve(pts.size());
   for (const Vec3& p : pts) {

@@ -129,9 +129,10 @@ std::vector<AreaError> ComputeBoundaryErrors(const FreeSpaceMap& map, const Grou
     double total = 0.0;
     for (const WallSegment& wall : truth.walls) total += wall.Length() / options.cell_length;
     if (!(total <= kMaxCells)) {
-      throw OptionError("EvaluationOptions.cell_length", FormatValue(options.cell_length),
-                        "at most 1e7 cells along the walls (" + FormatValue(total) + " asked): cell_length >= " +
-                            FormatValue(options.cell_length * total / kMaxCells));
+      throw OptionError(
+          "EvaluationOptions.cell_length", FormatValue(options.cell_length),
+          "at most 1e7 cells along the walls (" + FormatValue(total) +
+              " asked): cell_length >= " + FormatValue(options.cell_length * total / kMaxCells));
     }
   }
   for (int w = 0; w < n_walls; ++w) {

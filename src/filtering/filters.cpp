@@ -17,7 +17,8 @@ void FilterOptions::Validate() const {
     throw OptionError("filters.sor_stddev_mul", std::to_string(sor_stddev_mul),
                       "sor_stddev_mul > 0 and finite");
   }
-  if (trajectory_distance && (!(*trajectory_distance > 0.0) || !std::isfinite(*trajectory_distance))) {
+  if (trajectory_distance &&
+      (!(*trajectory_distance > 0.0) || !std::isfinite(*trajectory_distance))) {
     throw OptionError("filters.trajectory_distance", std::to_string(*trajectory_distance),
                       "trajectory_distance > 0 and finite, or auto");
   }
@@ -37,12 +38,14 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
     o.trajectory_distance = 3.0 * scale.spread;
   }
   // Both set the path sampling step of both filters.
-  if (!o.swept_radius && (o.trajectory_filter || o.clearance_filter)) o.swept_radius = 0.25 * scale.local;
+  if (!o.swept_radius && (o.trajectory_filter || o.clearance_filter))
+    o.swept_radius = 0.25 * scale.local;
   return o;
 }
 
-std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,
-                              const FilterOptions& given, FilterReport* report) {
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
+                              const MapScale& scale, const FilterOptions& given,
+                              FilterReport* report) {
   given.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   const FilterOptions options = ResolveFilterOptions(given, scale);
@@ -97,7 +100,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   // (From the resolved lengths alone, so explicit options give results independent of the data's
   // scale, as the incremental builder needs.)
   const double finest = rep.swept_radius > 0.0 ? std::min(rep.swept_radius, rep.trajectory_distance)
-                                                : rep.trajectory_distance;
+                                               : rep.trajectory_distance;
   // Never finer than a thousandth of the filter distance: a tiny swept radius must not ask for
   // billions of path samples.
   const double step = std::max(1e-3 * rep.trajectory_distance, 0.25 * finest);

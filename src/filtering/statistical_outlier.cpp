@@ -23,9 +23,8 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   const auto cloud = internal::ToPclCloud(points, centroid);
   pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
   sor.setInputCloud(cloud);
-  sor.setMeanK(std::min<int>(mean_k, static_cast<int>(points.size()) - 1 > 0
-                                         ? static_cast<int>(points.size()) - 1
-                                         : 1));
+  sor.setMeanK(std::min<int>(
+      mean_k, static_cast<int>(points.size()) - 1 > 0 ? static_cast<int>(points.size()) - 1 : 1));
   sor.setStddevMulThresh(stddev_mul);
   pcl::Indices kept;
   sor.filter(kept);

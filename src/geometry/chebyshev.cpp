@@ -36,7 +36,8 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
   if (m == 0 || !guess.allFinite()) return ball;
   // Start strictly feasible: r below the smallest slack at the guess by a scale-aware offset.
   const Eigen::VectorXd slack = P.b() - P.A() * guess;
-  const double offset = std::max(1e-9, 0.5 * (slack.maxCoeff() - slack.minCoeff()) + 1e-3 * slack.cwiseAbs().maxCoeff());
+  const double offset = std::max(
+      1e-9, 0.5 * (slack.maxCoeff() - slack.minCoeff()) + 1e-3 * slack.cwiseAbs().maxCoeff());
   Vec4 y;
   y << guess, slack.minCoeff() - offset;
   const double scale = std::max({1.0, slack.cwiseAbs().maxCoeff(), guess.cwiseAbs().maxCoeff()});
@@ -124,7 +125,8 @@ ChebyshevBall ComputeIntersectionBall(const Polytope& P, const Polytope& Q, cons
 
 bool IntersectionDeeperThan(const Polytope& P, const Polytope& Q, const Vec3& guess,
                             double min_radius) {
-  const ChebyshevBall ball = Solve(Stack(P, Q), guess, std::max(1e-12, 1e-3 * std::abs(min_radius)), &min_radius);
+  const ChebyshevBall ball =
+      Solve(Stack(P, Q), guess, std::max(1e-12, 1e-3 * std::abs(min_radius)), &min_radius);
   return ball.ok && ball.radius > min_radius;
 }
 

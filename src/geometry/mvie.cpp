@@ -160,8 +160,8 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   }
   const double slack = MinSlack(P, interior);
   if (!(slack > 0.0) || !interior.allFinite()) {
-    result.message = "start point is not strictly inside the polytope (slack " +
-                     std::to_string(slack) + ")";
+    result.message =
+        "start point is not strictly inside the polytope (slack " + std::to_string(slack) + ")";
     return result;
   }
 
@@ -196,7 +196,8 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     }
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(H);
     if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0.0) {
-      const Mat3 dikin = eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+      const Mat3 dikin = eig.eigenvectors() *
+                         eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
                          eig.eigenvectors().transpose();
       C0 = fit(dikin, interior);
     }

@@ -12,14 +12,13 @@ namespace navspace {
 Polytope::Polytope(const Eigen::Ref<const MatrixX3>& A, const Eigen::Ref<const Eigen::VectorXd>& b)
     : A_(A), b_(b) {
   if (A.rows() != b.size()) {
-    throw InputError("Polytope: A has " + std::to_string(A.rows()) +
-                                " rows but b has " + std::to_string(b.size()) + " entries");
+    throw InputError("Polytope: A has " + std::to_string(A.rows()) + " rows but b has " +
+                     std::to_string(b.size()) + " entries");
   }
   for (int i = 0; i < A_.rows(); ++i) {
     const double n = A_.row(i).norm();
     if (!(n > 0.0) || !std::isfinite(n)) {
-      throw InputError("Polytope: row " + std::to_string(i) +
-                                  " of A is zero or not finite");
+      throw InputError("Polytope: row " + std::to_string(i) + " of A is zero or not finite");
     }
     // Rows already unit to round-off are kept bit for bit, so reading back a written polytope
     // gives the same doubles.
@@ -70,8 +69,7 @@ double Polytope::SignedViolationBelow(const Vec3& x, double level) const {
   return worst;
 }
 
-bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1,
-                           double tol) const {
+bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1, double tol) const {
   double lo = 0.0, hi = 1.0;
   const Vec3 dir = q - p;
   for (int i = 0; i < num_faces(); ++i) {

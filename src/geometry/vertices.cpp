@@ -50,7 +50,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   const double slack = -P.SignedViolation(interior);
   if (!(slack > 0.0)) {
     throw InputError("ComputePolytopeMesh: interior point is not strictly inside (slack " +
-                                std::to_string(slack) + ")");
+                     std::to_string(slack) + ")");
   }
   std::vector<Point3> dual(m);
   std::map<std::array<double, 3>, int> face_of_dual;
@@ -79,11 +79,13 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     for (Mesh::Face_index f : hull.faces()) {
       Point3 q[3];
       int n = 0;
-      for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) q[n++] = hull.point(v);
+      for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull))
+        q[n++] = hull.point(v);
       const CGAL::Orientation o = CGAL::orientation(q[0], q[1], q[2], origin);
       if (o == CGAL::COPLANAR || o != CGAL::orientation(q[0], q[1], q[2], centroid)) {
-        throw InputError("ComputePolytopeMesh: polytope is unbounded (its face normals do "
-                                    "not positively span space)");
+        throw InputError(
+            "ComputePolytopeMesh: polytope is unbounded (its face normals do "
+            "not positively span space)");
       }
     }
   }

@@ -74,7 +74,8 @@ struct PlaneContext {
   double clearance;
 };
 
-// The obstacles of one step: points, then segments, under one index (segment j is points.size() + j).
+// The obstacles of one step: points, then segments, under one index (segment j is points.size() +
+// j).
 struct ObstacleSet {
   const Points& points;
   const Segments& segments;
@@ -142,8 +143,9 @@ bool SegmentNormal(const Segment& g, const Vec3& p, const PlaneContext& ctx, dou
 // Adds separating faces to `P` for the obstacles (selected by `candidates`) that are not yet
 // `margin` outside it, nearest to the ellipsoid first. Returns the number of faces added and
 // sets *next_kept false if a face could not keep the next seed.
-int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::vector<int>& candidates,
-                       const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked) {
+int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs,
+                       const std::vector<int>& candidates, const PlaneContext& ctx, Polytope* P,
+                       bool* next_kept, bool* seed_blocked) {
   // Only obstacles not yet `margin` outside the current faces need a face.
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
@@ -229,9 +231,9 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const std::ve
     // The face leaves the obstacle `margin` outside, plus a rounding allowance so that
     // evaluating a . p - b can never come out below margin (a certificate tolerance of 0 then
     // holds).
-    const double b = obs.Lowest(a, chosen) - ctx.margin -
-                     8.0 * std::numeric_limits<double>::epsilon() *
-                         (obs.L1(chosen) + ctx.margin + 1.0);
+    const double b =
+        obs.Lowest(a, chosen) - ctx.margin -
+        8.0 * std::numeric_limits<double>::epsilon() * (obs.L1(chosen) + ctx.margin + 1.0);
     P->AddFace(a, b);
     ++added;
     // Keep the survivors of the new face, tracking the nearest of them.
@@ -312,7 +314,8 @@ Certificate CertifyRegion(const Polytope& P, const Points& points, const Segment
   return Check(P, points, segments, margin, tolerance, nullptr);
 }
 
-Certificate CertifyRegion(const Polytope& P, const Points& points, double margin, double tolerance) {
+Certificate CertifyRegion(const Polytope& P, const Points& points, double margin,
+                          double tolerance) {
   return CertifyRegion(P, points, Segments(), margin, tolerance);
 }
 
@@ -353,7 +356,8 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   for (const Segment& g : segments) {
     if (SquaredDistanceToSegment(seed, g.a, g.b) <= need * need) {
       result.status = RegionStatus::kSeedBlocked;
-      result.message = "an obstacle segment (frontier of unknown space) lies within margin of the seed";
+      result.message =
+          "an obstacle segment (frontier of unknown space) lies within margin of the seed";
       return result;
     }
   }
@@ -467,9 +471,12 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
 
 const char* ToString(RegionStatus status) {
   switch (status) {
-    case RegionStatus::kConverged: return "converged";
-    case RegionStatus::kIterationLimit: return "iteration_limit";
-    case RegionStatus::kSeedBlocked: return "seed_blocked";
+    case RegionStatus::kConverged:
+      return "converged";
+    case RegionStatus::kIterationLimit:
+      return "iteration_limit";
+    case RegionStatus::kSeedBlocked:
+      return "seed_blocked";
   }
   return "unknown";
 }

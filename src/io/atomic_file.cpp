@@ -47,7 +47,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_pat
     const int err = errno;
     RemoveQuietly(temp_path_);
     throw OutputError(final_path_, std::string("cannot create temporary file '") + temp_path_ +
-                                         "': " + (err != 0 ? std::strerror(err) : "unknown error"));
+                                       "': " + (err != 0 ? std::strerror(err) : "unknown error"));
   }
 }
 
@@ -74,9 +74,11 @@ void AtomicFile::Commit() {
   };
   errno = 0;
   out_.flush();
-  if (!out_) fail(std::string("write failed: ") + (errno != 0 ? std::strerror(errno) : "stream error"));
+  if (!out_)
+    fail(std::string("write failed: ") + (errno != 0 ? std::strerror(errno) : "stream error"));
   out_.close();
-  if (!out_) fail(std::string("closing failed: ") + (errno != 0 ? std::strerror(errno) : "stream error"));
+  if (!out_)
+    fail(std::string("closing failed: ") + (errno != 0 ? std::strerror(errno) : "stream error"));
   std::error_code ec;
   fs::rename(temp_path_, final_path_, ec);
   if (ec) fail("cannot rename '" + temp_path_ + "' to the final name: " + ec.message());

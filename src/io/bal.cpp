@@ -23,9 +23,9 @@ class BalParser {
       throw InputError(path_, tok_.line(), what + ": expected an integer, found " + Quote(t));
     }
     if (v < min_value || v > max_value) {
-      throw InputError(path_, tok_.line(), what + " = " + std::to_string(v) + " is out of range [" +
-                                               std::to_string(min_value) + ", " +
-                                               std::to_string(max_value) + "]");
+      throw InputError(path_, tok_.line(),
+                       what + " = " + std::to_string(v) + " is out of range [" +
+                           std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
     }
     return v;
   }
@@ -45,8 +45,9 @@ class BalParser {
   void ExpectEnd() {
     std::string_view t;
     if (tok_.Next(&t)) {
-      throw InputError(path_, tok_.line(), "unexpected data " + Quote(t) +
-                                               " after the last point (counts in the header too small?)");
+      throw InputError(path_, tok_.line(),
+                       "unexpected data " + Quote(t) +
+                           " after the last point (counts in the header too small?)");
     }
   }
 
@@ -116,8 +117,9 @@ BalProblem ParseBal(const std::string& text, const std::string& path) {
     const Vec3 t(v[3], v[4], v[5]);
     const Vec3 centre = -R.transpose() * t;
     if (!centre.allFinite()) {
-      throw InputError(path, p.line(), "camera " + std::to_string(c) +
-                                           ": its centre -R^T t is not finite (t too large)");
+      throw InputError(
+          path, p.line(),
+          "camera " + std::to_string(c) + ": its centre -R^T t is not finite (t too large)");
     }
     centres.push_back(centre);
     // Body frame in the convention every navspace trajectory uses (x right, y down, z forward):
@@ -169,8 +171,8 @@ long LooksLikeBalWithBadHeader(std::string_view text) {
     }
     long long cam = 0, pt = 0;
     double x = 0, y = 0;
-    if (!(tok.size() == 4 && ParseIntToken(tok[0], &cam) && ParseIntToken(tok[1], &pt) && cam >= 0 &&
-          pt >= 0 && ParseDoubleToken(tok[2], &x) && ParseDoubleToken(tok[3], &y))) {
+    if (!(tok.size() == 4 && ParseIntToken(tok[0], &cam) && ParseIntToken(tok[1], &pt) &&
+          cam >= 0 && pt >= 0 && ParseDoubleToken(tok[2], &x) && ParseDoubleToken(tok[3], &y))) {
       break;
     }
     ++observations;
@@ -205,8 +207,8 @@ bool LooksLikeBal(std::string_view text) {
     long long cam = 0, pt = 0;
     double x = 0, y = 0;
     return tok.size() == 4 && ParseIntToken(tok[0], &cam) && ParseIntToken(tok[1], &pt) &&
-           cam >= 0 && cam < counts[0] && pt >= 0 && pt < counts[1] && ParseDoubleToken(tok[2], &x) &&
-           ParseDoubleToken(tok[3], &y);
+           cam >= 0 && cam < counts[0] && pt >= 0 && pt < counts[1] &&
+           ParseDoubleToken(tok[2], &x) && ParseDoubleToken(tok[3], &y);
   }
   return false;
 }

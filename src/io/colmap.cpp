@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 long long IntField(std::string_view token, const char* field, const std::string& file, long line) {
   long long v = 0;
   if (!ParseIntToken(token, &v)) {
-    throw InputError(file, line, std::string(field) + ": expected an integer, found " + Quote(token));
+    throw InputError(file, line,
+                     std::string(field) + ": expected an integer, found " + Quote(token));
   }
   return v;
 }
@@ -54,7 +55,9 @@ std::string ColmapFile(const std::string& path, const char* name) {
   return path;
 }
 
-ColmapImages ReadColmapImages(const std::string& path) { return ParseColmapImages(ReadWholeFile(path), path); }
+ColmapImages ReadColmapImages(const std::string& path) {
+  return ParseColmapImages(ReadWholeFile(path), path);
+}
 
 ColmapImages ParseColmapImages(const std::string& text, const std::string& path) {
   LineReader lines(text);
@@ -71,8 +74,9 @@ ColmapImages ParseColmapImages(const std::string& text, const std::string& path)
     const long n = lines.line_number();
     SplitWhitespace(line, &tok);
     if (tok.size() < 10) {
-      throw InputError(path, n, "image line has " + std::to_string(tok.size()) +
-                                    " fields, expected 10: IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
+      throw InputError(path, n,
+                       "image line has " + std::to_string(tok.size()) +
+                           " fields, expected 10: IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
     }
     const long long id = IntField(tok[0], "IMAGE_ID", path, n);
     static const char* const kNames[7] = {"QW", "QX", "QY", "QZ", "TX", "TY", "TZ"};
@@ -81,8 +85,9 @@ ColmapImages ParseColmapImages(const std::string& text, const std::string& path)
     IntField(tok[8], "CAMERA_ID", path, n);
     const auto [it, inserted] = seen.emplace(id, n);
     if (!inserted) {
-      throw InputError(path, n, "IMAGE_ID " + std::to_string(id) + " repeats the image of line " +
-                                    std::to_string(it->second));
+      throw InputError(path, n,
+                       "IMAGE_ID " + std::to_string(id) + " repeats the image of line " +
+                           std::to_string(it->second));
     }
     const Eigen::Quaterniond q_cam_world = CheckedUnitQuaternion(v[0], v[1], v[2], v[3], path, n);
     const Vec3 t(v[4], v[5], v[6]);
@@ -107,7 +112,9 @@ ColmapImages ParseColmapImages(const std::string& text, const std::string& path)
   return out;
 }
 
-MapPoints ReadColmapPoints(const std::string& path) { return ParseColmapPoints(ReadWholeFile(path), path); }
+MapPoints ReadColmapPoints(const std::string& path) {
+  return ParseColmapPoints(ReadWholeFile(path), path);
+}
 
 MapPoints ParseColmapPoints(const std::string& text, const std::string& path) {
   std::unordered_map<long long, std::int32_t> image_index;
@@ -130,9 +137,10 @@ MapPoints ParseColmapPoints(const std::string& text, const std::string& path) {
     const long n = lines.line_number();
     SplitWhitespace(line, &tok);
     if (tok.size() < 8 || (tok.size() - 8) % 2 != 0) {
-      throw InputError(path, n, "point line has " + std::to_string(tok.size()) +
-                                    " fields, expected POINT3D_ID X Y Z R G B ERROR followed by "
-                                    "(IMAGE_ID, POINT2D_IDX) pairs: 8 + 2k fields");
+      throw InputError(path, n,
+                       "point line has " + std::to_string(tok.size()) +
+                           " fields, expected POINT3D_ID X Y Z R G B ERROR followed by "
+                           "(IMAGE_ID, POINT2D_IDX) pairs: 8 + 2k fields");
     }
     const long long id = IntField(tok[0], "POINT3D_ID", path, n);
     const double x = RealField(tok[1], "X", path, n);
@@ -141,13 +149,16 @@ MapPoints ParseColmapPoints(const std::string& text, const std::string& path) {
     static const char* const kRgb[3] = {"R", "G", "B"};
     for (int i = 0; i < 3; ++i) {
       const long long c = IntField(tok[4 + i], kRgb[i], path, n);
-      if (c < 0 || c > 255) throw InputError(path, n, std::string(kRgb[i]) + " = " + std::to_string(c) + " is outside [0, 255]");
+      if (c < 0 || c > 255)
+        throw InputError(path, n,
+                         std::string(kRgb[i]) + " = " + std::to_string(c) + " is outside [0, 255]");
     }
     RealField(tok[7], "ERROR", path, n);
     const auto [it, inserted] = seen.emplace(id, n);
     if (!inserted) {
-      throw InputError(path, n, "POINT3D_ID " + std::to_string(id) + " repeats the point of line " +
-                                    std::to_string(it->second));
+      throw InputError(path, n,
+                       "POINT3D_ID " + std::to_string(id) + " repeats the point of line " +
+                           std::to_string(it->second));
     }
     const auto point = static_cast<std::int32_t>(out.points.size());
     out.points.emplace_back(x, y, z);
@@ -157,8 +168,9 @@ MapPoints ParseColmapPoints(const std::string& text, const std::string& path) {
       if (!have_images) continue;
       const auto found = image_index.find(image_id);
       if (found == image_index.end()) {
-        throw InputError(path, n, "track names IMAGE_ID " + std::to_string(image_id) +
-                                      ", which " + images + " does not list");
+        throw InputError(path, n,
+                         "track names IMAGE_ID " + std::to_string(image_id) + ", which " + images +
+                             " does not list");
       }
       out.observations.push_back({found->second, point});
     }

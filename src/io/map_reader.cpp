@@ -73,7 +73,8 @@ std::optional<PointFormat> PointFormatFromName(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     if (fs::exists(fs::path(path) / "points3D.txt", ec)) return PointFormat::kColmap;
-    throw InputError(path, 0, "is a folder without a COLMAP points3D.txt; expected a map-point file");
+    throw InputError(path, 0,
+                     "is a folder without a COLMAP points3D.txt; expected a map-point file");
   }
   const fs::path p(path);
   const std::string ext = internal::ToLower(p.extension().string());
@@ -87,7 +88,8 @@ std::optional<PointFormat> PointFormatFromName(const std::string& path) {
 PointFormat PointFormatFromContent(const std::string& path, std::string_view text, bool truncated) {
   const std::string name = internal::ToLower(fs::path(path).filename().string());
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
-  if (StartsWith(text, "ply\n") || StartsWith(text, "ply\r\n") || StartsWith(text, "ply\r")) return PointFormat::kPly;
+  if (StartsWith(text, "ply\n") || StartsWith(text, "ply\r\n") || StartsWith(text, "ply\r"))
+    return PointFormat::kPly;
   if (LooksLikePcd(text)) return PointFormat::kPcd;
   if (internal::LooksLikeColmapPoints(text)) return PointFormat::kColmap;
   if (name == "images.txt" || internal::LooksLikeColmapImages(text)) {
@@ -96,44 +98,54 @@ PointFormat PointFormatFromContent(const std::string& path, std::string_view tex
   if (internal::LooksLikeBal(text)) return PointFormat::kBal;
   const long bal_header = internal::LooksLikeBalWithBadHeader(text);
   if (bal_header > 0) {
-    throw InputError(path, bal_header, "looks like a BAL problem (lines 'camera point x y') but this line is not "
-                                       "its header 'cameras points observations' (3 counts); fix it, or pass "
-                                       "the format explicitly");
+    throw InputError(path, bal_header,
+                     "looks like a BAL problem (lines 'camera point x y') but this line is not "
+                     "its header 'cameras points observations' (3 counts); fix it, or pass "
+                     "the format explicitly");
   }
 
   internal::NumberLines lines;
   std::string why;
   long why_line = 0;
-  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why, &why_line)) {
+  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why,
+                                  &why_line)) {
     // What every text reader would say of that line, so it is the same error with the format given.
-    throw InputError(path, why_line, why + " (found while telling the map-point format "
-                                           "from the content)");
+    throw InputError(path, why_line,
+                     why +
+                         " (found while telling the map-point format "
+                         "from the content)");
   }
   if (lines.empty()) throw InputError(path, 0, "no points: the file has no data lines");
   long unordered = 0;
   if (internal::LooksLikeOrbSlam(lines, &unordered)) return PointFormat::kOrbSlam;
   if (unordered != 0) {
-    throw InputError(path, 0, "looks like an ORB-SLAM MapPointsInKeyFrames dump (a timestamp, then x y z "
-                              "triples, different counts per line) but its timestamps decrease at data line " +
-                              std::to_string(unordered) + ": sort its lines by time, or pass the format explicitly");
+    throw InputError(
+        path, 0,
+        "looks like an ORB-SLAM MapPointsInKeyFrames dump (a timestamp, then x y z "
+        "triples, different counts per line) but its timestamps decrease at data line " +
+            std::to_string(unordered) + ": sort its lines by time, or pass the format explicitly");
   }
   if (internal::AllTwelve(lines) && internal::LooksLikeKitti(lines)) {
-    throw InputError(path, 0, "looks like a KITTI trajectory (12 numbers with a rotation per line), "
-                              "not map points; pass the format explicitly if it is xyz");
+    throw InputError(path, 0,
+                     "looks like a KITTI trajectory (12 numbers with a rotation per line), "
+                     "not map points; pass the format explicitly if it is xyz");
   }
   if (internal::LooksLikeTum(lines)) {
-    throw InputError(path, 0, "looks like a TUM trajectory (timestamp, position, unit quaternion), "
-                              "not map points; pass the format explicitly if it is xyz");
+    throw InputError(path, 0,
+                     "looks like a TUM trajectory (timestamp, position, unit quaternion), "
+                     "not map points; pass the format explicitly if it is xyz");
   }
   if (internal::AllCountsAtLeast(lines, 3)) return PointFormat::kXyz;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].size() < 3) {
-      throw InputError(path, 0, "cannot tell the map-point format from the content (data line " +
-                                    std::to_string(i + 1) + " has " + std::to_string(lines[i].size()) +
-                                    " numbers, fewer than x y z); pass the format explicitly");
+      throw InputError(path, 0,
+                       "cannot tell the map-point format from the content (data line " +
+                           std::to_string(i + 1) + " has " + std::to_string(lines[i].size()) +
+                           " numbers, fewer than x y z); pass the format explicitly");
     }
   }
-  throw InputError(path, 0, "cannot tell the map-point format from the content; pass the format explicitly");
+  throw InputError(path, 0,
+                   "cannot tell the map-point format from the content; pass the format explicitly");
 }
 
 }  // namespace
@@ -141,7 +153,8 @@ PointFormat PointFormatFromContent(const std::string& path, std::string_view tex
 PointFormat DetectPointFormat(const std::string& path) {
   if (const auto by_name = PointFormatFromName(path)) return *by_name;
   bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--points-format");
+  const std::string text =
+      internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--points-format");
   return PointFormatFromContent(path, text, truncated);
 }
 
@@ -155,7 +168,8 @@ MapPoints ReadPointsAs(PointFormat format, const std::string& path, const std::s
       out.points = bytes ? internal::ParsePlyPoints(*bytes, path) : internal::ReadPlyPoints(path);
       break;
     case PointFormat::kPcd:
-      out.points = (bytes ? internal::ParsePcdPoints(*bytes, path) : internal::ReadPcdPoints(path)).points;
+      out.points =
+          (bytes ? internal::ParsePcdPoints(*bytes, path) : internal::ReadPcdPoints(path)).points;
       break;
     case PointFormat::kXyz:
       out.points = bytes ? internal::ParseXyzPoints(*bytes, path) : internal::ReadXyzPoints(path);
@@ -181,7 +195,8 @@ MapPoints ReadPointsAs(PointFormat format, const std::string& path, const std::s
 
 namespace internal {
 
-MapPoints ReadMapPointsFromBytes(const std::string& bytes, const std::string& name, PointFormat format) {
+MapPoints ReadMapPointsFromBytes(const std::string& bytes, const std::string& name,
+                                 PointFormat format) {
   if (format == PointFormat::kAuto) {
     if (const auto by_name = PointFormatFromName(name)) {
       format = *by_name;
@@ -201,7 +216,8 @@ MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
   if (const std::optional<std::string> stream = internal::ReadIfStream(path)) {
     return internal::ReadMapPointsFromBytes(*stream, path, format);
   }
-  return ReadPointsAs(format == PointFormat::kAuto ? DetectPointFormat(path) : format, path, nullptr);
+  return ReadPointsAs(format == PointFormat::kAuto ? DetectPointFormat(path) : format, path,
+                      nullptr);
 }
 
 }  // namespace navspace

@@ -42,7 +42,8 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
     for (std::size_t i = 1; i < tok.size(); ++i) {
       long long v = 0;
       if (!ParseIntToken(tok[i], &v) || v <= 0) {
-        throw InputError(path, n, std::string(tok[0]) + ": expected positive integers, found " + Quote(tok[i]));
+        throw InputError(
+            path, n, std::string(tok[0]) + ": expected positive integers, found " + Quote(tok[i]));
       }
       out->push_back(v);
     }
@@ -50,7 +51,8 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
   const auto one_int = [&](long n, long long min_value) {
     long long v = 0;
     if (tok.size() != 2 || !ParseIntToken(tok[1], &v) || v < min_value) {
-      throw InputError(path, n, std::string(tok[0]) + ": expected one integer >= " + std::to_string(min_value));
+      throw InputError(
+          path, n, std::string(tok[0]) + ": expected one integer >= " + std::to_string(min_value));
     }
     return v;
   };
@@ -84,7 +86,8 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
     } else if (key == "points") {
       h.points = one_int(n, 0);
     } else if (key == "data") {
-      if (tok.size() != 2 || (tok[1] != "ascii" && tok[1] != "binary" && tok[1] != "binary_compressed")) {
+      if (tok.size() != 2 ||
+          (tok[1] != "ascii" && tok[1] != "binary" && tok[1] != "binary_compressed")) {
         throw InputError(path, n, "DATA must be ascii, binary or binary_compressed");
       }
       h.data = std::string(tok[1]);
@@ -98,24 +101,28 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
   if (h.data.empty()) throw InputError(path, lines.line_number(), "PCD header has no DATA line");
   if (h.fields.empty()) throw InputError(path, h.data_line, "PCD header has no FIELDS");
   if (h.count.empty()) h.count.assign(h.fields.size(), 1);
-  if (h.size.size() != h.fields.size() || h.type.size() != h.fields.size() || h.count.size() != h.fields.size()) {
-    throw InputError(path, fields_line, "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
+  if (h.size.size() != h.fields.size() || h.type.size() != h.fields.size() ||
+      h.count.size() != h.fields.size()) {
+    throw InputError(path, fields_line,
+                     "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
   }
   if (h.width < 0) throw InputError(path, h.data_line, "PCD header has no WIDTH");
   // Products of declared counts, checked against overflow: a header may declare anything.
   const auto product = [&](long long a, long long b, const char* what) {
     long long r = 0;
     if (__builtin_mul_overflow(a, b, &r)) {
-      throw InputError(path, h.data_line, std::string("PCD header: ") + what + " overflows (" + std::to_string(a) +
-                                              " x " + std::to_string(b) + "), more than any file holds");
+      throw InputError(path, h.data_line,
+                       std::string("PCD header: ") + what + " overflows (" + std::to_string(a) +
+                           " x " + std::to_string(b) + "), more than any file holds");
     }
     return r;
   };
   const long long width_height = product(h.width, h.height, "WIDTH * HEIGHT");
   if (h.points < 0) h.points = width_height;
   if (h.points != width_height) {
-    throw InputError(path, h.data_line, "PCD header: POINTS = " + std::to_string(h.points) +
-                                            " but WIDTH * HEIGHT = " + std::to_string(width_height));
+    throw InputError(path, h.data_line,
+                     "PCD header: POINTS = " + std::to_string(h.points) +
+                         " but WIDTH * HEIGHT = " + std::to_string(width_height));
   }
   for (const char* axis : {"x", "y", "z"}) {
     bool found = false;
@@ -123,37 +130,48 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
       if (h.fields[i] != axis) continue;
       found = true;
       if (h.type[i] != "F" || (h.size[i] != 4 && h.size[i] != 8) || h.count[i] != 1) {
-        throw InputError(path, fields_line, std::string("PCD field '") + axis + "' must be TYPE F, SIZE 4 or 8, COUNT 1");
+        throw InputError(
+            path, fields_line,
+            std::string("PCD field '") + axis + "' must be TYPE F, SIZE 4 or 8, COUNT 1");
       }
     }
-    if (!found) throw InputError(path, fields_line, std::string("PCD file has no field '") + axis + "'");
+    if (!found)
+      throw InputError(path, fields_line, std::string("PCD file has no field '") + axis + "'");
   }
-  if (h.points == 0) throw InputError(path, h.data_line, "no points: the PCD header declares 0 points");
+  if (h.points == 0)
+    throw InputError(path, h.data_line, "no points: the PCD header declares 0 points");
   long long point_bytes = 0;
   for (std::size_t i = 0; i < h.fields.size(); ++i) {
-    if (__builtin_add_overflow(point_bytes, product(h.size[i], h.count[i], "SIZE * COUNT"), &point_bytes)) {
+    if (__builtin_add_overflow(point_bytes, product(h.size[i], h.count[i], "SIZE * COUNT"),
+                               &point_bytes)) {
       throw InputError(path, fields_line, "PCD header: the point size overflows");
     }
   }
   const long long need = product(point_bytes, h.points, "the data size");
   const long long have = static_cast<long long>(text.size() - h.body_offset);
   if (h.data == "binary" && have < need) {
-    throw InputError(path, 0, "truncated binary PCD: " + std::to_string(have) + " data bytes, " +
-                                  std::to_string(need) + " needed for " + std::to_string(h.points) + " points");
+    throw InputError(path, 0,
+                     "truncated binary PCD: " + std::to_string(have) + " data bytes, " +
+                         std::to_string(need) + " needed for " + std::to_string(h.points) +
+                         " points");
   }
   if (h.data == "binary_compressed") {
     // Two sizes, then the LZF data: checked here, before PCL allocates what they declare.
-    if (have < 8) throw InputError(path, 0, "truncated binary_compressed PCD: no size header after DATA");
+    if (have < 8)
+      throw InputError(path, 0, "truncated binary_compressed PCD: no size header after DATA");
     std::uint32_t sizes[2];
     std::memcpy(sizes, text.data() + h.body_offset, 8);
     if (static_cast<long long>(sizes[0]) > have - 8) {
-      throw InputError(path, 0, "truncated binary_compressed PCD: " + std::to_string(sizes[0]) +
-                                    " compressed bytes declared, " + std::to_string(have - 8) + " in the file");
+      throw InputError(path, 0,
+                       "truncated binary_compressed PCD: " + std::to_string(sizes[0]) +
+                           " compressed bytes declared, " + std::to_string(have - 8) +
+                           " in the file");
     }
     if (static_cast<long long>(sizes[1]) != need) {
-      throw InputError(path, 0, "binary_compressed PCD: " + std::to_string(sizes[1]) +
-                                    " uncompressed bytes declared, the header's fields and points need " +
-                                    std::to_string(need));
+      throw InputError(path, 0,
+                       "binary_compressed PCD: " + std::to_string(sizes[1]) +
+                           " uncompressed bytes declared, the header's fields and points need " +
+                           std::to_string(need));
     }
   }
   return h;
@@ -161,10 +179,11 @@ PcdHeader ParsePcdHeader(const std::string& path, const std::string& text) {
 
 // LZF decompression (the format of liblzf, which PCL's binary_compressed uses), every read and
 // write bounds-checked: exactly `out_size` bytes must come out of `in_size` bytes.
-void LzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size, unsigned char* out,
-                   std::size_t out_size) {
+void LzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size,
+                   unsigned char* out, std::size_t out_size) {
   const auto bad = [&](const char* what) {
-    throw InputError(path, 0, std::string("binary_compressed PCD: corrupt LZF data (") + what + ")");
+    throw InputError(path, 0,
+                     std::string("binary_compressed PCD: corrupt LZF data (") + what + ")");
   };
   std::size_t ip = 0, op = 0;
   while (ip < in_size) {
@@ -212,16 +231,19 @@ PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, co
     SplitWhitespace(line, &tok);
     if (tok.empty()) continue;
     if (read == h.points) {
-      throw InputError(path, n, "more data lines than the header's POINTS = " + std::to_string(h.points));
+      throw InputError(path, n,
+                       "more data lines than the header's POINTS = " + std::to_string(h.points));
     }
     if (tok.size() != columns) {
-      throw InputError(path, n, "point " + std::to_string(read) + " has " + std::to_string(tok.size()) +
-                                    " values, the header declares " + std::to_string(columns));
+      throw InputError(path, n,
+                       "point " + std::to_string(read) + " has " + std::to_string(tok.size()) +
+                           " values, the header declares " + std::to_string(columns));
     }
     for (std::size_t k = 0; k < tok.size(); ++k) {
       double v = 0;
       if (!ParseDoubleToken(tok[k], &v)) {
-        throw InputError(path, n, "column " + std::to_string(k + 1) + ": non-numeric token " + Quote(tok[k]));
+        throw InputError(
+            path, n, "column " + std::to_string(k + 1) + ": non-numeric token " + Quote(tok[k]));
       }
     }
     Vec3 p;
@@ -232,20 +254,24 @@ PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, co
       continue;
     }
     if (!p.allFinite()) {
-      throw InputError(path, n, "point " + std::to_string(read - 1) + " has an infinite coordinate");
+      throw InputError(path, n,
+                       "point " + std::to_string(read - 1) + " has an infinite coordinate");
     }
     result.points.push_back(p);
   }
   if (read < h.points) {
-    throw InputError(path, h.data_line + lines.line_number(),
-                     "truncated PCD: " + std::to_string(read) + " of " + std::to_string(h.points) + " points");
+    throw InputError(
+        path, h.data_line + lines.line_number(),
+        "truncated PCD: " + std::to_string(read) + " of " + std::to_string(h.points) + " points");
   }
   return result;
 }
 
 }  // namespace
 
-PcdReadResult ReadPcdPoints(const std::string& path) { return ParsePcdPoints(ReadWholeFile(path), path); }
+PcdReadResult ReadPcdPoints(const std::string& path) {
+  return ParsePcdPoints(ReadWholeFile(path), path);
+}
 
 PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
   if (Trim(text).empty()) throw InputError(path, 0, "empty file");
@@ -253,8 +279,9 @@ PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
   if (header.data == "ascii") {
     PcdReadResult result = ReadAsciiBody(path, text, header);
     if (result.points.empty()) {
-      throw InputError(path, 0, "no points: the PCD file has " + std::to_string(header.points) + " points, " +
-                                    std::to_string(result.dropped_nan) + " of them NaN");
+      throw InputError(path, 0,
+                       "no points: the PCD file has " + std::to_string(header.points) +
+                           " points, " + std::to_string(result.dropped_nan) + " of them NaN");
     }
     return result;
   }
@@ -275,7 +302,8 @@ PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
     point_bytes += static_cast<std::size_t>(header.size[i] * header.count[i]);
   }
   const std::size_t n = static_cast<std::size_t>(header.points);
-  const unsigned char* body = reinterpret_cast<const unsigned char*>(text.data()) + header.body_offset;
+  const unsigned char* body =
+      reinterpret_cast<const unsigned char*>(text.data()) + header.body_offset;
   std::vector<unsigned char> unpacked;
   // Where coordinate k of point i starts.
   std::function<const unsigned char*(int, std::size_t)> at;
@@ -313,12 +341,14 @@ PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {
       ++result.dropped_nan;
       continue;
     }
-    if (!p.allFinite()) throw InputError(path, 0, "point " + std::to_string(i) + " has an infinite coordinate");
+    if (!p.allFinite())
+      throw InputError(path, 0, "point " + std::to_string(i) + " has an infinite coordinate");
     result.points.push_back(p);
   }
   if (result.points.empty()) {
-    throw InputError(path, 0, "no points: the PCD file has " + std::to_string(n) + " points, " +
-                                  std::to_string(result.dropped_nan) + " of them NaN");
+    throw InputError(path, 0,
+                     "no points: the PCD file has " + std::to_string(n) + " points, " +
+                         std::to_string(result.dropped_nan) + " of them NaN");
   }
   return result;
 }

@@ -27,14 +27,14 @@ struct ScalarType {
 
 std::optional<ScalarType> LookUpType(std::string_view name) {
   static const ScalarType kTypes[] = {
-      {"char", 1, ScalarKind::kSigned},      {"int8", 1, ScalarKind::kSigned},
-      {"uchar", 1, ScalarKind::kUnsigned},   {"uint8", 1, ScalarKind::kUnsigned},
-      {"short", 2, ScalarKind::kSigned},     {"int16", 2, ScalarKind::kSigned},
-      {"ushort", 2, ScalarKind::kUnsigned},  {"uint16", 2, ScalarKind::kUnsigned},
-      {"int", 4, ScalarKind::kSigned},       {"int32", 4, ScalarKind::kSigned},
-      {"uint", 4, ScalarKind::kUnsigned},    {"uint32", 4, ScalarKind::kUnsigned},
-      {"float", 4, ScalarKind::kFloat},      {"float32", 4, ScalarKind::kFloat},
-      {"double", 8, ScalarKind::kFloat},     {"float64", 8, ScalarKind::kFloat},
+      {"char", 1, ScalarKind::kSigned},     {"int8", 1, ScalarKind::kSigned},
+      {"uchar", 1, ScalarKind::kUnsigned},  {"uint8", 1, ScalarKind::kUnsigned},
+      {"short", 2, ScalarKind::kSigned},    {"int16", 2, ScalarKind::kSigned},
+      {"ushort", 2, ScalarKind::kUnsigned}, {"uint16", 2, ScalarKind::kUnsigned},
+      {"int", 4, ScalarKind::kSigned},      {"int32", 4, ScalarKind::kSigned},
+      {"uint", 4, ScalarKind::kUnsigned},   {"uint32", 4, ScalarKind::kUnsigned},
+      {"float", 4, ScalarKind::kFloat},     {"float32", 4, ScalarKind::kFloat},
+      {"double", 8, ScalarKind::kFloat},    {"float64", 8, ScalarKind::kFloat},
   };
   for (const ScalarType& t : kTypes) {
     if (name == t.name) return t;
@@ -44,9 +44,9 @@ std::optional<ScalarType> LookUpType(std::string_view name) {
 
 struct PlyProperty {
   std::string name;
-  ScalarType type;          // item type for lists
+  ScalarType type;  // item type for lists
   bool is_list = false;
-  ScalarType count_type;    // lists only
+  ScalarType count_type;  // lists only
 };
 
 struct PlyElement {
@@ -102,8 +102,9 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
       } else if (tok[1] == "binary_big_endian") {
         header.encoding = PlyEncoding::kBinaryBig;
       } else {
-        throw InputError(path, n, "unknown PLY format " + Quote(tok[1]) +
-                                      " (expected ascii, binary_little_endian or binary_big_endian)");
+        throw InputError(path, n,
+                         "unknown PLY format " + Quote(tok[1]) +
+                             " (expected ascii, binary_little_endian or binary_big_endian)");
       }
       have_format = true;
       continue;
@@ -111,7 +112,8 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
     if (key == "element") {
       long long count = 0;
       if (tok.size() != 3 || !ParseIntToken(tok[2], &count) || count < 0) {
-        throw InputError(path, n, "bad element line, expected 'element NAME COUNT' with COUNT >= 0");
+        throw InputError(path, n,
+                         "bad element line, expected 'element NAME COUNT' with COUNT >= 0");
       }
       PlyElement e;
       e.name = std::string(tok[1]);
@@ -127,7 +129,8 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
         const auto ct = LookUpType(tok[2]);
         const auto it = LookUpType(tok[3]);
         if (!ct || !it) throw InputError(path, n, "unknown type in list property");
-        if (ct->kind == ScalarKind::kFloat) throw InputError(path, n, "list count type must be an integer type");
+        if (ct->kind == ScalarKind::kFloat)
+          throw InputError(path, n, "list count type must be an integer type");
         p.is_list = true;
         p.count_type = *ct;
         p.type = *it;
@@ -138,13 +141,15 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
         p.type = *t;
         p.name = std::string(tok[2]);
       } else {
-        throw InputError(path, n, "bad property line, expected 'property TYPE NAME' or "
-                                  "'property list COUNT_TYPE ITEM_TYPE NAME'");
+        throw InputError(path, n,
+                         "bad property line, expected 'property TYPE NAME' or "
+                         "'property list COUNT_TYPE ITEM_TYPE NAME'");
       }
       for (const PlyProperty& q : header.elements.back().properties) {
         if (q.name == p.name) {
-          throw InputError(path, n, "property " + Quote(p.name) + " appears twice in element " +
-                                        Quote(header.elements.back().name));
+          throw InputError(path, n,
+                           "property " + Quote(p.name) + " appears twice in element " +
+                               Quote(header.elements.back().name));
         }
       }
       header.elements.back().properties.push_back(std::move(p));
@@ -219,13 +224,18 @@ VertexLayout FindVertexLayout(const std::string& path, const PlyHeader& header) 
   const PlyElement& e = header.elements[layout.element];
   for (std::size_t j = 0; j < e.properties.size(); ++j) {
     const PlyProperty& p = e.properties[j];
-    int* slot = p.name == "x" ? &layout.x : p.name == "y" ? &layout.y : p.name == "z" ? &layout.z : nullptr;
+    int* slot = p.name == "x"   ? &layout.x
+                : p.name == "y" ? &layout.y
+                : p.name == "z" ? &layout.z
+                                : nullptr;
     if (slot == nullptr) continue;
-    if (*slot >= 0) throw InputError(path, e.line, "vertex property '" + p.name + "' appears twice");
+    if (*slot >= 0)
+      throw InputError(path, e.line, "vertex property '" + p.name + "' appears twice");
     if (p.is_list || p.type.kind != ScalarKind::kFloat) {
-      throw InputError(path, e.line, "vertex property '" + p.name + "' has type " +
-                                         (p.is_list ? std::string("list") : std::string(p.type.name)) +
-                                         "; expected float or double");
+      throw InputError(path, e.line,
+                       "vertex property '" + p.name + "' has type " +
+                           (p.is_list ? std::string("list") : std::string(p.type.name)) +
+                           "; expected float or double");
     }
     *slot = static_cast<int>(j);
   }
@@ -248,26 +258,31 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
     const bool is_vertex = ei == layout.element;
     if (is_vertex) {
       // Never trust the count for the allocation: a corrupt header must not exhaust memory.
-      points.reserve(static_cast<std::size_t>(std::min<long long>(e.count, static_cast<long long>(size / 12 + 1))));
+      points.reserve(static_cast<std::size_t>(
+          std::min<long long>(e.count, static_cast<long long>(size / 12 + 1))));
     }
     // Each element takes at least this many bytes: a count the rest of the file cannot hold is
     // an error at once, and an element without properties is skipped whatever its count.
     std::size_t min_bytes = 0;
-    for (const PlyProperty& p : e.properties) min_bytes += p.is_list ? p.count_type.size : p.type.size;
+    for (const PlyProperty& p : e.properties)
+      min_bytes += p.is_list ? p.count_type.size : p.type.size;
     if (min_bytes == 0) continue;
     if (static_cast<unsigned long long>(e.count) > (size - pos) / min_bytes) {
-      throw InputError(path, e.line, "truncated binary PLY: element " + Quote(e.name) + " declares " +
-                                         std::to_string(e.count) + " entries of at least " + std::to_string(min_bytes) +
-                                         " bytes, the file has " + std::to_string(size - pos) + " bytes left");
+      throw InputError(path, e.line,
+                       "truncated binary PLY: element " + Quote(e.name) + " declares " +
+                           std::to_string(e.count) + " entries of at least " +
+                           std::to_string(min_bytes) + " bytes, the file has " +
+                           std::to_string(size - pos) + " bytes left");
     }
     for (long long k = 0; k < e.count; ++k) {
       double xyz[3] = {0, 0, 0};
       for (std::size_t j = 0; j < e.properties.size(); ++j) {
         const PlyProperty& p = e.properties[j];
         const auto truncated = [&]() {
-          throw InputError(path, 0, "truncated binary PLY: the data ends inside " + e.name + " " +
-                                        std::to_string(k) + " of " + std::to_string(e.count) +
-                                        " (file has " + std::to_string(size) + " bytes)");
+          throw InputError(path, 0,
+                           "truncated binary PLY: the data ends inside " + e.name + " " +
+                               std::to_string(k) + " of " + std::to_string(e.count) +
+                               " (file has " + std::to_string(size) + " bytes)");
         };
         if (p.is_list) {
           if (pos + p.count_type.size > size) truncated();
@@ -284,7 +299,9 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
           if (is_vertex) {
             const int jj = static_cast<int>(j);
             if (jj == layout.x || jj == layout.y || jj == layout.z) {
-              xyz[jj == layout.x ? 0 : jj == layout.y ? 1 : 2] = ReadBinaryScalar(data.data() + pos, p.type, swap);
+              xyz[jj == layout.x   ? 0
+                  : jj == layout.y ? 1
+                                   : 2] = ReadBinaryScalar(data.data() + pos, p.type, swap);
             }
           }
           pos += p.type.size;
@@ -292,9 +309,10 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
       }
       if (is_vertex) {
         if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
-          throw InputError(path, 0, "vertex " + std::to_string(k) + ": non-finite coordinate (" +
-                                        FormatNumber(xyz[0]) + ", " + FormatNumber(xyz[1]) + ", " +
-                                        FormatNumber(xyz[2]) + ")");
+          throw InputError(path, 0,
+                           "vertex " + std::to_string(k) + ": non-finite coordinate (" +
+                               FormatNumber(xyz[0]) + ", " + FormatNumber(xyz[1]) + ", " +
+                               FormatNumber(xyz[2]) + ")");
         }
         points.emplace_back(xyz[0], xyz[1], xyz[2]);
       }
@@ -305,8 +323,10 @@ Points ReadBinaryBody(const std::string& path, const std::string& data, const Pl
     std::size_t rest = pos;
     while (rest < size && (data[rest] == '\n' || data[rest] == '\r' || data[rest] == ' ')) ++rest;
     if (rest < size) {
-      throw InputError(path, 0, std::to_string(size - pos) + " bytes after the " + std::to_string(points.size()) +
-                                    " vertices the header declares: a wrong vertex count?");
+      throw InputError(path, 0,
+                       std::to_string(size - pos) + " bytes after the " +
+                           std::to_string(points.size()) +
+                           " vertices the header declares: a wrong vertex count?");
     }
   }
   return points;
@@ -332,9 +352,9 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
         }
       }
       if (!got) {
-        throw InputError(path, line_no(), "truncated PLY: the file ends after " + std::to_string(k) +
-                                              " of " + std::to_string(e.count) + " " + e.name +
-                                              " lines");
+        throw InputError(path, line_no(),
+                         "truncated PLY: the file ends after " + std::to_string(k) + " of " +
+                             std::to_string(e.count) + " " + e.name + " lines");
       }
       std::size_t t = 0;
       double xyz[3] = {0, 0, 0};
@@ -344,25 +364,29 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
         long long list_len = 0;
         if (p.is_list) {
           if (t >= tok.size() || !ParseIntToken(tok[t], &list_len) || list_len < 0) {
-            throw InputError(path, line_no(), e.name + " " + std::to_string(k) + ": bad list length for '" +
-                                                  p.name + "'");
+            throw InputError(
+                path, line_no(),
+                e.name + " " + std::to_string(k) + ": bad list length for '" + p.name + "'");
           }
           ++t;
           needed = static_cast<std::size_t>(list_len);
         }
         if (tok.size() - t < needed) {
-          throw InputError(path, line_no(), e.name + " " + std::to_string(k) + ": too few values (" +
-                                                std::to_string(tok.size()) + ") for its properties");
+          throw InputError(path, line_no(),
+                           e.name + " " + std::to_string(k) + ": too few values (" +
+                               std::to_string(tok.size()) + ") for its properties");
         }
         if (is_vertex && !p.is_list) {
           const int jj = static_cast<int>(j);
           if (jj == layout.x || jj == layout.y || jj == layout.z) {
             double v = 0;
             if (!ParseDoubleToken(tok[t], &v)) {
-              throw InputError(path, line_no(), "property '" + p.name + "': non-numeric token " + Quote(tok[t]));
+              throw InputError(path, line_no(),
+                               "property '" + p.name + "': non-numeric token " + Quote(tok[t]));
             }
             if (!std::isfinite(v)) {
-              throw InputError(path, line_no(), "property '" + p.name + "': non-finite value " + Quote(tok[t]));
+              throw InputError(path, line_no(),
+                               "property '" + p.name + "': non-finite value " + Quote(tok[t]));
             }
             xyz[jj == layout.x ? 0 : jj == layout.y ? 1 : 2] = v;
           }
@@ -371,8 +395,9 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
       }
       if (is_vertex) {
         if (t != tok.size()) {
-          throw InputError(path, line_no(), "vertex " + std::to_string(k) + " has " + std::to_string(tok.size()) +
-                                                " values, expected " + std::to_string(t));
+          throw InputError(path, line_no(),
+                           "vertex " + std::to_string(k) + " has " + std::to_string(tok.size()) +
+                               " values, expected " + std::to_string(t));
         }
         points.emplace_back(xyz[0], xyz[1], xyz[2]);
       }
@@ -383,8 +408,9 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
     while (lines.Next(&line)) {
       SplitWhitespace(line, &tok);
       if (!tok.empty()) {
-        throw InputError(path, line_no(), "more data lines than the " + std::to_string(points.size()) +
-                                              " vertices the header declares");
+        throw InputError(path, line_no(),
+                         "more data lines than the " + std::to_string(points.size()) +
+                             " vertices the header declares");
       }
     }
   }
@@ -432,8 +458,9 @@ void AppendNumber(std::string* out, double v) {
 void CheckVertices(const std::string& path, const Points& pts,
                    const std::vector<std::array<uint8_t, 3>>* colors) {
   if (colors != nullptr && colors->size() != pts.size()) {
-    throw InputError(path, 0, "cannot write PLY: " + std::to_string(colors->size()) + " colours for " +
-                                  std::to_string(pts.size()) + " points");
+    throw InputError(path, 0,
+                     "cannot write PLY: " + std::to_string(colors->size()) + " colours for " +
+                         std::to_string(pts.size()) + " points");
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!pts[i].allFinite()) {
@@ -502,14 +529,17 @@ void WritePlyMesh(const std::string& path, const Points& vertices,
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     for (int idx : triangles[t]) {
       if (idx < 0 || idx >= n) {
-        throw InputError(path, 0, "cannot write PLY mesh: triangle " + std::to_string(t) + " has index " +
-                                      std::to_string(idx) + ", valid range is [0, " + std::to_string(n) + ")");
+        throw InputError(path, 0,
+                         "cannot write PLY mesh: triangle " + std::to_string(t) + " has index " +
+                             std::to_string(idx) + ", valid range is [0, " + std::to_string(n) +
+                             ")");
       }
     }
   }
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by navspace\n";
   out += VertexHeader(vertices.size(), vertex_colors != nullptr);
-  out += "element face " + std::to_string(triangles.size()) + "\nproperty list uchar int vertex_indices\n";
+  out += "element face " + std::to_string(triangles.size()) +
+         "\nproperty list uchar int vertex_indices\n";
   out += "end_header\n";
   AppendBinaryVertices(&out, vertices, vertex_colors);
   out.reserve(out.size() + triangles.size() * 13);

@@ -20,10 +20,11 @@ inline Eigen::Quaterniond CheckedUnitQuaternion(double w, double x, double y, do
   const Eigen::Quaterniond q(w, x, y, z);
   const double norm = q.norm();
   if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance)) {
-    throw InputError(file, line, "quaternion (qw qx qy qz) = (" + FormatNumber(w) + " " +
-                                     FormatNumber(x) + " " + FormatNumber(y) + " " +
-                                     FormatNumber(z) + ") has norm " + FormatNumber(norm) +
-                                     ", expected 1 within " + FormatNumber(kQuaternionNormTolerance));
+    throw InputError(file, line,
+                     "quaternion (qw qx qy qz) = (" + FormatNumber(w) + " " + FormatNumber(x) +
+                         " " + FormatNumber(y) + " " + FormatNumber(z) + ") has norm " +
+                         FormatNumber(norm) + ", expected 1 within " +
+                         FormatNumber(kQuaternionNormTolerance));
   }
   return q.normalized();
 }
@@ -39,10 +40,10 @@ inline Mat3 CheckedRotation(const Mat3& R, const std::string& file, long line) {
   const double err = OrthonormalityError(R);
   const double det = R.determinant();
   if (!(err <= kRotationTolerance) || !(det > 0)) {
-    throw InputError(file, line, "the 3x3 part is not a rotation: max |R^T R - I| = " +
-                                     FormatNumber(err) + " (allowed " +
-                                     FormatNumber(kRotationTolerance) + "), det R = " +
-                                     FormatNumber(det) + " (must be > 0)");
+    throw InputError(file, line,
+                     "the 3x3 part is not a rotation: max |R^T R - I| = " + FormatNumber(err) +
+                         " (allowed " + FormatNumber(kRotationTolerance) +
+                         "), det R = " + FormatNumber(det) + " (must be > 0)");
   }
   const Eigen::JacobiSVD<Mat3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();

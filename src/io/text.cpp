@@ -21,14 +21,19 @@ std::ifstream OpenForReading(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw InputError(path, 0, std::string("cannot open file: ") +
-                                  (err != 0 ? std::strerror(err) : "unknown error"));
+    throw InputError(
+        path, 0,
+        std::string("cannot open file: ") + (err != 0 ? std::strerror(err) : "unknown error"));
   }
   return in;
 }
 
-bool IsSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f'; }
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+bool IsSeparator(char c) {
+  return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f';
+}
+bool IsSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
 
 }  // namespace
 
@@ -51,7 +56,9 @@ std::string ReadWholeFile(const std::string& path) {
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
       if (data.size() > kMaxStreamBytes) {
-        throw InputError(path, 0, "more than 1 GiB read from a stream without an end (a pipe or device): not a map file?");
+        throw InputError(path, 0,
+                         "more than 1 GiB read from a stream without an end (a pipe or device): "
+                         "not a map file?");
       }
     }
   }
@@ -64,8 +71,11 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec) &&
       !std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, 0, "is a pipe or device: its format cannot be told by content without consuming it; "
-                              "pass the format explicitly (" + format_option + ")");
+    throw InputError(
+        path, 0,
+        "is a pipe or device: its format cannot be told by content without consuming it; "
+        "pass the format explicitly (" +
+            format_option + ")");
   }
   std::ifstream in = OpenForReading(path);
   std::string data;
@@ -83,8 +93,10 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
     if (truncated != nullptr) *truncated = more;
     if (!more || data.find_first_of("\r\n") != std::string::npos) break;
     if (want >= kMaxFirstLine) {
-      throw InputError(path, 1, "no line end in the first 16 MiB: not a text file of lines, or pass "
-                                "the format explicitly (" + format_option + ")");
+      throw InputError(path, 1,
+                       "no line end in the first 16 MiB: not a text file of lines, or pass "
+                       "the format explicitly (" +
+                           format_option + ")");
     }
     want = std::min(kMaxFirstLine, want * 4);
   }
@@ -186,12 +198,12 @@ void ParseNumberLine(std::string_view text, const std::string& file, long line,
     double v = 0.0;
     const std::size_t column = numbers->size() + 1;
     if (!ParseDoubleToken(token, &v)) {
-      throw InputError(file, line, "column " + std::to_string(column) + ": non-numeric token " +
-                                       Quote(token));
+      throw InputError(file, line,
+                       "column " + std::to_string(column) + ": non-numeric token " + Quote(token));
     }
     if (!std::isfinite(v)) {
-      throw InputError(file, line, "column " + std::to_string(column) + ": non-finite value " +
-                                       Quote(token));
+      throw InputError(file, line,
+                       "column " + std::to_string(column) + ": non-finite value " + Quote(token));
     }
     numbers->push_back(v);
     i = j;
@@ -216,7 +228,8 @@ bool Tokenizer::Next(std::string_view* token) {
   const std::size_t n = text_.size();
   while (pos_ < n && IsSpace(text_[pos_])) {
     // A line ends at "\n", "\r\n" or a lone "\r", as for LineReader.
-    if (text_[pos_] == '\n' || (text_[pos_] == '\r' && (pos_ + 1 >= n || text_[pos_ + 1] != '\n'))) ++current_line_;
+    if (text_[pos_] == '\n' || (text_[pos_] == '\r' && (pos_ + 1 >= n || text_[pos_ + 1] != '\n')))
+      ++current_line_;
     ++pos_;
   }
   if (pos_ >= n) {
@@ -238,7 +251,8 @@ bool SniffNumberLines(std::string_view text, bool truncated, std::size_t max_lin
   out->clear();
   if (truncated) {
     const std::size_t last_newline = text.find_last_of("\r\n");
-    text = last_newline == std::string_view::npos ? std::string_view() : text.substr(0, last_newline);
+    text =
+        last_newline == std::string_view::npos ? std::string_view() : text.substr(0, last_newline);
   }
   LineReader lines(text);
   std::string_view line;

@@ -27,8 +27,9 @@ void ForEachDataLine(const std::string& path, const std::string& text, OnLine on
 void RequireColumns(const std::vector<double>& numbers, std::size_t min_count, const char* layout,
                     const std::string& path, long line) {
   if (numbers.size() < min_count) {
-    throw InputError(path, line, "expected at least " + std::to_string(min_count) + " numbers (" +
-                                     layout + "), found " + std::to_string(numbers.size()));
+    throw InputError(path, line,
+                     "expected at least " + std::to_string(min_count) + " numbers (" + layout +
+                         "), found " + std::to_string(numbers.size()));
   }
 }
 
@@ -63,7 +64,9 @@ Points ParseXyzPoints(const std::string& text, const std::string& path) {
   return points;
 }
 
-MapPoints ReadOrbSlamPoints(const std::string& path) { return ParseOrbSlamPoints(ReadWholeFile(path), path); }
+MapPoints ReadOrbSlamPoints(const std::string& path) {
+  return ParseOrbSlamPoints(ReadWholeFile(path), path);
+}
 
 MapPoints ParseOrbSlamPoints(const std::string& text, const std::string& path) {
   MapPoints out;
@@ -71,8 +74,9 @@ MapPoints ParseOrbSlamPoints(const std::string& text, const std::string& path) {
   std::int32_t keyframe = 0;
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
     if (v.empty() || (v.size() - 1) % 3 != 0) {
-      throw InputError(path, line, "expected 1 + 3n numbers (timestamp X1 Y1 Z1 X2 Y2 Z2 ...), found " +
-                                       std::to_string(v.size()));
+      throw InputError(path, line,
+                       "expected 1 + 3n numbers (timestamp X1 Y1 Z1 X2 Y2 Z2 ...), found " +
+                           std::to_string(v.size()));
     }
     for (std::size_t i = 1; i < v.size(); i += 3) {
       const Vec3 p(v[i], v[i + 1], v[i + 2]);
@@ -83,12 +87,15 @@ MapPoints ParseOrbSlamPoints(const std::string& text, const std::string& path) {
     ++keyframe;
   });
   if (out.points.empty()) {
-    throw InputError(path, 0, "no points: " + std::to_string(keyframe) + " keyframe lines list no map points");
+    throw InputError(
+        path, 0, "no points: " + std::to_string(keyframe) + " keyframe lines list no map points");
   }
   return out;
 }
 
-Trajectory ReadTumTrajectory(const std::string& path) { return ParseTumTrajectory(ReadWholeFile(path), path); }
+Trajectory ReadTumTrajectory(const std::string& path) {
+  return ParseTumTrajectory(ReadWholeFile(path), path);
+}
 
 Trajectory ParseTumTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;
@@ -105,14 +112,17 @@ Trajectory ParseTumTrajectory(const std::string& text, const std::string& path) 
   return poses;
 }
 
-Trajectory ReadKittiTrajectory(const std::string& path) { return ParseKittiTrajectory(ReadWholeFile(path), path); }
+Trajectory ReadKittiTrajectory(const std::string& path) {
+  return ParseKittiTrajectory(ReadWholeFile(path), path);
+}
 
 Trajectory ParseKittiTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;
   ForEachDataLine(path, text, [&](const std::vector<double>& v, long line) {
     if (v.size() != 12) {
-      throw InputError(path, line, "expected 12 numbers (row-major 3x4 [R|t]), found " +
-                                       std::to_string(v.size()));
+      throw InputError(
+          path, line,
+          "expected 12 numbers (row-major 3x4 [R|t]), found " + std::to_string(v.size()));
     }
     Mat3 R;
     R << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
@@ -126,7 +136,9 @@ Trajectory ParseKittiTrajectory(const std::string& text, const std::string& path
   return poses;
 }
 
-Trajectory ReadXyzTrajectory(const std::string& path) { return ParseXyzTrajectory(ReadWholeFile(path), path); }
+Trajectory ReadXyzTrajectory(const std::string& path) {
+  return ParseXyzTrajectory(ReadWholeFile(path), path);
+}
 
 Trajectory ParseXyzTrajectory(const std::string& text, const std::string& path) {
   Trajectory poses;

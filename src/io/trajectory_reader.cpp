@@ -52,7 +52,8 @@ std::optional<TrajectoryFormat> TrajectoryFormatFromName(const std::string& path
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     if (fs::exists(fs::path(path) / "images.txt", ec)) return TrajectoryFormat::kColmap;
-    throw InputError(path, 0, "is a folder without a COLMAP images.txt; expected a trajectory file");
+    throw InputError(path, 0,
+                     "is a folder without a COLMAP images.txt; expected a trajectory file");
   }
   const fs::path p(path);
   const std::string ext = internal::ToLower(p.extension().string());
@@ -67,24 +68,29 @@ std::optional<TrajectoryFormat> TrajectoryFormatFromName(const std::string& path
   return std::nullopt;
 }
 
-TrajectoryFormat TrajectoryFormatFromContent(const std::string& path, std::string_view text, bool truncated) {
+TrajectoryFormat TrajectoryFormatFromContent(const std::string& path, std::string_view text,
+                                             bool truncated) {
   if (internal::Trim(text).empty()) throw InputError(path, 0, "empty file");
   if (internal::LooksLikeColmapImages(text)) return TrajectoryFormat::kColmap;
   if (internal::LooksLikeBal(text)) return TrajectoryFormat::kBal;
   const long bal_header = internal::LooksLikeBalWithBadHeader(text);
   if (bal_header > 0) {
-    throw InputError(path, bal_header, "looks like a BAL problem (lines 'camera point x y') but this line is not "
-                                       "its header 'cameras points observations' (3 counts); fix it, or pass "
-                                       "the format explicitly");
+    throw InputError(path, bal_header,
+                     "looks like a BAL problem (lines 'camera point x y') but this line is not "
+                     "its header 'cameras points observations' (3 counts); fix it, or pass "
+                     "the format explicitly");
   }
 
   internal::NumberLines lines;
   std::string why;
   long why_line = 0;
-  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why, &why_line)) {
+  if (!internal::SniffNumberLines(text, truncated, internal::kSniffLines, &lines, &why,
+                                  &why_line)) {
     // What every text reader would say of that line, so it is the same error with the format given.
-    throw InputError(path, why_line, why + " (found while telling the trajectory format "
-                                           "from the content)");
+    throw InputError(path, why_line,
+                     why +
+                         " (found while telling the trajectory format "
+                         "from the content)");
   }
   if (lines.empty()) throw InputError(path, 0, "no poses: the file has no data lines");
   if (internal::LooksLikeKitti(lines)) return TrajectoryFormat::kKitti;
@@ -92,10 +98,13 @@ TrajectoryFormat TrajectoryFormatFromContent(const std::string& path, std::strin
   if (internal::AllTwelve(lines)) return TrajectoryFormat::kKitti;  // the reader names the bad line
   if (internal::AllCountsExactly(lines, 3)) return TrajectoryFormat::kXyz;
   std::string counts;
-  for (std::size_t i = 0; i < lines.size() && i < 3; ++i) counts += (i ? ", " : "") + std::to_string(lines[i].size());
-  throw InputError(path, 0, "cannot tell the trajectory format from the content (the first data lines have " +
-                                counts + " numbers: not 12 per line (KITTI), not >= 8 with a unit quaternion "
-                                "(TUM), not 3 (xyz)); pass the format explicitly");
+  for (std::size_t i = 0; i < lines.size() && i < 3; ++i)
+    counts += (i ? ", " : "") + std::to_string(lines[i].size());
+  throw InputError(
+      path, 0,
+      "cannot tell the trajectory format from the content (the first data lines have " + counts +
+          " numbers: not 12 per line (KITTI), not >= 8 with a unit quaternion "
+          "(TUM), not 3 (xyz)); pass the format explicitly");
 }
 
 }  // namespace
@@ -103,20 +112,23 @@ TrajectoryFormat TrajectoryFormatFromContent(const std::string& path, std::strin
 TrajectoryFormat DetectTrajectoryFormat(const std::string& path) {
   if (const auto by_name = TrajectoryFormatFromName(path)) return *by_name;
   bool truncated = false;
-  const std::string text = internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--trajectory-format");
+  const std::string text =
+      internal::ReadFilePrefix(path, internal::kSniffBytes, &truncated, "--trajectory-format");
   return TrajectoryFormatFromContent(path, text, truncated);
 }
 
 namespace {
 
-Trajectory ReadTrajectoryAs(TrajectoryFormat format, const std::string& path, const std::string* bytes) {
+Trajectory ReadTrajectoryAs(TrajectoryFormat format, const std::string& path,
+                            const std::string* bytes) {
   Trajectory out;
   switch (format) {
     case TrajectoryFormat::kTum:
       out = bytes ? internal::ParseTumTrajectory(*bytes, path) : internal::ReadTumTrajectory(path);
       break;
     case TrajectoryFormat::kKitti:
-      out = bytes ? internal::ParseKittiTrajectory(*bytes, path) : internal::ReadKittiTrajectory(path);
+      out = bytes ? internal::ParseKittiTrajectory(*bytes, path)
+                  : internal::ReadKittiTrajectory(path);
       break;
     case TrajectoryFormat::kXyz:
       out = bytes ? internal::ParseXyzTrajectory(*bytes, path) : internal::ReadXyzTrajectory(path);
@@ -140,7 +152,8 @@ Trajectory ReadTrajectoryAs(TrajectoryFormat format, const std::string& path, co
 
 namespace internal {
 
-Trajectory ReadTrajectoryFromBytes(const std::string& bytes, const std::string& name, TrajectoryFormat format) {
+Trajectory ReadTrajectoryFromBytes(const std::string& bytes, const std::string& name,
+                                   TrajectoryFormat format) {
   if (format == TrajectoryFormat::kAuto) {
     if (const auto by_name = TrajectoryFormatFromName(name)) {
       format = *by_name;
@@ -159,7 +172,8 @@ Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
   if (const std::optional<std::string> stream = internal::ReadIfStream(path)) {
     return internal::ReadTrajectoryFromBytes(*stream, path, format);
   }
-  return ReadTrajectoryAs(format == TrajectoryFormat::kAuto ? DetectTrajectoryFormat(path) : format, path, nullptr);
+  return ReadTrajectoryAs(format == TrajectoryFormat::kAuto ? DetectTrajectoryFormat(path) : format,
+                          path, nullptr);
 }
 
 }  // namespace navspace

@@ -20,7 +20,6 @@ using nlohmann::json;
 
 json Vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-
 using internal::FormatNumber;
 
 std::string FormatVec(const Vec3& v) {
@@ -34,8 +33,9 @@ Vec3 ReadVec(const json& j, const std::string& source, const std::string& field)
   }
   const Vec3 v(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
   if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMapExtent) {
-    throw InputError(source, 0, "field '" + field + "' holds a coordinate that is not finite or beyond " +
-                                    FormatNumber(kMaxMapExtent));
+    throw InputError(source, 0,
+                     "field '" + field + "' holds a coordinate that is not finite or beyond " +
+                         FormatNumber(kMaxMapExtent));
   }
   return v;
 }
@@ -43,7 +43,8 @@ Vec3 ReadVec(const json& j, const std::string& source, const std::string& field)
 // A region read from a file is what the planners and the certificate trust: bounded, with an
 // interior, its seed and ellipsoid inside, its vertices those of {A x <= b}. Tolerances are
 // relative to the region's size (and to the coordinates' magnitude, for maps far from the origin).
-void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const std::string& where) {
+void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source,
+                 const std::string& where) {
   const Polytope& P = r.polytope;
   // Solved about the seed, so maps far from the origin keep their precision.
   const Polytope local(P.A(), P.b() - P.A() * r.seed);
@@ -58,18 +59,21 @@ void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const
       boxed.AddFace(-Vec3::Unit(k), 1e6 * reach);
     }
     const ChebyshevBall big = ComputeChebyshevBall(boxed, Vec3::Zero(), 1e-6 * reach);
-    throw InputError(source, 0, where + (big.ok && big.radius > 0.0
-                                             ? ": A and b do not bound a region (the polytope is unbounded)"
-                                             : ": A and b leave no interior (the polytope is empty or flat)"));
+    throw InputError(source, 0,
+                     where + (big.ok && big.radius > 0.0
+                                  ? ": A and b do not bound a region (the polytope is unbounded)"
+                                  : ": A and b leave no interior (the polytope is empty or flat)"));
   }
   if (!(ball.radius > 0.0)) {
-    throw InputError(source, 0, where + ": A and b leave no interior (the polytope is empty or flat)");
+    throw InputError(source, 0,
+                     where + ": A and b leave no interior (the polytope is empty or flat)");
   }
   PolytopeMesh mesh;
   try {
     mesh = ComputePolytopeMesh(local, ball.center, 1e-9 * ball.radius);
   } catch (const std::invalid_argument&) {
-    throw InputError(source, 0, where + ": A and b do not bound a region (the polytope is unbounded)");
+    throw InputError(source, 0,
+                     where + ": A and b do not bound a region (the polytope is unbounded)");
   }
   for (Vec3& v : mesh.vertices) v += r.seed;
   // What the file may leave out is filled in from A and b: the vertices and triangles, and as
@@ -88,23 +92,26 @@ void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const
   const double magnitude = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
   const double tol = 1e-6 * size + 1e-12 * magnitude;
   if (const double out = P.SignedViolation(r.seed); out > tol) {
-    throw InputError(source, 0, where + ": its seed " + FormatVec(r.seed) + " lies outside it by " +
-                                    FormatNumber(out));
+    throw InputError(
+        source, 0,
+        where + ": its seed " + FormatVec(r.seed) + " lies outside it by " + FormatNumber(out));
   }
   if (has_vertices) {  // optional in the file
     for (const Vec3& v : r.vertices) {
       if (P.SignedViolation(v) > tol) {
-        throw InputError(source, 0, where + ".vertices: " + FormatVec(v) + " lies outside A x <= b by " +
-                                        FormatNumber(P.SignedViolation(v)));
+        throw InputError(source, 0,
+                         where + ".vertices: " + FormatVec(v) + " lies outside A x <= b by " +
+                             FormatNumber(P.SignedViolation(v)));
       }
     }
     for (const Vec3& v : mesh.vertices) {
       double nearest = std::numeric_limits<double>::infinity();
       for (const Vec3& w : r.vertices) nearest = std::min(nearest, (v - w).norm());
       if (nearest > tol) {
-        throw InputError(source, 0, where + ".vertices: A and b have a vertex at " + FormatVec(v) +
-                                        " that is not listed (nearest listed vertex " + FormatNumber(nearest) +
-                                        " away): A, b and the vertices do not describe the same region");
+        throw InputError(source, 0,
+                         where + ".vertices: A and b have a vertex at " + FormatVec(v) +
+                             " that is not listed (nearest listed vertex " + FormatNumber(nearest) +
+                             " away): A, b and the vertices do not describe the same region");
       }
     }
   }
@@ -116,8 +123,9 @@ void CheckRegion(Region& r, bool has_ellipsoid, const std::string& source, const
     const Vec3 a = P.A().row(i).transpose();
     const double beyond = (C.transpose() * a).norm() + a.dot(r.ellipsoid.d) - P.b()(i);
     if (beyond > tol) {
-      throw InputError(source, 0, where + ".ellipsoid: reaches " + FormatNumber(beyond) +
-                                      " beyond face " + std::to_string(i));
+      throw InputError(source, 0,
+                       where + ".ellipsoid: reaches " + FormatNumber(beyond) + " beyond face " +
+                           std::to_string(i));
     }
   }
   if (!has_vertices) {
@@ -152,7 +160,8 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
       A.push_back(Vec(r.polytope.A().row(i).transpose()));
     }
     jr["A"] = A;
-    jr["b"] = std::vector<double>(r.polytope.b().data(), r.polytope.b().data() + r.polytope.b().size());
+    jr["b"] =
+        std::vector<double>(r.polytope.b().data(), r.polytope.b().data() + r.polytope.b().size());
     json C = json::array();
     for (int i = 0; i < 3; ++i) C.push_back(Vec(r.ellipsoid.C.row(i).transpose()));
     jr["ellipsoid"] = {{"C", C}, {"d", Vec(r.ellipsoid.d)}};
@@ -187,20 +196,23 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond the doubles
+  } catch (
+      const json::exception& e) {  // parse_error, and out_of_range for a number beyond the doubles
     throw InputError(source, 0, std::string("not valid JSON: ") + e.what());
   }
   // The typed reads below (get, value) throw nlohmann's type errors on a field of the wrong kind.
   try {
     const json& format = Require(root, "format", source, "top level");
     if (format != "navspace.regions/1") {
-      throw InputError(source, 0, "format is '" + format.dump() + "', expected 'navspace.regions/1'");
+      throw InputError(source, 0,
+                       "format is '" + format.dump() + "', expected 'navspace.regions/1'");
     }
     FreeSpaceMap map;
     if (root.contains("margin")) {
       map.margin = root["margin"].get<double>();
       if (!std::isfinite(map.margin) || map.margin < 0.0) {
-        throw InputError(source, 0, "margin must be finite and >= 0, not " + FormatNumber(map.margin));
+        throw InputError(source, 0,
+                         "margin must be finite and >= 0, not " + FormatNumber(map.margin));
       }
     }
     const json& regions = Require(root, "regions", source, "top level");
@@ -223,8 +235,9 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
         if (!b[i].is_number()) throw InputError(source, 0, where + ".b: entries must be numbers");
         bv(i) = b[i].get<double>();
         if (!std::isfinite(bv(i)) || std::abs(bv(i)) > kMaxMapExtent) {
-          throw InputError(source, 0, where + ".b: entry " + std::to_string(i) + " is not finite or beyond " +
-                                          FormatNumber(kMaxMapExtent));
+          throw InputError(source, 0,
+                           where + ".b: entry " + std::to_string(i) + " is not finite or beyond " +
+                               FormatNumber(kMaxMapExtent));
         }
       }
       try {
@@ -244,15 +257,16 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
                                 where + ".ellipsoid.d");
       }
       if (jr.contains("vertices")) {
-        for (const json& v : jr["vertices"]) r.vertices.push_back(ReadVec(v, source, where + ".vertices"));
+        for (const json& v : jr["vertices"])
+          r.vertices.push_back(ReadVec(v, source, where + ".vertices"));
       }
       if (jr.contains("triangles")) {
         for (const json& t : jr["triangles"]) {
           std::array<int, 3> tri = t.get<std::array<int, 3>>();
           for (int i : tri) {
             if (i < 0 || i >= static_cast<int>(r.vertices.size())) {
-              throw InputError(source, 0, where + ".triangles: index " + std::to_string(i) +
-                                              " out of range");
+              throw InputError(source, 0,
+                               where + ".triangles: index " + std::to_string(i) + " out of range");
             }
           }
           r.triangles.push_back(tri);
@@ -273,10 +287,13 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
       for (const json& e : root["adjacency"]) {
         const auto pair = e.get<std::array<int, 2>>();
         const int n = static_cast<int>(map.regions.size());
-        if (pair[0] == pair[1]) throw InputError(source, 0, "adjacency pairs region " + std::to_string(pair[0]) + " with itself");
+        if (pair[0] == pair[1])
+          throw InputError(source, 0,
+                           "adjacency pairs region " + std::to_string(pair[0]) + " with itself");
         if (pair[0] < 0 || pair[1] < 0 || pair[0] >= n || pair[1] >= n) {
-          throw InputError(source, 0, "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
-                                          " of " + std::to_string(n));
+          throw InputError(source, 0,
+                           "adjacency names region " + std::to_string(std::max(pair[0], pair[1])) +
+                               " of " + std::to_string(n));
         }
         map.adjacency.emplace_back(pair[0], pair[1]);
       }
@@ -313,56 +330,55 @@ json OptionsJson(const BuildOptions& o, const json& unset) {
   const FilterOptions& f = o.filters;
   const VerticalOptions& v = o.vertical;
   const ObservedFreeOptions& of = o.observed_free;
-  return {
-      {"unknown", ToString(o.unknown)},
-      {"body_frame", ToString(o.body_frame)},
-      {"seed_spacing", opt(o.seed_spacing)},
-      {"box_half_extent", opt(o.box_half_extent)},
-      {"k_nearest", o.k_nearest},
-      {"max_seeds", o.max_seeds},
-      {"num_threads", o.num_threads},
-      {"filters",
-       {{"statistical_outlier_removal", f.statistical_outlier_removal},
-        {"sor_mean_k", f.sor_mean_k},
-        {"sor_stddev_mul", f.sor_stddev_mul},
-        {"trajectory_filter", f.trajectory_filter},
-        {"trajectory_distance", opt(f.trajectory_distance)},
-        {"trajectory_centroid_k", f.trajectory_centroid_k},
-        {"clearance_filter", f.clearance_filter},
-        {"swept_radius", opt(f.swept_radius)}}},
-      {"inflation",
-       {{"max_iterations", o.inflation.max_iterations},
-        {"volume_growth_tolerance", o.inflation.volume_growth_tolerance},
-        {"margin", o.inflation.margin},
-        {"keep_seed_segment", o.inflation.keep_seed_segment},
-        {"seed_clearance_fraction", o.inflation.seed_clearance_fraction},
-        {"certificate_tolerance", o.inflation.certificate_tolerance},
-        {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
-        {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}},
-      {"observed_free",
-       {{"cell_size", opt(of.cell_size)},
-        {"relative_depth_noise", of.relative_depth_noise},
-        {"noise_sigmas", of.noise_sigmas},
-        {"min_ray_stop", opt(of.min_ray_stop)},
-        {"swept_radius", of.swept_radius},
-        {"field_of_view_deg", of.field_of_view_deg},
-        {"max_inferred_viewers", of.max_inferred_viewers},
-        {"viewer_spacing", opt(of.viewer_spacing)},
-        {"max_range", opt(of.max_range)},
-        {"max_blocked_share", of.max_blocked_share},
-        {"min_points_per_column", of.min_points_per_column},
-        {"num_threads", of.num_threads}}},
-      {"vertical",
-       {{"up", v.up ? json(Vec(*v.up)) : unset},
-        {"floor_height", opt(v.floor_height)},
-        {"ceiling_height", opt(v.ceiling_height)},
-        {"plane_tolerance", opt(v.plane_tolerance)},
-        {"height_cap", opt(v.height_cap)},
-        {"max_plane_tilt_deg", v.max_plane_tilt_deg},
-        {"min_plane_support", v.min_plane_support},
-        {"local_heights", v.local_heights},
-        {"tile_size", opt(v.tile_size)},
-        {"min_tile_support", v.min_tile_support}}}};
+  return {{"unknown", ToString(o.unknown)},
+          {"body_frame", ToString(o.body_frame)},
+          {"seed_spacing", opt(o.seed_spacing)},
+          {"box_half_extent", opt(o.box_half_extent)},
+          {"k_nearest", o.k_nearest},
+          {"max_seeds", o.max_seeds},
+          {"num_threads", o.num_threads},
+          {"filters",
+           {{"statistical_outlier_removal", f.statistical_outlier_removal},
+            {"sor_mean_k", f.sor_mean_k},
+            {"sor_stddev_mul", f.sor_stddev_mul},
+            {"trajectory_filter", f.trajectory_filter},
+            {"trajectory_distance", opt(f.trajectory_distance)},
+            {"trajectory_centroid_k", f.trajectory_centroid_k},
+            {"clearance_filter", f.clearance_filter},
+            {"swept_radius", opt(f.swept_radius)}}},
+          {"inflation",
+           {{"max_iterations", o.inflation.max_iterations},
+            {"volume_growth_tolerance", o.inflation.volume_growth_tolerance},
+            {"margin", o.inflation.margin},
+            {"keep_seed_segment", o.inflation.keep_seed_segment},
+            {"seed_clearance_fraction", o.inflation.seed_clearance_fraction},
+            {"certificate_tolerance", o.inflation.certificate_tolerance},
+            {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
+            {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}},
+          {"observed_free",
+           {{"cell_size", opt(of.cell_size)},
+            {"relative_depth_noise", of.relative_depth_noise},
+            {"noise_sigmas", of.noise_sigmas},
+            {"min_ray_stop", opt(of.min_ray_stop)},
+            {"swept_radius", of.swept_radius},
+            {"field_of_view_deg", of.field_of_view_deg},
+            {"max_inferred_viewers", of.max_inferred_viewers},
+            {"viewer_spacing", opt(of.viewer_spacing)},
+            {"max_range", opt(of.max_range)},
+            {"max_blocked_share", of.max_blocked_share},
+            {"min_points_per_column", of.min_points_per_column},
+            {"num_threads", of.num_threads}}},
+          {"vertical",
+           {{"up", v.up ? json(Vec(*v.up)) : unset},
+            {"floor_height", opt(v.floor_height)},
+            {"ceiling_height", opt(v.ceiling_height)},
+            {"plane_tolerance", opt(v.plane_tolerance)},
+            {"height_cap", opt(v.height_cap)},
+            {"max_plane_tilt_deg", v.max_plane_tilt_deg},
+            {"min_plane_support", v.min_plane_support},
+            {"local_heights", v.local_heights},
+            {"tile_size", opt(v.tile_size)},
+            {"min_tile_support", v.min_tile_support}}}};
 }
 
 std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const FreeSpaceMap& map,
@@ -415,10 +431,14 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                         {"tile_origin", Vec(v.tile_origin)}};
     json tiles = json::array();
     for (const VerticalEstimate::Tile& t : v.tiles) {
-      tiles.push_back({{"i", t.i}, {"j", t.j}, {"floor_height", t.floor_height},
-                       {"ceiling_height", t.ceiling_height}, {"floor_support", t.floor_support},
+      tiles.push_back({{"i", t.i},
+                       {"j", t.j},
+                       {"floor_height", t.floor_height},
+                       {"ceiling_height", t.ceiling_height},
+                       {"floor_support", t.floor_support},
                        {"ceiling_support", t.ceiling_support},
-                       {"min", {t.min.x(), t.min.y()}}, {"max", {t.max.x(), t.max.y()}}});
+                       {"min", {t.min.x(), t.min.y()}},
+                       {"max", {t.max.x(), t.max.y()}}});
     }
     root["vertical"]["tiles"] = tiles;
     root["observed_free"] = {{"cell_size", f.cell_size},
@@ -438,13 +458,13 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"frontier_columns", f.frontier_columns},
                              {"frontier_walls", r.frontier_walls}};
   }
-  root["certificate"] = {{"certified_regions", r.certified_regions},
-                         {"regions", r.regions},
-                         {"violations", r.certificate_violations},
-                         {"all_certified", r.certified_regions == r.regions},
-                         {"against", r.unknown == UnknownPolicy::kOccupied
-                                         ? "kept points and frontier walls"
-                                         : "kept points"}};
+  root["certificate"] = {
+      {"certified_regions", r.certified_regions},
+      {"regions", r.regions},
+      {"violations", r.certificate_violations},
+      {"all_certified", r.certified_regions == r.regions},
+      {"against",
+       r.unknown == UnknownPolicy::kOccupied ? "kept points and frontier walls" : "kept points"}};
   json per_seed = json::array();
   for (const Region& reg : map.regions) {
     per_seed.push_back({{"id", reg.id},
@@ -453,10 +473,10 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                         {"faces", reg.polytope.num_faces()},
                         {"status", ToString(reg.status)}});
   }
-  root["timings_s"] = {{"filter", r.filter_s},   {"carve", r.carve_s}, {"seeding", r.seeding_s},
-                       {"inflation", r.inflation_s}, {"assemble", r.assemble_s},
-                       {"adjacency", r.adjacency_s}, {"total", r.total_s},
-                       {"per_region", per_seed}};
+  root["timings_s"] = {{"filter", r.filter_s},     {"carve", r.carve_s},
+                       {"seeding", r.seeding_s},   {"inflation", r.inflation_s},
+                       {"assemble", r.assemble_s}, {"adjacency", r.adjacency_s},
+                       {"total", r.total_s},       {"per_region", per_seed}};
   return root.dump(1) + "\n";
 }
 
@@ -469,10 +489,10 @@ std::string BuildSummary(const BuildReport& r) {
         << r.vertical.ceiling_height << " (" << r.vertical.tiles.size() << " tiles of "
         << r.vertical.tile_size << " with their own, ceilings up to " << r.vertical.HighestCeiling()
         << ", floors down to " << r.vertical.LowestFloor() << ", " << r.height_limit_faces
-        << " faces under them); seen free " << r.observed_free.free_area
-        << " map units^2 in " << r.observed_free.free_columns << " columns, unknown around it "
-        << r.observed_free.unknown_area << ", frontier "
-        << r.observed_free.frontier_columns << " columns\n";
+        << " faces under them); seen free " << r.observed_free.free_area << " map units^2 in "
+        << r.observed_free.free_columns << " columns, unknown around it "
+        << r.observed_free.unknown_area << ", frontier " << r.observed_free.frontier_columns
+        << " columns\n";
     const ObservedFreeReport& f = r.observed_free;
     out << "viewing rays: " << f.rays << " (" << f.rays_blocked << " blocked";
     if (f.inferred_observations > 0 || f.candidate_viewers > 0) {
@@ -486,9 +506,9 @@ std::string BuildSummary(const BuildReport& r) {
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"
       << r.filters.removed_statistical << ", trajectory -" << r.filters.removed_trajectory
       << ", clearance -" << r.filters.removed_clearance << ")\n"
-      << r.seeds << " seeds every " << r.options.seed_spacing.value_or(0.0) << " map units (scale: local "
-      << r.scale.local << ", spread " << r.scale.spread << "), box half-extent "
-      << r.options.box_half_extent.value_or(0.0) << "\n"
+      << r.seeds << " seeds every " << r.options.seed_spacing.value_or(0.0)
+      << " map units (scale: local " << r.scale.local << ", spread " << r.scale.spread
+      << "), box half-extent " << r.options.box_half_extent.value_or(0.0) << "\n"
       << r.regions << " regions, " << r.blocked_seeds << " seeds blocked, " << r.adjacency_pairs
       << " adjacent pairs, consecutive overlap " << r.consecutive_overlaps << "/"
       << r.consecutive_pairs << "\n"
@@ -496,8 +516,8 @@ std::string BuildSummary(const BuildReport& r) {
       << r.certificate_violations << " violations\n"
       << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", carve "
       << 1e3 * r.carve_s << ", seeding " << 1e3 * r.seeding_s << ", inflation and mesh "
-      << 1e3 * r.inflation_s << ", assemble " << 1e3 * r.assemble_s << ", adjacency " << 1e3 * r.adjacency_s
-      << ") on " << r.options.num_threads << " threads\n";
+      << 1e3 * r.inflation_s << ", assemble " << 1e3 * r.assemble_s << ", adjacency "
+      << 1e3 * r.adjacency_s << ") on " << r.options.num_threads << " threads\n";
   return out.str();
 }
 

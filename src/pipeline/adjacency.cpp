@@ -18,7 +18,8 @@ bool SegmentDeepInBoth(const Region& a, const Region& b, double touch) {
   // Twice the depth asked for: the interval ends are rounded, a point strictly between them
   // keeps more than `touch` to every face.
   return a.polytope.ClipSegment(p, q, &a0, &a1, -2.0 * touch) &&
-         b.polytope.ClipSegment(p, q, &b0, &b1, -2.0 * touch) && std::max(a0, b0) < std::min(a1, b1);
+         b.polytope.ClipSegment(p, q, &b0, &b1, -2.0 * touch) &&
+         std::max(a0, b0) < std::min(a1, b1);
 }
 
 // True iff some face plane of `a` has every vertex of `b` on or beyond it: then no point of `b`

@@ -20,7 +20,8 @@ struct Prism {
   std::array<Vec3, 2> u;
   std::array<double, 2> length;
   explicit Prism(const HeightLimit& t)
-      : corner(t.corner), u{t.side1.normalized(), t.side2.normalized()},
+      : corner(t.corner),
+        u{t.side1.normalized(), t.side2.normalized()},
         length{t.side1.norm(), t.side2.norm()} {}
   bool Contains(const Vec3& x, double tol) const {
     for (int k = 0; k < 2; ++k) {
@@ -36,7 +37,8 @@ struct Prism {
 std::vector<std::pair<int, int>> MeshEdges(const PolytopeMesh& mesh) {
   std::set<std::pair<int, int>> edges;
   for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k)
+      edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
   }
   return {edges.begin(), edges.end()};
 }
@@ -68,16 +70,19 @@ double HighestOverTile(const Polytope& region, const PolytopeMesh& mesh,
   const double reach = 4.0 * scale + 1.0;
   for (int a = 0; a < 2; ++a) {
     for (int b = 0; b < 2; ++b) {
-      const Vec3 foot = prism.corner + a * prism.length[0] * prism.u[0] + b * prism.length[1] * prism.u[1];
+      const Vec3 foot =
+          prism.corner + a * prism.length[0] * prism.u[0] + b * prism.length[1] * prism.u[1];
       const Vec3 lo = foot - reach * tile.direction, hi = foot + reach * tile.direction;
       double t0, t1;
-      if (region.ClipSegment(lo, hi, &t0, &t1)) best = std::max(best, tile.direction.dot(lo + t1 * (hi - lo)));
+      if (region.ClipSegment(lo, hi, &t0, &t1))
+        best = std::max(best, tile.direction.dot(lo + t1 * (hi - lo)));
     }
   }
   return best;
 }
 
-std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* next, double clearance) {
+std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* next,
+                                        double clearance) {
   const Prism prism(tile);
   // The edge facing the seed: the side across which the seed lies farthest outside.
   Vec3 inward = Vec3::Zero(), on_edge = Vec3::Zero();
@@ -96,9 +101,11 @@ std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* nex
       on_edge = prism.corner + prism.length[k] * prism.u[k];
     }
   }
-  const Vec3 e = on_edge - tile.direction.dot(on_edge) * tile.direction + tile.limit * tile.direction;
+  const Vec3 e =
+      on_edge - tile.direction.dot(on_edge) * tile.direction + tile.limit * tile.direction;
   auto keeps = [&](const Vec3& n, double b) {
-    return n.dot(Vec3::Zero()) <= b - clearance && (next == nullptr || n.dot(*next) <= b - clearance);
+    return n.dot(Vec3::Zero()) <= b - clearance &&
+           (next == nullptr || n.dot(*next) <= b - clearance);
   };
   if (outside > 0.0) {
     for (double deg : {45.0, 30.0, 15.0}) {

@@ -20,9 +20,10 @@ IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_u
   if (!from_data.empty()) {
     std::string names;
     for (const std::string& n : from_data) names += (names.empty() ? "" : ", ") + n;
-    throw OptionError(names, "auto",
-                      "explicit lengths: these would be taken from the map's scale, and incremental "
-                      "results may not depend on data that has not arrived yet");
+    throw OptionError(
+        names, "auto",
+        "explicit lengths: these would be taken from the map's scale, and incremental "
+        "results may not depend on data that has not arrived yet");
   }
   impl_->options = std::move(options);
 }

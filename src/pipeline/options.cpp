@@ -46,7 +46,8 @@ std::string Num(double v) {
 }
 
 // Every optional length of the options, by its report.json name.
-void ForEachLength(BuildOptions& o, const std::function<void(const char*, std::optional<double>&)>& f) {
+void ForEachLength(BuildOptions& o,
+                   const std::function<void(const char*, std::optional<double>&)>& f) {
   f("seed_spacing", o.seed_spacing);
   f("box_half_extent", o.box_half_extent);
   f("filters.trajectory_distance", o.filters.trajectory_distance);
@@ -89,8 +90,8 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   // The box holds the next seed and reaches the structure around the path; with floor and
   // ceiling bounding regions, both from any seed between them.
   if (!o.box_half_extent) {
-    o.box_half_extent = std::min(extent, std::max({3.0 * scale.local, scale.spread,
-                                                   1.5 * *o.seed_spacing, scale.height}));
+    o.box_half_extent = std::min(
+        extent, std::max({3.0 * scale.local, scale.spread, 1.5 * *o.seed_spacing, scale.height}));
   }
   return o;
 }

@@ -106,8 +106,9 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       throw OptionError("vertical.floor_height", Num(*options.vertical.floor_height),
                         "below the trajectory (its lowest pose at height " + Num(lowest) + ")");
     }
-    const ObservedFreeMap observed = BuildObservedFree(input, kept_idx, trajectory, *vertical, report->scale,
-                                                       options.observed_free, &report->observed_free);
+    const ObservedFreeMap observed =
+        BuildObservedFree(input, kept_idx, trajectory, *vertical, report->scale,
+                          options.observed_free, &report->observed_free);
     map.frontier_walls = observed.FrontierWalls();
     report->vertical = *vertical;
     report->frontier_walls = static_cast<int>(map.frontier_walls.size());
@@ -133,9 +134,11 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     const double needed = std::floor(length / spacing) + 2.0;
     if (needed > options.max_seeds) {
       throw OptionError("seed_spacing", Num(spacing),
-                        "at most max_seeds = " + std::to_string(options.max_seeds) + " seeds along the path, which is " +
-                            Num(length) + " map units long and would need about " + Num(needed) +
-                            ": a spacing of at least " + Num(length / (options.max_seeds - 1)) + ", or a larger max_seeds");
+                        "at most max_seeds = " + std::to_string(options.max_seeds) +
+                            " seeds along the path, which is " + Num(length) +
+                            " map units long and would need about " + Num(needed) +
+                            ": a spacing of at least " + Num(length / (options.max_seeds - 1)) +
+                            ", or a larger max_seeds");
     }
   }
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, spacing);
@@ -172,10 +175,12 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 3-5. Per seed, in parallel, in coordinates centred on the seed: inflate, certify, mesh.
   t = Clock::now();
-  std::vector<SeedOutcome> outcomes = previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
+  std::vector<SeedOutcome> outcomes =
+      previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
   outcomes.resize(seeds.size());
-  state->outcomes = SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
-                                         options.inflation, options.num_threads, std::move(outcomes));
+  state->outcomes =
+      SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
+                           options.inflation, options.num_threads, std::move(outcomes));
   report->inflation_s = Seconds(t);
   t = Clock::now();
   AssembleMap(state->outcomes, &map, report);

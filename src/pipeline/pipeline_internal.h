@@ -25,7 +25,7 @@ inline double TouchTolerance(double box_half_extent) { return 1e-9 * box_half_ex
 /// keeps direction . x <= limit (direction +up for a ceiling, -up for a floor, limit already
 /// `margin` inside). Coordinates centred on the seed.
 struct HeightLimit {
-  Vec3 corner = Vec3::Zero();  ///< a tile corner, at height 0 along up
+  Vec3 corner = Vec3::Zero();                       ///< a tile corner, at height 0 along up
   Vec3 side1 = Vec3::Zero(), side2 = Vec3::Zero();  ///< the tile's sides, across up
   Vec3 direction = Vec3::UnitZ();
   double limit = 0.0;
@@ -50,7 +50,8 @@ std::vector<std::pair<int, int>> MeshEdges(const PolytopeMesh& mesh);
 /// facing the seed (at the origin), at the limit, tilted towards the seed by at most 45 degrees
 /// so that the seed and `next` (if given) stay `clearance` inside; horizontal, or vertical at
 /// the edge, where no tilt keeps them.
-std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* next, double clearance);
+std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* next,
+                                        double clearance);
 
 /// The tiles near `origin` (within `reach` across up) whose ceiling lies below `ceiling` or
 /// whose floor lies above `floor`, as limits `margin` inside them, centred on `origin`.
@@ -76,8 +77,9 @@ struct SeedProblem {
   std::vector<HeightLimit> height_limits;
   bool operator==(const SeedProblem& o) const {
     return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
-           (!has_next || next == o.next) && in_reach == o.in_reach && walls_in_reach == o.walls_in_reach &&
-           extra_A == o.extra_A && extra_b == o.extra_b && height_limits == o.height_limits;
+           (!has_next || next == o.next) && in_reach == o.in_reach &&
+           walls_in_reach == o.walls_in_reach && extra_A == o.extra_A && extra_b == o.extra_b &&
+           height_limits == o.height_limits;
   }
 };
 

@@ -52,9 +52,10 @@ void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
   if (!(extent <= kMaxMapExtent)) {
     double largest = 0.0;
     const std::string where = LargestCoordinate(points, trajectory, &largest);
-    throw InputError("the map spans " + Num(extent) + " map units (points and trajectory), beyond the " +
-                     Num(kMaxMapExtent) + " navspace supports; the largest coordinate is " + Num(largest) +
-                     " (" + where + "): other units, or a far outlier or broken pose?");
+    throw InputError("the map spans " + Num(extent) +
+                     " map units (points and trajectory), beyond the " + Num(kMaxMapExtent) +
+                     " navspace supports; the largest coordinate is " + Num(largest) + " (" +
+                     where + "): other units, or a far outlier or broken pose?");
   }
 }
 
@@ -63,21 +64,26 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
   for (const Vec3& p : points) box.extend(p);
   const double points_extent = box.diagonal().norm();
   if (!(scale.local >= kMinLocalScale)) {
-    throw InputError("map too small for navspace's tolerances: its local scale (median distance from a pose to "
-                     "its 10th nearest point) is " + Num(scale.local) + " map units, below " + Num(kMinLocalScale) +
-                     ": give the coordinates in smaller units (metres rather than kilometres)");
+    throw InputError(
+        "map too small for navspace's tolerances: its local scale (median distance from a pose to "
+        "its 10th nearest point) is " +
+        Num(scale.local) + " map units, below " + Num(kMinLocalScale) +
+        ": give the coordinates in smaller units (metres rather than kilometres)");
   }
   double largest = 0.0;
   const std::string where = LargestCoordinate(points, trajectory, &largest);
   if (!(largest <= kMaxCoordinateOverScale * scale.local)) {
-    throw InputError("map too large for its detail: coordinates reach " + Num(largest) + " map units (" + where +
-                     ") against a local scale of " + Num(scale.local) + ", more than " + Num(kMaxCoordinateOverScale) +
-                     " times it: subtract an offset (the first pose, say) from points and trajectory");
+    throw InputError(
+        "map too large for its detail: coordinates reach " + Num(largest) + " map units (" + where +
+        ") against a local scale of " + Num(scale.local) + ", more than " +
+        Num(kMaxCoordinateOverScale) +
+        " times it: subtract an offset (the first pose, say) from points and trajectory");
   }
   if (points_extent > 0.0 && scale.local > points_extent) {
-    throw InputError("the trajectory lies far from the map points: its poses are typically " + Num(scale.local) +
-                     " map units from their 10th nearest point, beyond the points' whole extent (" +
-                     Num(points_extent) + "): are points and trajectory in the same frame and units?");
+    throw InputError(
+        "the trajectory lies far from the map points: its poses are typically " + Num(scale.local) +
+        " map units from their 10th nearest point, beyond the points' whole extent (" +
+        Num(points_extent) + "): are points and trajectory in the same frame and units?");
   }
   if (trajectory.size() >= 3) {
     std::vector<double> steps;
@@ -87,10 +93,11 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
     const double median_step = Median(steps);
     for (size_t i = 0; i < steps.size(); ++i) {
       if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
-        throw InputError("trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
-                         " map units from pose " + std::to_string(i) + ": beyond the map points' extent (" +
-                         Num(points_extent) + ") and " + Num(steps[i] / std::max(median_step, 1e-300)) +
-                         " times the median step; a broken pose? Remove it, or split the trajectory there");
+        throw InputError(
+            "trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
+            " map units from pose " + std::to_string(i) + ": beyond the map points' extent (" +
+            Num(points_extent) + ") and " + Num(steps[i] / std::max(median_step, 1e-300)) +
+            " times the median step; a broken pose? Remove it, or split the trajectory there");
       }
     }
   }

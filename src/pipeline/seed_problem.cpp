@@ -24,7 +24,8 @@ Points Midpoints(const Segments& walls) {
 }  // namespace
 
 WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tree(midpoints) {
-  for (const Segment& g : walls) max_half_length = std::max(max_half_length, 0.5 * (g.b - g.a).norm());
+  for (const Segment& g : walls)
+    max_half_length = std::max(max_half_length, 0.5 * (g.b - g.a).norm());
 }
 
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
@@ -54,7 +55,8 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   for (const auto& [d2, i] : found) p.in_reach.push_back(obstacles[i] - p.origin);
   // Walls that meet the box grown by margin, by index.
   if (walls.tree.size() > 0) {
-    std::vector<int> near = walls.tree.WithinRadius(p.origin, std::sqrt(3.0) * reach + walls.max_half_length);
+    std::vector<int> near =
+        walls.tree.WithinRadius(p.origin, std::sqrt(3.0) * reach + walls.max_half_length);
     std::sort(near.begin(), near.end());
     const Polytope box = Polytope::Box(Vec3::Constant(-reach), Vec3::Constant(reach));
     for (int i : near) {
@@ -70,7 +72,8 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
                       const InflationOptions& options) {
   const auto t_seed = Clock::now();
   Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
-  for (int i = 0; i < p.extra_A.rows(); ++i) bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
+  for (int i = 0; i < p.extra_A.rows(); ++i)
+    bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
   const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
   const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
   const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
@@ -90,8 +93,8 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   // Local ceilings and floors: a region reaching over a tile whose ceiling is lower (floor
   // higher) than its seed's gets a face keeping it under (over) that tile. Faces only shrink the
   // region, so one pass settles every tile and the certificate still holds.
-  std::vector<std::pair<int, int>> edges = p.height_limits.empty() ? std::vector<std::pair<int, int>>()
-                                                                    : MeshEdges(mesh);
+  std::vector<std::pair<int, int>> edges =
+      p.height_limits.empty() ? std::vector<std::pair<int, int>>() : MeshEdges(mesh);
   for (const HeightLimit& tile : p.height_limits) {
     if (HighestOverTile(polytope, mesh, edges, tile) <= tile.limit) continue;
     const auto [n, b] = HeightLimitFace(tile, p.has_next ? &p.next : nullptr, 1e-6 * h);
@@ -123,7 +126,8 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   region.status = r.status;
   region.iterations = r.iterations;
   region.obstacle_points = r.active_points + r.repair_faces;
-  region.contains_next_seed = r.contains_next_seed && (!p.has_next || polytope.Contains(p.next, 0.0));
+  region.contains_next_seed =
+      r.contains_next_seed && (!p.has_next || polytope.Contains(p.next, 0.0));
   region.certificate = r.certificate;
   region.time_s = Seconds(t_seed);
   return out;
@@ -136,8 +140,10 @@ std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& ori
   const double up_origin = v.up.dot(origin);
   for (const VerticalEstimate::Patch& p : v.PatchesNear(origin, std::sqrt(2.0) * reach)) {
     const Vec3 corner = p.corner - origin + up_origin * v.up;  // at height 0
-    if (p.ceiling_height < ceiling) out.push_back({corner, p.side1, p.side2, v.up, p.ceiling_height - margin - up_origin});
-    if (p.floor_height > floor) out.push_back({corner, p.side1, p.side2, -v.up, -(p.floor_height + margin - up_origin)});
+    if (p.ceiling_height < ceiling)
+      out.push_back({corner, p.side1, p.side2, v.up, p.ceiling_height - margin - up_origin});
+    if (p.floor_height > floor)
+      out.push_back({corner, p.side1, p.side2, -v.up, -(p.floor_height + margin - up_origin)});
   }
   return out;
 }

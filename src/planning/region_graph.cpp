@@ -6,7 +6,6 @@
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/connected_components.hpp>
 
-
 #include <cmath>
 #include <optional>
 #include <limits>
@@ -17,8 +16,9 @@
 
 namespace navspace {
 
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                    boost::property<boost::edge_weight_t, double>>;
+using Graph =
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                          boost::property<boost::edge_weight_t, double>>;
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 
 struct RegionGraph::Impl {
@@ -60,10 +60,14 @@ class Heuristic : public boost::astar_heuristic<Graph, double> {
 
 const char* ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kStartOutside: return "start outside every region";
-    case PlanStatus::kGoalOutside: return "goal outside every region";
-    case PlanStatus::kNoPath: return "no path";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kStartOutside:
+      return "start outside every region";
+    case PlanStatus::kGoalOutside:
+      return "goal outside every region";
+    case PlanStatus::kNoPath:
+      return "no path";
   }
   return "?";
 }
@@ -74,7 +78,8 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
   const int n = static_cast<int>(map.regions.size());
   if (index_->size() != n) {
     throw InputError("RegionGraph: the index holds " + std::to_string(index_->size()) +
-                     " regions, the map " + std::to_string(n) + ": build the index from the map's regions");
+                     " regions, the map " + std::to_string(n) +
+                     ": build the index from the map's regions");
   }
   centres_.resize(n);
   for (int i = 0; i < n; ++i) centres_[i] = map.regions[i].ellipsoid.d;
@@ -92,8 +97,9 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
     // radius is the one the returned centre achieves (exact for it, even if the solver stops
     // early).
     const double scale = 1.0 + centres_[a].cwiseAbs().maxCoeff();
-    const ChebyshevBall ball = ComputeIntersectionBall(
-        map.regions[a].polytope, map.regions[b].polytope, 0.5 * (centres_[a] + centres_[b]), 1e-6 * scale);
+    const ChebyshevBall ball =
+        ComputeIntersectionBall(map.regions[a].polytope, map.regions[b].polytope,
+                                0.5 * (centres_[a] + centres_[b]), 1e-6 * scale);
     if (!(ball.radius - r > 1e-9 * scale)) return;
     // The centre must lie inside both eroded polytopes (it does, by the radius; checked).
     if (index_->eroded(a).SignedViolation(ball.center) > 0.0 ||
@@ -137,7 +143,8 @@ Polytope RegionGraph::OverlapPolytope(int i) const {
 
 int RegionGraph::num_nodes() const { return static_cast<int>(boost::num_vertices(impl_->graph)); }
 
-RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options) const {
+RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal,
+                             const RegionPlanOptions& options) const {
   RegionPath out;
   if (!start.allFinite() || !goal.allFinite()) {
     throw InputError("plan: start and goal must be finite");
@@ -157,8 +164,8 @@ RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal, const RegionPl
   if (g < 0) return outside(PlanStatus::kGoalOutside, "goal", goal);
   if (component_[s] != component_[g]) {
     out.status = PlanStatus::kNoPath;
-    out.message = "start (region " + std::to_string(s) + ") and goal (region " +
-                  std::to_string(g) + ") lie in regions that no chain of overlaps joins";
+    out.message = "start (region " + std::to_string(s) + ") and goal (region " + std::to_string(g) +
+                  ") lie in regions that no chain of overlaps joins";
     return out;
   }
   // A* over regions.

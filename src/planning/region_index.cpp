@@ -41,7 +41,8 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
     if (r.polytope.num_faces() > 0xffff) {
-      throw InputError("region " + std::to_string(i) + " has " + std::to_string(r.polytope.num_faces()) +
+      throw InputError("region " + std::to_string(i) + " has " +
+                       std::to_string(r.polytope.num_faces()) +
                        " faces; the index takes at most 65535 per region");
     }
     Eigen::VectorXd b = r.polytope.b();
@@ -88,8 +89,10 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   for (int i = 0; i < n; ++i) {
     if (!usable_[i]) continue;
     const Polytope& P = eroded_[i];
-    const Eigen::Array3i lo = ((boxes[i].min() - bounds_.min()).array() / cell_).floor().cast<int>().max(0);
-    const Eigen::Array3i hi = ((boxes[i].max() - bounds_.min()).array() / cell_).floor().cast<int>().min(dims_ - 1);
+    const Eigen::Array3i lo =
+        ((boxes[i].min() - bounds_.min()).array() / cell_).floor().cast<int>().max(0);
+    const Eigen::Array3i hi =
+        ((boxes[i].max() - bounds_.min()).array() / cell_).floor().cast<int>().min(dims_ - 1);
     const Eigen::VectorXd l1 = P.A().cwiseAbs().rowwise().sum();
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
@@ -218,7 +221,8 @@ SegmentCover RegionIndex::Cover(const Vec3& p, const Vec3& q) const {
   const Vec3 d = q - p;
   double t = std::min(reach, 1.0);
   double step = 4.0 * std::numeric_limits<double>::epsilon() *
-                (1.0 + p.cwiseAbs().maxCoeff() + q.cwiseAbs().maxCoeff()) / std::max(d.norm(), 1e-300);
+                (1.0 + p.cwiseAbs().maxCoeff() + q.cwiseAbs().maxCoeff()) /
+                std::max(d.norm(), 1e-300);
   for (int k = 0; k < 40 && t > 0.0 && !Contains(p + t * d); ++k) {
     t = std::max(0.0, t - step);
     step *= 4.0;
@@ -265,7 +269,8 @@ double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) cons
   for (;;) {
     int axis;
     const double tb = std::min(1.0, t_max.minCoeff(&axis));
-    const long cell = c.x() + static_cast<long>(dims_.x()) * (c.y() + static_cast<long>(dims_.y()) * c.z());
+    const long cell =
+        c.x() + static_cast<long>(dims_.x()) * (c.y() + static_cast<long>(dims_.y()) * c.z());
     // Passes over the cell's entries until the portion [ta, tb] is covered or nothing grows.
     for (bool grew = true; grew && reach < tb;) {
       grew = false;

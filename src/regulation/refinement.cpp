@@ -108,7 +108,8 @@ void RefinementOptions::Validate() const {
                       "0 <= polynomial_order <= 5");
   }
   if (interpolate && !triangulate) {
-    throw OptionError("refinement.interpolate", "on", "interpolation needs the triangulation (turn both off, or triangulate on)");
+    throw OptionError("refinement.interpolate", "on",
+                      "interpolation needs the triangulation (turn both off, or triangulate on)");
   }
 }
 
@@ -170,7 +171,8 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     for (const auto& q : *cloud) out.mesh_vertices.push_back(Position(q));
     for (const auto& poly : polygons) {
       if (poly.vertices.size() != 3) continue;
-      out.triangles.push_back({static_cast<int>(poly.vertices[0]), static_cast<int>(poly.vertices[1]),
+      out.triangles.push_back({static_cast<int>(poly.vertices[0]),
+                               static_cast<int>(poly.vertices[1]),
                                static_cast<int>(poly.vertices[2])});
     }
   }
@@ -191,12 +193,14 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     // more points than memory holds.
     double added = 0.0;
     for (const auto& [a, b] : edges) {
-      added += std::floor((Position(vertices[b]) - Position(vertices[a])).norm() / out.edge_spacing);
+      added +=
+          std::floor((Position(vertices[b]) - Position(vertices[a])).norm() / out.edge_spacing);
     }
     if (added > kMaxRefinedPoints) {
       throw OptionError("refinement.edge_spacing", FormatLength(out.edge_spacing),
-                        "at most " + FormatLength(kMaxRefinedPoints) + " points on the mesh edges (this spacing adds " +
-                            FormatLength(added) + ")");
+                        "at most " + FormatLength(kMaxRefinedPoints) +
+                            " points on the mesh edges (this spacing adds " + FormatLength(added) +
+                            ")");
     }
     for (const auto& [a, b] : edges) {
       const Vec3 pa = Position(vertices[a]), pb = Position(vertices[b]);
@@ -225,12 +229,14 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     double neighbours = 0.0;
     const std::size_t samples = std::min<std::size_t>(32, cloud->size());
     for (std::size_t k = 0; k < samples; ++k) {
-      neighbours += tree->radiusSearch((*cloud)[k * cloud->size() / samples], out.mls_radius, index, sqr);
+      neighbours +=
+          tree->radiusSearch((*cloud)[k * cloud->size() / samples], out.mls_radius, index, sqr);
     }
     neighbours /= static_cast<double>(samples);
     if (neighbours > kMaxMlsNeighbours) {
       throw OptionError("refinement.mls_radius", FormatLength(out.mls_radius),
-                        "at most " + FormatLength(kMaxMlsNeighbours) + " points within the radius (this one holds " +
+                        "at most " + FormatLength(kMaxMlsNeighbours) +
+                            " points within the radius (this one holds " +
                             FormatLength(neighbours) + " on average; the default is 2 leaves, " +
                             FormatLength(2.0 * out.leaf_size) + ")");
     }

@@ -2,7 +2,6 @@
 
 #include "core/parallel_internal.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,14 +16,16 @@ namespace navspace {
 
 void RegulationOptions::Validate() const {
   if (k_nearest < 1 || k_nearest > 1000000) {
-    throw OptionError("regulation.k_nearest", std::to_string(k_nearest), "1 <= k_nearest <= 1000000");
+    throw OptionError("regulation.k_nearest", std::to_string(k_nearest),
+                      "1 <= k_nearest <= 1000000");
   }
   if (!(surface_tolerance >= 0.0) || !std::isfinite(surface_tolerance)) {
     throw OptionError("regulation.surface_tolerance", std::to_string(surface_tolerance),
                       "surface_tolerance >= 0 and finite");
   }
   if (max_shift && !(*max_shift > 0.0)) {
-    throw OptionError("regulation.max_shift", std::to_string(*max_shift), "max_shift > 0 (or auto)");
+    throw OptionError("regulation.max_shift", std::to_string(*max_shift),
+                      "max_shift > 0 (or auto)");
   }
 }
 
@@ -65,7 +66,8 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
   const double surface_radius = 2.0 * out.max_shift;
   std::vector<char> surface_point(n, 1);
   if (std::isfinite(surface_radius)) {
-    for (size_t j = 0; j < n; ++j) surface_point[j] = neighbours[j] == 4 && fourth[j] <= surface_radius;
+    for (size_t j = 0; j < n; ++j)
+      surface_point[j] = neighbours[j] == 4 && fourth[j] <= surface_radius;
   }
   // Per region in parallel, concatenated in region order: the result does not depend on the
   // thread count.
@@ -113,7 +115,8 @@ RegulatedCloud RegulatePoints(const FreeSpaceMap& map, const RegulationOptions& 
       }
       bool inside_other = false;
       for (int c : index.Candidates(x)) {
-        if (c != static_cast<int>(i) && index.eroded(c).SignedViolation(x) < -options.surface_tolerance) {
+        if (c != static_cast<int>(i) &&
+            index.eroded(c).SignedViolation(x) < -options.surface_tolerance) {
           inside_other = true;
           break;
         }

@@ -25,17 +25,20 @@ std::string HeightColour(double f) {
 
 std::array<std::uint8_t, 3> HeightRgb(double f) {
   // A viridis-like ramp through five stops.
-  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  static const double stops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
   f = std::clamp(f, 0.0, 1.0) * 4.0;
   const int i = std::min(3, static_cast<int>(f));
   const double u = f - i;
   std::array<std::uint8_t, 3> c;
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(stops[i][k] + u * (stops[i + 1][k] - stops[i][k]));
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<std::uint8_t>(stops[i][k] + u * (stops[i + 1][k] - stops[i][k]));
   return c;
 }
 
-std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
-                                 const Points& refined, const DensePanelsOptions& options) {
+std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
+                                 const Points& regulated, const Points& refined,
+                                 const DensePanelsOptions& options) {
   // One frame for all panels: the kept points, the trajectory and the regulated points.
   Eigen::AlignedBox2d frame;
   for (const Vec3& p : map.obstacles) frame.extend(Vec2(p.x(), p.y()));
@@ -60,14 +63,18 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, con
   std::ostringstream out;
   out.precision(6);
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << 2 * w << "\" height=\""
-      << title_h + 2 * (h + label_h) << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title << "</text>\n";
+      << title_h + 2 * (h + label_h)
+      << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title
+      << "</text>\n";
   auto panel = [&](int k, const std::string& label, auto&& draw) {
     const double ox = (k % 2) * w, oy = title_h + (k / 2) * (h + label_h);
     out << "<g transform=\"translate(" << ox << "," << oy << ")\">\n"
-        << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"14\">" << label << "</text>\n"
+        << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"14\">" << label
+        << "</text>\n"
         << "<g transform=\"translate(0," << label_h << ")\">\n"
-        << "<rect width=\"" << w << "\" height=\"" << h << "\" fill=\"none\" stroke=\"#cccccc\"/>\n";
+        << "<rect width=\"" << w << "\" height=\"" << h
+        << "\" fill=\"none\" stroke=\"#cccccc\"/>\n";
     draw([&](double x) { return (x - frame.min().x()) * s; },
          [&](double y) { return h - (y - frame.min().y()) * s; });
     out << "</g></g>\n";
@@ -90,8 +97,8 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, con
           const bool end = near_ends(p);
           if (end != (pass == 0)) continue;
           out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\""
-              << (end ? 0.5 * r : r) << "\" fill=\"" << (end ? "#d9d9d9" : HeightColour((p.z() - zmin) / zspan))
-              << "\"/>\n";
+              << (end ? 0.5 * r : r) << "\" fill=\""
+              << (end ? "#d9d9d9" : HeightColour((p.z() - zmin) / zspan)) << "\"/>\n";
         }
       }
     };
@@ -101,15 +108,20 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, con
     for (const Region& r : map.regions) {
       const std::vector<Vec2> hull = ConvexHull2d(r.vertices);
       if (hull.size() < 3) continue;
-      out << "<polygon fill=\"#1f77b4\" fill-opacity=\"0.08\" stroke=\"#1f77b4\" stroke-width=\"0.6\" points=\"";
+      out << "<polygon fill=\"#1f77b4\" fill-opacity=\"0.08\" stroke=\"#1f77b4\" "
+             "stroke-width=\"0.6\" points=\"";
       for (const Vec2& p : hull) out << X(p.x()) << "," << Y(p.y()) << " ";
       out << "\"/>\n";
     }
     dots(map.obstacles, "#222222", 0.9)(X, Y);
   });
-  panel(2, "(c) regulated points (" + std::to_string(regulated.size()) + "), colour: height, floor and ceiling pale",
+  panel(2,
+        "(c) regulated points (" + std::to_string(regulated.size()) +
+            "), colour: height, floor and ceiling pale",
         dots(regulated, "", 0.9));
-  panel(3, "(d) refined points (" + std::to_string(refined.size()) + "), colour: height, floor and ceiling pale",
+  panel(3,
+        "(d) refined points (" + std::to_string(refined.size()) +
+            "), colour: height, floor and ceiling pale",
         dots(refined, "", 0.7));
   out << "</svg>\n";
   return out.str();

@@ -109,10 +109,11 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
     for (const Segment& g : map.frontier_walls) walls.emplace_back(X(g.a.x()), Y(g.a.y()));
     std::sort(walls.begin(), walls.end());
     walls.erase(std::unique(walls.begin(), walls.end(),
-                             [](const auto& a, const auto& b) {
-                               return std::abs(a.first - b.first) < 0.5 && std::abs(a.second - b.second) < 0.5;
-                             }),
-                 walls.end());
+                            [](const auto& a, const auto& b) {
+                              return std::abs(a.first - b.first) < 0.5 &&
+                                     std::abs(a.second - b.second) < 0.5;
+                            }),
+                walls.end());
     out << "<g fill=\"#e377c2\" fill-opacity=\"0.5\">\n";
     for (const auto& [x, y] : walls) {
       out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"0.8\"/>\n";
@@ -131,7 +132,8 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   }
   if (!map.trajectory.empty()) {
     out << "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
-    for (const Pose& p : map.trajectory) out << X(p.position.x()) << "," << Y(p.position.y()) << " ";
+    for (const Pose& p : map.trajectory)
+      out << X(p.position.x()) << "," << Y(p.position.y()) << " ";
     out << "\"/>\n";
   }
   out << "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
@@ -141,7 +143,8 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   out << "</g>\n";
   for (const Points& path : options.paths) {
     if (path.empty()) continue;
-    out << "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" stroke-linejoin=\"round\" points=\"";
+    out << "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" "
+           "stroke-linejoin=\"round\" points=\"";
     for (const Vec3& p : path) out << X(p.x()) << "," << Y(p.y()) << " ";
     out << "\"/>\n";
     out << "<circle cx=\"" << X(path.front().x()) << "\" cy=\"" << Y(path.front().y())

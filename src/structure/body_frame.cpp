@@ -6,9 +6,12 @@ namespace navspace {
 
 const char* ToString(BodyFrame frame) {
   switch (frame) {
-    case BodyFrame::kAuto: return "auto";
-    case BodyFrame::kCamera: return "camera";
-    case BodyFrame::kRobot: return "robot";
+    case BodyFrame::kAuto:
+      return "auto";
+    case BodyFrame::kCamera:
+      return "camera";
+    case BodyFrame::kRobot:
+      return "robot";
   }
   return "?";
 }
@@ -22,9 +25,7 @@ BodyFrame ParseBodyFrame(const std::string& name) {
 
 Mat3 RobotFromCamera() {
   Mat3 m;
-  m << 0, 0, 1,
-      -1, 0, 0,
-       0, -1, 0;
+  m << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   return m;
 }
 

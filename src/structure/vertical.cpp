@@ -25,7 +25,6 @@
 namespace navspace {
 namespace {
 
-
 struct Plane {
   bool found = false;
   double height = 0.0;
@@ -67,8 +66,8 @@ Points ColumnExtremes(const Points& pts, const Vec3& dir, double cell) {
 }
 
 // The dominant plane perpendicular to `up` among `pts` (heights relative to `origin`).
-Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origin,
-                            double tolerance, double max_tilt_rad, int min_support) {
+Plane FitPerpendicularPlane(const Points& pts, const Vec3& up, const Vec3& origin, double tolerance,
+                            double max_tilt_rad, int min_support) {
   Plane plane;
   if (static_cast<int>(pts.size()) < std::max(3, min_support)) return plane;
   // In units of the tolerance: PCL's sample checks use absolute thresholds, so a map in other
@@ -150,11 +149,14 @@ struct Band {
 };
 // The densest band `width` wide among the sorted extremes with heights in [lo, hi], at its lower
 // quartile (a tile's surface errs inwards: its points carry the depth noise of a far view).
-std::optional<Band> DensestBand(const std::vector<Extreme>& sorted, double lo, double hi, double width) {
+std::optional<Band> DensestBand(const std::vector<Extreme>& sorted, double lo, double hi,
+                                double width) {
   std::optional<Band> best;
   size_t best_a = 0;
-  const auto first = std::lower_bound(sorted.begin(), sorted.end(), Extreme{lo, Eigen::Vector2d::Zero()});
-  const auto last = std::upper_bound(sorted.begin(), sorted.end(), Extreme{hi, Eigen::Vector2d::Zero()});
+  const auto first =
+      std::lower_bound(sorted.begin(), sorted.end(), Extreme{lo, Eigen::Vector2d::Zero()});
+  const auto last =
+      std::upper_bound(sorted.begin(), sorted.end(), Extreme{hi, Eigen::Vector2d::Zero()});
   for (auto a = first, b = first; a != last; ++a) {
     while (b != last && b->h - a->h <= width) ++b;
     const int n = static_cast<int>(b - a);
@@ -173,7 +175,8 @@ std::optional<Band> DensestBand(const std::vector<Extreme>& sorted, double lo, d
   return best;
 }
 
-std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tolerance, int min_support) {
+std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tolerance,
+                              int min_support) {
   std::sort(h.begin(), h.end());
   const int n = static_cast<int>(h.size());
   const int need = std::max(min_support, (n + 4) / 5);
@@ -186,7 +189,8 @@ std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tole
   // Bands three tolerances wide: a hall's surfaces are seen from afar, with depth noise.
   const double width = 3.0 * tolerance;
   if (const auto up = DensestBand(h, global + 2.0 * tolerance, inf, width)) {
-    if (up->support >= need && up->support > near && count_beyond(up->height + width + 2.0 * tolerance) <= 2) {
+    if (up->support >= need && up->support > near &&
+        count_beyond(up->height + width + 2.0 * tolerance) <= 2) {
       return up;
     }
   }
@@ -194,7 +198,8 @@ std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tole
   // Inside the global height, a tight band of a third of the tile's columns with at most one
   // beyond it: walls seen only part of the way up end at scattered heights, a ceiling in one.
   if (const auto down = DensestBand(h, -inf, global - 2.0 * tolerance, tolerance)) {
-    if (down->support >= std::max(min_support, (n + 2) / 3) && count_beyond(down->height + 3.0 * tolerance) <= 1) {
+    if (down->support >= std::max(min_support, (n + 2) / 3) &&
+        count_beyond(down->height + 3.0 * tolerance) <= 1) {
       return down;
     }
   }
@@ -225,10 +230,11 @@ Eigen::Vector2d PlaneCoordinates(const VerticalEstimate& v, const Vec3& x) {
 }
 
 const VerticalEstimate::Tile* FindTile(const VerticalEstimate& v, long i, long j) {
-  const auto it = std::lower_bound(v.tiles.begin(), v.tiles.end(), std::make_pair(i, j),
-                                   [](const VerticalEstimate::Tile& t, const std::pair<long, long>& k) {
-                                     return std::make_pair(t.i, t.j) < k;
-                                   });
+  const auto it =
+      std::lower_bound(v.tiles.begin(), v.tiles.end(), std::make_pair(i, j),
+                       [](const VerticalEstimate::Tile& t, const std::pair<long, long>& k) {
+                         return std::make_pair(t.i, t.j) < k;
+                       });
   return it != v.tiles.end() && it->i == i && it->j == j ? &*it : nullptr;
 }
 
@@ -238,7 +244,8 @@ const VerticalEstimate::Tile* TileOver(const VerticalEstimate& v, const Vec3& x)
   const Eigen::Vector2d q = PlaneCoordinates(v, x);
   const VerticalEstimate::Tile* t = FindTile(v, static_cast<long>(std::floor(q.x() / v.tile_size)),
                                              static_cast<long>(std::floor(q.y() / v.tile_size)));
-  if (t == nullptr || (q.array() < t->min.array()).any() || (q.array() > t->max.array()).any()) return nullptr;
+  if (t == nullptr || (q.array() < t->min.array()).any() || (q.array() > t->max.array()).any())
+    return nullptr;
   return t;
 }
 
@@ -266,7 +273,8 @@ double VerticalEstimate::HighestCeiling() const {
   return c;
 }
 
-std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x, double reach) const {
+std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x,
+                                                                   double reach) const {
   std::vector<Patch> out;
   if (tiles.empty()) return out;
   const Vec3 e1 = TileAxis(up), e2 = up.cross(e1);
@@ -303,10 +311,12 @@ std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x
 
 void VerticalOptions::Validate() const {
   if (floor_height && !std::isfinite(*floor_height)) {
-    throw OptionError("vertical.floor_height", std::to_string(*floor_height), "a finite height, or auto");
+    throw OptionError("vertical.floor_height", std::to_string(*floor_height),
+                      "a finite height, or auto");
   }
   if (ceiling_height && !std::isfinite(*ceiling_height)) {
-    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height), "a finite height, or auto");
+    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height),
+                      "a finite height, or auto");
   }
   if (up && !(up->allFinite() && up->norm() > 1e-9 && std::isfinite(up->norm()))) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
@@ -328,7 +338,8 @@ void VerticalOptions::Validate() const {
                       "0 < min_plane_support <= 1");
   }
   if (tile_size && !(*tile_size > 0.0 && std::isfinite(*tile_size))) {
-    throw OptionError("vertical.tile_size", std::to_string(*tile_size), "tile_size > 0 and finite, or auto");
+    throw OptionError("vertical.tile_size", std::to_string(*tile_size),
+                      "tile_size > 0 and finite, or auto");
   }
   if (min_tile_support < 3 || min_tile_support > 1000) {
     throw OptionError("vertical.min_tile_support", std::to_string(min_tile_support),
@@ -366,7 +377,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     camera_sum += p.orientation * Vec3(0.0, -1.0, 0.0);
     ++with_orientation;
   }
-  const bool camera_ok = with_orientation > 0 && with_orientation * 2 >= static_cast<int>(trajectory.size()) &&
+  const bool camera_ok = with_orientation > 0 &&
+                         with_orientation * 2 >= static_cast<int>(trajectory.size()) &&
                          camera_sum.norm() / with_orientation > 0.7;
   const Vec3 camera_up = camera_ok ? Vec3(camera_sum.normalized()) : Vec3::Zero();
 
@@ -380,13 +392,15 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
   // Planar: the middle axis well above the smallest, and above the solver's rounding (relative
   // to the largest), so a straight path is not planar in any units.
-  const bool planar = trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 1e-12 * ev(2)) && ev(1) > 0.0;
+  const bool planar =
+      trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 1e-12 * ev(2)) && ev(1) > 0.0;
   Vec3 plane_up = eig.eigenvectors().col(0).normalized();
 
   if (options.up) {
     out.up = options.up->normalized();
     out.up_source = "option";
-  } else if (planar && (!camera_ok || std::abs(plane_up.dot(camera_up)) > std::cos(25.0 * kDegree))) {
+  } else if (planar &&
+             (!camera_ok || std::abs(plane_up.dot(camera_up)) > std::cos(25.0 * kDegree))) {
     if (camera_ok) {
       if (plane_up.dot(camera_up) < 0.0) plane_up = -plane_up;
     } else {
@@ -455,7 +469,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   if (options.ceiling_height) {
     out.ceiling_height = *options.ceiling_height;
   } else {
-    const Plane ceiling = FitPerpendicularPlane(above, out.up, mean, tolerance, tilt, support(above));
+    const Plane ceiling =
+        FitPerpendicularPlane(above, out.up, mean, tolerance, tilt, support(above));
     out.ceiling_from_points = ceiling.found;
     out.ceiling_support = ceiling.support;
     out.ceiling_height = ceiling.found ? ceiling.height : out.path_max_height + cap;
@@ -483,19 +498,22 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
       }
     }
     for (const auto& [key, extremes] : by_tile) {
-      VerticalEstimate::Tile tile{key.first, key.second, out.floor_height, out.ceiling_height, 0, 0, {}, {}};
+      VerticalEstimate::Tile tile{key.first, key.second, out.floor_height, out.ceiling_height, 0, 0,
+                                  {},        {}};
       bool any = false;
       auto extend = [&](const Band& b) {
         tile.min = any ? Eigen::Vector2d(tile.min.cwiseMin(b.min)) : b.min;
         tile.max = any ? Eigen::Vector2d(tile.max.cwiseMax(b.max)) : b.max;
         any = true;
       };
-      if (const auto f = LocalBand(extremes.first, -out.floor_height, tolerance, options.min_tile_support)) {
+      if (const auto f =
+              LocalBand(extremes.first, -out.floor_height, tolerance, options.min_tile_support)) {
         tile.floor_height = -f->height;
         tile.floor_support = f->support;
         extend(*f);
       }
-      if (const auto c = LocalBand(extremes.second, out.ceiling_height, tolerance, options.min_tile_support)) {
+      if (const auto c =
+              LocalBand(extremes.second, out.ceiling_height, tolerance, options.min_tile_support)) {
         tile.ceiling_height = c->height;
         tile.ceiling_support = c->support;
         extend(*c);

@@ -134,7 +134,8 @@ double GroundTruth::DistanceToWalls(const Vec3& p) const {
     if (!PolygonContains(z.area, q)) continue;
     // Inside a zone: walls, floor, the zone's ceiling, and the step down to ceiling_z beyond
     // the zone's edges (edges on walls are no nearer than the walls themselves).
-    const double step = std::hypot(PolygonEdgeDistance(z.area, q), std::max(0.0, ceiling_z - p.z()));
+    const double step =
+        std::hypot(PolygonEdgeDistance(z.area, q), std::max(0.0, ceiling_z - p.z()));
     return std::min({DistanceToEdges2D(q), p.z() - floor_z, z.ceiling_z - p.z(), step});
   }
   return base;  // under ceiling_z, outside every zone
@@ -154,7 +155,8 @@ double GroundTruth::FreeVolume() const {
   for (const Polygon2& poly : outer_boundaries) area += PolygonArea(poly);
   for (const Polygon2& poly : obstacles) area -= PolygonArea(poly);
   double volume = area * (ceiling_z - floor_z);
-  for (const CeilingZone& z : ceiling_zones) volume += PolygonArea(z.area) * (z.ceiling_z - ceiling_z);
+  for (const CeilingZone& z : ceiling_zones)
+    volume += PolygonArea(z.area) * (z.ceiling_z - ceiling_z);
   return volume;
 }
 
@@ -209,7 +211,8 @@ void GroundTruth::Validate(const std::string& source_name) const {
       if (sign * c < 0.0) fail(where + ".area is not convex");
       if (c != 0.0) sign = c;
       // Each vertex, nudged towards the centre, in the floor plan.
-      if (!IsFree2D(z.area[k] + 1e-6 * (centre - z.area[k]))) fail(where + ".area leaves the floor plan");
+      if (!IsFree2D(z.area[k] + 1e-6 * (centre - z.area[k])))
+        fail(where + ".area leaves the floor plan");
     }
   }
   if (walls.empty()) fail("walls is empty: the boundary metric needs at least one wall");

@@ -214,7 +214,8 @@ class Generator {
     const double t = (truth_.ceiling_z - c3.z()) / (p3.z() - c3.z());  // where z = ceiling_z
     const double t0 = c3.z() > truth_.ceiling_z ? 0.0 : t, t1 = p3.z() > truth_.ceiling_z ? 1.0 : t;
     // Ends nudged inwards: p may lie on a zone's edge (a point of the step).
-    const Vec2 q0 = (c3 + (t0 + 1e-9) * (p3 - c3)).head<2>(), q1 = (c3 + (t1 - 1e-9) * (p3 - c3)).head<2>();
+    const Vec2 q0 = (c3 + (t0 + 1e-9) * (p3 - c3)).head<2>(),
+               q1 = (c3 + (t1 - 1e-9) * (p3 - c3)).head<2>();
     for (const CeilingZone& z : truth_.ceiling_zones) {
       if (PolygonContains(z.area, q0) && PolygonContains(z.area, q1)) return false;
     }
@@ -336,7 +337,8 @@ class Generator {
       for (const Vec2& v : zone.area) box.extend(v);
       const long count = std::lround(PolygonArea(zone.area) * density);
       for (long i = 0; i < count;) {
-        const double y = rng_.Uniform(box.min().y(), box.max().y());  // y first: see Rng::UnitVector
+        const double y =
+            rng_.Uniform(box.min().y(), box.max().y());  // y first: see Rng::UnitVector
         const Vec2 q(rng_.Uniform(box.min().x(), box.max().x()), y);
         if (!PolygonContains(zone.area, q)) continue;
         ++i;

@@ -133,7 +133,8 @@ SyntheticWorld MakeTwoLoops(const SquareLoopOptions& o, bool high_hall) {
     throw OptionError("SquareLoopOptions.turn_radius", buf,
                       "0 <= turn_radius <= 0.55 in the two_loops world (the lap in the room)");
   }
-  return internal::GenerateWorld(TwoLoopsSpec(o.barren_stretches, high_hall), internal::ToPointModel(o));
+  return internal::GenerateWorld(TwoLoopsSpec(o.barren_stretches, high_hall),
+                                 internal::ToPointModel(o));
 }
 
 }  // namespace

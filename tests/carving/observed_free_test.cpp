@@ -65,8 +65,8 @@ TEST(ObservedFree, RaysCarveTheCorridorAndNothingBehindWalls) {
   o.cell_size = 0.2;
   o.swept_radius = 0.2;
   ObservedFreeReport rep;
-  const ObservedFreeMap m = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical,
-                                              {1.0, 1.0}, o, &rep);
+  const ObservedFreeMap m =
+      BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &rep);
   EXPECT_GT(rep.rays, 0);
   EXPECT_EQ(rep.inferred_observations, 0);
   // Along the path and half way to the seen walls: free.
@@ -130,11 +130,12 @@ TEST(ObservedFree, InferredViewersWhenTheInputHasNone) {
   ObservedFreeReport with, without;
   BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &with);
   c.map.observations.clear();
-  const ObservedFreeMap m =
-      BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &without);
+  const ObservedFreeMap m = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical,
+                                              {1.0, 1.0}, o, &without);
   EXPECT_GT(without.inferred_observations, 0);
   EXPECT_EQ(without.points_with_inferred_viewers, static_cast<int>(c.map.points.size()));
-  EXPECT_LE(without.inferred_observations, o.max_inferred_viewers * static_cast<int>(c.map.points.size()));
+  EXPECT_LE(without.inferred_observations,
+            o.max_inferred_viewers * static_cast<int>(c.map.points.size()));
   EXPECT_GT(without.free_columns, 0.8 * with.free_columns);
   EXPECT_FALSE(m.IsFree(Vec3(5.0, 1.5, 1.0)));
   EXPECT_TRUE(m.IsFree(Vec3(5.0, 0.6, 1.0)));
@@ -260,7 +261,8 @@ TEST(ObservedFree, PointsSeenOnlyThroughAGapAreDistrusted) {
   };
   EXPECT_EQ(behind(m), 0);
   o.max_blocked_share = 1.0;
-  const ObservedFreeMap trusting = BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
+  const ObservedFreeMap trusting =
+      BuildObservedFree(map, All(map.points), t, v, {1.0, 1.0}, o, &rep);
   EXPECT_GT(behind(trusting), 0);
 }
 
@@ -387,12 +389,14 @@ TEST(ObservedFree, FarCoordinatesCastNoRay) {
   Corridor c = MakeCorridor();
   ObservedFreeOptions o;
   o.cell_size = 0.2;
-  const ObservedFreeMap reference = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, nullptr);
+  const ObservedFreeMap reference =
+      BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, nullptr);
   c.map.points.emplace_back(1e20, 0.0, 1.0);
   c.map.observations.push_back({0, static_cast<int>(c.map.points.size()) - 1});
   o.max_range = 1e300;
   ObservedFreeReport rep;
-  const ObservedFreeMap m = BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &rep);
+  const ObservedFreeMap m =
+      BuildObservedFree(c.map, All(c.map.points), c.trajectory, c.vertical, {1.0, 1.0}, o, &rep);
   EXPECT_EQ(m.free_columns(), reference.free_columns());
   EXPECT_TRUE(m.IsFree(Vec3(5.0, 0.5, 1.0)));
 }

@@ -51,10 +51,12 @@ std::string Slurp(const std::string& path) {
 // (PCL, OMPL, FCL, VTK and navspace's own): only the commands library, loaded to run a
 // subcommand, links them.
 TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
-  for (const char* args : {"--help", "--version", "build --help", "plan --help", "build --no-such-option"}) {
+  for (const char* args :
+       {"--help", "--version", "build --help", "plan --help", "build --no-such-option"}) {
     const CliRun run = Navspace(args, "LD_DEBUG=files ");
     EXPECT_EQ(run.status, std::string(args).find("no-such") == std::string::npos ? 0 : 2) << args;
-    for (const char* lib : {"libpcl_", "libompl", "libfcl", "libvtk", "libnavspace", "navspace_commands"}) {
+    for (const char* lib :
+         {"libpcl_", "libompl", "libfcl", "libvtk", "libnavspace", "navspace_commands"}) {
       EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib;
     }
   }
@@ -85,7 +87,8 @@ TEST(Cli, BuildAndEvalOnBuiltInWorld) {
   const CliRun build = Navspace("build --out " + out);
   ASSERT_EQ(build.status, 0) << build.output;
   EXPECT_NE(build.output.find("0 violations"), std::string::npos) << build.output;
-  for (const char* f : {"regions.json", "obstacles.ply", "hulls.ply", "top_view.svg", "report.json", "truth.json"}) {
+  for (const char* f : {"regions.json", "obstacles.ply", "hulls.ply", "top_view.svg", "report.json",
+                        "truth.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   }
   const FreeSpaceMap map = ReadRegionsFile(out + "/regions.json");
@@ -188,8 +191,8 @@ TEST(Cli, PlainFilesKeepCoverage) {
 // Options from a config file, a section per subcommand, land in report.json.
 TEST(Cli, ConfigFileSetsOptions) {
   const std::string out = test::ScratchDir("config");
-  const std::string cfg = test::WriteFile(out + "/navspace.ini",
-                                          "[build]\nseed-spacing = 0.9\nk = 500\nno-segment = true\n");
+  const std::string cfg = test::WriteFile(
+      out + "/navspace.ini", "[build]\nseed-spacing = 0.9\nk = 500\nno-segment = true\n");
   const CliRun run = Navspace("build --config " + cfg + " --out " + out);
   ASSERT_EQ(run.status, 0) << run.output;
   const std::string report = Slurp(out + "/report.json");
@@ -205,12 +208,16 @@ TEST(Cli, ConfigFileSetsOptions) {
 
   // What CLI11 alone would skip silently: errors naming the file, the line and the reason.
   const std::pair<std::string, std::string> strict[] = {
-      {"[build]\nseed-spacing = 0.9\nseed-spacin = 0.5\n", "strict.ini:3: unknown option 'seed-spacin' in [build]"},
-      {"[build]\nseed_spacing = 0.5\n", "strict.ini:2: unknown option 'seed_spacing' in [build] (options are spelled as on the command line: seed-spacing)"},
+      {"[build]\nseed-spacing = 0.9\nseed-spacin = 0.5\n",
+       "strict.ini:3: unknown option 'seed-spacin' in [build]"},
+      {"[build]\nseed_spacing = 0.5\n",
+       "strict.ini:2: unknown option 'seed_spacing' in [build] (options are spelled as on the "
+       "command line: seed-spacing)"},
       {"[build]\nseed-spacing 0.5\n", "strict.ini:2: expected 'name = value'"},
       {"[buld]\nk = 5\n", "strict.ini:1: unknown section [buld]: expected one of"},
       {"[build\nk = 5\n", "strict.ini:1: unclosed section"},
-      {"\xEF\xBB\xBF[build]\nk = 5\n", "strict.ini:1: the config file starts with a byte order mark"},
+      {"\xEF\xBB\xBF[build]\nk = 5\n",
+       "strict.ini:1: the config file starts with a byte order mark"},
       {std::string("[build]\nk = 5\n\x01\x02\x03\x00\xff", 17), "strict.ini:3: control characters"},
       {"k = 5\n", "strict.ini:1: option k outside any section"},
   };
@@ -225,15 +232,18 @@ TEST(Cli, ConfigFileSetsOptions) {
 
 TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   const std::string out = test::ScratchDir("bad");
-  CliRun run = Navspace("build --points /nonexistent/map.ply --trajectory /nonexistent/t.txt --out " + out);
+  CliRun run =
+      Navspace("build --points /nonexistent/map.ply --trajectory /nonexistent/t.txt --out " + out);
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("/nonexistent/map.ply"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(fs::path(out) / "regions.json"));
 
   const std::string bad_points = test::WriteFile(out + "/bad.xyz", "0 0 0\n1 2\n");
   const std::string traj = test::WriteFile(out + "/t.xyz", "0 0 0\n1 0 0\n");
-  run = Navspace("build --points " + bad_points + " --trajectory " + traj + " --points-format xyz "
-                 "--trajectory-format xyz --out " + out);
+  run = Navspace("build --points " + bad_points + " --trajectory " + traj +
+                 " --points-format xyz "
+                 "--trajectory-format xyz --out " +
+                 out);
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("bad.xyz:2"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(fs::path(out) / "report.json"));
@@ -252,7 +262,8 @@ TEST(Cli, BadInputIsAClearErrorAndWritesNothing) {
   run = Navspace("build --field-of-view 200 --out " + out);
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("0 < field_of_view_deg <= 180"), std::string::npos) << run.output;
-  const std::string good_points = test::WriteFile(out + "/good.xyz", "0 1 0\n1 1 0\n2 1 0\n1 -1 0\n");
+  const std::string good_points =
+      test::WriteFile(out + "/good.xyz", "0 1 0\n1 1 0\n2 1 0\n1 -1 0\n");
   run = Navspace("build --points " + good_points + " --trajectory " + traj +
                  " --trajectory-format xyz --body-frame camera --out " + out);
   EXPECT_EQ(run.status, 2) << run.output;
@@ -280,9 +291,11 @@ TEST(Cli, HostileInputsAreClearErrors) {
   const std::string points_and_tum = "--points " + pts + " --trajectory " + tum;
   // Coordinates beyond the supported extent (squared distances overflow at 1e154).
   test::WriteFile(dir + "/far.xyz", Slurp(pts) + "1.35e154 0 0\n");
-  expect("--points " + dir + "/far.xyz --trajectory " + tum, 2, "beyond the 1e+15 navspace supports");
+  expect("--points " + dir + "/far.xyz --trajectory " + tum, 2,
+         "beyond the 1e+15 navspace supports");
   test::WriteFile(dir + "/t200.xyz", "0 0 0\n1e200 0 0\n");
-  expect("--points " + pts + " --trajectory " + dir + "/t200.xyz --trajectory-format xyz", 2, "trajectory pose 1");
+  expect("--points " + pts + " --trajectory " + dir + "/t200.xyz --trajectory-format xyz", 2,
+         "trajectory pose 1");
   // One pose 1000 units away, and the whole trajectory shifted 1000 units.
   std::string jumped, shifted;
   {
@@ -295,11 +308,11 @@ TEST(Cli, HostileInputsAreClearErrors) {
       double v[8];
       for (double& x : v) f >> x;
       char buf[256];
-      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0], n == 60 ? 1000.0 : v[1],
-                    v[2], v[3], v[4], v[5], v[6], v[7]);
+      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0],
+                    n == 60 ? 1000.0 : v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
       jumped += buf;
-      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0], v[1] + 1000.0, v[2],
-                    v[3], v[4], v[5], v[6], v[7]);
+      std::snprintf(buf, sizeof(buf), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", v[0],
+                    v[1] + 1000.0, v[2], v[3], v[4], v[5], v[6], v[7]);
       shifted += buf;
       ++n;
     }
@@ -325,21 +338,25 @@ TEST(Cli, HostileInputsAreClearErrors) {
   ASSERT_EQ(Navspace("build --out " + dir + "/m").status, 0);
   const CliRun cell = Navspace("eval --map " + dir + "/m --cell 1e-6");
   EXPECT_EQ(cell.status, 2) << cell.output;
-  EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos) << cell.output;
+  EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos)
+      << cell.output;
   // A pipe is read once: with its format given or detected from the same bytes, for points and
   // trajectory alike (PLY included, a binary format).
-  const CliRun piped = Navspace("build --points /dev/stdin --points-format xyz --trajectory " + tum + " --out " + out +
-                                "/pipe", "cat " + pts + " | ");
+  const CliRun piped = Navspace("build --points /dev/stdin --points-format xyz --trajectory " +
+                                    tum + " --out " + out + "/pipe",
+                                "cat " + pts + " | ");
   EXPECT_EQ(piped.status, 0) << piped.output;
   EXPECT_NE(piped.output.find("4656 points"), std::string::npos) << piped.output;
   for (const std::string& file : {pts, fs::path(pts).replace_extension(".ply").string()}) {
-    const CliRun unnamed = Navspace("build --points /dev/stdin --trajectory " + tum + " --out " + out + "/pipe2",
-                                    "cat " + file + " | ");
+    const CliRun unnamed =
+        Navspace("build --points /dev/stdin --trajectory " + tum + " --out " + out + "/pipe2",
+                 "cat " + file + " | ");
     EXPECT_EQ(unnamed.status, 0) << unnamed.output;
     EXPECT_NE(unnamed.output.find("4656 points"), std::string::npos) << unnamed.output;
   }
-  const CliRun traj_pipe = Navspace("build --points " + pts + " --trajectory /dev/stdin --out " + out + "/pipe3",
-                                    "cat " + tum + " | ");
+  const CliRun traj_pipe =
+      Navspace("build --points " + pts + " --trajectory /dev/stdin --out " + out + "/pipe3",
+               "cat " + tum + " | ");
   EXPECT_EQ(traj_pipe.status, 0) << traj_pipe.output;
   EXPECT_NE(traj_pipe.output.find("167 regions"), std::string::npos) << traj_pipe.output;
   // A file whose lines end in lone CRs reads whole.
@@ -347,8 +364,8 @@ TEST(Cli, HostileInputsAreClearErrors) {
   for (char& c : cr) {
     if (c == '\n') c = '\r';
   }
-  const CliRun run = Navspace("build --points " + test::WriteFile(dir + "/cr.xyz", cr) + " --trajectory " + tum +
-                              " --out " + out);
+  const CliRun run = Navspace("build --points " + test::WriteFile(dir + "/cr.xyz", cr) +
+                              " --trajectory " + tum + " --out " + out);
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("4656 points"), std::string::npos) << run.output;
 }
@@ -375,7 +392,8 @@ TEST(Cli, DenseReconstructionOnTheBuiltInWorld) {
 
   // The same from the map folder, with steps switched off.
   const std::string again = test::ScratchDir("regulate");
-  const CliRun r = Navspace("regulate --map " + out + " --out " + again + " --no-smooth --no-interpolate");
+  const CliRun r =
+      Navspace("regulate --map " + out + " --out " + again + " --no-smooth --no-interpolate");
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json k = nlohmann::json::parse(Slurp(again + "/dense_report.json"));
   EXPECT_EQ(k["counts"]["after_interpolation"], k["counts"]["after_voxel_grid"]);
@@ -391,23 +409,27 @@ TEST(Cli, MapFolderIsReplacedWholeAndFindsItsInputs) {
   const std::string data = test::ScratchDir("replace_data");
   ASSERT_EQ(Navspace("demo-data --out " + data).status, 0);
   const std::string map = test::ScratchDir("replace_map");
-  const std::string inputs = " --points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt";
+  const std::string inputs =
+      " --points " + data + "/points.ply --trajectory " + data + "/trajectory_tum.txt";
   CliRun run = Navspace("build --dense --pcd" + inputs + " --out " + map);
   ASSERT_EQ(run.status, 0) << run.output;
-  for (const char* f : {"refined.ply", "refined.pcd", "dense_report.json"}) EXPECT_TRUE(fs::exists(fs::path(map) / f)) << f;
+  for (const char* f : {"refined.ply", "refined.pcd", "dense_report.json"})
+    EXPECT_TRUE(fs::exists(fs::path(map) / f)) << f;
   // Paths relative to the map folder: run from elsewhere, regulate still reads the raw points.
   const nlohmann::json report = nlohmann::json::parse(Slurp(map + "/report.json"));
   EXPECT_EQ(report["inputs"]["points"], "../replace_data/points.ply");
   run = Navspace("regulate --map " + map, "cd / && ");
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("dense reconstruction: 4656 raw"), std::string::npos) << run.output;
-  EXPECT_FALSE(fs::exists(fs::path(map) / "refined.pcd"));  // regulate without --pcd replaces the dense set
+  EXPECT_FALSE(
+      fs::exists(fs::path(map) / "refined.pcd"));  // regulate without --pcd replaces the dense set
 #ifdef NAVSPACE_WITH_PLAN
   run = Navspace("plan --map " + map, "cd / && ");
   ASSERT_EQ(run.status, 0) << run.output;
-  EXPECT_NE(nlohmann::json::parse(Slurp(map + "/path.json"))["clearance_source"].get<std::string>().find(
-                "replace_data/points.ply"),
-            std::string::npos);
+  EXPECT_NE(
+      nlohmann::json::parse(Slurp(map + "/path.json"))["clearance_source"].get<std::string>().find(
+          "replace_data/points.ply"),
+      std::string::npos);
 #endif
   test::WriteFile(map + "/path.json", "{}");
   test::WriteFile(map + "/eval.json", "{}");
@@ -430,7 +452,8 @@ TEST(Cli, MapFolderIsReplacedWholeAndFindsItsInputs) {
     EXPECT_FALSE(fs::exists(fs::path(map) / f)) << f;
   }
   for (const auto& entry : fs::directory_iterator(map)) {
-    EXPECT_EQ(entry.path().filename().string().rfind(".navspace", 0), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().rfind(".navspace", 0), std::string::npos)
+        << entry.path();
   }
 
   // An output folder that cannot be written fails before anything is computed.
@@ -444,7 +467,8 @@ TEST(Cli, MapFolderIsReplacedWholeAndFindsItsInputs) {
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("an output folder"), std::string::npos) << run.output;
   // A build that fails leaves no folder it created.
-  run = Navspace("build --points /nonexistent.ply --trajectory /nonexistent.txt --out " + map + "/new/deeper");
+  run = Navspace("build --points /nonexistent.ply --trajectory /nonexistent.txt --out " + map +
+                 "/new/deeper");
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_FALSE(fs::exists(fs::path(map) / "new"));
 }
@@ -470,7 +494,8 @@ TEST(Cli, PlanOnTheBuiltInWorld) {
 
   for (const char* planner : {"rrtconnect", "prm"}) {
     const std::string out = test::ScratchDir(std::string("plan_") + planner);
-    const CliRun r = Navspace("plan --map " + map + " --planner " + planner + " --robot-radius 0.05 --time 2 --out " + out);
+    const CliRun r = Navspace("plan --map " + map + " --planner " + planner +
+                              " --robot-radius 0.05 --time 2 --out " + out);
     ASSERT_EQ(r.status, 0) << planner << "\n" << r.output;
     const nlohmann::json p = nlohmann::json::parse(Slurp(out + "/path.json"));
     EXPECT_EQ(p["status"], "solved") << planner;

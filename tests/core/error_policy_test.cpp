@@ -41,7 +41,8 @@ TEST(ErrorPolicy, QueriesOnANonFinitePointAnswerNoRegionAndNeverThrow) {
   const FreeSpaceMap map = TwoBoxes();
   const RegionIndex index(map.regions);
   ASSERT_TRUE(index.Contains(Vec3(0.5, 0.5, 0.5)));
-  for (const Vec3& bad : {Vec3(kNaN, 0.5, 0.5), Vec3(0.5, std::numeric_limits<double>::infinity(), 0.5)}) {
+  for (const Vec3& bad :
+       {Vec3(kNaN, 0.5, 0.5), Vec3(0.5, std::numeric_limits<double>::infinity(), 0.5)}) {
     EXPECT_EQ(index.Find(bad), -1);
     EXPECT_FALSE(index.Contains(bad));
     EXPECT_EQ(index.Clearance(bad), -std::numeric_limits<double>::infinity());
@@ -60,7 +61,8 @@ TEST(ErrorPolicy, PlanningWithoutAPathIsAResultAndNonFiniteEndsThrow) {
   const RegionGraph graph(map, index);
   EXPECT_TRUE(graph.Plan(Vec3(0.1, 0.5, 0.5), Vec3(1.7, 0.5, 0.5)).solved());
   EXPECT_EQ(graph.Plan(Vec3(0.1, 0.5, 0.5), Vec3(9, 9, 9)).status, PlanStatus::kGoalOutside);
-  NAVSPACE_EXPECT_THROW_MESSAGE(graph.Plan(Vec3(kNaN, 0, 0), Vec3(0.5, 0.5, 0.5)), InputError, "finite");
+  NAVSPACE_EXPECT_THROW_MESSAGE(graph.Plan(Vec3(kNaN, 0, 0), Vec3(0.5, 0.5, 0.5)), InputError,
+                                "finite");
 }
 
 TEST(ErrorPolicy, ARegionGraphRefusesAMissingOrForeignIndex) {

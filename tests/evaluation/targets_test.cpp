@@ -86,13 +86,16 @@ struct PlainCase {
   double min_coverage;  // the high hall's upper part is seen from afar only: 75% there
 };
 // Printed by name in test logs (gtest would dump the bytes, a pointer among them).
-void PrintTo(const PlainCase& c, std::ostream* os) { *os << c.world << " (coverage >= " << c.min_coverage << ")"; }
+void PrintTo(const PlainCase& c, std::ostream* os) {
+  *os << c.world << " (coverage >= " << c.min_coverage << ")";
+}
 
 class PlainInputTargets : public ::testing::TestWithParam<PlainCase> {};
 
 TEST_P(PlainInputTargets, PlainPointsAndTrajectory) {
   const SyntheticWorld w = MakeBuiltInWorld(GetParam().world, 1);
-  const double with_observations = ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory), w.truth).coverage;
+  const double with_observations =
+      ComputeVolumeMetrics(BuildFreeSpace(w.map, w.trajectory), w.truth).coverage;
   FreeSpaceMap map;
   auto build = [&](const Trajectory& t, BuildReport* rep) {
     map = BuildFreeSpace(w.map.points, t, {}, rep);
@@ -104,9 +107,10 @@ TEST_P(PlainInputTargets, PlainPointsAndTrajectory) {
   };
   BuildReport rep;
   const VolumeMetrics plain = build(w.trajectory, &rep);
-  std::printf("%s plain: coverage %.2f%% (with observations %.2f%%), unsafe %.2f%%, deeper %.2f%%\n",
-              GetParam().world, 100 * plain.coverage, 100 * with_observations, 100 * plain.unsafe_share,
-              100 * plain.deep_unsafe_share);
+  std::printf(
+      "%s plain: coverage %.2f%% (with observations %.2f%%), unsafe %.2f%%, deeper %.2f%%\n",
+      GetParam().world, 100 * plain.coverage, 100 * with_observations, 100 * plain.unsafe_share,
+      100 * plain.deep_unsafe_share);
   EXPECT_EQ(rep.body_frame.frame, BodyFrame::kCamera);
   EXPECT_GE(plain.coverage, GetParam().min_coverage);
   EXPECT_LE(std::abs(plain.coverage - with_observations), 0.03);
@@ -117,8 +121,10 @@ TEST_P(PlainInputTargets, PlainPointsAndTrajectory) {
   const RefinedCloud refined = RefinePoints(RegulatePoints(map));
   const auto kept_d = WallDistances(w.truth, map.obstacles);
   const auto refined_d = WallDistances(w.truth, refined.points);
-  std::printf("  distance to the true walls, mean / 95th percentile: kept %.4f / %.4f, refined %.4f / %.4f\n",
-              kept_d.first, kept_d.second, refined_d.first, refined_d.second);
+  std::printf(
+      "  distance to the true walls, mean / 95th percentile: kept %.4f / %.4f, refined %.4f / "
+      "%.4f\n",
+      kept_d.first, kept_d.second, refined_d.first, refined_d.second);
   EXPECT_GT(refined.points.size(), map.obstacles.size());
   EXPECT_LT(refined_d.first, kept_d.first);
   EXPECT_LT(refined_d.second, kept_d.second);
@@ -137,11 +143,15 @@ TEST_P(PlainInputTargets, PlainPointsAndTrajectory) {
   EXPECT_LE(robot.unsafe_share, 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Worlds, BuiltInWorldTargets, ::testing::Values("square_loop", "two_loops"));
+INSTANTIATE_TEST_SUITE_P(Worlds, BuiltInWorldTargets,
+                         ::testing::Values("square_loop", "two_loops"));
 INSTANTIATE_TEST_SUITE_P(Worlds, PlainInputTargets,
-                         ::testing::Values(PlainCase{"square_loop", 0.78}, PlainCase{"two_loops", 0.78},
+                         ::testing::Values(PlainCase{"square_loop", 0.78},
+                                           PlainCase{"two_loops", 0.78},
                                            PlainCase{"high_hall", 0.75}),
-                         [](const ::testing::TestParamInfo<PlainCase>& i) { return std::string(i.param.world); });
+                         [](const ::testing::TestParamInfo<PlainCase>& i) {
+                           return std::string(i.param.world);
+                         });
 
 // How far a region may rise above a true ceiling: the ceiling is estimated from the points, so by
 // their noise (the worlds' depth noise is 1 cm + 0.5 cm/m^2 of range, 3 cm at 2 m). Measured on

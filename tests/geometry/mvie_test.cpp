@@ -27,7 +27,8 @@ TEST(Mvie, UnitCubeGivesUnitBall) {
 }
 
 TEST(Mvie, BoxGivesAxisAlignedSemiAxes) {
-  const Polytope box = Polytope::Box(Vec3(-1, -2, -3) + Vec3(5, 5, 5), Vec3(1, 2, 3) + Vec3(5, 5, 5));
+  const Polytope box =
+      Polytope::Box(Vec3(-1, -2, -3) + Vec3(5, 5, 5), Vec3(1, 2, 3) + Vec3(5, 5, 5));
   const MvieResult r = SolveMvie(box, Vec3(5, 5, 5));
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.ellipsoid.LogDet(), std::log(6.0), kLogDetTol);
@@ -129,7 +130,7 @@ TEST(Mvie, BadInputIsAStatusNotACrash) {
   EXPECT_FALSE(SolveMvie(half, Vec3::Zero()).converged);
 
   Polytope slab = Polytope::Box(-Vec3::Ones(), Vec3::Ones());
-  slab.AddFace(Vec3(1, 0, 0), -0.5);  // empties the box together with x >= -1? no: x <= -0.5
+  slab.AddFace(Vec3(1, 0, 0), -0.5);   // empties the box together with x >= -1? no: x <= -0.5
   slab.AddFace(Vec3(-1, 0, 0), -0.5);  // x >= 0.5: now empty
   EXPECT_FALSE(SolveMvie(slab, Vec3::Zero()).converged);
 }

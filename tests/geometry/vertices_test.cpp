@@ -27,8 +27,8 @@ TEST(Vertices, BoxHasEightCornersTwelveTriangles) {
 
 TEST(Vertices, RedundantFacesDropOut) {
   Polytope box = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
-  box.AddFace(Vec3(1, 0, 0), 5.0);     // far outside: redundant
-  box.AddFace(Vec3(1, 1, 1), 3.0);     // touches the corner (1,1,1) only: still 8 vertices
+  box.AddFace(Vec3(1, 0, 0), 5.0);  // far outside: redundant
+  box.AddFace(Vec3(1, 1, 1), 3.0);  // touches the corner (1,1,1) only: still 8 vertices
   const PolytopeMesh mesh = ComputePolytopeMesh(box, Vec3::Zero());
   EXPECT_EQ(mesh.vertices.size(), 8u);
   EXPECT_NEAR(mesh.volume, 8.0, 1e-9);

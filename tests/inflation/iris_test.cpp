@@ -28,7 +28,8 @@ TEST(Iris, RandomCloudsCertified) {
     Points cloud = RandomCloud(&rng, 50 + 20 * trial, 2.5);
     // Clear a small ball about the seed so it is not blocked.
     Points kept;
-    for (const Vec3& p : cloud) if (p.norm() > 0.15) kept.push_back(p);
+    for (const Vec3& p : cloud)
+      if (p.norm() > 0.15) kept.push_back(p);
     const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept);
     ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
     EXPECT_TRUE(r.polytope.Contains(Vec3::Zero(), 0.0));
@@ -46,8 +47,10 @@ TEST(Iris, RepairsPointsTheNearestMissed) {
   std::mt19937_64 rng(3);
   const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
   Points all;
-  for (const Vec3& p : RandomCloud(&rng, 800, 2.2)) if (p.norm() > 0.2) all.push_back(p);
-  std::sort(all.begin(), all.end(), [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
+  for (const Vec3& p : RandomCloud(&rng, 800, 2.2))
+    if (p.norm() > 0.2) all.push_back(p);
+  std::sort(all.begin(), all.end(),
+            [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
   const Points nearest(all.begin(), all.begin() + 20);
   const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, nearest, all);
   EXPECT_TRUE(r.certificate.certified());
@@ -63,7 +66,8 @@ TEST(Iris, MarginIsKept) {
   o.margin = 0.1;
   for (int trial = 0; trial < 20; ++trial) {
     Points kept;
-    for (const Vec3& p : RandomCloud(&rng, 300, 2.5)) if (p.norm() > 0.3) kept.push_back(p);
+    for (const Vec3& p : RandomCloud(&rng, 300, 2.5))
+      if (p.norm() > 0.3) kept.push_back(p);
     const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept, o);
     ASSERT_NE(r.status, RegionStatus::kSeedBlocked);
     for (const Vec3& p : kept) EXPECT_GE(r.polytope.SignedViolation(p), o.margin - 1e-9);
@@ -107,7 +111,8 @@ TEST(Iris, ZeroCertificateToleranceHolds) {
   o.certificate_tolerance = 0.0;
   for (int trial = 0; trial < 60; ++trial) {
     Points kept;
-    for (const Vec3& p : RandomCloud(&rng, 400, 2.5)) if (p.norm() > 0.3) kept.push_back(p);
+    for (const Vec3& p : RandomCloud(&rng, 400, 2.5))
+      if (p.norm() > 0.3) kept.push_back(p);
     const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept, o);
     ASSERT_NE(r.status, RegionStatus::kSeedBlocked);
     EXPECT_TRUE(r.certificate.certified()) << "trial " << trial;
@@ -179,7 +184,8 @@ TEST(Iris, SegmentObstaclesCertifiedWhole) {
       walls.push_back({Vec3(x, y, -2.0), Vec3(x, y, 2.0)});
     }
     Points pts;
-    for (const Vec3& p : RandomCloud(&rng, 40, 2.0)) if (p.norm() > 0.3 + o.margin) pts.push_back(p);
+    for (const Vec3& p : RandomCloud(&rng, 40, 2.0))
+      if (p.norm() > 0.3 + o.margin) pts.push_back(p);
     const Vec3 next = 0.1 * test::Draw3(u, rng);
     const InflationResult r = InflateRegion(Vec3::Zero(), &next, box, pts, pts, walls, o);
     ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;

@@ -1,5 +1,6 @@
 #pragma once
-// Helpers of the io/ tests: a scratch folder per test, and byte builders for hand-made binary files.
+// Helpers of the io/ tests: a scratch folder per test, and byte builders for hand-made binary
+// files.
 
 #include "test_util.h"
 

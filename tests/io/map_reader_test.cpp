@@ -105,7 +105,8 @@ std::string BinaryPly(bool big_endian, int vertices_written) {
 TEST(PlyReader, BinaryLittleAndBigEndian) {
   const std::string dir = TestDir();
   for (bool big : {false, true}) {
-    const std::string path = WriteFile(Join(dir, big ? "big.ply" : "little.ply"), BinaryPly(big, 2));
+    const std::string path =
+        WriteFile(Join(dir, big ? "big.ply" : "little.ply"), BinaryPly(big, 2));
     const MapPoints m = ReadMapPoints(path);
     ASSERT_EQ(m.points.size(), 2u) << path;
     EXPECT_EQ(m.points[0], Vec3(0.125, 2.5, 1e-3)) << path;
@@ -117,8 +118,9 @@ TEST(PlyReader, TruncatedBinaryIsAnError) {
   const std::string dir = TestDir();
   const std::string full = BinaryPly(false, 2);
   const std::string one = WriteFile(Join(dir, "one.ply"), BinaryPly(false, 1));
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(one), InputError,
-                                Escaped(one) + ":5: truncated binary PLY: element 'vertex' declares 2 entries");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(one), InputError,
+      Escaped(one) + ":5: truncated binary PLY: element 'vertex' declares 2 entries");
   // Cut inside the last vertex's last byte.
   const std::string cut = WriteFile(Join(dir, "cut.ply"), full.substr(0, full.size() - 1));
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(cut), InputError, "cut.ply: truncated binary PLY");
@@ -129,29 +131,39 @@ TEST(PlyReader, TruncatedBinaryIsAnError) {
 // vertices, are errors.
 TEST(PlyReader, DeclaredCountsAreCheckedAgainstTheFile) {
   const std::string dir = TestDir();
-  const std::string vertices = "element vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string vertices =
+      "element vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   std::string body;
   for (float v : {1.f, 2.f, 3.f, 4.f, 5.f, 6.f}) AppendBytes<float>(&body, v);
   const std::string head = "ply\nformat binary_little_endian 1.0\n";
-  const MapPoints skipped = ReadMapPoints(
-      WriteFile(Join(dir, "junk.ply"), head + "element junk 9000000000000000000\n" + vertices + body));
+  const MapPoints skipped = ReadMapPoints(WriteFile(
+      Join(dir, "junk.ply"), head + "element junk 9000000000000000000\n" + vertices + body));
   ASSERT_EQ(skipped.points.size(), 2u);
   EXPECT_EQ(skipped.points[1], Vec3(4, 5, 6));
-  const std::string huge = WriteFile(Join(dir, "huge.ply"),
-                                     head + "element junk 9000000000000000000\nproperty uchar a\n" + vertices + body);
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(huge), InputError,
-                                "huge.ply:3: truncated binary PLY: element 'junk' declares 9000000000000000000 entries");
-  const std::string twice = WriteFile(Join(dir, "twice.ply"),
-                                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\n"
-                                      "property float y\nproperty float z\nend_header\n1 2 3 4\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError, "twice.ply:5: property 'x' appears twice");
-  const std::string more = WriteFile(Join(dir, "more.ply"),
-                                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                     "property float z\nend_header\n1 2 3\n4 5 6\n\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(more), InputError, "more.ply:9: more data lines than the 1 vertices");
+  const std::string huge =
+      WriteFile(Join(dir, "huge.ply"),
+                head + "element junk 9000000000000000000\nproperty uchar a\n" + vertices + body);
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(huge), InputError,
+      "huge.ply:3: truncated binary PLY: element 'junk' declares 9000000000000000000 entries");
+  const std::string twice =
+      WriteFile(Join(dir, "twice.ply"),
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\n"
+                "property float y\nproperty float z\nend_header\n1 2 3 4\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError,
+                                "twice.ply:5: property 'x' appears twice");
+  const std::string more =
+      WriteFile(Join(dir, "more.ply"),
+                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                "property float z\nend_header\n1 2 3\n4 5 6\n\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(more), InputError,
+                                "more.ply:9: more data lines than the 1 vertices");
   const std::string extra = WriteFile(Join(dir, "extra.ply"), head + vertices + body + body);
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(extra), InputError, "extra.ply: 24 bytes after the 2 vertices");
-  EXPECT_EQ(ReadMapPoints(WriteFile(Join(dir, "newline.ply"), head + vertices + body + "\n")).points.size(), 2u);
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(extra), InputError,
+                                "extra.ply: 24 bytes after the 2 vertices");
+  EXPECT_EQ(ReadMapPoints(WriteFile(Join(dir, "newline.ply"), head + vertices + body + "\n"))
+                .points.size(),
+            2u);
 }
 
 TEST(PlyReader, HeaderErrorsNameFileAndLine) {
@@ -159,7 +171,8 @@ TEST(PlyReader, HeaderErrorsNameFileAndLine) {
   const auto ply = [&](const std::string& name, const std::string& text) {
     return WriteFile(Join(dir, name), text);
   };
-  const std::string no_end = ply("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
+  const std::string no_end =
+      ply("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_end), InputError, "no_end.ply:4: .*end_header");
 
   const std::string zero = ply("zero.ply",
@@ -167,30 +180,40 @@ TEST(PlyReader, HeaderErrorsNameFileAndLine) {
                                "property float y\nproperty float z\nend_header\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(zero), InputError, "zero.ply:3: no points");
 
-  const std::string header_only = ply("header_only.ply",
-                                      "ply\nformat binary_little_endian 1.0\nelement vertex 5\n"
-                                      "property float x\nproperty float y\nproperty float z\nend_header\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(header_only), InputError,
-                                "header_only.ply:3: truncated binary PLY: element 'vertex' declares 5 entries");
+  const std::string header_only =
+      ply("header_only.ply",
+          "ply\nformat binary_little_endian 1.0\nelement vertex 5\n"
+          "property float x\nproperty float y\nproperty float z\nend_header\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(header_only), InputError,
+      "header_only.ply:3: truncated binary PLY: element 'vertex' declares 5 entries");
 
-  const std::string no_y = ply("no_y.ply",
-                               "ply\nformat ascii 1.0\ncomment c\nelement vertex 1\nproperty float x\n"
-                               "property float z\nend_header\n1 2\n");
+  const std::string no_y =
+      ply("no_y.ply",
+          "ply\nformat ascii 1.0\ncomment c\nelement vertex 1\nproperty float x\n"
+          "property float z\nend_header\n1 2\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_y), InputError, "no_y.ply:4: .*lacks.*x, y, z");
 
   const std::string int_x = ply("int_x.ply",
                                 "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
                                 "property float y\nproperty float z\nend_header\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(int_x), InputError, "int_x.ply:3: .*'x' has type int; expected float or double");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(int_x), InputError,
+                                "int_x.ply:3: .*'x' has type int; expected float or double");
 
-  const std::string bad_format = ply("bad_format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bad_format), InputError, "bad_format.ply:2: unknown PLY format");
+  const std::string bad_format =
+      ply("bad_format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bad_format), InputError,
+                                "bad_format.ply:2: unknown PLY format");
 
-  const std::string bad_type = ply("bad_type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bad_type), InputError, "bad_type.ply:4: unknown property type 'float128'");
+  const std::string bad_type = ply(
+      "bad_type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bad_type), InputError,
+                                "bad_type.ply:4: unknown property type 'float128'");
 
-  const std::string keyword = ply("keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(keyword), InputError, "keyword.ply:3: unknown PLY header keyword 'elemnt'");
+  const std::string keyword =
+      ply("keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(keyword), InputError,
+                                "keyword.ply:3: unknown PLY header keyword 'elemnt'");
 
   const std::string not_ply = ply("not.ply", "PLY?\n1 2 3\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(not_ply), InputError, "not.ply:1: not a PLY file");
@@ -198,51 +221,68 @@ TEST(PlyReader, HeaderErrorsNameFileAndLine) {
   const std::string empty = ply("empty.ply", "");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty), InputError, "empty.ply: empty file");
 
-  const std::string no_vertex = ply("no_vertex.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_vertex), InputError, "no_vertex.ply: PLY file has no 'vertex' element");
+  const std::string no_vertex =
+      ply("no_vertex.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_vertex), InputError,
+                                "no_vertex.ply: PLY file has no 'vertex' element");
 }
 
 // Counts come from the file: absurd ones must fail fast as truncation, not allocate or hang.
 TEST(Readers, HugeDeclaredCountsFailFast) {
   const std::string dir = TestDir();
-  const std::string ply = WriteFile(Join(dir, "huge.ply"),
-                                    "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
-                                    "property double x\nproperty double y\nproperty double z\nend_header\n0123456789");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(ply), InputError, "huge.ply:3: truncated binary PLY: element 'vertex' declares 4000000000000 entries");
-  const std::string bal = WriteFile(Join(dir, "huge_bal.txt"), "1 1999999999 1999999999\n0 0 1 2\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(bal, PointFormat::kBal), InputError,
-                                "huge_bal.txt:2: truncated BAL file: it ends before observation 1 camera index");
-  const std::string pcd = WriteFile(Join(dir, "huge.pcd"),
-                                    "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3000000000\nHEIGHT 1000\n"
-                                    "DATA binary\n0123");
+  const std::string ply =
+      WriteFile(Join(dir, "huge.ply"),
+                "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\n"
+                "property double x\nproperty double y\nproperty double z\nend_header\n0123456789");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(ply), InputError,
+      "huge.ply:3: truncated binary PLY: element 'vertex' declares 4000000000000 entries");
+  const std::string bal =
+      WriteFile(Join(dir, "huge_bal.txt"), "1 1999999999 1999999999\n0 0 1 2\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(bal, PointFormat::kBal), InputError,
+      "huge_bal.txt:2: truncated BAL file: it ends before observation 1 camera index");
+  const std::string pcd =
+      WriteFile(Join(dir, "huge.pcd"),
+                "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3000000000\nHEIGHT 1000\n"
+                "DATA binary\n0123");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pcd), InputError, "huge.pcd: truncated binary PCD");
 }
 
 TEST(PlyReader, AsciiBodyErrorsNameTheLine) {
   const std::string dir = TestDir();
   const std::string header =
-      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float "
+      "z\nend_header\n";
   const std::string nan = WriteFile(Join(dir, "nan.ply"), header + "1 2 3\n4 nan 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(nan), InputError, "nan.ply:9: property 'y': non-finite value 'nan'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(nan), InputError,
+                                "nan.ply:9: property 'y': non-finite value 'nan'");
   const std::string inf = WriteFile(Join(dir, "inf.ply"), header + "1 2 -inf\n4 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(inf), InputError, "inf.ply:8: property 'z': non-finite");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(inf), InputError,
+                                "inf.ply:8: property 'z': non-finite");
   const std::string word = WriteFile(Join(dir, "word.ply"), header + "1 2 3\nfour 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(word), InputError, "word.ply:9: property 'x': non-numeric token 'four'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(word), InputError,
+                                "word.ply:9: property 'x': non-numeric token 'four'");
   const std::string few = WriteFile(Join(dir, "few.ply"), header + "1 2\n4 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(few), InputError, "few.ply:8: vertex 0: too few values");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(few), InputError,
+                                "few.ply:8: vertex 0: too few values");
   const std::string many = WriteFile(Join(dir, "many.ply"), header + "1 2 3 4\n4 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(many), InputError, "many.ply:8: vertex 0 has 4 values, expected 3");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(many), InputError,
+                                "many.ply:8: vertex 0 has 4 values, expected 3");
   const std::string short_file = WriteFile(Join(dir, "short.ply"), header + "1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(short_file), InputError, "short.ply:8: truncated PLY.*1 of 2 vertex");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(short_file), InputError,
+                                "short.ply:8: truncated PLY.*1 of 2 vertex");
 }
 
 TEST(PlyReader, BinaryNonFiniteIsAnError) {
   const std::string dir = TestDir();
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
-                  "property double y\nproperty double z\nend_header\n";
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
+      "property double y\nproperty double z\nend_header\n";
   for (double v : {1.0, 2.0, 3.0, 4.0, std::nan(""), 6.0}) AppendBytes<double>(&s, v);
   const std::string path = WriteFile(Join(dir, "nan.ply"), s);
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(path), InputError, "nan.ply: vertex 1: non-finite coordinate");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(path), InputError,
+                                "nan.ply: vertex 1: non-finite coordinate");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -272,7 +312,8 @@ TEST(XyzReader, CommentsBlankLinesSeparatorsAndExtraColumns) {
 TEST(XyzReader, EveryLineEnding) {
   const std::string dir = TestDir();
   const MapPoints mixed =
-      ReadMapPoints(WriteFile(Join(dir, "mixed.txt"), "0 0 0\n1 1 1\r\n2 2 2\r3 3 3\r\r4 4 4"), PointFormat::kXyz);
+      ReadMapPoints(WriteFile(Join(dir, "mixed.txt"), "0 0 0\n1 1 1\r\n2 2 2\r3 3 3\r\r4 4 4"),
+                    PointFormat::kXyz);
   ASSERT_EQ(mixed.points.size(), 5u);
   for (int i = 0; i < 5; ++i) EXPECT_EQ(mixed.points[i], Vec3::Constant(i)) << i;
   std::string cr_only;
@@ -284,8 +325,9 @@ TEST(XyzReader, EveryLineEnding) {
     EXPECT_EQ(m.points.back(), Vec3(5999, 0.5, -0.25));
   }
   // Line numbers count lone "\r" too.
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(WriteFile(Join(dir, "bad.xyz"), "1 2 3\r4 5 6\r7 x 9\r"), PointFormat::kXyz),
-                                InputError, ":3:");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(WriteFile(Join(dir, "bad.xyz"), "1 2 3\r4 5 6\r7 x 9\r"), PointFormat::kXyz),
+      InputError, ":3:");
 }
 
 // An ORB-SLAM dump with its lines out of time order has the dump's structure: an error saying
@@ -295,14 +337,16 @@ TEST(OrbSlamReader, LinesOutOfTimeOrderAreNamedNotReadAsXyz) {
   const std::string path = WriteFile(Join(dir, "MapPoints.txt"),
                                      "2.0 1 2 3 4 5 6 7 8 9\n"
                                      "1.0 1 2 3 4 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(path), InputError, "timestamps decrease at data line 2");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(path), InputError,
+                                "timestamps decrease at data line 2");
   EXPECT_EQ(ReadMapPoints(path, PointFormat::kXyz).points.size(), 2u);  // explicit xyz still reads
 }
 
 // Writes values with 17 significant digits and checks they come back bit for bit.
 TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
   const std::string dir = TestDir();
-  const Points truth = {Vec3(0.1, -1.0 / 3.0, 1e6 + 1.0 / 7.0), Vec3(5e-324, 1.7976931348623157e308, -0.0)};
+  const Points truth = {Vec3(0.1, -1.0 / 3.0, 1e6 + 1.0 / 7.0),
+                        Vec3(5e-324, 1.7976931348623157e308, -0.0)};
   std::string text;
   char buf[128];
   for (const Vec3& p : truth) {
@@ -317,8 +361,9 @@ TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
 TEST(XyzReader, BadInputNamesFileLineAndColumn) {
   const std::string dir = TestDir();
   const std::string two = WriteFile(Join(dir, "two.txt"), "1 2 3\n# c\n4 5\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(two, PointFormat::kXyz), InputError,
-                                Escaped(two) + ":3: expected at least 3 numbers \\(x y z\\), found 2");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(two, PointFormat::kXyz), InputError,
+      Escaped(two) + ":3: expected at least 3 numbers \\(x y z\\), found 2");
   const std::string word = WriteFile(Join(dir, "word.txt"), "1 2 3\n4 five 6\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(word, PointFormat::kXyz), InputError,
                                 "word.txt:2: column 2: non-numeric token 'five'");
@@ -335,9 +380,11 @@ TEST(XyzReader, BadInputNamesFileLineAndColumn) {
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(glued, PointFormat::kXyz), InputError,
                                 "glued.txt:1: column 3: non-numeric token '3.0.0'");
   const std::string empty = WriteFile(Join(dir, "empty.txt"), "");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty, PointFormat::kXyz), InputError, "empty.txt: no points");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty, PointFormat::kXyz), InputError,
+                                "empty.txt: no points");
   const std::string comments = WriteFile(Join(dir, "comments.txt"), "# only\n\n# comments\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(comments, PointFormat::kXyz), InputError, "comments.txt: no points");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(comments, PointFormat::kXyz), InputError,
+                                "comments.txt: no points");
 }
 
 TEST(Readers, MissingFileAndFolderAreErrors) {
@@ -348,13 +395,16 @@ TEST(Readers, MissingFileAndFolderAreErrors) {
     NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(missing, f), InputError,
                                   Escaped(missing) + ": cannot open file: No such file");
   }
-  for (TrajectoryFormat f : {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
-                             TrajectoryFormat::kXyz, TrajectoryFormat::kColmap, TrajectoryFormat::kBal}) {
+  for (TrajectoryFormat f :
+       {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
+        TrajectoryFormat::kXyz, TrajectoryFormat::kColmap, TrajectoryFormat::kBal}) {
     NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(missing, f), InputError,
                                   Escaped(missing) + ": cannot open file: No such file");
   }
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(dir, PointFormat::kXyz), InputError, "is a directory");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(dir), InputError, "folder without a COLMAP points3D.txt");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(dir, PointFormat::kXyz), InputError,
+                                "is a directory");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(dir), InputError,
+                                "folder without a COLMAP points3D.txt");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -373,10 +423,11 @@ TEST(OrbSlamReader, DeduplicatesTriplesAndRecordsObservations) {
   const Points expected_points = {Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3(7, 8, 9), Vec3(0, 0, 0),
                                   Vec3(7, 8, 9.000001)};
   ASSERT_EQ(m.points.size(), expected_points.size());
-  for (std::size_t i = 0; i < expected_points.size(); ++i) EXPECT_EQ(m.points[i], expected_points[i]) << i;
+  for (std::size_t i = 0; i < expected_points.size(); ++i)
+    EXPECT_EQ(m.points[i], expected_points[i]) << i;
   // (keyframe line, point): -0 and 0 are the same coordinate.
-  const std::vector<std::pair<int, int>> expected_obs = {{0, 0}, {0, 1}, {1, 1}, {1, 2}, {1, 0},
-                                                         {3, 3}, {3, 4}, {3, 3}};
+  const std::vector<std::pair<int, int>> expected_obs = {{0, 0}, {0, 1}, {1, 1}, {1, 2},
+                                                         {1, 0}, {3, 3}, {3, 4}, {3, 3}};
   ASSERT_EQ(m.observations.size(), expected_obs.size());
   for (std::size_t i = 0; i < expected_obs.size(); ++i) {
     EXPECT_EQ(m.observations[i].pose, expected_obs[i].first) << i;
@@ -420,9 +471,11 @@ std::string SmallBal() {
          "2 2  3 4\n"
          "0 2  5 6\n"
          "1 3  7 8\n"
-         "0\n0\n" + buf + "\n1\n2\n3\n500\n0\n0\n"  // cam0, one number per line
-         "0 0 0 -8 -1 3 400 0.1 0.01\n"             // cam1 on one line
-         "0 0 0\n12 -1 3\n300 0 0\n"                // cam2
+         "0\n0\n" +
+         buf +
+         "\n1\n2\n3\n500\n0\n0\n"        // cam0, one number per line
+         "0 0 0 -8 -1 3 400 0.1 0.01\n"  // cam1 on one line
+         "0 0 0\n12 -1 3\n300 0 0\n"     // cam2
          "1 2 3\n"
          "4.5\n-5\n6e1\n"
          "7 8 9\n"
@@ -478,8 +531,9 @@ TEST(BalReader, BadInputNamesLineAndReason) {
     return WriteFile(Join(dir, name), text);
   };
   const std::string cam_range = bal("cam_range.txt", "2 1 1\n2 0 1 1\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(cam_range, PointFormat::kBal), InputError,
-                                "cam_range.txt:2: observation 0 camera index = 2 is out of range \\[0, 1\\]");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(cam_range, PointFormat::kBal), InputError,
+      "cam_range.txt:2: observation 0 camera index = 2 is out of range \\[0, 1\\]");
   const std::string pt_range = bal("pt_range.txt", "2 1 2\n0 0 1 1\n1 -1 1 1\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pt_range, PointFormat::kBal), InputError,
                                 "pt_range.txt:3: observation 1 point index = -1 is out of range");
@@ -496,13 +550,15 @@ TEST(BalReader, BadInputNamesLineAndReason) {
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(word, TrajectoryFormat::kBal), InputError,
                                 "word.txt:3: camera 0 t3: non-numeric token 'zero'");
   const std::string float_count = bal("float_count.txt", "1 1.5 1\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(float_count, PointFormat::kBal), InputError,
-                                "float_count.txt:1: the point count: expected an integer, found '1.5'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(float_count, PointFormat::kBal), InputError,
+      "float_count.txt:1: the point count: expected an integer, found '1.5'");
   const std::string no_cams = bal("no_cams.txt", "0 1 0\n1 2 3\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_cams, PointFormat::kBal), InputError,
                                 "no_cams.txt:1: the camera count = 0 is out of range \\[1,");
   const std::string empty = bal("empty.txt", "\n\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty, PointFormat::kBal), InputError, "empty.txt: empty file");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty, PointFormat::kBal), InputError,
+                                "empty.txt: empty file");
   // A centre -R^T t beyond the doubles (the file's numbers are each finite).
   const std::string far = bal("far.txt", "1 1 0\n0.5 0 0 1.5e308 1.5e308 1.5e308 1 0 0\n1 2 3\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(far, TrajectoryFormat::kBal), InputError,
@@ -512,7 +568,8 @@ TEST(BalReader, BadInputNamesLineAndReason) {
 // A rotation vector whose squared norm overflows (found by fuzz_bal): still a rotation, the pose
 // finite with a unit orientation (it was NaN).
 TEST(BalReader, HugeRotationVectorIsARotation) {
-  const std::string path = WriteFile(Join(TestDir(), "huge_r.txt"), "1 1 0\n0.2 6e160 0.03 1 2 3 500 0 0\n1 2 3\n");
+  const std::string path =
+      WriteFile(Join(TestDir(), "huge_r.txt"), "1 1 0\n0.2 6e160 0.03 1 2 3 500 0 0\n1 2 3\n");
   const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kBal);
   ASSERT_EQ(t.size(), 1u);
   EXPECT_TRUE(t[0].position.allFinite()) << t[0].position.transpose();
@@ -591,24 +648,31 @@ TEST(ColmapReader, BadInputNamesLine) {
   WriteColmapModel(dir, true);
   const std::string points = Join(dir, "points3D.txt");
   WriteFile(points, "# c\n1 0 0 0 1 2 3 0.5 99 0\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError,
-                                "points3D.txt:2: track names IMAGE_ID 99, which .*images.txt does not list");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(points), InputError,
+      "points3D.txt:2: track names IMAGE_ID 99, which .*images.txt does not list");
   WriteFile(points, "1 0 0 0 1 2 3 0.5 5\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError, "points3D.txt:1: point line has 9 fields");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError,
+                                "points3D.txt:1: point line has 9 fields");
   WriteFile(points, "1 0 0 0 1 2 3 0.5\n1 0 0 1 1 2 3 0.5\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError, "points3D.txt:2: POINT3D_ID 1 repeats the point of line 1");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError,
+                                "points3D.txt:2: POINT3D_ID 1 repeats the point of line 1");
   WriteFile(points, "1 0 inf 0 1 2 3 0.5\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError, "points3D.txt:1: Y: non-finite value 'inf'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError,
+                                "points3D.txt:1: Y: non-finite value 'inf'");
   WriteFile(points, "# nothing\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(points), InputError, "points3D.txt: no points");
 
   const std::string images = Join(dir, "images.txt");
   WriteFile(images, "1 0 0 0 0 1 2 3 1 a.png\n\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError, "images.txt:1: quaternion .* has norm 0");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError,
+                                "images.txt:1: quaternion .* has norm 0");
   WriteFile(images, "1 1 0 0 0 1 2 3 1 a.png\n\n1 1 0 0 0 1 2 3 1 b.png\n\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError, "images.txt:3: IMAGE_ID 1 repeats");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError,
+                                "images.txt:3: IMAGE_ID 1 repeats");
   WriteFile(images, "# c\n1 1 0 0 0 1 2 3 a.png\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError, "images.txt:2: image line has 9 fields");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError,
+                                "images.txt:2: image line has 9 fields");
   WriteFile(images, "# Image list\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(images), InputError, "images.txt: no poses");
   // A broken images.txt also stops the point reader: observations would be wrong.
@@ -621,11 +685,12 @@ TEST(ColmapReader, BadInputNamesLine) {
 
 TEST(PcdReader, AsciiWithNanPointsDropped) {
   const std::string dir = TestDir();
-  const std::string path = WriteFile(Join(dir, "cloud.pcd"),
-                                     "# .PCD v0.7 - Point Cloud Data file format\n"
-                                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                     "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
-                                     "1 2 3\nnan nan nan\n0.5 -0.25 8\n");
+  const std::string path =
+      WriteFile(Join(dir, "cloud.pcd"),
+                "# .PCD v0.7 - Point Cloud Data file format\n"
+                "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                "1 2 3\nnan nan nan\n0.5 -0.25 8\n");
   const internal::PcdReadResult r = internal::ReadPcdPoints(path);
   EXPECT_EQ(r.dropped_nan, 1u);
   const MapPoints m = ReadMapPoints(path);
@@ -637,8 +702,9 @@ TEST(PcdReader, AsciiWithNanPointsDropped) {
 // Doubles in a binary PCD keep their precision; other fields (intensity) are skipped.
 TEST(PcdReader, BinaryWithDoubleCoordinates) {
   const std::string dir = TestDir();
-  std::string s = "VERSION 0.7\nFIELDS intensity x y z\nSIZE 4 8 8 8\nTYPE F F F F\nCOUNT 1 1 1 1\n"
-                  "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  std::string s =
+      "VERSION 0.7\nFIELDS intensity x y z\nSIZE 4 8 8 8\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+      "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
   const double v[2][3] = {{1e6 + 0.123456789, -2.5, 1.0 / 3.0}, {0.0, 7.0, -1e-9}};
   for (const auto& p : v) {
     AppendBytes<float>(&s, 0.5f);
@@ -651,24 +717,27 @@ TEST(PcdReader, BinaryWithDoubleCoordinates) {
   EXPECT_EQ(m.points[1], Vec3(v[1][0], v[1][1], v[1][2]));
   // One byte short: a truncation error, not a crash or a short cloud.
   const std::string cut = WriteFile(Join(dir, "cut.pcd"), s.substr(0, s.size() - 1));
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(cut), InputError, "cut.pcd: truncated binary PCD: 55 data bytes, 56 needed");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(cut), InputError,
+                                "cut.pcd: truncated binary PCD: 55 data bytes, 56 needed");
 }
 
 // A multi-value field before x (COUNT 3) in ascii, and an organised 2x2 float32 binary cloud whose
 // NaN "no return" pixel is dropped.
 TEST(PcdReader, FieldCountsAndOrganisedBinary) {
   const std::string dir = TestDir();
-  const std::string ascii = WriteFile(Join(dir, "counts.pcd"),
-                                      "FIELDS hist z x y\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 3 1 1 1\n"
-                                      "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
-                                      "nan 0 0 3 1 2\n9 9 9 -6 -4 -5\n");
+  const std::string ascii =
+      WriteFile(Join(dir, "counts.pcd"),
+                "FIELDS hist z x y\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 3 1 1 1\n"
+                "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+                "nan 0 0 3 1 2\n9 9 9 -6 -4 -5\n");
   const MapPoints a = ReadMapPoints(ascii);
   ASSERT_EQ(a.points.size(), 2u);
   EXPECT_EQ(a.points[0], Vec3(1, 2, 3));
   EXPECT_EQ(a.points[1], Vec3(-4, -5, -6));
 
-  std::string s = "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
-                  "WIDTH 2\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA binary\n";
+  std::string s =
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+      "WIDTH 2\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA binary\n";
   const float v[4][3] = {{1, 2, 3}, {NAN, NAN, NAN}, {0.25f, -0.5f, 4}, {7, 8, 9}};
   for (const auto& p : v) {
     for (float c : p) AppendBytes<float>(&s, c);
@@ -687,62 +756,102 @@ TEST(PcdReader, FieldCountsAndOrganisedBinary) {
 // declaring more than the file holds: errors before PCL allocates anything.
 TEST(PcdReader, DeclaredSizesAreCheckedAgainstTheFile) {
   const std::string dir = TestDir();
-  const auto pcd = [&](const std::string& name, const std::string& text) { return WriteFile(Join(dir, name), text); };
-  const std::string twice = pcd("twice.pcd", "FIELDS x x y z\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError, "twice.pcd:1: FIELDS names 'x' twice");
-  const std::string count = pcd("count.pcd", "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1000000000000000000\n"
-                                             "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" + std::string(300, 'a'));
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(count), InputError, "count.pcd:8: PCD header: the data size overflows");
-  std::string compressed = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary_compressed\n";
+  const auto pcd = [&](const std::string& name, const std::string& text) {
+    return WriteFile(Join(dir, name), text);
+  };
+  const std::string twice =
+      pcd("twice.pcd",
+          "FIELDS x x y z\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(twice), InputError,
+                                "twice.pcd:1: FIELDS names 'x' twice");
+  const std::string count =
+      pcd("count.pcd",
+          "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1000000000000000000\n"
+          "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" +
+              std::string(300, 'a'));
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(count), InputError,
+                                "count.pcd:8: PCD header: the data size overflows");
+  std::string compressed =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA "
+      "binary_compressed\n";
   AppendBytes<std::uint32_t>(&compressed, 4000000000u);
   AppendBytes<std::uint32_t>(&compressed, 120u);
   compressed += std::string(300, 'z');
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pcd("lzf.pcd", compressed)), InputError,
-                                "lzf.pcd: truncated binary_compressed PCD: 4000000000 compressed bytes declared, 300 in the file");
-  std::string wrong = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary_compressed\n";
+                                "lzf.pcd: truncated binary_compressed PCD: 4000000000 compressed "
+                                "bytes declared, 300 in the file");
+  std::string wrong =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA "
+      "binary_compressed\n";
   AppendBytes<std::uint32_t>(&wrong, 10u);
   AppendBytes<std::uint32_t>(&wrong, 4000000000u);
   wrong += std::string(10, 'z');
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(pcd("size.pcd", wrong)), InputError,
-                                "size.pcd: binary_compressed PCD: 4000000000 uncompressed bytes declared.* need 120");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadMapPoints(pcd("size.pcd", wrong)), InputError,
+      "size.pcd: binary_compressed PCD: 4000000000 uncompressed bytes declared.* need 120");
 }
 
 TEST(PcdReader, BadFilesAreErrorsNotCrashes) {
   const std::string dir = TestDir();
   const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
-  const auto pcd = [&](const std::string& name, const std::string& text) { return WriteFile(Join(dir, name), text); };
-  const std::string all_nan = pcd("nan.pcd", head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\nnan nan nan\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(all_nan), InputError, "nan.pcd: no points.* 1 of them NaN");
-  const std::string inf = pcd("inf.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n1 inf 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(inf), InputError, "inf.pcd:11: point 1 has an infinite coordinate");
+  const auto pcd = [&](const std::string& name, const std::string& text) {
+    return WriteFile(Join(dir, name), text);
+  };
+  const std::string all_nan =
+      pcd("nan.pcd", head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\nnan nan nan\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(all_nan), InputError,
+                                "nan.pcd: no points.* 1 of them NaN");
+  const std::string inf =
+      pcd("inf.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n1 inf 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(inf), InputError,
+                                "inf.pcd:11: point 1 has an infinite coordinate");
   // PCL 1.13.0 segfaults on these two (no FIELDS).
   const std::string garbage = pcd("garbage.pcd", "this is not a point cloud\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(garbage), InputError, "garbage.pcd:1: not a PCD header line: unknown keyword 'this'");
-  const std::string no_fields = pcd("no_fields.pcd", "VERSION 0.7\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_fields), InputError, "no_fields.pcd:4: PCD header has no FIELDS");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(garbage), InputError,
+                                "garbage.pcd:1: not a PCD header line: unknown keyword 'this'");
+  const std::string no_fields =
+      pcd("no_fields.pcd", "VERSION 0.7\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_fields), InputError,
+                                "no_fields.pcd:4: PCD header has no FIELDS");
   const std::string empty = pcd("empty.pcd", "");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(empty), InputError, "empty.pcd: empty file");
   const std::string no_data = pcd("no_data.pcd", head + "WIDTH 1\nPOINTS 1\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_data), InputError, "no_data.pcd:7: PCD header has no DATA line");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_data), InputError,
+                                "no_data.pcd:7: PCD header has no DATA line");
   const std::string zero = pcd("zero.pcd", head + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(zero), InputError, "zero.pcd:9: no points");
-  const std::string no_z = pcd("no_z.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_z), InputError, "no_z.pcd:1: PCD file has no field 'z'");
-  const std::string int_x = pcd("int_x.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE I F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(int_x), InputError, "int_x.pcd:1: PCD field 'x' must be TYPE F");
-  const std::string lengths = pcd("lengths.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(lengths), InputError, "lengths.pcd:1: .*different lengths");
-  const std::string mismatch = pcd("mismatch.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(mismatch), InputError, "mismatch.pcd:9: .*POINTS = 3 but WIDTH \\* HEIGHT = 2");
+  const std::string no_z =
+      pcd("no_z.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(no_z), InputError,
+                                "no_z.pcd:1: PCD file has no field 'z'");
+  const std::string int_x = pcd(
+      "int_x.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE I F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(int_x), InputError,
+                                "int_x.pcd:1: PCD field 'x' must be TYPE F");
+  const std::string lengths = pcd(
+      "lengths.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(lengths), InputError,
+                                "lengths.pcd:1: .*different lengths");
+  const std::string mismatch =
+      pcd("mismatch.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(mismatch), InputError,
+                                "mismatch.pcd:9: .*POINTS = 3 but WIDTH \\* HEIGHT = 2");
   // PCL 1.13 only warns about these ascii bodies and returns success.
   const std::string few = pcd("few.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(few), InputError, "few.pcd:10: truncated PCD: 1 of 2 points");
-  const std::string many = pcd("many.pcd", head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n4 5 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(many), InputError, "many.pcd:11: more data lines than the header's POINTS = 1");
-  const std::string short_line = pcd("short_line.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(short_line), InputError, "short_line.pcd:11: point 1 has 2 values, the header declares 3");
-  const std::string word = pcd("word.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 five 6\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(word), InputError, "word.pcd:11: column 2: non-numeric token 'five'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(few), InputError,
+                                "few.pcd:10: truncated PCD: 1 of 2 points");
+  const std::string many =
+      pcd("many.pcd", head + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n4 5 6\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(many), InputError,
+                                "many.pcd:11: more data lines than the header's POINTS = 1");
+  const std::string short_line =
+      pcd("short_line.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(short_line), InputError,
+                                "short_line.pcd:11: point 1 has 2 values, the header declares 3");
+  const std::string word =
+      pcd("word.pcd", head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 five 6\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(word), InputError,
+                                "word.pcd:11: column 2: non-numeric token 'five'");
   // A compressed block that claims 16 compressed / 32 raw bytes but holds 3.
   std::string compressed_text = head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary_compressed\n";
   AppendBytes<std::uint32_t>(&compressed_text, 16);
@@ -759,66 +868,87 @@ TEST(DetectPointFormat, ByExtensionNameAndContent) {
   const std::string dir = TestDir();
   EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "a.PLY"), "anything")), PointFormat::kPly);
   EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "a.pcd"), "anything")), PointFormat::kPcd);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "points3D.txt"), "1 2 3\n")), PointFormat::kColmap);
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "points3D.txt"), "1 2 3\n")),
+            PointFormat::kColmap);
   // Content sniffing for extensions that do not say.
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "ply.dat"), "ply\nformat ascii 1.0\n")), PointFormat::kPly);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "pcd.dat"), "# .PCD v0.7\nVERSION 0.7\n")), PointFormat::kPcd);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "pcd2.dat"), "VERSION .7\nFIELDS x y z\n")), PointFormat::kPcd);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "model.txt"), "# 3D point list with one line\n1 0 0 0 1 1 1 0\n")),
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "ply.dat"), "ply\nformat ascii 1.0\n")),
+            PointFormat::kPly);
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "pcd.dat"), "# .PCD v0.7\nVERSION 0.7\n")),
+            PointFormat::kPcd);
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "pcd2.dat"), "VERSION .7\nFIELDS x y z\n")),
+            PointFormat::kPcd);
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "model.txt"),
+                                        "# 3D point list with one line\n1 0 0 0 1 1 1 0\n")),
             PointFormat::kColmap);
   EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "bal.txt"), SmallBal())), PointFormat::kBal);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "orb.txt"), "1 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")),
-            PointFormat::kOrbSlam);
+  EXPECT_EQ(
+      DetectPointFormat(WriteFile(Join(dir, "orb.txt"), "1 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")),
+      PointFormat::kOrbSlam);
   EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "orb_unix.txt"),
                                         "1556980323.04 1 2 3 4 5 6\n1556980324.1 1 2 3 4 5 6\n")),
             PointFormat::kOrbSlam);
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "xyz.csv"), "# x,y,z\n1,2,3\n4,5,6\n")), PointFormat::kXyz);
-  // Seven constant columns without Unix times: xyz with extra columns (normals, curvature).
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "normals.txt"), "1 2 3 0 0 1 0.5\n2 3 4 0 1 0 0.1\n")),
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "xyz.csv"), "# x,y,z\n1,2,3\n4,5,6\n")),
             PointFormat::kXyz);
+  // Seven constant columns without Unix times: xyz with extra columns (normals, curvature).
+  EXPECT_EQ(
+      DetectPointFormat(WriteFile(Join(dir, "normals.txt"), "1 2 3 0 0 1 0.5\n2 3 4 0 1 0 0.1\n")),
+      PointFormat::kXyz);
   // Integers on the first line are not a BAL header when no observation line follows.
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "ints.txt"), "1 2 3\n4 5 6\n")), PointFormat::kXyz);
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "ints.txt"), "1 2 3\n4 5 6\n")),
+            PointFormat::kXyz);
   // A dump's structure (1 + 3k numbers, counts varying) with a decreasing first column: not
   // read as xyz, an error naming the line (a fixed column count stays xyz, below).
   NAVSPACE_EXPECT_THROW_MESSAGE(
-      DetectPointFormat(WriteFile(Join(dir, "dec.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")), InputError,
-      "timestamps decrease at data line 2");
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "dec7.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6\n")), PointFormat::kXyz);
+      DetectPointFormat(WriteFile(Join(dir, "dec.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6 7 8 9\n")),
+      InputError, "timestamps decrease at data line 2");
+  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "dec7.txt"), "5 1 2 3 4 5 6\n2 1 2 3 4 5 6\n")),
+            PointFormat::kXyz);
 }
 
 TEST(DetectPointFormat, RefusesWhatItCannotTell) {
   const std::string dir = TestDir();
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "two.txt"), "1 2\n3 4\n")),
-                                InputError, "two.txt: cannot tell .*data line 1 has 2 numbers, fewer than x y z");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "words.txt"), "x y z\n1 2 3\n")),
-                                InputError, "words.txt:1: column 1: non-numeric token 'x' \\(found while telling");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "empty.txt"), "")), InputError,
-                                "empty.txt: empty file");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "tum.txt"), "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n")),
-                                InputError, "tum.txt: looks like a TUM trajectory");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "kitti.txt"), "1 0 0 5 0 1 0 6 0 0 1 7\n")),
-                                InputError, "kitti.txt: looks like a KITTI trajectory");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "images.txt"), "1 1 0 0 0 1 2 3 1 a\n\n")),
-                                InputError, "images.txt: is a COLMAP images.txt");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "two.txt"), "1 2\n3 4\n")), InputError,
+      "two.txt: cannot tell .*data line 1 has 2 numbers, fewer than x y z");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "words.txt"), "x y z\n1 2 3\n")), InputError,
+      "words.txt:1: column 1: non-numeric token 'x' \\(found while telling");
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "empty.txt"), "")),
+                                InputError, "empty.txt: empty file");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "tum.txt"), "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n")),
+      InputError, "tum.txt: looks like a TUM trajectory");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "kitti.txt"), "1 0 0 5 0 1 0 6 0 0 1 7\n")), InputError,
+      "kitti.txt: looks like a KITTI trajectory");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "images.txt"), "1 1 0 0 0 1 2 3 1 a\n\n")), InputError,
+      "images.txt: is a COLMAP images.txt");
   // The explicit format overrides detection.
   EXPECT_EQ(ReadMapPoints(Join(dir, "tum.txt"), PointFormat::kXyz).points.size(), 2u);
   // A line that is not numbers: named with its line and column, as the reader would.
   for (const char* bad : {"nan", "inf", "1e400"}) {
-    const std::string f = WriteFile(Join(dir, "bad.txt"), std::string("0 0 0\n1 1 1\n2 ") + bad + " 2\n3 3 3\n");
-    NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(f), InputError,
-                                  std::string("bad.txt:3: column 2: non-finite value '") + bad + "'");
+    const std::string f =
+        WriteFile(Join(dir, "bad.txt"), std::string("0 0 0\n1 1 1\n2 ") + bad + " 2\n3 3 3\n");
+    NAVSPACE_EXPECT_THROW_MESSAGE(
+        DetectPointFormat(f), InputError,
+        std::string("bad.txt:3: column 2: non-finite value '") + bad + "'");
   }
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bom.txt"), "\xEF\xBB\xBF" "0 0 0\n1 1 1\n")),
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bom.txt"),
+                                                            "\xEF\xBB\xBF"
+                                                            "0 0 0\n1 1 1\n")),
                                 InputError, "bom.txt:1: starts with a UTF-8 byte order mark");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapPoints(Join(dir, "bom.txt"), PointFormat::kXyz), InputError,
                                 "bom.txt:1: starts with a UTF-8 byte order mark");
   // A BAL problem whose header is broken is not read as xyz (its observation lines have 4 numbers).
   std::string bal = SmallBal();
   const std::string broken = "3 -5 7" + bal.substr(bal.find('\n'));
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bal.txt"), broken)), InputError,
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "bal.txt"), broken)),
+                                InputError,
                                 "bal.txt:1: looks like a BAL problem .* not its header");
   // An xyz file with 4 columns is still xyz.
-  EXPECT_EQ(DetectPointFormat(WriteFile(Join(dir, "xyzi.txt"), "0 0 1.5 7\n1 2 2.5 8\n3 4 3.5 9\n5 6 4.5 1\n")),
+  EXPECT_EQ(DetectPointFormat(
+                WriteFile(Join(dir, "xyzi.txt"), "0 0 1.5 7\n1 2 2.5 8\n3 4 3.5 9\n5 6 4.5 1\n")),
             PointFormat::kXyz);
 }
 
@@ -837,8 +967,9 @@ TEST(DetectPointFormat, FirstLineLongerThanThePrefix) {
   const std::string f = WriteFile(Join(dir, "orb.txt"), text);
   EXPECT_EQ(DetectPointFormat(f), PointFormat::kOrbSlam);
   EXPECT_EQ(ReadMapPoints(f).observations.size(), 4000u + 11u + 12u);
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectPointFormat(WriteFile(Join(dir, "noline.txt"), std::string(17 << 20, '1'))),
-                                InputError, "noline.txt:1: no line end in the first 16 MiB");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectPointFormat(WriteFile(Join(dir, "noline.txt"), std::string(17 << 20, '1'))), InputError,
+      "noline.txt:1: no line end in the first 16 MiB");
 }
 
 TEST(DetectPointFormat, AutoReadsLikeTheExplicitFormat) {

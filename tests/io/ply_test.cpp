@@ -66,12 +66,14 @@ TEST(PlyWriter, BinaryAndAsciiRoundTripExactlyFarFromTheOrigin) {
     WritePlyPoints(path, pts, nullptr, binary);
     const MapPoints m = ReadMapPoints(path);
     ASSERT_EQ(m.points.size(), pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) ASSERT_EQ(m.points[i], pts[i]) << path << " point " << i;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      ASSERT_EQ(m.points[i], pts[i]) << path << " point " << i;
   }
   std::string header, body;
   SplitPly(Slurp(Join(dir, "bin.ply")), &header, &body);
   EXPECT_NE(header.find("format binary_little_endian 1.0\n"), std::string::npos);
-  EXPECT_NE(header.find("property double x\nproperty double y\nproperty double z\n"), std::string::npos);
+  EXPECT_NE(header.find("property double x\nproperty double y\nproperty double z\n"),
+            std::string::npos);
   EXPECT_EQ(body.size(), pts.size() * 24);
 }
 
@@ -100,11 +102,13 @@ TEST(PlyWriter, ColoursAreWrittenPerVertex) {
   std::string header, body;
   SplitPly(Slurp(path), &header, &body);
   EXPECT_NE(header.find("element vertex 2\n"), std::string::npos);
-  EXPECT_NE(header.find("property uchar red\nproperty uchar green\nproperty uchar blue\n"), std::string::npos);
+  EXPECT_NE(header.find("property uchar red\nproperty uchar green\nproperty uchar blue\n"),
+            std::string::npos);
   ASSERT_EQ(body.size(), 2u * 27u);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(ReadLittle<double>(body, 27 * i + 8), pts[i].y());
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(static_cast<uint8_t>(body[27 * i + 24 + c]), colors[i][c]);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(static_cast<uint8_t>(body[27 * i + 24 + c]), colors[i][c]);
   }
   EXPECT_EQ(ReadMapPoints(path).points, pts);  // the reader skips the colours
 
@@ -125,12 +129,14 @@ TEST(PlyWriter, MeshHasVerticesAndTriangles) {
   std::string header, body;
   SplitPly(Slurp(path), &header, &body);
   EXPECT_NE(header.find("element vertex 4\n"), std::string::npos);
-  EXPECT_NE(header.find("element face 4\nproperty list uchar int vertex_indices\n"), std::string::npos);
+  EXPECT_NE(header.find("element face 4\nproperty list uchar int vertex_indices\n"),
+            std::string::npos);
   ASSERT_EQ(body.size(), 4u * 27u + 4u * 13u);
   const std::size_t faces = 4 * 27;
   for (int t = 0; t < 4; ++t) {
     EXPECT_EQ(body[faces + 13 * t], 3);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(ReadLittle<std::int32_t>(body, faces + 13 * t + 1 + 4 * k), tri[t][k]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(ReadLittle<std::int32_t>(body, faces + 13 * t + 1 + 4 * k), tri[t][k]);
   }
   EXPECT_EQ(ReadMapPoints(path).points, v);  // faces after the vertices are ignored by the reader
 
@@ -148,12 +154,16 @@ TEST(PlyWriter, BadArgumentsThrowAndLeaveNoFile) {
   NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(path, pts, &one_color), InputError,
                                 "out.ply: cannot write PLY: 1 colours for 2 points");
   const Points with_nan = {Vec3(1, 2, 3), Vec3(4, std::nan(""), 6)};
-  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(path, with_nan), InputError, "out.ply: cannot write PLY: point 1 is not finite");
-  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyMesh(path, pts, {{0, 1, 2}}), InputError,
-                                "out.ply: cannot write PLY mesh: triangle 0 has index 2, valid range is \\[0, 2\\)");
-  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyMesh(path, pts, {{0, -1, 1}}), InputError, "triangle 0 has index -1");
+  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(path, with_nan), InputError,
+                                "out.ply: cannot write PLY: point 1 is not finite");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      WritePlyMesh(path, pts, {{0, 1, 2}}), InputError,
+      "out.ply: cannot write PLY mesh: triangle 0 has index 2, valid range is \\[0, 2\\)");
+  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyMesh(path, pts, {{0, -1, 1}}), InputError,
+                                "triangle 0 has index -1");
   const std::string nowhere = Join(Join(dir, "missing_folder"), "out.ply");
-  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(nowhere, pts), OutputError, "missing_folder.* does not exist");
+  NAVSPACE_EXPECT_THROW_MESSAGE(WritePlyPoints(nowhere, pts), OutputError,
+                                "missing_folder.* does not exist");
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 

@@ -55,10 +55,12 @@ TEST(RealData, OrbSlamMapPointsPerKeyframe) {
 }
 
 // Validates the orientation convention: every map point a keyframe lists lies in front of it
-// (camera z forward), and our pose is the inverse of the file's own 4x4 T_cam_world (columns 9..24).
+// (camera z forward), and our pose is the inverse of the file's own 4x4 T_cam_world
+// (columns 9..24).
 TEST(RealData, OrbSlamKeyframesSeeTheirPointsInFront) {
   NAVSPACE_REQUIRE_SHARED_DATA(data);
-  const std::string kf_path = Join(data, "orbslam2_mono_keyframes_mappoints/KeyFrameTrajectory.txt");
+  const std::string kf_path =
+      Join(data, "orbslam2_mono_keyframes_mappoints/KeyFrameTrajectory.txt");
   EXPECT_EQ(DetectTrajectoryFormat(kf_path), TrajectoryFormat::kTum);
   const Trajectory kf = ReadTrajectory(kf_path);
   ASSERT_EQ(kf.size(), 198u);
@@ -68,7 +70,8 @@ TEST(RealData, OrbSlamKeyframesSeeTheirPointsInFront) {
   }
   for (std::size_t i = 1; i < kf.size(); ++i) EXPECT_GT(kf[i].timestamp, kf[i - 1].timestamp);
 
-  const MapPoints m = ReadMapPoints(Join(data, "orbslam2_mono_keyframes_mappoints/MapPointsInKeyFrames.txt"));
+  const MapPoints m =
+      ReadMapPoints(Join(data, "orbslam2_mono_keyframes_mappoints/MapPointsInKeyFrames.txt"));
   double min_depth = 1e300;
   for (const Observation& o : m.observations) {
     const Pose& pose = kf[o.pose];
@@ -87,7 +90,8 @@ TEST(RealData, OrbSlamKeyframesSeeTheirPointsInFront) {
     T_world_cam.topLeftCorner<3, 3>() = kf[i].orientation.toRotationMatrix();
     T_world_cam.topRightCorner<3, 1>() = kf[i].position;
     // The file prints 7 decimals.
-    EXPECT_LT((T_cam_world * T_world_cam - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-5) << i;
+    EXPECT_LT((T_cam_world * T_world_cam - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-5)
+        << i;
   }
 }
 
@@ -95,8 +99,8 @@ TEST(RealData, OrbSlamKeyframesSeeTheirPointsInFront) {
 // independently: this checks the centres, orientations, path-order mapping and observation order
 // at once. For problem-49 the README quotes a "pre" reprojection error of median 1.5 px and
 // maximum 53 px; dubrovnik-3-7 (unoptimised tourist photos) has a median of about 11 px.
-void CheckBalReprojection(const std::string& path, std::size_t cams, std::size_t points, std::size_t obs,
-                          double max_median_px, double max_px) {
+void CheckBalReprojection(const std::string& path, std::size_t cams, std::size_t points,
+                          std::size_t obs, double max_median_px, double max_px) {
   const std::vector<double> raw = AllNumbers(path);
   ASSERT_EQ(raw.size(), 3 + 4 * obs + 9 * cams + 3 * points);
   const internal::BalProblem bal = internal::ReadBal(path);
@@ -116,7 +120,8 @@ void CheckBalReprojection(const std::string& path, std::size_t cams, std::size_t
     ASSERT_EQ(bal.path_order[o.pose], raw_cam) << k;
     const double* c = &raw[3 + 4 * obs + 9 * raw_cam];
     const Vec3 r(c[0], c[1], c[2]);
-    const Mat3 R = r.norm() > 0 ? Mat3(Eigen::AngleAxisd(r.norm(), r.normalized())) : Mat3::Identity();
+    const Mat3 R =
+        r.norm() > 0 ? Mat3(Eigen::AngleAxisd(r.norm(), r.normalized())) : Mat3::Identity();
     const Vec3 centre = -R.transpose() * Vec3(c[3], c[4], c[5]);
     ASSERT_LT((t[o.pose].position - centre).norm(), 1e-9 * (1 + centre.norm())) << k;
     // The body frame looks down +z (x right, y down); BAL's P = R X + t is F times it.
@@ -184,16 +189,18 @@ TEST(RealData, KittiTrajectories) {
 
 TEST(RealData, TumTrajectoriesWithComments) {
   NAVSPACE_REQUIRE_SHARED_DATA(data);
-  const std::pair<const char*, std::size_t> files[] = {
-      {"freiburg1_xyz-groundtruth.txt", 3000}, {"freiburg1_xyz-ORB_kf_mono.txt", 32},
-      {"fr2_desk_groundtruth.txt", 20957},     {"fr2_desk_ORB_kf_mono.txt", 157}};
+  const std::pair<const char*, std::size_t> files[] = {{"freiburg1_xyz-groundtruth.txt", 3000},
+                                                       {"freiburg1_xyz-ORB_kf_mono.txt", 32},
+                                                       {"fr2_desk_groundtruth.txt", 20957},
+                                                       {"fr2_desk_ORB_kf_mono.txt", 157}};
   for (const auto& [name, count] : files) {
     const std::string path = Join(data, std::string("evo_trajectories/") + name);
     EXPECT_EQ(DetectTrajectoryFormat(path), TrajectoryFormat::kTum) << name;
     const Trajectory t = ReadTrajectory(path);
     EXPECT_EQ(t.size(), count) << name;
     // fr2_desk's ground truth repeats one time stamp, so non-decreasing.
-    for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GE(t[i].timestamp, t[i - 1].timestamp) << name << " " << i;
+    for (std::size_t i = 1; i < t.size(); ++i)
+      ASSERT_GE(t[i].timestamp, t[i - 1].timestamp) << name << " " << i;
   }
   // fr1/xyz: the first ground-truth line after the three comment lines.
   const Trajectory t = ReadTrajectory(Join(data, "evo_trajectories/freiburg1_xyz-groundtruth.txt"));

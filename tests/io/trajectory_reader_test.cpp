@@ -18,8 +18,9 @@ using test::WriteFile;
 constexpr double kTol = 1e-12;
 
 TEST(TrajectoryFormatNames, RoundTripAndUnknownName) {
-  for (TrajectoryFormat f : {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
-                             TrajectoryFormat::kXyz, TrajectoryFormat::kColmap, TrajectoryFormat::kBal}) {
+  for (TrajectoryFormat f :
+       {TrajectoryFormat::kAuto, TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
+        TrajectoryFormat::kXyz, TrajectoryFormat::kColmap, TrajectoryFormat::kBal}) {
     EXPECT_EQ(ParseTrajectoryFormat(ToString(f)), f) << ToString(f);
   }
   EXPECT_EQ(ParseTrajectoryFormat("KITTI"), TrajectoryFormat::kKitti);
@@ -38,13 +39,13 @@ TEST(TumReader, ValuesCommentsAndExtraColumns) {
   const double h = std::sqrt(0.5);
   char line[256];
   std::snprintf(line, sizeof(line), "1305031102.5 -1 2.5 3e-2 0 0 %.17g %.17g 99 98\n", h, h);
-  const std::string path = WriteFile(Join(dir, "traj.txt"),
-                                     std::string("# ground truth trajectory\n"
-                                                 "# timestamp tx ty tz qx qy qz qw\n"
-                                                 "1305031102.1 1 2 3 0 0 0 1\n") +
-                                         "\n" + line +
-                                         // |q| = 1.001: within tolerance, normalised.
-                                         "1305031103 0 0 0 0 0 0 1.001\n");
+  const std::string path =
+      WriteFile(Join(dir, "traj.txt"), std::string("# ground truth trajectory\n"
+                                                   "# timestamp tx ty tz qx qy qz qw\n"
+                                                   "1305031102.1 1 2 3 0 0 0 1\n") +
+                                           "\n" + line +
+                                           // |q| = 1.001: within tolerance, normalised.
+                                           "1305031103 0 0 0 0 0 0 1.001\n");
   const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kTum);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[0].timestamp, 1305031102.1);
@@ -64,7 +65,8 @@ TEST(TumReader, EveryLineEnding) {
   const std::string dir = TestDir();
   for (const char* end : {"\r", "\r\n"}) {
     std::string text = std::string("# timestamp tx ty tz qx qy qz qw") + end;
-    for (int i = 0; i < 50; ++i) text += std::to_string(i) + ".5 " + std::to_string(i) + " 0 0 0 0 0 1" + end;
+    for (int i = 0; i < 50; ++i)
+      text += std::to_string(i) + ".5 " + std::to_string(i) + " 0 0 0 0 0 1" + end;
     const std::string path = WriteFile(Join(dir, "traj.txt"), text);
     for (TrajectoryFormat f : {TrajectoryFormat::kTum, TrajectoryFormat::kAuto}) {
       const Trajectory t = ReadTrajectory(path, f);
@@ -84,8 +86,9 @@ TEST(TumReader, BadInputNamesLine) {
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(seven, TrajectoryFormat::kTum), InputError,
                                 Escaped(seven) + ":3: expected at least 8 numbers.*found 7");
   const std::string zero = tum("zero.txt", "1 0 0 0 0 0 0 0\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(zero, TrajectoryFormat::kTum), InputError,
-                                "zero.txt:1: quaternion \\(qw qx qy qz\\) = \\(0 0 0 0\\) has norm 0");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadTrajectory(zero, TrajectoryFormat::kTum), InputError,
+      "zero.txt:1: quaternion \\(qw qx qy qz\\) = \\(0 0 0 0\\) has norm 0");
   const std::string big = tum("big.txt", "1 0 0 0 0 0 0 1\n2 0 0 0 1 1 0 0\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(big, TrajectoryFormat::kTum), InputError,
                                 "big.txt:2: quaternion .*has norm 1.414");
@@ -133,10 +136,11 @@ TEST(KittiReader, RowMajorRotationAndTranslation) {
 
 TEST(KittiReader, NonRotationAndWrongCountNameLine) {
   const std::string dir = TestDir();
-  const std::string scaled = WriteFile(Join(dir, "scaled.txt"),
-                                       "1 0 0 0 0 1 0 0 0 0 1 0\n2 0 0 0 0 2 0 0 0 0 2 0\n");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(scaled, TrajectoryFormat::kKitti), InputError,
-                                Escaped(scaled) + ":2: the 3x3 part is not a rotation: max \\|R\\^T R - I\\| = 3");
+  const std::string scaled =
+      WriteFile(Join(dir, "scaled.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n2 0 0 0 0 2 0 0 0 0 2 0\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      ReadTrajectory(scaled, TrajectoryFormat::kKitti), InputError,
+      Escaped(scaled) + ":2: the 3x3 part is not a rotation: max \\|R\\^T R - I\\| = 3");
   const std::string mirror = WriteFile(Join(dir, "mirror.txt"), "1 0 0 0 0 1 0 0 0 0 -1 0\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(mirror, TrajectoryFormat::kKitti), InputError,
                                 "mirror.txt:1: the 3x3 part is not a rotation.*det R = -1");
@@ -147,7 +151,8 @@ TEST(KittiReader, NonRotationAndWrongCountNameLine) {
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(thirteen, TrajectoryFormat::kKitti), InputError,
                                 "thirteen.txt:1: expected 12 numbers.*found 13");
   // Detected as KITTI (12 numbers) so that the reader names the bad line.
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(scaled), InputError, "scaled.txt:2: the 3x3 part is not a rotation");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(scaled), InputError,
+                                "scaled.txt:2: the 3x3 part is not a rotation");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -155,7 +160,8 @@ TEST(KittiReader, NonRotationAndWrongCountNameLine) {
 
 TEST(XyzTrajectoryReader, PositionsOnlyFirstThreeNumbers) {
   const std::string dir = TestDir();
-  const std::string path = WriteFile(Join(dir, "path.xyz"), "# x y z\n0 0 0\n1,0.5,0\n2 1 0.25 17\n");
+  const std::string path =
+      WriteFile(Join(dir, "path.xyz"), "# x y z\n0 0 0\n1,0.5,0\n2 1 0.25 17\n");
   const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kXyz);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[1].position, Vec3(1, 0.5, 0));
@@ -168,7 +174,8 @@ TEST(XyzTrajectoryReader, PositionsOnlyFirstThreeNumbers) {
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(bad, TrajectoryFormat::kXyz), InputError,
                                 "bad.xyz:2: expected at least 3 numbers");
   const std::string empty = WriteFile(Join(dir, "empty.xyz"), "");
-  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(empty, TrajectoryFormat::kXyz), InputError, "empty.xyz: no poses");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadTrajectory(empty, TrajectoryFormat::kXyz), InputError,
+                                "empty.xyz: no poses");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -176,41 +183,53 @@ TEST(XyzTrajectoryReader, PositionsOnlyFirstThreeNumbers) {
 
 TEST(DetectTrajectoryFormat, ByNameAndContent) {
   const std::string dir = TestDir();
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "tum.txt"), "# c\n1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1 5 5\n")),
+  EXPECT_EQ(DetectTrajectoryFormat(
+                WriteFile(Join(dir, "tum.txt"), "# c\n1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1 5 5\n")),
             TrajectoryFormat::kTum);
   EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "kitti.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n")),
             TrajectoryFormat::kKitti);
   // 12 numbers whose columns 5..8 happen to be a unit quaternion (r10 r11 r12 ty = 0 1 0 0):
   // KITTI wins because the 3x3 part is a rotation.
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "kitti_q.txt"), "1 0 0 5 0 1 0 0 0 0 1 7\n")),
-            TrajectoryFormat::kKitti);
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "xyz.txt"), "0 0 0\n1 0 0\n")), TrajectoryFormat::kXyz);
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "images.txt"), "garbage")), TrajectoryFormat::kColmap);
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "model.txt"), "# Image list with two lines\n")),
+  EXPECT_EQ(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "kitti_q.txt"), "1 0 0 5 0 1 0 0 0 0 1 7\n")),
+      TrajectoryFormat::kKitti);
+  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "xyz.txt"), "0 0 0\n1 0 0\n")),
+            TrajectoryFormat::kXyz);
+  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "images.txt"), "garbage")),
             TrajectoryFormat::kColmap);
-  EXPECT_EQ(DetectTrajectoryFormat(WriteFile(Join(dir, "bal.txt"), "1 1 1\n0 0 1 1\n0 0 0 0 0 0 1 0 0\n1 2 3\n")),
+  EXPECT_EQ(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "model.txt"), "# Image list with two lines\n")),
+      TrajectoryFormat::kColmap);
+  EXPECT_EQ(DetectTrajectoryFormat(
+                WriteFile(Join(dir, "bal.txt"), "1 1 1\n0 0 1 1\n0 0 0 0 0 0 1 0 0\n1 2 3\n")),
             TrajectoryFormat::kBal);
 }
 
 TEST(DetectTrajectoryFormat, RefusesWhatItCannotTell) {
   const std::string dir = TestDir();
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "a.ply"), "ply\n")), InputError,
-                                "a.ply: a .ply file holds points, not a trajectory");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "points3D.txt"), "1 2 3\n")),
-                                InputError, "points3D.txt: is a COLMAP points3D.txt");
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "a.ply"), "ply\n")),
+                                InputError, "a.ply: a .ply file holds points, not a trajectory");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "points3D.txt"), "1 2 3\n")), InputError,
+      "points3D.txt: is a COLMAP points3D.txt");
   // Time stamp + x y z: four numbers are no known layout (and xyz must not swallow the time stamp).
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "txyz.txt"), "0.1 1 2 3\n0.2 1 2 3\n")),
-                                InputError, "txyz.txt: cannot tell the trajectory format");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "txyz.txt"), "0.1 1 2 3\n0.2 1 2 3\n")),
+      InputError, "txyz.txt: cannot tell the trajectory format");
   // Eight numbers but no unit quaternion in columns 5..8.
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "eight.txt"), "1 2 3 4 5 6 7 8\n")),
-                                InputError, "eight.txt: cannot tell the trajectory format");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "words.txt"), "t x y z\n")), InputError,
-                                "words.txt:1: column 1: non-numeric token 't' \\(found while telling the trajectory format");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "empty.txt"), "  \n")), InputError,
-                                "empty.txt: empty file");
-  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(dir), InputError, "folder without a COLMAP images.txt");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "eight.txt"), "1 2 3 4 5 6 7 8\n")), InputError,
+      "eight.txt: cannot tell the trajectory format");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      DetectTrajectoryFormat(WriteFile(Join(dir, "words.txt"), "t x y z\n")), InputError,
+      "words.txt:1: column 1: non-numeric token 't' \\(found while telling the trajectory format");
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(WriteFile(Join(dir, "empty.txt"), "  \n")),
+                                InputError, "empty.txt: empty file");
+  NAVSPACE_EXPECT_THROW_MESSAGE(DetectTrajectoryFormat(dir), InputError,
+                                "folder without a COLMAP images.txt");
   // The explicit format overrides detection.
-  EXPECT_EQ(ReadTrajectory(Join(dir, "txyz.txt"), TrajectoryFormat::kXyz)[0].position, Vec3(0.1, 1, 2));
+  EXPECT_EQ(ReadTrajectory(Join(dir, "txyz.txt"), TrajectoryFormat::kXyz)[0].position,
+            Vec3(0.1, 1, 2));
 }
 
 }  // namespace

@@ -31,18 +31,21 @@ TEST(MapFiles, RegionsJsonRoundTripIsExact) {
 }
 
 TEST(MapFiles, MalformedRegionsRejected) {
-  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson("{", "r.json"), InputError, "r.json: not valid JSON");
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson("{", "r.json"), InputError,
+                                "r.json: not valid JSON");
   // A number beyond the doubles is nlohmann's out_of_range, not a parse_error (found by fuzzing).
   NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson("{\"format\": 1e999}", "r.json"), InputError,
                                 "r.json: not valid JSON: .*number overflow");
   // A field of the wrong kind is nlohmann's type_error from a typed read (found by fuzzing).
   NAVSPACE_EXPECT_THROW_MESSAGE(
-      RegionsFromJson("{\"format\": \"navspace.regions/1\", \"margin\": \"0.1\", \"regions\": []}", "r.json"),
+      RegionsFromJson("{\"format\": \"navspace.regions/1\", \"margin\": \"0.1\", \"regions\": []}",
+                      "r.json"),
       InputError, "r.json: malformed regions file: .*type must be number");
   NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(R"({"format":"other/1","regions":[]})", "r.json"),
                                 InputError, "expected 'navspace.regions/1'");
   NAVSPACE_EXPECT_THROW_MESSAGE(
-      RegionsFromJson(R"({"format":"navspace.regions/1","regions":[{"seed":[0,0],"A":[],"b":[]}]})", "r.json"),
+      RegionsFromJson(R"({"format":"navspace.regions/1","regions":[{"seed":[0,0],"A":[],"b":[]}]})",
+                      "r.json"),
       InputError, "region 0.seed");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadRegionsFile("/nonexistent/regions.json"), InputError,
                                 "cannot open");
@@ -56,50 +59,79 @@ TEST(MapFiles, InconsistentRegionsRejected) {
   ASSERT_GE(map.regions.size(), 2u);
   const nlohmann::json good = nlohmann::json::parse(RegionsToJson(map));
   EXPECT_EQ(RegionsFromJson(good.dump(), "r.json").regions.size(), map.regions.size());
-  auto expect_refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& message) {
+  auto expect_refused = [&](const std::function<void(nlohmann::json&)>& edit,
+                            const std::string& message) {
     nlohmann::json j = good;
     edit(j);
     NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(j.dump(), "r.json"), InputError, message);
   };
   // Unbounded: every face whose normal points up dropped.
-  expect_refused([](nlohmann::json& j) {
-    nlohmann::json& r = j["regions"][1];
-    nlohmann::json A = nlohmann::json::array(), b = nlohmann::json::array();
-    for (size_t i = 0; i < r["A"].size(); ++i) {
-      if (r["A"][i][2].get<double>() <= 0.0) {
-        A.push_back(r["A"][i]);
-        b.push_back(r["b"][i]);
-      }
-    }
-    r["A"] = A;
-    r["b"] = b;
-  }, "region 1: A and b do not bound a region");
+  expect_refused(
+      [](nlohmann::json& j) {
+        nlohmann::json& r = j["regions"][1];
+        nlohmann::json A = nlohmann::json::array(), b = nlohmann::json::array();
+        for (size_t i = 0; i < r["A"].size(); ++i) {
+          if (r["A"][i][2].get<double>() <= 0.0) {
+            A.push_back(r["A"][i]);
+            b.push_back(r["b"][i]);
+          }
+        }
+        r["A"] = A;
+        r["b"] = b;
+      },
+      "region 1: A and b do not bound a region");
   // Empty: a face moved behind its opposite.
-  expect_refused([](nlohmann::json& j) {
-    nlohmann::json& r = j["regions"][0];
-    r["A"].push_back({0.0, 0.0, 1.0});
-    r["b"].push_back(-1e6);
-  }, "region 0: A and b leave no interior");
+  expect_refused(
+      [](nlohmann::json& j) {
+        nlohmann::json& r = j["regions"][0];
+        r["A"].push_back({0.0, 0.0, 1.0});
+        r["b"].push_back(-1e6);
+      },
+      "region 0: A and b leave no interior");
   // A face moved outwards: the listed vertices no longer match (the region grew unchecked).
-  expect_refused([](nlohmann::json& j) {
-    nlohmann::json& r = j["regions"][0];
-    for (auto& b : r["b"]) b = b.get<double>() + 0.5;
-  }, "region 0.vertices: A and b have a vertex at");
+  expect_refused(
+      [](nlohmann::json& j) {
+        nlohmann::json& r = j["regions"][0];
+        for (auto& b : r["b"]) b = b.get<double>() + 0.5;
+      },
+      "region 0.vertices: A and b have a vertex at");
   // A face moved inwards: listed vertices outside.
-  expect_refused([](nlohmann::json& j) {
-    nlohmann::json& r = j["regions"][1];
-    r["b"][0] = r["b"][0].get<double>() - 0.01;
-  }, "region 1.vertices: \\(.* lies outside A x <= b");
-  expect_refused([](nlohmann::json& j) { j["regions"][0]["b"][2] = 1e308; }, "region 0.b: entry 2 is not finite or beyond");
-  expect_refused([](nlohmann::json& j) { j["regions"][0]["seed"] = {1e6, 0, 0}; }, "region 0: its seed \\(1e\\+06, 0, 0\\) lies outside it");
-  expect_refused([](nlohmann::json& j) { j["regions"][0]["seed"] = {0, 0, nullptr}; }, "region 0.seed' must be an array of 3 numbers");
-  expect_refused([](nlohmann::json& j) {
-    auto& C = j["regions"][0]["ellipsoid"]["C"];
-    for (auto& row : C) for (auto& c : row) c = c.get<double>() * 3.0;
-  }, "region 0.ellipsoid: reaches");
-  expect_refused([](nlohmann::json& j) { j["regions"][0]["ellipsoid"]["C"][0] = {0, 0, 0}; }, "positive definite");
+  expect_refused(
+      [](nlohmann::json& j) {
+        nlohmann::json& r = j["regions"][1];
+        r["b"][0] = r["b"][0].get<double>() - 0.01;
+      },
+      "region 1.vertices: \\(.* lies outside A x <= b");
+  expect_refused([](nlohmann::json& j) { j["regions"][0]["b"][2] = 1e308; },
+                 "region 0.b: entry 2 is not finite or beyond");
+  expect_refused(
+      [](nlohmann::json& j) {
+        j["regions"][0]["seed"] = {1e6, 0, 0};
+      },
+      "region 0: its seed \\(1e\\+06, 0, 0\\) lies outside it");
+  expect_refused(
+      [](nlohmann::json& j) {
+        j["regions"][0]["seed"] = {0, 0, nullptr};
+      },
+      "region 0.seed' must be an array of 3 numbers");
+  expect_refused(
+      [](nlohmann::json& j) {
+        auto& C = j["regions"][0]["ellipsoid"]["C"];
+        for (auto& row : C)
+          for (auto& c : row) c = c.get<double>() * 3.0;
+      },
+      "region 0.ellipsoid: reaches");
+  expect_refused(
+      [](nlohmann::json& j) {
+        j["regions"][0]["ellipsoid"]["C"][0] = {0, 0, 0};
+      },
+      "positive definite");
   expect_refused([](nlohmann::json& j) { j["margin"] = -1; }, "margin must be finite and >= 0");
-  expect_refused([](nlohmann::json& j) { j["adjacency"].push_back({1, 1}); }, "adjacency pairs region 1 with itself");
+  expect_refused(
+      [](nlohmann::json& j) {
+        j["adjacency"].push_back({1, 1});
+      },
+      "adjacency pairs region 1 with itself");
   // Without vertices and ellipsoid (optional), the rest is still checked.
   nlohmann::json bare = good;
   for (auto& r : bare["regions"]) {
@@ -115,15 +147,18 @@ TEST(MapFiles, InconsistentRegionsRejected) {
     EXPECT_GT(filled.regions[i].ellipsoid.Volume(), 0.0);
   }
   // And what is filled in writes and reads back.
-  EXPECT_EQ(RegionsFromJson(RegionsToJson(filled), "again.json").regions.size(), map.regions.size());
+  EXPECT_EQ(RegionsFromJson(RegionsToJson(filled), "again.json").regions.size(),
+            map.regions.size());
   bare["regions"][0]["seed"] = {1e6, 0, 0};
-  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(bare.dump(), "r.json"), InputError, "lies outside it");
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegionsFromJson(bare.dump(), "r.json"), InputError,
+                                "lies outside it");
 }
 
 // The checks are relative: the same map scaled far down, far up and moved far off still loads.
 TEST(MapFiles, RegionChecksHoldAtEveryScale) {
   const test::CorridorScene s = test::MakeCorridor(9, 1500);
-  for (const auto& [scale, offset] : {std::pair{1e-5, 0.0}, std::pair{1e9, 0.0}, std::pair{1.0, 1e7}}) {
+  for (const auto& [scale, offset] :
+       {std::pair{1e-5, 0.0}, std::pair{1e9, 0.0}, std::pair{1.0, 1e7}}) {
     SCOPED_TRACE("scale " + std::to_string(scale) + ", offset " + std::to_string(offset));
     Points pts = s.points;
     Trajectory traj = s.trajectory;
@@ -160,7 +195,8 @@ TEST(TopView, HullOfSquareAndSvgHasEveryRegion) {
   const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory);
   const std::string svg = RenderTopViewSvg(map, s.points);
   size_t polygons = 0;
-  for (size_t at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1)) ++polygons;
+  for (size_t at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1))
+    ++polygons;
   EXPECT_EQ(polygons, map.regions.size());
   EXPECT_EQ(svg.rfind("</svg>"), svg.size() - 7);
 }

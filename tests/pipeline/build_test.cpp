@@ -109,7 +109,8 @@ TEST(Builder, ScaleLadder) {
     ASSERT_EQ(m.regions.size(), reference.regions.size()) << k;
     ExpectCertified(m, 0.0);
     for (size_t i = 0; i < m.regions.size(); ++i) {
-      EXPECT_NEAR(m.regions[i].ellipsoid.LogDet() - 3.0 * std::log(k), reference.regions[i].ellipsoid.LogDet(), 1e-2)
+      EXPECT_NEAR(m.regions[i].ellipsoid.LogDet() - 3.0 * std::log(k),
+                  reference.regions[i].ellipsoid.LogDet(), 1e-2)
           << k << " region " << i;
     }
   }
@@ -120,12 +121,14 @@ TEST(Builder, ScaleLadder) {
   scaled(1e16, Vec3::Zero(), &pts, &traj);
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "beyond the 1e\\+15");
   scaled(1.0, Vec3(1e14, 0.0, 0.0), &pts, &traj);
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "map too large for its detail");
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError,
+                                "map too large for its detail");
   scaled(1.0, Vec3::Zero(), &pts, &traj);
   traj[traj.size() / 2].position.x() += 1e4;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");
   o.seed_spacing = 1e-4;
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError, "max_seeds");
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError,
+                                "max_seeds");
 }
 
 TEST(Builder, OnePoseTrajectoryGivesOneRegion) {
@@ -166,7 +169,8 @@ TEST(Builder, SeedInsideClusterIsReportedNotGrown) {
 
 TEST(Builder, BadInput) {
   const test::CorridorScene s = test::MakeCorridor(6, 500);
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(Points{}, s.trajectory), InputError, "cloud is empty");
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(Points{}, s.trajectory), InputError,
+                                "cloud is empty");
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s.points, {}), InputError, "no poses");
   Points with_nan = s.points;
   with_nan[7].y() = std::numeric_limits<double>::quiet_NaN();

@@ -85,14 +85,16 @@ TEST(HeightLimits, FaceKeepsTheSeedsAndShutsTheSlabOut) {
     t.limit = std::abs(t.limit) + 0.2;
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const Vec3 r = test::Draw3(u, rng);
-    const Vec3 next = t.corner + r.x() * t.side1 + r.y() * t.side2 + 0.1 * (r.z() - 1.0) * t.direction;
+    const Vec3 next =
+        t.corner + r.x() * t.side1 + r.y() * t.side2 + 0.1 * (r.z() - 1.0) * t.direction;
     const auto [n, b] = internal::HeightLimitFace(t, &next, 1e-6);
     EXPECT_LE(n.dot(Vec3::Zero()), b) << trial;
     if (n.dot(next) <= b) ++tilted;
     // Every point of the slab over the tile, beyond the limit, is beyond the face.
     for (int k = 0; k < 200; ++k) {
       const Vec3 r = test::Draw3(u, rng);
-      const Vec3 x = t.corner + r.x() * t.side1 + r.y() * t.side2 + (t.limit + 3.0 * r.z()) * t.direction;
+      const Vec3 x =
+          t.corner + r.x() * t.side1 + r.y() * t.side2 + (t.limit + 3.0 * r.z()) * t.direction;
       EXPECT_GE(n.dot(x), b - 1e-12) << trial;
     }
   }

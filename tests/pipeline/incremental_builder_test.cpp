@@ -49,7 +49,8 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
     if (first[ob.point] < 0 || ob.pose < first[ob.point]) first[ob.point] = ob.pose;
   }
   std::map<int, Points> by_pose;
-  for (size_t i = 0; i < first.size(); ++i) by_pose[std::max(0, first[i])].push_back(w.map.points[i]);
+  for (size_t i = 0; i < first.size(); ++i)
+    by_pose[std::max(0, first[i])].push_back(w.map.points[i]);
 
   const BuildOptions o = ExplicitOptions();
   IncrementalBuilder inc(o);
@@ -81,12 +82,14 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
 
 TEST(IncrementalBuilder, RejectsAutoLengthsAndKeepsStateOnError) {
   // Every length taken from the data is named, in one message.
-  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{BuildOptions()}, OptionError,
-                                "^seed_spacing, box_half_extent, filters.trajectory_distance, "
-                                "filters.swept_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
+  NAVSPACE_EXPECT_THROW_MESSAGE(
+      IncrementalBuilder{BuildOptions()}, OptionError,
+      "^seed_spacing, box_half_extent, filters.trajectory_distance, "
+      "filters.swept_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
   BuildOptions no_range = ExplicitOptions();
   no_range.observed_free.max_range.reset();
-  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{no_range}, OptionError, "^observed_free.max_range = auto");
+  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{no_range}, OptionError,
+                                "^observed_free.max_range = auto");
   IncrementalBuilder inc(ExplicitOptions());
   NAVSPACE_EXPECT_THROW_MESSAGE(inc.Add({}, {Vec3(1, 2, 3)}), InputError, "no poses");
   Pose p;

@@ -102,11 +102,11 @@ TEST(ResolveOptions, RefusesABoxBeyondTheMapAndInvalidOptions) {
 
 TEST(LengthsFromData, NamesExactlyTheAutoLengthsABuildUses) {
   EXPECT_EQ(LengthsFromData(BuildOptions()),
-            (std::vector<std::string>{"seed_spacing", "box_half_extent", "filters.trajectory_distance",
-                                      "filters.swept_radius", "vertical.plane_tolerance",
-                                      "vertical.height_cap", "vertical.tile_size",
-                                      "observed_free.cell_size", "observed_free.min_ray_stop",
-                                      "observed_free.viewer_spacing", "observed_free.max_range"}));
+            (std::vector<std::string>{
+                "seed_spacing", "box_half_extent", "filters.trajectory_distance",
+                "filters.swept_radius", "vertical.plane_tolerance", "vertical.height_cap",
+                "vertical.tile_size", "observed_free.cell_size", "observed_free.min_ray_stop",
+                "observed_free.viewer_spacing", "observed_free.max_range"}));
   BuildOptions free;
   free.unknown = UnknownPolicy::kFree;
   free.filters.trajectory_filter = free.filters.clearance_filter = false;
@@ -138,12 +138,15 @@ TEST(ResolveOptions, ABuildReportsWhatItResolved) {
     const nlohmann::json j = nlohmann::json::parse(BuildReportToJson(report, o, map, "{}"));
     EXPECT_EQ(j["options"]["seed_spacing"], "auto");
     EXPECT_EQ(j["resolved"]["seed_spacing"].get<double>(), *report.options.seed_spacing);
-    EXPECT_EQ(j["resolved"]["filters"]["swept_radius"].get<double>(), *report.options.filters.swept_radius);
+    EXPECT_EQ(j["resolved"]["filters"]["swept_radius"].get<double>(),
+              *report.options.filters.swept_radius);
     EXPECT_EQ(j["resolved"]["scale"]["local"].get<double>(), report.scale.local);
     EXPECT_EQ(j["resolved"].dump().find("\"auto\""), std::string::npos) << j["resolved"].dump();
     if (policy == UnknownPolicy::kOccupied) {
-      EXPECT_EQ(j["resolved"]["observed_free"]["cell_size"].get<double>(), *report.options.observed_free.cell_size);
-      EXPECT_EQ(j["resolved"]["vertical"]["plane_tolerance"].get<double>(), *report.options.vertical.plane_tolerance);
+      EXPECT_EQ(j["resolved"]["observed_free"]["cell_size"].get<double>(),
+                *report.options.observed_free.cell_size);
+      EXPECT_EQ(j["resolved"]["vertical"]["plane_tolerance"].get<double>(),
+                *report.options.vertical.plane_tolerance);
     } else {
       EXPECT_TRUE(j["resolved"]["observed_free"]["cell_size"].is_null());
     }

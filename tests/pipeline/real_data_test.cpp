@@ -20,7 +20,8 @@ void ExpectSafeChain(const FreeSpaceMap& map, const BuildReport& rep) {
     EXPECT_TRUE(r.polytope.Contains(r.seed, 0.0)) << "region " << r.id;
     int inside = 0;
     for (const Vec3& p : map.obstacles) inside += r.polytope.SignedViolation(p) < -1e-9;
-    for (const Segment& g : map.frontier_walls) inside += test::SegmentClearance(r.polytope, g) < -1e-9;
+    for (const Segment& g : map.frontier_walls)
+      inside += test::SegmentClearance(r.polytope, g) < -1e-9;
     EXPECT_EQ(inside, 0) << "region " << r.id;
   }
   // Consecutive regions share a point: the next seed lies in the region before it, wherever the

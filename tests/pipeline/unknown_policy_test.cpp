@@ -73,7 +73,8 @@ TEST(UnknownPolicy, NoRegionThroughAWallGapUnlessUnknownIsFree) {
   Trajectory t;
   const MapPoints map = Corridor(&t);
   BuildReport occ_report, free_report;
-  const FreeSpaceMap occupied = BuildFreeSpace(map, t, Options(UnknownPolicy::kOccupied), &occ_report);
+  const FreeSpaceMap occupied =
+      BuildFreeSpace(map, t, Options(UnknownPolicy::kOccupied), &occ_report);
   const FreeSpaceMap free = BuildFreeSpace(map, t, Options(UnknownPolicy::kFree), &free_report);
   ASSERT_FALSE(occupied.regions.empty());
   // Under `free` regions bulge through the gap; under `occupied` they stop at the frontier
@@ -128,7 +129,8 @@ TEST(UnknownPolicy, RegionsReachNoDeeperThanTheFrontierCell) {
   }
   ObservedFreeOptions of = o.observed_free;
   of.swept_radius = rep.filters.swept_radius;
-  const ObservedFreeMap seen = BuildObservedFree(w.map, kept, w.trajectory, rep.vertical, scale, of);
+  const ObservedFreeMap seen =
+      BuildObservedFree(w.map, kept, w.trajectory, rep.vertical, scale, of);
   ASSERT_EQ(seen.free_columns(), rep.observed_free.free_columns);
   std::mt19937_64 rng(4);
   int inside = 0, deep = 0;

@@ -52,7 +52,8 @@ TEST(RegionGraph, PlansAcrossTheLoopInsideTheRegions) {
     // Consecutive regions overlap (an edge of the graph); without shortcuts each piece lies in
     // one region.
     for (size_t k = 1; k < path.regions.size(); ++k) {
-      const int a = std::min(path.regions[k - 1], path.regions[k]), c = std::max(path.regions[k - 1], path.regions[k]);
+      const int a = std::min(path.regions[k - 1], path.regions[k]),
+                c = std::max(path.regions[k - 1], path.regions[k]);
       EXPECT_TRUE(std::any_of(graph.overlaps().begin(), graph.overlaps().end(),
                               [&](const RegionOverlap& o) { return o.a == a && o.b == c; }))
           << a << " " << c;

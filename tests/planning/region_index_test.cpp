@@ -18,7 +18,8 @@ Region BoxRegion(const Vec3& lo, const Vec3& hi) {
   r.ellipsoid.d = 0.5 * (lo + hi);
   r.ellipsoid.C = 0.1 * Mat3::Identity();
   for (int k = 0; k < 8; ++k) {
-    r.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+    r.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
+                            k & 4 ? hi.z() : lo.z());
   }
   return r;
 }
@@ -101,7 +102,8 @@ TEST(RegionIndex, ClearanceIsALowerBound) {
       ++outside;
       ASSERT_LE(c, 0.0);
       double distance = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < index.size(); ++i) distance = std::min(distance, DistanceToPolytope(index.eroded(i), x));
+      for (int i = 0; i < index.size(); ++i)
+        distance = std::min(distance, DistanceToPolytope(index.eroded(i), x));
       ASSERT_LE(-c, distance + 1e-9);
       ASSERT_NEAR(index.Nearest(x).distance, distance, 1e-6);
     }

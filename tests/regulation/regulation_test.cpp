@@ -23,7 +23,8 @@ Region BoxRegion(const Vec3& lo, const Vec3& hi) {
   r.ellipsoid.d = r.seed;
   r.ellipsoid.C = 0.1 * Mat3::Identity();
   for (int k = 0; k < 8; ++k) {
-    r.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+    r.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
+                            k & 4 ? hi.z() : lo.z());
   }
   return r;
 }
@@ -54,7 +55,7 @@ TEST(Regulation, PointsLieOnTheOuterSurfaceOfTheUnion) {
   ASSERT_GT(c.points.size(), 1000u);
   EXPECT_EQ(c.projected, static_cast<int>(c.points.size()) + c.culled + c.unsupported);
   EXPECT_GT(c.unsupported, 0);  // projections onto the frontier of unseen space and the box
-  EXPECT_GT(c.culled, 0);  // the regions overlap, so some projections fall inside neighbours
+  EXPECT_GT(c.culled, 0);       // the regions overlap, so some projections fall inside neighbours
   for (size_t k = 0; k < c.points.size(); ++k) {
     const Vec3& x = c.points[k];
     const Polytope& own = map.regions[c.region[k]].polytope;
@@ -63,7 +64,8 @@ TEST(Regulation, PointsLieOnTheOuterSurfaceOfTheUnion) {
     ASSERT_NEAR(c.normals[k].norm(), 1.0, 1e-12);
     for (size_t r = 0; r < map.regions.size(); ++r) {
       if (static_cast<int>(r) == c.region[k]) continue;
-      ASSERT_GE(map.regions[r].polytope.SignedViolation(x), -1e-9) << "point " << k << " region " << r;
+      ASSERT_GE(map.regions[r].polytope.SignedViolation(x), -1e-9)
+          << "point " << k << " region " << r;
     }
     // On the segment from its seed to its source point, beyond neither.
     const Vec3 s = map.regions[c.region[k]].seed, p = map.obstacles[c.source[k]];
@@ -84,10 +86,11 @@ TEST(Regulation, CloserToTheTrueWallsThanTheRawPoints) {
   const auto filtered = distances(b.map.obstacles);
   const auto regulated = distances(BuiltInRegulated().points);
   const auto refined = distances(BuiltInRefined().points);
-  std::printf("distance to the true walls, mean / 95th percentile: raw %.4f / %.4f, filtered "
-              "%.4f / %.4f, regulated %.4f / %.4f, refined %.4f / %.4f\n",
-              raw.first, raw.second, filtered.first, filtered.second, regulated.first,
-              regulated.second, refined.first, refined.second);
+  std::printf(
+      "distance to the true walls, mean / 95th percentile: raw %.4f / %.4f, filtered "
+      "%.4f / %.4f, regulated %.4f / %.4f, refined %.4f / %.4f\n",
+      raw.first, raw.second, filtered.first, filtered.second, regulated.first, regulated.second,
+      refined.first, refined.second);
   // Regulated and refined clouds lie closer to the walls than the raw points, and refinement
   // brings them closer still. (The regulated cloud is not closer than the filtered one: the hull
   // faces rest on the innermost noisy points, and the sparsely seen ceiling is estimated low.)
@@ -145,7 +148,8 @@ TEST(Regulation, SingleRegionKeepsEveryProjection) {
   EXPECT_EQ(c.culled, 0);
   EXPECT_EQ(c.unsupported, 0);
   EXPECT_EQ(c.points.size(), map.obstacles.size() < 300 ? map.obstacles.size() : 300u);
-  for (const Vec3& x : c.points) EXPECT_NEAR(map.regions[0].polytope.SignedViolation(x), 0.0, 1e-12);
+  for (const Vec3& x : c.points)
+    EXPECT_NEAR(map.regions[0].polytope.SignedViolation(x), 0.0, 1e-12);
 }
 
 // A projection onto a face that rests on no point, moving its point farther than max_shift, is
@@ -260,7 +264,8 @@ TEST(Regulation, EmptyInputAndBadOptions) {
   NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "k_nearest");
   o = {};
   o.surface_tolerance = -1.0;
-  NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "surface_tolerance");
+  NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError,
+                                "surface_tolerance");
   o = {};
   o.max_shift = 0.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(RegulatePoints(FreeSpaceMap(), o), OptionError, "max_shift");

@@ -40,7 +40,8 @@ TEST(BodyFrame, DetectsCameraAndRobotFromTheDirectionOfTravel) {
 // frame would; its y axis stays vertical while z turns, so it is still a camera.
 TEST(BodyFrame, SidewaysCameraOnATurningPathStaysCamera) {
   Trajectory t = MakeBuiltInWorld("square_loop", 1).trajectory;
-  const Eigen::Quaterniond look_left(Eigen::AngleAxisd(-0.5 * 3.14159265358979323846, Vec3::UnitY()));
+  const Eigen::Quaterniond look_left(
+      Eigen::AngleAxisd(-0.5 * 3.14159265358979323846, Vec3::UnitY()));
   for (Pose& p : t) p.orientation = p.orientation * look_left;
   const BodyFrameEstimate e = ResolveBodyFrame(t, BodyFrame::kAuto);
   EXPECT_GT(e.travel_in_body.x(), 0.9);
@@ -61,8 +62,8 @@ TEST(BodyFrame, DefaultsAndOptions) {
   Trajectory still(2);
   for (Pose& p : still) p.has_orientation = true;
   EXPECT_EQ(ResolveBodyFrame(still, BodyFrame::kAuto).source, "default: no motion");
-  const BodyFrameEstimate forced = ResolveBodyFrame(MakeBuiltInWorld("square_loop", 1).trajectory,
-                                                    BodyFrame::kRobot);
+  const BodyFrameEstimate forced =
+      ResolveBodyFrame(MakeBuiltInWorld("square_loop", 1).trajectory, BodyFrame::kRobot);
   EXPECT_EQ(forced.frame, BodyFrame::kRobot);
   EXPECT_EQ(forced.source, "option");
   EXPECT_EQ(ParseBodyFrame(ToString(BodyFrame::kRobot)), BodyFrame::kRobot);

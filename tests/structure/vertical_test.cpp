@@ -80,9 +80,10 @@ TEST(Vertical, LocalCeilingOverTheHallOnly) {
   }
   EXPECT_EQ(v.CeilingAt(Vec3(13.9, 13.1, 1.0)), v.ceiling_height);  // the corridor beside it
   EXPECT_EQ(v.CeilingAt(Vec3(5.0, 0.75, 1.0)), v.ceiling_height);
-  EXPECT_EQ(v.HighestCeiling(), std::max_element(v.tiles.begin(), v.tiles.end(), [](const auto& a, const auto& b) {
-                                  return a.ceiling_height < b.ceiling_height;
-                                })->ceiling_height);
+  EXPECT_EQ(v.HighestCeiling(),
+            std::max_element(v.tiles.begin(), v.tiles.end(), [](const auto& a, const auto& b) {
+              return a.ceiling_height < b.ceiling_height;
+            })->ceiling_height);
   for (const char* name : {"square_loop", "two_loops"}) {
     const SyntheticWorld flat = MakeBuiltInWorld(name, 1);
     const VerticalEstimate f = EstimateVertical(flat.map.points, flat.trajectory,
@@ -122,8 +123,8 @@ TEST(Vertical, FollowsTheWorldWhenYOrMinusYIsUp) {
     const Scene s = Rotated(w, R);
     const MapScale scale = EstimateScale(s.points, s.trajectory);
     const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, scale);
-    EXPECT_LT(AngleDeg(v.up, sign * Vec3::UnitY()), 3.0) << "sign " << sign << " up "
-                                                          << v.up.transpose();
+    EXPECT_LT(AngleDeg(v.up, sign * Vec3::UnitY()), 3.0)
+        << "sign " << sign << " up " << v.up.transpose();
     EXPECT_NEAR(v.floor_height, w.truth.floor_z, 0.1) << "sign " << sign;
     EXPECT_NEAR(v.ceiling_height, w.truth.ceiling_z, 0.15) << "sign " << sign;
   }
@@ -134,7 +135,8 @@ TEST(Vertical, PositionsOnlyStillFindUp) {
   const SyntheticWorld w = MakeBuiltInWorld("square_loop", 3);
   Scene s = Rotated(w, Eigen::AngleAxisd(90.0 * kDegree, Vec3::UnitX()).toRotationMatrix());
   for (Pose& p : s.trajectory) p.has_orientation = false;
-  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
+  const VerticalEstimate v =
+      EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
   EXPECT_EQ(v.up_source, "motion plane");
   EXPECT_LT(AngleDeg(v.up, -Vec3::UnitY()), 3.0) << v.up.transpose();
 }
@@ -164,7 +166,8 @@ TEST(Vertical, NoCeilingGivesAHeightCap) {
   }
   VerticalOptions o;
   o.height_cap = 3.0;
-  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory), o);
+  const VerticalEstimate v =
+      EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory), o);
   // A straight path gives no plane of motion: the road's plane gives up.
   EXPECT_EQ(v.up_source, "dominant plane");
   EXPECT_LT(AngleDeg(v.up, Vec3::UnitZ()), 3.0) << v.up.transpose();
@@ -179,7 +182,8 @@ TEST(Vertical, NoCeilingGivesAHeightCap) {
 TEST(Vertical, WallTopsStandInForAnUnseenCeiling) {
   const SyntheticWorld w = WorldWithCeiling(4);
   const Scene s = Rotated(w, Mat3::Identity(), /*keep_ceiling=*/false);
-  const VerticalEstimate v = EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
+  const VerticalEstimate v =
+      EstimateVertical(s.points, s.trajectory, EstimateScale(s.points, s.trajectory));
   EXPECT_GT(v.ceiling_height, v.path_max_height);
   EXPECT_LE(v.ceiling_height, w.truth.ceiling_z + 0.15);
 }

@@ -22,8 +22,8 @@ const SyntheticWorld& World() {
   return world;
 }
 
-constexpr double kFreeArea = 8.0 * 7.0 + 9.6 * 8.7 - 1.6 * 1.7 + 4.0 * 1.1 - 4.8 * 3.8 -
-                             (6.5 * 5.2 - 4.0 * 1.1);
+constexpr double kFreeArea =
+    8.0 * 7.0 + 9.6 * 8.7 - 1.6 * 1.7 + 4.0 * 1.1 - 4.8 * 3.8 - (6.5 * 5.2 - 4.0 * 1.1);
 constexpr double kHall = 3.75;
 
 bool InHall(const Vec2& q) { return q.x() > 9.4 && q.x() < 13.4 && q.y() > 11.1 && q.y() < 15.1; }
@@ -57,8 +57,8 @@ TEST(HighHallWorld, RegistryAndGeometry) {
 TEST(HighHallWorld, DistancesAcrossTheStep) {
   const GroundTruth& t = World().truth;
   EXPECT_NEAR(t.DistanceToWalls(Vec3(11.4, 13.1, 3.5)), 0.25, 1e-12);  // to the hall ceiling
-  EXPECT_NEAR(t.DistanceToWalls(Vec3(8.0, 13.1, 2.0)), 0.5, 1e-12);   // to the corridor ceiling
-  EXPECT_NEAR(t.DistanceToWalls(Vec3(9.6, 13.1, 2.7)), 0.2, 1e-12);   // to the step
+  EXPECT_NEAR(t.DistanceToWalls(Vec3(8.0, 13.1, 2.0)), 0.5, 1e-12);    // to the corridor ceiling
+  EXPECT_NEAR(t.DistanceToWalls(Vec3(9.6, 13.1, 2.7)), 0.2, 1e-12);    // to the step
   EXPECT_NEAR(t.DistanceToWalls(Vec3(9.6, 13.1, 2.3)), std::hypot(0.2, 0.2), 1e-12);  // its edge
   EXPECT_NEAR(t.DistanceToFreeSpace(Vec3(9.2, 13.1, 3.0)), 0.2, 1e-12);  // in the slab, by the hall
   EXPECT_NEAR(t.DistanceToFreeSpace(Vec3(8.0, 13.1, 3.0)), 0.5, 1e-12);  // in the slab, above
@@ -68,7 +68,8 @@ TEST(HighHallWorld, DistancesAcrossTheStep) {
 TEST(HighHallWorld, FreeVolumeMatchesMonteCarlo) {
   const GroundTruth& t = World().truth;
   const Eigen::AlignedBox3d box(Vec3(-0.5, -0.5, -0.2), Vec3(16.5, 15.6, 4.0));
-  EXPECT_NEAR(test::MonteCarloFreeVolume(t, box, 400000), t.FreeVolume(), 3.0);  // std. error ~0.6 m^3
+  EXPECT_NEAR(test::MonteCarloFreeVolume(t, box, 400000), t.FreeVolume(),
+              3.0);  // std. error ~0.6 m^3
 }
 
 TEST(HighHallWorld, TruthRoundTripsWithItsZone) {
@@ -79,12 +80,14 @@ TEST(HighHallWorld, TruthRoundTripsWithItsZone) {
   EXPECT_EQ(back.ceiling_zones[0].ceiling_z, kHall);
   GroundTruth bad = World().truth;
   bad.ceiling_zones[0].ceiling_z = 2.0;
-  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate("t"), InputError, "must be finite and above ceiling_z");
+  NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate("t"), InputError,
+                                "must be finite and above ceiling_z");
   bad = World().truth;
   bad.ceiling_zones[0].area[2] = Vec2(20.0, 20.0);
   NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate("t"), InputError, "leaves the floor plan");
   bad = World().truth;
-  bad.ceiling_zones[0].area = {Vec2(10, 12), Vec2(13, 12), Vec2(11, 12.5), Vec2(13, 14), Vec2(10, 14)};
+  bad.ceiling_zones[0].area = {Vec2(10, 12), Vec2(13, 12), Vec2(11, 12.5), Vec2(13, 14),
+                               Vec2(10, 14)};
   NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate("t"), InputError, "not convex");
 }
 
@@ -99,8 +102,9 @@ TEST(HighHallWorld, PointsUpInTheHallAndClearLinesOfSight) {
     const Vec3& p = w.true_points[i];
     if (p.z() > 2.5 + 1e-9) {
       ++high;
-      EXPECT_TRUE(InHall(p.head<2>()) || std::abs(p.x() - 9.4) < 1e-9 || std::abs(p.x() - 13.4) < 1e-9 ||
-                  std::abs(p.y() - 15.1) < 1e-9 || std::abs(p.y() - 11.1) < 1e-9)
+      EXPECT_TRUE(InHall(p.head<2>()) || std::abs(p.x() - 9.4) < 1e-9 ||
+                  std::abs(p.x() - 13.4) < 1e-9 || std::abs(p.y() - 15.1) < 1e-9 ||
+                  std::abs(p.y() - 11.1) < 1e-9)
           << p.transpose();
     }
     on_ceiling += std::abs(p.z() - kHall) < 1e-9;

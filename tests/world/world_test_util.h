@@ -58,7 +58,8 @@ inline double PathDistance(const Trajectory& traj, const Vec3& p) {
 /// Length of the polyline of the trajectory's positions.
 inline double PathLength(const Trajectory& traj) {
   double length = 0.0;
-  for (size_t k = 1; k < traj.size(); ++k) length += (traj[k].position - traj[k - 1].position).norm();
+  for (size_t k = 1; k < traj.size(); ++k)
+    length += (traj[k].position - traj[k - 1].position).norm();
   return length;
 }
 
@@ -66,14 +67,16 @@ inline double PathLength(const Trajectory& traj) {
 inline double TotalHeadingChange(const Trajectory& traj) {
   double turn = 0.0;
   for (size_t k = 1; k < traj.size(); ++k) {
-    const Vec3 f0 = traj[k - 1].orientation * Vec3::UnitZ(), f1 = traj[k].orientation * Vec3::UnitZ();
+    const Vec3 f0 = traj[k - 1].orientation * Vec3::UnitZ(),
+               f1 = traj[k].orientation * Vec3::UnitZ();
     turn += std::atan2(f0.cross(f1).z(), f0.dot(f1));
   }
   return turn;
 }
 
 /// The free volume of `t` by Monte Carlo: `samples` points uniform in `box` (fixed seed).
-inline double MonteCarloFreeVolume(const GroundTruth& t, const Eigen::AlignedBox3d& box, int samples) {
+inline double MonteCarloFreeVolume(const GroundTruth& t, const Eigen::AlignedBox3d& box,
+                                   int samples) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int inside = 0;
@@ -194,8 +197,8 @@ inline void ExpectSlowDrift(const SyntheticWorld& w) {
 
 /// Between min_points and max_points points, 10 % far outliers and 3 % misleading ones; more than
 /// min_floor surface points on the floor and more than min_ceiling (but sparse) on the ceiling.
-inline void ExpectPointCountsAndProportions(const SyntheticWorld& w, int min_points,
-                                            int max_points, int min_floor, int min_ceiling) {
+inline void ExpectPointCountsAndProportions(const SyntheticWorld& w, int min_points, int max_points,
+                                            int min_floor, int min_ceiling) {
   SCOPED_TRACE(WorldTrace(w));
   const int n = static_cast<int>(w.map.points.size());
   EXPECT_GE(n, min_points);

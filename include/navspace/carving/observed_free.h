@@ -163,7 +163,8 @@ void CheckObservations(const MapPoints& map, size_t num_poses);
 /// `options` with the auto lengths as numbers for a map of `scale`: cell_size
 /// 0.25 x MapScale::local, min_ray_stop and viewer_spacing 1 x cell_size, max_range
 /// 4 x MapScale::spread.
-ObservedFreeOptions ResolveObservedFreeOptions(const ObservedFreeOptions& options, const MapScale& scale);
+ObservedFreeOptions ResolveObservedFreeOptions(const ObservedFreeOptions& options,
+                                               const MapScale& scale);
 
 /// Auto lengths are resolved as ResolveObservedFreeOptions does.
 ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,

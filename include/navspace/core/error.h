@@ -60,9 +60,9 @@ namespace internal {
 }  // namespace navspace
 
 /// Aborts with file and line when an internal invariant does not hold. Not for user input.
-#define NAVSPACE_DEMAND(condition, message)                                           \
-  do {                                                                                \
-    if (!(condition)) {                                                               \
+#define NAVSPACE_DEMAND(condition, message)                                          \
+  do {                                                                               \
+    if (!(condition)) {                                                              \
       ::navspace::internal::DemandFailed(#condition, __FILE__, __LINE__, (message)); \
-    }                                                                                 \
+    }                                                                                \
   } while (0)

@@ -64,8 +64,9 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
 /// resolved as ResolveFilterOptions does.
 /// @param scale the map's length scales (for auto lengths), both > 0.
 /// @throws InputError if the trajectory is empty.
-std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory, const MapScale& scale,
-                              const FilterOptions& options, FilterReport* report);
+std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
+                              const MapScale& scale, const FilterOptions& options,
+                              FilterReport* report);
 
 /// Statistical outlier removal alone (PCL's StatisticalOutlierRemoval). Returns kept indices.
 std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul);

@@ -36,7 +36,8 @@ struct MvieResult {
   std::string message;
 };
 
-/// @param P the polytope, bounded with non-empty interior (else converged = false, message says why)
+/// @param P the polytope, bounded with non-empty interior (else converged = false, message says
+/// why)
 /// @param interior a point strictly inside P; the start of the barrier path.
 /// @param start optional ellipsoid to warm-start from, shrunk about its own centre until it fits
 ///        (ignored if that centre is not strictly inside P).

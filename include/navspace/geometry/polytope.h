@@ -42,9 +42,7 @@ class Polytope {
   double SignedViolationBelow(const Vec3& x, double level) const;
 
   /// True iff A x <= b + tol for every face.
-  bool Contains(const Vec3& x, double tol = 1e-9) const {
-    return SignedViolation(x) <= tol;
-  }
+  bool Contains(const Vec3& x, double tol = 1e-9) const { return SignedViolation(x) <= tol; }
 
   /// Parameter interval [t0, t1] of the segment p + t (q - p), t in [0, 1], inside the polytope
   /// (grown by tol). Returns false if the segment misses it. Exact: the set is convex.

@@ -65,6 +65,7 @@ TrajectoryFormat DetectTrajectoryFormat(const std::string& path);
 /// KITTI, xyz), IMAGE_ID order (COLMAP) or path order (BAL); a pipe or device is read once and its
 /// format told from those bytes. Never returns an empty trajectory.
 /// Throws InputError as described at the top of this file.
-Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format = TrajectoryFormat::kAuto);
+Trajectory ReadTrajectory(const std::string& path,
+                          TrajectoryFormat format = TrajectoryFormat::kAuto);
 
 }  // namespace navspace

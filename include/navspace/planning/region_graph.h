@@ -91,5 +91,4 @@ class RegionGraph {
   std::vector<int> component_;
 };
 
-
 }  // namespace navspace

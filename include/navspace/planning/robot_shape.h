@@ -31,10 +31,14 @@ struct RobotShape {
   /// Radius of the smallest ball about the position holding the robot in any orientation.
   double BoundingRadius() const {
     switch (kind) {
-      case Kind::kSphere: return radius;
-      case Kind::kBox: return half_extents.norm();
-      case Kind::kCapsule: return radius + half_length;
-      case Kind::kPoint: break;
+      case Kind::kSphere:
+        return radius;
+      case Kind::kBox:
+        return half_extents.norm();
+      case Kind::kCapsule:
+        return radius + half_length;
+      case Kind::kPoint:
+        break;
     }
     return 0.0;
   }
@@ -43,12 +47,14 @@ struct RobotShape {
   void Validate() const {
     auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
     if (kind == Kind::kCapsule && bad(half_length)) {
-      throw OptionError("robot.half_length", std::to_string(half_length), "half_length >= 0 and finite");
+      throw OptionError("robot.half_length", std::to_string(half_length),
+                        "half_length >= 0 and finite");
     }
     if ((kind == Kind::kSphere || kind == Kind::kCapsule) && bad(radius)) {
       throw OptionError("robot.radius", std::to_string(radius), "radius >= 0 and finite");
     }
-    if (kind == Kind::kBox && (bad(half_extents.x()) || bad(half_extents.y()) || bad(half_extents.z()))) {
+    if (kind == Kind::kBox &&
+        (bad(half_extents.x()) || bad(half_extents.y()) || bad(half_extents.z()))) {
       throw OptionError("robot.half_extents",
                         std::to_string(half_extents.x()) + "," + std::to_string(half_extents.y()) +
                             "," + std::to_string(half_extents.z()),

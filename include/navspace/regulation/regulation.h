@@ -14,10 +14,10 @@
 ///   3. Support: a projection onto a face that rests on none of the seed's nearest points of a
 ///      surface (the seed box, the frontier of unseen space, a floor or ceiling limit, a face
 ///      resting on an isolated point: one without four others within 2 x `max_shift`) is dropped
-///      where it moved its point farther than `max_shift`: such a face is no surface of the map. Without
-///      this, maps whose seen-free space stops short of the walls (plain clouds with inferred
-///      viewers) put part of the dense cloud on those frontiers, inside the free space. Faces
-///      that rest on a point take every projection, however thick the noise behind them.
+///      where it moved its point farther than `max_shift`: such a face is no surface of the map.
+///      Without this, maps whose seen-free space stops short of the walls (plain clouds with
+///      inferred viewers) put part of the dense cloud on those frontiers, inside the free space.
+///      Faces that rest on a point take every projection, however thick the noise behind them.
 /// Refinement (PCL, as the paper does): voxel grid down-sampling, greedy projection
 /// triangulation, interpolation on the mesh edges, moving least squares smoothing. Each step has
 /// its options and can be switched off.

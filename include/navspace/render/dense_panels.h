@@ -22,7 +22,8 @@ struct DensePanelsOptions {
 /// The height ramp of the panels (and of refined.ply): f in [0, 1], dark blue to yellow.
 std::array<std::uint8_t, 3> HeightRgb(double f);
 
-std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw, const Points& regulated,
-                                 const Points& refined, const DensePanelsOptions& options = {});
+std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
+                                 const Points& regulated, const Points& refined,
+                                 const DensePanelsOptions& options = {});
 
 }  // namespace navspace

@@ -16,8 +16,8 @@ struct Seed {
 
 /// The first pose, then a point every `spacing` of arc length along the polyline through the
 /// poses, then the last pose (unless it is within spacing / 2 of the previous seed, in which case
-/// it replaces it). A one-pose trajectory gives one seed. @throws OptionError unless spacing > 0 and
-/// finite.
+/// it replaces it). A one-pose trajectory gives one seed. @throws OptionError unless spacing > 0
+/// and finite.
 std::vector<Seed> PlaceSeeds(const Trajectory& trajectory, double spacing);
 
 }  // namespace navspace

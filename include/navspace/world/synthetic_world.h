@@ -261,8 +261,8 @@ SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& options = {});
 /// steps down to 2.5 m stand over the corridor's openings at x = 9.4 and x = 13.4). Same drive,
 /// point model and options; the room's walls reach up to 3.75 m, the steps carry wall points,
 /// the hall's ceiling is textured (beams and lights: 6 times the ceiling density), and a camera
-/// sees the hall's upper part only through the openings' clear height and from across the hall. Free volume
-/// 233.9 + 16 x 1.25 = 253.9 m^3.
+/// sees the hall's upper part only through the openings' clear height and from across the hall.
+/// Free volume 233.9 + 16 x 1.25 = 253.9 m^3.
 SyntheticWorld MakeHighHallWorld(const SquareLoopOptions& options = {});
 
 /// Names accepted by MakeBuiltInWorld: {"square_loop", "two_loops", "high_hall"}.

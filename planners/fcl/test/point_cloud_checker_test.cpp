@@ -12,7 +12,9 @@
 namespace navspace::planners {
 namespace {
 
-double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) { return DistanceToSegment(x, p, q); }
+double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) {
+  return DistanceToSegment(x, p, q);
+}
 
 Points RandomCloud(int n, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
@@ -53,7 +55,8 @@ TEST(PointCloudChecker, SweptSphereAndClearanceAgreeWithBruteForce) {
     const Points path{test::Draw3(u, rng), test::Draw3(u, rng), test::Draw3(u, rng)};
     double nearest = 1e300;
     for (const Vec3& p : cloud) {
-      nearest = std::min({nearest, SegmentDistance(p, path[0], path[1]), SegmentDistance(p, path[1], path[2])});
+      nearest = std::min(
+          {nearest, SegmentDistance(p, path[0], path[1]), SegmentDistance(p, path[1], path[2])});
     }
     ASSERT_NEAR(checker.PathClearance(path), nearest, 1e-5);
     const double r = 0.1;
@@ -101,12 +104,14 @@ TEST(PointCloudChecker, CapsuleAlongItsAxis) {
 
 TEST(PointCloudChecker, BadInput) {
   NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker(Points{}), InputError, "empty");
-  NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3(0, std::nan(""), 0)}), InputError, "point 0");
+  NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3(0, std::nan(""), 0)}), InputError,
+                                "point 0");
   PointCloudCheckerOptions o;
   o.resolution = -1.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(PointCloudChecker({Vec3::Zero()}, o), OptionError, "resolution");
   const PointCloudChecker ok({Vec3::Zero()});
-  NAVSPACE_EXPECT_THROW_MESSAGE(ok.Free(RobotShape::Sphere(-1.0), Vec3::Ones()), OptionError, "radius");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ok.Free(RobotShape::Sphere(-1.0), Vec3::Ones()), OptionError,
+                                "radius");
   NAVSPACE_EXPECT_THROW_MESSAGE(ok.PathFree({Vec3::Ones()}, std::nan("")), OptionError, "radius");
 }
 

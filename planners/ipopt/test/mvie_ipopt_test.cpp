@@ -44,8 +44,8 @@ Vec3 RandomUnit(std::mt19937& rng) {
 // half-width 3 radius about the centre, so the set is bounded and the centre inside.
 Polytope RandomTangentPolytope(std::mt19937& rng, const Vec3& centre, double radius,
                                int num_planes) {
-  Polytope P = Polytope::Box(centre - Vec3::Constant(3 * radius),
-                             centre + Vec3::Constant(3 * radius));
+  Polytope P =
+      Polytope::Box(centre - Vec3::Constant(3 * radius), centre + Vec3::Constant(3 * radius));
   for (int k = 0; k < num_planes; ++k) {
     const Vec3 a = RandomUnit(rng);
     P.AddFace(a, a.dot(centre) + radius);
@@ -192,8 +192,8 @@ TEST(MvieIpopt, EmptyPolytopeIsAResult) {
 
 TEST(MvieIpopt, StartOutsideOrOnBoundaryIsAResult) {
   const Polytope cube = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
-  for (const Vec3& p : {Vec3(2, 0, 0), Vec3(1, 0, 0),
-                        Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)}) {
+  for (const Vec3& p :
+       {Vec3(2, 0, 0), Vec3(1, 0, 0), Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)}) {
     const MvieResult r = SolveMvieIpopt(cube, p);
     EXPECT_FALSE(r.converged) << p.transpose();
     EXPECT_NE(r.message.find("not strictly inside"), std::string::npos) << r.message;
@@ -292,8 +292,7 @@ TEST(MvieIpopt, DerivativeCheckerFindsNoErrors) {
   const Polytope P = RandomTangentPolytope(rng, Vec3(0.5, -0.3, 0.2), 1.0, 12);
   const Mat3 R = RandomRotation(rng);
   const Mat3 C0 = R * Vec3(0.3, 0.5, 0.7).asDiagonal() * R.transpose();
-  Ipopt::SmartPtr<internal::MvieTnlp> tnlp =
-      new internal::MvieTnlp(P, C0, Vec3(0.6, -0.2, 0.1));
+  Ipopt::SmartPtr<internal::MvieTnlp> tnlp = new internal::MvieTnlp(P, C0, Vec3(0.6, -0.2, 0.1));
   const std::string log = test::ScratchDir("derivatives") + "/ipopt.out";
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);

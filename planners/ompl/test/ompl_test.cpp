@@ -27,7 +27,6 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-
 void SetPosition(const Vec3& x, ob::State* s, bool se3) {
   if (se3) {
     auto* t = s->as<ob::SE3StateSpace::StateType>();
@@ -204,7 +203,8 @@ TEST(RegionGraphPlanner, RunsInOmplsBenchmarkTool) {
 
 TEST(RegionValidityChecker, ThreadSafe) {
   const auto& b = test::SquareLoop();
-  const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Box(Vec3(0.1, 0.05, 0.05)), SpaceKind::kSE3);
+  const RegionSetup rs =
+      MakeRegionSetup(b.map, RobotShape::Box(Vec3(0.1, 0.05, 0.05)), SpaceKind::kSE3);
   const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
   si->setup();
   std::vector<ob::State*> states(2000);

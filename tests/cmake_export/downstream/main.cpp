@@ -25,13 +25,15 @@ int main() {
   std::normal_distribution<double> noise(0.0, 0.01);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   navspace::Points points;
-  auto add = [&](double x, double y, double z) { points.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng)); };
+  auto add = [&](double x, double y, double z) {
+    points.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng));
+  };
   for (int i = 0; i < 6000; ++i) {
     const double a = 12.0 * u(rng), z = 2.5 * u(rng);
-    add(a - 1.0, -1.0, z);                    // outer wall of the first leg
-    if (a < 8.0) add(a - 1.0, 1.0, z);        // inner wall of the first leg
-    add(10.0 + 1.0, a - 1.0, z);              // outer wall of the second leg
-    if (a > 2.0) add(10.0 - 1.0, a - 1.0, z); // inner wall of the second leg
+    add(a - 1.0, -1.0, z);                     // outer wall of the first leg
+    if (a < 8.0) add(a - 1.0, 1.0, z);         // inner wall of the first leg
+    add(10.0 + 1.0, a - 1.0, z);               // outer wall of the second leg
+    if (a > 2.0) add(10.0 - 1.0, a - 1.0, z);  // inner wall of the second leg
     const double s = 10.0 * u(rng), w = 2.0 * u(rng) - 1.0;
     for (double h : {0.0, 2.5}) {
       add(s, w, h);
@@ -80,9 +82,10 @@ int main() {
   const navspace::planners::PointCloudChecker fcl(map.obstacles);
   const bool free = fcl.PathFree(waypoints, radius + map.margin * (1.0 - 1e-9));
   const bool straight_free = fcl.PathFree({a, b}, radius);
-  std::printf("downstream: RRTConnect path of %zu states, length %.2f (straight line %.2f), "
-              "clearance %.3f, FCL free: %s, straight line free: %s\n",
-              waypoints.size(), path.length(), (b - a).norm(), fcl.PathClearance(waypoints),
-              free ? "yes" : "NO", straight_free ? "yes" : "no");
+  std::printf(
+      "downstream: RRTConnect path of %zu states, length %.2f (straight line %.2f), "
+      "clearance %.3f, FCL free: %s, straight line free: %s\n",
+      waypoints.size(), path.length(), (b - a).norm(), fcl.PathClearance(waypoints),
+      free ? "yes" : "NO", straight_free ? "yes" : "no");
   return free && !straight_free ? 0 : 1;
 }
