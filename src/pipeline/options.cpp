@@ -1,4 +1,5 @@
 // The build options: their rules (Validate) and the unknown-space policy's names.
+#include "core/format_internal.h"
 #include "navspace/pipeline/build.h"
 
 #include <algorithm>
@@ -39,12 +40,6 @@ void BuildOptions::Validate() const {
 
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", v);
-  return buf;
-}
-
 // Every optional length of the options, by its report.json name.
 void ForEachLength(BuildOptions& o,
                    const std::function<void(const char*, std::optional<double>&)>& f) {
@@ -84,8 +79,9 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   if (!o.seed_spacing) o.seed_spacing = (occupied ? 0.35 : 1.0) * scale.local;
   const double extent = std::max(scale.extent, scale.local);
   if (o.box_half_extent && *o.box_half_extent > extent) {
-    throw OptionError("box_half_extent", Num(*o.box_half_extent),
-                      "at most the extent of the map points (" + Num(extent) + " map units)");
+    throw OptionError(
+        "box_half_extent", internal::ShortNumber(*o.box_half_extent),
+        "at most the extent of the map points (" + internal::ShortNumber(extent) + " map units)");
   }
   // The box holds the next seed and reaches the structure around the path; with floor and
   // ceiling bounding regions, both from any seed between them.

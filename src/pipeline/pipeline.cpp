@@ -1,5 +1,6 @@
 // The pipeline: body frame, scale, filters, (occupied policy) vertical structure and observed free
 // space, seeds and their problems, the seeds solved, the map assembled, adjacency.
+#include "core/format_internal.h"
 #include "navspace/pipeline/build.h"
 
 #include <algorithm>
@@ -16,15 +17,6 @@
 
 namespace navspace {
 namespace internal {
-namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", v);
-  return buf;
-}
-
-}  // namespace
 
 void CheckInputs(const Points& points, const Trajectory& trajectory, const std::string& point,
                  const std::string& pose) {
@@ -99,12 +91,15 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       highest = std::max(highest, vertical->up.dot(pose.position));
     }
     if (options.vertical.ceiling_height && !(*options.vertical.ceiling_height > highest)) {
-      throw OptionError("vertical.ceiling_height", Num(*options.vertical.ceiling_height),
-                        "above the trajectory (its highest pose at height " + Num(highest) + ")");
+      throw OptionError("vertical.ceiling_height",
+                        internal::ShortNumber(*options.vertical.ceiling_height),
+                        "above the trajectory (its highest pose at height " +
+                            internal::ShortNumber(highest) + ")");
     }
     if (options.vertical.floor_height && !(*options.vertical.floor_height < lowest)) {
-      throw OptionError("vertical.floor_height", Num(*options.vertical.floor_height),
-                        "below the trajectory (its lowest pose at height " + Num(lowest) + ")");
+      throw OptionError(
+          "vertical.floor_height", internal::ShortNumber(*options.vertical.floor_height),
+          "below the trajectory (its lowest pose at height " + internal::ShortNumber(lowest) + ")");
     }
     const ObservedFreeMap observed =
         BuildObservedFree(input, kept_idx, trajectory, *vertical, report->scale,
@@ -133,11 +128,12 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     }
     const double needed = std::floor(length / spacing) + 2.0;
     if (needed > options.max_seeds) {
-      throw OptionError("seed_spacing", Num(spacing),
+      throw OptionError("seed_spacing", internal::ShortNumber(spacing),
                         "at most max_seeds = " + std::to_string(options.max_seeds) +
-                            " seeds along the path, which is " + Num(length) +
-                            " map units long and would need about " + Num(needed) +
-                            ": a spacing of at least " + Num(length / (options.max_seeds - 1)) +
+                            " seeds along the path, which is " + internal::ShortNumber(length) +
+                            " map units long and would need about " +
+                            internal::ShortNumber(needed) + ": a spacing of at least " +
+                            internal::ShortNumber(length / (options.max_seeds - 1)) +
                             ", or a larger max_seeds");
     }
   }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/format_internal.h"
 #include "core/kdtree_internal.h"
 #include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
@@ -14,12 +15,6 @@
 
 namespace navspace {
 namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", v);
-  return buf;
-}
 
 // The element with the largest coordinate (for the message), and that coordinate.
 std::string LargestCoordinate(const Points& points, const Trajectory& trajectory, double* largest) {
@@ -52,10 +47,11 @@ void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
   if (!(extent <= kMaxMapExtent)) {
     double largest = 0.0;
     const std::string where = LargestCoordinate(points, trajectory, &largest);
-    throw InputError("the map spans " + Num(extent) +
-                     " map units (points and trajectory), beyond the " + Num(kMaxMapExtent) +
-                     " navspace supports; the largest coordinate is " + Num(largest) + " (" +
-                     where + "): other units, or a far outlier or broken pose?");
+    throw InputError(
+        "the map spans " + internal::ShortNumber(extent) +
+        " map units (points and trajectory), beyond the " + internal::ShortNumber(kMaxMapExtent) +
+        " navspace supports; the largest coordinate is " + internal::ShortNumber(largest) + " (" +
+        where + "): other units, or a far outlier or broken pose?");
   }
 }
 
@@ -67,23 +63,26 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
     throw InputError(
         "map too small for navspace's tolerances: its local scale (median distance from a pose to "
         "its 10th nearest point) is " +
-        Num(scale.local) + " map units, below " + Num(kMinLocalScale) +
+        internal::ShortNumber(scale.local) + " map units, below " +
+        internal::ShortNumber(kMinLocalScale) +
         ": give the coordinates in smaller units (metres rather than kilometres)");
   }
   double largest = 0.0;
   const std::string where = LargestCoordinate(points, trajectory, &largest);
   if (!(largest <= kMaxCoordinateOverScale * scale.local)) {
     throw InputError(
-        "map too large for its detail: coordinates reach " + Num(largest) + " map units (" + where +
-        ") against a local scale of " + Num(scale.local) + ", more than " +
-        Num(kMaxCoordinateOverScale) +
+        "map too large for its detail: coordinates reach " + internal::ShortNumber(largest) +
+        " map units (" + where + ") against a local scale of " +
+        internal::ShortNumber(scale.local) + ", more than " +
+        internal::ShortNumber(kMaxCoordinateOverScale) +
         " times it: subtract an offset (the first pose, say) from points and trajectory");
   }
   if (points_extent > 0.0 && scale.local > points_extent) {
-    throw InputError(
-        "the trajectory lies far from the map points: its poses are typically " + Num(scale.local) +
-        " map units from their 10th nearest point, beyond the points' whole extent (" +
-        Num(points_extent) + "): are points and trajectory in the same frame and units?");
+    throw InputError("the trajectory lies far from the map points: its poses are typically " +
+                     internal::ShortNumber(scale.local) +
+                     " map units from their 10th nearest point, beyond the points' whole extent (" +
+                     internal::ShortNumber(points_extent) +
+                     "): are points and trajectory in the same frame and units?");
   }
   if (trajectory.size() >= 3) {
     std::vector<double> steps;
@@ -94,9 +93,10 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
     for (size_t i = 0; i < steps.size(); ++i) {
       if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
         throw InputError(
-            "trajectory pose " + std::to_string(i + 1) + " lies " + Num(steps[i]) +
-            " map units from pose " + std::to_string(i) + ": beyond the map points' extent (" +
-            Num(points_extent) + ") and " + Num(steps[i] / std::max(median_step, 1e-300)) +
+            "trajectory pose " + std::to_string(i + 1) + " lies " +
+            internal::ShortNumber(steps[i]) + " map units from pose " + std::to_string(i) +
+            ": beyond the map points' extent (" + internal::ShortNumber(points_extent) + ") and " +
+            internal::ShortNumber(steps[i] / std::max(median_step, 1e-300)) +
             " times the median step; a broken pose? Remove it, or split the trajectory there");
       }
     }

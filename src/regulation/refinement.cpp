@@ -14,6 +14,7 @@
 #include <string>
 #include <utility>
 
+#include "core/format_internal.h"
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "navspace/core/primitives.h"
@@ -29,12 +30,6 @@ namespace {
 using Cloud = pcl::PointCloud<pcl::PointNormal>;
 using internal::Clock;
 using internal::Seconds;
-
-std::string FormatLength(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
 
 pcl::PointNormal ToPcl(const Vec3& p, const Vec3& n) {
   pcl::PointNormal q;
@@ -197,10 +192,10 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
           std::floor((Position(vertices[b]) - Position(vertices[a])).norm() / out.edge_spacing);
     }
     if (added > kMaxRefinedPoints) {
-      throw OptionError("refinement.edge_spacing", FormatLength(out.edge_spacing),
-                        "at most " + FormatLength(kMaxRefinedPoints) +
-                            " points on the mesh edges (this spacing adds " + FormatLength(added) +
-                            ")");
+      throw OptionError("refinement.edge_spacing", internal::ShortNumber(out.edge_spacing),
+                        "at most " + internal::ShortNumber(kMaxRefinedPoints) +
+                            " points on the mesh edges (this spacing adds " +
+                            internal::ShortNumber(added) + ")");
     }
     for (const auto& [a, b] : edges) {
       const Vec3 pa = Position(vertices[a]), pb = Position(vertices[b]);
@@ -234,11 +229,12 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     }
     neighbours /= static_cast<double>(samples);
     if (neighbours > kMaxMlsNeighbours) {
-      throw OptionError("refinement.mls_radius", FormatLength(out.mls_radius),
-                        "at most " + FormatLength(kMaxMlsNeighbours) +
+      throw OptionError("refinement.mls_radius", internal::ShortNumber(out.mls_radius),
+                        "at most " + internal::ShortNumber(kMaxMlsNeighbours) +
                             " points within the radius (this one holds " +
-                            FormatLength(neighbours) + " on average; the default is 2 leaves, " +
-                            FormatLength(2.0 * out.leaf_size) + ")");
+                            internal::ShortNumber(neighbours) +
+                            " on average; the default is 2 leaves, " +
+                            internal::ShortNumber(2.0 * out.leaf_size) + ")");
     }
     mls.setInputCloud(cloud);
     mls.setSearchMethod(tree);

@@ -1,0 +1,15 @@
+#pragma once
+// Numbers in messages: four significant digits ("%.4g"), enough to name a value and a limit.
+
+#include <cstdio>
+#include <string>
+
+namespace navspace::internal {
+
+inline std::string ShortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+}  // namespace navspace::internal
