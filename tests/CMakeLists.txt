@@ -18,18 +18,11 @@ if(NOT NAVSPACE_SANITIZE AND NOT NAVSPACE_BUILD_FUZZERS)
   add_subdirectory(cmake_export)
 endif()
 
-# The code follows .clang-format: every C++ file of the repository, checked without changing it.
+# The code follows .clang-format: every C++ file of the repository (scripts/check-format lists
+# them), checked without changing it.
 find_program(NAVSPACE_CLANG_FORMAT NAMES clang-format clang-format-14)
 if(NAVSPACE_CLANG_FORMAT)
-  file(GLOB_RECURSE _navspace_sources CONFIGURE_DEPENDS
-       ${PROJECT_SOURCE_DIR}/include/*.h ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
-       ${PROJECT_SOURCE_DIR}/planners/*.h ${PROJECT_SOURCE_DIR}/planners/*.cpp
-       ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp
-       ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/benchmarks/*.cpp
-       ${PROJECT_SOURCE_DIR}/fuzz/*.h ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
-  add_test(NAME format.check
-           COMMAND ${NAVSPACE_CLANG_FORMAT} --dry-run -Werror --style=file ${_navspace_sources}
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME format.check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format ${NAVSPACE_CLANG_FORMAT})
 else()
   message(STATUS "clang-format not found: no format.check test (scripts/install-deps installs it)")
 endif()

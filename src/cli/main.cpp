@@ -86,11 +86,8 @@ int main(int argc, char** argv) {
     // --help is a ParseError with status 0; every other one is bad input, status 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
-  for (const char* command : {"build", "eval", "demo-data", "regulate", "plan"}) {
-    if (std::string(command) == "plan" && !navspace::cli::HasPlanCommand()) continue;
-    if (!app.got_subcommand(command)) continue;
-    const RunFunction run = LoadCommands();
-    return run == nullptr ? 1 : run(command, &args);
-  }
-  return 1;
+  // require_subcommand(1): exactly one was parsed.
+  const std::string command = app.get_subcommands().front()->get_name();
+  const RunFunction run = LoadCommands();
+  return run == nullptr ? 1 : run(command.c_str(), &args);
 }
