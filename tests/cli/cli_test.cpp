@@ -40,6 +40,11 @@ CliRun Navspace(const std::string& args, const std::string& before = "") {
   return run;
 }
 
+// The end of a long output (LD_DEBUG's), where a failure says what went wrong.
+std::string Tail(const std::string& s, size_t n = 3000) {
+  return s.size() <= n ? s : "[...]" + s.substr(s.size() - n);
+}
+
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -54,17 +59,20 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   for (const char* args :
        {"--help", "--version", "build --help", "plan --help", "build --no-such-option"}) {
     const CliRun run = Navspace(args, "LD_DEBUG=files ");
-    EXPECT_EQ(run.status, std::string(args).find("no-such") == std::string::npos ? 0 : 2) << args;
+    EXPECT_EQ(run.status, std::string(args).find("no-such") == std::string::npos ? 0 : 2)
+        << args << "\n"
+        << Tail(run.output);
     for (const char* lib :
          {"libpcl_", "libompl", "libfcl", "libvtk", "libnavspace", "navspace_commands"}) {
-      EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib;
+      EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib << "\n"
+                                                         << Tail(run.output);
     }
   }
   const CliRun version = Navspace("--version");
   EXPECT_NE(version.output.find("0."), std::string::npos) << version.output;
   // A subcommand does load them.
   const CliRun data = Navspace("demo-data --out " + test::ScratchDir("loads"), "LD_DEBUG=files ");
-  ASSERT_EQ(data.status, 0) << data.output;
+  ASSERT_EQ(data.status, 0) << Tail(data.output);
   EXPECT_NE(data.output.find("navspace_commands"), std::string::npos);
 }
 
