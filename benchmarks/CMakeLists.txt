@@ -6,9 +6,9 @@ target_include_directories(bench_inflation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_inflation PRIVATE
   NAVSPACE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
-if(TARGET navspace::ipopt)
+if(TARGET navspace::reference)
   add_executable(bench_mvie mvie_bench.cpp)
-  target_link_libraries(bench_mvie PRIVATE navspace::ipopt benchmark::benchmark)
+  target_link_libraries(bench_mvie PRIVATE navspace::reference benchmark::benchmark)
   target_include_directories(bench_mvie PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 

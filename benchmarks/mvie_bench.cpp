@@ -9,7 +9,7 @@
 
 #include "geometry/random_polytopes.h"
 #include "navspace/geometry/mvie.h"
-#include "navspace/ipopt/mvie_ipopt.h"
+#include "navspace/reference/mvie_ipopt.h"
 
 namespace {
 
@@ -35,7 +35,7 @@ void BM_MvieIpopt(benchmark::State& state) {
   double max_diff = 0.0;
   for (auto _ : state) {
     const auto& P = polys[i++ % polys.size()];
-    auto r = navspace::ipopt::SolveMvieIpopt(P, navspace::Vec3::Zero());
+    auto r = navspace::reference::SolveMvieIpopt(P, navspace::Vec3::Zero());
     state.PauseTiming();
     const auto ours = navspace::SolveMvie(P, navspace::Vec3::Zero());
     max_diff = std::max(max_diff, std::abs(ours.ellipsoid.LogDet() - r.ellipsoid.LogDet()) /
@@ -62,7 +62,7 @@ void BM_MvieSpeedup(benchmark::State& state) {
     const auto t1 = Clock::now();
     for (size_t i = 0; i < polys.size(); ++i) {
       const double ref =
-          navspace::ipopt::SolveMvieIpopt(polys[i], navspace::Vec3::Zero()).ellipsoid.LogDet();
+          navspace::reference::SolveMvieIpopt(polys[i], navspace::Vec3::Zero()).ellipsoid.LogDet();
       max_diff = std::max(max_diff, std::abs(ours_logdet[i] - ref) / std::max(1.0, std::abs(ref)));
     }
     const auto t2 = Clock::now();

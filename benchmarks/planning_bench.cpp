@@ -33,8 +33,8 @@ constexpr double kRadius = 0.05;  // sphere robot, map units
 
 struct Scene {
   navspace::FreeSpaceMap map;
-  navspace::planners::RegionSetup setup;
-  std::unique_ptr<navspace::planners::PointCloudChecker> octree;
+  navspace::ompl::RegionSetup setup;
+  std::unique_ptr<navspace::fcl::PointCloudChecker> octree;
   std::vector<ob::State*> states;                          // uniform in the regions' box
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid start, RRT-like extension
 };
@@ -48,14 +48,13 @@ std::unique_ptr<Scene> MakeScene(navspace::FreeSpaceMap map) {
   (void)seeded;
   auto s = std::make_unique<Scene>();
   s->map = std::move(map);
-  s->setup =
-      navspace::planners::MakeRegionSetup(s->map, navspace::planners::RobotShape::Sphere(kRadius));
+  s->setup = navspace::ompl::MakeRegionSetup(s->map, navspace::RobotShape::Sphere(kRadius));
   const ob::SpaceInformationPtr& si = s->setup.setup->getSpaceInformation();
   si->setup();
-  navspace::planners::PointCloudCheckerOptions o;
-  o.representation = navspace::planners::PointCloudCheckerOptions::Representation::kOcTree;
+  navspace::fcl::PointCloudCheckerOptions o;
+  o.representation = navspace::fcl::PointCloudCheckerOptions::Representation::kOcTree;
   o.resolution = 0.05;
-  s->octree = std::make_unique<navspace::planners::PointCloudChecker>(s->map.obstacles, o);
+  s->octree = std::make_unique<navspace::fcl::PointCloudChecker>(s->map.obstacles, o);
   ob::StateSamplerPtr sampler = si->allocStateSampler();
   for (int i = 0; i < 4096; ++i) {
     ob::State* st = si->allocState();

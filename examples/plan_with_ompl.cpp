@@ -36,12 +36,12 @@ int main() {
   }
 
   // 3. The independent check: swept spheres against the kept points.
-  const navspace::planners::PointCloudChecker fcl(map.obstacles);
+  const navspace::fcl::PointCloudChecker fcl(map.obstacles);
   const double radius = 0.05;  // the robot; regions are eroded by it, the margin comes on top
   int failures = 0;
   for (const char* name : {"RegionGraph", "RRTConnect", "RRTstar", "PRM"}) {
-    const navspace::planners::RegionSetup rs =
-        navspace::planners::MakeRegionSetup(map, navspace::planners::RobotShape::Sphere(radius));
+    const navspace::ompl::RegionSetup rs =
+        navspace::ompl::MakeRegionSetup(map, navspace::RobotShape::Sphere(radius));
     const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
     ob::ScopedState<> s(si), g(si);
     for (int k = 0; k < 3; ++k) {
@@ -52,7 +52,7 @@ int main() {
     const std::string n = name;
     if (n == "RegionGraph")
       rs.setup->setPlanner(
-          std::make_shared<navspace::planners::RegionGraphPlanner>(si, map, rs.queries));
+          std::make_shared<navspace::ompl::RegionGraphPlanner>(si, map, rs.queries));
     if (n == "RRTConnect") rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));
     if (n == "RRTstar") rs.setup->setPlanner(std::make_shared<og::RRTstar>(si));
     if (n == "PRM") rs.setup->setPlanner(std::make_shared<og::PRM>(si));

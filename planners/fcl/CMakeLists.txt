@@ -2,7 +2,7 @@
 find_package(fcl 0.6 REQUIRED)
 find_package(octomap REQUIRED)
 
-navspace_planner_library(navspace_fcl fcl point_cloud_checker.cpp)
+navspace_integration_library(navspace_fcl fcl point_cloud_checker.cpp)
 # FCL stays private: the public header shows Eigen and navspace types only.
 target_link_libraries(navspace_fcl PUBLIC navspace::navspace PRIVATE fcl octomap)
 

@@ -11,11 +11,11 @@
 
 #include "navspace/core/error.h"
 
-namespace navspace::planners {
+namespace navspace::fcl {
 
 struct PointCloudChecker::Impl {
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  std::unique_ptr<fcl::CollisionObjectd> cloud;
+  std::shared_ptr<::fcl::CollisionGeometryd> geometry;
+  std::unique_ptr<::fcl::CollisionObjectd> cloud;
 };
 
 void PointCloudCheckerOptions::Validate() const {
@@ -28,7 +28,7 @@ void PointCloudCheckerOptions::Validate() const {
 namespace {
 
 // Twelve triangles of the cube of half side h about p.
-void AddCube(const Vec3& p, double h, fcl::BVHModel<fcl::OBBRSSd>* model) {
+void AddCube(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
   Vec3 c[8];
   for (int k = 0; k < 8; ++k) c[k] = p + h * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
   static const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5},
@@ -37,8 +37,8 @@ void AddCube(const Vec3& p, double h, fcl::BVHModel<fcl::OBBRSSd>* model) {
   for (const auto& f : faces) model->addTriangle(c[f[0]], c[f[1]], c[f[2]]);
 }
 
-fcl::Transform3d Pose(const Vec3& t, const Eigen::Quaterniond& q) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
+::fcl::Transform3d Pose(const Vec3& t, const Eigen::Quaterniond& q) {
+  ::fcl::Transform3d T = ::fcl::Transform3d::Identity();
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = t;
   return T;
@@ -59,7 +59,7 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
   tiny_ = 1e-9 * extent;
   if (options.representation == PointCloudCheckerOptions::Representation::kBoxes) {
     resolution_ = options.resolution.value_or(1e-6 * extent);
-    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    auto model = std::make_shared<::fcl::BVHModel<::fcl::OBBRSSd>>();
     model->beginModel(static_cast<int>(12 * points.size()), static_cast<int>(8 * points.size()));
     for (const Vec3& p : points) AddCube(p, 0.5 * resolution_, model.get());
     model->endModel();
@@ -69,10 +69,11 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
     auto tree = std::make_shared<octomap::OcTree>(resolution_);
     for (const Vec3& p : points) tree->updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
     tree->updateInnerOccupancy();
-    impl_->geometry = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+    impl_->geometry =
+        std::make_shared<::fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   }
   impl_->cloud =
-      std::make_unique<fcl::CollisionObjectd>(impl_->geometry, fcl::Transform3d::Identity());
+      std::make_unique<::fcl::CollisionObjectd>(impl_->geometry, ::fcl::Transform3d::Identity());
   impl_->cloud->computeAABB();
 }
 
@@ -81,39 +82,39 @@ PointCloudChecker::~PointCloudChecker() = default;
 bool PointCloudChecker::Free(const RobotShape& shape, const Vec3& position,
                              const Eigen::Quaterniond& q) const {
   shape.Validate();
-  std::shared_ptr<fcl::CollisionGeometryd> g;
+  std::shared_ptr<::fcl::CollisionGeometryd> g;
   switch (shape.kind) {
     case RobotShape::Kind::kPoint:
-      g = std::make_shared<fcl::Sphered>(tiny_);
+      g = std::make_shared<::fcl::Sphered>(tiny_);
       break;
     case RobotShape::Kind::kSphere:
-      g = std::make_shared<fcl::Sphered>(std::max(shape.radius, tiny_));
+      g = std::make_shared<::fcl::Sphered>(std::max(shape.radius, tiny_));
       break;
     case RobotShape::Kind::kBox:
-      g = std::make_shared<fcl::Boxd>((2.0 * shape.half_extents).cwiseMax(tiny_));
+      g = std::make_shared<::fcl::Boxd>((2.0 * shape.half_extents).cwiseMax(tiny_));
       break;
     case RobotShape::Kind::kCapsule:
-      g = std::make_shared<fcl::Capsuled>(std::max(shape.radius, tiny_), 2.0 * shape.half_length);
+      g = std::make_shared<::fcl::Capsuled>(std::max(shape.radius, tiny_), 2.0 * shape.half_length);
       break;
   }
-  const fcl::CollisionObjectd robot(g, Pose(position, q));
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&robot, impl_->cloud.get(), request, result);
+  const ::fcl::CollisionObjectd robot(g, Pose(position, q));
+  ::fcl::CollisionRequestd request;
+  ::fcl::CollisionResultd result;
+  ::fcl::collide(&robot, impl_->cloud.get(), request, result);
   return !result.isCollision();
 }
 
 namespace {
 // The capsule swept by a sphere of radius r moving from p to q (a sphere where p == q).
-fcl::CollisionObjectd Swept(const Vec3& p, const Vec3& q, double r) {
+::fcl::CollisionObjectd Swept(const Vec3& p, const Vec3& q, double r) {
   const Vec3 d = q - p;
   const double length = d.norm();
   if (!(length > 0.0))
-    return fcl::CollisionObjectd(std::make_shared<fcl::Sphered>(r),
-                                 Pose(p, Eigen::Quaterniond::Identity()));
+    return ::fcl::CollisionObjectd(std::make_shared<::fcl::Sphered>(r),
+                                   Pose(p, Eigen::Quaterniond::Identity()));
   const Eigen::Quaterniond rot = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / length);
-  return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(r, length),
-                               Pose(0.5 * (p + q), rot));
+  return ::fcl::CollisionObjectd(std::make_shared<::fcl::Capsuled>(r, length),
+                                 Pose(0.5 * (p + q), rot));
 }
 }  // namespace
 
@@ -137,10 +138,10 @@ bool PointCloudChecker::PathFree(const Points& waypoints, double radius) const {
   bool free = true;
   ForEachPiece(waypoints, [&](const Vec3& p, const Vec3& q) {
     if (!free) return;
-    const fcl::CollisionObjectd swept = Swept(p, q, r);
-    fcl::CollisionRequestd request;
-    fcl::CollisionResultd result;
-    fcl::collide(&swept, impl_->cloud.get(), request, result);
+    const ::fcl::CollisionObjectd swept = Swept(p, q, r);
+    ::fcl::CollisionRequestd request;
+    ::fcl::CollisionResultd result;
+    ::fcl::collide(&swept, impl_->cloud.get(), request, result);
     free = !result.isCollision();
   });
   return free;
@@ -150,14 +151,14 @@ double PointCloudChecker::PathClearance(const Points& waypoints) const {
   double best = std::numeric_limits<double>::infinity();
   if (waypoints.empty()) return best;
   ForEachPiece(waypoints, [&](const Vec3& p, const Vec3& q) {
-    const fcl::CollisionObjectd swept = Swept(p, q, tiny_);
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    fcl::distance(&swept, impl_->cloud.get(), request, result);
+    const ::fcl::CollisionObjectd swept = Swept(p, q, tiny_);
+    ::fcl::DistanceRequestd request;
+    ::fcl::DistanceResultd result;
+    ::fcl::distance(&swept, impl_->cloud.get(), request, result);
     // The swept object has radius tiny_; a touching distance comes back as 0 or negative.
     best = std::min(best, std::max(0.0, result.min_distance + tiny_));
   });
   return best;
 }
 
-}  // namespace navspace::planners
+}  // namespace navspace::fcl

@@ -4,7 +4,7 @@
 find_package(ompl 1.5 REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/navspaceOmplTarget.cmake)
 
-navspace_planner_library(navspace_ompl ompl region_validity.cpp region_graph_planner.cpp setup.cpp)
+navspace_integration_library(navspace_ompl ompl region_validity.cpp region_graph_planner.cpp setup.cpp)
 # OMPL types appear in the public headers, so OMPL is a public dependency of this target.
 target_link_libraries(navspace_ompl PUBLIC navspace::navspace ompl::ompl)
 

@@ -5,10 +5,10 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 
 RegionGraphPlanner::RegionGraphPlanner(const ob::SpaceInformationPtr& si, const FreeSpaceMap& map,
                                        std::shared_ptr<const RegionQueries> queries)
@@ -40,15 +40,20 @@ ob::PlannerStatus RegionGraphPlanner::solve(const ob::PlannerTerminationConditio
   }
   if (goal == nullptr) return ob::PlannerStatus::INVALID_GOAL;
   last_ = graph_->Plan(reader_.Position(start), reader_.Position(goal), options_);
+  // OMPL_WARN spells ompl::msg, which inside this namespace would be navspace::ompl.
+  auto warn = [&] {
+    ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_WARN, "%s: %s", getName().c_str(),
+                     last_.message.c_str());
+  };
   switch (last_.status) {
     case PlanStatus::kStartOutside:
-      OMPL_WARN("%s: %s", getName().c_str(), last_.message.c_str());
+      warn();
       return ob::PlannerStatus::INVALID_START;
     case PlanStatus::kGoalOutside:
-      OMPL_WARN("%s: %s", getName().c_str(), last_.message.c_str());
+      warn();
       return ob::PlannerStatus::INVALID_GOAL;
     case PlanStatus::kNoPath:
-      OMPL_WARN("%s: %s", getName().c_str(), last_.message.c_str());
+      warn();
       return ob::PlannerStatus::ABORT;  // OMPL 1.5 has no INFEASIBLE status
     case PlanStatus::kSolved:
       break;
@@ -77,4 +82,4 @@ ob::PlannerStatus RegionGraphPlanner::solve(const ob::PlannerTerminationConditio
   return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

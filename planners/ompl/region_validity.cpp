@@ -10,9 +10,9 @@
 
 #include "navspace/core/error.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 
 StateReader::StateReader(const ob::StateSpacePtr& space) {
   if (space->getType() == ob::STATE_SPACE_SE3) {
@@ -177,4 +177,4 @@ void SetBoundsFromRegions(const RegionIndex& index, double pad, ob::StateSpace* 
   }
 }
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

@@ -3,9 +3,9 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 
 RegionSetup MakeRegionSetup(const FreeSpaceMap& map, const RobotShape& shape, SpaceKind kind,
                             double pad) {
@@ -18,11 +18,11 @@ RegionSetup MakeRegionSetup(const FreeSpaceMap& map, const RobotShape& shape, Sp
     space = std::make_shared<ob::RealVectorStateSpace>(3);
   }
   SetBoundsFromRegions(out.queries->index(), pad, space.get());
-  out.setup = std::make_shared<ompl::geometric::SimpleSetup>(space);
+  out.setup = std::make_shared<::ompl::geometric::SimpleSetup>(space);
   const ob::SpaceInformationPtr& si = out.setup->getSpaceInformation();
   out.setup->setStateValidityChecker(std::make_shared<RegionValidityChecker>(si, out.queries));
   si->setMotionValidator(std::make_shared<RegionMotionValidator>(si, out.queries));
   return out;
 }
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

@@ -172,6 +172,11 @@ void RegisterDemoData(CLI::App& app, DemoDataArgs* a) {
                 "files: camera (x right, y down, z forward) or robot "
                 "(x forward, y left, z up, as ROS base_link)")
       ->capture_default_str();
+  c->add_option("--map-frame", a->map_frame,
+                "frame of the points and poses: z-up (the world's) or y-down (turned as a "
+                "visual SLAM system gives it: y down, origin at the first camera; truth.json "
+                "records the turn, so eval still compares with the truth)")
+      ->capture_default_str();
 }
 
 void RegisterRegulate(CLI::App& app, RegulateArgs* a) {

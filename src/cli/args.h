@@ -57,6 +57,8 @@ struct DemoDataArgs {
   std::uint64_t seed = 1;
   /// Body frame of the orientations in trajectory_tum.txt and trajectory_kitti.txt.
   std::string body_frame = "camera";
+  /// Frame of every file: "z-up" (the world's) or "y-down" (as a visual SLAM system gives it).
+  std::string map_frame = "z-up";
 };
 
 struct RegulateArgs {

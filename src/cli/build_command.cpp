@@ -13,6 +13,7 @@
 #include "navspace/io/ply.h"
 #include "navspace/io/trajectory_reader.h"
 #include "navspace/output/map_files.h"
+#include "navspace/output/map_folder.h"
 #include "navspace/render/top_view.h"
 #include "navspace/world/synthetic_world.h"
 
@@ -121,25 +122,12 @@ int RunBuild(const BuildArgs& a) {
                std::to_string(report.filters.kept_points) + " kept points";
   if (world) {
     for (const WallSegment& w : world->truth.walls) {
-      view.reference_segments.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
+      const double z = world->truth.floor_z;
+      view.reference_segments.push_back({Vec3(w.a.x(), w.a.y(), z), Vec3(w.b.x(), w.b.y(), z)});
     }
   }
   const std::string svg = RenderTopViewSvg(map, points, view);
-  Points hull_vertices;
-  std::vector<std::array<int, 3>> hull_triangles;
-  std::vector<std::array<uint8_t, 3>> hull_colors;
-  for (const Region& r : map.regions) {
-    const int base = static_cast<int>(hull_vertices.size());
-    for (const Vec3& v : r.vertices) {
-      hull_vertices.push_back(v);
-      hull_colors.push_back(RegionColour(r.id));
-    }
-    for (const auto& t : r.triangles)
-      hull_triangles.push_back({base + t[0], base + t[1], base + t[2]});
-  }
-  WriteTextFileAtomically(out.Stage("regions.json"), RegionsToJson(map));
-  WritePlyPoints(out.Stage("obstacles.ply"), map.obstacles);
-  WritePlyMesh(out.Stage("hulls.ply"), hull_vertices, hull_triangles, &hull_colors);
+  for (const std::string& name : SaveMap(map, out.staging_dir())) out.Stage(name);
   WriteTextFileAtomically(out.Stage("top_view.svg"), svg);
   if (world) WriteTextFileAtomically(out.Stage("truth.json"), GroundTruthToJson(world->truth));
   std::cout << BuildSummary(report);

@@ -24,14 +24,6 @@ int RunEval(const EvalArgs& args);
 
 int RunDemoData(const DemoDataArgs& args);
 
-/// A colour per region, cycling through a qualitative palette (hulls.ply, regulated.ply).
-inline std::array<uint8_t, 3> RegionColour(int region) {
-  static const std::array<uint8_t, 3> kPalette[] = {
-      {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
-      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
-  return kPalette[static_cast<size_t>(region) % 10];
-}
-
 /// "auto" -> nullopt; a number -> that number; anything else throws OptionError for `field`.
 std::optional<double> ParseAutoLength(const std::string& field, const std::string& text);
 
@@ -48,8 +40,6 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
 
 int RunRegulate(const RegulateArgs& args);
 
-/// A folder written by navspace build: regions.json with obstacles.ply.
-FreeSpaceMap ReadMapFolder(const std::string& dir);
 /// `file` as a path relative to `folder` (what report.json stores), absolute where none exists.
 std::string PathFromFolder(const std::string& file, const std::string& folder);
 /// The raw points the map in `dir` was built from, as its report.json names them (a relative

@@ -125,7 +125,10 @@ int RunDemoData(const DemoDataArgs& a) {
   const BodyFrame frame = ParseBodyFrame(a.body_frame);
   if (frame == BodyFrame::kAuto)
     throw OptionError("body_frame", a.body_frame, "one of: camera, robot");
-  const SyntheticWorld w = MakeBuiltInWorld(a.world, a.seed);
+  if (a.map_frame != "z-up" && a.map_frame != "y-down")
+    throw OptionError("map_frame", a.map_frame, "one of: z-up, y-down");
+  SyntheticWorld w = MakeBuiltInWorld(a.world, a.seed);
+  if (a.map_frame == "y-down") w = InMapFrame(std::move(w), YDownMapFrame(w));
   const Trajectory written = FromCameraFrame(w.trajectory, frame);  // TUM and KITTI files
   std::filesystem::create_directories(a.out);
   const std::filesystem::path out(a.out);
@@ -133,7 +136,8 @@ int RunDemoData(const DemoDataArgs& a) {
   WritePlyPoints((out / "points.ply").string(), w.map.points);
   WritePcdPoints((out / "points.pcd").string(), w.map.points);
   std::ostringstream xyz, tum, kitti, orb;
-  xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ": x y z\n";
+  xyz << "# navspace built-in world '" << a.world << "' seed " << a.seed << ", map frame "
+      << a.map_frame << ": x y z\n";
   for (const Vec3& p : w.map.points)
     xyz << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << "\n";
   tum << "# timestamp tx ty tz qx qy qz qw (T_world_"

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "navspace/output/map_folder.h"
 #include "cli/output_folder.h"
 #include "core/clock_internal.h"
 #include "navspace/core/error.h"
@@ -27,15 +28,18 @@ namespace {
 using internal::Clock;
 using internal::Seconds;
 
-std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts) {
+// Colours by height along the map's up.
+std::vector<std::array<uint8_t, 3>> ByHeight(const Points& pts, const Vec3& up) {
   double lo = 1e300, hi = -1e300;
   for (const Vec3& p : pts) {
-    lo = std::min(lo, p.z());
-    hi = std::max(hi, p.z());
+    lo = std::min(lo, up.dot(p));
+    hi = std::max(hi, up.dot(p));
   }
   std::vector<std::array<uint8_t, 3>> c;
   c.reserve(pts.size());
-  for (const Vec3& p : pts) c.push_back(HeightRgb(hi > lo ? (p.z() - lo) / (hi - lo) : 0.5));
+  for (const Vec3& p : pts) {
+    c.push_back(HeightRgb(hi > lo ? (up.dot(p) - lo) / (hi - lo) : 0.5));
+  }
   return c;
 }
 
@@ -86,9 +90,9 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
   std::vector<std::array<uint8_t, 3>> region_colours;
   for (int r : regulated.region) region_colours.push_back(RegionColour(r));
   WritePlyPoints(out.Stage("regulated.ply"), regulated.points, &region_colours);
-  const auto height_colours = ByHeight(refined.points);
+  const auto height_colours = ByHeight(refined.points, map.up);
   WritePlyPoints(out.Stage("refined.ply"), refined.points, &height_colours);
-  const auto mesh_colours = ByHeight(refined.mesh_vertices);
+  const auto mesh_colours = ByHeight(refined.mesh_vertices, map.up);
   WritePlyMesh(out.Stage("refined_mesh.ply"), refined.mesh_vertices, refined.triangles,
                &mesh_colours);
   if (a.pcd) {
@@ -159,7 +163,7 @@ void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* tru
 
 int RunRegulate(const RegulateArgs& a) {
   ParseDense(a.dense);  // bad options fail before anything is read
-  const FreeSpaceMap map = ReadMapFolder(a.map);
+  const FreeSpaceMap map = LoadMap(a.map);
   OutputFolder out(a.out.empty() ? a.map : a.out);
   std::string source;
   const Points raw = RawPointsOf(a.map, map.obstacles, &source);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "navspace/output/map_folder.h"
 #include "navspace/core/error.h"
 #include "navspace/evaluation/metrics.h"
 #include "navspace/io/atomic_file.h"
@@ -40,7 +41,7 @@ int RunEval(const EvalArgs& a) {
   std::vector<std::string> policies;
   for (const std::string& m : a.maps) {
     const std::filesystem::path dir(m);
-    const FreeSpaceMap map = ReadRegionsFile((dir / "regions.json").string());
+    const FreeSpaceMap map = LoadMap(m);
     const std::string truth_path = a.truth.empty() ? (dir / "truth.json").string() : a.truth;
     std::ifstream in(truth_path, std::ios::binary);
     if (!in) {

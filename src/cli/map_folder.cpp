@@ -6,18 +6,9 @@
 
 #include "cli/commands.h"
 #include "navspace/io/map_reader.h"
-#include "navspace/output/map_files.h"
 #include "navspace/world/synthetic_world.h"
 
 namespace navspace::cli {
-
-FreeSpaceMap ReadMapFolder(const std::string& dir) {
-  const std::filesystem::path d(dir);
-  FreeSpaceMap map = ReadRegionsFile((d / "regions.json").string());
-  const std::filesystem::path obstacles = d / "obstacles.ply";
-  if (std::filesystem::exists(obstacles)) map.obstacles = ReadMapPoints(obstacles.string()).points;
-  return map;
-}
 
 std::string PathFromFolder(const std::string& file, const std::string& folder) {
   // Symbolic links resolved on both sides, so ".." steps are the file system's, not the text's.

@@ -93,13 +93,12 @@ void OutputFolder::Commit(const std::vector<std::string>& stale, const std::stri
   const fs::path dir(dir_);
   std::error_code ec;
   fs::remove(dir / marker, ec);
-  if (ec)
-    throw InputError((dir / marker).string(), 0, "cannot remove the old file: " + ec.message());
+  if (ec) throw OutputError((dir / marker).string(), "cannot remove the old file: " + ec.message());
   auto move = [&](const std::string& name) {
     fs::rename(fs::path(staging_) / name, dir / name, ec);
     if (ec)
-      throw InputError((dir / name).string(), 0,
-                       "cannot move the new file into place: " + ec.message());
+      throw OutputError((dir / name).string(),
+                        "cannot move the new file into place: " + ec.message());
   };
   for (const std::string& name : staged_) {
     if (name != marker) move(name);
@@ -109,8 +108,8 @@ void OutputFolder::Commit(const std::vector<std::string>& stale, const std::stri
       continue;
     fs::remove(dir / name, ec);
     if (ec)
-      throw InputError((dir / name).string(), 0,
-                       "cannot remove a file of the earlier run: " + ec.message());
+      throw OutputError((dir / name).string(),
+                        "cannot remove a file of the earlier run: " + ec.message());
   }
   if (std::find(staged_.begin(), staged_.end(), marker) != staged_.end()) move(marker);
   committed_ = true;

@@ -26,10 +26,13 @@ class OutputFolder {
 
   /// Where to write the file `name` now (inside the staging folder).
   std::string Stage(const std::string& name);
+  /// The staging folder itself, for a writer that names its own files (SaveMap); each file it
+  /// wrote must then be passed to Stage().
+  const std::string& staging_dir() const { return staging_; }
 
   /// Moves every staged file into dir(): first removes `marker` (so a half-moved folder is never
   /// taken for a whole one), then moves the others, removes each file of `stale` that was not
-  /// staged, and moves `marker` last. Throws InputError naming the file on failure.
+  /// staged, and moves `marker` last. Throws OutputError naming the file on failure.
   void Commit(const std::vector<std::string>& stale, const std::string& marker);
 
  private:

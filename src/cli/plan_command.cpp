@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "navspace/output/map_folder.h"
 #include "cli/output_folder.h"
 #include "navspace/core/error.h"
 #include "navspace/fcl/point_cloud_checker.h"
@@ -23,8 +24,8 @@
 
 namespace navspace::cli {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 
 namespace {
 
@@ -45,7 +46,7 @@ int RunPlan(const PlanArgs& a) {
     throw OptionError("planner", a.planner, "one of: regiongraph, rrtconnect, rrtstar, prm");
   }
   const std::filesystem::path dir(a.map);
-  FreeSpaceMap map = ReadMapFolder(a.map);
+  FreeSpaceMap map = LoadMap(a.map);
   if (map.regions.empty())
     throw InputError((dir / "regions.json").string(), 0, "the map has no regions");
   OutputFolder out(a.out.empty() ? a.map : a.out);
@@ -66,9 +67,8 @@ int RunPlan(const PlanArgs& a) {
     goal = ParseXyz("goal", a.goal);
   }
 
-  const planners::RobotShape shape = a.robot_radius > 0.0
-                                         ? planners::RobotShape::Sphere(a.robot_radius)
-                                         : planners::RobotShape::Point();
+  const RobotShape shape =
+      a.robot_radius > 0.0 ? RobotShape::Sphere(a.robot_radius) : RobotShape::Point();
   using Clock = std::chrono::steady_clock;
   Points waypoints;
   std::string status;
@@ -95,8 +95,8 @@ int RunPlan(const PlanArgs& a) {
     nearest = path.nearest;
     if (!path.solved()) std::fprintf(stderr, "navspace: %s\n", path.message.c_str());
   } else {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    const planners::RegionSetup rs = planners::MakeRegionSetup(map, shape);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
+    const ompl::RegionSetup rs = ompl::MakeRegionSetup(map, shape);
     const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
     ob::ScopedState<> s(si), g(si);
     for (int k = 0; k < 3; ++k) {
@@ -134,9 +134,9 @@ int RunPlan(const PlanArgs& a) {
   double length = PathLength(waypoints), clearance_raw = 0.0, clearance_kept = 0.0;
   bool kept_free = false;
   if (solved) {
-    const planners::PointCloudChecker raw_check(raw);
+    const fcl::PointCloudChecker raw_check(raw);
     clearance_raw = raw_check.PathClearance(waypoints);
-    const planners::PointCloudChecker kept_check(map.obstacles.empty() ? raw : map.obstacles);
+    const fcl::PointCloudChecker kept_check(map.obstacles.empty() ? raw : map.obstacles);
     clearance_kept = kept_check.PathClearance(waypoints);
     kept_free = kept_check.PathFree(waypoints, a.robot_radius + map.margin * (1.0 - 1e-9));
   }

@@ -57,6 +57,32 @@ Points RegionVertices(const Region& r) {
   return r.vertices.empty() ? EnumerateVertices(r.polytope) : r.vertices;
 }
 
+/// The map's regions in the truth's world frame: x_world = map_from_world^-1 x_map. The map
+/// itself where the two frames agree (the built-in worlds as built); else a copy in *storage.
+const FreeSpaceMap& InTruthFrame(const FreeSpaceMap& map, const GroundTruth& truth,
+                                 FreeSpaceMap* storage) {
+  const Eigen::Isometry3d& T = truth.map_from_world;
+  if (T.isApprox(Eigen::Isometry3d::Identity(), 0.0)) return map;
+  const Mat3 R = T.linear();
+  const Vec3 t = T.translation();
+  auto to_world = [&](const Vec3& x) { return Vec3(R.transpose() * (x - t)); };
+  storage->regions.clear();
+  for (const Region& r : map.regions) {
+    Region w = r;
+    // A x_map <= b with x_map = R x_world + t: (A R) x_world <= b - A t.
+    const Polytope::MatrixX3 A = r.polytope.A() * R;
+    const Eigen::VectorXd b = r.polytope.b() - r.polytope.A() * t;
+    w.polytope = Polytope(A, b);
+    w.seed = to_world(r.seed);
+    for (Vec3& v : w.vertices) v = to_world(v);
+    w.ellipsoid.C = R.transpose() * r.ellipsoid.C * R;
+    w.ellipsoid.d = to_world(r.ellipsoid.d);
+    storage->regions.push_back(std::move(w));
+  }
+  storage->up = R.transpose() * map.up;
+  return *storage;
+}
+
 struct RegionBox {
   const Polytope* polytope;
   Eigen::AlignedBox3d box;
@@ -115,9 +141,11 @@ void EvaluationOptions::Validate() const {
   }
 }
 
-std::vector<AreaError> ComputeBoundaryErrors(const FreeSpaceMap& map, const GroundTruth& truth,
+std::vector<AreaError> ComputeBoundaryErrors(const FreeSpaceMap& given, const GroundTruth& truth,
                                              const EvaluationOptions& options) {
   options.Validate();
+  FreeSpaceMap turned;
+  const FreeSpaceMap& map = InTruthFrame(given, truth, &turned);
   const int n_walls = static_cast<int>(truth.walls.size());
   std::vector<AreaError> areas(n_walls);
   std::vector<std::vector<double>> best(n_walls);  // per wall, per cell: smallest offset s
@@ -236,9 +264,11 @@ AreaGroupError SumAreas(const std::vector<AreaError>& areas, bool outer) {
 }
 AreaGroupError SumAllAreas(const std::vector<AreaError>& areas) { return Sum(areas, false, false); }
 
-VolumeMetrics ComputeVolumeMetrics(const FreeSpaceMap& map, const GroundTruth& truth,
+VolumeMetrics ComputeVolumeMetrics(const FreeSpaceMap& given, const GroundTruth& truth,
                                    const EvaluationOptions& options) {
   options.Validate();
+  FreeSpaceMap turned;
+  const FreeSpaceMap& map = InTruthFrame(given, truth, &turned);
   VolumeMetrics m;
   m.free_volume = truth.FreeVolume();
   const std::vector<RegionBox> regions = RegionBoxes(map, &m.regions_skipped);

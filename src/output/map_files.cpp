@@ -142,6 +142,116 @@ const json& Require(const json& j, const char* key, const std::string& source,
   return j.at(key);
 }
 
+json VerticalJson(const VerticalEstimate& v) {
+  json out = {{"up", Vec(v.up)},
+              {"up_source", v.up_source},
+              {"floor_height", v.floor_height},
+              {"floor_from_points", v.floor_from_points},
+              {"floor_support", v.floor_support},
+              {"ceiling_height", v.ceiling_height},
+              {"ceiling_from_points", v.ceiling_from_points},
+              {"ceiling_support", v.ceiling_support},
+              {"path_min_height", v.path_min_height},
+              {"path_max_height", v.path_max_height},
+              {"tile_size", v.tile_size},
+              {"tile_origin", Vec(v.tile_origin)}};
+  json tiles = json::array();
+  for (const VerticalEstimate::Tile& t : v.tiles) {
+    tiles.push_back({{"i", t.i},
+                     {"j", t.j},
+                     {"floor_height", t.floor_height},
+                     {"ceiling_height", t.ceiling_height},
+                     {"floor_support", t.floor_support},
+                     {"ceiling_support", t.ceiling_support},
+                     {"min", {t.min.x(), t.min.y()}},
+                     {"max", {t.max.x(), t.max.y()}}});
+  }
+  out["tiles"] = tiles;
+  return out;
+}
+
+double ReadFinite(const json& j, const char* key, const std::string& source,
+                  const std::string& where) {
+  const json& v = Require(j, key, source, where);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw InputError(source, 0, where + "." + key + " must be a finite number");
+  }
+  return v.get<double>();
+}
+
+Eigen::Vector2d ReadVec2(const json& j, const std::string& source, const std::string& field) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number() ||
+      !std::isfinite(j[0].get<double>()) || !std::isfinite(j[1].get<double>())) {
+    throw InputError(source, 0, "field '" + field + "' must be an array of 2 finite numbers");
+  }
+  return {j[0].get<double>(), j[1].get<double>()};
+}
+
+Vec3 ReadUnit(const json& j, const std::string& source, const std::string& field) {
+  const Vec3 v = ReadVec(j, source, field);
+  if (std::abs(v.norm() - 1.0) > 1e-6) {
+    throw InputError(source, 0, "field '" + field + "' must be a unit vector");
+  }
+  return v;
+}
+
+VerticalEstimate ReadVertical(const json& j, const std::string& source) {
+  const std::string where = "vertical";
+  VerticalEstimate v;
+  v.up = ReadUnit(Require(j, "up", source, where), source, "vertical.up");
+  v.up_source = Require(j, "up_source", source, where).get<std::string>();
+  v.floor_height = ReadFinite(j, "floor_height", source, where);
+  v.ceiling_height = ReadFinite(j, "ceiling_height", source, where);
+  if (!(v.floor_height < v.ceiling_height)) {
+    throw InputError(source, 0, "vertical: the floor must lie below the ceiling");
+  }
+  v.floor_from_points = j.value("floor_from_points", false);
+  v.ceiling_from_points = j.value("ceiling_from_points", false);
+  v.floor_support = j.value("floor_support", 0);
+  v.ceiling_support = j.value("ceiling_support", 0);
+  v.path_min_height = ReadFinite(j, "path_min_height", source, where);
+  v.path_max_height = ReadFinite(j, "path_max_height", source, where);
+  v.tile_size = ReadFinite(j, "tile_size", source, where);
+  v.tile_origin = ReadVec(Require(j, "tile_origin", source, where), source, "vertical.tile_origin");
+  if (v.tile_size < 0.0) throw InputError(source, 0, "vertical.tile_size must be >= 0");
+  if (j.contains("tiles")) {
+    if (!j["tiles"].is_array()) throw InputError(source, 0, "vertical.tiles must be an array");
+    if (!j["tiles"].empty() && !(v.tile_size > 0.0)) {
+      throw InputError(source, 0, "vertical.tiles are given, but tile_size is not > 0");
+    }
+    for (size_t k = 0; k < j["tiles"].size(); ++k) {
+      const json& jt = j["tiles"][k];
+      const std::string w = "vertical.tiles[" + std::to_string(k) + "]";
+      VerticalEstimate::Tile t;
+      t.i = Require(jt, "i", source, w).get<long>();
+      t.j = Require(jt, "j", source, w).get<long>();
+      t.floor_height = ReadFinite(jt, "floor_height", source, w);
+      t.ceiling_height = ReadFinite(jt, "ceiling_height", source, w);
+      t.floor_support = jt.value("floor_support", 0);
+      t.ceiling_support = jt.value("ceiling_support", 0);
+      t.min = ReadVec2(Require(jt, "min", source, w), source, w + ".min");
+      t.max = ReadVec2(Require(jt, "max", source, w), source, w + ".max");
+      if (!v.tiles.empty() &&
+          std::make_pair(v.tiles.back().i, v.tiles.back().j) >= std::make_pair(t.i, t.j)) {
+        throw InputError(source, 0, w + ": tiles must be sorted by (i, j) without repeats");
+      }
+      v.tiles.push_back(t);
+    }
+  }
+  return v;
+}
+
+RegionStatus ParseStatus(const json& j, const std::string& source, const std::string& where) {
+  const std::string text = j.get<std::string>();
+  for (RegionStatus s :
+       {RegionStatus::kConverged, RegionStatus::kIterationLimit, RegionStatus::kSeedBlocked}) {
+    if (text == ToString(s)) return s;
+  }
+  throw InputError(
+      source, 0,
+      where + ".status is '" + text + "', expected converged, iteration_limit or seed_blocked");
+}
+
 }  // namespace
 
 std::string RegionsToJson(const FreeSpaceMap& map) {
@@ -172,6 +282,8 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
     jr["status"] = ToString(r.status);
     jr["iterations"] = r.iterations;
     jr["contains_next_seed"] = r.contains_next_seed;
+    jr["obstacle_points"] = r.obstacle_points;
+    jr["time_s"] = r.time_s;
     jr["certificate"] = {{"points_checked", r.certificate.points_checked},
                          {"segments_checked", r.certificate.segments_checked},
                          {"violations", r.certificate.violations},
@@ -182,9 +294,27 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   json adj = json::array();
   for (const auto& [i, j] : map.adjacency) adj.push_back({i, j});
   root["adjacency"] = adj;
-  json traj = json::array();
-  for (const Pose& p : map.trajectory) traj.push_back(Vec(p.position));
+  // Positions as [x, y, z] (what every reader of the format takes), orientations (qx, qy, qz,
+  // qw, camera convention) and time stamps beside them, null where the input had none.
+  json traj = json::array(), orientations = json::array(), stamps = json::array();
+  for (const Pose& p : map.trajectory) {
+    traj.push_back(Vec(p.position));
+    const Eigen::Quaterniond& q = p.orientation;
+    orientations.push_back(p.has_orientation ? json::array({q.x(), q.y(), q.z(), q.w()})
+                                             : json(nullptr));
+    stamps.push_back(std::isfinite(p.timestamp) ? json(p.timestamp) : json(nullptr));
+  }
   root["trajectory"] = traj;
+  root["trajectory_orientations"] = orientations;
+  root["trajectory_timestamps"] = stamps;
+  root["up"] = Vec(map.up);
+  if (map.vertical) root["vertical"] = VerticalJson(*map.vertical);
+  json walls = json::array();
+  for (const Segment& g : map.frontier_walls) {
+    walls.push_back({g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()});
+  }
+  root["frontier_walls"] = walls;
+  root["obstacles"] = {{"file", "obstacles.ply"}, {"count", map.obstacles.size()}};
   // 17 significant digits round-trip doubles exactly.
   std::ostringstream out;
   out.precision(17);
@@ -273,6 +403,11 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
         }
       }
       if (jr.contains("path_length")) r.path_length = jr["path_length"].get<double>();
+      if (jr.contains("status")) r.status = ParseStatus(jr["status"], source, where);
+      r.iterations = jr.value("iterations", 0);
+      r.contains_next_seed = jr.value("contains_next_seed", false);
+      r.obstacle_points = jr.value("obstacle_points", 0);
+      r.time_s = jr.value("time_s", 0.0);
       if (jr.contains("certificate")) {
         const json& c = jr["certificate"];
         r.certificate.points_checked = c.value("points_checked", 0);
@@ -303,6 +438,68 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
         Pose pose;
         pose.position = ReadVec(p, source, "trajectory");
         map.trajectory.push_back(pose);
+      }
+      const size_t n = map.trajectory.size();
+      if (root.contains("trajectory_orientations")) {
+        const json& q = root["trajectory_orientations"];
+        if (!q.is_array() || q.size() != n) {
+          throw InputError(
+              source, 0,
+              "trajectory_orientations must hold one entry per pose (" + std::to_string(n) + ")");
+        }
+        for (size_t i = 0; i < n; ++i) {
+          if (q[i].is_null()) continue;
+          if (!q[i].is_array() || q[i].size() != 4) {
+            throw InputError(source, 0,
+                             "trajectory_orientations[" + std::to_string(i) +
+                                 "] must be null or [qx, qy, qz, qw]");
+          }
+          const Eigen::Quaterniond o(q[i][3].get<double>(), q[i][0].get<double>(),
+                                     q[i][1].get<double>(), q[i][2].get<double>());
+          if (!o.coeffs().allFinite() || std::abs(o.norm() - 1.0) > 1e-6) {
+            throw InputError(
+                source, 0,
+                "trajectory_orientations[" + std::to_string(i) + "] is not a unit quaternion");
+          }
+          map.trajectory[i].orientation = o;
+          map.trajectory[i].has_orientation = true;
+        }
+      }
+      if (root.contains("trajectory_timestamps")) {
+        const json& t = root["trajectory_timestamps"];
+        if (!t.is_array() || t.size() != n) {
+          throw InputError(
+              source, 0,
+              "trajectory_timestamps must hold one entry per pose (" + std::to_string(n) + ")");
+        }
+        for (size_t i = 0; i < n; ++i) {
+          if (t[i].is_null()) continue;
+          map.trajectory[i].timestamp = t[i].get<double>();
+        }
+      }
+    }
+    if (root.contains("vertical")) {
+      map.vertical = ReadVertical(root["vertical"], source);
+      map.up = map.vertical->up;
+    }
+    if (root.contains("up")) {
+      map.up = ReadUnit(root["up"], source, "up");
+      if (map.vertical && (map.up - map.vertical->up).norm() > 1e-12) {
+        throw InputError(source, 0, "up and vertical.up disagree");
+      }
+    }
+    if (root.contains("frontier_walls")) {
+      const json& walls = root["frontier_walls"];
+      if (!walls.is_array()) throw InputError(source, 0, "frontier_walls must be an array");
+      for (size_t k = 0; k < walls.size(); ++k) {
+        const json& w = walls[k];
+        const std::string field = "frontier_walls[" + std::to_string(k) + "]";
+        if (!w.is_array() || w.size() != 6) {
+          throw InputError(source, 0, field + " must be [ax, ay, az, bx, by, bz]");
+        }
+        const Segment g{ReadVec(json::array({w[0], w[1], w[2]}), source, field),
+                        ReadVec(json::array({w[3], w[4], w[5]}), source, field)};
+        map.frontier_walls.push_back(g);
       }
     }
     return map;
@@ -419,28 +616,9 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
   if (r.unknown == UnknownPolicy::kOccupied) {
     const VerticalEstimate& v = r.vertical;
     const ObservedFreeReport& f = r.observed_free;
-    root["vertical"] = {{"up", Vec(v.up)},
-                        {"up_source", v.up_source},
-                        {"floor_height", v.floor_height},
-                        {"floor_from_points", v.floor_from_points},
-                        {"ceiling_height", v.ceiling_height},
-                        {"ceiling_from_points", v.ceiling_from_points},
-                        {"lowest_floor", v.LowestFloor()},
-                        {"highest_ceiling", v.HighestCeiling()},
-                        {"tile_size", v.tile_size},
-                        {"tile_origin", Vec(v.tile_origin)}};
-    json tiles = json::array();
-    for (const VerticalEstimate::Tile& t : v.tiles) {
-      tiles.push_back({{"i", t.i},
-                       {"j", t.j},
-                       {"floor_height", t.floor_height},
-                       {"ceiling_height", t.ceiling_height},
-                       {"floor_support", t.floor_support},
-                       {"ceiling_support", t.ceiling_support},
-                       {"min", {t.min.x(), t.min.y()}},
-                       {"max", {t.max.x(), t.max.y()}}});
-    }
-    root["vertical"]["tiles"] = tiles;
+    root["vertical"] = VerticalJson(v);
+    root["vertical"]["lowest_floor"] = v.LowestFloor();
+    root["vertical"]["highest_ceiling"] = v.HighestCeiling();
     root["observed_free"] = {{"cell_size", f.cell_size},
                              {"rays", f.rays},
                              {"rays_blocked", f.rays_blocked},
@@ -457,6 +635,8 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                              {"unknown_area", f.unknown_area},
                              {"frontier_columns", f.frontier_columns},
                              {"frontier_walls", r.frontier_walls}};
+  } else {
+    root["vertical"] = {{"up", Vec(r.vertical.up)}, {"up_source", r.vertical.up_source}};
   }
   root["certificate"] = {
       {"certified_regions", r.certified_regions},
@@ -501,6 +681,9 @@ std::string BuildSummary(const BuildReport& r) {
           << " viewpoints, " << f.distrusted_points << " points behind a surface distrusted";
     }
     out << ")\n";
+  } else {
+    out << "unknown space free: up (" << r.vertical.up.transpose() << ") from "
+        << r.vertical.up_source << "\n";
   }
   out << "body frame: " << ToString(r.body_frame.frame) << " (" << r.body_frame.source << ")\n";
   out << r.filters.input_points << " points, " << r.filters.kept_points << " kept (statistical -"

@@ -1,1 +1,2 @@
-target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/map_files.cpp)
+target_sources(navspace PRIVATE ${CMAKE_CURRENT_LIST_DIR}/map_files.cpp
+                                ${CMAKE_CURRENT_LIST_DIR}/map_folder.cpp)

@@ -107,6 +107,16 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     map.frontier_walls = observed.FrontierWalls();
     report->vertical = *vertical;
     report->frontier_walls = static_cast<int>(map.frontier_walls.size());
+    map.up = vertical->up;
+    map.vertical = vertical;
+    report->carve_s = Seconds(t);
+  } else {
+    // No floor or ceiling bounds the regions, but pictures and exports still look along up.
+    t = Clock::now();
+    const UpEstimate up = EstimateUp(points, trajectory, report->scale, options.vertical.up);
+    map.up = up.up;
+    report->vertical.up = up.up;
+    report->vertical.up_source = up.source;
     report->carve_s = Seconds(t);
   }
 

@@ -40,10 +40,11 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
                                  const Points& regulated, const Points& refined,
                                  const DensePanelsOptions& options) {
   // One frame for all panels: the kept points, the trajectory and the regulated points.
+  const TopViewProjection view(map.up);
   Eigen::AlignedBox2d frame;
-  for (const Vec3& p : map.obstacles) frame.extend(Vec2(p.x(), p.y()));
-  for (const Pose& p : map.trajectory) frame.extend(Vec2(p.position.x(), p.position.y()));
-  for (const Vec3& p : regulated) frame.extend(Vec2(p.x(), p.y()));
+  for (const Vec3& p : map.obstacles) frame.extend(view(p));
+  for (const Pose& p : map.trajectory) frame.extend(view(p.position));
+  for (const Vec3& p : regulated) frame.extend(view(p));
   if (frame.isEmpty()) frame = Eigen::AlignedBox2d(Vec2::Zero(), Vec2::Ones());
   const Vec2 pad = 0.03 * frame.sizes() + Vec2::Constant(1e-9);
   frame.extend(frame.min() - pad);
@@ -55,8 +56,8 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
   double zmin = 1e300, zmax = -1e300;
   for (const Points* set : {&regulated, &refined}) {
     for (const Vec3& p : *set) {
-      zmin = std::min(zmin, p.z());
-      zmax = std::max(zmax, p.z());
+      zmin = std::min(zmin, view.Height(p));
+      zmax = std::max(zmax, view.Height(p));
     }
   }
   const double zspan = zmax > zmin ? zmax - zmin : 1.0;
@@ -82,23 +83,25 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
   // Seen from above, floor and ceiling points would hide the walls: those within 4% of the
   // height range of its ends are drawn first, small and pale; the rest by height on top.
   auto near_ends = [&](const Vec3& p) {
-    return p.z() < zmin + 0.04 * zspan || p.z() > zmax - 0.04 * zspan;
+    const double z = view.Height(p);
+    return z < zmin + 0.04 * zspan || z > zmax - 0.04 * zspan;
   };
   auto dots = [&](const Points& pts, const std::string& fixed, double r) {
     return [&, fixed, r](auto X, auto Y) {
       for (int pass = 0; pass < (fixed.empty() ? 2 : 1); ++pass) {
         for (const Vec3& p : pts) {
-          if (!frame.contains(Vec2(p.x(), p.y()))) continue;
+          const Vec2 q = view(p);
+          if (!frame.contains(q)) continue;
           if (!fixed.empty()) {
-            out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"" << r
+            out << "<circle cx=\"" << X(q.x()) << "\" cy=\"" << Y(q.y()) << "\" r=\"" << r
                 << "\" fill=\"" << fixed << "\"/>\n";
             continue;
           }
           const bool end = near_ends(p);
           if (end != (pass == 0)) continue;
-          out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\""
+          out << "<circle cx=\"" << X(q.x()) << "\" cy=\"" << Y(q.y()) << "\" r=\""
               << (end ? 0.5 * r : r) << "\" fill=\""
-              << (end ? "#d9d9d9" : HeightColour((p.z() - zmin) / zspan)) << "\"/>\n";
+              << (end ? "#d9d9d9" : HeightColour((view.Height(p) - zmin) / zspan)) << "\"/>\n";
         }
       }
     };
@@ -106,7 +109,9 @@ std::string RenderDensePanelsSvg(const FreeSpaceMap& map, const Points& raw,
   panel(0, "(a) raw map points (" + std::to_string(raw.size()) + ")", dots(raw, "#444444", 0.9));
   panel(1, "(b) regions over the filtered points", [&](auto X, auto Y) {
     for (const Region& r : map.regions) {
-      const std::vector<Vec2> hull = ConvexHull2d(r.vertices);
+      std::vector<Vec2> corners;
+      for (const Vec3& v : r.vertices) corners.push_back(view(v));
+      const std::vector<Vec2> hull = ConvexHull2d(std::move(corners));
       if (hull.size() < 3) continue;
       out << "<polygon fill=\"#1f77b4\" fill-opacity=\"0.08\" stroke=\"#1f77b4\" "
              "stroke-width=\"0.6\" points=\"";

@@ -23,10 +23,13 @@ double Percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-std::vector<Vec2> ConvexHull2d(const Points& points) {
-  std::vector<Vec2> p;
-  p.reserve(points.size());
-  for (const Vec3& q : points) p.emplace_back(q.x(), q.y());
+TopViewProjection::TopViewProjection(const Vec3& up) : up_(up.normalized()) {
+  const std::pair<Vec3, Vec3> axes = AxesAcross(up_);
+  e1_ = axes.first;
+  e2_ = axes.second;
+}
+
+std::vector<Vec2> ConvexHull2d(std::vector<Vec2> p) {
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -49,11 +52,18 @@ std::vector<Vec2> ConvexHull2d(const Points& points) {
 
 std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
                              const TopViewOptions& options) {
+  const TopViewProjection view(map.up);
+  auto hull_of = [&](const Points& pts) {
+    std::vector<Vec2> q;
+    q.reserve(pts.size());
+    for (const Vec3& p : pts) q.push_back(view(p));
+    return ConvexHull2d(std::move(q));
+  };
   // Frame: the trajectory and hull vertices, plus the raw points within the percentile box.
   std::vector<double> xs, ys;
   for (const Vec3& p : raw_points) {
-    xs.push_back(p.x());
-    ys.push_back(p.y());
+    xs.push_back(view(p).x());
+    ys.push_back(view(p).y());
   }
   const double lo = 100.0 - options.frame_percentile, hi = options.frame_percentile;
   Eigen::AlignedBox2d frame;
@@ -61,9 +71,9 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
     frame.extend(Vec2(Percentile(xs, lo), Percentile(ys, lo)));
     frame.extend(Vec2(Percentile(xs, hi), Percentile(ys, hi)));
   }
-  for (const Pose& p : map.trajectory) frame.extend(Vec2(p.position.x(), p.position.y()));
+  for (const Pose& p : map.trajectory) frame.extend(view(p.position));
   for (const Region& r : map.regions) {
-    for (const Vec3& v : r.vertices) frame.extend(Vec2(v.x(), v.y()));
+    for (const Vec3& v : r.vertices) frame.extend(view(v));
   }
   if (frame.isEmpty()) frame.extend(Vec2(0, 0));
   const double pad = 0.03 * std::max(frame.sizes().maxCoeff(), 1e-9);
@@ -75,12 +85,29 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   const double title_h = options.title.empty() ? 0.0 : 28.0;
   auto X = [&](double x) { return (x - frame.min().x()) * s; };
   auto Y = [&](double y) { return title_h + (frame.max().y() - y) * s; };
+  // "x,y" on the page of a map point.
+  auto at = [&](const Vec3& p) {
+    const Vec2 q = view(p);
+    std::ostringstream xy;
+    xy.setf(std::ios::fixed);
+    xy.precision(2);
+    xy << X(q.x()) << "," << Y(q.y());
+    return xy.str();
+  };
+  auto circle = [&](const Vec3& p) {
+    const Vec2 q = view(p);
+    std::ostringstream c;
+    c.setf(std::ios::fixed);
+    c.precision(2);
+    c << "cx=\"" << X(q.x()) << "\" cy=\"" << Y(q.y()) << "\"";
+    return c.str();
+  };
 
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(2);
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\""
-      << h + title_h + 24 << "\" viewBox=\"0 0 " << w << " " << h + title_h + 24 << "\">\n"
+      << h + title_h + 40 << "\" viewBox=\"0 0 " << w << " " << h + title_h + 40 << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!options.title.empty()) {
     out << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title
@@ -89,7 +116,7 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   // Hulls: filled, translucent, outlined.
   out << "<g fill=\"#4a90d9\" fill-opacity=\"0.18\" stroke=\"#1f5fa8\" stroke-width=\"1\">\n";
   for (const Region& r : map.regions) {
-    const std::vector<Vec2> hull = ConvexHull2d(r.vertices);
+    const std::vector<Vec2> hull = hull_of(r.vertices);
     if (hull.size() < 3) continue;
     out << "<polygon points=\"";
     for (const Vec2& p : hull) out << X(p.x()) << "," << Y(p.y()) << " ";
@@ -99,14 +126,16 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   // Raw points in light grey, kept points darker.
   out << "<g fill=\"#9a9a9a\">\n";
   for (const Vec3& p : raw_points) {
-    if (!frame.contains(Vec2(p.x(), p.y()))) continue;
-    out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1\"/>\n";
+    if (!frame.contains(view(p))) continue;
+    out << "<circle " << circle(p) << " r=\"1\"/>\n";
   }
   out << "</g>\n";
   // The frontier of unseen space (occupied policy), one dot per wall.
   if (!map.frontier_walls.empty()) {
     std::vector<std::pair<double, double>> walls;
-    for (const Segment& g : map.frontier_walls) walls.emplace_back(X(g.a.x()), Y(g.a.y()));
+    for (const Segment& g : map.frontier_walls) {
+      walls.emplace_back(X(view(g.a).x()), Y(view(g.a).y()));
+    }
     std::sort(walls.begin(), walls.end());
     walls.erase(std::unique(walls.begin(), walls.end(),
                             [](const auto& a, const auto& b) {
@@ -122,35 +151,34 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   }
   out << "<g fill=\"#222222\">\n";
   for (const Vec3& p : map.obstacles) {
-    if (!frame.contains(Vec2(p.x(), p.y()))) continue;
-    out << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"1.2\"/>\n";
+    if (!frame.contains(view(p))) continue;
+    out << "<circle " << circle(p) << " r=\"1.2\"/>\n";
   }
   out << "</g>\n";
-  for (const auto& seg : options.reference_segments) {
-    out << "<line x1=\"" << X(seg[0]) << "\" y1=\"" << Y(seg[1]) << "\" x2=\"" << X(seg[2])
-        << "\" y2=\"" << Y(seg[3]) << "\" stroke=\"#d62728\" stroke-width=\"2\"/>\n";
+  for (const Segment& seg : options.reference_segments) {
+    const Vec2 a = view(seg.a), b = view(seg.b);
+    out << "<line x1=\"" << X(a.x()) << "\" y1=\"" << Y(a.y()) << "\" x2=\"" << X(b.x())
+        << "\" y2=\"" << Y(b.y()) << "\" stroke=\"#d62728\" stroke-width=\"2\"/>\n";
   }
   if (!map.trajectory.empty()) {
     out << "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
-    for (const Pose& p : map.trajectory)
-      out << X(p.position.x()) << "," << Y(p.position.y()) << " ";
+    for (const Pose& p : map.trajectory) out << at(p.position) << " ";
     out << "\"/>\n";
   }
   out << "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
   for (const Region& r : map.regions) {
-    out << "<circle cx=\"" << X(r.seed.x()) << "\" cy=\"" << Y(r.seed.y()) << "\" r=\"3\"/>\n";
+    out << "<circle " << circle(r.seed) << " r=\"3\"/>\n";
   }
   out << "</g>\n";
   for (const Points& path : options.paths) {
     if (path.empty()) continue;
     out << "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" "
            "stroke-linejoin=\"round\" points=\"";
-    for (const Vec3& p : path) out << X(p.x()) << "," << Y(p.y()) << " ";
+    for (const Vec3& p : path) out << at(p) << " ";
     out << "\"/>\n";
-    out << "<circle cx=\"" << X(path.front().x()) << "\" cy=\"" << Y(path.front().y())
-        << "\" r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n";
-    out << "<circle cx=\"" << X(path.back().x()) << "\" cy=\"" << Y(path.back().y())
-        << "\" r=\"6\" fill=\"#7b2cbf\"/>\n";
+    out << "<circle " << circle(path.front())
+        << " r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n";
+    out << "<circle " << circle(path.back()) << " r=\"6\" fill=\"#7b2cbf\"/>\n";
   }
   // Legend and scale bar.
   const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
@@ -162,7 +190,10 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
       << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
          "orange: seeds"
       << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space")
-      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)") << "</text>\n";
+      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)") << "</text>\n"
+      << "<text x=\"10\" y=\"" << ly + 20 << "\" font-family=\"sans-serif\" font-size=\"12\">"
+      << "seen from above: looking down up = (" << map.up.x() << ", " << map.up.y() << ", "
+      << map.up.z() << ") of the map frame</text>\n";
   out << "</svg>\n";
   return out.str();
 }

@@ -208,23 +208,27 @@ std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tole
 
 }  // namespace
 
-namespace {
-// The tiles' first axis: the map's x axis (else y) projected across up, so that tiles line up
-// with the map's axes where up is close to one of them.
-Vec3 TileAxis(const Vec3& up) {
+namespace {}  // namespace
+
+std::pair<Vec3, Vec3> AxesAcross(const Vec3& up) {
+  Vec3 e1 = up.unitOrthogonal();
   for (const Vec3 a : {Vec3::UnitX(), Vec3::UnitY()}) {
     const Vec3 e = a - a.dot(up) * up;
-    if (e.norm() > 0.5) return e.normalized();
+    if (e.norm() > 0.5) {
+      e1 = e.normalized();
+      break;
+    }
   }
-  return up.unitOrthogonal();
+  return {e1, up.cross(e1)};
 }
-}  // namespace
 
 namespace {
 
 // Tile-plane coordinates of x: (e1, e2) . (x - tile_origin).
 Eigen::Vector2d PlaneCoordinates(const VerticalEstimate& v, const Vec3& x) {
-  const Vec3 e1 = TileAxis(v.up), e2 = v.up.cross(e1);
+  const std::pair<Vec3, Vec3> axes = AxesAcross(v.up);
+  const Vec3& e1 = axes.first;
+  const Vec3& e2 = axes.second;
   const Vec3 d = x - v.tile_origin;
   return {e1.dot(d), e2.dot(d)};
 }
@@ -277,7 +281,9 @@ std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x
                                                                    double reach) const {
   std::vector<Patch> out;
   if (tiles.empty()) return out;
-  const Vec3 e1 = TileAxis(up), e2 = up.cross(e1);
+  const std::pair<Vec3, Vec3> axes = AxesAcross(up);
+  const Vec3& e1 = axes.first;
+  const Vec3& e2 = axes.second;
   const Vec3 base = tile_origin - up.dot(tile_origin) * up;  // the plane's origin at height 0
   auto add = [&](double u0, double v0, double u1, double v1, double floor, double ceiling) {
     if (!(u1 > u0) || !(v1 > v0)) return;
@@ -361,13 +367,17 @@ VerticalOptions ResolveVerticalOptions(const VerticalOptions& options, const Map
   return o;
 }
 
-VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
-                                  const MapScale& scale, const VerticalOptions& options) {
-  options.Validate();
+UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const MapScale& scale,
+                      const std::optional<Vec3>& given) {
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  if (given) {
+    VerticalOptions check;
+    check.up = given;
+    check.Validate();  // the rule of the option
+  }
   // RANSAC's degenerate samples are expected here; PCL would print a warning for each.
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  VerticalEstimate out;
+  UpEstimate out;
 
   // Camera estimate: the mean of the body frames' up axes (-y).
   Vec3 camera_sum = Vec3::Zero();
@@ -396,9 +406,9 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
       trajectory.size() >= 3 && ev(1) > 10.0 * std::max(ev(0), 1e-12 * ev(2)) && ev(1) > 0.0;
   Vec3 plane_up = eig.eigenvectors().col(0).normalized();
 
-  if (options.up) {
-    out.up = options.up->normalized();
-    out.up_source = "option";
+  if (given) {
+    out.up = given->normalized();
+    out.source = "option";
   } else if (planar &&
              (!camera_ok || std::abs(plane_up.dot(camera_up)) > std::cos(25.0 * kDegree))) {
     if (camera_ok) {
@@ -415,20 +425,34 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
       if (Median(above, kNone) < Median(below, kNone)) plane_up = -plane_up;
     }
     out.up = plane_up;
-    out.up_source = "motion plane";
+    out.source = "motion plane";
   } else if (camera_ok) {
     out.up = camera_up;
-    out.up_source = "camera axes";
+    out.source = "camera axes";
   } else if (const auto plane = DominantPlaneNormal(points, mean, 0.1 * scale.spread)) {
     // A straight path without orientations: the dominant plane of the map (floor, road) is
     // taken as the ground, with the path on its upper side.
     out.up = *plane;
     if (out.up.dot(mean) < out.up.dot(MedianPointAlong(points, *plane))) out.up = -out.up;
-    out.up_source = "dominant plane";
+    out.source = "dominant plane";
   } else {
     out.up = Vec3::UnitZ();
-    out.up_source = "default";
+    out.source = "default";
   }
+  return out;
+}
+
+VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
+                                  const MapScale& scale, const VerticalOptions& options) {
+  options.Validate();
+  if (trajectory.empty()) throw InputError("the trajectory has no poses");
+  VerticalEstimate out;
+  const UpEstimate up = EstimateUp(points, trajectory, scale, options.up);
+  out.up = up.up;
+  out.up_source = up.source;
+  Vec3 mean = Vec3::Zero();
+  for (const Pose& p : trajectory) mean += p.position;
+  mean /= static_cast<double>(trajectory.size());
 
   out.path_min_height = std::numeric_limits<double>::infinity();
   out.path_max_height = -std::numeric_limits<double>::infinity();

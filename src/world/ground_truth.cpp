@@ -179,6 +179,16 @@ void GroundTruth::Validate(const std::string& source_name) const {
     fail("ceiling_z = " + std::to_string(ceiling_z) + ", floor_z = " + std::to_string(floor_z) +
          ": both must be finite and ceiling_z > floor_z");
   }
+  {
+    const Mat3 R = map_from_world.linear();
+    const Vec3 t = map_from_world.translation();
+    if (!R.allFinite() || !t.allFinite() || (R.transpose() * R - Mat3::Identity()).norm() > 1e-9 ||
+        !(R.determinant() > 0.0)) {
+      fail(
+          "map_from_world must be a rotation (orthonormal, determinant +1) and a finite "
+          "translation");
+    }
+  }
   if (outer_boundaries.empty()) fail("outer_boundaries is empty: need at least one polygon");
   auto check_polygons = [&](const std::vector<Polygon2>& polys, const std::string& field) {
     for (size_t i = 0; i < polys.size(); ++i) {

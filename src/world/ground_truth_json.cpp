@@ -120,6 +120,16 @@ std::string GroundTruthToJson(const GroundTruth& truth) {
     }
     j["ceiling_zones"] = zones;
   }
+  if (!truth.map_from_world.isApprox(Eigen::Isometry3d::Identity(), 0.0)) {
+    Json R = Json::array();
+    for (int i = 0; i < 3; ++i) {
+      R.push_back(
+          Json::array({truth.map_from_world.linear()(i, 0), truth.map_from_world.linear()(i, 1),
+                       truth.map_from_world.linear()(i, 2)}));
+    }
+    const Vec3 t = truth.map_from_world.translation();
+    j["map_from_world"] = {{"rotation", R}, {"translation", Json::array({t.x(), t.y(), t.z()})}};
+  }
   return j.dump(1) + "\n";
 }
 
@@ -168,6 +178,21 @@ GroundTruth GroundTruthFromJson(const std::string& text, const std::string& sour
       z.area = r.Polygons(Json::array({r.Field(zones[i], "area", p)}), p + ".area")[0];
       z.ceiling_z = r.Number(r.Field(zones[i], "ceiling_z", p), p + ".ceiling_z");
       truth.ceiling_zones.push_back(std::move(z));
+    }
+  }
+  if (j.contains("map_from_world")) {
+    const Json& m = j["map_from_world"];
+    const Json& R = r.Array(r.Field(m, "rotation", "map_from_world"), "map_from_world.rotation");
+    const Json& t =
+        r.Array(r.Field(m, "translation", "map_from_world"), "map_from_world.translation");
+    if (R.size() != 3 || t.size() != 3) r.Fail("map_from_world: a 3 x 3 rotation and 3 numbers");
+    for (int i = 0; i < 3; ++i) {
+      const std::string row = "map_from_world.rotation[" + std::to_string(i) + "]";
+      if (!R[i].is_array() || R[i].size() != 3) r.Fail(row + " must hold 3 numbers");
+      for (int k = 0; k < 3; ++k) {
+        truth.map_from_world.matrix()(i, k) = r.Number(R[i][k], row);
+      }
+      truth.map_from_world.matrix()(i, 3) = r.Number(t[i], "map_from_world.translation");
     }
   }
   truth.Validate(source_name);

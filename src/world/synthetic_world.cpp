@@ -66,4 +66,36 @@ SyntheticWorld MakeBuiltInWorld(const std::string& name, std::uint64_t seed) {
   throw OptionError("world", name, "one of: " + known);
 }
 
+SyntheticWorld InMapFrame(SyntheticWorld world, const Eigen::Isometry3d& map_from_world) {
+  const Mat3 R = map_from_world.linear();
+  const Vec3 t = map_from_world.translation();
+  if (!R.allFinite() || !t.allFinite() || (R.transpose() * R - Mat3::Identity()).norm() > 1e-9 ||
+      !(R.determinant() > 0.0)) {
+    throw OptionError("map_from_world", "(not rigid)",
+                      "a rotation (orthonormal, determinant +1) and a finite translation");
+  }
+  const Eigen::Quaterniond q(R);
+  for (Vec3& p : world.map.points) p = R * p + t;
+  for (Vec3& p : world.true_points) p = R * p + t;
+  for (Trajectory* traj : {&world.trajectory, &world.true_trajectory}) {
+    for (Pose& pose : *traj) {
+      pose.position = R * pose.position + t;
+      pose.orientation = (q * pose.orientation).normalized();
+    }
+  }
+  world.truth.map_from_world = map_from_world * world.truth.map_from_world;
+  return world;
+}
+
+Eigen::Isometry3d YDownMapFrame(const SyntheticWorld& world) {
+  Mat3 R;
+  R << 1, 0, 0,  //
+      0, 0, -1,  //
+      0, 1, 0;   // world z -> map -y
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  if (!world.trajectory.empty()) T.translation() = -(R * world.trajectory.front().position);
+  return T;
+}
+
 }  // namespace navspace

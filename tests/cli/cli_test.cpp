@@ -170,30 +170,43 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
 }
 
 // What most users have: demo-data's plain files (no observations), in the camera and in the
-// robot body frame, built under the default policy and evaluated against the truth.
+// robot body frame, and in a y-down map frame (as visual SLAM gives it), built under the default
+// policy and evaluated against the truth: the same coverage each way.
 TEST(Cli, PlainFilesKeepCoverage) {
   const std::string data = test::ScratchDir("plain_data");
   ASSERT_EQ(Navspace("demo-data --out " + data).status, 0);
   const std::string robot = test::ScratchDir("plain_robot");
   ASSERT_EQ(Navspace("demo-data --body-frame robot --out " + robot).status, 0);
   EXPECT_NE(Slurp(robot + "/trajectory_tum.txt").find("T_world_robot"), std::string::npos);
-  auto coverage = [&](const std::string& dir, const std::string& expect_frame) {
+  const std::string y_down = test::ScratchDir("plain_y_down");
+  ASSERT_EQ(Navspace("demo-data --map-frame y-down --out " + y_down).status, 0);
+  EXPECT_NE(Slurp(y_down + "/truth.json").find("map_from_world"), std::string::npos);
+  EXPECT_EQ(Navspace("demo-data --map-frame sideways --out " + y_down + "/x").status, 2);
+  auto evaluate = [&](const std::string& dir, const std::string& expect_frame,
+                      nlohmann::json* report) {
     const std::string out = test::ScratchDir("plain_map");
     const CliRun run = Navspace("build --points " + dir + "/points.ply --trajectory " + dir +
                                 "/trajectory_tum.txt --out " + out);
     EXPECT_EQ(run.status, 0) << run.output;
     EXPECT_NE(run.output.find("body frame: " + expect_frame), std::string::npos) << run.output;
     EXPECT_NE(run.output.find("viewers inferred by geometry"), std::string::npos) << run.output;
-    EXPECT_EQ(Navspace("eval --map " + out + " --truth " + data + "/truth.json").status, 0);
-    const nlohmann::json eval = nlohmann::json::parse(Slurp(out + "/eval.json"));
-    return eval;
+    *report = nlohmann::json::parse(Slurp(out + "/report.json"));
+    EXPECT_EQ(Navspace("eval --map " + out + " --truth " + dir + "/truth.json").status, 0);
+    return nlohmann::json::parse(Slurp(out + "/eval.json"));
   };
-  const nlohmann::json camera = coverage(data, "camera");
-  const nlohmann::json robot_eval = coverage(robot, "robot");
+  nlohmann::json report;
+  const nlohmann::json camera = evaluate(data, "camera", &report);
   const double c = camera.at("volume").at("coverage").get<double>();
   EXPECT_GE(c, 0.78);
   EXPECT_LE(camera.at("volume").at("unsafe_share").get<double>(), 0.02);
+  EXPECT_GT(report["vertical"]["up"][2].get<double>(), 0.999);
+  const nlohmann::json robot_eval = evaluate(robot, "robot", &report);
   EXPECT_NEAR(robot_eval.at("volume").at("coverage").get<double>(), c, 0.01);
+  // Up estimated as -y; the truth's turn brings the map back for evaluation.
+  const nlohmann::json turned = evaluate(y_down, "camera", &report);
+  EXPECT_LT(report["vertical"]["up"][1].get<double>(), -0.999);
+  EXPECT_NEAR(turned.at("volume").at("coverage").get<double>(), c, 0.01);
+  EXPECT_LE(turned.at("volume").at("unsafe_share").get<double>(), 0.03);
 }
 
 // Options from a config file, a section per subcommand, land in report.json.

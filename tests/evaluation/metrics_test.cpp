@@ -267,6 +267,37 @@ TEST(Evaluation, DeterministicGivenSeed) {
   EXPECT_EQ(a.outer.ssd, c.outer.ssd);  // the boundary metric is not random
 }
 
+// A map in another frame (y down, origin elsewhere) evaluates as the same map in the world's
+// frame, through GroundTruth::map_from_world.
+TEST(Evaluation, MapInAnotherFrameIsBroughtIntoTheWorldFrame) {
+  const FreeSpaceMap map = MapOf({BoxRegion(Vec3(3.1, -0.5, 0), Vec3(4.9, 1.0, 2.5)),
+                                  BoxRegion(Vec3(4, 0.5, 0.5), Vec3(7, 1.5, 2.0))});
+  const SyntheticWorld w = MakeSquareLoopWorld();
+  const Eigen::Isometry3d T = YDownMapFrame(w);
+  GroundTruth truth = Truth();
+  truth.map_from_world = T;
+  FreeSpaceMap turned = map;
+  for (Region& r : turned.regions) {
+    // x_map = R x_world + t: A x_world <= b becomes (A R^T) x_map <= b + A R^T t.
+    const Polytope::MatrixX3 A = r.polytope.A() * T.linear().transpose();
+    const Eigen::VectorXd b = r.polytope.b() + A * T.translation();
+    r.polytope = Polytope(A, b);
+    r.seed = T * r.seed;
+    for (Vec3& v : r.vertices) v = T * v;
+  }
+  EvaluationOptions o;
+  o.samples = 20000;
+  const EvaluationReport a = Evaluate(map, Truth(), o), b = Evaluate(turned, truth, o);
+  EXPECT_GT(a.volume.coverage, 0.01);
+  EXPECT_NEAR(b.volume.coverage, a.volume.coverage, 1e-3);
+  EXPECT_NEAR(b.volume.union_volume, a.volume.union_volume, 1e-3 * a.volume.union_volume);
+  EXPECT_NEAR(b.volume.unsafe_share, a.volume.unsafe_share, 1e-3);
+  EXPECT_NEAR(b.all.ssd, a.all.ssd, 1e-9);
+  EXPECT_EQ(b.all.boundary_points, a.all.boundary_points);
+  // Without the frame, the turned map lies mostly outside the world: nothing matches.
+  EXPECT_LT(Evaluate(turned, Truth(), o).volume.coverage, 0.5 * a.volume.coverage);
+}
+
 TEST(Evaluation, ReportFormats) {
   const SyntheticWorld world = MakeSquareLoopWorld();
   // A crude map: a 0.6 m cube around every 10th pose of the drive.

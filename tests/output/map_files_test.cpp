@@ -189,7 +189,7 @@ TEST(MapFiles, ReportNamesEveryOption) {
 }
 
 TEST(TopView, HullOfSquareAndSvgHasEveryRegion) {
-  const Points sq = {Vec3(0, 0, 0), Vec3(1, 0, 5), Vec3(1, 1, 0), Vec3(0, 1, 2), Vec3(0.5, 0.5, 0)};
+  const std::vector<Eigen::Vector2d> sq = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
   EXPECT_EQ(ConvexHull2d(sq).size(), 4u);
   const test::CorridorScene s = test::MakeCorridor(11, 1500);
   const FreeSpaceMap map = BuildFreeSpace(s.points, s.trajectory);

@@ -108,6 +108,30 @@ TEST(GroundTruthJson, RoundTripIsExact) {
   EXPECT_EQ(GroundTruthFromJson(GroundTruthToJson(odd), "x").walls[0].band_depth, 0.1 + 0.2);
 }
 
+// The frame of a map in another frame (demo-data --map-frame y-down) survives the file; a motion
+// that is not rigid is refused.
+TEST(GroundTruthJson, MapFrameRoundTripsAndMustBeRigid) {
+  const SyntheticWorld w = MakeSquareLoopWorld();
+  const SyntheticWorld turned = InMapFrame(w, YDownMapFrame(w));
+  EXPECT_EQ(turned.truth.map_from_world.linear() * Vec3::UnitZ(), Vec3(0, -1, 0));
+  EXPECT_LT(turned.trajectory.front().position.norm(), 1e-12);  // origin at the first camera
+  // Map points and truth still agree, through the recorded motion.
+  const Eigen::Isometry3d world_from_map = turned.truth.map_from_world.inverse();
+  EXPECT_LT((world_from_map * turned.true_points[10] - w.true_points[10]).norm(), 1e-12);
+  // Cameras keep their y axis down: in the y-down map frame, that is +y.
+  EXPECT_GT((turned.trajectory[5].orientation * Vec3::UnitY()).y(), 0.99);
+  GroundTruth back;
+  ASSERT_NO_FATAL_FAILURE(test::ExpectGroundTruthJsonRoundTrip(turned.truth, "truth.json", &back));
+  EXPECT_EQ(GroundTruthToJson(w.truth).find("map_from_world"), std::string::npos);
+  GroundTruth sheared = turned.truth;
+  sheared.map_from_world.matrix()(0, 1) = 0.5;
+  NAVSPACE_EXPECT_THROW_MESSAGE(GroundTruthFromJson(GroundTruthToJson(sheared), "t.json"),
+                                InputError, "t.json: map_from_world must be a rotation");
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.linear() *= 2.0;
+  EXPECT_THROW(InMapFrame(w, bad), OptionError);
+}
+
 // Replaces the first occurrence of `from` in the truth's JSON.
 std::string Edited(const std::string& from, const std::string& to) {
   std::string text = GroundTruthToJson(Truth());

@@ -448,6 +448,7 @@ inline void ExpectGroundTruthJsonRoundTrip(const GroundTruth& t, const std::stri
     EXPECT_EQ(back.walls[i].band_depth, t.walls[i].band_depth) << "wall " << i;
   }
   EXPECT_TRUE(back.bounds.min() == t.bounds.min() && back.bounds.max() == t.bounds.max());
+  EXPECT_EQ(back.map_from_world.matrix(), t.map_from_world.matrix());
   EXPECT_EQ(GroundTruthToJson(back), text);
 }
 

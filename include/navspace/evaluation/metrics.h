@@ -2,11 +2,15 @@
 /// @file
 /// Metrics of a FreeSpaceMap against the exact ground truth of its world: the reference paper's
 /// boundary error (Chen & Liu, Sec. V-B) and Monte Carlo volume metrics (coverage, unsafe volume).
-/// Frame and units: the map and the truth share one frame; lengths in its units.
+/// Frame and units: the truth is in its world frame (z up), the map in its own; the map is brought
+/// into the world frame by GroundTruth::map_from_world (the identity for the built-in worlds as
+/// built, a turn for `demo-data --map-frame y-down`), so "the x-y plane" below is the world's
+/// floor plan whichever way the map's axes point. Lengths in the map's units.
 /// All functions are pure and thread-safe; they keep no reference to their arguments.
 ///
 /// ## Boundary error (per wall / evaluation area)
-/// Hull vertices are projected onto the x-y plane (all of them, whatever their z). Wall w with
+/// Hull vertices (in the world frame) are projected onto the x-y plane (all of them, whatever
+/// their z). Wall w with
 /// length L, unit direction e and inward normal n has the area {a + t e + s n : 0 <= t <= L,
 /// 0 <= s <= band_depth}, split along the wall into N = max(1, round(L / cell_length)) equal
 /// cells. A projected vertex v with t = (v - a).e, s = (v - a).n is a candidate of w's cell at t if

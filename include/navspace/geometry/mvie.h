@@ -6,7 +6,7 @@
 ///   subject to  |C a_i| + a_i . d <= b_i,  i = 1..m,   C symmetric positive definite,
 ///
 /// 9 unknowns in 3-D (6 for C, 3 for d). Solved here by a primal barrier (interior-point) Newton
-/// method with exact 9x9 Hessians; no conic solver needed. planners/ipopt has the same problem for
+/// method with exact 9x9 Hessians; no conic solver needed. reference/ has the same problem for
 /// Ipopt, used as the reference in tests and benchmarks.
 
 #include <string>

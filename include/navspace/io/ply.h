@@ -8,8 +8,8 @@
 /// file that looks finished.
 ///
 /// Errors: throws InputError naming the path if a colour array's size differs from the point
-/// count, a coordinate is NaN or Inf (the readers would reject the file), a triangle index is
-/// out of range, or the file cannot be written.
+/// count, a coordinate is NaN or Inf (the readers would reject the file) or a triangle index is
+/// out of range; OutputError if the file cannot be written.
 
 #include "navspace/core/types.h"
 

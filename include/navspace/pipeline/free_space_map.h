@@ -4,6 +4,7 @@
 /// which of them overlap.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "navspace/geometry/ellipsoid.h"
 #include "navspace/geometry/polytope.h"
 #include "navspace/inflation/iris.h"
+#include "navspace/structure/vertical.h"
 
 namespace navspace {
 
@@ -57,6 +59,13 @@ struct FreeSpaceMap {
   Trajectory trajectory;
   /// The margin every kept point keeps outside every face, map units.
   double margin = 0.0;
+  /// Up in the map frame (unit length), as the build estimated it or was given it
+  /// (BuildReport::vertical.up_source says which): what top views, height bands and exports
+  /// look along. Never assumed to be z: KITTI and ORB-SLAM maps have y down.
+  Vec3 up = Vec3::UnitZ();
+  /// Under the occupied policy, the floor and ceiling (global and per tile, heights along `up`)
+  /// that bound the regions, with `vertical->up == up`; nullopt under the free policy.
+  std::optional<VerticalEstimate> vertical;
 };
 
 }  // namespace navspace

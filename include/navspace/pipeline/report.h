@@ -22,7 +22,7 @@ struct BuildReport {
   UnknownPolicy unknown = UnknownPolicy::kOccupied;
   /// The body frame the trajectory was read in, and why.
   BodyFrameEstimate body_frame;
-  /// Filled for the occupied policy.
+  /// Up and where it came from, always; floor, ceiling and tiles under the occupied policy.
   VerticalEstimate vertical;
   ObservedFreeReport observed_free;
   /// Frontier walls (segments, floor to ceiling) the regions are certified against besides the
@@ -44,8 +44,8 @@ struct BuildReport {
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;
   int consecutive_pairs = 0;
-  /// Wall times, seconds. `carve_s` is the occupied policy's up, floor, ceiling and observed
-  /// free space; `inflation_s` covers the per-seed work in parallel (inflation,
+  /// Wall times, seconds. `carve_s` is up (and under the occupied policy the floor, ceiling and
+  /// observed free space); `inflation_s` covers the per-seed work in parallel (inflation,
   /// certificate, vertices and facets); `assemble_s` the numbering of regions after it.
   double filter_s = 0.0, carve_s = 0.0, seeding_s = 0.0, inflation_s = 0.0, assemble_s = 0.0,
          adjacency_s = 0.0, total_s = 0.0;

@@ -9,7 +9,7 @@
 #include "navspace/core/error.h"
 #include "navspace/core/types.h"
 
-namespace navspace::planners {
+namespace navspace {
 
 struct RobotShape {
   enum class Kind { kPoint, kSphere, kBox, kCapsule };
@@ -63,4 +63,4 @@ struct RobotShape {
   }
 };
 
-}  // namespace navspace::planners
+}  // namespace navspace

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The paper's four panels as one SVG, each a top view (looking down z): (a) the raw map points,
-/// (b) the regions' outlines over the filtered points, (c) the regulated points, (d) the refined
-/// points; (c) and (d) coloured by height, with the points at floor and ceiling height pale
-/// underneath (seen from above they would hide the walls).
+/// The paper's four panels as one SVG, each a top view (looking down the map's up, as top_view.h):
+/// (a) the raw map points, (b) the regions' outlines over the filtered points, (c) the regulated
+/// points, (d) the refined points; (c) and (d) coloured by height, with the points at floor and
+/// ceiling height pale underneath (seen from above they would hide the walls).
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// Top-view pictures (SVG) like the paper's figures: map points, hull outlines, trajectory, seeds.
-/// The view looks down the z axis of the map frame onto the x-y plane.
+/// The view looks down the map's up direction (FreeSpaceMap::up, estimated by the build), onto
+/// the plane across it drawn along AxesAcross(up): for a z-up map the x-y plane with x to the
+/// right, for a y-down map (KITTI, ORB-SLAM) the x-z plane seen from above.
 
 #include <array>
 #include <string>
@@ -18,8 +20,8 @@ struct TopViewOptions {
   /// Points outside this percentile box of the raw points are left out of the framing (they are
   /// far outliers that would shrink everything else to a dot). (50, 100].
   double frame_percentile = 99.0;
-  /// Optional 2-D line segments drawn in red (e.g. the true walls): x0 y0 x1 y1 each.
-  std::vector<std::array<double, 4>> reference_segments;
+  /// Optional segments drawn in red (e.g. the true walls), in the map frame.
+  Segments reference_segments;
   /// Optional planned paths (polylines), drawn in purple over everything, with the start as a
   /// ring and the goal as a filled dot.
   std::vector<Points> paths;
@@ -29,7 +31,19 @@ struct TopViewOptions {
 std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
                              const TopViewOptions& options = {});
 
-/// Convex hull of 2-D points (x-y of the input), counter-clockwise, no repeated end point.
-std::vector<Eigen::Vector2d> ConvexHull2d(const Points& points);
+/// Where a top view puts a map point: coordinates along AxesAcross(up) and the height along up.
+class TopViewProjection {
+ public:
+  /// @param up unit length (FreeSpaceMap::up).
+  explicit TopViewProjection(const Vec3& up);
+  Eigen::Vector2d operator()(const Vec3& p) const { return {e1_.dot(p), e2_.dot(p)}; }
+  double Height(const Vec3& p) const { return up_.dot(p); }
+
+ private:
+  Vec3 up_, e1_, e2_;
+};
+
+/// Convex hull of 2-D points, counter-clockwise, no repeated end point.
+std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> points);
 
 }  // namespace navspace

@@ -42,6 +42,12 @@
 
 namespace navspace {
 
+/// Two unit axes across `up` (unit length), right-handed with it (e1 x e2 = up): e1 is the map's
+/// x axis projected across up (its y axis where x is nearly up), so both follow the map's axes
+/// where up is close to one of them. Tiles are laid along them; top views draw e1 to the right
+/// and e2 up the page, as seen from above.
+std::pair<Vec3, Vec3> AxesAcross(const Vec3& up);
+
 struct VerticalOptions {
   /// Up direction in the map frame (normalized). nullopt: estimate.
   std::optional<Vec3> up;
@@ -118,6 +124,19 @@ struct VerticalEstimate {
   /// of the tile around it, whole tiles with the global heights).
   std::vector<Patch> PatchesNear(const Vec3& x, double reach) const;
 };
+
+/// Up alone, by steps 1-4 of the file comment (what the free policy, which bounds regions by no
+/// floor or ceiling, still needs for pictures and exports).
+struct UpEstimate {
+  Vec3 up = Vec3::UnitZ();
+  /// "option", "motion plane", "camera axes", "dominant plane" or "default".
+  std::string source;
+};
+
+/// @param given an up direction to take as it is (normalized): source "option".
+/// @throws InputError if there are no poses; OptionError if `given` is not finite or zero.
+UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const MapScale& scale,
+                      const std::optional<Vec3>& given = std::nullopt);
 
 /// @throws InputError if there are no poses; OptionError on bad options.
 /// `options` with the auto lengths as numbers for a map of `scale`, where a floor or ceiling is

@@ -61,7 +61,8 @@ struct CeilingZone {
 };
 
 /// Exact ground truth of a world. Value type; all queries are const and thread-safe.
-/// Invariants (checked by Validate): ceiling_z > floor_z, every zone convex, inside the floor plan
+/// Invariants (checked by Validate): map_from_world rigid (a rotation and a finite translation),
+/// ceiling_z > floor_z, every zone convex, inside the floor plan
 /// and with a finite ceiling above ceiling_z, every polygon has >= 3 finite vertices
 /// and non-zero area, every wall has positive length, area >= 1, band_depth > 0, and free space
 /// just to the left of its midpoint. `walls` is what the boundary metric measures against; the
@@ -77,6 +78,11 @@ struct GroundTruth {
   double ceiling_z = 0.0;
   /// Higher ceilings over parts of the floor plan; they do not overlap each other.
   std::vector<CeilingZone> ceiling_zones;
+  /// Where the map lies: x_map = map_from_world * x_world, a rigid motion. Identity for the
+  /// built-in worlds as built; `navspace demo-data --map-frame y-down` writes the world turned as
+  /// a visual SLAM system gives it (y down) and records the turn here, so evaluation compares a
+  /// map in its own frame with the truth in the world's.
+  Eigen::Isometry3d map_from_world = Eigen::Isometry3d::Identity();
   /// Bounding box of the free space: outer boundaries x [floor_z, highest ceiling]. Set by
   /// UpdateBounds.
   Eigen::AlignedBox3d bounds;
@@ -113,7 +119,9 @@ bool PolygonContains(const Polygon2& polygon, const Vec2& q);
 /// Serializes to JSON text, format "navspace.truth/1":
 /// { "format", "name", "units": "m", "floor_z", "ceiling_z", "outer_boundaries": [[[x,y],..],..],
 ///   "obstacles": [...], "walls": [{"a":[x,y], "b":[x,y], "area", "outer", "band_depth"}],
-///   "ceiling_zones": [{"area": [[x,y],..], "ceiling_z"}] (written only where there are zones) }.
+///   "ceiling_zones": [{"area": [[x,y],..], "ceiling_z"}] (written only where there are zones),
+///   "map_from_world": {"rotation": [[..],[..],[..]], "translation": [x,y,z]} (written only where
+///   it is not the identity) }.
 /// Numbers are written with full double precision, so a round trip is exact.
 std::string GroundTruthToJson(const GroundTruth& truth);
 

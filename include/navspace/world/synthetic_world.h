@@ -265,6 +265,17 @@ SyntheticWorld MakeTwoLoopsWorld(const SquareLoopOptions& options = {});
 /// Free volume 233.9 + 16 x 1.25 = 253.9 m^3.
 SyntheticWorld MakeHighHallWorld(const SquareLoopOptions& options = {});
 
+/// The world in another map frame, x_map = map_from_world * x_world (a rigid motion): the map
+/// points, both trajectories (positions and orientations) and the true points move; the truth
+/// stays in the world frame and records the motion (GroundTruth::map_from_world, composed with
+/// any it had), so evaluation still compares like with like. `barren`, `textured` and `turns`
+/// stay in the world frame. Throws OptionError if map_from_world is not rigid.
+SyntheticWorld InMapFrame(SyntheticWorld world, const Eigen::Isometry3d& map_from_world);
+
+/// The turn a visual SLAM system gives the world: y down (world z becomes map -y, world x stays
+/// map x), the origin at the first camera of the estimated trajectory.
+Eigen::Isometry3d YDownMapFrame(const SyntheticWorld& world);
+
 /// Names accepted by MakeBuiltInWorld: {"square_loop", "two_loops", "high_hall"}.
 std::vector<std::string> BuiltInWorldNames();
 

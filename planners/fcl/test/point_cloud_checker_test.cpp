@@ -9,7 +9,7 @@
 #include "test_util.h"
 #include "random_draws.h"
 
-namespace navspace::planners {
+namespace navspace::fcl {
 namespace {
 
 double SegmentDistance(const Vec3& x, const Vec3& p, const Vec3& q) {
@@ -116,4 +116,4 @@ TEST(PointCloudChecker, BadInput) {
 }
 
 }  // namespace
-}  // namespace navspace::planners
+}  // namespace navspace::fcl

@@ -21,11 +21,11 @@
 #include "planning/planning_fixture.h"
 #include "test_util.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 
 void SetPosition(const Vec3& x, ob::State* s, bool se3) {
   if (se3) {
@@ -125,7 +125,7 @@ TEST(RegionMotionValidator, ExactAgainstFineDiscreteChecking) {
 // OMPL's own planners through SimpleSetup, and the region graph as an OMPL planner: each finds
 // a path across the loop whose every motion the exact validator accepts.
 TEST(OmplPlanners, SolveAcrossTheLoop) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   const auto& b = test::SquareLoop();
   const auto [start_x, goal_x] = test::FarApart(b.map);
   for (SpaceKind kind : {SpaceKind::kR3, SpaceKind::kSE3}) {
@@ -154,7 +154,7 @@ TEST(OmplPlanners, SolveAcrossTheLoop) {
 }
 
 TEST(RegionGraphPlanner, StartOutsideIsInvalidStartWithTheNearestRegion) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const auto& b = test::SquareLoop();
   const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Point(), SpaceKind::kR3, 5.0);
   const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
@@ -173,7 +173,7 @@ TEST(RegionGraphPlanner, StartOutsideIsInvalidStartWithTheNearestRegion) {
 
 // OMPL's benchmark tool runs the region graph beside RRTConnect and logs both.
 TEST(RegionGraphPlanner, RunsInOmplsBenchmarkTool) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const auto& b = test::SquareLoop();
   const auto [start_x, goal_x] = test::FarApart(b.map);
   const RegionSetup rs = MakeRegionSetup(b.map, RobotShape::Sphere(0.05));
@@ -182,10 +182,10 @@ TEST(RegionGraphPlanner, RunsInOmplsBenchmarkTool) {
   SetPosition(start_x, start.get(), false);
   SetPosition(goal_x, goal.get(), false);
   rs.setup->setStartAndGoalStates(start, goal);
-  ompl::tools::Benchmark bench(*rs.setup, "navspace square loop");
+  ::ompl::tools::Benchmark bench(*rs.setup, "navspace square loop");
   bench.addPlanner(std::make_shared<RegionGraphPlanner>(si, b.map, rs.queries));
   bench.addPlanner(std::make_shared<og::RRTConnect>(si));
-  ompl::tools::Benchmark::Request request(2.0, 1000.0, 3, 0.05, false, false, false);
+  ::ompl::tools::Benchmark::Request request(2.0, 1000.0, 3, 0.05, false, false, false);
   bench.benchmark(request);
   const std::string log = test::ScratchDir("ompl_benchmark") + "/run.log";
   ASSERT_TRUE(bench.saveResultsToFile(log.c_str()));
@@ -229,4 +229,4 @@ TEST(RegionValidityChecker, ThreadSafe) {
 }
 
 }  // namespace
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

@@ -11,15 +11,15 @@
 #include "navspace/ompl/setup.h"
 #include "planning/planning_fixture.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 namespace {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 
 // Regions built with margin 0.1; robots whose extent plus the checker's erosion fit within it.
 TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
   const auto& b = test::SquareLoopWithMargin();
-  const PointCloudChecker fcl(b.map.obstacles);
+  const fcl::PointCloudChecker checker(b.map.obstacles);
   struct Case {
     RobotShape shape;
     SpaceKind kind;
@@ -55,12 +55,12 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
       if (!si->isValid(s)) continue;
       ++valid_states;
       const Vec3 x = reader.Position(s);
-      ASSERT_TRUE(fcl.Free(grown, x, reader.Orientation(s))) << x.transpose();
+      ASSERT_TRUE(checker.Free(grown, x, reader.Orientation(s))) << x.transpose();
       sampler->sampleUniformNear(t, s, 1.5);
       if (!si->satisfiesBounds(t) || !si->checkMotion(s, t)) continue;
       ++valid_motions;
       const double swept = c.shape.BoundingRadius() + margin * (1.0 - 1e-6);
-      ASSERT_TRUE(fcl.PathFree({x, reader.Position(t)}, swept)) << x.transpose();
+      ASSERT_TRUE(checker.PathFree({x, reader.Position(t)}, swept)) << x.transpose();
     }
     EXPECT_GT(valid_states, 400);
     EXPECT_GT(valid_motions, 100);
@@ -70,4 +70,4 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
 }
 
 }  // namespace
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

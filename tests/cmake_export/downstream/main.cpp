@@ -1,6 +1,6 @@
 // A downstream user of the installed package: builds free space from its own map points (an L
 // shaped corridor with walls, floor and ceiling, sparse and noisy) and the trajectory that drove
-// it, plans across it with OMPL's RRTConnect through navspace::planners::MakeRegionSetup, and
+// it, plans across it with OMPL's RRTConnect through navspace::ompl::MakeRegionSetup, and
 // checks the path against the kept points with FCL. Exit 0 only if all of it holds.
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -57,8 +57,8 @@ int main() {
   if (report.regions == 0 || report.certified_regions != report.regions) return 1;
 
   const double radius = 0.1;
-  const navspace::planners::RegionSetup rs =
-      navspace::planners::MakeRegionSetup(map, navspace::planners::RobotShape::Sphere(radius));
+  const navspace::ompl::RegionSetup rs =
+      navspace::ompl::MakeRegionSetup(map, navspace::RobotShape::Sphere(radius));
   const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
   ob::ScopedState<> start(si), goal(si);
   const Vec3 a = trajectory.front().position, b = trajectory.back().position;
@@ -79,7 +79,7 @@ int main() {
     waypoints.emplace_back(v[0], v[1], v[2]);
   }
   // The corner is reached only by turning: a straight segment from start to goal leaves it.
-  const navspace::planners::PointCloudChecker fcl(map.obstacles);
+  const navspace::fcl::PointCloudChecker fcl(map.obstacles);
   const bool free = fcl.PathFree(waypoints, radius + map.margin * (1.0 - 1e-9));
   const bool straight_free = fcl.PathFree({a, b}, radius);
   std::printf(

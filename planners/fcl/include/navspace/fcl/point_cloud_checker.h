@@ -16,7 +16,7 @@
 #include "navspace/core/types.h"
 #include "navspace/planning/robot_shape.h"
 
-namespace navspace::planners {
+namespace navspace::fcl {
 
 struct PointCloudCheckerOptions {
   enum class Representation { kBoxes, kOcTree };
@@ -57,4 +57,4 @@ class PointCloudChecker {
   double tiny_ = 0.0;
 };
 
-}  // namespace navspace::planners
+}  // namespace navspace::fcl

@@ -11,19 +11,19 @@
 #include "navspace/ompl/region_validity.h"
 #include "navspace/planning/region_graph.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
-class RegionGraphPlanner : public ompl::base::Planner {
+class RegionGraphPlanner : public ::ompl::base::Planner {
  public:
   /// The graph is built on the queries' motion index, so every waypoint and piece is valid for
   /// the robot shape (in any orientation for boxes).
-  RegionGraphPlanner(const ompl::base::SpaceInformationPtr& si, const FreeSpaceMap& map,
+  RegionGraphPlanner(const ::ompl::base::SpaceInformationPtr& si, const FreeSpaceMap& map,
                      std::shared_ptr<const RegionQueries> queries);
   /// EXACT_SOLUTION with the path; INVALID_START / INVALID_GOAL where either lies in no region
   /// (the nearest region and its distance are in last_result()); ABORT (OMPL 1.5 has no
   /// INFEASIBLE) where no chain of overlaps joins them; last_result() says which.
-  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
-  using ompl::base::Planner::solve;
+  ::ompl::base::PlannerStatus solve(const ::ompl::base::PlannerTerminationCondition& ptc) override;
+  using ::ompl::base::Planner::solve;
   void clear() override;
 
   /// The region path of the last solve().
@@ -40,4 +40,4 @@ class RegionGraphPlanner : public ompl::base::Planner {
   RegionPath last_;
 };
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

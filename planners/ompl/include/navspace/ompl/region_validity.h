@@ -23,15 +23,15 @@
 #include "navspace/planning/region_index.h"
 #include "navspace/planning/robot_shape.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
 /// Position (and orientation, identity for R^3) of an OMPL state of the supported spaces.
 /// @throws InputError (a std::invalid_argument) for other state spaces.
 class StateReader {
  public:
-  explicit StateReader(const ompl::base::StateSpacePtr& space);
-  Vec3 Position(const ompl::base::State* state) const;
-  Eigen::Quaterniond Orientation(const ompl::base::State* state) const;
+  explicit StateReader(const ::ompl::base::StateSpacePtr& space);
+  Vec3 Position(const ::ompl::base::State* state) const;
+  Eigen::Quaterniond Orientation(const ::ompl::base::State* state) const;
   bool is_se3() const { return se3_; }
 
  private:
@@ -66,12 +66,12 @@ class RegionQueries {
 
 /// isValid(): the state satisfies the space's bounds and the robot lies in the union.
 /// clearance(): a certified lower bound (clearanceComputationType = BOUNDED_APPROXIMATE).
-class RegionValidityChecker : public ompl::base::StateValidityChecker {
+class RegionValidityChecker : public ::ompl::base::StateValidityChecker {
  public:
-  RegionValidityChecker(const ompl::base::SpaceInformationPtr& si,
+  RegionValidityChecker(const ::ompl::base::SpaceInformationPtr& si,
                         std::shared_ptr<const RegionQueries> queries);
-  bool isValid(const ompl::base::State* state) const override;
-  double clearance(const ompl::base::State* state) const override;
+  bool isValid(const ::ompl::base::State* state) const override;
+  double clearance(const ::ompl::base::State* state) const override;
   const RegionQueries& queries() const { return *queries_; }
 
  private:
@@ -85,15 +85,15 @@ class RegionValidityChecker : public ompl::base::StateValidityChecker {
 /// radius, so an accepted motion is valid in every orientation along it (conservative, never
 /// unsafe).
 /// The end state must also satisfy the space's bounds.
-class RegionMotionValidator : public ompl::base::MotionValidator {
+class RegionMotionValidator : public ::ompl::base::MotionValidator {
  public:
-  RegionMotionValidator(const ompl::base::SpaceInformationPtr& si,
+  RegionMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
                         std::shared_ptr<const RegionQueries> queries);
-  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2) const override;
   /// On failure, lastValid.second is the largest fraction t with the motion valid on [0, t],
   /// and lastValid.first (if not null) is set to the state there.
-  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
-                   std::pair<ompl::base::State*, double>& lastValid) const override;
+  bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2,
+                   std::pair<::ompl::base::State*, double>& lastValid) const override;
 
  private:
   std::shared_ptr<const RegionQueries> queries_;
@@ -102,6 +102,6 @@ class RegionMotionValidator : public ompl::base::MotionValidator {
 };
 
 /// Bounds of the space from the regions' union (grown by `pad` map units on each side).
-void SetBoundsFromRegions(const RegionIndex& index, double pad, ompl::base::StateSpace* space);
+void SetBoundsFromRegions(const RegionIndex& index, double pad, ::ompl::base::StateSpace* space);
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

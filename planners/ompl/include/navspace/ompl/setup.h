@@ -9,12 +9,12 @@
 
 #include "navspace/ompl/region_validity.h"
 
-namespace navspace::planners {
+namespace navspace::ompl {
 
 enum class SpaceKind { kR3, kSE3 };
 
 struct RegionSetup {
-  std::shared_ptr<ompl::geometric::SimpleSetup> setup;
+  std::shared_ptr<::ompl::geometric::SimpleSetup> setup;
   std::shared_ptr<const RegionQueries> queries;
 };
 
@@ -23,4 +23,4 @@ struct RegionSetup {
 RegionSetup MakeRegionSetup(const FreeSpaceMap& map, const RobotShape& shape,
                             SpaceKind kind = SpaceKind::kR3, double pad = 0.0);
 
-}  // namespace navspace::planners
+}  // namespace navspace::ompl

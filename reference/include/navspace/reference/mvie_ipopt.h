@@ -17,7 +17,7 @@
 #include "navspace/geometry/mvie.h"
 #include "navspace/geometry/polytope.h"
 
-namespace navspace::ipopt {
+namespace navspace::reference {
 
 struct MvieIpoptOptions {
   /// Ipopt's `tol` (scaled NLP error at which it stops); also used as `constr_viol_tol`, so
@@ -54,4 +54,4 @@ struct MvieIpoptOptions {
 MvieResult SolveMvieIpopt(const Polytope& P, const Vec3& interior,
                           const MvieIpoptOptions& options = {});
 
-}  // namespace navspace::ipopt
+}  // namespace navspace::reference

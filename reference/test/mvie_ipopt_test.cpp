@@ -1,4 +1,4 @@
-#include "navspace/ipopt/mvie_ipopt.h"
+#include "navspace/reference/mvie_ipopt.h"
 
 #include <IpIpoptApplication.hpp>
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@
 #include "test_util.h"
 #include "random_draws.h"
 
-namespace navspace::ipopt {
+namespace navspace::reference {
 namespace {
 
 // Ipopt stops at tol = 1e-10 on the scaled KKT error; the solution of this strongly convex,
@@ -313,4 +313,4 @@ TEST(MvieIpopt, DerivativeCheckerFindsNoErrors) {
 }
 
 }  // namespace
-}  // namespace navspace::ipopt
+}  // namespace navspace::reference

@@ -6,7 +6,7 @@
 
 #include "geometry/random_polytopes.h"
 #include "navspace/geometry/mvie.h"
-#include "navspace/ipopt/mvie_ipopt.h"
+#include "navspace/reference/mvie_ipopt.h"
 #include "random_draws.h"
 
 namespace navspace {
@@ -19,7 +19,7 @@ TEST(MvieCompare, FastSolverMatchesIpopt) {
     const Vec3 centre = 5.0 * test::Draw3(u, rng);
     const Polytope P = test::RandomPolytope(&rng, 4 + trial, centre, 0.1 + 0.5 * (trial % 3), 3.0);
     const MvieResult ours = SolveMvie(P, centre);
-    const MvieResult ref = ipopt::SolveMvieIpopt(P, centre);
+    const MvieResult ref = reference::SolveMvieIpopt(P, centre);
     ASSERT_TRUE(ours.converged) << ours.message;
     ASSERT_TRUE(ref.converged) << ref.message;
     const double a = ours.ellipsoid.LogDet(), b = ref.ellipsoid.LogDet();

@@ -8,7 +8,7 @@
 #include "navspace/geometry/ellipsoid.h"
 #include "navspace/geometry/polytope.h"
 
-namespace navspace::ipopt::internal {
+namespace navspace::reference::internal {
 
 /// Number of unknowns: 6 for the symmetric C, 3 for d.
 constexpr int kNumVars = 9;
@@ -68,4 +68,4 @@ class MvieTnlp : public Ipopt::TNLP {
   double gap_ = 0.0;
 };
 
-}  // namespace navspace::ipopt::internal
+}  // namespace navspace::reference::internal

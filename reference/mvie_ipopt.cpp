@@ -1,4 +1,4 @@
-#include "navspace/ipopt/mvie_ipopt.h"
+#include "navspace/reference/mvie_ipopt.h"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -14,7 +14,7 @@
 #include "mvie_ipopt_internal.h"
 #include "navspace/core/error.h"
 
-namespace navspace::ipopt {
+namespace navspace::reference {
 namespace internal {
 namespace {
 
@@ -426,4 +426,4 @@ MvieResult SolveMvieIpopt(const Polytope& P, const Vec3& interior,
   return result;
 }
 
-}  // namespace navspace::ipopt
+}  // namespace navspace::reference
