@@ -21,8 +21,11 @@ std::string PathFromFolder(const std::string& file, const std::string& folder) {
 }
 
 Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source) {
+  std::string why = "report.json names no raw input";
   std::ifstream in(std::filesystem::path(dir) / "report.json");
-  if (in) {
+  if (!in) {
+    why = "the map folder has no report.json";
+  } else {
     try {
       const nlohmann::json inputs = nlohmann::json::parse(in).at("inputs");
       if (inputs.contains("world")) {
@@ -35,18 +38,27 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
         std::filesystem::path path = inputs["points"].get<std::string>();
         if (path.is_relative())
           path = std::filesystem::path(dir) / path;  // relative to the map folder
-        if (std::filesystem::exists(path)) {
-          *source = "raw points of " + path.lexically_normal().string();
-          return ReadMapPoints(path.string(),
-                               ParsePointFormat(inputs.value("points_format", "auto")))
-              .points;
+        path = path.lexically_normal();
+        if (!std::filesystem::exists(path)) {
+          why = "the raw input " + path.string() + " named in report.json was not found";
+        } else {
+          try {
+            const Points raw =
+                ReadMapPoints(path.string(),
+                              ParsePointFormat(inputs.value("points_format", "auto")))
+                    .points;
+            *source = "raw points of " + path.string();
+            return raw;
+          } catch (const std::exception& e) {
+            why = "the raw input named in report.json could not be read: " + std::string(e.what());
+          }
         }
       }
-    } catch (const std::exception&) {
-      // fall through to the kept points
+    } catch (const nlohmann::json::exception& e) {
+      why = "report.json is malformed: " + std::string(e.what());
     }
   }
-  *source = "kept points (the raw input named in report.json was not found)";
+  *source = "kept points (" + why + ")";
   return kept;
 }
 

@@ -9,6 +9,11 @@
 ///   every region, no path) are results, not exceptions; queries on a non-finite point answer
 ///   "not free" / "no region" and never throw (their headers say so);
 /// - only a broken internal invariant aborts (NAVSPACE_DEMAND): a bug, never the caller's input.
+///   Two kinds are kept on purpose, as a container's use after move would be: misuse of an
+///   object's protocol by our own code (AtomicFile::stream() after Commit(), a second Commit();
+///   the command line tool's OutputFolder likewise), and the built-in worlds' generator checking
+///   its own fixed layouts (a drive of fewer than 3 waypoints, outliers that cannot be placed),
+///   which no option reaches: their options are validated, with OptionError, before it runs.
 /// All three error types derive from std::invalid_argument or std::runtime_error, so a caller
 /// may catch them by those too.
 
