@@ -47,7 +47,7 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
   constexpr int kMaxIterations = 400;
   while (iterations < kMaxIterations) {
     // Centre for this t. The duality bound m / t holds only for a centred iterate.
-    bool centred = false;
+    bool centred = false, stalled = false;
     while (iterations < kMaxIterations) {
       Vec4 g = Vec4::Zero();
       g(3) = -t;
@@ -63,7 +63,10 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
       const Vec4 step = -ldlt.solve(g);
       ++iterations;
       const double decrement2 = -g.dot(step);
-      if (!step.allFinite() || !(decrement2 >= 0.0)) break;
+      if (!step.allFinite() || !(decrement2 >= 0.0)) {
+        stalled = true;
+        break;
+      }
       if (decrement2 / 2.0 <= 1e-12) {
         centred = true;
         break;
@@ -76,7 +79,10 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
         f1 = Objective(P, y + alpha * step, t);
       }
       if (!(f1 < f0)) {
-        centred = decrement2 / 2.0 <= 1e-6;  // stalled at round-off, close enough to centred
+        // Stalled at round-off: centred as closely as the barrier's value can tell (its
+        // rounding grows with t, so the test is relative to it).
+        centred = decrement2 / 2.0 <= std::max(1e-6, 1e-12 * std::abs(f0));
+        stalled = !centred;
         break;
       }
       y += alpha * step;
@@ -96,6 +102,7 @@ ChebyshevBall Solve(const Polytope& P, const Vec3& guess, double tolerance, cons
       ball.ok = true;
       break;
     }
+    if (stalled) break;  // a larger t cannot centre better: not ok
     t *= kMu;
   }
   ball.center = y.head<3>();

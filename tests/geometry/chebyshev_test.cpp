@@ -5,6 +5,8 @@
 #include <random>
 
 #include "geometry/random_polytopes.h"
+#include "navspace/pipeline/build.h"
+#include "navspace/world/synthetic_world.h"
 #include "random_draws.h"
 
 namespace navspace {
@@ -69,6 +71,29 @@ TEST(Chebyshev, IntersectionDeeperThanDecidesBothWays) {
     if (std::abs(r) < 1e-6) continue;
     EXPECT_EQ(IntersectionDeeperThan(p, q, Vec3::Zero(), 0.0), r > 0.0) << "trial " << trial;
   }
+}
+
+// Every overlap of a built map, eroded as a planner erodes it, from guesses between the seeds:
+// the barrier's value rounds at large t, which once stalled it uncentred and sent it to its
+// iteration limit ("not ok") on pairs that overlap by half a metre.
+TEST(Chebyshev, OverlapsOfABuiltMapAreFoundFromAnyGuess) {
+  const SyntheticWorld w = MakeBuiltInWorld("two_loops");
+  const FreeSpaceMap map = BuildFreeSpace(w.map, w.trajectory);
+  auto eroded = [&](int i, double by) {
+    const Polytope& P = map.regions[i].polytope;
+    return Polytope(P.A(), P.b() - Eigen::VectorXd::Constant(P.b().size(), by));
+  };
+  int deep = 0;
+  for (const auto& [i, j] : map.adjacency) {
+    const Polytope P = eroded(i, 0.05002), Q = eroded(j, 0.05002);
+    const Vec3 mid = 0.5 * (map.regions[i].seed + map.regions[j].seed);
+    for (const Vec3& guess : {mid, map.regions[i].seed, map.regions[j].seed}) {
+      const ChebyshevBall ball = ComputeIntersectionBall(P, Q, guess);
+      ASSERT_TRUE(ball.ok) << i << " " << j;
+      deep += ball.radius > 0.1;
+    }
+  }
+  EXPECT_GT(deep, 100);
 }
 
 TEST(Chebyshev, UnboundedIsNotOk) {
