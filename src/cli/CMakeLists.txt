@@ -29,7 +29,7 @@ target_link_libraries(navspace_commands PRIVATE navspace::navspace navspace::den
 target_include_directories(navspace_commands PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(_with_plan)
   target_sources(navspace_commands PRIVATE plan_command.cpp)
-  target_link_libraries(navspace_commands PRIVATE navspace::ompl navspace::fcl)
+  target_link_libraries(navspace_commands PRIVATE navspace::ompl navspace::fcl navspace::trajectory)
   target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_PLAN=1)
 endif()
 

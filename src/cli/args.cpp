@@ -209,6 +209,24 @@ void RegisterPlan(CLI::App& app, PlanArgs* a) {
   c->add_flag("--no-shortcut", a->no_shortcut,
               "regiongraph: keep the path through the overlap "
               "points, no straight shortcuts");
+  c->add_flag("--optimize", a->optimize,
+              "regiongraph: a smooth timed trajectory (Bezier pieces held inside the regions) "
+              "through the path's regions: trajectory.json, trajectory.csv, "
+              "trajectory_profile.svg");
+  c->add_option("--vmax", a->vmax,
+                "--optimize: speed limit, map units/s, or auto (twice the median smallest "
+                "semi-axis of the regions' inscribed ellipsoids, per second)")
+      ->capture_default_str();
+  c->add_option("--amax", a->amax,
+                "--optimize: acceleration limit, map units/s^2, or auto (as --vmax, per "
+                "second squared)")
+      ->capture_default_str();
+  c->add_option("--continuity", a->continuity,
+                "--optimize: continuity at the junctions, 2 (quintic pieces), 3 or 4")
+      ->capture_default_str();
+  c->add_option("--time-weight", a->time_weight,
+                "--optimize: weight of the total time against the integrated squared jerk")
+      ->capture_default_str();
 }
 
 }  // namespace

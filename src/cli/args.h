@@ -75,6 +75,11 @@ struct PlanArgs {
   double time = 1.0;
   std::string out;  // empty: the map folder
   bool no_shortcut = false;
+  /// --optimize: a smooth timed trajectory through the region graph's regions.
+  bool optimize = false;
+  std::string vmax = "auto", amax = "auto";
+  int continuity = 2;
+  double time_weight = 1.0;
 };
 
 /// Every subcommand's options, filled by parsing.

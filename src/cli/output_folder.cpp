@@ -125,9 +125,10 @@ const std::vector<std::string>& DenseFiles() {
 
 const std::vector<std::string>& MapFolderFiles() {
   static const std::vector<std::string> files = [] {
-    std::vector<std::string> f = {"regions.json", "obstacles.ply",     "hulls.ply",
-                                  "top_view.svg", "truth.json",        "report.json",
-                                  "path.json",    "top_view_path.svg", "eval.json"};
+    std::vector<std::string> f = {"regions.json",    "obstacles.ply",     "hulls.ply",
+                                  "top_view.svg",    "truth.json",        "report.json",
+                                  "path.json",       "top_view_path.svg", "eval.json",
+                                  "trajectory.json", "trajectory.csv",    "trajectory_profile.svg"};
     f.insert(f.end(), DenseFiles().begin(), DenseFiles().end());
     return f;
   }();

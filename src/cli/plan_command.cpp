@@ -11,16 +11,23 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
 
 #include "cli/commands.h"
 #include "navspace/output/map_folder.h"
 #include "cli/output_folder.h"
 #include "navspace/core/error.h"
+#include "navspace/core/primitives.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/ompl/setup.h"
 #include "navspace/planning/region_graph.h"
+#include "navspace/render/profile.h"
 #include "navspace/render/top_view.h"
+#include "navspace/trajectory/corridor.h"
 
 namespace navspace::cli {
 
@@ -30,6 +37,47 @@ namespace og = ::ompl::geometric;
 namespace {
 
 nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The auto limits: twice the median smallest semi-axis of the regions' inscribed ellipsoids, per
+// second (squared): a robot crosses a typical region in about a second.
+double AutoLimit(const FreeSpaceMap& map) {
+  std::vector<double> axes;
+  for (const Region& r : map.regions) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(r.ellipsoid.C * r.ellipsoid.C.transpose());
+    axes.push_back(std::sqrt(std::max(eig.eigenvalues()(0), 0.0)));
+  }
+  return 2.0 * std::max(Median(axes, 1.0), 1e-12);
+}
+
+nlohmann::json TrajectoryJson(const trajectory::CorridorTrajectory& r,
+                              const trajectory::CorridorOptions& o) {
+  nlohmann::json j;
+  j["format"] = "navspace.trajectory/1";
+  j["status"] = trajectory::ToString(r.status);
+  if (!r.message.empty()) j["message"] = r.message;
+  j["continuity"] = o.continuity;
+  j["degree"] = 2 * o.continuity + 1;
+  j["max_velocity"] = o.max_velocity;
+  j["max_acceleration"] = o.max_acceleration;
+  j["time_weight"] = o.time_weight;
+  j["robot_radius"] = o.robot_radius;
+  j["cost"] = r.cost;
+  j["smoothness"] = r.smoothness;
+  j["duration"] = r.duration;
+  j["peak_speed"] = r.peak_speed;
+  j["peak_acceleration"] = r.peak_acceleration;
+  j["convex_solves"] = r.convex_solves;
+  j["solver_iterations"] = r.solver_iterations;
+  j["solve_time_s"] = r.solve_s;
+  j["pieces"] = nlohmann::json::array();
+  for (const trajectory::BezierPiece& p : r.curve.pieces) {
+    nlohmann::json piece = {{"region", p.region}, {"duration", p.duration}};
+    piece["control_points"] = nlohmann::json::array();
+    for (const Vec3& c : p.control) piece["control_points"].push_back(ToJson(c));
+    j["pieces"].push_back(piece);
+  }
+  return j;
+}
 
 }  // namespace
 
@@ -45,6 +93,19 @@ int RunPlan(const PlanArgs& a) {
       a.planner != "prm") {
     throw OptionError("planner", a.planner, "one of: regiongraph, rrtconnect, rrtstar, prm");
   }
+  if (a.optimize && a.planner != "regiongraph") {
+    throw OptionError("optimize", "with --planner " + a.planner,
+                      "--optimize follows the region graph's regions: --planner regiongraph");
+  }
+  trajectory::CorridorOptions corridor;
+  corridor.continuity = a.continuity;
+  corridor.time_weight = a.time_weight;
+  corridor.robot_radius = a.robot_radius;
+  const std::optional<double> vmax = ParseAutoLength("vmax", a.vmax);
+  const std::optional<double> amax = ParseAutoLength("amax", a.amax);
+  if (vmax) corridor.max_velocity = *vmax;
+  if (amax) corridor.max_acceleration = *amax;
+  if (a.optimize) corridor.Validate();  // before anything is computed
   const std::filesystem::path dir(a.map);
   FreeSpaceMap map = LoadMap(a.map);
   if (map.regions.empty())
@@ -83,7 +144,7 @@ int RunPlan(const PlanArgs& a) {
     const RegionGraph graph(map, index);
     const double build_s = std::chrono::duration<double>(Clock::now() - t_build).count();
     RegionPlanOptions po;
-    po.shortcut = !a.no_shortcut;
+    po.shortcut = !a.no_shortcut && !a.optimize;  // the optimizer needs overlapping neighbours
     const auto t0 = Clock::now();
     const RegionPath path = graph.Plan(start, goal, po);
     plan_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -162,10 +223,54 @@ int RunPlan(const PlanArgs& a) {
   } else if (nearest.region >= 0) {
     j["nearest_region"] = {{"region", nearest.region}, {"distance", nearest.distance}};
   }
+  // The smooth trajectory through the path's regions.
+  std::optional<trajectory::CorridorTrajectory> smooth;
+  if (a.optimize && solved) {
+    if (!vmax) corridor.max_velocity = AutoLimit(map);
+    if (!amax) corridor.max_acceleration = AutoLimit(map);
+    trajectory::State s0, s1;
+    s0.position = start;
+    s1.position = goal;
+    smooth = trajectory::OptimizeCorridor(map, region_sequence, s0, s1, corridor);
+    const nlohmann::json tj = TrajectoryJson(*smooth, corridor);
+    WriteTextFileAtomically(out.Stage("trajectory.json"), tj.dump(1) + "\n");
+    const std::vector<trajectory::TrajectorySample> samples =
+        trajectory::SampleTrajectory(smooth->curve, 0.01);
+    std::ostringstream csv;
+    csv.precision(12);
+    csv << "t,x,y,z,vx,vy,vz,ax,ay,az\n";
+    std::vector<double> times, speeds, accelerations;
+    Points curve;
+    for (const trajectory::TrajectorySample& q : samples) {
+      csv << q.t << "," << q.position.x() << "," << q.position.y() << "," << q.position.z() << ","
+          << q.velocity.x() << "," << q.velocity.y() << "," << q.velocity.z() << ","
+          << q.acceleration.x() << "," << q.acceleration.y() << "," << q.acceleration.z() << "\n";
+      times.push_back(q.t);
+      speeds.push_back(q.velocity.norm());
+      accelerations.push_back(q.acceleration.norm());
+      curve.push_back(q.position);
+    }
+    WriteTextFileAtomically(out.Stage("trajectory.csv"), csv.str());
+    const std::string profile = RenderProfileSvg(
+        "navspace plan --optimize: " + std::string(trajectory::ToString(smooth->status)) + ", " +
+            std::to_string(smooth->curve.pieces.size()) + " pieces, C" +
+            std::to_string(corridor.continuity),
+        times,
+        {{"speed", "map units/s", speeds, corridor.max_velocity},
+         {"acceleration", "map units/s^2", accelerations, corridor.max_acceleration}});
+    WriteTextFileAtomically(out.Stage("trajectory_profile.svg"), profile);
+  }
   TopViewOptions view;
   view.title = "navspace plan (" + a.planner + "): " + status +
                (solved ? ", length " + std::to_string(length).substr(0, 6) : std::string());
   if (solved) view.paths.push_back(waypoints);
+  if (smooth && smooth->status == trajectory::CorridorStatus::kSolved) {
+    Points curve;
+    for (const auto& q : trajectory::SampleTrajectory(smooth->curve, 0.05)) {
+      curve.push_back(q.position);
+    }
+    view.trajectories.push_back(curve);
+  }
   const std::string svg = RenderTopViewSvg(map, raw, view);
   WriteTextFileAtomically(out.Stage("top_view_path.svg"), svg);
   WriteTextFileAtomically(out.Stage("path.json"), j.dump(2) + "\n");
@@ -180,7 +285,21 @@ int RunPlan(const PlanArgs& a) {
     std::printf("swept sphere of radius %g (robot + margin) free of the kept points: %s\n",
                 a.robot_radius + map.margin, kept_free ? "yes" : "NO");
   }
+  if (smooth) {
+    if (smooth->status == trajectory::CorridorStatus::kSolved) {
+      std::printf(
+          "trajectory: %zu pieces of degree %d, %.4g s, peak speed %.4g of %.4g, peak "
+          "acceleration %.4g of %.4g, %d convex solves in %.1f ms\n",
+          smooth->curve.pieces.size(), 2 * corridor.continuity + 1, smooth->duration,
+          smooth->peak_speed, corridor.max_velocity, smooth->peak_acceleration,
+          corridor.max_acceleration, smooth->convex_solves, 1e3 * smooth->solve_s);
+    } else {
+      std::fprintf(stderr, "navspace: no trajectory (%s): %s\n",
+                   trajectory::ToString(smooth->status), smooth->message.c_str());
+    }
+  }
   std::printf("output: %s\n", out.dir().c_str());
+  if (smooth && smooth->status != trajectory::CorridorStatus::kSolved) return 3;
   return solved ? 0 : 3;
 }
 

@@ -180,6 +180,13 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
         << " r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n";
     out << "<circle " << circle(path.back()) << " r=\"6\" fill=\"#7b2cbf\"/>\n";
   }
+  for (const Points& curve : options.trajectories) {
+    if (curve.empty()) continue;
+    out << "<polyline fill=\"none\" stroke=\"#e4572e\" stroke-width=\"2\" "
+           "stroke-linejoin=\"round\" points=\"";
+    for (const Vec3& p : curve) out << at(p) << " ";
+    out << "\"/>\n";
+  }
   // Legend and scale bar.
   const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
   const double ly = h + title_h + 16;
@@ -190,7 +197,8 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
       << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
          "orange: seeds"
       << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space")
-      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)") << "</text>\n"
+      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)")
+      << (options.trajectories.empty() ? "" : ", orange-red: optimized trajectory") << "</text>\n"
       << "<text x=\"10\" y=\"" << ly + 20 << "\" font-family=\"sans-serif\" font-size=\"12\">"
       << "seen from above: looking down up = (" << map.up.x() << ", " << map.up.y() << ", "
       << map.up.z() << ") of the map frame</text>\n";

@@ -497,6 +497,58 @@ TEST(Cli, MapFolderIsReplacedWholeAndFindsItsInputs) {
 #ifdef NAVSPACE_WITH_PLAN
 // navspace plan on the built-in world: defaults (far-apart poses), path.json, picture, the FCL
 // figures; every planner; a start outside every region; bad options.
+// plan --optimize: a timed trajectory through the region graph's regions, as JSON (pieces with
+// their control points and regions), as CSV samples within the limits, and as pictures.
+TEST(Cli, PlanOptimizeWritesATimedTrajectory) {
+  const std::string out = test::ScratchDir("plan_optimize");
+  ASSERT_EQ(Navspace("build --out " + out).status, 0);
+  EXPECT_EQ(Navspace("plan --map " + out + " --optimize --planner prm").status, 2);
+  EXPECT_EQ(Navspace("plan --map " + out + " --optimize --continuity 7").status, 2);
+  EXPECT_EQ(Navspace("plan --map " + out + " --optimize --vmax -1").status, 2);
+  const CliRun run =
+      Navspace("plan --map " + out + " --robot-radius 0.05 --optimize --vmax 1 --amax 0.8");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("trajectory: "), std::string::npos) << run.output;
+  const nlohmann::json t = nlohmann::json::parse(Slurp(out + "/trajectory.json"));
+  EXPECT_EQ(t["format"], "navspace.trajectory/1");
+  EXPECT_EQ(t["status"], "solved");
+  EXPECT_EQ(t["degree"], 5);
+  ASSERT_GE(t["pieces"].size(), 3u);
+  EXPECT_EQ(t["pieces"][0]["control_points"].size(), 6u);
+  const nlohmann::json path = nlohmann::json::parse(Slurp(out + "/path.json"));
+  ASSERT_EQ(path["regions"].size(), t["pieces"].size());
+  for (size_t k = 0; k < t["pieces"].size(); ++k) {
+    EXPECT_EQ(t["pieces"][k]["region"], path["regions"][k]);
+  }
+  EXPECT_LE(t["peak_speed"].get<double>(), 1.0);
+  // The CSV: a header, samples every 0.01 s to the end, every speed within the limit.
+  std::istringstream csv(Slurp(out + "/trajectory.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t,x,y,z,vx,vy,vz,ax,ay,az");
+  int rows = 0;
+  double last_t = 0.0;
+  while (std::getline(csv, line)) {
+    double v[10];
+    char comma;
+    std::istringstream in(line);
+    in >> v[0];
+    for (int k = 1; k < 10; ++k) in >> comma >> v[k];
+    ASSERT_TRUE(in) << line;
+    EXPECT_LE(std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]), 1.0 + 1e-6) << line;
+    EXPECT_LE(std::sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]), 0.8 + 1e-6) << line;
+    last_t = v[0];
+    ++rows;
+  }
+  EXPECT_NEAR(last_t, t["duration"].get<double>(), 1e-6);
+  EXPECT_GE(rows, static_cast<int>(t["duration"].get<double>() / 0.01));
+  EXPECT_NE(Slurp(out + "/trajectory_profile.svg").find("dashed: the limit"), std::string::npos);
+  EXPECT_NE(Slurp(out + "/top_view_path.svg").find("optimized trajectory"), std::string::npos);
+  // A new build of the folder removes the trajectory of the old map.
+  ASSERT_EQ(Navspace("build --out " + out).status, 0);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "trajectory.json"));
+}
+
 TEST(Cli, PlanOnTheBuiltInWorld) {
   const std::string map = test::ScratchDir("plan_map");
   ASSERT_EQ(Navspace("build --out " + map).status, 0);

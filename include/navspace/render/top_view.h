@@ -25,6 +25,8 @@ struct TopViewOptions {
   /// Optional planned paths (polylines), drawn in purple over everything, with the start as a
   /// ring and the goal as a filled dot.
   std::vector<Points> paths;
+  /// Optional smooth trajectories (densely sampled), drawn in orange-red over the paths.
+  std::vector<Points> trajectories;
 };
 
 /// @param raw_points points drawn in grey (e.g. all input points); may be empty.
