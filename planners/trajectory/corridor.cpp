@@ -425,9 +425,19 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     for (int round = 0; round < 8; ++round) {
       p = problem.Build(durations, &linear_exp, &norm_exp);
       p.start = start_x;
-      sol = internal::SolveQcqp(p, 0.1 * safety, max_iterations);
+      const bool first = out.convex_solves == 0;
+      sol = options.solver == CorridorSolver::kIpopt
+                ? internal::SolveQcqp(p, 0.1 * safety, max_iterations)
+                : internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations);
       ++out.convex_solves;
       out.solver_iterations += sol.iterations;
+      if (!sol.converged && first && options.solver == CorridorSolver::kBanded) {
+        // The first solve decides between an answer and none: Ipopt gets a second opinion.
+        sol = internal::SolveQcqp(p, 0.1 * safety, max_iterations);
+        ++out.convex_solves;
+        ++out.ipopt_fallbacks;
+        out.solver_iterations += sol.iterations;
+      }
       if (!sol.converged) {
         s.message = sol.message;
         return s;

@@ -49,6 +49,14 @@ struct QcqpSolution {
 /// Ipopt, exact derivatives, MUMPS. `violation_tolerance` is Ipopt's constr_viol_tol.
 QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_iterations = 500);
 
+/// The same problem by our own interior point method on the KKT system's band (qcqp_banded.cpp):
+/// same stopping rules in effect (constraint violation below `violation_tolerance`, relative
+/// dual residual and complementarity below 1e-9 and 1e-10) and multipliers in Ipopt's sign.
+/// Needs the corridor's structure (inequalities within one piece, equalities within two
+/// consecutive ones); says so in `message` otherwise.
+QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
+                             int max_iterations = 500);
+
 /// For the derivative tests: the cost, its gradient, the rows and their Jacobian (dense), and the
 /// Hessian of sum_r lambda_r g_r + sigma f (dense), as Ipopt sees them.
 double QcqpCost(const Qcqp& p, const Eigen::VectorXd& x, Eigen::VectorXd* gradient);

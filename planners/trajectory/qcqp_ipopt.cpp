@@ -3,6 +3,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -214,12 +215,20 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetNumericValue("tol", 1e-9);
+  app->Options()->SetNumericValue("tol", 1e-10);
   app->Options()->SetNumericValue("constr_viol_tol", violation_tolerance);
   // No relaxed bounds: what Ipopt calls feasible is feasible up to constr_viol_tol.
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);
   app->Options()->SetStringValue("jac_c_constant", "yes");  // every equality row is linear
   app->Options()->SetStringValue("mu_strategy", "monotone");
+  // The cost's size follows T^(1 - 2 r): durations of tens of seconds make it 1e-6 and less,
+  // below Ipopt's absolute tolerances. Scaled by its Hessian, its curvature is about 1.
+  double curvature = 0.0;
+  for (const Eigen::MatrixXd& h : problem.hessian)
+    curvature = std::max(curvature, h.cwiseAbs().maxCoeff());
+  if (curvature > 0.0 && std::isfinite(curvature)) {
+    app->Options()->SetNumericValue("obj_scaling_factor", 1.0 / curvature);
+  }
   app->Options()->SetIntegerValue("max_iter", max_iterations);
   // MUMPS on small banded systems: AMD ordering, no scaling, no forced refinement (the issue's
   // calibration: about half the time of the defaults).

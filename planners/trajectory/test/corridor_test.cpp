@@ -185,6 +185,125 @@ TEST(CorridorProblem, DurationGradientMatchesResolving) {
   }
 }
 
+// A region-graph sequence between two poses a third of the drive apart, on a built-in world.
+struct WorldCorridor {
+  SyntheticWorld world;
+  FreeSpaceMap map;
+  RegionPath path;
+};
+WorldCorridor MakeWorldCorridor(const char* name, double robot_radius) {
+  WorldCorridor c;
+  c.world = MakeBuiltInWorld(name);
+  c.map = BuildFreeSpace(c.world.map, c.world.trajectory);
+  RegionIndexOptions io;
+  io.robot_radius = robot_radius;
+  auto index = std::make_shared<const RegionIndex>(c.map.regions, io);
+  const RegionGraph graph(c.map, index);
+  RegionPlanOptions po;
+  po.shortcut = false;  // consecutive regions overlap
+  c.path = graph.Plan(c.world.trajectory.front().position,
+                      c.world.trajectory[c.world.trajectory.size() / 3].position, po);
+  return c;
+}
+
+// Our interior point method and Ipopt on the same convex problems: the same optimum (cost to
+// 1e-6 relative), both feasible, and the same duration gradient from their multipliers.
+TEST(CorridorProblem, BandedSolverEqualsIpopt) {
+  struct Case {
+    std::string name;
+    std::vector<Polytope> regions;
+    State start, goal;
+    CorridorOptions o;
+    Eigen::VectorXd T;
+  };
+  std::vector<Case> cases;
+  const FreeSpaceMap L = LCorridor();
+  std::vector<Polytope> l_regions;
+  for (const Region& r : L.regions) l_regions.push_back(r.polytope);
+  for (int c : {2, 3, 4}) {
+    for (double scale : {5.0, 8.0, 15.0}) {
+      Case k{"L continuity " + std::to_string(c) + " T x" + std::to_string(scale),
+             l_regions,
+             At(Vec3(0, 0, 0)),
+             At(Vec3(8, 4, 0)),
+             {},
+             Eigen::Vector3d(2.0, 1.6, 2.0) * scale};
+      k.o.continuity = c;
+      k.o.cost_order = c >= 3 ? 4 : 3;
+      k.o.max_velocity = 1.0;
+      k.o.max_acceleration = 0.8;
+      k.start.velocity = Vec3(0.2, 0.0, 0.0);
+      cases.push_back(k);
+    }
+  }
+  const WorldCorridor w = MakeWorldCorridor("square_loop", 0.05);
+  ASSERT_TRUE(w.path.solved()) << w.path.message;
+  Case k{"square_loop",
+         {},
+         At(w.world.trajectory.front().position),
+         At(w.world.trajectory[w.world.trajectory.size() / 3].position),
+         {},
+         {}};
+  for (int id : w.path.regions) k.regions.push_back(w.map.regions[id].polytope);
+  k.o.robot_radius = 0.05;
+  k.T = Eigen::VectorXd::Constant(static_cast<int>(k.regions.size()), 3.0);
+  cases.push_back(k);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const internal::CorridorProblem problem(c.regions, c.start, c.goal, c.o, 1e-6);
+    std::vector<int> le, ne;
+    internal::Qcqp p = problem.Build(c.T, &le, &ne);
+    // The rest-to-rest start of OptimizeCorridor is not needed: both start from the origin.
+    p.start = Eigen::VectorXd::Zero(p.num_vars);
+    const internal::QcqpSolution ip = internal::SolveQcqp(p, 1e-8);
+    const internal::QcqpSolution ours = internal::SolveQcqpBanded(p, 1e-8);
+    ASSERT_TRUE(ip.converged) << ip.message << "; ours: " << ours.converged << " " << ours.message
+                              << " cost " << internal::QcqpCost(p, ours.x, nullptr);
+    ASSERT_TRUE(ours.converged) << ours.message << " after " << ours.iterations;
+    const double f_ip = internal::QcqpCost(p, ip.x, nullptr);
+    const double f_ours = internal::QcqpCost(p, ours.x, nullptr);
+    EXPECT_NEAR(f_ours, f_ip, 1e-6 * f_ip);
+    const Eigen::VectorXd rows = internal::QcqpRows(p, ours.x, nullptr);
+    for (size_t r = 0; r < p.linear.size(); ++r) {
+      EXPECT_LE(rows(r), p.linear[r].hi + 1e-8) << "row " << r;
+      EXPECT_GE(rows(r), p.linear[r].lo - 1e-8) << "row " << r;
+    }
+    for (size_t r = 0; r < p.norms.size(); ++r) EXPECT_LE(rows(p.linear.size() + r), 1.0 + 1e-9);
+    Eigen::VectorXd g_ip, g_ours;
+    problem.CostGradient(p, ip, c.T, le, ne, &g_ip);
+    problem.CostGradient(p, ours, c.T, le, ne, &g_ours);
+    EXPECT_LT((g_ip - g_ours).cwiseAbs().maxCoeff(), 1e-4 * (1.0 + g_ip.cwiseAbs().maxCoeff()));
+    std::printf("%s: %zu variables, %zu rows; Ipopt %d iterations, ours %d; cost %.9g / %.9g\n",
+                c.name.c_str(), static_cast<size_t>(p.num_vars), p.linear.size() + p.norms.size(),
+                ip.iterations, ours.iterations, f_ip, f_ours);
+  }
+}
+
+// A problem with no feasible point (a start velocity whose control points leave the box) fails
+// in both, quickly in ours, and never with a point called feasible.
+TEST(CorridorProblem, BandedSolverSaysInfeasible) {
+  const FreeSpaceMap L = LCorridor();
+  std::vector<Polytope> regions;
+  for (const Region& r : L.regions) regions.push_back(r.polytope);
+  State start = At(Vec3(0, 0, 0));
+  start.velocity = Vec3(0.2, 0.1, 0.0);  // P2.y = 0.64 > 0.5 with 16 s pieces
+  CorridorOptions o;
+  o.max_velocity = 1.0;
+  o.max_acceleration = 0.8;
+  for (const double T : {16.0, 40.0}) {
+    const internal::CorridorProblem problem(regions, start, At(Vec3(8, 4, 0)), o, 1e-6);
+    std::vector<int> le, ne;
+    internal::Qcqp p = problem.Build(Eigen::Vector3d(T, 0.8 * T, T), &le, &ne);
+    p.start = Eigen::VectorXd::Zero(p.num_vars);
+    EXPECT_FALSE(internal::SolveQcqp(p, 1e-8).converged);
+    const internal::QcqpSolution ours = internal::SolveQcqpBanded(p, 1e-8);
+    EXPECT_FALSE(ours.converged);
+    EXPECT_FALSE(ours.message.empty());
+    EXPECT_LT(ours.iterations, 100) << ours.message;
+    std::printf("T %.0f: %s after %d iterations\n", T, ours.message.c_str(), ours.iterations);
+  }
+}
+
 // Every promise of a solved trajectory, checked on dense samples: inside its piece's region eroded
 // by the robot radius, within the limits, the start and goal states, continuity at junctions.
 void ExpectKeepsItsPromises(const CorridorTrajectory& r, const FreeSpaceMap& map,

@@ -20,14 +20,18 @@
 ///
 /// ## Solving
 /// For fixed durations the problem is convex (a quadratic cost, linear containment and continuity,
-/// convex quadratic limits) and solved with Ipopt. The durations are chosen by descent on
-/// log T_k, each step solving the convex problem again; the gradient comes from the convex
-/// problem's multipliers (envelope theorem), so no duration enters a nonconvex constraint and
-/// the solver never leaves a convex problem. The start is the rest-to-rest trajectory along the
-/// straight segments between the overlaps' centres, which always meets the limits.
+/// convex quadratic limits). Our own primal-dual interior point method solves it by default
+/// (CorridorSolver::kBanded): ordered piece by piece, its KKT matrix is a band two pieces wide,
+/// factorised in O(pieces); checked against Ipopt on the same problems (equal optima to 1e-6),
+/// which remains available (kIpopt) and takes over a first solve ours does not finish. The
+/// durations are chosen by descent on log T_k, each step solving the convex problem again; the
+/// gradient comes from the convex problem's multipliers (envelope theorem), so no duration enters a
+/// nonconvex constraint and the solver never leaves a convex problem. The start is the rest-to-rest
+/// trajectory along the straight segments between the overlaps' centres, which always meets the
+/// limits.
 ///
 /// ## Certainty
-/// Ipopt may violate constraints by its tolerance; so the regions are eroded by a further
+/// Both solvers stop within a tolerance of the constraints; so the regions are eroded by a further
 /// `safety` (1e-6 of the corridor's size by default) during the solve and every control point is
 /// checked exactly afterwards against the regions eroded by the robot radius, the limits and the
 /// continuity. A result that fails the check is not returned: the status says why.
@@ -48,6 +52,12 @@ struct State {
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
   Vec3 acceleration = Vec3::Zero();
+};
+
+/// The solver of the convex problems.
+enum class CorridorSolver {
+  kBanded,  ///< Our interior point method on the KKT system's band (the default).
+  kIpopt,   ///< Ipopt with MUMPS, exact derivatives: the reference.
 };
 
 struct CorridorOptions {
@@ -74,6 +84,7 @@ struct CorridorOptions {
   double time_tolerance = 1e-4;
   /// Further erosion during the solve, map units; nullopt: 1e-6 of the corridor's size. >= 0.
   std::optional<double> safety;
+  CorridorSolver solver = CorridorSolver::kBanded;
   /// Throws OptionError naming the field, value and rule.
   void Validate() const;
 };
@@ -103,9 +114,11 @@ struct CorridorTrajectory {
   /// Largest |v| and |a| over a dense sampling (8 samples per degree per piece), below the limits.
   double peak_speed = 0.0;
   double peak_acceleration = 0.0;
-  /// Convex solves (one per accepted or rejected duration step), Ipopt iterations over all.
+  /// Convex solves (one per accepted or rejected duration step, and one more per round that
+  /// added faces back), solver iterations over all, and solves Ipopt took over.
   int convex_solves = 0;
   int solver_iterations = 0;
+  int ipopt_fallbacks = 0;
   double solve_s = 0.0;
 };
 

@@ -1,0 +1,547 @@
+// The convex problem of qcqp_internal.h by a primal-dual interior point method of our own that
+// uses its structure: every inequality lies in one piece, every equality in one piece or two
+// consecutive ones. Ordered piece, its equality rows, next piece, ..., the KKT matrix is a band
+// of about two pieces' width (27 for quintic pieces), factorised as a quasi-definite LDL^T in its
+// envelope with no pivoting and no fill outside it: O(pieces) work per iteration instead of a
+// general sparse factorisation's set-up.
+//
+// Method: Mehrotra's predictor-corrector on the slack form g(x) + s = 0, s >= 0 (the quadratic
+// limits stay quadratic: their Hessian enters the Newton matrix exactly), one step length for
+// primal and dual, fraction to the boundary 0.995. Static regularisation 1e-10 (relative) of
+// both diagonal blocks, pivots of the wrong sign replaced, then iterative refinement against
+// the unregularised matrix, so the steps are those of the exact KKT system.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "qcqp_internal.h"
+
+namespace navspace::trajectory::internal {
+namespace {
+
+constexpr double kInfinity = 1e19;  // |bound| at or beyond this: no bound (Ipopt's rule)
+
+// A symmetric matrix in envelope (skyline) storage: row i holds columns first(i)..i.
+class Envelope {
+ public:
+  void Reset(std::vector<int> first) {
+    first_ = std::move(first);
+    start_.assign(first_.size() + 1, 0);
+    for (size_t i = 0; i < first_.size(); ++i) {
+      start_[i + 1] = start_[i] + static_cast<int>(i) - first_[i] + 1;
+    }
+    values_.assign(start_.back(), 0.0);
+    diag_.assign(first_.size(), 0.0);
+  }
+  int size() const { return static_cast<int>(first_.size()); }
+  void SetZero() { std::fill(values_.begin(), values_.end(), 0.0); }
+  /// Entry (i, j) of the lower triangle, first(i) <= j <= i.
+  double& At(int i, int j) { return values_[start_[i] + j - first_[i]]; }
+  /// Adds v at (i, j) or (j, i), whichever is in the lower triangle.
+  void Add(int i, int j, double v) {
+    if (j > i) std::swap(i, j);
+    At(i, j) += v;
+  }
+
+  /// y = A x.
+  void Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const {
+    y->setZero(size());
+    for (int i = 0; i < size(); ++i) {
+      const double* row = &values_[start_[i]];
+      double yi = 0.0;
+      for (int j = first_[i]; j < i; ++j) {
+        const double a = row[j - first_[i]];
+        yi += a * x(j);
+        (*y)(j) += a * x(i);
+      }
+      (*y)(i) += yi + row[i - first_[i]] * x(i);
+    }
+  }
+
+  /// In place, A = L D L^T. sign[i] is the sign pivot i must have (+1 primal, -1 dual rows); a
+  /// pivot of the wrong sign, or below 1e-16 of the row's diagonal in size, becomes sign[i] times
+  /// 1e-8 of that diagonal (`fallback` where the diagonal is zero). Returns how many were
+  /// replaced.
+  int Factorise(const std::vector<signed char>& sign, double fallback) {
+    int replaced = 0;
+    std::vector<double> w;  // w[k - first(i)] = L(i, k) d(k) for the row being factorised
+    for (int i = 0; i < size(); ++i) {
+      const int fi = first_[i];
+      double* row = &values_[start_[i]];
+      w.resize(i - fi);
+      for (int j = fi; j < i; ++j) {
+        const int fj = first_[j];
+        const double* rj = &values_[start_[j]];
+        double s = row[j - fi];
+        for (int k = std::max(fi, fj); k < j; ++k) s -= w[k - fi] * rj[k - fj];
+        w[j - fi] = s;
+        row[j - fi] = s / diag_[j];
+      }
+      const double a = std::abs(row[i - fi]);
+      double d = row[i - fi];
+      for (int k = fi; k < i; ++k) d -= w[k - fi] * row[k - fi];
+      if (!(sign[i] * d > 1e-16 * a) || !std::isfinite(d)) {
+        d = sign[i] * (a > 0.0 ? 1e-8 * a : fallback);
+        ++replaced;
+      }
+      diag_[i] = d;
+      row[i - fi] = 1.0;
+    }
+    return replaced;
+  }
+
+  /// x = A^-1 b after Factorise, in place.
+  void Solve(Eigen::VectorXd* b) const {
+    Eigen::VectorXd& x = *b;
+    for (int i = 0; i < size(); ++i) {
+      const double* row = &values_[start_[i]];
+      double s = x(i);
+      for (int k = first_[i]; k < i; ++k) s -= row[k - first_[i]] * x(k);
+      x(i) = s;
+    }
+    for (int i = 0; i < size(); ++i) x(i) /= diag_[i];
+    for (int i = size() - 1; i >= 0; --i) {
+      const double* row = &values_[start_[i]];
+      const double xi = x(i);
+      for (int k = first_[i]; k < i; ++k) x(k) -= row[k - first_[i]] * xi;
+    }
+  }
+
+ private:
+  std::vector<int> first_, start_;
+  std::vector<double> values_, diag_;
+};
+
+// An inequality g(x) <= 0: linear, g = c^T x - d; or a norm row, g = w sum_a (c^T x_a)^2 - 1.
+struct Inequality {
+  int source = 0;  // index of its row in Qcqp::linear or Qcqp::norms
+  bool norm = false;
+  bool lower = false;  // a linear row's lower bound (g = lo - a^T x)
+  double d = 0.0, weight = 0.0;
+  int begin = 0, end = 0;  // its terms in the flat lists: (variable, coefficient)
+};
+
+class Solver {
+ public:
+  explicit Solver(const Qcqp& p) : p_(p) {}
+
+  // "" or why the problem lacks the band structure.
+  std::string Analyse() {
+    const int B = p_.block;
+    if (B <= 0 || p_.hessian.size() % 3 != 0) return "blocks are not three axes per piece";
+    pieces_ = static_cast<int>(p_.hessian.size()) / 3;
+    per_piece_ = 3 * B;
+    n_ = p_.num_vars;
+    if (n_ != pieces_ * per_piece_) return "variable count is not pieces x 3 x block";
+    // Equality rows by group: group k holds the rows whose first piece is k (they reach piece
+    // k + 1 at most).
+    std::vector<std::vector<int>> group(pieces_);
+    for (int r = 0; r < static_cast<int>(p_.linear.size()); ++r) {
+      const Qcqp::LinearRow& row = p_.linear[r];
+      if (row.terms.empty()) return "a row without terms";
+      int lo = pieces_, hi = -1;
+      for (const auto& [j, c] : row.terms) {
+        if (j < 0 || j >= n_) return "a row term out of range";
+        lo = std::min(lo, j / per_piece_);
+        hi = std::max(hi, j / per_piece_);
+      }
+      if (row.lo == row.hi) {
+        if (hi > lo + 1) return "an equality row spans more than two pieces";
+        group[lo].push_back(r);
+        continue;
+      }
+      if (hi != lo) return "an inequality row spans two pieces";
+      for (const bool lower : {false, true}) {
+        const double bound = lower ? row.lo : row.hi;
+        if (std::abs(bound) >= kInfinity) continue;
+        Inequality q;
+        q.source = r;
+        q.lower = lower;
+        q.d = lower ? -bound : bound;
+        q.begin = static_cast<int>(var_.size());
+        for (const auto& [j, c] : row.terms) {
+          var_.push_back(j);
+          coef_.push_back(lower ? -c : c);
+        }
+        q.end = static_cast<int>(var_.size());
+        ineq_.push_back(q);
+      }
+    }
+    for (int r = 0; r < static_cast<int>(p_.norms.size()); ++r) {
+      const Qcqp::NormRow& row = p_.norms[r];
+      if (row.piece < 0 || row.piece >= pieces_) return "a norm row's piece out of range";
+      Inequality q;
+      q.source = r;
+      q.norm = true;
+      q.weight = row.weight;
+      q.begin = static_cast<int>(var_.size());
+      for (const auto& [point, c] : row.terms) {
+        if (point < 0 || point >= B) return "a norm row's point out of range";
+        var_.push_back(3 * row.piece * B + point);  // axis 0; axis a is + a B
+        coef_.push_back(c);
+      }
+      q.end = static_cast<int>(var_.size());
+      ineq_.push_back(q);
+    }
+    // KKT order: piece 0, group 0, piece 1, group 1, ...
+    var_pos_.resize(n_);
+    int at = 0;
+    std::vector<int> first;
+    for (int k = 0; k < pieces_; ++k) {
+      const int group_before = k == 0 ? 0 : group_start_.back();
+      for (int i = 0; i < per_piece_; ++i) {
+        var_pos_[k * per_piece_ + i] = at++;
+        first.push_back(group_before);  // the previous group's rows reach into this piece
+      }
+      group_start_.push_back(at);
+      for (const int r : group[k]) {
+        eq_rows_.push_back(r);
+        eq_pos_.push_back(at++);
+        first.push_back(var_pos_[k * per_piece_]);
+      }
+    }
+    sign_.assign(at, 1);
+    for (const int pos : eq_pos_) sign_[pos] = -1;
+    kkt_.Reset(first);
+    return "";
+  }
+
+  QcqpSolution Run(double violation_tolerance, int max_iterations) {
+    QcqpSolution out;
+    const int m = static_cast<int>(ineq_.size());
+    const int me = static_cast<int>(eq_rows_.size());
+    Eigen::VectorXd x = p_.start.size() == n_ ? p_.start : Eigen::VectorXd::Zero(n_);
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(me);
+    Eigen::VectorXd g(m), s(m), lambda(m);
+    Values(x, &g);
+    const Eigen::VectorXd hx0 = HessianTimes(x);
+    const double f0 = 0.5 * x.dot(hx0);
+    // Slacks from the start (at least a hundredth of the rows' typical size), multipliers for
+    // a complementarity of the cost's gradient times that size.
+    double lin_scale = 0.0;
+    int lin = 0;
+    for (int i = 0; i < m; ++i) {
+      if (!ineq_[i].norm) {
+        lin_scale += std::abs(g(i));
+        ++lin;
+      }
+    }
+    lin_scale = lin > 0 ? std::max(lin_scale / lin, 1e-12) : 1.0;
+    double curvature = 0.0;
+    for (const Eigen::MatrixXd& h : p_.hessian)
+      curvature = std::max(curvature, h.cwiseAbs().maxCoeff());
+    const double grad_scale = std::max(hx0.cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < m; ++i) {
+      const double typical = ineq_[i].norm ? 1.0 : lin_scale;
+      s(i) = std::max(-g(i), 1e-2 * typical);
+      lambda(i) = grad_scale * typical / s(i);
+    }
+    const double gap_floor = 1e-14 * std::max(std::abs(f0), 1e-300);
+    // The complementarity a well-posed problem has at most, for telling divergence apart.
+    const double gap_scale = std::max(std::abs(f0), curvature * lin_scale * lin_scale);
+
+    Eigen::VectorXd rd(n_), re(me), rin(m), hx(n_), rhs(kkt_.size()), sol(kkt_.size());
+    Eigen::VectorXd dx(n_), dy(me), ds(m), dl(m), dx_aff, ds_aff(m), dl_aff(m);
+    std::vector<Eigen::Vector3d> norm_value(m);  // per norm row: c^T x_a for each axis
+    for (int it = 0; it <= max_iterations; ++it) {
+      // Residuals.
+      Values(x, &g, &norm_value);
+      hx = HessianTimes(x);
+      rd = hx;
+      AddEqualityTranspose(y, &rd);
+      for (int i = 0; i < m; ++i) AddGradient(i, norm_value[i], lambda(i), &rd);
+      EqualityValues(x, &re);
+      rin = g + s;
+      const double f = 0.5 * x.dot(hx);
+      const double gap = m > 0 ? s.dot(lambda) : 0.0;
+      double primal = re.size() > 0 ? re.cwiseAbs().maxCoeff() : 0.0;
+      double primal_norm = 0.0;
+      for (int i = 0; i < m; ++i) {
+        (ineq_[i].norm ? primal_norm : primal) =
+            std::max(ineq_[i].norm ? primal_norm : primal, std::abs(rin(i)));
+      }
+      const double dual_scale = std::max(1.0, hx.cwiseAbs().maxCoeff());
+      const double dual = rd.cwiseAbs().maxCoeff();
+      out.iterations = it;
+      if (trace_) {
+        std::fprintf(stderr, "it %3d f %.6e primal %.2e norm %.2e dual %.2e gap %.2e rep %d\n", it,
+                     f, primal, primal_norm, dual / dual_scale, gap, replaced_);
+      }
+      if (primal <= violation_tolerance && primal_norm <= 1e-9 && dual <= 1e-9 * dual_scale &&
+          gap <= std::max(1e-10 * std::abs(f), gap_floor)) {
+        out.converged = true;
+        break;
+      }
+      // With no feasible point the multipliers grow without bound while the rows stay violated.
+      if (it >= 10 && gap > 1e8 * std::max({gap_scale, std::abs(f)}) &&
+          std::max(primal, primal_norm) > violation_tolerance) {
+        out.message = "interior point: infeasible (multipliers diverge, rows violated by " +
+                      std::to_string(std::max(primal, primal_norm)) + ")";
+        break;
+      }
+      if (it == max_iterations) {
+        out.message = "interior point: iteration limit";
+        break;
+      }
+      if (!x.allFinite() || !lambda.allFinite()) {
+        out.message = "interior point: not finite";
+        break;
+      }
+      // The Newton matrix (its primal block depends on lambda / s), factorised once for both
+      // the predictor and the corrector.
+      Assemble(x, s, lambda, norm_value);
+      Factorise();
+      const double mu = m > 0 ? gap / m : 0.0;
+      // Predictor: rc = -s lambda.
+      Eigen::VectorXd rc = -(s.array() * lambda.array()).matrix();
+      Step(rd, re, rin, rc, s, lambda, norm_value, &dx, &dy, &ds, &dl);
+      double alpha = MaxStep(s, ds, lambda, dl, 1.0);
+      if (m > 0) {
+        const double mu_aff = (s + alpha * ds).dot(lambda + alpha * dl) / static_cast<double>(m);
+        const double sigma = std::pow(std::clamp(mu_aff / std::max(mu, 1e-300), 0.0, 1.0), 3);
+        // Corrector.
+        rc.array() += sigma * mu - ds.array() * dl.array();
+        Step(rd, re, rin, rc, s, lambda, norm_value, &dx, &dy, &ds, &dl);
+        alpha = MaxStep(s, ds, lambda, dl, 0.995);
+      }
+      x += alpha * dx;
+      y += alpha * dy;
+      s += alpha * ds;
+      lambda += alpha * dl;
+    }
+    out.x = x;
+    out.lambda_linear = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.linear.size()));
+    out.lambda_norm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.norms.size()));
+    for (int e = 0; e < me; ++e) out.lambda_linear(eq_rows_[e]) = y(e);
+    for (int i = 0; i < m; ++i) {
+      const Inequality& q = ineq_[i];
+      if (q.norm) {
+        out.lambda_norm(q.source) = lambda(i);
+      } else {
+        out.lambda_linear(q.source) += q.lower ? -lambda(i) : lambda(i);
+      }
+    }
+    return out;
+  }
+
+ private:
+  // Variable of term t of inequality q on axis a (norm rows: the point's coordinate a).
+  int TermVar(const Inequality& q, int t, int a) const {
+    return q.norm ? var_[t] + a * p_.block : var_[t];
+  }
+
+  void Values(const Eigen::VectorXd& x, Eigen::VectorXd* g,
+              std::vector<Eigen::Vector3d>* norm_value = nullptr) const {
+    for (int i = 0; i < static_cast<int>(ineq_.size()); ++i) {
+      const Inequality& q = ineq_[i];
+      if (!q.norm) {
+        double v = -q.d;
+        for (int t = q.begin; t < q.end; ++t) v += coef_[t] * x(var_[t]);
+        (*g)(i) = v;
+        continue;
+      }
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int t = q.begin; t < q.end; ++t) {
+        for (int a = 0; a < 3; ++a) c(a) += coef_[t] * x(TermVar(q, t, a));
+      }
+      (*g)(i) = q.weight * c.squaredNorm() - 1.0;
+      if (norm_value != nullptr) (*norm_value)[i] = c;
+    }
+  }
+
+  // out += scale * gradient of inequality i.
+  void AddGradient(int i, const Eigen::Vector3d& norm_value, double scale,
+                   Eigen::VectorXd* out) const {
+    const Inequality& q = ineq_[i];
+    for (int t = q.begin; t < q.end; ++t) {
+      if (!q.norm) {
+        (*out)(var_[t]) += scale * coef_[t];
+      } else {
+        for (int a = 0; a < 3; ++a) {
+          (*out)(TermVar(q, t, a)) += scale * 2.0 * q.weight * norm_value(a) * coef_[t];
+        }
+      }
+    }
+  }
+  double GradientDot(int i, const Eigen::Vector3d& norm_value, const Eigen::VectorXd& v) const {
+    const Inequality& q = ineq_[i];
+    double r = 0.0;
+    for (int t = q.begin; t < q.end; ++t) {
+      if (!q.norm) {
+        r += coef_[t] * v(var_[t]);
+      } else {
+        for (int a = 0; a < 3; ++a) {
+          r += 2.0 * q.weight * norm_value(a) * coef_[t] * v(TermVar(q, t, a));
+        }
+      }
+    }
+    return r;
+  }
+
+  Eigen::VectorXd HessianTimes(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd h(n_);
+    const int B = p_.block;
+    for (size_t b = 0; b < p_.hessian.size(); ++b) {
+      h.segment(b * B, B).noalias() = p_.hessian[b] * x.segment(b * B, B);
+    }
+    return h;
+  }
+  void EqualityValues(const Eigen::VectorXd& x, Eigen::VectorXd* re) const {
+    for (size_t e = 0; e < eq_rows_.size(); ++e) {
+      const Qcqp::LinearRow& row = p_.linear[eq_rows_[e]];
+      double v = -row.lo;
+      for (const auto& [j, c] : row.terms) v += c * x(j);
+      (*re)(e) = v;
+    }
+  }
+  void AddEqualityTranspose(const Eigen::VectorXd& y, Eigen::VectorXd* out) const {
+    for (size_t e = 0; e < eq_rows_.size(); ++e) {
+      for (const auto& [j, c] : p_.linear[eq_rows_[e]].terms) (*out)(j) += c * y(e);
+    }
+  }
+
+  void Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& s, const Eigen::VectorXd& lambda,
+                const std::vector<Eigen::Vector3d>& nv) {
+    (void)x;
+    kkt_.SetZero();
+    const int B = p_.block;
+    for (size_t b = 0; b < p_.hessian.size(); ++b) {
+      for (int r = 0; r < B; ++r) {
+        for (int c = 0; c <= r; ++c) {
+          kkt_.At(var_pos_[b * B + r], var_pos_[b * B + c]) += p_.hessian[b](r, c);
+        }
+      }
+    }
+    max_primal_diag_ = 0.0;
+    std::vector<int>& terms = terms_;
+    std::vector<double>& grad = grad_;
+    for (int i = 0; i < static_cast<int>(ineq_.size()); ++i) {
+      const Inequality& q = ineq_[i];
+      const double ratio = lambda(i) / s(i);
+      const int need = (q.end - q.begin) * (q.norm ? 3 : 1);
+      if (static_cast<int>(terms.size()) < need) {
+        terms.resize(need);
+        grad.resize(need);
+      }
+      int count = 0;
+      for (int t = q.begin; t < q.end; ++t) {
+        if (!q.norm) {
+          terms[count] = var_pos_[var_[t]];
+          grad[count++] = coef_[t];
+          continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+          terms[count] = var_pos_[TermVar(q, t, a)];
+          grad[count++] = 2.0 * q.weight * nv[i](a) * coef_[t];
+        }
+      }
+      for (int u = 0; u < count; ++u) {
+        for (int v = 0; v <= u; ++v) kkt_.Add(terms[u], terms[v], ratio * grad[u] * grad[v]);
+      }
+      if (q.norm) {
+        // lambda times the Hessian of the norm row: 2 w c c^T on each axis.
+        const double h = 2.0 * q.weight * lambda(i);
+        for (int t = q.begin; t < q.end; ++t) {
+          for (int t2 = q.begin; t2 <= t; ++t2) {
+            for (int a = 0; a < 3; ++a) {
+              kkt_.Add(var_pos_[TermVar(q, t, a)], var_pos_[TermVar(q, t2, a)],
+                       h * coef_[t] * coef_[t2]);
+            }
+          }
+        }
+      }
+    }
+    for (size_t e = 0; e < eq_rows_.size(); ++e) {
+      for (const auto& [j, c] : p_.linear[eq_rows_[e]].terms) kkt_.Add(eq_pos_[e], var_pos_[j], c);
+    }
+    for (int j = 0; j < n_; ++j) {
+      max_primal_diag_ = std::max(max_primal_diag_, kkt_.At(var_pos_[j], var_pos_[j]));
+    }
+  }
+
+  void Factorise() {
+    factor_ = kkt_;
+    // Each primal diagonal entry raised by 1e-12 of itself: the pieces' blocks alone may be
+    // singular (a translation no face near the piece holds); the equality rows are not touched.
+    for (int j = 0; j < n_; ++j) factor_.At(var_pos_[j], var_pos_[j]) *= 1.0 + 1e-12;
+    replaced_ = factor_.Factorise(sign_, 1e-12);
+  }
+
+  // Solves the KKT system for the right-hand side rhs, refining against the exact matrix.
+  void SolveKkt(const Eigen::VectorXd& rhs, Eigen::VectorXd* sol) const {
+    *sol = rhs;
+    factor_.Solve(sol);
+    Eigen::VectorXd r(rhs.size());
+    const double size = std::max(rhs.cwiseAbs().maxCoeff(), 1e-300);
+    for (int refine = 0; refine < 4; ++refine) {
+      kkt_.Multiply(*sol, &r);
+      r = rhs - r;
+      if (r.cwiseAbs().maxCoeff() <= 1e-14 * size) break;
+      factor_.Solve(&r);
+      *sol += r;
+    }
+  }
+
+  void Step(const Eigen::VectorXd& rd, const Eigen::VectorXd& re, const Eigen::VectorXd& rin,
+            const Eigen::VectorXd& rc, const Eigen::VectorXd& s, const Eigen::VectorXd& lambda,
+            const std::vector<Eigen::Vector3d>& nv, Eigen::VectorXd* dx, Eigen::VectorXd* dy,
+            Eigen::VectorXd* ds, Eigen::VectorXd* dl) const {
+    const int m = static_cast<int>(ineq_.size());
+    Eigen::VectorXd bx = -rd;
+    for (int i = 0; i < m; ++i) AddGradient(i, nv[i], -(rc(i) + lambda(i) * rin(i)) / s(i), &bx);
+    Eigen::VectorXd rhs(kkt_.size()), sol;
+    for (int j = 0; j < n_; ++j) rhs(var_pos_[j]) = bx(j);
+    for (size_t e = 0; e < eq_pos_.size(); ++e) rhs(eq_pos_[e]) = -re(e);
+    SolveKkt(rhs, &sol);
+    for (int j = 0; j < n_; ++j) (*dx)(j) = sol(var_pos_[j]);
+    for (size_t e = 0; e < eq_pos_.size(); ++e) (*dy)(e) = sol(eq_pos_[e]);
+    for (int i = 0; i < m; ++i) {
+      (*ds)(i) = -rin(i) - GradientDot(i, nv[i], *dx);
+      (*dl)(i) = (rc(i) - lambda(i) * (*ds)(i)) / s(i);
+    }
+  }
+
+  // The largest alpha <= 1 with s + alpha ds >= (1 - tau) s and the same for lambda.
+  static double MaxStep(const Eigen::VectorXd& s, const Eigen::VectorXd& ds,
+                        const Eigen::VectorXd& l, const Eigen::VectorXd& dl, double tau) {
+    double alpha = 1.0;
+    for (int i = 0; i < s.size(); ++i) {
+      if (ds(i) < 0.0) alpha = std::min(alpha, -tau * s(i) / ds(i));
+      if (dl(i) < 0.0) alpha = std::min(alpha, -tau * l(i) / dl(i));
+    }
+    return alpha;
+  }
+
+  const Qcqp& p_;
+  bool trace_ = std::getenv("NAVSPACE_IPM_TRACE") != nullptr;
+  int pieces_ = 0, per_piece_ = 0, n_ = 0;
+  std::vector<Inequality> ineq_;
+  std::vector<int> var_;
+  std::vector<double> coef_;
+  std::vector<int> eq_rows_, eq_pos_, var_pos_, group_start_;
+  std::vector<signed char> sign_;
+  Envelope kkt_, factor_;
+  double max_primal_diag_ = 0.0;
+  int replaced_ = 0;        // pivots replaced in the last factorisation
+  std::vector<int> terms_;  // one row's gradient entries (KKT positions, values)
+  std::vector<double> grad_;
+};
+
+}  // namespace
+
+QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance, int max_iterations) {
+  Solver solver(problem);
+  if (const std::string why = solver.Analyse(); !why.empty()) {
+    QcqpSolution out;
+    out.message = "interior point: " + why;
+    return out;
+  }
+  return solver.Run(violation_tolerance, max_iterations);
+}
+
+}  // namespace navspace::trajectory::internal
