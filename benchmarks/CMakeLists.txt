@@ -26,3 +26,8 @@ target_compile_definitions(bench_dense PRIVATE
 
 add_executable(bench_carving carving_bench.cpp)
 target_link_libraries(bench_carving PRIVATE navspace::navspace navspace::sim benchmark::benchmark)
+
+if(TARGET navspace::trajectory)
+  add_executable(bench_corridor corridor_bench.cpp)
+  target_link_libraries(bench_corridor PRIVATE navspace::trajectory benchmark::benchmark)
+endif()

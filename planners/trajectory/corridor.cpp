@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -311,8 +312,10 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
   std::vector<Polytope> solve_regions;
   for (int k = 0; k < N; ++k) {
     const Polytope P = Eroded(regions[k], erode);
+    // A centre strictly inside proves the eroded region is not empty, converged or not (the
+    // barrier can stall short of its tolerance where the largest ball is not unique).
     const ChebyshevBall ball = ComputeChebyshevBall(P, map.regions[sequence[k]].seed);
-    if (!ball.ok || !(ball.radius > 0.0)) {
+    if (!ball.center.allFinite() || !(ball.radius > 0.0)) {
       return fail(CorridorStatus::kBadRegion, "region " + std::to_string(sequence[k]) +
                                                   " is empty once eroded by " + Num(erode) +
                                                   " (robot radius and safety)");
@@ -337,7 +340,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     const ChebyshevBall ball = ComputeIntersectionBall(
         solve_regions[k], solve_regions[k + 1],
         0.5 * (map.regions[sequence[k]].seed + map.regions[sequence[k + 1]].seed));
-    if (!ball.ok || !(ball.radius > 0.0)) {
+    if (!ball.center.allFinite() || !(ball.radius > 0.0)) {
       return fail(CorridorStatus::kMissingOverlap,
                   "regions " + std::to_string(sequence[k]) + " and " +
                       std::to_string(sequence[k + 1]) + " (positions " + std::to_string(k) + ", " +
@@ -431,6 +434,11 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                 : internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations);
       ++out.convex_solves;
       out.solver_iterations += sol.iterations;
+      if (std::getenv("NAVSPACE_CORRIDOR_TRACE") != nullptr) {
+        std::fprintf(stderr, "solve %d: T sum %.4f, %s after %d (%s)\n", out.convex_solves,
+                     durations.sum(), sol.converged ? "converged" : "failed", sol.iterations,
+                     sol.message.c_str());
+      }
       if (!sol.converged && first && options.solver == CorridorSolver::kBanded) {
         // The first solve decides between an answer and none: Ipopt gets a second opinion.
         sol = internal::SolveQcqp(p, 0.1 * safety, max_iterations);

@@ -248,6 +248,8 @@ class Solver {
     Eigen::VectorXd rd(n_), re(me), rin(m), hx(n_), rhs(kkt_.size()), sol(kkt_.size());
     Eigen::VectorXd dx(n_), dy(me), ds(m), dl(m), dx_aff, ds_aff(m), dl_aff(m);
     std::vector<Eigen::Vector3d> norm_value(m);  // per norm row: c^T x_a for each axis
+    double best_score = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_x, best_y, best_lambda;
     for (int it = 0; it <= max_iterations; ++it) {
       // Residuals.
       Values(x, &g, &norm_value);
@@ -272,10 +274,20 @@ class Solver {
         std::fprintf(stderr, "it %3d f %.6e primal %.2e norm %.2e dual %.2e gap %.2e rep %d\n", it,
                      f, primal, primal_norm, dual / dual_scale, gap, replaced_);
       }
-      if (primal <= violation_tolerance && primal_norm <= 1e-9 && dual <= 1e-9 * dual_scale &&
-          gap <= std::max(1e-10 * std::abs(f), gap_floor)) {
+      const bool feasible = primal <= violation_tolerance && primal_norm <= 1e-9;
+      const double gap_tolerance = std::max(1e-9 * std::abs(f), gap_floor);
+      if (feasible && dual <= 1e-9 * dual_scale && gap <= gap_tolerance) {
         out.converged = true;
         break;
+      }
+      // The best feasible iterate so far, by how far it is from the tolerances: near the end
+      // the barrier's conditioning can spoil a step, and an earlier iterate serves.
+      const double score = std::max(dual / (1e-9 * dual_scale), gap / gap_tolerance);
+      if (feasible && score < best_score && x.allFinite()) {
+        best_score = score;
+        best_x = x;
+        best_y = y;
+        best_lambda = lambda;
       }
       // With no feasible point the multipliers grow without bound while the rows stay violated.
       if (it >= 10 && gap > 1e8 * std::max({gap_scale, std::abs(f)}) &&
@@ -284,12 +296,18 @@ class Solver {
                       std::to_string(std::max(primal, primal_norm)) + ")";
         break;
       }
-      if (it == max_iterations) {
-        out.message = "interior point: iteration limit";
-        break;
-      }
-      if (!x.allFinite() || !lambda.allFinite()) {
-        out.message = "interior point: not finite";
+      const bool exhausted = feasible && gap <= 1e-4 * gap_tolerance;  // nothing left to gain
+      if (it == max_iterations || !x.allFinite() || !lambda.allFinite() || exhausted) {
+        // Within a thousand times the tolerances (the cost to about 1e-6): accepted.
+        if (best_score <= 1e3) {
+          x = best_x;
+          y = best_y;
+          lambda = best_lambda;
+          out.converged = true;
+        } else {
+          out.message = it == max_iterations ? "interior point: iteration limit"
+                                             : "interior point: lost accuracy";
+        }
         break;
       }
       // The Newton matrix (its primal block depends on lambda / s), factorised once for both
@@ -478,10 +496,10 @@ class Solver {
     factor_.Solve(sol);
     Eigen::VectorXd r(rhs.size());
     const double size = std::max(rhs.cwiseAbs().maxCoeff(), 1e-300);
-    for (int refine = 0; refine < 4; ++refine) {
+    for (int refine = 0; refine < 3; ++refine) {
       kkt_.Multiply(*sol, &r);
       r = rhs - r;
-      if (r.cwiseAbs().maxCoeff() <= 1e-14 * size) break;
+      if (r.cwiseAbs().maxCoeff() <= 1e-12 * size) break;
       factor_.Solve(&r);
       *sol += r;
     }

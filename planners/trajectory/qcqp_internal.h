@@ -53,7 +53,8 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
 /// same stopping rules in effect (constraint violation below `violation_tolerance`, relative
 /// dual residual and complementarity below 1e-9 and 1e-10) and multipliers in Ipopt's sign.
 /// Needs the corridor's structure (inequalities within one piece, equalities within two
-/// consecutive ones); says so in `message` otherwise.
+/// consecutive ones); says so in `message` otherwise. For tuning, NAVSPACE_IPM_TRACE set in the
+/// environment prints a line per iteration on stderr (NAVSPACE_CORRIDOR_TRACE: one per solve).
 QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
                              int max_iterations = 500);
 

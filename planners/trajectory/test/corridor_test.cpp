@@ -14,6 +14,8 @@
 #include "corridor_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/fcl/point_cloud_checker.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/io/trajectory_reader.h"
 #include "navspace/pipeline/build.h"
 #include "navspace/planning/region_graph.h"
 #include "navspace/planning/region_index.h"
@@ -450,6 +452,41 @@ TEST(Corridor, BuiltInWorldsFollowTheRegionGraphAndStayFreeByFcl) {
     // Faster than following the region-graph path at rest between its corners would be.
     EXPECT_LT(r.duration, 3.0 * path.length / o.max_velocity) << path.length;
   }
+}
+
+// The real ORB-SLAM2 map in ../shared/data (arbitrary scale, y down): the same promises, by
+// both solvers, the banded one at a cost no higher than Ipopt's descent reaches (1e-3).
+TEST(Corridor, RealOrbSlamMapByBothSolvers) {
+  NAVSPACE_REQUIRE_SHARED_DATA(data);
+  const std::string dir = data + "/orbslam2_mono_keyframes_mappoints/";
+  const MapPoints points = ReadMapPoints(dir + "MapPointsInKeyFrames.txt");
+  const Trajectory trajectory = ReadTrajectory(dir + "KeyFrameTrajectory.txt");
+  const FreeSpaceMap map = BuildFreeSpace(points, trajectory);
+  auto index = std::make_shared<const RegionIndex>(map.regions, RegionIndexOptions{});
+  const RegionGraph graph(map, index);
+  RegionPlanOptions po;
+  po.shortcut = false;
+  const Vec3 a = trajectory.front().position, b = trajectory[trajectory.size() / 2].position;
+  const RegionPath path = graph.Plan(a, b, po);
+  ASSERT_TRUE(path.solved()) << path.message;
+  CorridorOptions o;
+  o.max_velocity = 0.2;
+  o.max_acceleration = 0.2;
+  double cost[2] = {0.0, 0.0};
+  for (const CorridorSolver solver : {CorridorSolver::kBanded, CorridorSolver::kIpopt}) {
+    o.solver = solver;
+    const CorridorTrajectory r = OptimizeCorridor(map, path.regions, At(a), At(b), o);
+    ExpectKeepsItsPromises(r, map, At(a), At(b), o);
+    cost[solver == CorridorSolver::kIpopt] = r.cost;
+    std::printf("ORB-SLAM2, %s: %zu regions, %.2f s long, cost %.6g, %d solves, %.3f s\n",
+                solver == CorridorSolver::kIpopt ? "Ipopt" : "banded", path.regions.size(),
+                r.duration, r.cost, r.convex_solves, r.solve_s);
+    const fcl::PointCloudChecker checker(map.obstacles);
+    for (const TrajectorySample& s : SampleTrajectory(r.curve, 0.02)) {
+      ASSERT_TRUE(checker.SphereFree(s.position, 1e-9)) << "t = " << s.t;
+    }
+  }
+  EXPECT_LE(cost[0], cost[1] * (1.0 + 1e-3));
 }
 
 }  // namespace
