@@ -314,7 +314,13 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     const Polytope P = Eroded(regions[k], erode);
     // A centre strictly inside proves the eroded region is not empty, converged or not (the
     // barrier can stall short of its tolerance where the largest ball is not unique).
-    const ChebyshevBall ball = ComputeChebyshevBall(P, map.regions[sequence[k]].seed);
+    // The seed, inside its region, is the usual proof; the ball only where erosion covers it.
+    const Vec3& seed = map.regions[sequence[k]].seed;
+    if (seed.allFinite() && Violation(P, seed) < 0.0) {
+      solve_regions.push_back(P);
+      continue;
+    }
+    const ChebyshevBall ball = ComputeChebyshevBall(P, seed);
     if (!ball.center.allFinite() || !(ball.radius > 0.0)) {
       return fail(CorridorStatus::kBadRegion, "region " + std::to_string(sequence[k]) +
                                                   " is empty once eroded by " + Num(erode) +
@@ -376,7 +382,9 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
   // chord, and the overlaps' depth); the others are checked after each solve and added back
   // where crossed.
   for (int k = 0; k < N; ++k) {
-    const double reach = 2.0 * (waypoints[k + 1] - waypoints[k]).norm() + 0.1 * size;
+    Eigen::AlignedBox3d local;
+    for (const Vec3& v : map.regions[sequence[k]].vertices) local.extend(v);
+    const double reach = (waypoints[k + 1] - waypoints[k]).norm() + 0.1 * local.sizes().norm();
     std::vector<int> near;
     const Polytope& P = solve_regions[k];
     for (int f = 0; f < P.num_faces(); ++f) {
@@ -490,7 +498,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
         if (longest > 0.5) d *= 0.5 / longest;  // at most a factor e^0.5 per step
         const Eigen::VectorXd trial_tau = tau + d;
         const Eigen::VectorXd trial_T = trial_tau.array().exp();
-        Solved trial = solve(trial_T, x0, 60);
+        Solved trial = solve(trial_T, best.x, 60);
         if (trial.ok && trial.cost <= best.cost + 1e-4 * G.dot(d)) {
           tau = trial_tau;
           T = trial_T;

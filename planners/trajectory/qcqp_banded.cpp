@@ -28,6 +28,12 @@ constexpr double kInfinity = 1e19;  // |bound| at or beyond this: no bound (Ipop
 
 // A symmetric matrix in envelope (skyline) storage: row i holds columns first(i)..i.
 class Envelope {
+  // sum_k a[k] b[k], k < n, vectorised.
+  static double Dot(const double* a, const double* b, int n) {
+    if (n <= 0) return 0.0;
+    return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
+  }
+
  public:
   void Reset(std::vector<int> first) {
     first_ = std::move(first);
@@ -42,6 +48,13 @@ class Envelope {
   void SetZero() { std::fill(values_.begin(), values_.end(), 0.0); }
   /// Entry (i, j) of the lower triangle, first(i) <= j <= i.
   double& At(int i, int j) { return values_[start_[i] + j - first_[i]]; }
+  /// Index in values() of (i, j) or (j, i), whichever is in the lower triangle.
+  int Offset(int i, int j) const {
+    if (j > i) std::swap(i, j);
+    return start_[i] + j - first_[i];
+  }
+  std::vector<double>& values() { return values_; }
+  const std::vector<double>& values() const { return values_; }
   /// Adds v at (i, j) or (j, i), whichever is in the lower triangle.
   void Add(int i, int j, double v) {
     if (j > i) std::swap(i, j);
@@ -77,14 +90,13 @@ class Envelope {
       for (int j = fi; j < i; ++j) {
         const int fj = first_[j];
         const double* rj = &values_[start_[j]];
-        double s = row[j - fi];
-        for (int k = std::max(fi, fj); k < j; ++k) s -= w[k - fi] * rj[k - fj];
+        const int k0 = std::max(fi, fj);
+        const double s = row[j - fi] - Dot(&w[k0 - fi], rj + (k0 - fj), j - k0);
         w[j - fi] = s;
         row[j - fi] = s / diag_[j];
       }
       const double a = std::abs(row[i - fi]);
-      double d = row[i - fi];
-      for (int k = fi; k < i; ++k) d -= w[k - fi] * row[k - fi];
+      double d = row[i - fi] - Dot(w.data(), row, i - fi);
       if (!(sign[i] * d > 1e-16 * a) || !std::isfinite(d)) {
         d = sign[i] * (a > 0.0 ? 1e-8 * a : fallback);
         ++replaced;
@@ -100,9 +112,7 @@ class Envelope {
     Eigen::VectorXd& x = *b;
     for (int i = 0; i < size(); ++i) {
       const double* row = &values_[start_[i]];
-      double s = x(i);
-      for (int k = first_[i]; k < i; ++k) s -= row[k - first_[i]] * x(k);
-      x(i) = s;
+      x(i) -= Dot(row, x.data() + first_[i], i - first_[i]);
     }
     for (int i = 0; i < size(); ++i) x(i) /= diag_[i];
     for (int i = size() - 1; i >= 0; --i) {
@@ -172,6 +182,7 @@ class Solver {
         ineq_.push_back(q);
       }
     }
+    linear_rows_ = static_cast<int>(ineq_.size());
     for (int r = 0; r < static_cast<int>(p_.norms.size()); ++r) {
       const Qcqp::NormRow& row = p_.norms[r];
       if (row.piece < 0 || row.piece >= pieces_) return "a norm row's piece out of range";
@@ -208,6 +219,41 @@ class Solver {
     sign_.assign(at, 1);
     for (const int pos : eq_pos_) sign_[pos] = -1;
     kkt_.Reset(first);
+    factor_.Reset(first);
+    // What every iteration's matrix starts from: the cost's Hessian and the equality rows.
+    for (size_t b = 0; b < p_.hessian.size(); ++b) {
+      for (int r = 0; r < B; ++r) {
+        for (int c = 0; c <= r; ++c) {
+          kkt_.At(var_pos_[b * B + r], var_pos_[b * B + c]) += p_.hessian[b](r, c);
+        }
+      }
+    }
+    for (size_t e = 0; e < eq_rows_.size(); ++e) {
+      for (const auto& [j, c] : p_.linear[eq_rows_[e]].terms) kkt_.Add(eq_pos_[e], var_pos_[j], c);
+    }
+    base_ = kkt_.values();
+    // A linear row adds lambda / s times a constant outer product: its entries' places and
+    // values, once.
+    pair_begin_.assign(ineq_.size() + 1, 0);
+    for (size_t i = 0; i < ineq_.size(); ++i) {
+      const Inequality& q = ineq_[i];
+      if (!q.norm) {
+        for (int u = q.begin; u < q.end; ++u) {
+          for (int v = q.begin; v <= u; ++v) {
+            pair_offset_.push_back(kkt_.Offset(var_pos_[var_[u]], var_pos_[var_[v]]));
+            // An off-diagonal pair appears once in the lower triangle for both (u, v), (v, u).
+            pair_value_.push_back(coef_[u] * coef_[v] * (u != v && var_[u] == var_[v] ? 2.0 : 1.0));
+          }
+        }
+      }
+      pair_begin_[i + 1] = static_cast<int>(pair_offset_.size());
+    }
+    for (int j = 0; j < n_; ++j) diag_offset_.push_back(kkt_.Offset(var_pos_[j], var_pos_[j]));
+    if (trace_) {
+      std::fprintf(stderr,
+                   "kkt: %d variables, %zu equalities, %zu inequalities, %zu in the envelope\n", n_,
+                   eq_rows_.size(), ineq_.size(), kkt_.values().size());
+    }
     return "";
   }
 
@@ -247,16 +293,18 @@ class Solver {
 
     Eigen::VectorXd rd(n_), re(me), rin(m), hx(n_), rhs(kkt_.size()), sol(kkt_.size());
     Eigen::VectorXd dx(n_), dy(me), ds(m), dl(m), dx_aff, ds_aff(m), dl_aff(m);
-    std::vector<Eigen::Vector3d> norm_value(m);  // per norm row: c^T x_a for each axis
+    // Per norm row: w c / root (c = c^T x_a for each axis) and root = sqrt(w |c|^2 + 1).
+    std::vector<Eigen::Vector3d> norm_value(m);
+    std::vector<double> norm_root(m, 1.0);
     double best_score = std::numeric_limits<double>::infinity();
     Eigen::VectorXd best_x, best_y, best_lambda;
     for (int it = 0; it <= max_iterations; ++it) {
       // Residuals.
-      Values(x, &g, &norm_value);
+      Values(x, &g, &norm_value, &norm_root);
       hx = HessianTimes(x);
       rd = hx;
       AddEqualityTranspose(y, &rd);
-      for (int i = 0; i < m; ++i) AddGradient(i, norm_value[i], lambda(i), &rd);
+      AddJacobianTranspose(lambda, norm_value, &rd);
       EqualityValues(x, &re);
       rin = g + s;
       const double f = 0.5 * x.dot(hx);
@@ -312,7 +360,7 @@ class Solver {
       }
       // The Newton matrix (its primal block depends on lambda / s), factorised once for both
       // the predictor and the corrector.
-      Assemble(x, s, lambda, norm_value);
+      Assemble(s, lambda, norm_value, norm_root);
       Factorise();
       const double mu = m > 0 ? gap / m : 0.0;
       // Predictor: rc = -s lambda.
@@ -332,6 +380,7 @@ class Solver {
       s += alpha * ds;
       lambda += alpha * dl;
     }
+    Values(x, &g, &norm_value, &norm_root);  // at the returned point
     out.x = x;
     out.lambda_linear = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.linear.size()));
     out.lambda_norm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.norms.size()));
@@ -339,7 +388,8 @@ class Solver {
     for (int i = 0; i < m; ++i) {
       const Inequality& q = ineq_[i];
       if (q.norm) {
-        out.lambda_norm(q.source) = lambda(i);
+        // The multiplier of w |c|^2 <= 1: lambda d(root)/d(w |c|^2).
+        out.lambda_norm(q.source) = lambda(i) / (2.0 * norm_root[i]);
       } else {
         out.lambda_linear(q.source) += q.lower ? -lambda(i) : lambda(i);
       }
@@ -354,7 +404,8 @@ class Solver {
   }
 
   void Values(const Eigen::VectorXd& x, Eigen::VectorXd* g,
-              std::vector<Eigen::Vector3d>* norm_value = nullptr) const {
+              std::vector<Eigen::Vector3d>* norm_value = nullptr,
+              std::vector<double>* roots = nullptr) const {
     for (int i = 0; i < static_cast<int>(ineq_.size()); ++i) {
       const Inequality& q = ineq_[i];
       if (!q.norm) {
@@ -367,8 +418,12 @@ class Solver {
       for (int t = q.begin; t < q.end; ++t) {
         for (int a = 0; a < 3; ++a) c(a) += coef_[t] * x(TermVar(q, t, a));
       }
-      (*g)(i) = q.weight * c.squaredNorm() - 1.0;
-      if (norm_value != nullptr) (*norm_value)[i] = c;
+      // sqrt(w |c|^2 + 1) - sqrt(2) <= 0, the same set as w |c|^2 <= 1 but growing linearly,
+      // so far outside (short durations) a Newton step is not undone by the square.
+      const double root = std::sqrt(q.weight * c.squaredNorm() + 1.0);
+      (*g)(i) = root - std::sqrt(2.0);
+      if (norm_value != nullptr) (*norm_value)[i] = q.weight * c / root;
+      if (roots != nullptr) (*roots)[i] = root;
     }
   }
 
@@ -381,7 +436,7 @@ class Solver {
         (*out)(var_[t]) += scale * coef_[t];
       } else {
         for (int a = 0; a < 3; ++a) {
-          (*out)(TermVar(q, t, a)) += scale * 2.0 * q.weight * norm_value(a) * coef_[t];
+          (*out)(TermVar(q, t, a)) += scale * norm_value(a) * coef_[t];
         }
       }
     }
@@ -394,11 +449,37 @@ class Solver {
         r += coef_[t] * v(var_[t]);
       } else {
         for (int a = 0; a < 3; ++a) {
-          r += 2.0 * q.weight * norm_value(a) * coef_[t] * v(TermVar(q, t, a));
+          r += norm_value(a) * coef_[t] * v(TermVar(q, t, a));
         }
       }
     }
     return r;
+  }
+
+  // out += J^T scale (J: the inequalities' Jacobian), linear rows in one tight loop.
+  void AddJacobianTranspose(const Eigen::VectorXd& scale, const std::vector<Eigen::Vector3d>& nv,
+                            Eigen::VectorXd* out) const {
+    double* o = out->data();
+    for (int i = 0; i < linear_rows_; ++i) {
+      const double w = scale(i);
+      for (int t = ineq_[i].begin; t < ineq_[i].end; ++t) o[var_[t]] += w * coef_[t];
+    }
+    for (int i = linear_rows_; i < static_cast<int>(ineq_.size()); ++i) {
+      AddGradient(i, nv[i], scale(i), out);
+    }
+  }
+  // out = J v.
+  void JacobianTimes(const Eigen::VectorXd& v, const std::vector<Eigen::Vector3d>& nv,
+                     Eigen::VectorXd* out) const {
+    const double* x = v.data();
+    for (int i = 0; i < linear_rows_; ++i) {
+      double r = 0.0;
+      for (int t = ineq_[i].begin; t < ineq_[i].end; ++t) r += coef_[t] * x[var_[t]];
+      (*out)(i) = r;
+    }
+    for (int i = linear_rows_; i < static_cast<int>(ineq_.size()); ++i) {
+      (*out)(i) = GradientDot(i, nv[i], v);
+    }
   }
 
   Eigen::VectorXd HessianTimes(const Eigen::VectorXd& x) const {
@@ -423,47 +504,41 @@ class Solver {
     }
   }
 
-  void Assemble(const Eigen::VectorXd& x, const Eigen::VectorXd& s, const Eigen::VectorXd& lambda,
-                const std::vector<Eigen::Vector3d>& nv) {
-    (void)x;
-    kkt_.SetZero();
-    const int B = p_.block;
-    for (size_t b = 0; b < p_.hessian.size(); ++b) {
-      for (int r = 0; r < B; ++r) {
-        for (int c = 0; c <= r; ++c) {
-          kkt_.At(var_pos_[b * B + r], var_pos_[b * B + c]) += p_.hessian[b](r, c);
-        }
-      }
-    }
-    max_primal_diag_ = 0.0;
+  void Assemble(const Eigen::VectorXd& s, const Eigen::VectorXd& lambda,
+                const std::vector<Eigen::Vector3d>& nv, const std::vector<double>& roots) {
+    std::vector<double>& values = kkt_.values();
+    std::copy(base_.begin(), base_.end(), values.begin());
     std::vector<int>& terms = terms_;
     std::vector<double>& grad = grad_;
     for (int i = 0; i < static_cast<int>(ineq_.size()); ++i) {
       const Inequality& q = ineq_[i];
-      const double ratio = lambda(i) / s(i);
-      const int need = (q.end - q.begin) * (q.norm ? 3 : 1);
+      if (!q.norm) {
+        const double ratio = lambda(i) / s(i);
+        for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
+          values[pair_offset_[k]] += ratio * pair_value_[k];
+        }
+        continue;
+      }
+      // lambda / s from the barrier; a norm row's Hessian adds -lambda / root along its gradient.
+      const double ratio = lambda(i) / s(i) - lambda(i) / roots[i];
+      const int need = (q.end - q.begin) * 3;
       if (static_cast<int>(terms.size()) < need) {
         terms.resize(need);
         grad.resize(need);
       }
       int count = 0;
       for (int t = q.begin; t < q.end; ++t) {
-        if (!q.norm) {
-          terms[count] = var_pos_[var_[t]];
-          grad[count++] = coef_[t];
-          continue;
-        }
         for (int a = 0; a < 3; ++a) {
           terms[count] = var_pos_[TermVar(q, t, a)];
-          grad[count++] = 2.0 * q.weight * nv[i](a) * coef_[t];
+          grad[count++] = nv[i](a) * coef_[t];
         }
       }
       for (int u = 0; u < count; ++u) {
         for (int v = 0; v <= u; ++v) kkt_.Add(terms[u], terms[v], ratio * grad[u] * grad[v]);
       }
       if (q.norm) {
-        // lambda times the Hessian of the norm row: 2 w c c^T on each axis.
-        const double h = 2.0 * q.weight * lambda(i);
+        // and lambda w / root times coef coef^T on each axis.
+        const double h = q.weight * lambda(i) / roots[i];
         for (int t = q.begin; t < q.end; ++t) {
           for (int t2 = q.begin; t2 <= t; ++t2) {
             for (int a = 0; a < 3; ++a) {
@@ -474,54 +549,49 @@ class Solver {
         }
       }
     }
-    for (size_t e = 0; e < eq_rows_.size(); ++e) {
-      for (const auto& [j, c] : p_.linear[eq_rows_[e]].terms) kkt_.Add(eq_pos_[e], var_pos_[j], c);
-    }
-    for (int j = 0; j < n_; ++j) {
-      max_primal_diag_ = std::max(max_primal_diag_, kkt_.At(var_pos_[j], var_pos_[j]));
-    }
   }
 
   void Factorise() {
-    factor_ = kkt_;
+    std::copy(kkt_.values().begin(), kkt_.values().end(), factor_.values().begin());
     // Each primal diagonal entry raised by 1e-12 of itself: the pieces' blocks alone may be
     // singular (a translation no face near the piece holds); the equality rows are not touched.
-    for (int j = 0; j < n_; ++j) factor_.At(var_pos_[j], var_pos_[j]) *= 1.0 + 1e-12;
+    for (const int k : diag_offset_) factor_.values()[k] *= 1.0 + 1e-12;
     replaced_ = factor_.Factorise(sign_, 1e-12);
   }
 
   // Solves the KKT system for the right-hand side rhs, refining against the exact matrix.
-  void SolveKkt(const Eigen::VectorXd& rhs, Eigen::VectorXd* sol) const {
+  void SolveKkt(const Eigen::VectorXd& rhs, Eigen::VectorXd* sol) {
     *sol = rhs;
     factor_.Solve(sol);
-    Eigen::VectorXd r(rhs.size());
+    // Refined against the exact matrix where a pivot was replaced or the residual says so.
     const double size = std::max(rhs.cwiseAbs().maxCoeff(), 1e-300);
-    for (int refine = 0; refine < 3; ++refine) {
-      kkt_.Multiply(*sol, &r);
-      r = rhs - r;
-      if (r.cwiseAbs().maxCoeff() <= 1e-12 * size) break;
-      factor_.Solve(&r);
-      *sol += r;
+    for (int refine = 0; refine < 2; ++refine) {
+      kkt_.Multiply(*sol, &residual_);
+      residual_ = rhs - residual_;
+      if (replaced_ == 0 && residual_.cwiseAbs().maxCoeff() <= 1e-10 * size) break;
+      factor_.Solve(&residual_);
+      *sol += residual_;
     }
   }
 
   void Step(const Eigen::VectorXd& rd, const Eigen::VectorXd& re, const Eigen::VectorXd& rin,
             const Eigen::VectorXd& rc, const Eigen::VectorXd& s, const Eigen::VectorXd& lambda,
             const std::vector<Eigen::Vector3d>& nv, Eigen::VectorXd* dx, Eigen::VectorXd* dy,
-            Eigen::VectorXd* ds, Eigen::VectorXd* dl) const {
-    const int m = static_cast<int>(ineq_.size());
+            Eigen::VectorXd* ds, Eigen::VectorXd* dl) {
     Eigen::VectorXd bx = -rd;
-    for (int i = 0; i < m; ++i) AddGradient(i, nv[i], -(rc(i) + lambda(i) * rin(i)) / s(i), &bx);
-    Eigen::VectorXd rhs(kkt_.size()), sol;
+    scale_ = -(rc.array() + lambda.array() * rin.array()) / s.array();
+    AddJacobianTranspose(scale_, nv, &bx);
+    Eigen::VectorXd& rhs = rhs_;
+    Eigen::VectorXd& sol = sol_;
+    rhs.resize(kkt_.size());
     for (int j = 0; j < n_; ++j) rhs(var_pos_[j]) = bx(j);
     for (size_t e = 0; e < eq_pos_.size(); ++e) rhs(eq_pos_[e]) = -re(e);
     SolveKkt(rhs, &sol);
     for (int j = 0; j < n_; ++j) (*dx)(j) = sol(var_pos_[j]);
     for (size_t e = 0; e < eq_pos_.size(); ++e) (*dy)(e) = sol(eq_pos_[e]);
-    for (int i = 0; i < m; ++i) {
-      (*ds)(i) = -rin(i) - GradientDot(i, nv[i], *dx);
-      (*dl)(i) = (rc(i) - lambda(i) * (*ds)(i)) / s(i);
-    }
+    JacobianTimes(*dx, nv, ds);
+    *ds = -rin - *ds;
+    *dl = ((rc.array() - lambda.array() * ds->array()) / s.array()).matrix();
   }
 
   // The largest alpha <= 1 with s + alpha ds >= (1 - tau) s and the same for lambda.
@@ -544,7 +614,11 @@ class Solver {
   std::vector<int> eq_rows_, eq_pos_, var_pos_, group_start_;
   std::vector<signed char> sign_;
   Envelope kkt_, factor_;
-  double max_primal_diag_ = 0.0;
+  std::vector<double> base_;                      // the matrix's constant part
+  Eigen::VectorXd rhs_, sol_, residual_, scale_;  // Step's and SolveKkt's work space
+  int linear_rows_ = 0;  // ineq_[0, linear_rows_) are linear, the rest norm rows
+  std::vector<int> pair_begin_, pair_offset_, diag_offset_;
+  std::vector<double> pair_value_;
   int replaced_ = 0;        // pivots replaced in the last factorisation
   std::vector<int> terms_;  // one row's gradient entries (KKT positions, values)
   std::vector<double> grad_;
