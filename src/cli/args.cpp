@@ -202,9 +202,13 @@ void RegisterPlan(CLI::App& app, PlanArgs* a) {
   c->add_option("--robot-radius", a->robot_radius,
                 "radius of a sphere robot, map units: the "
                 "regions are eroded by it")
-      ->capture_default_str();
-  c->add_option("--time", a->time, "planning time limit of the OMPL planners, seconds")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e15));
+  // OMPL's deadline is a time point: beyond a day it can overflow and come before the start.
+  c->add_option("--time", a->time,
+                "planning time limit of the OMPL planners, seconds (up to a day)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 86400.0));
   c->add_option("--out", a->out, "folder for path.json and top_view_path.svg (default: --map)");
   c->add_flag("--no-shortcut", a->no_shortcut,
               "regiongraph: keep the path through the overlap "

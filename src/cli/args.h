@@ -99,8 +99,9 @@ bool HasPlanCommand();
 
 /// Checks a --config file against the options `app` registers: InputError naming the file and
 /// line for an unknown section or option, a line that is not `name = value`, a byte order mark
-/// or control characters.
-void CheckConfigFile(const CLI::App& app, const std::string& path);
+/// or control characters, an option given twice; a folder, or a file over 1 MiB. Reads the file
+/// once and returns its text (a pipe can be read only once).
+std::string CheckConfigFile(const CLI::App& app, const std::string& path);
 /// The same check on the file's text (`path` names it in errors).
 void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path);
 

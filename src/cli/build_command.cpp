@@ -77,6 +77,18 @@ int RunBuild(const BuildArgs& a) {
     inputs = {{"world", a.world}, {"world_seed", a.world_seed}};
   } else {
     const PointFormat pf = ParsePointFormat(a.points_format);
+    // A pipe or a device gives its bytes once: it cannot be both the points and the trajectory.
+    std::error_code ec;
+    const bool points_stream =
+        std::filesystem::exists(a.points, ec) && !std::filesystem::is_regular_file(a.points, ec);
+    const std::string once = "a file: " + a.points +
+                             " is a pipe or device, which gives its bytes once (save it to a file)";
+    if (points_stream &&
+        (a.trajectory == a.points ||
+         (a.trajectory.empty() && (pf == PointFormat::kBal || pf == PointFormat::kAuto)))) {
+      throw OptionError("trajectory",
+                        a.trajectory.empty() ? "(none: the BAL cameras)" : a.trajectory, once);
+    }
     input = ReadMapPoints(a.points, pf);
     std::string traj_path = a.trajectory;
     TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);

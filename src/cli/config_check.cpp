@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,12 +26,25 @@ std::string Trimmed(const std::string& s) {
 
 }  // namespace
 
-void CheckConfigFile(const CLI::App& app, const std::string& path) {
+std::string CheckConfigFile(const CLI::App& app, const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "a folder, not a config file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open the config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  CheckConfigText(app, ss.str(), path);
+  if (!in) throw InputError(path, 0, "cannot open the config file (missing or not readable)");
+  // Read once (a pipe gives its bytes only once) and bounded (a device never ends).
+  constexpr size_t kMaxBytes = size_t{1} << 20;
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      throw InputError(path, 0, "over 1 MiB: not a config file? (they hold a few option lines)");
+    }
+  }
+  CheckConfigText(app, text, path);
+  return text;
 }
 
 void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path) {
@@ -40,6 +55,7 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
   const std::vector<const CLI::App*> subcommands =
       app.get_subcommands([](const CLI::App*) { return true; });
   const CLI::App* section = nullptr;  // options before any section belong to no subcommand
+  std::map<std::string, long> seen;   // "[section] key" -> line, for keys given twice
   std::istringstream lines(text);
   std::string raw;
   long n = 0;
@@ -89,6 +105,12 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
       }
       throw InputError(path, n,
                        "unknown option '" + key + "' in [" + section->get_name() + "]" + hint);
+    }
+    const auto [at, added] = seen.emplace("[" + section->get_name() + "] " + key, n);
+    if (!added) {
+      throw InputError(path, n,
+                       "option '" + key + "' in [" + section->get_name() +
+                           "] is given twice (line " + std::to_string(at->second) + " too)");
     }
   }
 }

@@ -14,6 +14,8 @@
 
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,31 @@ RunFunction LoadCommands() {
   return nullptr;
 }
 
+// Temporary copies of config text, removed when done.
+class TemporaryFiles {
+ public:
+  ~TemporaryFiles() { RemoveAll(); }
+  /// A new file holding `text`; its path. @throws navspace::InputError when it cannot be written.
+  std::string Holding(const std::string& text) {
+    std::string name = (std::filesystem::temp_directory_path() / "navspace-config-XXXXXX").string();
+    const int fd = mkstemp(name.data());
+    if (fd < 0) throw navspace::InputError(name, 0, "cannot create a temporary copy of the config");
+    paths_.push_back(name);
+    const bool ok = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+    close(fd);
+    if (!ok) throw navspace::InputError(name, 0, "cannot write a temporary copy of the config");
+    return name;
+  }
+  void RemoveAll() {
+    std::error_code ec;
+    for (const std::string& p : paths_) std::filesystem::remove(p, ec);
+    paths_.clear();
+  }
+
+ private:
+  std::vector<std::string> paths_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,25 +94,37 @@ int main(int argc, char** argv) {
   app.fallthrough();
   navspace::cli::CommandArgs args;
   navspace::cli::RegisterCommands(app, &args);
+  // The config file first, strictly (CLI11 skips what it does not know), read once: a pipe or
+  // a device is copied to a temporary file for CLI11, which reads its config by name.
+  std::vector<std::string> arg_text(argv, argv + argc);
+  TemporaryFiles temporaries;
   try {
-    // The config file first, strictly (CLI11 skips what it does not know).
-    for (int i = 1; i + 1 < argc; ++i) {
-      if (std::string(argv[i]) == "--config") navspace::cli::CheckConfigFile(app, argv[i + 1]);
-    }
+    auto checked = [&](const std::string& path) {
+      const std::string text = navspace::cli::CheckConfigFile(app, path);
+      std::error_code ec;
+      return std::filesystem::is_regular_file(path, ec) ? path : temporaries.Holding(text);
+    };
     for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a.rfind("--config=", 0) == 0) navspace::cli::CheckConfigFile(app, a.substr(9));
+      if (arg_text[i] == "--config" && i + 1 < argc) {
+        arg_text[i + 1] = checked(arg_text[i + 1]);
+        ++i;
+      } else if (arg_text[i].rfind("--config=", 0) == 0) {
+        arg_text[i] = "--config=" + checked(arg_text[i].substr(9));
+      }
     }
   } catch (const navspace::InputError& e) {
     std::fprintf(stderr, "navspace: config error: %s\n", e.what());
     return 2;
   }
+  std::vector<char*> args_for_cli;
+  for (std::string& a : arg_text) args_for_cli.push_back(a.data());
   try {
-    app.parse(argc, argv);
+    app.parse(argc, args_for_cli.data());
   } catch (const CLI::ParseError& e) {
     // --help is a ParseError with status 0; every other one is bad input, status 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
+  temporaries.RemoveAll();
   // require_subcommand(1): exactly one was parsed.
   const std::string command = app.get_subcommands().front()->get_name();
   const RunFunction run = LoadCommands();

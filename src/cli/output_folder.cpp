@@ -53,9 +53,10 @@ OutputFolder::OutputFolder(std::string dir) : dir_(std::move(dir)) {
       throw OptionError("out", dir_, "a folder path (" + parent.string() + " is a file)");
     }
     if (!fs::create_directory(*it, ec) && ec) {
+      // RemoveCreated clears created_, which *it points into: the message is made first.
+      const std::string why = "a folder this user can create (" + *it + ": " + ec.message() + ")";
       RemoveCreated();
-      throw OptionError("out", dir_,
-                        "a folder this user can create (" + *it + ": " + ec.message() + ")");
+      throw OptionError("out", dir_, why);
     }
   }
   if (!fs::is_directory(p, ec)) throw OptionError("out", dir_, "a folder (this is a file)");

@@ -127,6 +127,13 @@ int RunPlan(const PlanArgs& a) {
   } else {
     goal = ParseXyz("goal", a.goal);
   }
+  for (const auto& [name, x] :
+       {std::pair<const char*, const Vec3&>{"start", start}, {"goal", goal}}) {
+    if (!(x.cwiseAbs().maxCoeff() <= 1e15)) {
+      throw OptionError(name, std::string(name) == "start" ? a.start : a.goal,
+                        "a point within 1e15 of the origin (the extent navspace supports)");
+    }
+  }
 
   const RobotShape shape =
       a.robot_radius > 0.0 ? RobotShape::Sphere(a.robot_radius) : RobotShape::Point();
@@ -168,9 +175,15 @@ int RunPlan(const PlanArgs& a) {
       const bool start_bad = !si->isValid(s.get());
       nearest = rs.queries->index().Nearest(start_bad ? start : goal);
       status = start_bad ? ToString(PlanStatus::kStartOutside) : ToString(PlanStatus::kGoalOutside);
-      std::fprintf(stderr,
-                   "navspace: the %s lies in no region; nearest is region %d at distance %g\n",
-                   start_bad ? "start" : "goal", nearest.region, nearest.distance);
+      if (nearest.region < 0) {
+        std::fprintf(stderr,
+                     "navspace: the %s lies in no region; no region is within reach of it\n",
+                     start_bad ? "start" : "goal");
+      } else {
+        std::fprintf(stderr,
+                     "navspace: the %s lies in no region; nearest is region %d at distance %g\n",
+                     start_bad ? "start" : "goal", nearest.region, nearest.distance);
+      }
     } else {
       rs.setup->setStartAndGoalStates(s, g);
       if (a.planner == "rrtconnect") rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));

@@ -77,11 +77,33 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
     o.observed_free.num_threads = o.num_threads;
   }
   if (!o.seed_spacing) o.seed_spacing = (occupied ? 0.35 : 1.0) * scale.local;
+  // Seeds far closer than the map's detail grow regions that overlap by the thousand: the
+  // adjacency grows with their square (minutes and gigabytes), for no region a coarser spacing
+  // would not give.
+  if (!(*o.seed_spacing >= 0.02 * scale.local)) {
+    throw OptionError("seed_spacing", internal::ShortNumber(*o.seed_spacing),
+                      "at least 1/50 of the map's local scale (" +
+                          internal::ShortNumber(0.02 * scale.local) + " map units)");
+  }
+  if (occupied && !(*o.observed_free.cell_size >= 0.02 * scale.local)) {
+    throw OptionError("observed_free.cell_size", internal::ShortNumber(*o.observed_free.cell_size),
+                      "at least 1/50 of the map's local scale (" +
+                          internal::ShortNumber(0.02 * scale.local) +
+                          " map units): finer cells take minutes and gigabytes");
+  }
   const double extent = std::max(scale.extent, scale.local);
   if (o.box_half_extent && *o.box_half_extent > extent) {
     throw OptionError(
         "box_half_extent", internal::ShortNumber(*o.box_half_extent),
         "at most the extent of the map points (" + internal::ShortNumber(extent) + " map units)");
+  }
+  // A box far below the map's detail holds no region the geometric tolerances can tell from a
+  // point (the regions came out with one vertex and no overlaps).
+  const double smallest = std::max(kMinLocalScale, 1e-3 * scale.local);
+  if (o.box_half_extent && !(*o.box_half_extent >= smallest)) {
+    throw OptionError("box_half_extent", internal::ShortNumber(*o.box_half_extent),
+                      "at least 1e-3 of the map's local scale (" + internal::ShortNumber(smallest) +
+                          " map units)");
   }
   // The box holds the next seed and reaches the structure around the path; with floor and
   // ceiling bounding regions, both from any seed between them.

@@ -153,9 +153,11 @@ RegionPath RegionGraph::Plan(const Vec3& start, const Vec3& goal,
   auto outside = [&](PlanStatus status, const char* what, const Vec3& x) {
     out.status = status;
     out.nearest = index_->Nearest(x);
-    out.message = std::string("the ") + what + " lies in no region; nearest is region " +
-                  std::to_string(out.nearest.region) + " at distance " +
-                  std::to_string(out.nearest.distance);
+    out.message =
+        std::string("the ") + what + " lies in no region; " +
+        (out.nearest.region < 0 ? std::string("no region is within reach of it")
+                                : "nearest is region " + std::to_string(out.nearest.region) +
+                                      " at distance " + std::to_string(out.nearest.distance));
     return out;
   };
   const int s = index_->Find(start);

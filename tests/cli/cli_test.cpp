@@ -343,7 +343,9 @@ TEST(Cli, HostileInputsAreClearErrors) {
   expect("--points " + pts + " --trajectory " + test::WriteFile(dir + "/shift.txt", shifted), 2,
          "far from the map points");
   // Options the map cannot hold.
-  expect(points_and_tum + " --seed-spacing 1e-3", 2, "max_seeds = 20000");
+  expect(points_and_tum + " --seed-spacing 1e-3", 2, "1/50 of the map's local scale");
+  expect(points_and_tum + " --free-cell 1e-3", 2, "finer cells take minutes and gigabytes");
+  expect(points_and_tum + " --box-half-extent 1e-300", 2, "at least 1e-3 of the map's local");
   expect(points_and_tum + " --box-half-extent 5000", 2, "at most the extent of the map points");
   expect(points_and_tum + " --ceiling inf", 2, "ceiling_height = inf");
   expect(points_and_tum + " --floor nan", 2, "floor_height = nan");
@@ -389,6 +391,54 @@ TEST(Cli, HostileInputsAreClearErrors) {
                               " --trajectory " + tum + " --out " + out);
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("4656 points"), std::string::npos) << run.output;
+}
+
+// Hostile inputs found by a second round of probes: a config read from a pipe applies (it is
+// read once), a device as config is refused, an option twice in a config names both lines, a
+// pipe cannot be both points and trajectory, an output folder that cannot be created is named
+// in a clean message, and far goals, huge radii and time limits are refused before planning.
+TEST(Cli, HostileInputsSecondRound) {
+  const std::string dir = test::ScratchDir("hostile2");
+  ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
+  const std::string pts = dir + "/d/points.xyz", tum = dir + "/d/trajectory_tum.txt";
+  const std::string inputs = " --points " + pts + " --trajectory " + tum;
+  const CliRun piped = Navspace("--config /dev/stdin build" + inputs + " --out " + dir + "/m1",
+                                "printf '[build]\\nseed-spacing = 0.5\\n' | ");
+  EXPECT_EQ(piped.status, 0) << piped.output;
+  EXPECT_NE(piped.output.find("68 regions"), std::string::npos) << piped.output;
+  const CliRun device = Navspace("--config /dev/zero build" + inputs + " --out " + dir + "/m2");
+  EXPECT_EQ(device.status, 2) << device.output;
+  EXPECT_NE(device.output.find("over 1 MiB"), std::string::npos) << device.output;
+  test::WriteFile(dir + "/twice.ini", "[build]\nseed-spacing = 0.5\nseed-spacing = 0.6\n");
+  const CliRun twice =
+      Navspace("--config " + dir + "/twice.ini build" + inputs + " --out " + dir + "/m3");
+  EXPECT_EQ(twice.status, 2) << twice.output;
+  EXPECT_NE(twice.output.find("twice.ini:3: option 'seed-spacing' in [build] is given twice"),
+            std::string::npos)
+      << twice.output;
+  const CliRun both =
+      Navspace("build --points /dev/stdin --trajectory /dev/stdin --out " + dir + "/m4",
+               "cat " + pts + " | ");
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_NE(both.output.find("gives its bytes once"), std::string::npos) << both.output;
+  // /proc refuses new folders even to root.
+  const CliRun proc = Navspace("build" + inputs + " --out /proc/navspace_x");
+  EXPECT_EQ(proc.status, 2) << proc.output;
+  EXPECT_NE(proc.output.find("(/proc/navspace_x: No such file or directory)"), std::string::npos)
+      << proc.output;
+  for (const char c : proc.output) {
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << "a byte " << static_cast<int>(c);
+  }
+  ASSERT_EQ(Navspace("build" + inputs + " --out " + dir + "/m").status, 0);
+  const std::string plan = "plan --map " + dir + "/m --out " + dir + "/p ";
+  const CliRun far = Navspace(plan + "--goal 1e308,0,0");
+  EXPECT_EQ(far.status, 2) << far.output;
+  EXPECT_NE(far.output.find("within 1e15 of the origin"), std::string::npos) << far.output;
+  EXPECT_EQ(Navspace(plan + "--robot-radius 1e308").status, 2);
+  EXPECT_EQ(Navspace(plan + "--planner rrtstar --time 1e10").status, 2);
+  const CliRun wide = Navspace(plan + "--robot-radius 1000");
+  EXPECT_EQ(wide.status, 3) << wide.output;
+  EXPECT_EQ(wide.output.find("region -1"), std::string::npos) << wide.output;
 }
 
 // navspace build --dense and navspace regulate: the clouds, the mesh, the panels, the report

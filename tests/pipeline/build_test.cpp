@@ -126,7 +126,12 @@ TEST(Builder, ScaleLadder) {
   scaled(1.0, Vec3::Zero(), &pts, &traj);
   traj[traj.size() / 2].position.x() += 1e4;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");
+  // Seeds far below the map's detail, and more seeds than the budget.
   o.seed_spacing = 1e-4;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError,
+                                "seed_spacing = 0.0001.*1/50 of the map's local scale");
+  o.seed_spacing.reset();
+  o.max_seeds = 2;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError,
                                 "max_seeds");
 }
