@@ -132,8 +132,10 @@ void EvaluationOptions::Validate() const {
   if (!(cell_length > 0.0) || !std::isfinite(cell_length)) {
     throw OptionError("EvaluationOptions.cell_length", FormatValue(cell_length), "cell_length > 0");
   }
-  if (samples < 1000) {
-    throw OptionError("EvaluationOptions.samples", std::to_string(samples), "samples >= 1000");
+  // Each sample is a region look-up (microseconds): 1e7 take seconds, 2e9 took minutes.
+  if (samples < 1000 || samples > 10000000) {
+    throw OptionError("EvaluationOptions.samples", std::to_string(samples),
+                      "1000 <= samples <= 1e7");
   }
   if (!(deep_unsafe_depth >= 0.0) || !std::isfinite(deep_unsafe_depth)) {
     throw OptionError("EvaluationOptions.deep_unsafe_depth", FormatValue(deep_unsafe_depth),
@@ -152,14 +154,15 @@ std::vector<AreaError> ComputeBoundaryErrors(const FreeSpaceMap& given, const Gr
   std::vector<std::vector<Vec2>> best_point(n_walls);
   std::vector<double> cell_len(n_walls);
   {
-    // Cells along every wall: at most kMaxCells, whatever cell_length asks for.
-    constexpr double kMaxCells = 1e7;
+    // Cells along every wall: at most kMaxCells, whatever cell_length asks for (the evaluation
+    // holds about 2 KB per cell: 1e7 cells took 12 GB, 2e5 take about 400 MB).
+    constexpr double kMaxCells = 2e5;
     double total = 0.0;
     for (const WallSegment& wall : truth.walls) total += wall.Length() / options.cell_length;
     if (!(total <= kMaxCells)) {
       throw OptionError(
           "EvaluationOptions.cell_length", FormatValue(options.cell_length),
-          "at most 1e7 cells along the walls (" + FormatValue(total) +
+          "at most 2e5 cells along the walls (" + FormatValue(total) +
               " asked): cell_length >= " + FormatValue(options.cell_length * total / kMaxCells));
     }
   }

@@ -127,6 +127,18 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
   // 3. Voxel grid: one averaged point (and normal) per occupied leaf.
   auto t = Clock::now();
   if (options.voxel_grid) {
+    // PCL's grid indexes its cells with 32-bit integers and switches itself off (keeping every
+    // point) beyond; a leaf below float precision collapses all into one. Neither is allowed.
+    Eigen::AlignedBox3d box;
+    for (const Vec3& p : regulated.points) box.extend(p);
+    double cells = 1.0;
+    for (int a = 0; a < 3; ++a) cells *= std::floor(box.sizes()(a) / out.leaf_size) + 1.0;
+    const double smallest = std::cbrt(box.volume() / 1e9) + 1e-30;
+    if (!(cells < 2147483647.0) || !(static_cast<float>(out.leaf_size) > 0.0f)) {
+      throw OptionError("refinement.leaf_size", internal::ShortNumber(out.leaf_size),
+                        "at least about " + internal::ShortNumber(smallest) +
+                            " for this cloud (PCL's voxel grid holds at most 2^31 cells)");
+    }
     pcl::VoxelGrid<pcl::PointNormal> grid;
     grid.setInputCloud(cloud);
     const float leaf = static_cast<float>(out.leaf_size);

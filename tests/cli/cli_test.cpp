@@ -357,11 +357,13 @@ TEST(Cli, HostileInputsAreClearErrors) {
   // Dense lengths that would ask for minutes or gigabytes.
   expect("--dense --mls-radius 1000", 2, "at most 2000 points within the radius");
   expect("--dense --edge-spacing 1e-7", 2, "at most 1e+07 points on the mesh edges");
+  expect("--dense --leaf 1e-300", 2, "PCL's voxel grid holds at most 2^31 cells");
+  expect("--dense --leaf 1e-5", 2, "PCL's voxel grid holds at most 2^31 cells");
   // An evaluation cell so fine its cells would not fit in memory.
   ASSERT_EQ(Navspace("build --out " + dir + "/m").status, 0);
   const CliRun cell = Navspace("eval --map " + dir + "/m --cell 1e-6");
   EXPECT_EQ(cell.status, 2) << cell.output;
-  EXPECT_NE(cell.output.find("at most 1e7 cells along the walls"), std::string::npos)
+  EXPECT_NE(cell.output.find("at most 2e5 cells along the walls"), std::string::npos)
       << cell.output;
   // A pipe is read once: with its format given or detected from the same bytes, for points and
   // trajectory alike (PLY included, a binary format).

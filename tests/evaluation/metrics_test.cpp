@@ -63,7 +63,9 @@ TEST(EvaluationOptions, Validates) {
   o.samples = 10;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError,
                                 "^EvaluationOptions\\.samples = 10\\. Violated constraint: "
-                                "samples >= 1000");
+                                "1000 <= samples <= 1e7");
+  o.samples = 2000000000;  // minutes of look-ups
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "samples <= 1e7");
   o = {};
   o.cell_length = 0.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(Evaluate(FreeSpaceMap{}, Truth(), o), OptionError,

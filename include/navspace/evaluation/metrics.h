@@ -50,9 +50,9 @@
 namespace navspace {
 
 struct EvaluationOptions {
-  /// Length of the boundary cells along each wall, map units, > 0.
+  /// Length of the boundary cells along each wall, map units, > 0 (at most 2e5 cells in all).
   double cell_length = 0.25;
-  /// Monte Carlo samples for coverage, and again for the unsafe shares, >= 1000.
+  /// Monte Carlo samples for coverage, and again for the unsafe shares, 1000 to 1e7.
   int samples = 200000;
   /// Seed of the Monte Carlo sampler (std::mt19937_64, distributions implemented in navspace).
   std::uint64_t seed = 1;
