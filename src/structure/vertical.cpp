@@ -2,6 +2,8 @@
 #include "navspace/core/primitives.h"
 #include "navspace/structure/vertical.h"
 
+#include "core/format_internal.h"
+
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -316,43 +318,45 @@ std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x
 }
 
 void VerticalOptions::Validate() const {
-  if (floor_height && !std::isfinite(*floor_height)) {
-    throw OptionError("vertical.floor_height", std::to_string(*floor_height),
-                      "a finite height, or auto");
+  // Within the extent navspace supports (kMaxMapExtent): a plane at 1e308 overflowed the
+  // regions' faces and every seed was reported blocked for a wrong reason.
+  if (floor_height && !(std::abs(*floor_height) <= 1e15)) {
+    throw OptionError("vertical.floor_height", internal::ShortNumber(*floor_height),
+                      "a finite height within 1e15, or auto");
   }
-  if (ceiling_height && !std::isfinite(*ceiling_height)) {
-    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height),
-                      "a finite height, or auto");
+  if (ceiling_height && !(std::abs(*ceiling_height) <= 1e15)) {
+    throw OptionError("vertical.ceiling_height", internal::ShortNumber(*ceiling_height),
+                      "a finite height within 1e15, or auto");
   }
   if (up && !(up->allFinite() && up->norm() > 1e-9 && std::isfinite(up->norm()))) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
   }
   if (plane_tolerance && !(*plane_tolerance > 0.0 && std::isfinite(*plane_tolerance))) {
-    throw OptionError("vertical.plane_tolerance", std::to_string(*plane_tolerance),
+    throw OptionError("vertical.plane_tolerance", internal::ShortNumber(*plane_tolerance),
                       "plane_tolerance > 0 and finite, or auto");
   }
   if (height_cap && !(*height_cap > 0.0 && std::isfinite(*height_cap))) {
-    throw OptionError("vertical.height_cap", std::to_string(*height_cap),
+    throw OptionError("vertical.height_cap", internal::ShortNumber(*height_cap),
                       "height_cap > 0 and finite, or auto");
   }
   if (!(max_plane_tilt_deg > 0.0 && max_plane_tilt_deg <= 45.0)) {
-    throw OptionError("vertical.max_plane_tilt_deg", std::to_string(max_plane_tilt_deg),
+    throw OptionError("vertical.max_plane_tilt_deg", internal::ShortNumber(max_plane_tilt_deg),
                       "0 < max_plane_tilt_deg <= 45");
   }
   if (!(min_plane_support > 0.0 && min_plane_support <= 1.0)) {
-    throw OptionError("vertical.min_plane_support", std::to_string(min_plane_support),
+    throw OptionError("vertical.min_plane_support", internal::ShortNumber(min_plane_support),
                       "0 < min_plane_support <= 1");
   }
   if (tile_size && !(*tile_size > 0.0 && std::isfinite(*tile_size))) {
-    throw OptionError("vertical.tile_size", std::to_string(*tile_size),
+    throw OptionError("vertical.tile_size", internal::ShortNumber(*tile_size),
                       "tile_size > 0 and finite, or auto");
   }
   if (min_tile_support < 3 || min_tile_support > 1000) {
-    throw OptionError("vertical.min_tile_support", std::to_string(min_tile_support),
+    throw OptionError("vertical.min_tile_support", internal::ShortNumber(min_tile_support),
                       "3 <= min_tile_support <= 1000");
   }
   if (floor_height && ceiling_height && !(*floor_height < *ceiling_height)) {
-    throw OptionError("vertical.ceiling_height", std::to_string(*ceiling_height),
+    throw OptionError("vertical.ceiling_height", internal::ShortNumber(*ceiling_height),
                       "ceiling_height > floor_height");
   }
 }

@@ -348,6 +348,7 @@ TEST(Cli, HostileInputsAreClearErrors) {
   expect(points_and_tum + " --box-half-extent 1e-300", 2, "at least 1e-3 of the map's local");
   expect(points_and_tum + " --box-half-extent 5000", 2, "at most the extent of the map points");
   expect(points_and_tum + " --ceiling inf", 2, "ceiling_height = inf");
+  expect(points_and_tum + " --ceiling 1e308", 2, "a finite height within 1e15");
   expect(points_and_tum + " --floor nan", 2, "floor_height = nan");
   expect(points_and_tum + " --floor 5", 2, "below the trajectory");
   expect(points_and_tum + " --ceiling -1", 2, "above the trajectory");
