@@ -53,8 +53,20 @@ std::string ReadWholeFile(const std::string& path) {
     constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
     in.clear();  // the failed seek on a pipe set failbit; nothing was consumed
     char buf[1 << 16];
+    constexpr std::size_t kFirstLineBytes = std::size_t{16} << 20;
+    bool line_seen = false;
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
+      // Every format read here starts with a line (a header or data): a stream without a line
+      // end in its first 16 MiB (/dev/zero) is not one, and need not be read to 1 GiB to know.
+      if (!line_seen && data.size() >= kFirstLineBytes) {
+        if (data.find_first_of("\r\n") == std::string::npos) {
+          throw InputError(path, 1,
+                           "no line end in the first 16 MiB of a stream (a pipe or device): not "
+                           "a map file?");
+        }
+        line_seen = true;
+      }
       if (data.size() > kMaxStreamBytes) {
         throw InputError(path, 0,
                          "more than 1 GiB read from a stream without an end (a pipe or device): "

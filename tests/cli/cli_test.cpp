@@ -397,9 +397,10 @@ TEST(Cli, HostileInputsAreClearErrors) {
 }
 
 // Hostile inputs found by a second round of probes: a config read from a pipe applies (it is
-// read once), a device as config is refused, an option twice in a config names both lines, a
-// pipe cannot be both points and trajectory, an output folder that cannot be created is named
-// in a clean message, and far goals, huge radii and time limits are refused before planning.
+// read once), a device as config or as points is refused at once, an option twice in a config names
+// both lines, a pipe cannot be both points and trajectory, an output folder that cannot be created
+// is named in a clean message, and far goals, huge radii and time limits are refused before
+// planning.
 TEST(Cli, HostileInputsSecondRound) {
   const std::string dir = test::ScratchDir("hostile2");
   ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
@@ -412,6 +413,11 @@ TEST(Cli, HostileInputsSecondRound) {
   const CliRun device = Navspace("--config /dev/zero build" + inputs + " --out " + dir + "/m2");
   EXPECT_EQ(device.status, 2) << device.output;
   EXPECT_NE(device.output.find("over 1 MiB"), std::string::npos) << device.output;
+  const CliRun zeros = Navspace("build --points-format xyz --points /dev/zero --trajectory " + tum +
+                                " --out " + dir + "/m5");
+  EXPECT_EQ(zeros.status, 2) << zeros.output;
+  EXPECT_NE(zeros.output.find("no line end in the first 16 MiB of a stream"), std::string::npos)
+      << zeros.output;
   test::WriteFile(dir + "/twice.ini", "[build]\nseed-spacing = 0.5\nseed-spacing = 0.6\n");
   const CliRun twice =
       Navspace("--config " + dir + "/twice.ini build" + inputs + " --out " + dir + "/m3");
