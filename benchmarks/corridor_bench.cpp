@@ -162,27 +162,14 @@ void BM_CorridorFixedIpopt(benchmark::State& s) { Run(s, nt::CorridorSolver::kIp
 void BM_CorridorFreeBanded(benchmark::State& s) { Run(s, nt::CorridorSolver::kBanded, false); }
 void BM_CorridorFreeIpopt(benchmark::State& s) { Run(s, nt::CorridorSolver::kIpopt, false); }
 
-BENCHMARK(BM_CorridorFixedBanded)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CorridorFixedIpopt)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CorridorFreeBanded)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Unit(benchmark::kMillisecond);
+// Regions 5 to 100 (Ipopt with free durations to 20: a full run of it takes minutes).
+void Regions(benchmark::internal::Benchmark* b) {
+  for (const int n : {5, 10, 20, 50, 100}) b->Arg(n);
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_CorridorFixedBanded)->Apply(Regions);
+BENCHMARK(BM_CorridorFixedIpopt)->Apply(Regions);
+BENCHMARK(BM_CorridorFreeBanded)->Apply(Regions);
 BENCHMARK(BM_CorridorFreeIpopt)
     ->Arg(5)
     ->Arg(10)

@@ -267,6 +267,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                                     const CorridorOptions& options) {
   options.Validate();
   const auto t0 = Clock::now();
+  const bool trace = std::getenv("NAVSPACE_CORRIDOR_TRACE") != nullptr;  // a line per solve
   CorridorTrajectory out;
   auto fail = [&](CorridorStatus status, const std::string& message) {
     out.status = status;
@@ -312,9 +313,9 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
   std::vector<Polytope> solve_regions;
   for (int k = 0; k < N; ++k) {
     const Polytope P = Eroded(regions[k], erode);
-    // A centre strictly inside proves the eroded region is not empty, converged or not (the
+    // The seed, inside its region, is the usual proof the eroded region is not empty; the ball
+    // only where erosion covers it. A centre strictly inside proves it, converged or not (the
     // barrier can stall short of its tolerance where the largest ball is not unique).
-    // The seed, inside its region, is the usual proof; the ball only where erosion covers it.
     const Vec3& seed = map.regions[sequence[k]].seed;
     if (seed.allFinite() && Violation(P, seed) < 0.0) {
       solve_regions.push_back(P);
@@ -442,7 +443,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                 : internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations);
       ++out.convex_solves;
       out.solver_iterations += sol.iterations;
-      if (std::getenv("NAVSPACE_CORRIDOR_TRACE") != nullptr) {
+      if (trace) {
         std::fprintf(stderr, "solve %d: T sum %.4f, %s after %d (%s)\n", out.convex_solves,
                      durations.sum(), sol.converged ? "converged" : "failed", sol.iterations,
                      sol.message.c_str());

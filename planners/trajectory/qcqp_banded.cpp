@@ -5,11 +5,12 @@
 // envelope with no pivoting and no fill outside it: O(pieces) work per iteration instead of a
 // general sparse factorisation's set-up.
 //
-// Method: Mehrotra's predictor-corrector on the slack form g(x) + s = 0, s >= 0 (the quadratic
-// limits stay quadratic: their Hessian enters the Newton matrix exactly), one step length for
-// primal and dual, fraction to the boundary 0.995. Static regularisation 1e-10 (relative) of
-// both diagonal blocks, pivots of the wrong sign replaced, then iterative refinement against
-// the unregularised matrix, so the steps are those of the exact KKT system.
+// Method: Mehrotra's predictor-corrector on the slack form g(x) + s = 0, s >= 0, one step length
+// for primal and dual, fraction to the boundary 0.995. The limits w |c|^2 <= 1 are written as
+// sqrt(w |c|^2 + 1) <= sqrt(2), the same set but linear far outside; their Hessian enters the
+// Newton matrix exactly. Each primal diagonal entry is raised by 1e-12 of itself, a pivot of the
+// wrong sign is replaced, and the solve is refined against the exact matrix where needed, so the
+// steps are those of the exact KKT system.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -45,7 +46,6 @@ class Envelope {
     diag_.assign(first_.size(), 0.0);
   }
   int size() const { return static_cast<int>(first_.size()); }
-  void SetZero() { std::fill(values_.begin(), values_.end(), 0.0); }
   /// Entry (i, j) of the lower triangle, first(i) <= j <= i.
   double& At(int i, int j) { return values_[start_[i] + j - first_[i]]; }
   /// Index in values() of (i, j) or (j, i), whichever is in the lower triangle.
@@ -127,7 +127,8 @@ class Envelope {
   std::vector<double> values_, diag_;
 };
 
-// An inequality g(x) <= 0: linear, g = c^T x - d; or a norm row, g = w sum_a (c^T x_a)^2 - 1.
+// An inequality g(x) <= 0: linear, g = c^T x - d; or a norm row, g = sqrt(w |c|^2 + 1) - sqrt(2)
+// with c_a = sum_t coef_t x(var_t + a block), the point's coordinate a.
 struct Inequality {
   int source = 0;  // index of its row in Qcqp::linear or Qcqp::norms
   bool norm = false;
@@ -278,9 +279,7 @@ class Solver {
       }
     }
     lin_scale = lin > 0 ? std::max(lin_scale / lin, 1e-12) : 1.0;
-    double curvature = 0.0;
-    for (const Eigen::MatrixXd& h : p_.hessian)
-      curvature = std::max(curvature, h.cwiseAbs().maxCoeff());
+    const double curvature = QcqpCurvature(p_);
     const double grad_scale = std::max(hx0.cwiseAbs().maxCoeff(), 1e-12);
     for (int i = 0; i < m; ++i) {
       const double typical = ineq_[i].norm ? 1.0 : lin_scale;
@@ -291,8 +290,8 @@ class Solver {
     // The complementarity a well-posed problem has at most, for telling divergence apart.
     const double gap_scale = std::max(std::abs(f0), curvature * lin_scale * lin_scale);
 
-    Eigen::VectorXd rd(n_), re(me), rin(m), hx(n_), rhs(kkt_.size()), sol(kkt_.size());
-    Eigen::VectorXd dx(n_), dy(me), ds(m), dl(m), dx_aff, ds_aff(m), dl_aff(m);
+    Eigen::VectorXd rd(n_), re(me), rin(m), hx(n_);
+    Eigen::VectorXd dx(n_), dy(me), ds(m), dl(m);
     // Per norm row: w c / root (c = c^T x_a for each axis) and root = sqrt(w |c|^2 + 1).
     std::vector<Eigen::Vector3d> norm_value(m);
     std::vector<double> norm_root(m, 1.0);
@@ -310,11 +309,9 @@ class Solver {
       const double f = 0.5 * x.dot(hx);
       const double gap = m > 0 ? s.dot(lambda) : 0.0;
       double primal = re.size() > 0 ? re.cwiseAbs().maxCoeff() : 0.0;
-      double primal_norm = 0.0;
-      for (int i = 0; i < m; ++i) {
-        (ineq_[i].norm ? primal_norm : primal) =
-            std::max(ineq_[i].norm ? primal_norm : primal, std::abs(rin(i)));
-      }
+      if (linear_rows_ > 0) primal = std::max(primal, rin.head(linear_rows_).cwiseAbs().maxCoeff());
+      const double primal_norm =
+          m > linear_rows_ ? rin.tail(m - linear_rows_).cwiseAbs().maxCoeff() : 0.0;
       const double dual_scale = std::max(1.0, hx.cwiseAbs().maxCoeff());
       const double dual = rd.cwiseAbs().maxCoeff();
       out.iterations = it;
@@ -398,10 +395,8 @@ class Solver {
   }
 
  private:
-  // Variable of term t of inequality q on axis a (norm rows: the point's coordinate a).
-  int TermVar(const Inequality& q, int t, int a) const {
-    return q.norm ? var_[t] + a * p_.block : var_[t];
-  }
+  // Variable of term t of a norm row on axis a: the point's coordinate a.
+  int NormVar(int t, int a) const { return var_[t] + a * p_.block; }
 
   void Values(const Eigen::VectorXd& x, Eigen::VectorXd* g,
               std::vector<Eigen::Vector3d>* norm_value = nullptr,
@@ -416,7 +411,7 @@ class Solver {
       }
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (int t = q.begin; t < q.end; ++t) {
-        for (int a = 0; a < 3; ++a) c(a) += coef_[t] * x(TermVar(q, t, a));
+        for (int a = 0; a < 3; ++a) c(a) += coef_[t] * x(NormVar(t, a));
       }
       // sqrt(w |c|^2 + 1) - sqrt(2) <= 0, the same set as w |c|^2 <= 1 but growing linearly,
       // so far outside (short durations) a Newton step is not undone by the square.
@@ -427,35 +422,6 @@ class Solver {
     }
   }
 
-  // out += scale * gradient of inequality i.
-  void AddGradient(int i, const Eigen::Vector3d& norm_value, double scale,
-                   Eigen::VectorXd* out) const {
-    const Inequality& q = ineq_[i];
-    for (int t = q.begin; t < q.end; ++t) {
-      if (!q.norm) {
-        (*out)(var_[t]) += scale * coef_[t];
-      } else {
-        for (int a = 0; a < 3; ++a) {
-          (*out)(TermVar(q, t, a)) += scale * norm_value(a) * coef_[t];
-        }
-      }
-    }
-  }
-  double GradientDot(int i, const Eigen::Vector3d& norm_value, const Eigen::VectorXd& v) const {
-    const Inequality& q = ineq_[i];
-    double r = 0.0;
-    for (int t = q.begin; t < q.end; ++t) {
-      if (!q.norm) {
-        r += coef_[t] * v(var_[t]);
-      } else {
-        for (int a = 0; a < 3; ++a) {
-          r += norm_value(a) * coef_[t] * v(TermVar(q, t, a));
-        }
-      }
-    }
-    return r;
-  }
-
   // out += J^T scale (J: the inequalities' Jacobian), linear rows in one tight loop.
   void AddJacobianTranspose(const Eigen::VectorXd& scale, const std::vector<Eigen::Vector3d>& nv,
                             Eigen::VectorXd* out) const {
@@ -464,8 +430,11 @@ class Solver {
       const double w = scale(i);
       for (int t = ineq_[i].begin; t < ineq_[i].end; ++t) o[var_[t]] += w * coef_[t];
     }
+    // A norm row's gradient on term t, axis a: nv[i](a) coef_t.
     for (int i = linear_rows_; i < static_cast<int>(ineq_.size()); ++i) {
-      AddGradient(i, nv[i], scale(i), out);
+      for (int t = ineq_[i].begin; t < ineq_[i].end; ++t) {
+        for (int a = 0; a < 3; ++a) o[NormVar(t, a)] += scale(i) * nv[i](a) * coef_[t];
+      }
     }
   }
   // out = J v.
@@ -478,7 +447,11 @@ class Solver {
       (*out)(i) = r;
     }
     for (int i = linear_rows_; i < static_cast<int>(ineq_.size()); ++i) {
-      (*out)(i) = GradientDot(i, nv[i], v);
+      double r = 0.0;
+      for (int t = ineq_[i].begin; t < ineq_[i].end; ++t) {
+        for (int a = 0; a < 3; ++a) r += nv[i](a) * coef_[t] * x[NormVar(t, a)];
+      }
+      (*out)(i) = r;
     }
   }
 
@@ -529,22 +502,19 @@ class Solver {
       int count = 0;
       for (int t = q.begin; t < q.end; ++t) {
         for (int a = 0; a < 3; ++a) {
-          terms[count] = var_pos_[TermVar(q, t, a)];
+          terms[count] = var_pos_[NormVar(t, a)];
           grad[count++] = nv[i](a) * coef_[t];
         }
       }
       for (int u = 0; u < count; ++u) {
         for (int v = 0; v <= u; ++v) kkt_.Add(terms[u], terms[v], ratio * grad[u] * grad[v]);
       }
-      if (q.norm) {
-        // and lambda w / root times coef coef^T on each axis.
-        const double h = q.weight * lambda(i) / roots[i];
-        for (int t = q.begin; t < q.end; ++t) {
-          for (int t2 = q.begin; t2 <= t; ++t2) {
-            for (int a = 0; a < 3; ++a) {
-              kkt_.Add(var_pos_[TermVar(q, t, a)], var_pos_[TermVar(q, t2, a)],
-                       h * coef_[t] * coef_[t2]);
-            }
+      // and lambda w / root times coef coef^T on each axis.
+      const double h = q.weight * lambda(i) / roots[i];
+      for (int t = q.begin; t < q.end; ++t) {
+        for (int t2 = q.begin; t2 <= t; ++t2) {
+          for (int a = 0; a < 3; ++a) {
+            kkt_.Add(var_pos_[NormVar(t, a)], var_pos_[NormVar(t2, a)], h * coef_[t] * coef_[t2]);
           }
         }
       }

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,12 +53,20 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
 
 /// The same problem by our own interior point method on the KKT system's band (qcqp_banded.cpp):
 /// same stopping rules in effect (constraint violation below `violation_tolerance`, relative
-/// dual residual and complementarity below 1e-9 and 1e-10) and multipliers in Ipopt's sign.
+/// dual residual and complementarity below 1e-9) and multipliers in Ipopt's sign.
 /// Needs the corridor's structure (inequalities within one piece, equalities within two
 /// consecutive ones); says so in `message` otherwise. For tuning, NAVSPACE_IPM_TRACE set in the
 /// environment prints a line per iteration on stderr (NAVSPACE_CORRIDOR_TRACE: one per solve).
 QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
                              int max_iterations = 500);
+
+/// The largest entry of the cost's Hessian: both solvers' sense of the cost's scale.
+inline double QcqpCurvature(const Qcqp& p) {
+  double curvature = 0.0;
+  for (const Eigen::MatrixXd& h : p.hessian)
+    curvature = std::max(curvature, h.cwiseAbs().maxCoeff());
+  return curvature;
+}
 
 /// For the derivative tests: the cost, its gradient, the rows and their Jacobian (dense), and the
 /// Hessian of sum_r lambda_r g_r + sigma f (dense), as Ipopt sees them.

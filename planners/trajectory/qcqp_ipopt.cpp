@@ -223,9 +223,7 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
   app->Options()->SetStringValue("mu_strategy", "monotone");
   // The cost's size follows T^(1 - 2 r): durations of tens of seconds make it 1e-6 and less,
   // below Ipopt's absolute tolerances. Scaled by its Hessian, its curvature is about 1.
-  double curvature = 0.0;
-  for (const Eigen::MatrixXd& h : problem.hessian)
-    curvature = std::max(curvature, h.cwiseAbs().maxCoeff());
+  const double curvature = QcqpCurvature(problem);
   if (curvature > 0.0 && std::isfinite(curvature)) {
     app->Options()->SetNumericValue("obj_scaling_factor", 1.0 / curvature);
   }

@@ -81,13 +81,13 @@ int RunBuild(const BuildArgs& a) {
     std::error_code ec;
     const bool points_stream =
         std::filesystem::exists(a.points, ec) && !std::filesystem::is_regular_file(a.points, ec);
-    const std::string once = "a file: " + a.points +
-                             " is a pipe or device, which gives its bytes once (save it to a file)";
     if (points_stream &&
         (a.trajectory == a.points ||
          (a.trajectory.empty() && (pf == PointFormat::kBal || pf == PointFormat::kAuto)))) {
       throw OptionError("trajectory",
-                        a.trajectory.empty() ? "(none: the BAL cameras)" : a.trajectory, once);
+                        a.trajectory.empty() ? "(none: the BAL cameras)" : a.trajectory,
+                        "a file: " + a.points +
+                            " is a pipe or device, which gives its bytes once (save it to a file)");
     }
     input = ReadMapPoints(a.points, pf);
     std::string traj_path = a.trajectory;

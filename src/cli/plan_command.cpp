@@ -24,6 +24,7 @@
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/ompl/setup.h"
+#include "navspace/pipeline/build.h"
 #include "navspace/planning/region_graph.h"
 #include "navspace/render/profile.h"
 #include "navspace/render/top_view.h"
@@ -127,13 +128,14 @@ int RunPlan(const PlanArgs& a) {
   } else {
     goal = ParseXyz("goal", a.goal);
   }
-  for (const auto& [name, x] :
-       {std::pair<const char*, const Vec3&>{"start", start}, {"goal", goal}}) {
-    if (!(x.cwiseAbs().maxCoeff() <= 1e15)) {
-      throw OptionError(name, std::string(name) == "start" ? a.start : a.goal,
+  auto within_extent = [](const char* name, const std::string& text, const Vec3& x) {
+    if (!(x.cwiseAbs().maxCoeff() <= kMaxMapExtent)) {
+      throw OptionError(name, text,
                         "a point within 1e15 of the origin (the extent navspace supports)");
     }
-  }
+  };
+  within_extent("start", a.start, start);
+  within_extent("goal", a.goal, goal);
 
   const RobotShape shape =
       a.robot_radius > 0.0 ? RobotShape::Sphere(a.robot_radius) : RobotShape::Point();

@@ -35,6 +35,9 @@ bool IsSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 
+// Every format read here starts with a line (a header or data) ending within this many bytes.
+constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
+
 }  // namespace
 
 std::string ReadWholeFile(const std::string& path) {
@@ -53,13 +56,12 @@ std::string ReadWholeFile(const std::string& path) {
     constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
     in.clear();  // the failed seek on a pipe set failbit; nothing was consumed
     char buf[1 << 16];
-    constexpr std::size_t kFirstLineBytes = std::size_t{16} << 20;
     bool line_seen = false;
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
-      // Every format read here starts with a line (a header or data): a stream without a line
-      // end in its first 16 MiB (/dev/zero) is not one, and need not be read to 1 GiB to know.
-      if (!line_seen && data.size() >= kFirstLineBytes) {
+      // A stream without a line end in its first 16 MiB (/dev/zero) is no file of ours, and
+      // need not be read to 1 GiB to know.
+      if (!line_seen && data.size() >= kMaxFirstLine) {
         if (data.find_first_of("\r\n") == std::string::npos) {
           throw InputError(path, 1,
                            "no line end in the first 16 MiB of a stream (a pipe or device): not "
@@ -93,7 +95,6 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
   std::string data;
   // At least max_bytes, and more where no line has ended yet (an ORB-SLAM keyframe line can be
   // longer than the prefix), up to kMaxFirstLine.
-  constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
   std::size_t want = max_bytes;
   while (true) {
     const std::size_t have = data.size();

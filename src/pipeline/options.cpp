@@ -80,16 +80,17 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   // Seeds far closer than the map's detail grow regions that overlap by the thousand: the
   // adjacency grows with their square (minutes and gigabytes), for no region a coarser spacing
   // would not give.
-  if (!(*o.seed_spacing >= 0.02 * scale.local)) {
-    throw OptionError("seed_spacing", internal::ShortNumber(*o.seed_spacing),
-                      "at least 1/50 of the map's local scale (" +
-                          internal::ShortNumber(0.02 * scale.local) + " map units)");
-  }
-  if (occupied && !(*o.observed_free.cell_size >= 0.02 * scale.local)) {
-    throw OptionError("observed_free.cell_size", internal::ShortNumber(*o.observed_free.cell_size),
-                      "at least 1/50 of the map's local scale (" +
-                          internal::ShortNumber(0.02 * scale.local) +
-                          " map units): finer cells take minutes and gigabytes");
+  auto at_least_a_fiftieth = [&](const char* field, double value, const std::string& why) {
+    if (!(value >= 0.02 * scale.local)) {
+      throw OptionError(field, internal::ShortNumber(value),
+                        "at least 1/50 of the map's local scale (" +
+                            internal::ShortNumber(0.02 * scale.local) + " map units)" + why);
+    }
+  };
+  at_least_a_fiftieth("seed_spacing", *o.seed_spacing, "");
+  if (occupied) {
+    at_least_a_fiftieth("observed_free.cell_size", *o.observed_free.cell_size,
+                        ": finer cells take minutes and gigabytes");
   }
   const double extent = std::max(scale.extent, scale.local);
   if (o.box_half_extent && *o.box_half_extent > extent) {

@@ -131,10 +131,14 @@ RefinedCloud RefinePoints(const RegulatedCloud& regulated, const RefinementOptio
     // point) beyond; a leaf below float precision collapses all into one. Neither is allowed.
     Eigen::AlignedBox3d box;
     for (const Vec3& p : regulated.points) box.extend(p);
-    double cells = 1.0;
-    for (int a = 0; a < 3; ++a) cells *= std::floor(box.sizes()(a) / out.leaf_size) + 1.0;
-    const double smallest = std::cbrt(box.volume() / 1e9) + 1e-30;
-    if (!(cells < 2147483647.0) || !(static_cast<float>(out.leaf_size) > 0.0f)) {
+    auto fits = [&](double leaf) {
+      double cells = 1.0;
+      for (int a = 0; a < 3; ++a) cells *= std::floor(box.sizes()(a) / leaf) + 1.0;
+      return cells < 2147483647.0 && static_cast<float>(leaf) > 0.0f;
+    };
+    if (!fits(out.leaf_size)) {
+      double smallest = std::max(out.leaf_size, 1e-300);  // doubled until it fits: the advice
+      while (!fits(smallest)) smallest *= 2.0;
       throw OptionError("refinement.leaf_size", internal::ShortNumber(out.leaf_size),
                         "at least about " + internal::ShortNumber(smallest) +
                             " for this cloud (PCL's voxel grid holds at most 2^31 cells)");
