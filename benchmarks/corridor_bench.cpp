@@ -155,12 +155,21 @@ void Run(benchmark::State& state, nt::CorridorSolver solver, bool fixed) {
     benchmark::DoNotOptimize(r);
   }
   Report(state, c, r, o);
+  if (!fixed && solver == nt::CorridorSolver::kBanded && r.status == nt::CorridorStatus::kSolved) {
+    // Against Ipopt on the whole problem (control points and durations together), untimed.
+    nt::CorridorOptions whole = o;
+    whole.solver = nt::CorridorSolver::kIpoptFull;
+    const nt::CorridorTrajectory w = nt::OptimizeCorridor(
+        c.map, c.sequence, At(c.waypoints.front()), At(c.waypoints.back()), whole);
+    if (w.status == nt::CorridorStatus::kSolved) state.counters["vs_whole"] = r.cost / w.cost;
+  }
 }
 
 void BM_CorridorFixedBanded(benchmark::State& s) { Run(s, nt::CorridorSolver::kBanded, true); }
 void BM_CorridorFixedIpopt(benchmark::State& s) { Run(s, nt::CorridorSolver::kIpopt, true); }
 void BM_CorridorFreeBanded(benchmark::State& s) { Run(s, nt::CorridorSolver::kBanded, false); }
 void BM_CorridorFreeIpopt(benchmark::State& s) { Run(s, nt::CorridorSolver::kIpopt, false); }
+void BM_CorridorWholeIpopt(benchmark::State& s) { Run(s, nt::CorridorSolver::kIpoptFull, false); }
 
 // Regions 5 to 100 (Ipopt with free durations to 20: a full run of it takes minutes).
 void Regions(benchmark::internal::Benchmark* b) {
@@ -176,6 +185,7 @@ BENCHMARK(BM_CorridorFreeIpopt)
     ->Arg(20)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK(BM_CorridorWholeIpopt)->Apply(Regions)->Iterations(1);
 
 }  // namespace
 

@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 navspace_integration_library(navspace_trajectory trajectory SHARED
-  bezier.cpp corridor.cpp qcqp_banded.cpp qcqp_ipopt.cpp)
+  bezier.cpp corridor.cpp full_ipopt.cpp qcqp_banded.cpp qcqp_ipopt.cpp)
 target_link_libraries(navspace_trajectory PUBLIC navspace::navspace PRIVATE PkgConfig::IPOPT)
 
 if(NAVSPACE_BUILD_TESTS)

@@ -18,6 +18,11 @@ namespace {
 using internal::Qcqp;
 using Clock = std::chrono::steady_clock;
 
+// Relative optimality (dual residual, complementarity) the descent's trials are solved to: the
+// line search and the duration gradient need no more, and the cost is then within about this of
+// the trial's optimum. Feasibility is never relaxed.
+constexpr double kTrialOptimality = 1e-6;
+
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.4g", v);
@@ -157,6 +162,82 @@ Qcqp CorridorProblem::Build(const Eigen::VectorXd& T, std::vector<int>* linear_e
                          {{i, 1.0}, {i + 1, -2.0}, {i + 2, 1.0}},
                          std::pow(n * (n - 1.0) / (amax * T(k) * T(k)), 2)});
       norm_exponents->push_back(4);
+    }
+  }
+  return p;
+}
+
+FullProblem CorridorProblem::BuildFull(const Eigen::VectorXd& T0, const Eigen::VectorXd& x0) const {
+  const int N = static_cast<int>(regions_.size());
+  const int n = degree_, block = n + 1, c = o_.continuity;
+  FullProblem p;
+  p.pieces = N;
+  p.block = block;
+  p.smoothness = smoothness_;
+  p.cost_exponent = 2 * o_.cost_order - 1;
+  p.time_weight = o_.time_weight;
+  p.start.resize(p.num_vars());
+  p.start << x0, T0.array().log().matrix();
+  using Term = FullProblem::Term;
+  for (int k = 0; k < N; ++k) {
+    const Polytope& P = regions_[k];
+    for (const int f : faces_[k]) {
+      for (int i = 0; i <= n; ++i) {
+        Term t;
+        t.piece = k;
+        for (int a = 0; a < 3; ++a) t.terms.emplace_back(a * block + i, P.A()(f, a));
+        p.rows.push_back({{t}, -2e19, P.b()(f) - o_.robot_radius - safety_});
+      }
+    }
+  }
+  // The s-th derivative at the start (end) of piece k times `scale`: finite-difference
+  // coefficients times n!/(n-s)! / T_k^s.
+  auto derivative = [&](int k, int a, int s, bool at_end, double scale) {
+    Term t;
+    t.piece = k;
+    t.exponent = s;
+    const int first = at_end ? n - s : 0;
+    for (int j = 0; j <= s; ++j) {
+      const double coef = ((s - j) % 2 == 0 ? 1.0 : -1.0) * Binomial(s, j) * Falling(n, s);
+      t.terms.emplace_back(a * block + first + j, coef * scale);
+    }
+    return t;
+  };
+  for (const bool at_goal : {false, true}) {
+    const State& st = at_goal ? goal_ : start_;
+    const int k = at_goal ? N - 1 : 0;
+    for (int s = 0; s <= std::min(c, 2); ++s) {
+      const Vec3 value = s == 0 ? st.position : s == 1 ? st.velocity : st.acceleration;
+      const double scale = std::pow(T0(k), s) / Falling(n, s);
+      for (int a = 0; a < 3; ++a) {
+        p.rows.push_back(
+            {{derivative(k, a, s, at_goal, scale)}, value(a) * scale, value(a) * scale});
+      }
+    }
+  }
+  for (int k = 0; k + 1 < N; ++k) {
+    for (int s = 0; s <= c; ++s) {
+      const double scale = std::pow(std::min(T0(k), T0(k + 1)), s) / Falling(n, s);
+      for (int a = 0; a < 3; ++a) {
+        p.rows.push_back(
+            {{derivative(k, a, s, true, scale), derivative(k + 1, a, s, false, -scale)}, 0, 0});
+      }
+    }
+  }
+  const double vmax = o_.max_velocity * (1.0 - 1e-6), amax = o_.max_acceleration * (1.0 - 1e-6);
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < n; ++i) {
+      p.rows.push_back(
+          {{Term{k, 2, true, std::pow(n / vmax, 2), {{i, -1.0}, {i + 1, 1.0}}}}, -2e19, 1.0});
+    }
+    for (int i = 0; i + 1 < n; ++i) {
+      p.rows.push_back({{Term{k,
+                              4,
+                              true,
+                              std::pow(n * (n - 1.0) / amax, 2),
+                              {{i, 1.0}, {i + 1, -2.0}, {i + 2, 1.0}}}},
+                        -2e19,
+                        1.0});
     }
   }
   return p;
@@ -371,6 +452,33 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                                 std::sqrt(n * (n - 1.0) * L / options.max_acceleration), floor_T});
     T(k) = options.durations.empty() ? (moving ? 1.5 : 1.0) * Tk : options.durations[k];
   }
+  // Moving ends fix the first control points of the end pieces (P1 = P0 + v T / n, P2 = P0 +
+  // 2 v T / n + a T^2 / (n (n - 1)), mirrored at the goal): too long a piece carries them out of
+  // its region or past the speed limit. Shorten such a piece until they fit.
+  auto ends_fit = [&](int k, double Tk) {
+    for (const bool at_goal : {false, true}) {
+      if (k != (at_goal ? N - 1 : 0)) continue;
+      const State& st = at_goal ? goal : start;
+      const double sign = at_goal ? -1.0 : 1.0;
+      const Vec3 p1 = st.position + sign * st.velocity * Tk / n;
+      const Vec3 p2 = st.position + sign * 2.0 * st.velocity * Tk / n +
+                      (c >= 2 ? 1.0 : 0.0) * st.acceleration * Tk * Tk / (n * (n - 1.0));
+      if (Violation(solve_regions[k], p1) > 0.0 || Violation(solve_regions[k], p2) > 0.0) {
+        return false;
+      }
+      if ((st.velocity + sign * st.acceleration * Tk / (n - 1.0)).norm() > options.max_velocity) {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (moving && options.durations.empty()) {
+    for (const int k : {0, N - 1}) {
+      for (int shrink = 0; shrink < 60 && !ends_fit(k, T(k)); ++shrink) {
+        T(k) = std::max(0.8 * T(k), floor_T);
+      }
+    }
+  }
   Eigen::VectorXd x0(N * 3 * (n + 1));
   for (int k = 0; k < N; ++k) {
     for (int i = 0; i <= n; ++i) {
@@ -382,7 +490,8 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
   // Faces that can bind: those within reach of the piece's warm-start control points (its
   // chord, and the overlaps' depth); the others are checked after each solve and added back
   // where crossed.
-  for (int k = 0; k < N; ++k) {
+  const bool whole = options.solver == CorridorSolver::kIpoptFull && options.durations.empty();
+  for (int k = 0; k < N && !whole; ++k) {
     Eigen::AlignedBox3d local;
     for (const Vec3& v : map.regions[sequence[k]].vertices) local.extend(v);
     const double reach = (waypoints[k + 1] - waypoints[k]).norm() + 0.1 * local.sizes().norm();
@@ -429,7 +538,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
   // A trial of the descent gets fewer iterations: a trial that needs many is near infeasible
   // (too short), and a shorter step serves as well.
   auto solve = [&](const Eigen::VectorXd& durations, const Eigen::VectorXd& start_x,
-                   int max_iterations = 500) {
+                   int max_iterations = 500, double optimality = 1e-9) {
     Solved s;
     std::vector<int> linear_exp, norm_exp;
     Qcqp p;
@@ -438,9 +547,9 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
       p = problem.Build(durations, &linear_exp, &norm_exp);
       p.start = start_x;
       const bool first = out.convex_solves == 0;
-      sol = options.solver == CorridorSolver::kIpopt
-                ? internal::SolveQcqp(p, 0.1 * safety, max_iterations)
-                : internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations);
+      sol = options.solver == CorridorSolver::kBanded
+                ? internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations, optimality)
+                : internal::SolveQcqp(p, 0.1 * safety, max_iterations);
       ++out.convex_solves;
       out.solver_iterations += sol.iterations;
       if (trace) {
@@ -484,36 +593,78 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                   "no trajectory meets the limits and boundary states (" + best.message + ")");
     }
   }
-  // Time allocation: gradient descent on log T with a step that grows after a success and
-  // shrinks after a failure. A trial too short for the limits has no feasible convex problem
-  // (the cost is infinite there); the step size remembers how close that wall is.
-  if (options.durations.empty()) {
+  if (whole) {
+    // The reference: Ipopt on the whole problem from the first convex solution.
+    const internal::QcqpSolution full =
+        internal::SolveFull(problem.BuildFull(T, best.x), 0.1 * safety);
+    ++out.convex_solves;
+    out.solver_iterations += full.iterations;
+    if (!full.converged) return fail(CorridorStatus::kSolverFailed, full.message);
+    const int controls = N * 3 * (n + 1);
+    best.x = full.x.head(controls);
+    T = full.x.tail(N).array().exp();
+    std::vector<int> linear_exp, norm_exp;
+    const Qcqp p = problem.Build(T, &linear_exp, &norm_exp);
+    best.smoothness = 0.0;
+    for (size_t b = 0; b < p.hessian.size(); ++b) {
+      const Eigen::VectorXd xb = best.x.segment(b * p.block, p.block);
+      best.smoothness += 0.5 * xb.dot(p.hessian[b] * xb);
+    }
+    best.cost = best.smoothness + options.time_weight * T.sum();
+  } else if (options.durations.empty()) {
+    // Time allocation: quasi-Newton (BFGS) descent on tau = log T, with the gradient from the
+    // convex problem's multipliers and a backtracking line search. A trial too short for the
+    // limits has no feasible convex problem (the cost is infinite there), so the search backs
+    // off from that wall; the optimum often lies close to it, where the smooth part and the
+    // time trade off along the limits, and plain gradient descent zigzags there.
     Eigen::VectorXd tau = T.array().log();
     Eigen::VectorXd G = (T.array() * best.grad.array()).matrix();
-    double step = 0.05 / std::max(G.cwiseAbs().maxCoeff(), 1e-300);  // about 5% at first
+    const double first_scale = 0.05 / std::max(G.cwiseAbs().maxCoeff(), 1e-300);  // ~5% at first
+    Eigen::MatrixXd H = first_scale * Eigen::MatrixXd::Identity(N, N);            // inverse Hessian
+    bool fresh = true;
+    int small = 0;
     for (int it = 0; it < options.max_time_iterations; ++it) {
-      bool accepted = false;
-      for (int back = 0; back < 8 && !accepted; ++back) {
-        Eigen::VectorXd d = -step * G;
-        const double longest = d.cwiseAbs().maxCoeff();
-        if (longest > 0.5) d *= 0.5 / longest;  // at most a factor e^0.5 per step
-        const Eigen::VectorXd trial_tau = tau + d;
-        const Eigen::VectorXd trial_T = trial_tau.array().exp();
-        Solved trial = solve(trial_T, best.x, 60);
-        if (trial.ok && trial.cost <= best.cost + 1e-4 * G.dot(d)) {
-          tau = trial_tau;
-          T = trial_T;
-          const double decrease = (best.cost - trial.cost) / std::max(std::abs(best.cost), 1e-300);
-          best = std::move(trial);
-          G = (T.array() * best.grad.array()).matrix();
-          accepted = true;
-          if (back == 0) step *= 1.5;
-          if (decrease < options.time_tolerance) it = options.max_time_iterations;  // converged
-        } else {
-          step *= 0.3;
-        }
+      Eigen::VectorXd d = -H * G;
+      if (!(G.dot(d) < 0.0)) {
+        H = first_scale * Eigen::MatrixXd::Identity(N, N);
+        d = -H * G;
+        fresh = true;
       }
-      if (!accepted) break;
+      const double longest = d.cwiseAbs().maxCoeff();
+      if (longest > 0.5) d *= 0.5 / longest;  // at most a factor e^0.5 per step
+      bool accepted = false;
+      double alpha = 1.0;
+      for (int back = 0; back < 8 && !accepted; ++back, alpha *= 0.3) {
+        const Eigen::VectorXd trial_tau = tau + alpha * d;
+        Solved trial = solve(trial_tau.array().exp(), best.x, 60, kTrialOptimality);
+        if (!trial.ok || trial.cost > best.cost + 1e-4 * alpha * G.dot(d)) continue;
+        const double decrease = (best.cost - trial.cost) / std::max(std::abs(best.cost), 1e-300);
+        const Eigen::VectorXd step = trial_tau - tau;
+        tau = trial_tau;
+        T = tau.array().exp();
+        best = std::move(trial);
+        const Eigen::VectorXd G_new = (T.array() * best.grad.array()).matrix();
+        const Eigen::VectorXd y = G_new - G;
+        G = G_new;
+        const double sy = step.dot(y);
+        if (sy > 1e-12 * step.norm() * y.norm()) {
+          if (fresh) H = (sy / y.squaredNorm()) * Eigen::MatrixXd::Identity(N, N);
+          const double rho = 1.0 / sy;
+          const Eigen::VectorXd Hy = H * y;
+          H += (rho * rho * y.dot(Hy) + rho) * step * step.transpose() -
+               rho * (Hy * step.transpose() + step * Hy.transpose());
+          fresh = false;
+        }
+        accepted = true;
+        small = decrease < options.time_tolerance ? small + 1 : 0;
+      }
+      if (!accepted) {
+        if (fresh) break;  // not even a short gradient step lowers the cost
+        H = first_scale * Eigen::MatrixXd::Identity(N, N);
+        fresh = true;
+        continue;
+      }
+      if (small >= 2) break;  // two steps in a row that gain less than the tolerance
     }
   }
 

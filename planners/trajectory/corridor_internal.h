@@ -16,6 +16,48 @@ double Falling(int n, int r);
 /// Q with integral_0^1 |d^r p / du^r|^2 du = P^T Q P for one axis of a degree-n Bezier curve.
 Eigen::MatrixXd SmoothnessForm(int n, int r);
 
+/// The whole problem with the durations as variables too: control points x as in Qcqp, then
+/// tau_k = log T_k, one per piece. Every row and the cost are sums of terms
+/// phi(piece k's control points) * exp(-e tau_k), phi linear or a weighted squared norm, so the
+/// problem is smooth but not convex (the T^-e factors). Ipopt solves it directly
+/// (CorridorSolver::kIpoptFull), the reference for the time allocation's descent.
+struct FullProblem {
+  struct Term {
+    int piece = 0;
+    int exponent = 0;  // e of exp(-e tau_piece)
+    bool norm = false;
+    double weight = 1.0;  // norm terms: weight * sum_a (sum_j coef_j x[point j, axis a])^2
+    /// Linear terms: (a * block + i, coef) over the piece's variables; norm terms: (point, coef).
+    std::vector<std::pair<int, double>> terms;
+  };
+  struct Row {
+    std::vector<Term> terms;  // one, or two of consecutive pieces
+    double lo = 0.0, hi = 0.0;
+  };
+  int pieces = 0, block = 0;
+  std::vector<Row> rows;
+  /// Cost: sum_k exp(-cost_exponent tau_k) sum_a P_ka^T smoothness P_ka + time_weight sum_k T_k.
+  Eigen::MatrixXd smoothness;
+  int cost_exponent = 0;
+  double time_weight = 0.0;
+  Eigen::VectorXd start;  // x then tau
+
+  int num_control() const { return pieces * 3 * block; }
+  int num_vars() const { return num_control() + pieces; }
+};
+
+/// Ipopt on FullProblem (exact Hessian, MUMPS). x and tau in QcqpSolution::x (multipliers not
+/// filled).
+QcqpSolution SolveFull(const FullProblem& problem, double violation_tolerance,
+                       int max_iterations = 3000);
+
+/// For the derivative tests, dense: the cost and its gradient, the rows and their Jacobian, the
+/// Hessian of sigma f + sum_r lambda_r g_r.
+double FullCost(const FullProblem& p, const Eigen::VectorXd& z, Eigen::VectorXd* gradient);
+Eigen::VectorXd FullRows(const FullProblem& p, const Eigen::VectorXd& z, Eigen::MatrixXd* jacobian);
+Eigen::MatrixXd FullLagrangianHessian(const FullProblem& p, const Eigen::VectorXd& z, double sigma,
+                                      const Eigen::VectorXd& lambda);
+
 class CorridorProblem {
  public:
   /// `regions` eroded by the safety (Build erodes by the robot radius and the safety again; pass
@@ -33,6 +75,10 @@ class CorridorProblem {
   double CostGradient(const Qcqp& p, const QcqpSolution& s, const Eigen::VectorXd& T,
                       const std::vector<int>& linear_exponents,
                       const std::vector<int>& norm_exponents, Eigen::VectorXd* grad) const;
+
+  /// The whole problem (durations free) with the faces of SetFaces, starting at control points
+  /// x0 and durations T0 (which also scale its rows, as Build's).
+  FullProblem BuildFull(const Eigen::VectorXd& T0, const Eigen::VectorXd& x0) const;
 
   int degree() const { return degree_; }
   /// Faces of region k that Build writes (all of them unless set): faces far from a piece cannot

@@ -258,7 +258,8 @@ class Solver {
     return "";
   }
 
-  QcqpSolution Run(double violation_tolerance, int max_iterations) {
+  QcqpSolution Run(double violation_tolerance, int max_iterations, double optimality_tolerance) {
+    const double tol = optimality_tolerance;
     QcqpSolution out;
     const int m = static_cast<int>(ineq_.size());
     const int me = static_cast<int>(eq_rows_.size());
@@ -320,14 +321,14 @@ class Solver {
                      f, primal, primal_norm, dual / dual_scale, gap, replaced_);
       }
       const bool feasible = primal <= violation_tolerance && primal_norm <= 1e-9;
-      const double gap_tolerance = std::max(1e-9 * std::abs(f), gap_floor);
-      if (feasible && dual <= 1e-9 * dual_scale && gap <= gap_tolerance) {
+      const double gap_tolerance = std::max(tol * std::abs(f), gap_floor);
+      if (feasible && dual <= tol * dual_scale && gap <= gap_tolerance) {
         out.converged = true;
         break;
       }
       // The best feasible iterate so far, by how far it is from the tolerances: near the end
       // the barrier's conditioning can spoil a step, and an earlier iterate serves.
-      const double score = std::max(dual / (1e-9 * dual_scale), gap / gap_tolerance);
+      const double score = std::max(dual / (tol * dual_scale), gap / gap_tolerance);
       if (feasible && score < best_score && x.allFinite()) {
         best_score = score;
         best_x = x;
@@ -596,14 +597,15 @@ class Solver {
 
 }  // namespace
 
-QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance, int max_iterations) {
+QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance, int max_iterations,
+                             double optimality_tolerance) {
   Solver solver(problem);
   if (const std::string why = solver.Analyse(); !why.empty()) {
     QcqpSolution out;
     out.message = "interior point: " + why;
     return out;
   }
-  return solver.Run(violation_tolerance, max_iterations);
+  return solver.Run(violation_tolerance, max_iterations, optimality_tolerance);
 }
 
 }  // namespace navspace::trajectory::internal

@@ -53,12 +53,13 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
 
 /// The same problem by our own interior point method on the KKT system's band (qcqp_banded.cpp):
 /// same stopping rules in effect (constraint violation below `violation_tolerance`, relative
-/// dual residual and complementarity below 1e-9) and multipliers in Ipopt's sign.
+/// dual residual and complementarity below `optimality_tolerance`, 1e-9 as Ipopt's tol 1e-10
+/// gives) and multipliers in Ipopt's sign.
 /// Needs the corridor's structure (inequalities within one piece, equalities within two
 /// consecutive ones); says so in `message` otherwise. For tuning, NAVSPACE_IPM_TRACE set in the
 /// environment prints a line per iteration on stderr (NAVSPACE_CORRIDOR_TRACE: one per solve).
 QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
-                             int max_iterations = 500);
+                             int max_iterations = 500, double optimality_tolerance = 1e-9);
 
 /// The largest entry of the cost's Hessian: both solvers' sense of the cost's scale.
 inline double QcqpCurvature(const Qcqp& p) {

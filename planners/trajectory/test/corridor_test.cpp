@@ -153,6 +153,67 @@ TEST(CorridorProblem, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// The whole problem (durations as variables): at tau = log T it is the convex problem plus the
+// time, and its gradient, Jacobian (log-durations included) and Lagrangian Hessian match finite
+// differences.
+TEST(CorridorProblem, WholeProblemDerivativesMatchFiniteDifferences) {
+  const FreeSpaceMap map = LCorridor();
+  std::vector<Polytope> regions;
+  for (const Region& r : map.regions) regions.push_back(r.polytope);
+  CorridorOptions o;
+  o.continuity = 3;
+  o.time_weight = 0.6;
+  State start = At(Vec3(0, 0, 0)), goal = At(Vec3(8, 4, 0));
+  start.velocity = Vec3(0.3, 0.1, 0);
+  goal.acceleration = Vec3(0.0, -0.2, 0.1);
+  const internal::CorridorProblem problem(regions, start, goal, o, 1e-6);
+  const Eigen::VectorXd T = Eigen::Vector3d(2.0, 3.0, 2.5);
+  std::vector<int> le, ne;
+  const internal::Qcqp q = problem.Build(T, &le, &ne);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::VectorXd x(q.num_vars);
+  for (int i = 0; i < q.num_vars; ++i) x(i) = g(rng);
+  const internal::FullProblem p = problem.BuildFull(T, x);
+  const Eigen::VectorXd z = p.start;
+  ASSERT_EQ(z.size(), q.num_vars + 3);
+  // The same problem at these durations.
+  EXPECT_NEAR(internal::FullCost(p, z, nullptr),
+              internal::QcqpCost(q, x, nullptr) + o.time_weight * T.sum(), 1e-9);
+  Eigen::VectorXd convex_rows = internal::QcqpRows(q, x, nullptr);
+  ASSERT_EQ(static_cast<size_t>(convex_rows.size()), p.rows.size());
+  EXPECT_LT((internal::FullRows(p, z, nullptr) - convex_rows).cwiseAbs().maxCoeff(), 1e-9);
+  Eigen::VectorXd grad;
+  internal::FullCost(p, z, &grad);
+  Eigen::MatrixXd J;
+  const Eigen::VectorXd rows = internal::FullRows(p, z, &J);
+  const int m = static_cast<int>(rows.size());
+  Eigen::VectorXd lambda(m);
+  for (int i = 0; i < m; ++i) lambda(i) = g(rng);
+  const double sigma = 0.7, h = 1e-6;
+  const Eigen::MatrixXd H = internal::FullLagrangianHessian(p, z, sigma, lambda);
+  EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  std::vector<int> columns;
+  for (int j = 0; j < q.num_vars; j += 5) columns.push_back(j);
+  for (int j = q.num_vars; j < p.num_vars(); ++j) columns.push_back(j);  // every log-duration
+  for (const int j : columns) {
+    Eigen::VectorXd zp = z, zm = z;
+    zp(j) += h;
+    zm(j) -= h;
+    Eigen::VectorXd gp, gm;
+    const double fd = (internal::FullCost(p, zp, &gp) - internal::FullCost(p, zm, &gm)) / (2 * h);
+    EXPECT_NEAR(grad(j), fd, 1e-5 * (1.0 + std::abs(fd))) << j;
+    Eigen::MatrixXd Jp, Jm;
+    const Eigen::VectorXd col =
+        (internal::FullRows(p, zp, &Jp) - internal::FullRows(p, zm, &Jm)) / (2 * h);
+    EXPECT_LT((J.col(j) - col).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + col.cwiseAbs().maxCoeff()))
+        << j;
+    const Eigen::VectorXd hcol = (sigma * (gp - gm) + (Jp - Jm).transpose() * lambda) / (2 * h);
+    EXPECT_LT((H.col(j) - hcol).cwiseAbs().maxCoeff(), 1e-4 * (1.0 + hcol.cwiseAbs().maxCoeff()))
+        << j;
+  }
+}
+
 // dJ/dT from the multipliers equals the slope of the re-solved optimum.
 TEST(CorridorProblem, DurationGradientMatchesResolving) {
   const FreeSpaceMap map = LCorridor();
@@ -454,8 +515,70 @@ TEST(Corridor, BuiltInWorldsFollowTheRegionGraphAndStayFreeByFcl) {
   }
 }
 
-// The real ORB-SLAM2 map in ../shared/data (arbitrary scale, y down): the same promises, by
-// both solvers, the banded one at a cost no higher than Ipopt's descent reaches (1e-3).
+// The time allocation (descent on log T over convex solves) against Ipopt on the whole problem,
+// control points and durations together, from the same start: within 5% of its cost, on the L
+// corridor at every continuity, moving ends, and a built-in world's region-graph corridor.
+TEST(Corridor, DescentReachesTheWholeProblemsCost) {
+  struct Case {
+    std::string name;
+    FreeSpaceMap map;
+    std::vector<int> sequence;
+    State start, goal;
+    CorridorOptions options;
+  };
+  std::vector<Case> cases;
+  for (int c : {2, 3, 4}) {
+    Case k{"L corridor C" + std::to_string(c),
+           LCorridor(),
+           {0, 1, 2},
+           At(Vec3(0, 0, 0)),
+           At(Vec3(8, 4, 0)),
+           {}};
+    k.options.continuity = c;
+    k.options.max_velocity = 1.0;
+    k.options.max_acceleration = 0.8;
+    k.options.robot_radius = 0.1;
+    cases.push_back(k);
+  }
+  {
+    Case k = cases[0];
+    k.name = "L corridor, moving ends, time weight 5";
+    k.start.velocity = Vec3(0.5, 0.05, 0.0);
+    k.goal.velocity = Vec3(0.6, 0.0, 0.02);
+    k.options.time_weight = 5.0;
+    cases.push_back(k);
+  }
+  {
+    const WorldCorridor w = MakeWorldCorridor("square_loop", 0.05);
+    ASSERT_TRUE(w.path.solved()) << w.path.message;
+    Case k{"square_loop",
+           w.map,
+           w.path.regions,
+           At(w.world.trajectory.front().position),
+           At(w.world.trajectory[w.world.trajectory.size() / 3].position),
+           {}};
+    k.options.robot_radius = 0.05;
+    cases.push_back(k);
+  }
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    CorridorOptions o = k.options;
+    const CorridorTrajectory ours = OptimizeCorridor(k.map, k.sequence, k.start, k.goal, o);
+    ExpectKeepsItsPromises(ours, k.map, k.start, k.goal, o);
+    o.solver = CorridorSolver::kIpoptFull;
+    const CorridorTrajectory whole = OptimizeCorridor(k.map, k.sequence, k.start, k.goal, o);
+    ExpectKeepsItsPromises(whole, k.map, k.start, k.goal, o);
+    std::printf(
+        "%s: %zu pieces, descent %.6g (%d solves, %.3f s), whole problem %.6g (%d its, "
+        "%.3f s): %+.2f%%\n",
+        k.name.c_str(), k.sequence.size(), ours.cost, ours.convex_solves, ours.solve_s, whole.cost,
+        whole.solver_iterations, whole.solve_s, 100.0 * (ours.cost / whole.cost - 1.0));
+    EXPECT_LE(ours.cost, 1.05 * whole.cost);
+  }
+}
+
+// The real ORB-SLAM2 map in ../shared/data (arbitrary scale, y down): the same promises, by our
+// descent and by Ipopt on the whole problem, ours within 5% of its cost.
 TEST(Corridor, RealOrbSlamMapByBothSolvers) {
   NAVSPACE_REQUIRE_SHARED_DATA(data);
   const std::string dir = data + "/orbslam2_mono_keyframes_mappoints/";
@@ -473,20 +596,20 @@ TEST(Corridor, RealOrbSlamMapByBothSolvers) {
   o.max_velocity = 0.2;
   o.max_acceleration = 0.2;
   double cost[2] = {0.0, 0.0};
-  for (const CorridorSolver solver : {CorridorSolver::kBanded, CorridorSolver::kIpopt}) {
+  for (const CorridorSolver solver : {CorridorSolver::kBanded, CorridorSolver::kIpoptFull}) {
     o.solver = solver;
     const CorridorTrajectory r = OptimizeCorridor(map, path.regions, At(a), At(b), o);
     ExpectKeepsItsPromises(r, map, At(a), At(b), o);
-    cost[solver == CorridorSolver::kIpopt] = r.cost;
+    cost[solver == CorridorSolver::kIpoptFull] = r.cost;
     std::printf("ORB-SLAM2, %s: %zu regions, %.2f s long, cost %.6g, %d solves, %.3f s\n",
-                solver == CorridorSolver::kIpopt ? "Ipopt" : "banded", path.regions.size(),
-                r.duration, r.cost, r.convex_solves, r.solve_s);
+                solver == CorridorSolver::kIpoptFull ? "Ipopt, whole problem" : "descent",
+                path.regions.size(), r.duration, r.cost, r.convex_solves, r.solve_s);
     const fcl::PointCloudChecker checker(map.obstacles);
     for (const TrajectorySample& s : SampleTrajectory(r.curve, 0.02)) {
       ASSERT_TRUE(checker.SphereFree(s.position, 1e-9)) << "t = " << s.t;
     }
   }
-  EXPECT_LE(cost[0], cost[1] * (1.0 + 1e-3));
+  EXPECT_LE(cost[0], 1.05 * cost[1]);
 }
 
 }  // namespace

@@ -58,6 +58,10 @@ struct State {
 enum class CorridorSolver {
   kBanded,  ///< Our interior point method on the KKT system's band (the default).
   kIpopt,   ///< Ipopt with MUMPS, exact derivatives: the reference.
+  /// Free durations: Ipopt on the whole problem, control points and log-durations together
+  /// (nonconvex, exact Hessian, every face), from the same start; the reference for the time
+  /// allocation, seconds where the descent takes milliseconds. Fixed durations: as kIpopt.
+  kIpoptFull,
 };
 
 struct CorridorOptions {
