@@ -422,12 +422,16 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                     " eroded by the robot radius (by " +
                     Num(Violation(solve_regions.back(), goal.position)) + ")");
   }
-  // Junction points: the centres of the eroded overlaps.
+  // Junction points: the centres of the eroded overlaps, to 1e-4 of the corridor's size (they
+  // only start the solver); exactly where that leaves no point strictly inside.
   Points waypoints = {start.position};
   for (int k = 0; k + 1 < N; ++k) {
-    const ChebyshevBall ball = ComputeIntersectionBall(
-        solve_regions[k], solve_regions[k + 1],
-        0.5 * (map.regions[sequence[k]].seed + map.regions[sequence[k + 1]].seed));
+    const Vec3 guess = 0.5 * (map.regions[sequence[k]].seed + map.regions[sequence[k + 1]].seed);
+    ChebyshevBall ball =
+        ComputeIntersectionBall(solve_regions[k], solve_regions[k + 1], guess, 1e-4 * size);
+    if (!(ball.radius > 0.0)) {
+      ball = ComputeIntersectionBall(solve_regions[k], solve_regions[k + 1], guess);
+    }
     if (!ball.center.allFinite() || !(ball.radius > 0.0)) {
       return fail(CorridorStatus::kMissingOverlap,
                   "regions " + std::to_string(sequence[k]) + " and " +
@@ -534,11 +538,14 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     double cost = 0.0, smoothness = 0.0;
     Eigen::VectorXd x, grad;
     std::string message;
+    internal::QcqpSolution solution;  // the convex solve's, for warm starts
   };
   // A trial of the descent gets fewer iterations: a trial that needs many is near infeasible
-  // (too short), and a shorter step serves as well.
+  // (too short), and a shorter step serves as well. A trial of the descent (warm: the accepted
+  // solution it starts from) is solved to kTrialOptimality and given up early where it makes no
+  // progress toward feasibility.
   auto solve = [&](const Eigen::VectorXd& durations, const Eigen::VectorXd& start_x,
-                   int max_iterations = 500, double optimality = 1e-9) {
+                   int max_iterations = 500, const internal::QcqpSolution* warm = nullptr) {
     Solved s;
     std::vector<int> linear_exp, norm_exp;
     Qcqp p;
@@ -547,8 +554,15 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
       p = problem.Build(durations, &linear_exp, &norm_exp);
       p.start = start_x;
       const bool first = out.convex_solves == 0;
+      internal::BandedOptions banded;
+      banded.max_iterations = max_iterations;
+      if (warm != nullptr) {
+        banded.optimality_tolerance = kTrialOptimality;
+        banded.give_up_early = true;
+        banded.warm = round == 0 ? warm : nullptr;  // added faces change the rows
+      }
       sol = options.solver == CorridorSolver::kBanded
-                ? internal::SolveQcqpBanded(p, 0.1 * safety, max_iterations, optimality)
+                ? internal::SolveQcqpBanded(p, 0.1 * safety, banded)
                 : internal::SolveQcqp(p, 0.1 * safety, max_iterations);
       ++out.convex_solves;
       out.solver_iterations += sol.iterations;
@@ -578,6 +592,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     s.x = sol.x;
     s.smoothness = problem.CostGradient(p, sol, durations, linear_exp, norm_exp, &s.grad);
     s.cost = s.smoothness + options.time_weight * durations.sum();
+    s.solution = std::move(sol);
     return s;
   };
 
@@ -623,7 +638,10 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     Eigen::MatrixXd H = first_scale * Eigen::MatrixXd::Identity(N, N);            // inverse Hessian
     bool fresh = true;
     int small = 0;
-    for (int it = 0; it < options.max_time_iterations; ++it) {
+    double last_alpha = 1.0;
+    // Steps that lower the cost count as iterations; a line search that fails resets the
+    // quasi-Newton matrix, and fails the descent if it fails again.
+    for (int it = 0; it < options.max_time_iterations;) {
       Eigen::VectorXd d = -H * G;
       if (!(G.dot(d) < 0.0)) {
         H = first_scale * Eigen::MatrixXd::Identity(N, N);
@@ -632,11 +650,13 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
       }
       const double longest = d.cwiseAbs().maxCoeff();
       if (longest > 0.5) d *= 0.5 / longest;  // at most a factor e^0.5 per step
+      // The line search starts where the last one ended, grown threefold: near the wall of
+      // infeasible durations the quasi-Newton step keeps pointing into it.
       bool accepted = false;
-      double alpha = 1.0;
+      double alpha = std::min(1.0, 3.0 * last_alpha);
       for (int back = 0; back < 8 && !accepted; ++back, alpha *= 0.3) {
         const Eigen::VectorXd trial_tau = tau + alpha * d;
-        Solved trial = solve(trial_tau.array().exp(), best.x, 60, kTrialOptimality);
+        Solved trial = solve(trial_tau.array().exp(), best.x, 60, &best.solution);
         if (!trial.ok || trial.cost > best.cost + 1e-4 * alpha * G.dot(d)) continue;
         const double decrease = (best.cost - trial.cost) / std::max(std::abs(best.cost), 1e-300);
         const Eigen::VectorXd step = trial_tau - tau;
@@ -656,7 +676,10 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
           fresh = false;
         }
         accepted = true;
+        ++it;
+        last_alpha = alpha;
         small = decrease < options.time_tolerance ? small + 1 : 0;
+        if (trace) std::fprintf(stderr, "  accepted: cost %.9g (-%.2e)\n", best.cost, decrease);
       }
       if (!accepted) {
         if (fresh) break;  // not even a short gradient step lowers the cost

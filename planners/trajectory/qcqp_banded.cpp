@@ -44,6 +44,7 @@ class Envelope {
     }
     values_.assign(start_.back(), 0.0);
     diag_.assign(first_.size(), 0.0);
+    inverse_.assign(first_.size(), 0.0);
   }
   int size() const { return static_cast<int>(first_.size()); }
   /// Entry (i, j) of the lower triangle, first(i) <= j <= i.
@@ -93,7 +94,7 @@ class Envelope {
         const int k0 = std::max(fi, fj);
         const double s = row[j - fi] - Dot(&w[k0 - fi], rj + (k0 - fj), j - k0);
         w[j - fi] = s;
-        row[j - fi] = s / diag_[j];
+        row[j - fi] = s * inverse_[j];
       }
       const double a = std::abs(row[i - fi]);
       double d = row[i - fi] - Dot(w.data(), row, i - fi);
@@ -102,6 +103,7 @@ class Envelope {
         ++replaced;
       }
       diag_[i] = d;
+      inverse_[i] = 1.0 / d;
       row[i - fi] = 1.0;
     }
     return replaced;
@@ -114,7 +116,7 @@ class Envelope {
       const double* row = &values_[start_[i]];
       x(i) -= Dot(row, x.data() + first_[i], i - first_[i]);
     }
-    for (int i = 0; i < size(); ++i) x(i) /= diag_[i];
+    for (int i = 0; i < size(); ++i) x(i) *= inverse_[i];
     for (int i = size() - 1; i >= 0; --i) {
       const double* row = &values_[start_[i]];
       const double xi = x(i);
@@ -124,7 +126,7 @@ class Envelope {
 
  private:
   std::vector<int> first_, start_;
-  std::vector<double> values_, diag_;
+  std::vector<double> values_, diag_, inverse_;  // inverse_ = 1 / diag_
 };
 
 // An inequality g(x) <= 0: linear, g = c^T x - d; or a norm row, g = sqrt(w |c|^2 + 1) - sqrt(2)
@@ -258,8 +260,9 @@ class Solver {
     return "";
   }
 
-  QcqpSolution Run(double violation_tolerance, int max_iterations, double optimality_tolerance) {
-    const double tol = optimality_tolerance;
+  QcqpSolution Run(double violation_tolerance, const BandedOptions& options) {
+    const double tol = options.optimality_tolerance;
+    const int max_iterations = options.max_iterations;
     QcqpSolution out;
     const int m = static_cast<int>(ineq_.size());
     const int me = static_cast<int>(eq_rows_.size());
@@ -282,10 +285,16 @@ class Solver {
     lin_scale = lin > 0 ? std::max(lin_scale / lin, 1e-12) : 1.0;
     const double curvature = QcqpCurvature(p_);
     const double grad_scale = std::max(hx0.cwiseAbs().maxCoeff(), 1e-12);
+    const QcqpSolution* warm = options.warm;
+    const bool warm_start = warm != nullptr && warm->banded_lambda.size() == m &&
+                            warm->banded_y.size() == me && warm->banded_lambda.allFinite() &&
+                            warm->banded_y.allFinite();
+    if (warm_start) y = warm->banded_y;
     for (int i = 0; i < m; ++i) {
       const double typical = ineq_[i].norm ? 1.0 : lin_scale;
       s(i) = std::max(-g(i), 1e-2 * typical);
       lambda(i) = grad_scale * typical / s(i);
+      if (warm_start) lambda(i) = std::max(warm->banded_lambda(i), options.warm_gap * lambda(i));
     }
     const double gap_floor = 1e-14 * std::max(std::abs(f0), 1e-300);
     // The complementarity a well-posed problem has at most, for telling divergence apart.
@@ -297,6 +306,7 @@ class Solver {
     std::vector<Eigen::Vector3d> norm_value(m);
     std::vector<double> norm_root(m, 1.0);
     double best_score = std::numeric_limits<double>::infinity();
+    double first_violation = 0.0;
     Eigen::VectorXd best_x, best_y, best_lambda;
     for (int it = 0; it <= max_iterations; ++it) {
       // Residuals.
@@ -342,6 +352,15 @@ class Solver {
                       std::to_string(std::max(primal, primal_norm)) + ")";
         break;
       }
+      const double violation = std::max(primal, primal_norm);
+      if (it == 0) first_violation = violation;
+      if (options.give_up_early && violation > violation_tolerance &&
+          ((it == 6 && violation > 0.5 * first_violation) ||
+           (it == 12 && violation > 1e-2 * first_violation))) {
+        out.message = "interior point: rows still violated after " + std::to_string(it) +
+                      " iterations (given up early)";
+        break;
+      }
       const bool exhausted = feasible && gap <= 1e-4 * gap_tolerance;  // nothing left to gain
       if (it == max_iterations || !x.allFinite() || !lambda.allFinite() || exhausted) {
         // Within a thousand times the tolerances (the cost to about 1e-6): accepted.
@@ -382,6 +401,8 @@ class Solver {
     out.x = x;
     out.lambda_linear = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.linear.size()));
     out.lambda_norm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.norms.size()));
+    out.banded_y = y;
+    out.banded_lambda = lambda;
     for (int e = 0; e < me; ++e) out.lambda_linear(eq_rows_[e]) = y(e);
     for (int i = 0; i < m; ++i) {
       const Inequality& q = ineq_[i];
@@ -597,15 +618,15 @@ class Solver {
 
 }  // namespace
 
-QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance, int max_iterations,
-                             double optimality_tolerance) {
+QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
+                             const BandedOptions& options) {
   Solver solver(problem);
   if (const std::string why = solver.Analyse(); !why.empty()) {
     QcqpSolution out;
     out.message = "interior point: " + why;
     return out;
   }
-  return solver.Run(violation_tolerance, max_iterations, optimality_tolerance);
+  return solver.Run(violation_tolerance, options);
 }
 
 }  // namespace navspace::trajectory::internal

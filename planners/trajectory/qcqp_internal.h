@@ -46,6 +46,24 @@ struct QcqpSolution {
   Eigen::VectorXd x;
   /// Multipliers (Ipopt's sign: >= 0 for an active upper bound), linear rows then norm rows.
   Eigen::VectorXd lambda_linear, lambda_norm;
+  /// The banded solver's own equality and inequality multipliers, for a warm start of a
+  /// problem with the same rows.
+  Eigen::VectorXd banded_y, banded_lambda;
+};
+
+/// How the banded solver runs beyond its tolerances.
+struct BandedOptions {
+  int max_iterations = 500;
+  /// Relative dual residual and complementarity at which it stops (1e-9: as Ipopt's tol 1e-10).
+  double optimality_tolerance = 1e-9;
+  /// Multipliers of a solved problem with the same rows (banded_y, banded_lambda): the start's
+  /// duals, lifted to a complementarity of `warm_gap` (relative to a cold start's).
+  const QcqpSolution* warm = nullptr;
+  double warm_gap = 1e-3;
+  /// A trial that may fail: stop as infeasible when six iterations have not halved the
+  /// violation of the rows, or twelve have not cut it a hundredfold (a feasible neighbour of a
+  /// warm start is reached in a few).
+  bool give_up_early = false;
 };
 
 /// Ipopt, exact derivatives, MUMPS. `violation_tolerance` is Ipopt's constr_viol_tol.
@@ -53,13 +71,13 @@ QcqpSolution SolveQcqp(const Qcqp& problem, double violation_tolerance, int max_
 
 /// The same problem by our own interior point method on the KKT system's band (qcqp_banded.cpp):
 /// same stopping rules in effect (constraint violation below `violation_tolerance`, relative
-/// dual residual and complementarity below `optimality_tolerance`, 1e-9 as Ipopt's tol 1e-10
-/// gives) and multipliers in Ipopt's sign.
+/// dual residual and complementarity below BandedOptions::optimality_tolerance) and multipliers
+/// in Ipopt's sign.
 /// Needs the corridor's structure (inequalities within one piece, equalities within two
 /// consecutive ones); says so in `message` otherwise. For tuning, NAVSPACE_IPM_TRACE set in the
 /// environment prints a line per iteration on stderr (NAVSPACE_CORRIDOR_TRACE: one per solve).
 QcqpSolution SolveQcqpBanded(const Qcqp& problem, double violation_tolerance,
-                             int max_iterations = 500, double optimality_tolerance = 1e-9);
+                             const BandedOptions& options = {});
 
 /// The largest entry of the cost's Hessian: both solvers' sense of the cost's scale.
 inline double QcqpCurvature(const Qcqp& p) {
