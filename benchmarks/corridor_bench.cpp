@@ -3,7 +3,10 @@
 // the baseline a robot without the optimizer would follow: the region-graph path (straight
 // segments through the overlaps' centres) at the limits, stopping at each corner, with a
 // jerk-limited trapezoidal acceleration profile whose jerk limit is the optimised trajectory's
-// peak jerk. Counters: total time and integrated squared jerk of both, convex solves, iterations.
+// peak jerk. Counters: total time and integrated squared jerk of both, convex solves, iterations,
+// the share of each limit the curve reaches (v_use, a_use: the limits hold on the control
+// polygon, so below 1 by the hull property's conservativeness), and for free durations the cost
+// against Ipopt's on the whole problem (vs_whole, control points and durations together).
 //
 //   build/benchmarks/bench_corridor --benchmark_counters_tabular=true
 //
@@ -134,6 +137,17 @@ void Report(benchmark::State& state, const Corridor& c, const nt::CorridorTrajec
   state.counters["solves"] = r.convex_solves;
   state.counters["iterations"] = r.solver_iterations;
   state.counters["cost"] = r.cost;
+  // How much of each limit the curve itself reaches (the limits hold on the control polygon).
+  // and of the control polygons (1 where a limit binds).
+  double polygon_v = 0.0, polygon_a = 0.0;
+  for (const auto& piece : r.curve.pieces) {
+    for (const Vec3& v : piece.DerivativeControl(1)) polygon_v = std::max(polygon_v, v.norm());
+    for (const Vec3& a : piece.DerivativeControl(2)) polygon_a = std::max(polygon_a, a.norm());
+  }
+  state.counters["v_use"] = r.peak_speed / o.max_velocity;
+  state.counters["a_use"] = r.peak_acceleration / o.max_acceleration;
+  state.counters["v_poly"] = polygon_v / o.max_velocity;
+  state.counters["a_poly"] = polygon_a / o.max_acceleration;
 }
 
 void Run(benchmark::State& state, nt::CorridorSolver solver, bool fixed) {

@@ -266,6 +266,9 @@ QcqpSolution SolveFull(const FullProblem& problem, double violation_tolerance, i
     app->Options()->SetNumericValue("obj_scaling_factor", 1.0 / curvature);
   }
   app->Options()->SetIntegerValue("max_iter", max_iterations);
+  // The monotone barrier ends in a failed restoration on the BAL street corridor; the adaptive
+  // one solves it (and the others, to the same costs).
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("mumps_pivot_order", 0);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "Ipopt did not initialise";

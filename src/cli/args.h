@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -83,12 +84,18 @@ struct PlanArgs {
 };
 
 /// Every subcommand's options, filled by parsing.
+/// Where options given by a --config file were set: subcommand -> "--name" -> "FILE:LINE".
+using ConfigOrigins = std::map<std::string, std::map<std::string, std::string>>;
+
 struct CommandArgs {
   BuildArgs build;
   EvalArgs eval;
   DemoDataArgs demo_data;
   RegulateArgs regulate;
   PlanArgs plan;
+  /// The parsed subcommand's options that came from the config file (not the command line),
+  /// "--name" -> "FILE:LINE": errors about them name the line.
+  std::map<std::string, std::string> config_origin;
 };
 
 /// Registers the subcommands build, eval, demo-data, regulate and (where the tool has the
@@ -100,9 +107,12 @@ bool HasPlanCommand();
 /// Checks a --config file against the options `app` registers: InputError naming the file and
 /// line for an unknown section or option, a line that is not `name = value`, a byte order mark
 /// or control characters, an option given twice; a folder, or a file over 1 MiB. Reads the file
-/// once and returns its text (a pipe can be read only once).
-std::string CheckConfigFile(const CLI::App& app, const std::string& path);
+/// once and returns its text (a pipe can be read only once). Records in *origins where each
+/// option was set.
+std::string CheckConfigFile(const CLI::App& app, const std::string& path,
+                            ConfigOrigins* origins = nullptr);
 /// The same check on the file's text (`path` names it in errors).
-void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path);
+void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path,
+                     ConfigOrigins* origins = nullptr);
 
 }  // namespace navspace::cli

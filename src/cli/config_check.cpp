@@ -26,7 +26,7 @@ std::string Trimmed(const std::string& s) {
 
 }  // namespace
 
-std::string CheckConfigFile(const CLI::App& app, const std::string& path) {
+std::string CheckConfigFile(const CLI::App& app, const std::string& path, ConfigOrigins* origins) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path, 0, "a folder, not a config file");
@@ -43,11 +43,12 @@ std::string CheckConfigFile(const CLI::App& app, const std::string& path) {
       throw InputError(path, 0, "over 1 MiB: not a config file? (they hold a few option lines)");
     }
   }
-  CheckConfigText(app, text, path);
+  CheckConfigText(app, text, path, origins);
   return text;
 }
 
-void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path) {
+void CheckConfigText(const CLI::App& app, const std::string& text, const std::string& path,
+                     ConfigOrigins* origins) {
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) {
     throw InputError(
         path, 1, "the config file starts with a byte order mark: save it as plain UTF-8 or ASCII");
@@ -111,6 +112,9 @@ void CheckConfigText(const CLI::App& app, const std::string& text, const std::st
       throw InputError(path, n,
                        "option '" + key + "' in [" + section->get_name() +
                            "] is given twice (line " + std::to_string(at->second) + " too)");
+    }
+    if (origins != nullptr) {
+      (*origins)[section->get_name()]["--" + key] = path + ":" + std::to_string(n);
     }
   }
 }

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -98,9 +99,10 @@ int main(int argc, char** argv) {
   // a device is copied to a temporary file for CLI11, which reads its config by name.
   std::vector<std::string> arg_text(argv, argv + argc);
   TemporaryFiles temporaries;
+  navspace::cli::ConfigOrigins origins;
   try {
     auto checked = [&](const std::string& path) {
-      const std::string text = navspace::cli::CheckConfigFile(app, path);
+      const std::string text = navspace::cli::CheckConfigFile(app, path, &origins);
       std::error_code ec;
       return std::filesystem::is_regular_file(path, ec) ? path : temporaries.Holding(text);
     };
@@ -118,15 +120,43 @@ int main(int argc, char** argv) {
   }
   std::vector<char*> args_for_cli;
   for (std::string& a : arg_text) args_for_cli.push_back(a.data());
+  // An option on the command line overrides the config file's.
+  auto on_command_line = [&](const std::string& name) {
+    for (int i = 1; i < argc; ++i) {
+      const std::string& a = arg_text[i];
+      if (a == name || a.rfind(name + "=", 0) == 0) return true;
+    }
+    return false;
+  };
   try {
     app.parse(argc, args_for_cli.data());
   } catch (const CLI::ParseError& e) {
+    // A value from the config file that CLI11 cannot convert: named by file and line.
+    const std::string what = e.what();
+    for (const auto& [section, options] : origins) {
+      for (const auto& [name, where] : options) {
+        const size_t at = what.find(name);
+        const bool whole = at != std::string::npos &&
+                           (at + name.size() == what.size() ||
+                            !(std::isalnum(static_cast<unsigned char>(what[at + name.size()])) ||
+                              what[at + name.size()] == '-'));
+        if (whole && !on_command_line(name)) {
+          std::fprintf(stderr, "navspace: config error: %s: %s\n", where.c_str(), what.c_str());
+          return 2;
+        }
+      }
+    }
     // --help is a ParseError with status 0; every other one is bad input, status 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
   temporaries.RemoveAll();
   // require_subcommand(1): exactly one was parsed.
   const std::string command = app.get_subcommands().front()->get_name();
+  if (const auto it = origins.find(command); it != origins.end()) {
+    for (const auto& [name, where] : it->second) {
+      if (!on_command_line(name)) args.config_origin[name] = where;
+    }
+  }
   const RunFunction run = LoadCommands();
   return run == nullptr ? 1 : run(command.c_str(), &args);
 }

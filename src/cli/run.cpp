@@ -1,6 +1,7 @@
 // The entry point of the commands library (navspace_commands.so), which the tool loads to run a
 // parsed subcommand. Every exception ends here as a message and an exit status: nothing crosses
 // the library boundary but the status.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -26,7 +27,15 @@ extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const 
     std::fprintf(stderr, "navspace: input error: %s\n", e.what());
     return 2;
   } catch (const navspace::OptionError& e) {
-    std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
+    // An option the config file set: its file and line. The field is the option's name as in
+    // report.json; the command line spells its last part with dashes.
+    std::string name = e.field().substr(e.field().rfind('.') + 1);
+    std::replace(name.begin(), name.end(), '_', '-');
+    if (const auto it = args.config_origin.find("--" + name); it != args.config_origin.end()) {
+      std::fprintf(stderr, "navspace: bad option (%s): %s\n", it->second.c_str(), e.what());
+    } else {
+      std::fprintf(stderr, "navspace: bad option: %s\n", e.what());
+    }
     return 2;
   } catch (const navspace::OutputError& e) {
     std::fprintf(stderr, "navspace: cannot write: %s\n", e.what());

@@ -24,7 +24,8 @@ InputError::InputError(const std::string& reason)
 
 OptionError::OptionError(const std::string& field, const std::string& value,
                          const std::string& rule)
-    : std::invalid_argument(field + " = " + value + ". Violated constraint: " + rule) {}
+    : std::invalid_argument(field + " = " + value + ". Violated constraint: " + rule),
+      field_(field) {}
 
 OutputError::OutputError(const std::string& path, const std::string& reason)
     : std::runtime_error(path.empty() ? reason : path + ": " + reason), path_(path) {}

@@ -419,7 +419,9 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
 
 }  // namespace
 
-Points ReadPlyPoints(const std::string& path) { return ParsePlyPoints(ReadWholeFile(path), path); }
+Points ReadPlyPoints(const std::string& path) {
+  return ParsePlyPoints(ReadWholeFile(path, "ply"), path);
+}
 
 Points ParsePlyPoints(const std::string& data, const std::string& path) {
   if (data.empty()) throw InputError(path, 0, "empty file");

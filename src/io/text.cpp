@@ -1,9 +1,11 @@
 #include "io/text_internal.h"
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -38,27 +40,64 @@ bool IsSpace(char c) {
 // Every format read here starts with a line (a header or data) ending within this many bytes.
 constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
 
+// Checks the start of a file before the rest is read: the first line is text, and the file
+// begins with `magic` where one is given.
+void CheckStart(const std::string& path, std::string_view start, std::string_view magic) {
+  if (!magic.empty() && !start.empty() && start.substr(0, magic.size()) != magic) {
+    std::string name(magic);
+    for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    throw InputError(
+        path, 1, "not a " + name + " file (it does not begin with '" + std::string(magic) + "')");
+  }
+  for (const char c : start) {
+    if (c == '\n' || c == '\r') return;
+    const unsigned char u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\t') || u == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "0x%02x", u);
+      throw InputError(path, 1,
+                       std::string("control byte ") + hex +
+                           " in the first line: binary or random data, not a map file (every "
+                           "format read here begins with a text line)");
+    }
+  }
+}
+
 }  // namespace
 
-std::string ReadWholeFile(const std::string& path) {
+std::string ReadWholeFile(const std::string& path, std::string_view magic) {
+  constexpr std::size_t kStart = std::size_t{1} << 16;  // checked before the rest is read
   std::ifstream in = OpenForReading(path);
   std::string data;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
   if (size > 0) {
+    const std::size_t first = std::min(static_cast<std::size_t>(size), kStart);
+    data.resize(first);
+    in.read(data.data(), static_cast<std::streamsize>(first));
+    if (static_cast<std::size_t>(in.gcount()) != first) {
+      throw InputError(path, 0, "cannot read file (read error)");
+    }
+    CheckStart(path, data, magic);
     data.resize(static_cast<std::size_t>(size));
-    in.read(data.data(), size);
-    if (in.gcount() != size) throw InputError(path, 0, "cannot read file (read error)");
+    in.read(data.data() + first, size - static_cast<std::streamoff>(first));
+    if (in.gcount() != size - static_cast<std::streamoff>(first)) {
+      throw InputError(path, 0, "cannot read file (read error)");
+    }
   } else {
     // Not seekable (a pipe or a device) or empty: read what is there, up to kMaxStreamBytes
     // (/dev/zero never ends).
     constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 30;
     in.clear();  // the failed seek on a pipe set failbit; nothing was consumed
     char buf[1 << 16];
-    bool line_seen = false;
+    bool line_seen = false, start_checked = false;
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
+      if (!start_checked && data.size() >= kStart) {
+        CheckStart(path, data, magic);
+        start_checked = true;
+      }
       // A stream without a line end in its first 16 MiB (/dev/zero) is no file of ours, and
       // need not be read to 1 GiB to know.
       if (!line_seen && data.size() >= kMaxFirstLine) {
@@ -77,6 +116,7 @@ std::string ReadWholeFile(const std::string& path) {
     }
   }
   if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
+  if (size <= 0) CheckStart(path, data, magic);  // a stream shorter than the check's window
   return data;
 }
 

@@ -14,8 +14,11 @@
 namespace navspace::internal {
 
 /// The whole file as bytes. Throws InputError(path, 0, ...) if it is missing, a directory or
-/// unreadable.
-std::string ReadWholeFile(const std::string& path);
+/// unreadable; InputError(path, 1, ...) before reading on where its first line holds control
+/// bytes (every format read here begins with a text line: random or binary data is refused
+/// after 64 KiB, not after a gigabyte) or, with `magic` given, where a non-empty file does not
+/// begin with it (PLY's "ply": "not a PLY file").
+std::string ReadWholeFile(const std::string& path, std::string_view magic = {});
 
 /// At least `max_bytes` from the start of the file (for format sniffing), more where no line has
 /// ended by then (up to 16 MiB, then InputError). Same errors as ReadWholeFile, and InputError

@@ -91,6 +91,18 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   if (occupied) {
     at_least_a_fiftieth("observed_free.cell_size", *o.observed_free.cell_size,
                         ": finer cells take minutes and gigabytes");
+    if (o.observed_free.viewer_spacing) {
+      at_least_a_fiftieth("observed_free.viewer_spacing", *o.observed_free.viewer_spacing,
+                          ": closer viewers cast the same rays again");
+    }
+    // Tiles far below the map's detail hold no points to fit a floor or ceiling to (and their
+    // indices overflow).
+    const double finest_tile = 1e-3 * scale.local;
+    if (o.vertical.tile_size && !(*o.vertical.tile_size >= finest_tile)) {
+      throw OptionError("vertical.tile_size", internal::ShortNumber(*o.vertical.tile_size),
+                        "at least 1e-3 of the map's local scale (" +
+                            internal::ShortNumber(finest_tile) + " map units)");
+    }
   }
   const double extent = std::max(scale.extent, scale.local);
   if (o.box_half_extent && *o.box_half_extent > extent) {

@@ -416,7 +416,7 @@ TEST(Cli, HostileInputsSecondRound) {
   const CliRun zeros = Navspace("build --points-format xyz --points /dev/zero --trajectory " + tum +
                                 " --out " + dir + "/m5");
   EXPECT_EQ(zeros.status, 2) << zeros.output;
-  EXPECT_NE(zeros.output.find("no line end in the first 16 MiB of a stream"), std::string::npos)
+  EXPECT_NE(zeros.output.find("control byte 0x00 in the first line"), std::string::npos)
       << zeros.output;
   test::WriteFile(dir + "/twice.ini", "[build]\nseed-spacing = 0.5\nseed-spacing = 0.6\n");
   const CliRun twice =
@@ -448,6 +448,57 @@ TEST(Cli, HostileInputsSecondRound) {
   const CliRun wide = Navspace(plan + "--robot-radius 1000");
   EXPECT_EQ(wide.status, 3) << wide.output;
   EXPECT_EQ(wide.output.find("region -1"), std::string::npos) << wide.output;
+}
+
+// A third round: random bytes from a device and a file that is not what its explicit format
+// says are refused after their first 64 KiB, not after a gigabyte; a config value that is not a
+// number names the file and line (CLI11's conversions and our own); absurd tile sizes are
+// refused.
+TEST(Cli, HostileInputsThirdRound) {
+  const std::string dir = test::ScratchDir("hostile3");
+  ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
+  const std::string pts = dir + "/d/points.xyz", tum = dir + "/d/trajectory_tum.txt";
+  const std::string inputs = " --points " + pts + " --trajectory " + tum;
+  for (const char* format : {"xyz", "ply", "pcd", "orbslam"}) {
+    const CliRun random =
+        Navspace(std::string("build --points-format ") + format +
+                 " --points /dev/urandom --trajectory " + tum + " --out " + dir + "/m1");
+    EXPECT_EQ(random.status, 2) << random.output;
+    EXPECT_NE(random.output.find("in the first line: binary or random data"), std::string::npos)
+        << format << ": " << random.output;
+  }
+  // 40 MB of text named as PLY: refused by its first bytes.
+  {
+    std::string big(40u << 20, '1');
+    for (std::size_t i = 80; i < big.size(); i += 81) big[i] = '\n';
+    test::WriteFile(dir + "/big.txt", big);
+  }
+  const CliRun not_ply = Navspace("build --points-format ply --points " + dir +
+                                  "/big.txt --trajectory " + tum + " --out " + dir + "/m2");
+  EXPECT_EQ(not_ply.status, 2) << not_ply.output;
+  EXPECT_NE(not_ply.output.find("big.txt:1: not a PLY file (it does not begin with 'ply')"),
+            std::string::npos)
+      << not_ply.output;
+  test::WriteFile(dir + "/word.ini", "[build]\n# spacing\nseed-spacing = abc\n");
+  const CliRun word =
+      Navspace("--config " + dir + "/word.ini build" + inputs + " --out " + dir + "/m3");
+  EXPECT_EQ(word.status, 2) << word.output;
+  EXPECT_NE(word.output.find("word.ini:3): seed_spacing = abc"), std::string::npos) << word.output;
+  test::WriteFile(dir + "/threads.ini", "[build]\nthreads = 1.5\n");
+  const CliRun threads =
+      Navspace("--config " + dir + "/threads.ini build" + inputs + " --out " + dir + "/m4");
+  EXPECT_EQ(threads.status, 2) << threads.output;
+  EXPECT_NE(threads.output.find("threads.ini:2: Could not convert: --threads = 1.5"),
+            std::string::npos)
+      << threads.output;
+  // The command line overrides the file, and its own errors name no file.
+  const CliRun over = Navspace("--config " + dir + "/word.ini build" + inputs +
+                               " --seed-spacing xyz --out " + dir + "/m5");
+  EXPECT_EQ(over.status, 2) << over.output;
+  EXPECT_NE(over.output.find("bad option: seed_spacing = xyz"), std::string::npos) << over.output;
+  const CliRun tiles = Navspace("build" + inputs + " --tile-size 1e-300 --out " + dir + "/m6");
+  EXPECT_EQ(tiles.status, 2) << tiles.output;
+  EXPECT_NE(tiles.output.find("vertical.tile_size = 1e-300"), std::string::npos) << tiles.output;
 }
 
 // navspace build --dense and navspace regulate: the clouds, the mesh, the panels, the report

@@ -44,6 +44,11 @@ class InputError : public std::invalid_argument {
 class OptionError : public std::invalid_argument {
  public:
   OptionError(const std::string& field, const std::string& value, const std::string& rule);
+  /// The option's name, as in report.json ("seed_spacing", "vertical.tile_size").
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
 };
 
 /// A result that cannot be written: folder missing or not writable, disk full. what() reads

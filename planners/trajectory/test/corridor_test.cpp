@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -577,39 +580,62 @@ TEST(Corridor, DescentReachesTheWholeProblemsCost) {
   }
 }
 
-// The real ORB-SLAM2 map in ../shared/data (arbitrary scale, y down): the same promises, by our
-// descent and by Ipopt on the whole problem, ours within 5% of its cost.
-TEST(Corridor, RealOrbSlamMapByBothSolvers) {
+// The real maps in ../shared/data: ORB-SLAM2 (monocular, arbitrary scale, y down) and the BAL
+// Ladybug street (7,776 points, 49 cameras). A region-graph corridor from the first pose to the
+// middle one: the same promises by our descent and by Ipopt on the whole problem, ours within 5%
+// of its cost, and every sample free of the kept points by FCL. Limits as the CLI's auto ones
+// (twice the median smallest semi-axis of the inscribed ellipsoids, per second).
+TEST(Corridor, RealMapsByBothSolvers) {
   NAVSPACE_REQUIRE_SHARED_DATA(data);
-  const std::string dir = data + "/orbslam2_mono_keyframes_mappoints/";
-  const MapPoints points = ReadMapPoints(dir + "MapPointsInKeyFrames.txt");
-  const Trajectory trajectory = ReadTrajectory(dir + "KeyFrameTrajectory.txt");
-  const FreeSpaceMap map = BuildFreeSpace(points, trajectory);
-  auto index = std::make_shared<const RegionIndex>(map.regions, RegionIndexOptions{});
-  const RegionGraph graph(map, index);
-  RegionPlanOptions po;
-  po.shortcut = false;
-  const Vec3 a = trajectory.front().position, b = trajectory[trajectory.size() / 2].position;
-  const RegionPath path = graph.Plan(a, b, po);
-  ASSERT_TRUE(path.solved()) << path.message;
-  CorridorOptions o;
-  o.max_velocity = 0.2;
-  o.max_acceleration = 0.2;
-  double cost[2] = {0.0, 0.0};
-  for (const CorridorSolver solver : {CorridorSolver::kBanded, CorridorSolver::kIpoptFull}) {
-    o.solver = solver;
-    const CorridorTrajectory r = OptimizeCorridor(map, path.regions, At(a), At(b), o);
-    ExpectKeepsItsPromises(r, map, At(a), At(b), o);
-    cost[solver == CorridorSolver::kIpoptFull] = r.cost;
-    std::printf("ORB-SLAM2, %s: %zu regions, %.2f s long, cost %.6g, %d solves, %.3f s\n",
-                solver == CorridorSolver::kIpoptFull ? "Ipopt, whole problem" : "descent",
-                path.regions.size(), r.duration, r.cost, r.convex_solves, r.solve_s);
-    const fcl::PointCloudChecker checker(map.obstacles);
-    for (const TrajectorySample& s : SampleTrajectory(r.curve, 0.02)) {
-      ASSERT_TRUE(checker.SphereFree(s.position, 1e-9)) << "t = " << s.t;
+  struct RealMap {
+    std::string name, points, trajectory;
+    TrajectoryFormat format;
+  };
+  const std::string orb = data + "/orbslam2_mono_keyframes_mappoints/";
+  const std::string bal = data + "/bal/problem-49-7776-pre.txt";
+  const RealMap maps[] = {
+      {"ORB-SLAM2", orb + "MapPointsInKeyFrames.txt", orb + "KeyFrameTrajectory.txt",
+       TrajectoryFormat::kAuto},
+      {"BAL Ladybug", bal, bal, TrajectoryFormat::kBal},
+  };
+  for (const RealMap& m : maps) {
+    SCOPED_TRACE(m.name);
+    const MapPoints points = ReadMapPoints(m.points);
+    const Trajectory trajectory = ReadTrajectory(m.trajectory, m.format);
+    const FreeSpaceMap map = BuildFreeSpace(points, trajectory);
+    auto index = std::make_shared<const RegionIndex>(map.regions, RegionIndexOptions{});
+    const RegionGraph graph(map, index);
+    RegionPlanOptions po;
+    po.shortcut = false;
+    const Vec3 a = trajectory.front().position, b = trajectory[trajectory.size() / 2].position;
+    const RegionPath path = graph.Plan(a, b, po);
+    ASSERT_TRUE(path.solved()) << path.message;
+    std::vector<double> axes;
+    for (const Region& r : map.regions) {
+      const Eigen::SelfAdjointEigenSolver<Mat3> eig(r.ellipsoid.C * r.ellipsoid.C.transpose());
+      axes.push_back(std::sqrt(std::max(eig.eigenvalues()(0), 0.0)));
     }
+    std::nth_element(axes.begin(), axes.begin() + axes.size() / 2, axes.end());
+    CorridorOptions o;
+    o.max_velocity = o.max_acceleration = 2.0 * axes[axes.size() / 2];
+    double cost[2] = {0.0, 0.0};
+    for (const CorridorSolver solver : {CorridorSolver::kBanded, CorridorSolver::kIpoptFull}) {
+      o.solver = solver;
+      const CorridorTrajectory r = OptimizeCorridor(map, path.regions, At(a), At(b), o);
+      ExpectKeepsItsPromises(r, map, At(a), At(b), o);
+      if (r.status != CorridorStatus::kSolved) continue;
+      cost[solver == CorridorSolver::kIpoptFull] = r.cost;
+      std::printf(
+          "%s, %s: %zu regions, limits %.3g, %.2f s long, cost %.6g, %d solves, %.3f s\n",
+          m.name.c_str(), solver == CorridorSolver::kIpoptFull ? "Ipopt, whole problem" : "descent",
+          path.regions.size(), o.max_velocity, r.duration, r.cost, r.convex_solves, r.solve_s);
+      const fcl::PointCloudChecker checker(map.obstacles);
+      for (const TrajectorySample& s : SampleTrajectory(r.curve, r.duration / 2000.0)) {
+        ASSERT_TRUE(checker.SphereFree(s.position, 1e-9)) << "t = " << s.t;
+      }
+    }
+    EXPECT_LE(cost[0], 1.05 * cost[1]);
   }
-  EXPECT_LE(cost[0], 1.05 * cost[1]);
 }
 
 }  // namespace

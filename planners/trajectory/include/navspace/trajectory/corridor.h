@@ -15,8 +15,12 @@
 /// derivative control points, |n (P_{i+1} - P_i)| / T <= max_velocity and
 /// |n (n-1) (P_{i+2} - 2 P_{i+1} + P_i)| / T^2 <= max_acceleration: by the hull property
 /// |v(t)| and |a(t)| stay below them at every t. This is conservative: the control polygon's
-/// largest norm exceeds the curve's, by a few percent on smooth pieces (the gap is reported:
-/// CorridorTrajectory::peak_speed against max_velocity).
+/// largest norm exceeds the curve's. Measured on bench_corridor's corridors (v_use, v_poly,
+/// a_use, a_poly): where the speed limit binds (its polygon at the limit) the curve reaches
+/// 99.95-100% of it, as cruising pieces have nearly collinear, evenly spaced control points; the
+/// acceleration's polygon peaks 17-23% above the curve's own peak (the curve reaches 81-85% of
+/// the polygon's bound). CorridorTrajectory::peak_speed and peak_acceleration report the curve's
+/// peaks for each result.
 ///
 /// ## Solving
 /// For fixed durations the problem is convex (a quadratic cost, linear containment and continuity,
@@ -24,11 +28,16 @@
 /// (CorridorSolver::kBanded): ordered piece by piece, its KKT matrix is a band two pieces wide,
 /// factorised in O(pieces); checked against Ipopt on the same problems (equal optima to 1e-6),
 /// which remains available (kIpopt) and takes over a first solve ours does not finish. The
-/// durations are chosen by descent on log T_k, each step solving the convex problem again; the
-/// gradient comes from the convex problem's multipliers (envelope theorem), so no duration enters a
-/// nonconvex constraint and the solver never leaves a convex problem. The start is the rest-to-rest
+/// durations are chosen by quasi-Newton descent (BFGS) on log T_k, each step solving the convex
+/// problem again, warm-started from the last accepted solution and its multipliers; the gradient
+/// comes from the convex problem's multipliers (envelope theorem), so no duration enters a
+/// nonconvex constraint and the solver never leaves a convex problem. Checked against Ipopt on the
+/// whole nonconvex problem (kIpoptFull: control points and log-durations together, exact Hessian)
+/// from the same start: within 0.05% of its cost on corridors of 5 to 100 regions, within 1.1% on
+/// the hardest test case (moving ends, high time weight). The start is the rest-to-rest
 /// trajectory along the straight segments between the overlaps' centres, which always meets the
-/// limits.
+/// limits; with moving ends the end pieces are shortened until the control points their states
+/// fix lie in their regions.
 ///
 /// ## Certainty
 /// Both solvers stop within a tolerance of the constraints; so the regions are eroded by a further
