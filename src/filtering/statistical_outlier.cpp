@@ -1,34 +1,88 @@
-// The only translation unit that instantiates PCL's filters.
-#include <pcl/filters/statistical_outlier_removal.h>
+// The only translation unit that instantiates PCL's statistical filter machinery.
+//
+// PCL's StatisticalOutlierRemoval keeps a point whose mean distance to its k nearest neighbours
+// is at most mean + stddev_mul * stddev of those distances over the cloud. One point far from
+// the rest (a broken triangulation at 1e3 or 1e9) has a mean distance so large that the
+// standard deviation it inflates lets every other outlier through: the filter removed 1 point
+// instead of 150 on the demo map. So the same statistic is computed here with PCL's kd-tree, and
+// gross outliers (mean distance beyond the median plus max(20, sqrt(n)) scaled median absolute
+// deviations: one such point could double the variance) are removed and left out of the mean
+// and deviation. Without gross outliers the result is PCL's.
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "core/pcl_cloud_internal.h"
 #include "navspace/filtering/filters.h"
 
 namespace navspace {
+namespace {
+
+double Median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
 
 std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul) {
   // Mean neighbour distances need neighbours: with fewer than three points there is no
   // statistic to judge by, and every point is kept.
+  std::vector<int> kept;
   if (points.size() < 3) {
-    std::vector<int> all(points.size());
-    for (size_t i = 0; i < points.size(); ++i) all[i] = static_cast<int>(i);
-    return all;
+    for (size_t i = 0; i < points.size(); ++i) kept.push_back(static_cast<int>(i));
+    return kept;
   }
-  // PCL works in float: subtract the centroid first so maps far from the origin keep precision.
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
-  const auto cloud = internal::ToPclCloud(points, centroid);
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-  sor.setInputCloud(cloud);
-  sor.setMeanK(std::min<int>(
-      mean_k, static_cast<int>(points.size()) - 1 > 0 ? static_cast<int>(points.size()) - 1 : 1));
-  sor.setStddevMulThresh(stddev_mul);
-  pcl::Indices kept;
-  sor.filter(kept);
-  return std::vector<int>(kept.begin(), kept.end());
+  // PCL works in float: subtract the coordinate-wise median first so maps far from the origin
+  // keep precision (the centroid would follow a far point away from the map).
+  const int n = static_cast<int>(points.size());
+  Vec3 origin;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> c(n);
+    for (int i = 0; i < n; ++i) c[i] = points[i](a);
+    origin(a) = Median(std::move(c));
+  }
+  const auto cloud = internal::ToPclCloud(points, origin);
+  const int k = std::max(1, std::min(mean_k, n - 1));
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  // As PCL's filter: the mean of the k nearest distances (the point itself excluded), in float.
+  std::vector<double> distance(n, 0.0);
+  pcl::Indices neighbours(k + 1);
+  std::vector<float> squared(k + 1);
+  for (int i = 0; i < n; ++i) {
+    if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0) continue;  // kept
+    double sum = 0.0;
+    for (int j = 1; j < static_cast<int>(squared.size()); ++j) sum += std::sqrt(squared[j]);
+    distance[i] = static_cast<float>(sum / k);
+  }
+  const double median = Median(distance);
+  std::vector<double> deviation(n);
+  for (int i = 0; i < n; ++i) deviation[i] = std::abs(distance[i] - median);
+  // A point at mean distance D adds about D^2 / n to the variance: beyond mad * sqrt(n) (and at
+  // least 20 mad) it alone could double it, and its mean distance is of another kind.
+  const double mad = 1.4826 * Median(deviation);
+  const double gross = median + std::max(20.0, std::sqrt(static_cast<double>(n))) * mad;
+  auto is_gross = [&](int i) { return mad > 0.0 && distance[i] > gross; };
+  double sum = 0.0, squares = 0.0;
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    if (is_gross(i)) continue;
+    sum += distance[i];
+    squares += distance[i] * distance[i];
+    ++count;
+  }
+  const double mean = sum / count;
+  const double variance = count > 1 ? (squares - sum * sum / count) / (count - 1) : 0.0;
+  const double threshold = mean + stddev_mul * std::sqrt(std::max(variance, 0.0));
+  for (int i = 0; i < n; ++i) {
+    if (!is_gross(i) && distance[i] <= threshold) kept.push_back(i);
+  }
+  return kept;
 }
 
 }  // namespace navspace

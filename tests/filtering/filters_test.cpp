@@ -123,5 +123,27 @@ TEST(Filters, TinyCloudsAndBadOptions) {
   NAVSPACE_EXPECT_THROW_MESSAGE(bad.Validate(), OptionError, "swept_radius");
 }
 
+// One point far from the rest inflates the deviation of the mean neighbour distances so much
+// that PCL's statistic alone keeps every other outlier (1 point removed instead of 150 on the
+// demo map): the gross outlier is removed and left out of the statistic, and the rest is judged
+// as without it.
+TEST(Filters, OneFarPointDoesNotSwitchTheStatisticalFilterOff) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Points pts;
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng) * 5, u(rng) * 5, 0.02 * g(rng));  // a wall
+  for (int i = 0; i < 100; ++i) pts.emplace_back(u(rng) * 5, u(rng) * 5, 1.0 + u(rng));    // noise
+  const std::vector<int> clean = StatisticalOutlierRemoval(pts, 20, 1.0);
+  ASSERT_GT(pts.size() - clean.size(), 50u);  // the noise is judged
+  for (const double far : {30.0, 1e3, 1e9}) {
+    SCOPED_TRACE(far);
+    Points with = pts;
+    with.emplace_back(far, 0.0, 0.0);
+    const std::vector<int> kept = StatisticalOutlierRemoval(with, 20, 1.0);
+    EXPECT_EQ(kept, clean);  // the same points kept, the far one (index 3100) not among them
+  }
+}
+
 }  // namespace
 }  // namespace navspace

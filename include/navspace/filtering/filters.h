@@ -68,7 +68,11 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
                               const MapScale& scale, const FilterOptions& options,
                               FilterReport* report);
 
-/// Statistical outlier removal alone (PCL's StatisticalOutlierRemoval). Returns kept indices.
+/// Statistical outlier removal alone: PCL's StatisticalOutlierRemoval statistic (mean distance
+/// to the k nearest neighbours, kept within mean + stddev_mul standard deviations), made robust
+/// to gross outliers (beyond the median plus max(20, sqrt(n)) scaled median absolute deviations:
+/// removed, and left out of the mean and deviation, so one far point cannot switch the filter
+/// off). Returns kept indices.
 std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul);
 
 }  // namespace navspace
