@@ -420,7 +420,7 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
 }  // namespace
 
 Points ReadPlyPoints(const std::string& path) {
-  return ParsePlyPoints(ReadWholeFile(path, "ply"), path);
+  return ParsePlyPoints(ReadWholeFile(path, "ply", "end_header"), path);
 }
 
 Points ParsePlyPoints(const std::string& data, const std::string& path) {

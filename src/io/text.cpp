@@ -40,32 +40,40 @@ bool IsSpace(char c) {
 // Every format read here starts with a line (a header or data) ending within this many bytes.
 constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
 
-// Checks the start of a file before the rest is read: the first line is text, and the file
-// begins with `magic` where one is given.
-void CheckStart(const std::string& path, std::string_view start, std::string_view magic) {
+// Checks the start of a file before the rest is read: the file begins with `magic` where one
+// is given, and its first 64 KiB (up to `text_until` where given: a binary format's header end)
+// hold no control bytes. Random data fails at once: its first line is often short enough to
+// pass alone, its first 64 KiB never.
+void CheckStart(const std::string& path, std::string_view start, std::string_view magic,
+                std::string_view text_until) {
   if (!magic.empty() && !start.empty() && start.substr(0, magic.size()) != magic) {
     std::string name(magic);
     for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     throw InputError(
         path, 1, "not a " + name + " file (it does not begin with '" + std::string(magic) + "')");
   }
+  if (!text_until.empty()) start = start.substr(0, start.find(text_until));
+  long line = 1;
   for (const char c : start) {
-    if (c == '\n' || c == '\r') return;
+    if (c == '\n') ++line;
     const unsigned char u = static_cast<unsigned char>(c);
-    if ((u < 0x20 && c != '\t') || u == 0x7f) {
+    if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f) {
       char hex[8];
       std::snprintf(hex, sizeof(hex), "0x%02x", u);
-      throw InputError(path, 1,
-                       std::string("control byte ") + hex +
-                           " in the first line: binary or random data, not a map file (every "
-                           "format read here begins with a text line)");
+      throw InputError(path, line,
+                       std::string("control byte ") + hex + " in " +
+                           (text_until.empty()   ? "the text"
+                            : text_until == "\n" ? "the first line"
+                                                 : "the header") +
+                           ": binary or random data, not a map file of this format");
     }
   }
 }
 
 }  // namespace
 
-std::string ReadWholeFile(const std::string& path, std::string_view magic) {
+std::string ReadWholeFile(const std::string& path, std::string_view magic,
+                          std::string_view text_until) {
   constexpr std::size_t kStart = std::size_t{1} << 16;  // checked before the rest is read
   std::ifstream in = OpenForReading(path);
   std::string data;
@@ -79,7 +87,7 @@ std::string ReadWholeFile(const std::string& path, std::string_view magic) {
     if (static_cast<std::size_t>(in.gcount()) != first) {
       throw InputError(path, 0, "cannot read file (read error)");
     }
-    CheckStart(path, data, magic);
+    CheckStart(path, data, magic, text_until);
     data.resize(static_cast<std::size_t>(size));
     in.read(data.data() + first, size - static_cast<std::streamoff>(first));
     if (in.gcount() != size - static_cast<std::streamoff>(first)) {
@@ -95,7 +103,7 @@ std::string ReadWholeFile(const std::string& path, std::string_view magic) {
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
       if (!start_checked && data.size() >= kStart) {
-        CheckStart(path, data, magic);
+        CheckStart(path, data, magic, text_until);
         start_checked = true;
       }
       // A stream without a line end in its first 16 MiB (/dev/zero) is no file of ours, and
@@ -116,7 +124,8 @@ std::string ReadWholeFile(const std::string& path, std::string_view magic) {
     }
   }
   if (in.bad()) throw InputError(path, 0, "cannot read file (read error)");
-  if (size <= 0) CheckStart(path, data, magic);  // a stream shorter than the check's window
+  if (size <= 0)
+    CheckStart(path, data, magic, text_until);  // a stream shorter than the check's window
   return data;
 }
 
@@ -156,14 +165,15 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
   return data;
 }
 
-std::optional<std::string> ReadIfStream(const std::string& path) {
+std::optional<std::string> ReadIfStream(const std::string& path, std::string_view magic,
+                                        std::string_view text_until) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status) || std::filesystem::is_regular_file(status) ||
       std::filesystem::is_directory(status)) {
     return std::nullopt;
   }
-  return ReadWholeFile(path);
+  return ReadWholeFile(path, magic, text_until);
 }
 
 std::string_view SniffPrefix(std::string_view bytes, std::size_t max_bytes, bool* truncated) {

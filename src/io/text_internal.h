@@ -14,11 +14,12 @@
 namespace navspace::internal {
 
 /// The whole file as bytes. Throws InputError(path, 0, ...) if it is missing, a directory or
-/// unreadable; InputError(path, 1, ...) before reading on where its first line holds control
-/// bytes (every format read here begins with a text line: random or binary data is refused
-/// after 64 KiB, not after a gigabyte) or, with `magic` given, where a non-empty file does not
-/// begin with it (PLY's "ply": "not a PLY file").
-std::string ReadWholeFile(const std::string& path, std::string_view magic = {});
+/// unreadable; InputError(path, line, ...) before reading on where its first 64 KiB (up to
+/// `text_until`, a binary format's header end, where given) hold a control byte: random or
+/// binary data is refused after 64 KiB, not after a gigabyte. With `magic` given, a non-empty
+/// file must begin with it (PLY's "ply": "not a PLY file").
+std::string ReadWholeFile(const std::string& path, std::string_view magic = {},
+                          std::string_view text_until = {});
 
 /// At least `max_bytes` from the start of the file (for format sniffing), more where no line has
 /// ended by then (up to 16 MiB, then InputError). Same errors as ReadWholeFile, and InputError
@@ -30,7 +31,10 @@ std::string ReadFilePrefix(const std::string& path, std::size_t max_bytes, bool*
 
 /// The whole content of a pipe or device, read once (bounded as ReadWholeFile), so detection and
 /// reading share it; nullopt for a regular file, a folder or a missing path.
-std::optional<std::string> ReadIfStream(const std::string& path);
+/// `magic` and `text_until` as for ReadWholeFile; for a format not yet known, "\n" (the first
+/// line is text: a binary PLY or PCD may follow its header).
+std::optional<std::string> ReadIfStream(const std::string& path, std::string_view magic = {},
+                                        std::string_view text_until = "\n");
 
 /// The prefix of `bytes` DetectPointFormat and DetectTrajectoryFormat look at: `max_bytes`, or
 /// through the first line end where that comes later. *truncated: bytes go on after it.

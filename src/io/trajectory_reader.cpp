@@ -169,7 +169,9 @@ Trajectory ReadTrajectoryFromBytes(const std::string& bytes, const std::string& 
 }  // namespace internal
 
 Trajectory ReadTrajectory(const std::string& path, TrajectoryFormat format) {
-  if (const std::optional<std::string> stream = internal::ReadIfStream(path)) {
+  // Every trajectory format is text: a known one is checked over its first 64 KiB.
+  if (const std::optional<std::string> stream =
+          internal::ReadIfStream(path, {}, format == TrajectoryFormat::kAuto ? "\n" : "")) {
     return internal::ReadTrajectoryFromBytes(*stream, path, format);
   }
   return ReadTrajectoryAs(format == TrajectoryFormat::kAuto ? DetectTrajectoryFormat(path) : format,

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -416,8 +417,7 @@ TEST(Cli, HostileInputsSecondRound) {
   const CliRun zeros = Navspace("build --points-format xyz --points /dev/zero --trajectory " + tum +
                                 " --out " + dir + "/m5");
   EXPECT_EQ(zeros.status, 2) << zeros.output;
-  EXPECT_NE(zeros.output.find("control byte 0x00 in the first line"), std::string::npos)
-      << zeros.output;
+  EXPECT_NE(zeros.output.find("control byte 0x00 in the text"), std::string::npos) << zeros.output;
   test::WriteFile(dir + "/twice.ini", "[build]\nseed-spacing = 0.5\nseed-spacing = 0.6\n");
   const CliRun twice =
       Navspace("--config " + dir + "/twice.ini build" + inputs + " --out " + dir + "/m3");
@@ -459,13 +459,24 @@ TEST(Cli, HostileInputsThirdRound) {
   ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
   const std::string pts = dir + "/d/points.xyz", tum = dir + "/d/trajectory_tum.txt";
   const std::string inputs = " --points " + pts + " --trajectory " + tum;
-  for (const char* format : {"xyz", "ply", "pcd", "orbslam"}) {
+  // Random bytes (a fixed draw, from a pipe) in every explicit format: refused by their first
+  // 64 KiB. (/dev/urandom's first line alone is short and clean one time in twenty.)
+  {
+    std::mt19937_64 rng(3);
+    std::string bytes(4u << 20, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
+    test::WriteFile(dir + "/random.bin", bytes);
+  }
+  for (const char* format : {"xyz", "ply", "pcd", "orbslam", "bal", "colmap"}) {
     const CliRun random =
         Navspace(std::string("build --points-format ") + format +
-                 " --points /dev/urandom --trajectory " + tum + " --out " + dir + "/m1");
+                     " --points /dev/stdin --trajectory " + tum + " --out " + dir + "/m1",
+                 "cat " + dir + "/random.bin | ");
     EXPECT_EQ(random.status, 2) << random.output;
-    EXPECT_NE(random.output.find("in the first line: binary or random data"), std::string::npos)
-        << format << ": " << random.output;
+    const std::string why = std::string(format) == "ply"
+                                ? "/dev/stdin:1: not a PLY file (it does not begin with 'ply')"
+                                : ": binary or random data";
+    EXPECT_NE(random.output.find(why), std::string::npos) << format << ": " << random.output;
   }
   // 40 MB of text named as PLY: refused by its first bytes.
   {
