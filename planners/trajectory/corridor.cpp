@@ -620,11 +620,7 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
     T = full.x.tail(N).array().exp();
     std::vector<int> linear_exp, norm_exp;
     const Qcqp p = problem.Build(T, &linear_exp, &norm_exp);
-    best.smoothness = 0.0;
-    for (size_t b = 0; b < p.hessian.size(); ++b) {
-      const Eigen::VectorXd xb = best.x.segment(b * p.block, p.block);
-      best.smoothness += 0.5 * xb.dot(p.hessian[b] * xb);
-    }
+    best.smoothness = internal::QcqpCost(p, best.x, nullptr);
     best.cost = best.smoothness + options.time_weight * T.sum();
   } else if (options.durations.empty()) {
     // Time allocation: quasi-Newton (BFGS) descent on tau = log T, with the gradient from the
