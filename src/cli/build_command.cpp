@@ -90,6 +90,12 @@ int RunBuild(const BuildArgs& a) {
                             " is a pipe or device, which gives its bytes once (save it to a file)");
     }
     input = ReadMapPoints(a.points, pf);
+    if (input.dropped_nan > 0) {
+      std::fprintf(stderr,
+                   "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
+                   "return\"), %zu read\n",
+                   a.points.c_str(), input.dropped_nan, input.points.size());
+    }
     std::string traj_path = a.trajectory;
     TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
     if (traj_path.empty()) {
@@ -106,7 +112,8 @@ int RunBuild(const BuildArgs& a) {
     inputs = {{"points", PathFromFolder(a.points, a.out)},
               {"trajectory", PathFromFolder(traj_path, a.out)},
               {"points_format", a.points_format},
-              {"trajectory_format", a.trajectory_format}};
+              {"trajectory_format", a.trajectory_format},
+              {"points_dropped_nan", input.dropped_nan}};
   }
 
   BuildReport report;

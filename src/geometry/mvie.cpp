@@ -212,7 +212,9 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   // kCentering / t to the duality-gap bound 2m / t (the cone barrier has parameter 2 per face).
   constexpr double kLooseCentring = 0.02;
   constexpr double kCentering = 1e-6;
-  constexpr double kUnbounded = 1e12;  // |C| beyond this means the polytope is unbounded
+  // |C| beyond 1e12 times the start's size means the polytope is unbounded. Relative, so the
+  // answer does not depend on the units (an absolute 1e12 cut maps at scale 1e12 short).
+  const double unbounded = 1e12 * std::max(slack, C0.cwiseAbs().maxCoeff());
   const double t_final = (2.0 * m + kCentering) / (0.5 * options.gap_tolerance);
   int iterations = 0;
   Vec9 g, g0;
@@ -264,8 +266,8 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         break;
       }
       x = trial;
-      if (x.head<6>().cwiseAbs().maxCoeff() > kUnbounded) {
-        result.message = "polytope appears unbounded (ellipsoid grew past 1e12)";
+      if (x.head<6>().cwiseAbs().maxCoeff() > unbounded) {
+        result.message = "polytope appears unbounded (ellipsoid grew past 1e12 times its start)";
         result.ellipsoid = {UnpackC(x), x.tail<3>()};
         result.newton_iterations = iterations;
         return result;

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 namespace navspace {
 namespace {
@@ -167,10 +168,13 @@ MapPoints ReadPointsAs(PointFormat format, const std::string& path, const std::s
     case PointFormat::kPly:
       out.points = bytes ? internal::ParsePlyPoints(*bytes, path) : internal::ReadPlyPoints(path);
       break;
-    case PointFormat::kPcd:
-      out.points =
-          (bytes ? internal::ParsePcdPoints(*bytes, path) : internal::ReadPcdPoints(path)).points;
+    case PointFormat::kPcd: {
+      internal::PcdReadResult pcd =
+          bytes ? internal::ParsePcdPoints(*bytes, path) : internal::ReadPcdPoints(path);
+      out.points = std::move(pcd.points);
+      out.dropped_nan = pcd.dropped_nan;
       break;
+    }
     case PointFormat::kXyz:
       out.points = bytes ? internal::ParseXyzPoints(*bytes, path) : internal::ReadXyzPoints(path);
       break;

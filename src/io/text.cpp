@@ -40,6 +40,36 @@ bool IsSpace(char c) {
 // Every format read here starts with a line (a header or data) ending within this many bytes.
 constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
 
+bool IsControlByte(char c) {
+  const unsigned char u = static_cast<unsigned char>(c);
+  return (u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f;
+}
+
+// InputError naming the line of the first control byte (not tab, CR or LF) in text[begin, end),
+// if there is one. Lines are counted only then.
+void CheckControlBytes(const std::string& path, std::string_view text, std::size_t begin,
+                       std::size_t end, const char* where = "the text") {
+  const auto bad = std::find_if(text.begin() + static_cast<std::ptrdiff_t>(begin),
+                                text.begin() + static_cast<std::ptrdiff_t>(end), IsControlByte);
+  if (bad == text.begin() + static_cast<std::ptrdiff_t>(end)) return;
+  const long line = 1 + static_cast<long>(std::count(text.begin(), bad, '\n'));
+  char hex[8];
+  std::snprintf(hex, sizeof(hex), "0x%02x", static_cast<unsigned char>(*bad));
+  throw InputError(path, line,
+                   std::string("control byte ") + hex + " in " + where +
+                       ": binary or random data, not a map file of this format");
+}
+
+std::string FormatBytes(std::uint64_t bytes) {
+  char buf[32];
+  if (bytes >= (std::uint64_t{1} << 30)) {
+    std::snprintf(buf, sizeof(buf), "%.1f GiB", static_cast<double>(bytes) / (1 << 30));
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  }
+  return buf;
+}
+
 // Checks the start of a file before the rest is read: the file begins with `magic` where one
 // is given, and its first 64 KiB (up to `text_until` where given: a binary format's header end)
 // hold no control bytes. Random data fails at once: its first line is often short enough to
@@ -52,22 +82,20 @@ void CheckStart(const std::string& path, std::string_view start, std::string_vie
     throw InputError(
         path, 1, "not a " + name + " file (it does not begin with '" + std::string(magic) + "')");
   }
-  if (!text_until.empty()) start = start.substr(0, start.find(text_until));
-  long line = 1;
-  for (const char c : start) {
-    if (c == '\n') ++line;
-    const unsigned char u = static_cast<unsigned char>(c);
-    if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof(hex), "0x%02x", u);
-      throw InputError(path, line,
-                       std::string("control byte ") + hex + " in " +
-                           (text_until.empty()   ? "the text"
-                            : text_until == "\n" ? "the first line"
-                                                 : "the header") +
-                           ": binary or random data, not a map file of this format");
+  const char* where = text_until.empty() ? "the text" : "the header";
+  if (text_until == "\n") {
+    // The format is not known yet: only a PLY or PCD header may be followed by binary data. A
+    // start that holds neither header's end is text all through.
+    const std::size_t end = std::min(start.find("end_header"), start.find("DATA "));
+    if (end == std::string_view::npos) {
+      where = "the text";
+    } else {
+      start = start.substr(0, end);
     }
+  } else if (!text_until.empty()) {
+    start = start.substr(0, start.find(text_until));
   }
+  CheckControlBytes(path, start, 0, start.size(), where);
 }
 
 }  // namespace
@@ -88,10 +116,26 @@ std::string ReadWholeFile(const std::string& path, std::string_view magic,
       throw InputError(path, 0, "cannot read file (read error)");
     }
     CheckStart(path, data, magic, text_until);
+    if (static_cast<std::uint64_t>(size) > kMaxMapFileBytes) {
+      throw InputError(path, 0,
+                       "the file has " + FormatBytes(static_cast<std::uint64_t>(size)) +
+                           ", beyond the " + FormatBytes(kMaxMapFileBytes) +
+                           " navspace reads (about 1e8 points as text): thin the cloud first "
+                           "(a voxel grid), or split the map");
+    }
     data.resize(static_cast<std::size_t>(size));
-    in.read(data.data() + first, size - static_cast<std::streamoff>(first));
-    if (in.gcount() != size - static_cast<std::streamoff>(first)) {
-      throw InputError(path, 0, "cannot read file (read error)");
+    // The rest in chunks; a text format is checked chunk by chunk as it arrives, so a file that
+    // turns into zeros or binary after a valid start (a sparse or truncated copy) is refused
+    // where that begins, before gigabytes are read.
+    constexpr std::size_t kChunk = std::size_t{16} << 20;
+    for (std::size_t at = first; at < data.size();) {
+      const std::size_t n = std::min(kChunk, data.size() - at);
+      in.read(data.data() + at, static_cast<std::streamsize>(n));
+      if (static_cast<std::size_t>(in.gcount()) != n) {
+        throw InputError(path, 0, "cannot read file (read error)");
+      }
+      if (text_until.empty()) CheckControlBytes(path, data, at, at + n);
+      at += n;
     }
   } else {
     // Not seekable (a pipe or a device) or empty: read what is there, up to kMaxStreamBytes
@@ -102,6 +146,10 @@ std::string ReadWholeFile(const std::string& path, std::string_view magic,
     bool line_seen = false, start_checked = false;
     while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
       data.append(buf, static_cast<std::size_t>(in.gcount()));
+      if (start_checked && text_until.empty()) {
+        CheckControlBytes(path, data, data.size() - static_cast<std::size_t>(in.gcount()),
+                          data.size());
+      }
       if (!start_checked && data.size() >= kStart) {
         CheckStart(path, data, magic, text_until);
         start_checked = true;

@@ -13,11 +13,19 @@
 
 namespace navspace::internal {
 
+/// The largest regular file the readers take (4 GiB: about 1e8 points as text). Beyond it,
+/// InputError with the size and the limit, before the file is read.
+inline constexpr std::uint64_t kMaxMapFileBytes = std::uint64_t{4} << 30;
+
 /// The whole file as bytes. Throws InputError(path, 0, ...) if it is missing, a directory or
 /// unreadable; InputError(path, line, ...) before reading on where its first 64 KiB (up to
 /// `text_until`, a binary format's header end, where given) hold a control byte: random or
-/// binary data is refused after 64 KiB, not after a gigabyte. With `magic` given, a non-empty
-/// file must begin with it (PLY's "ply": "not a PLY file").
+/// binary data is refused after 64 KiB, not after a gigabyte. A text format (`text_until`
+/// empty) is checked on as it is read, so zeros after a valid start are refused where they begin.
+/// With `magic` given, a non-empty file must begin with it (PLY's "ply": "not a PLY file").
+/// `text_until` "\n" is for a format not known yet: the 64 KiB are checked up to a PLY or PCD
+/// header's end where one is there, whole otherwise. A regular file over kMaxMapFileBytes is
+/// refused; a stream is read to 1 GiB at most.
 std::string ReadWholeFile(const std::string& path, std::string_view magic = {},
                           std::string_view text_until = {});
 

@@ -604,6 +604,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                         {"steady_y", r.body_frame.steady_y},
                         {"steady_z", r.body_frame.steady_z},
                         {"steps", r.body_frame.steps}};
+  root["warnings"] = r.warnings;
   root["counts"] = {{"seeds", r.seeds},
                     {"regions", r.regions},
                     {"blocked_seeds", r.blocked_seeds},
@@ -663,6 +664,7 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
 std::string BuildSummary(const BuildReport& r) {
   std::ostringstream out;
   out.precision(4);
+  for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
   if (r.unknown == UnknownPolicy::kOccupied) {
     out << "unknown space occupied: up (" << r.vertical.up.transpose() << ") from "
         << r.vertical.up_source << ", floor " << r.vertical.floor_height << ", ceiling "

@@ -62,6 +62,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
   report->scale = EstimateScale(points, trajectory);
   CheckMapScale(points, trajectory, report->scale);
+  report->warnings = InputWarnings(points, trajectory);
   report->unknown = given.unknown;
   // Every auto length a number, once (the box again below, once the height is known).
   BuildOptions options = ResolveOptions(given, report->scale);

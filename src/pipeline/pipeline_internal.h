@@ -105,6 +105,12 @@ struct WallIndex {
 void CheckInputs(const Points& points, const Trajectory& trajectory, const std::string& point,
                  const std::string& pose);
 
+/// What the input looks odd for, without being refused (BuildReport::warnings): most poses
+/// outside the points' box (the 2nd to 98th percentile per axis, grown by a tenth of its
+/// diagonal), which a trajectory in another frame, offset or units gives (a shift beyond the
+/// points' extent is refused by CheckMapScale).
+std::vector<std::string> InputWarnings(const Points& points, const Trajectory& trajectory);
+
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
                             const Points& obstacles, const WallIndex& walls, double h,
                             double margin, size_t nearest_ordered);

@@ -12,6 +12,7 @@
 #include "navspace/core/error.h"
 #include "navspace/pipeline/build.h"
 #include "core/path_internal.h"
+#include "pipeline/pipeline_internal.h"
 
 namespace navspace {
 namespace {
@@ -102,6 +103,42 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
     }
   }
 }
+
+namespace internal {
+
+std::vector<std::string> InputWarnings(const Points& points, const Trajectory& trajectory) {
+  std::vector<std::string> warnings;
+  if (points.empty() || trajectory.empty()) return warnings;
+  // A robust box: a few far outliers (the statistical filter's job) would stretch the plain one.
+  Vec3 lo, hi;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> c(points.size());
+    for (size_t i = 0; i < points.size(); ++i) c[i] = points[i](axis);
+    const size_t a = c.size() / 50, b = c.size() - 1 - c.size() / 50;
+    std::nth_element(c.begin(), c.begin() + a, c.end());
+    lo(axis) = c[a];
+    std::nth_element(c.begin(), c.begin() + b, c.end());
+    hi(axis) = c[b];
+  }
+  const double grow = 0.1 * (hi - lo).norm();
+  lo.array() -= grow;
+  hi.array() += grow;
+  size_t outside = 0;
+  for (const Pose& p : trajectory) {
+    if ((p.position.array() < lo.array()).any() || (p.position.array() > hi.array()).any()) {
+      ++outside;
+    }
+  }
+  if (2 * outside > trajectory.size()) {
+    warnings.push_back(std::to_string(outside) + " of " + std::to_string(trajectory.size()) +
+                       " trajectory poses lie outside the map points' box (2nd to 98th "
+                       "percentile per axis, grown by a tenth of its diagonal): are points and "
+                       "trajectory in the same frame and units?");
+  }
+  return warnings;
+}
+
+}  // namespace internal
 
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   if (points.empty()) throw InputError("no map points");

@@ -2,8 +2,10 @@
 // format, eval, and bad input (exit status 2, a message naming the problem, no output written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -510,6 +512,104 @@ TEST(Cli, HostileInputsThirdRound) {
   const CliRun tiles = Navspace("build" + inputs + " --tile-size 1e-300 --out " + dir + "/m6");
   EXPECT_EQ(tiles.status, 2) << tiles.output;
   EXPECT_NE(tiles.output.find("vertical.tile_size = 1e-300"), std::string::npos) << tiles.output;
+}
+
+// A fourth round: huge and half-binary files, random bytes through an auto-detected pipe, PCD
+// "no return" points, a trajectory in another frame.
+TEST(Cli, HostileInputsFourthRound) {
+  const std::string dir = test::ScratchDir("hostile4");
+  ASSERT_EQ(Navspace("demo-data --out " + dir + "/d").status, 0);
+  const std::string pts = dir + "/d/points.xyz", tum = dir + "/d/trajectory_tum.txt";
+  const std::string out = " --out " + dir + "/m";
+  // A valid start, then zeros (a sparse or broken copy): refused where the zeros begin, after
+  // reading that far only. Then a 5 GiB sparse file: refused by its size, before any read.
+  {
+    std::string text = Slurp(pts);
+    while (text.size() < (3u << 20)) text += Slurp(pts);
+    const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    test::WriteFile(dir + "/zeros.xyz", text + std::string(1u << 20, '\0'));
+    const CliRun zeros = Navspace("build --points " + dir + "/zeros.xyz --trajectory " + tum + out);
+    EXPECT_EQ(zeros.status, 2) << zeros.output;
+    EXPECT_NE(zeros.output.find("zeros.xyz:" + std::to_string(lines + 1) +
+                                ": control byte 0x00 in the text"),
+              std::string::npos)
+        << zeros.output;
+    test::WriteFile(dir + "/huge.xyz", text);
+    std::filesystem::resize_file(dir + "/huge.xyz", std::uintmax_t{5} << 30);
+    const CliRun huge = Navspace("build --points " + dir + "/huge.xyz --trajectory " + tum + out);
+    EXPECT_EQ(huge.status, 2) << huge.output;
+    EXPECT_NE(huge.output.find("the file has 5.0 GiB, beyond the 4.0 GiB navspace reads"),
+              std::string::npos)
+        << huge.output;
+    std::filesystem::remove(dir + "/huge.xyz");
+  }
+  // Random bytes through a pipe with the format left to detection: refused by the first 64 KiB
+  // (a short clean first line used to let it through to a 1 GiB read).
+  {
+    std::mt19937_64 rng(5);
+    std::string bytes(2u << 20, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
+    for (std::size_t i = 0; i < 8; ++i) bytes[i] = "1 2 3\n4 "[i];  // a clean first line
+    test::WriteFile(dir + "/random.bin", bytes);
+  }
+  const CliRun random = Navspace("build --points /dev/stdin --trajectory " + tum + out,
+                                 "cat " + dir + "/random.bin | ");
+  EXPECT_EQ(random.status, 2) << random.output;
+  EXPECT_NE(random.output.find("/dev/stdin:2: control byte"), std::string::npos) << random.output;
+  // PCD "no return" points are dropped, as documented, and said so: on the terminal and in
+  // report.json.
+  {
+    std::string body = Slurp(dir + "/d/points.pcd");
+    const std::size_t data = body.find("DATA ascii\n");
+    ASSERT_NE(data, std::string::npos);
+    const int n = std::stoi(body.substr(body.find("POINTS ") + 7));
+    std::string header = body.substr(0, data);
+    for (const char* key : {"WIDTH ", "POINTS "}) {
+      const std::size_t at = header.find(key) + std::strlen(key);
+      header.replace(at, header.find('\n', at) - at, std::to_string(n + 3));
+    }
+    test::WriteFile(dir + "/nan.pcd",
+                    header + body.substr(data) + "nan nan nan\nnan 0 0\n1 nan 2\n");
+  }
+  const CliRun nan = Navspace("build --points " + dir + "/nan.pcd --trajectory " + tum + out);
+  ASSERT_EQ(nan.status, 0) << nan.output;
+  EXPECT_NE(nan.output.find("nan.pcd: 3 points with a NaN coordinate dropped"), std::string::npos)
+      << nan.output;
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir + "/m/report.json"))["inputs"]["points_dropped_nan"],
+            3);
+  // A trajectory shifted out of the points' box but within their extent (a frame or offset
+  // mix-up): built, with a warning on the terminal and in report.json. Beyond the extent it is
+  // refused (HostileInputsAreClearErrors).
+  {
+    std::istringstream in(Slurp(tum));
+    std::ostringstream shifted;
+    shifted.precision(17);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream w(line);
+      double v[8];
+      for (double& x : v) w >> x;
+      shifted << v[0] << " " << v[1] << " " << v[2] << " " << v[3] + 6.0;
+      for (int i = 4; i < 8; ++i) shifted << " " << v[i];
+      shifted << "\n";
+    }
+    test::WriteFile(dir + "/shifted.txt", shifted.str());
+  }
+  const CliRun shifted =
+      Navspace("build --points " + pts + " --trajectory " + dir + "/shifted.txt" + out);
+  EXPECT_NE(shifted.output.find("warning: 225 of 225 trajectory poses lie outside the map "
+                                "points' box"),
+            std::string::npos)
+      << shifted.output;
+  if (shifted.status == 0) {
+    EXPECT_EQ(nlohmann::json::parse(Slurp(dir + "/m/report.json"))["warnings"].size(), 1u);
+  }
+  // The unshifted one has none.
+  const CliRun plain = Navspace("build --points " + pts + " --trajectory " + tum + out);
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  EXPECT_EQ(plain.output.find("warning:"), std::string::npos) << plain.output;
+  EXPECT_TRUE(nlohmann::json::parse(Slurp(dir + "/m/report.json"))["warnings"].empty());
 }
 
 // navspace build --dense and navspace regulate: the clouds, the mesh, the panels, the report

@@ -101,28 +101,60 @@ TEST(Builder, ScaleLadder) {
   BuildOptions o;
   o.num_threads = 1;
   const FreeSpaceMap reference = BuildFreeSpace(s0.points, s0.trajectory, o);
-  for (double k : {1e-5, 1e-2, 1e3, 1e10}) {
-    Points pts;
-    Trajectory traj;
-    scaled(k, Vec3::Zero(), &pts, &traj);
-    const FreeSpaceMap m = BuildFreeSpace(pts, traj, o);
-    ASSERT_EQ(m.regions.size(), reference.regions.size()) << k;
+  // Each region's box (its vertices' extremes), back in the reference's units: within
+  // `tolerance` of the reference's, relative to the region's size. The ellipsoid alone missed
+  // an absolute "unbounded" cut in the ellipsoid solver and floor columns laid on absolute
+  // coordinates (scale 1e12: boxes moved by a median 1% of the map's detail; offset 1e3: 0.1%).
+  auto expect_same = [&](const FreeSpaceMap& m, double k, double tolerance,
+                         const std::string& what) {
+    ASSERT_EQ(m.regions.size(), reference.regions.size()) << what;
     ExpectCertified(m, 0.0);
     for (size_t i = 0; i < m.regions.size(); ++i) {
-      EXPECT_NEAR(m.regions[i].ellipsoid.LogDet() - 3.0 * std::log(k),
-                  reference.regions[i].ellipsoid.LogDet(), 1e-2)
-          << k << " region " << i;
+      Eigen::AlignedBox3d got, want;
+      for (const Vec3& v : m.regions[i].vertices) got.extend(v / k);
+      for (const Vec3& v : reference.regions[i].vertices) want.extend(v);
+      const double size = want.diagonal().norm();
+      EXPECT_LT((got.min() - want.min()).cwiseAbs().maxCoeff(), tolerance * size)
+          << what << " region " << i;
+      EXPECT_LT((got.max() - want.max()).cwiseAbs().maxCoeff(), tolerance * size)
+          << what << " region " << i;
     }
-  }
+  };
   Points pts;
   Trajectory traj;
+  for (double k : {1e-5, 1e-2, 1e3, 1e10, 1e12, 1e13}) {
+    scaled(k, Vec3::Zero(), &pts, &traj);
+    expect_same(BuildFreeSpace(pts, traj, o), k, 1e-8, "scale " + std::to_string(k));
+  }
+  // Offsets (UTM-like and beyond) up to kMaxCoordinateOverScale times the local scale, refused
+  // beyond. Not bit for bit: the corridor's points lie on a lattice, and rounding of 1e-13
+  // breaks its ties in distance otherwise, so an inflation may take other faces (region 0 at
+  // offset 1e3: 0.1% of its size); the regions' volumes agree.
+  for (double offset : {1e3, 1e6, 1e8}) {
+    const Vec3 shift(offset, -0.5 * offset, 0.25 * offset);
+    scaled(1.0, shift, &pts, &traj);
+    const FreeSpaceMap m = BuildFreeSpace(pts, traj, o);
+    ASSERT_EQ(m.regions.size(), reference.regions.size()) << offset;
+    ExpectCertified(m, 0.0);
+    for (size_t i = 0; i < m.regions.size(); ++i) {
+      EXPECT_NEAR(m.regions[i].ellipsoid.LogDet(), reference.regions[i].ellipsoid.LogDet(), 1e-2)
+          << offset << " region " << i;
+    }
+  }
   scaled(1e-9, Vec3::Zero(), &pts, &traj);
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "map too small");
-  scaled(1e16, Vec3::Zero(), &pts, &traj);
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "beyond the 1e\\+15");
-  scaled(1.0, Vec3(1e14, 0.0, 0.0), &pts, &traj);
-  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError,
-                                "map too large for its detail");
+  scaled(1e-12, Vec3::Zero(), &pts, &traj);
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "map too small");
+  for (double k : {1e16, 1e100, 1e308}) {
+    scaled(k, Vec3::Zero(), &pts, &traj);
+    NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError,
+                                  "beyond the 1e\\+15|not finite");
+  }
+  for (double offset : {1e11, 1e14, 1e20}) {
+    scaled(1.0, Vec3(offset, 0.0, 0.0), &pts, &traj);
+    NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError,
+                                  "map too large for its detail|beyond the 1e\\+15");
+  }
   scaled(1.0, Vec3::Zero(), &pts, &traj);
   traj[traj.size() / 2].position.x() += 1e4;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");

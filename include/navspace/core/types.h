@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -58,6 +59,9 @@ struct MapPoints {
   /// Empty where the input carries no observations. Pose indices refer to the trajectory of the
   /// same input: keyframe line for ORB-SLAM dumps, camera in path order for BAL, image for COLMAP.
   std::vector<Observation> observations;
+  /// Points the reader dropped as documented (PCD's NaN "no return" points of organised clouds);
+  /// 0 for every other format, which rejects NaN. Reported so that a drop is never silent.
+  std::size_t dropped_nan = 0;
 };
 
 }  // namespace navspace

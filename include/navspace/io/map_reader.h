@@ -26,8 +26,8 @@ namespace navspace {
 /// - kPcd: PCL's PCD (ascii, binary, binary_compressed); x, y, z of type float32 or float64, kept
 ///   at their precision. Header and body are read here (file and line in errors; binary and LZF
 ///   bodies without PCL's io library, whose reader the tests keep as the reference). Points with a
-///   NaN coordinate are dropped (organised clouds mark "no return" with NaN); an Inf coordinate is
-///   an error. No observations.
+///   NaN coordinate are dropped (organised clouds mark "no return" with NaN) and counted in
+///   MapPoints::dropped_nan; an Inf coordinate is an error. No observations.
 /// - kXyz: one point per line, "x y z" separated by spaces, tabs or commas; '#' starts a comment,
 ///   blank lines are skipped, columns after the third are ignored. No observations.
 /// - kOrbSlam: ORB-SLAM map points per keyframe, one keyframe per line:

@@ -20,14 +20,15 @@ namespace navspace {
 ///   in float and square distances);
 /// - the local scale (MapScale::local) is at least kMinLocalScale map units (the geometric
 ///   tolerances are absolute below it: give the coordinates in smaller units);
-/// - no coordinate exceeds kMaxCoordinateOverScale times the local scale (double precision
-///   would blur the map's detail: subtract an offset);
+/// - no coordinate exceeds kMaxCoordinateOverScale times the local scale (beyond it double
+///   precision blurs the map's detail by more than 1e-5 of the local scale, and measured region
+///   boxes moved by 1e-4 of it at 1e11: subtract an offset);
 /// - the trajectory is near the points (its typical distance to them within the points'
 ///   extent) and has no step longer than the points' extent that is also 100 times its median
 ///   step (a broken pose).
 inline constexpr double kMaxMapExtent = 1e15;
 inline constexpr double kMinLocalScale = 1e-6;
-inline constexpr double kMaxCoordinateOverScale = 1e12;
+inline constexpr double kMaxCoordinateOverScale = 1e10;
 
 /// Runs the pipeline. @throws InputError on empty or non-finite input, observations naming
 /// missing poses or points, or when every point is filtered away; OptionError on bad options.

@@ -44,6 +44,9 @@ struct BuildReport {
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;
   int consecutive_pairs = 0;
+  /// What the build noticed in its input and went on with (a trajectory mostly outside the
+  /// points' box, say), one sentence each; the CLI prints them and report.json keeps them.
+  std::vector<std::string> warnings;
   /// Wall times, seconds. `carve_s` is up (and under the occupied policy the floor, ceiling and
   /// observed free space); `inflation_s` covers the per-seed work in parallel (inflation,
   /// certificate, vertices and facets); `assemble_s` the numbering of regions after it.
