@@ -54,6 +54,28 @@ void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
         " navspace supports; the largest coordinate is " + internal::ShortNumber(largest) + " (" +
         where + "): other units, or a far outlier or broken pose?");
   }
+  // A broken pose, before anything is sampled along the path (a jump of 1e5 took 4 s there, and
+  // one of 1e14, within the extent, would not fit in memory).
+  Eigen::AlignedBox3d point_box;
+  for (const Vec3& p : points) point_box.extend(p);
+  const double points_extent = point_box.diagonal().norm();
+  if (trajectory.size() >= 3) {
+    std::vector<double> steps;
+    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
+      steps.push_back((trajectory[i + 1].position - trajectory[i].position).norm());
+    }
+    const double median_step = Median(steps);
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
+        throw InputError(
+            "trajectory pose " + std::to_string(i + 1) + " lies " +
+            internal::ShortNumber(steps[i]) + " map units from pose " + std::to_string(i) +
+            ": beyond the map points' extent (" + internal::ShortNumber(points_extent) + ") and " +
+            internal::ShortNumber(steps[i] / std::max(median_step, 1e-300)) +
+            " times the median step; a broken pose? Remove it, or split the trajectory there");
+      }
+    }
+  }
 }
 
 void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale) {
@@ -84,23 +106,6 @@ void CheckMapScale(const Points& points, const Trajectory& trajectory, const Map
                      " map units from their 10th nearest point, beyond the points' whole extent (" +
                      internal::ShortNumber(points_extent) +
                      "): are points and trajectory in the same frame and units?");
-  }
-  if (trajectory.size() >= 3) {
-    std::vector<double> steps;
-    for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
-      steps.push_back((trajectory[i + 1].position - trajectory[i].position).norm());
-    }
-    const double median_step = Median(steps);
-    for (size_t i = 0; i < steps.size(); ++i) {
-      if (steps[i] > points_extent && steps[i] > 100.0 * median_step) {
-        throw InputError(
-            "trajectory pose " + std::to_string(i + 1) + " lies " +
-            internal::ShortNumber(steps[i]) + " map units from pose " + std::to_string(i) +
-            ": beyond the map points' extent (" + internal::ShortNumber(points_extent) + ") and " +
-            internal::ShortNumber(steps[i] / std::max(median_step, 1e-300)) +
-            " times the median step; a broken pose? Remove it, or split the trajectory there");
-      }
-    }
   }
 }
 

@@ -158,6 +158,9 @@ TEST(Builder, ScaleLadder) {
   scaled(1.0, Vec3::Zero(), &pts, &traj);
   traj[traj.size() / 2].position.x() += 1e4;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");
+  // Within the extent, but far enough that sampling the path first would not fit in memory.
+  traj[traj.size() / 2].position.x() += 1e14;
+  NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(pts, traj, o), InputError, "a broken pose");
   // Seeds far below the map's detail, and more seeds than the budget.
   o.seed_spacing = 1e-4;
   NAVSPACE_EXPECT_THROW_MESSAGE(BuildFreeSpace(s0.points, s0.trajectory, o), OptionError,

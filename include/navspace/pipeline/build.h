@@ -46,7 +46,8 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory);
 
 /// The limits above (kMaxMapExtent; kMinLocalScale, kMaxCoordinateOverScale and the
 /// trajectory's sanity, given the map's scale): InputError naming the value, the limit and what
-/// to do. BuildFreeSpace checks both; EstimateScale checks the extent first.
+/// to do. BuildFreeSpace checks both; EstimateScale checks the extent and the broken poses first
+/// (CheckMapExtent), before it samples along the path.
 void CheckMapExtent(const Points& points, const Trajectory& trajectory);
 void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale);
 
