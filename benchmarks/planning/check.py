@@ -32,13 +32,14 @@ for exp_id, name in experiments:
     if len(set(c for _, c in counts)) > 1:
         problems.append("experiment %s: planners with different run counts %s" % (name, counts))
 rows = list(csv.DictReader(open(run + "/runs.csv")))
-table = [l for l in open(run + "/results.md") if l.startswith("| ") and not l.startswith("| map")]
+table = [l for l in open(run + "/results.md") if l.startswith("| ") and not l.startswith("| map")
+         and len(l.strip().strip("|").split("|")) > 5]
 cells = {tuple(c.strip() for c in l.strip().strip("|").split("|")[:3]): l for l in table}
 for key in {(r["map"], r["pipeline"], r["planner"]) for r in rows}:
     line = cells.get(key)
     if line is None:
         problems.append("results.md has no row for %s" % (key,))
-    elif len(line.strip().strip("|").split("|")) != 12:
+    elif len(line.strip().strip("|").split("|")) != 13:
         problems.append("results.md row for %s is not complete: %s" % (key, line.strip()))
 for plot in ("success.svg", "time.svg", "safety.svg"):
     if not os.path.getsize(os.path.join(run, plot)) > 1000:

@@ -174,8 +174,9 @@ struct Pipeline {
 class CorridorPlanner : public navspace::ompl::RegionGraphPlanner {
  public:
   CorridorPlanner(const ob::SpaceInformationPtr& si, const navspace::FreeSpaceMap& map,
-                  std::shared_ptr<const navspace::ompl::RegionQueries> queries, double radius)
-      : RegionGraphPlanner(si, map, std::move(queries)), map_(map) {
+                  std::shared_ptr<const navspace::ompl::RegionQueries> queries, double radius,
+                  double spacing)
+      : RegionGraphPlanner(si, map, std::move(queries)), map_(map), spacing_(spacing) {
     setName("navspace_RegionGraphCorridor");
     options_.robot_radius = radius;
     // Speed and acceleration limits as `navspace plan --optimize` sets them by default.
@@ -200,9 +201,17 @@ class CorridorPlanner : public navspace::ompl::RegionGraphPlanner {
     if (t.status != navspace::trajectory::CorridorStatus::kSolved) {
       return ob::PlannerStatus::CRASH;  // logged as a failure of this planner
     }
+    // Samples about every `spacing_` of arc length (the log's smoothness grows with the number of
+    // states: about as many as the other planners' paths have, not hundreds).
+    double length = 0.0;
+    const auto dense = navspace::trajectory::SampleTrajectory(t.curve, t.duration / 1000.0);
+    for (size_t k = 1; k < dense.size(); ++k) {
+      length += (dense[k].position - dense[k - 1].position).norm();
+    }
+    const double pieces = std::clamp(std::ceil(length / spacing_), 8.0, 1000.0);
     auto out = std::make_shared<og::PathGeometric>(si_);
     ob::State* st = si_->allocState();
-    for (const auto& q : navspace::trajectory::SampleTrajectory(t.curve, t.duration / 400.0)) {
+    for (const auto& q : navspace::trajectory::SampleTrajectory(t.curve, t.duration / pieces)) {
       double* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
       v[0] = q.position.x();
       v[1] = q.position.y();
@@ -221,6 +230,7 @@ class CorridorPlanner : public navspace::ompl::RegionGraphPlanner {
     return v[v.size() / 2];
   }
   const navspace::FreeSpaceMap& map_;
+  double spacing_;
   navspace::trajectory::CorridorOptions options_;
 };
 
@@ -237,7 +247,7 @@ void AddOmplPlanners(const std::string& prefix, Pipeline* p) {
 
 // The same summary of one (map, pipeline, planner) the markdown table shows.
 struct Summary {
-  int runs = 0, solved = 0, truth_checked = 0, leaves_free = 0, collides = 0;
+  int runs = 0, solved = 0, invalid_ends = 0, truth_checked = 0, leaves_free = 0, collides = 0;
   std::vector<double> time, length, smoothness, clearance_raw, clearance_kept, checks_per_s;
 };
 
@@ -305,7 +315,8 @@ int Run(const Settings& s) {
       pipelines.push_back(p);
       // The same setup, the corridor optimizer after the graph; its curve is not shortcut.
       Pipeline c{"navspace_corridor", rs.setup, p.counter, {}, /*simplify=*/false};
-      c.planners.push_back(std::make_shared<CorridorPlanner>(si, map, rs.queries, radius));
+      c.planners.push_back(
+          std::make_shared<CorridorPlanner>(si, map, rs.queries, radius, 0.5 * local));
       pipelines.push_back(std::move(c));
     }
     const ob::RealVectorBounds bounds =
@@ -411,6 +422,10 @@ int Run(const Settings& s) {
         Summary& sum = summaries[{m.name, p.name, planner->getName()}];
         ++sum.runs;
         const bool solved = r["solved BOOLEAN"] == "1";
+        // OMPL's status enum: 1 invalid start, 2 invalid goal (a kept point, an occupied or
+        // unknown cell within the radius of a pose the robot drove).
+        const std::string status = r["status ENUM"];
+        if (status == "1" || status == "2") ++sum.invalid_ends;
         std::string leaves, collides, true_clear, clear_raw, clear_kept, length, smoothness;
         if (solved && p.setup->haveSolutionPath()) {
           Points waypoints;
@@ -476,9 +491,8 @@ int Run(const Settings& s) {
   std::ostringstream md;
   md << "| map | pipeline | planner | solved | median time ms | median length | median "
         "smoothness | leaves true free | true collision | median clearance raw | median clearance "
-        "kept "
-        "| checks/s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "kept | checks/s | invalid start or goal |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& map_name : order) {
     for (const auto& [key, sum] : summaries) {
       if (std::get<0>(key) != map_name) continue;
@@ -493,8 +507,33 @@ int Run(const Settings& s) {
                  ? std::to_string(sum.collides) + "/" + std::to_string(sum.truth_checked)
                  : std::string("n/a"))
          << " | " << Fmt(Median(sum.clearance_raw)) << " | " << Fmt(Median(sum.clearance_kept))
-         << " | " << Fmt(Median(sum.checks_per_s)) << " |\n";
+         << " | " << Fmt(Median(sum.checks_per_s)) << " | " << sum.invalid_ends << " |\n";
     }
+  }
+  // The expectations, measured: navspace never leaves the true free space and solves
+  // at least 95% of the queries; the region graph is at least 100 times faster than RRTConnect
+  // on the OctoMap, at equal or better success.
+  md << "\n| map | navspace paths leaving the true free space | region graph solved | "
+        "OctoMap RRTConnect solved (unknown free / occupied) | median time, RRTConnect on "
+        "OctoMap (unknown free) / region graph |\n|---|---|---|---|---|\n";
+  for (const std::string& map_name : order) {
+    int leaving = 0, checked = 0;
+    for (const auto& [key, sum] : summaries) {
+      if (std::get<0>(key) == map_name && std::get<1>(key).rfind("navspace", 0) == 0) {
+        leaving += sum.leaves_free;
+        checked += sum.truth_checked;
+      }
+    }
+    const Summary& graph = summaries[{map_name, "navspace", "navspace_RegionGraph"}];
+    const Summary& rrt_free =
+        summaries[{map_name, "octomap_unknown_free", "octomap_free_RRTConnect"}];
+    const Summary& rrt_occ =
+        summaries[{map_name, "octomap_unknown_occupied", "octomap_occupied_RRTConnect"}];
+    md << "| " << map_name << " | "
+       << (checked ? std::to_string(leaving) + "/" + std::to_string(checked) : std::string("n/a"))
+       << " | " << graph.solved << "/" << graph.runs << " | " << rrt_free.solved << "/"
+       << rrt_free.runs << " / " << rrt_occ.solved << "/" << rrt_occ.runs << " | "
+       << Fmt(Median(rrt_free.time) / Median(graph.time), "%.0f") << "x |\n";
   }
   std::ofstream(fs::path(s.out) / "results.md") << md.str();
   std::cout << md.str();
