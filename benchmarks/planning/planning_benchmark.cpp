@@ -12,7 +12,6 @@
 // Writes into --out: logs/MAP_PIPELINE.log (ompl_benchmark_statistics reads them into the
 // database Planner Arena shows), runs.csv (one line per run), results.md (the table).
 #include <CLI/CLI.hpp>
-#include <Eigen/Eigenvalues>
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -40,6 +39,7 @@
 #include <vector>
 
 #include "navspace/core/error.h"
+#include "navspace/core/primitives.h"
 #include "navspace/fcl/octomap_baseline.h"
 #include "navspace/fcl/point_cloud_checker.h"
 #include "navspace/io/map_reader.h"
@@ -180,13 +180,7 @@ class CorridorPlanner : public navspace::ompl::RegionGraphPlanner {
     setName("navspace_RegionGraphCorridor");
     options_.robot_radius = radius;
     // Speed and acceleration limits as `navspace plan --optimize` sets them by default.
-    std::vector<double> axes;
-    for (const navspace::Region& r : map.regions) {
-      const Eigen::SelfAdjointEigenSolver<navspace::Mat3> eig(r.ellipsoid.C *
-                                                              r.ellipsoid.C.transpose());
-      axes.push_back(std::sqrt(std::max(eig.eigenvalues()(0), 0.0)));
-    }
-    options_.max_velocity = options_.max_acceleration = 2.0 * std::max(Median(axes), 1e-12);
+    options_.max_velocity = options_.max_acceleration = navspace::trajectory::AutoLimit(map);
   }
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     const ob::PlannerStatus graph = RegionGraphPlanner::solve(ptc);
@@ -224,11 +218,6 @@ class CorridorPlanner : public navspace::ompl::RegionGraphPlanner {
   }
 
  private:
-  static double Median(std::vector<double> v) {
-    if (v.empty()) return 1.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  }
   const navspace::FreeSpaceMap& map_;
   double spacing_;
   navspace::trajectory::CorridorOptions options_;
@@ -251,11 +240,8 @@ struct Summary {
   std::vector<double> time, length, smoothness, clearance_raw, clearance_kept, checks_per_s;
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
+// The median of a figure over runs; NaN (shown as "-") where no run has it.
+double Median(const std::vector<double>& v) { return navspace::Median(v, std::nan("")); }
 
 std::string Fmt(double v, const char* f = "%.3g") {
   if (!std::isfinite(v)) return "-";
@@ -323,6 +309,21 @@ int Run(const Settings& s) {
         pipelines[0].setup->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
     const Eigen::AlignedBox3d box(Vec3(bounds.low[0], bounds.low[1], bounds.low[2]),
                                   Vec3(bounds.high[0], bounds.high[1], bounds.high[2]));
+    // Observations index the raw points; the kept ones are a subset, so rays go to the raw
+    // points the filters kept (those of other points are dropped with them).
+    std::vector<navspace::Observation> seen;
+    {
+      std::map<std::array<double, 3>, int> kept_index;
+      for (size_t j = 0; j < map.obstacles.size(); ++j) {
+        const Vec3& q = map.obstacles[j];
+        kept_index.emplace(std::array<double, 3>{q.x(), q.y(), q.z()}, static_cast<int>(j));
+      }
+      for (const navspace::Observation& ob : m.raw.observations) {
+        const Vec3& q = m.raw.points[ob.point];
+        const auto it = kept_index.find({q.x(), q.y(), q.z()});
+        if (it != kept_index.end()) seen.push_back({ob.pose, it->second});
+      }
+    }
     // OctoMap, both policies, from the kept points (rays from the poses that saw them).
     for (const auto unknown : {navspace::fcl::OctoMapBaselineOptions::Unknown::kFree,
                                navspace::fcl::OctoMapBaselineOptions::Unknown::kOccupied}) {
@@ -332,21 +333,6 @@ int Run(const Settings& s) {
       o.resolution = resolution;
       o.bounds = box;
       o.max_range = 10.0 * local;
-      // Observations index the raw points; the kept ones are a subset, so rays go to the raw
-      // points the filters kept (those of other points are dropped with them).
-      std::vector<navspace::Observation> seen;
-      {
-        std::map<std::array<double, 3>, int> kept_index;
-        for (size_t j = 0; j < map.obstacles.size(); ++j) {
-          const Vec3& q = map.obstacles[j];
-          kept_index.emplace(std::array<double, 3>{q.x(), q.y(), q.z()}, static_cast<int>(j));
-        }
-        for (const navspace::Observation& ob : m.raw.observations) {
-          const Vec3& q = m.raw.points[ob.point];
-          const auto it = kept_index.find({q.x(), q.y(), q.z()});
-          if (it != kept_index.end()) seen.push_back({ob.pose, it->second});
-        }
-      }
       auto octomap = std::make_shared<const navspace::fcl::OctoMapBaseline>(
           map.obstacles, map.trajectory, seen, o);
       const std::string name = free ? "octomap_unknown_free" : "octomap_unknown_occupied";

@@ -1,5 +1,7 @@
 #include "navspace/trajectory/corridor.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -9,6 +11,7 @@
 
 #include "corridor_internal.h"
 #include "navspace/core/error.h"
+#include "navspace/core/primitives.h"
 #include "navspace/geometry/chebyshev.h"
 #include "qcqp_internal.h"
 
@@ -285,6 +288,15 @@ double CorridorProblem::CostGradient(const Qcqp& p, const internal::QcqpSolution
 }
 
 }  // namespace internal
+
+double AutoLimit(const FreeSpaceMap& map) {
+  std::vector<double> axes;
+  for (const Region& r : map.regions) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(r.ellipsoid.C * r.ellipsoid.C.transpose());
+    axes.push_back(std::sqrt(std::max(eig.eigenvalues()(0), 0.0)));
+  }
+  return 2.0 * std::max(Median(axes, 1.0), 1e-12);
+}
 
 const char* ToString(CorridorStatus status) {
   switch (status) {

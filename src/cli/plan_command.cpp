@@ -14,8 +14,6 @@
 #include <optional>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-
 #include "cli/commands.h"
 #include "navspace/output/map_folder.h"
 #include "cli/output_folder.h"
@@ -38,17 +36,6 @@ namespace og = ::ompl::geometric;
 namespace {
 
 nlohmann::json ToJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-// The auto limits: twice the median smallest semi-axis of the regions' inscribed ellipsoids, per
-// second (squared): a robot crosses a typical region in about a second.
-double AutoLimit(const FreeSpaceMap& map) {
-  std::vector<double> axes;
-  for (const Region& r : map.regions) {
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(r.ellipsoid.C * r.ellipsoid.C.transpose());
-    axes.push_back(std::sqrt(std::max(eig.eigenvalues()(0), 0.0)));
-  }
-  return 2.0 * std::max(Median(axes, 1.0), 1e-12);
-}
 
 nlohmann::json TrajectoryJson(const trajectory::CorridorTrajectory& r,
                               const trajectory::CorridorOptions& o) {
@@ -241,8 +228,8 @@ int RunPlan(const PlanArgs& a) {
   // The smooth trajectory through the path's regions.
   std::optional<trajectory::CorridorTrajectory> smooth;
   if (a.optimize && solved) {
-    if (!vmax) corridor.max_velocity = AutoLimit(map);
-    if (!amax) corridor.max_acceleration = AutoLimit(map);
+    if (!vmax) corridor.max_velocity = trajectory::AutoLimit(map);
+    if (!amax) corridor.max_acceleration = trajectory::AutoLimit(map);
     trajectory::State s0, s1;
     s0.position = start;
     s1.position = goal;

@@ -143,6 +143,11 @@ CorridorTrajectory OptimizeCorridor(const FreeSpaceMap& map, const std::vector<i
                                     const State& start, const State& goal,
                                     const CorridorOptions& options = {});
 
+/// The default speed limit (map units/s) and acceleration limit (map units/s^2) of `navspace plan
+/// --optimize`: twice the median smallest semi-axis of the regions' inscribed ellipsoids, so a
+/// robot crosses a typical region in about a second (2 for a map without regions).
+double AutoLimit(const FreeSpaceMap& map);
+
 /// Samples of a trajectory: time, position, velocity, acceleration, jerk.
 struct TrajectorySample {
   double t = 0.0;
