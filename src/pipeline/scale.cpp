@@ -17,6 +17,12 @@
 namespace navspace {
 namespace {
 
+Eigen::AlignedBox3d BoxOf(const Points& points) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  return box;
+}
+
 // The element with the largest coordinate (for the message), and that coordinate.
 std::string LargestCoordinate(const Points& points, const Trajectory& trajectory, double* largest) {
   std::string where;
@@ -41,8 +47,7 @@ std::string LargestCoordinate(const Points& points, const Trajectory& trajectory
 }  // namespace
 
 void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
-  Eigen::AlignedBox3d box;
-  for (const Vec3& p : points) box.extend(p);
+  Eigen::AlignedBox3d box = BoxOf(points);
   for (const Pose& p : trajectory) box.extend(p.position);
   const double extent = (box.max() - box.min()).cwiseAbs().maxCoeff();
   if (!(extent <= kMaxMapExtent)) {
@@ -56,9 +61,7 @@ void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
   }
   // A broken pose, before anything is sampled along the path (a jump of 1e5 took 4 s there, and
   // one of 1e14, within the extent, would not fit in memory).
-  Eigen::AlignedBox3d point_box;
-  for (const Vec3& p : points) point_box.extend(p);
-  const double points_extent = point_box.diagonal().norm();
+  const double points_extent = BoxOf(points).diagonal().norm();
   if (trajectory.size() >= 3) {
     std::vector<double> steps;
     for (size_t i = 0; i + 1 < trajectory.size(); ++i) {
@@ -79,9 +82,7 @@ void CheckMapExtent(const Points& points, const Trajectory& trajectory) {
 }
 
 void CheckMapScale(const Points& points, const Trajectory& trajectory, const MapScale& scale) {
-  Eigen::AlignedBox3d box;
-  for (const Vec3& p : points) box.extend(p);
-  const double points_extent = box.diagonal().norm();
+  const double points_extent = BoxOf(points).diagonal().norm();
   if (!(scale.local >= kMinLocalScale)) {
     throw InputError(
         "map too small for navspace's tolerances: its local scale (median distance from a pose to "
@@ -149,8 +150,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckMapExtent(points, trajectory);
-  Eigen::AlignedBox3d box;
-  for (const Vec3& p : points) box.extend(p);
+  const Eigen::AlignedBox3d box = BoxOf(points);
   const double fallback = std::max(box.diagonal().norm() * 0.05, 1e-6);
   MapScale scale;
   {
