@@ -218,10 +218,10 @@ MapPoints ReadMapPointsFromBytes(const std::string& bytes, const std::string& na
 MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
   // A pipe or device is read once: detection and the reader share its bytes.
   // Known formats check their start as their file readers do (ReadWholeFile).
-  const std::string_view magic = format == PointFormat::kPly ? "ply" : "";
+  const std::string_view magic = format == PointFormat::kPly ? internal::kPlyMagic : "";
   const std::string_view text_until = format == PointFormat::kAuto  ? "\n"
-                                      : format == PointFormat::kPly ? "end_header"
-                                      : format == PointFormat::kPcd ? "DATA"
+                                      : format == PointFormat::kPly ? internal::kPlyHeaderEnd
+                                      : format == PointFormat::kPcd ? internal::kPcdHeaderEnd
                                                                     : "";
   if (const std::optional<std::string> stream = internal::ReadIfStream(path, magic, text_until)) {
     return internal::ReadMapPointsFromBytes(*stream, path, format);

@@ -270,7 +270,7 @@ PcdReadResult ReadAsciiBody(const std::string& path, const std::string& text, co
 }  // namespace
 
 PcdReadResult ReadPcdPoints(const std::string& path) {
-  return ParsePcdPoints(ReadWholeFile(path, {}, "DATA"), path);
+  return ParsePcdPoints(ReadWholeFile(path, {}, kPcdHeaderEnd), path);
 }
 
 PcdReadResult ParsePcdPoints(const std::string& text, const std::string& path) {

@@ -88,7 +88,7 @@ PlyHeader ParseHeader(const std::string& path, const std::string& data) {
     if (tok.empty()) continue;
     const std::string_view key = tok[0];
     if (key == "comment" || key == "obj_info") continue;
-    if (key == "end_header") {
+    if (key == kPlyHeaderEnd) {
       ended = true;
       header.header_lines = n;
       break;
@@ -420,7 +420,7 @@ Points ReadAsciiBody(const std::string& path, const std::string& data, const Ply
 }  // namespace
 
 Points ReadPlyPoints(const std::string& path) {
-  return ParsePlyPoints(ReadWholeFile(path, "ply", "end_header"), path);
+  return ParsePlyPoints(ReadWholeFile(path, kPlyMagic, kPlyHeaderEnd), path);
 }
 
 Points ParsePlyPoints(const std::string& data, const std::string& path) {

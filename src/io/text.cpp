@@ -86,7 +86,8 @@ void CheckStart(const std::string& path, std::string_view start, std::string_vie
   if (text_until == "\n") {
     // The format is not known yet: only a PLY or PCD header may be followed by binary data. A
     // start that holds neither header's end is text all through.
-    const std::size_t end = std::min(start.find("end_header"), start.find("DATA "));
+    const std::size_t end =
+        std::min(start.find(kPlyHeaderEnd), start.find(std::string(kPcdHeaderEnd) + " "));
     if (end == std::string_view::npos) {
       where = "the text";
     } else {

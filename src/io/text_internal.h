@@ -13,6 +13,13 @@
 
 namespace navspace::internal {
 
+/// The start checks (ReadWholeFile's `magic` and `text_until`) of the formats whose text header
+/// may be followed by binary data: a PLY begins with "ply" and its header ends at "end_header",
+/// a PCD's header ends at its DATA line.
+inline constexpr std::string_view kPlyMagic = "ply";
+inline constexpr std::string_view kPlyHeaderEnd = "end_header";
+inline constexpr std::string_view kPcdHeaderEnd = "DATA";
+
 /// The largest regular file the readers take (4 GiB: about 1e8 points as text). Beyond it,
 /// InputError with the size and the limit, before the file is read.
 inline constexpr std::uint64_t kMaxMapFileBytes = std::uint64_t{4} << 30;
