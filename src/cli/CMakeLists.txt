@@ -20,7 +20,7 @@ if(_with_plan)
 endif()
 
 add_library(navspace_commands MODULE run.cpp build_command.cpp eval_command.cpp demo_data_command.cpp
-            dense_command.cpp map_folder.cpp output_folder.cpp)
+            dense_command.cpp export_command.cpp map_folder.cpp output_folder.cpp)
 set_target_properties(navspace_commands PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 navspace_load_pcl_first(navspace_commands)
@@ -30,7 +30,7 @@ target_include_directories(navspace_commands PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(_with_plan)
   target_sources(navspace_commands PRIVATE plan_command.cpp)
   target_link_libraries(navspace_commands PRIVATE navspace::ompl navspace::fcl navspace::trajectory)
-  target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_PLAN=1)
+  target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_PLAN=1 NAVSPACE_WITH_OCTOMAP=1)
 endif()
 
 file(RELATIVE_PATH _commands_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}

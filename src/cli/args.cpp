@@ -233,6 +233,36 @@ void RegisterPlan(CLI::App& app, PlanArgs* a) {
       ->capture_default_str();
 }
 
+void RegisterExport(CLI::App& app, ExportArgs* a) {
+  CLI::App* c = app.add_subcommand("export",
+                                   "write a built map's free space in formats navigation "
+                                   "stacks and viewers load");
+  c->add_option("--map", a->map, "folder written by navspace build")->required();
+  c->add_option("--format", a->formats,
+                "occupancy-grid (ROS map_server PGM + YAML: NAME.pgm, NAME.yaml, NAME.json), "
+                "octomap (free_space.bt), obj (regions.obj + regions.mtl, one object per "
+                "region), ply (region_meshes/region_N.ply), graph (graph.json: regions and "
+                "their overlaps); comma separated or repeated")
+      ->required()
+      ->delimiter(',')
+      ->check(CLI::IsMember({"occupancy-grid", "octomap", "obj", "ply", "graph"}));
+  c->add_option("--out", a->out, "output folder (default: --map)");
+  c->add_option("--robot-radius", a->robot_radius,
+                "occupancy-grid and graph: radius of a sphere robot, map units; a free cell "
+                "holds it anywhere on the cell")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e15));
+  c->add_option("--resolution", a->resolution,
+                "occupancy-grid and octomap: cell side, map units, or auto (a quarter of the "
+                "median smallest semi-axis of the regions' ellipsoids)")
+      ->capture_default_str();
+  c->add_option("--band", a->band,
+                "occupancy-grid: LO,HI heights along the map's up the robot's centre moves in, "
+                "or auto (the trajectory's, 5th to 95th percentile)")
+      ->capture_default_str();
+  c->add_option("--name", a->name, "occupancy-grid: the files' name")->capture_default_str();
+}
+
 }  // namespace
 
 bool HasPlanCommand() {
@@ -249,6 +279,7 @@ void RegisterCommands(CLI::App& app, CommandArgs* args) {
   RegisterDemoData(app, &args->demo_data);
   RegisterRegulate(app, &args->regulate);
   if (HasPlanCommand()) RegisterPlan(app, &args->plan);
+  RegisterExport(app, &args->export_);
 }
 
 }  // namespace navspace::cli

@@ -83,6 +83,17 @@ struct PlanArgs {
   double time_weight = 1.0;
 };
 
+struct ExportArgs {
+  std::string map;
+  std::string out;  // empty: the map folder
+  /// occupancy-grid, octomap, obj, ply, graph (several allowed, comma separated or repeated).
+  std::vector<std::string> formats;
+  double robot_radius = 0.0;
+  std::string resolution = "auto";
+  std::string band = "auto";  // "LO,HI" heights along up, or auto
+  std::string name = "map";   // the grid's file names: NAME.pgm, NAME.yaml, NAME.json
+};
+
 /// Every subcommand's options, filled by parsing.
 /// Where options given by a --config file were set: subcommand -> "--name" -> "FILE:LINE".
 using ConfigOrigins = std::map<std::string, std::map<std::string, std::string>>;
@@ -93,6 +104,7 @@ struct CommandArgs {
   DemoDataArgs demo_data;
   RegulateArgs regulate;
   PlanArgs plan;
+  ExportArgs export_;
   /// The parsed subcommand's options that came from the config file (not the command line),
   /// "--name" -> "FILE:LINE": errors about them name the line.
   std::map<std::string, std::string> config_origin;

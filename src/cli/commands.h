@@ -49,4 +49,6 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
 
 int RunPlan(const PlanArgs& args);
 
+int RunExport(const ExportArgs& args);
+
 }  // namespace navspace::cli

@@ -18,6 +18,7 @@ extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const 
     if (c == "eval") return navspace::cli::RunEval(args.eval);
     if (c == "demo-data") return navspace::cli::RunDemoData(args.demo_data);
     if (c == "regulate") return navspace::cli::RunRegulate(args.regulate);
+    if (c == "export") return navspace::cli::RunExport(args.export_);
 #ifdef NAVSPACE_WITH_PLAN
     if (c == "plan") return navspace::cli::RunPlan(args.plan);
 #endif

@@ -811,5 +811,51 @@ TEST(Cli, PlanOnTheBuiltInWorld) {
 }
 #endif
 
+TEST(Cli, ExportWritesWhatNavStacksLoad) {
+  const std::string map = test::ScratchDir("export_map");
+  ASSERT_EQ(Navspace("build --out " + map).status, 0);
+  const std::string out = test::ScratchDir("export_out");
+#ifdef NAVSPACE_WITH_PLAN
+  const std::string formats = "occupancy-grid,octomap,obj,ply,graph";
+#else
+  const std::string formats = "occupancy-grid,obj,ply,graph";
+#endif
+  const CliRun run =
+      Navspace("export --map " + map + " --format " + formats + " --robot-radius 0.1 --out " + out);
+  ASSERT_EQ(run.status, 0) << run.output;
+  for (const char* f : {"map.pgm", "map.yaml", "map.json", "regions.obj", "regions.mtl",
+                        "graph.json", "region_meshes/region_0.ply"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+#ifdef NAVSPACE_WITH_PLAN
+  EXPECT_GT(fs::file_size(fs::path(out) / "free_space.bt"), 10000u);
+#endif
+  EXPECT_NE(Slurp(out + "/map.yaml").find("image: map.pgm"), std::string::npos);
+  const nlohmann::json grid = nlohmann::json::parse(Slurp(out + "/map.json"));
+  EXPECT_GT(grid["free_cells"].get<int>(), 1000);
+  EXPECT_EQ(grid["robot_radius"].get<double>(), 0.1);
+  // Again into the same folder, fewer formats: replaced, nothing half-written.
+  const CliRun again =
+      Navspace("export --map " + map + " --format ply --format graph --out " + out);
+  ASSERT_EQ(again.status, 0) << again.output;
+  size_t meshes = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(out) / "region_meshes"))
+    meshes += !!e.is_regular_file();
+  EXPECT_EQ(meshes, nlohmann::json::parse(Slurp(map + "/regions.json"))["regions"].size());
+
+  // Bad options: exit 2, a message, nothing written.
+  const std::string bad = test::ScratchDir("export_bad");
+  for (const std::string& args :
+       {"--format shapefile", "--format occupancy-grid --band 2,1",
+        "--format occupancy-grid --band 1", "--format occupancy-grid --resolution 0",
+        "--format occupancy-grid --resolution 1e-7", "--format graph --robot-radius -1",
+        "--format occupancy-grid --name a/b"}) {
+    const CliRun r = Navspace("export --map " + map + " " + args + " --out " + bad);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_TRUE(fs::is_empty(bad)) << args;
+  }
+  EXPECT_EQ(Navspace("export --map " + map + "/missing --format graph --out " + bad).status, 2);
+}
+
 }  // namespace
 }  // namespace navspace

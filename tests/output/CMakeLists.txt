@@ -1,3 +1,5 @@
 navspace_add_test(output_map_files_test map_files_test.cpp)
 target_link_libraries(output_map_files_test PRIVATE nlohmann_json::nlohmann_json)
 navspace_add_test(output_map_folder_test map_folder_test.cpp)
+navspace_add_test(output_export_test export_test.cpp)
+target_link_libraries(output_export_test PRIVATE navspace::sim nlohmann_json::nlohmann_json)
