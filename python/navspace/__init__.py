@@ -39,6 +39,7 @@ from ._navspace import (
     MapPoints,
     MvieOptions,
     ObservedFreeOptions,
+    OccupancyGrid,
     OptionError,
     OutputError,
     Region,
@@ -50,9 +51,12 @@ from ._navspace import (
     World,
     load_map,
     make_world,
+    occupancy_grid,
     plan,
     read_points,
     read_trajectory,
+    region_graph_json,
+    regions_obj,
     save_map,
     world_names,
 )
@@ -61,9 +65,10 @@ __all__ = [
     "BuildOptions", "Certificate", "Ellipsoid", "EvaluationOptions", "FilterOptions",
     "FreeSpaceMap", "GroundTruth", "IncrementalBuilder", "IncrementalUpdate", "InflationOptions",
     "InputError", "InputFileError", "MapPoints", "MvieOptions", "ObservedFreeOptions",
-    "OptionError", "OutputError", "Region", "RegionGraph", "RegionIndex", "RegionPath",
+    "OccupancyGrid", "OptionError", "OutputError", "Region", "RegionGraph", "RegionIndex", "RegionPath",
     "Trajectory", "VerticalOptions", "World", "build_free_space", "build_options", "evaluate",
-    "load_map", "make_world", "plan", "read_points", "read_trajectory", "save_map",
+    "load_map", "make_world", "occupancy_grid", "plan", "read_points", "read_trajectory",
+    "region_graph_json", "regions_obj", "save_map",
     "world_names",
 ]
 

@@ -14,6 +14,7 @@
 #include "convert.h"
 #include "module_internal.h"
 #include "navspace/core/error.h"
+#include "navspace/output/export.h"
 #include "navspace/pipeline/incremental_builder.h"
 #include "navspace/planning/region_graph.h"
 #include "navspace/planning/region_index.h"
@@ -349,12 +350,103 @@ void BindIncremental(py::module_& m) {
                              [](const IncrementalBuilder& b) { return FromPoints(b.points()); });
 }
 
+void BindExports(py::module_& m) {
+  py::class_<OccupancyGrid>(m, "OccupancyGrid",
+                            "A 2-D occupancy grid looking along the map's up, nav_msgs semantics "
+                            "(output/export.h): 0 free, 100 occupied, -1 unknown.")
+      .def_property_readonly(
+          "cells",
+          [](const OccupancyGrid& g) {
+            py::array_t<std::int8_t> a(
+                {static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)});
+            std::copy(g.cells.begin(), g.cells.end(), a.mutable_data());
+            return a;
+          },
+          "(height, width) int8, row 0 the lowest grid y (nav_msgs order; flip for an image).")
+      .def_readonly("resolution", &OccupancyGrid::resolution)
+      .def_property_readonly(
+          "origin", [](const OccupancyGrid& g) { return py::make_tuple(g.origin_x, g.origin_y); },
+          "Grid x, y of the lower-left corner (map_server's origin).")
+      .def_property_readonly(
+          "rotation",
+          [](const OccupancyGrid& g) {
+            py::array_t<double> a({py::ssize_t{3}, py::ssize_t{3}});
+            for (int i = 0; i < 3; ++i) {
+              for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = g.rotation(i, k);
+            }
+            return a;
+          },
+          "Rows: the grid frame's x, y, z (= up) in the map frame.")
+      .def_property_readonly(
+          "band", [](const OccupancyGrid& g) { return py::make_tuple(g.band_min, g.band_max); })
+      .def_property_readonly(
+          "obstacle_heights",
+          [](const OccupancyGrid& g) { return py::make_tuple(g.obstacle_min, g.obstacle_max); })
+      .def_readonly("robot_radius", &OccupancyGrid::robot_radius)
+      .def_readonly("free_cells", &OccupancyGrid::free_cells)
+      .def_readonly("occupied_cells", &OccupancyGrid::occupied_cells)
+      .def(
+          "cell_centre",
+          [](const OccupancyGrid& g, int col, int row, double h) {
+            return FromVec3(g.CellCentre(col, row, h));
+          },
+          py::arg("col"), py::arg("row"), py::arg("height"),
+          "Map-frame centre of a cell at a height along up.")
+      .def(
+          "write",
+          [](const OccupancyGrid& g, py::handle dir, const std::string& name) {
+            const std::string d = ToPath(dir);
+            py::gil_scoped_release release;
+            return WriteOccupancyGrid(g, d, name);
+          },
+          py::arg("dir"), py::arg("name") = "map",
+          "NAME.pgm, NAME.yaml (ROS map_server, Nav2) and NAME.json into dir (which must exist).");
+
+  m.def(
+      "occupancy_grid",
+      [](const Map& map, double robot_radius, std::optional<double> resolution,
+         std::optional<std::pair<double, double>> band,
+         std::optional<std::pair<double, double>> obstacle_heights, long max_cells) {
+        OccupancyGridOptions o;
+        o.robot_radius = robot_radius;
+        o.resolution = resolution;
+        if (band) o.band_min = band->first, o.band_max = band->second;
+        if (obstacle_heights) {
+          o.obstacle_min = obstacle_heights->first;
+          o.obstacle_max = obstacle_heights->second;
+        }
+        o.max_cells = max_cells;
+        py::gil_scoped_release release;
+        return ComputeOccupancyGrid(map.map, o);
+      },
+      py::arg("map"), py::kw_only(), py::arg("robot_radius") = 0.0,
+      py::arg("resolution") = py::none(), py::arg("band") = py::none(),
+      py::arg("obstacle_heights") = py::none(), py::arg("max_cells") = 100000000L,
+      "The map as a 2-D occupancy grid (navspace export --format occupancy-grid): free where "
+      "the robot, anywhere on the cell and at any height of the band, lies in a region; "
+      "occupied where a kept point lies within the obstacle heights; unknown elsewhere.");
+  m.def(
+      "regions_obj",
+      [](const Map& map, const std::string& mtl) { return RegionsToObj(map.map, mtl); },
+      py::arg("map"), py::arg("mtl_name") = "regions.mtl",
+      "Every region as its own OBJ object (text).");
+  m.def(
+      "region_graph_json",
+      [](const Map& map, const RegionGraph& graph) {
+        const std::string text = RegionGraphToJson(map.map, graph);
+        return py::module_::import("json").attr("loads")(text);
+      },
+      py::arg("map"), py::arg("graph"),
+      "The overlap graph for visualisers (navspace.graph/1) as a dict.");
+}
+
 }  // namespace
 
 void BindPlanning(py::module_& m) {
   BindIndex(m);
   BindGraph(m);
   BindIncremental(m);
+  BindExports(m);
 }
 
 }  // namespace navspace::python

@@ -118,3 +118,26 @@ def test_long_calls_release_the_gil(world):
     elapsed = time.perf_counter() - start
     # With the GIL held through the build this loop would run only at the two ends of it.
     assert elapsed > 0.02 and ticks > 10000, (ticks, elapsed)
+
+
+def test_occupancy_grid_equals_cli(built, cli, cli_map_dir, tmp_path):
+    grid = navspace.occupancy_grid(built, robot_radius=RADIUS)
+    run_cli(cli, "export", "--map", cli_map_dir, "--format", "occupancy-grid", "--robot-radius",
+            RADIUS, "--out", tmp_path / "cli")
+    theirs = json.loads((tmp_path / "cli" / "map.json").read_text())
+    assert grid.cells.shape == (theirs["height"], theirs["width"])
+    assert grid.free_cells == theirs["free_cells"] > 1000
+    assert grid.resolution == theirs["resolution"] and list(grid.origin) == theirs["origin"]
+    (tmp_path / "py").mkdir()
+    assert grid.write(tmp_path / "py") == ["map.pgm", "map.yaml", "map.json"]
+    assert (tmp_path / "py" / "map.pgm").read_bytes() == (tmp_path / "cli" / "map.pgm").read_bytes()
+    # Free cells: their centres at the band's heights lie in the index eroded by the radius.
+    index = navspace.RegionIndex(built, robot_radius=RADIUS)
+    rows, cols = np.nonzero(grid.cells == 0)
+    for r, c in list(zip(rows, cols))[::50]:
+        for h in grid.band:
+            assert index.contains(grid.cell_centre(int(c), int(r), h))
+    graph = navspace.RegionGraph(built, robot_radius=RADIUS)
+    g = navspace.region_graph_json(built, graph)
+    assert len(g["edges"]) == graph.num_edges and len(g["nodes"]) == len(built)
+    assert navspace.regions_obj(built).count("\no region_") == len(built)
