@@ -5,6 +5,10 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include <optional>
+
+#include "navspace/core/primitives.h"
+
 namespace navspace::ompl {
 
 namespace ob = ::ompl::base;
@@ -39,7 +43,17 @@ ob::PlannerStatus RegionGraphPlanner::solve(const ob::PlannerTerminationConditio
     goal = pis_.nextGoal(ptc);
   }
   if (goal == nullptr) return ob::PlannerStatus::INVALID_GOAL;
-  last_ = graph_->Plan(reader_.Position(start), reader_.Position(goal), options_);
+  // A box or capsule beside a wall fits where its bounding ball (the graph's erosion) does not:
+  // the path goes from there to an anchor in the same region at the state's own orientation.
+  const Vec3 start_x = reader_.Position(start), goal_x = reader_.Position(goal);
+  const std::optional<Vec3> start_anchor = queries_->Anchor(start_x, reader_.Orientation(start));
+  const std::optional<Vec3> goal_anchor = queries_->Anchor(goal_x, reader_.Orientation(goal));
+  last_ = graph_->Plan(start_anchor.value_or(start_x), goal_anchor.value_or(goal_x), options_);
+  if (last_.solved()) {
+    if (start_anchor) last_.waypoints.insert(last_.waypoints.begin(), start_x);
+    if (goal_anchor) last_.waypoints.push_back(goal_x);
+    last_.length = PathLength(last_.waypoints);
+  }
   // OMPL_WARN spells ompl::msg, which inside this namespace would be navspace::ompl.
   auto warn = [&] {
     ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_WARN, "%s: %s", getName().c_str(),
@@ -66,6 +80,11 @@ ob::PlannerStatus RegionGraphPlanner::solve(const ob::PlannerTerminationConditio
     ob::State* s = si_->allocState();
     const double t = last_.length > 0.0 ? along / last_.length : 1.0;
     si_->getStateSpace()->interpolate(start, goal, t, s);
+    // From a state to its anchor the orientation stays the state's own.
+    if (reader_.is_se3() && start_anchor && k <= 1) si_->getStateSpace()->copyState(s, start);
+    if (reader_.is_se3() && goal_anchor && k + 2 >= last_.waypoints.size()) {
+      si_->getStateSpace()->copyState(s, goal);
+    }
     const Vec3& w = last_.waypoints[k];
     if (reader_.is_se3()) {
       s->as<ob::SE3StateSpace::StateType>()->setXYZ(w.x(), w.y(), w.z());

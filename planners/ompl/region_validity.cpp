@@ -3,12 +3,15 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
 #include "navspace/core/error.h"
+#include "navspace/geometry/chebyshev.h"
 
 namespace navspace::ompl {
 
@@ -84,6 +87,71 @@ bool RegionQueries::Valid(const Vec3& x, const Eigen::Quaterniond& q) const {
   return false;
 }
 
+double RegionQueries::MotionReach(const Vec3& p1, const Eigen::Quaterniond& q1, const Vec3& p2,
+                                  const Eigen::Quaterniond& q2) const {
+  if (!Oriented(shape_)) {
+    const SegmentCover c = index_->Cover(p1, p2);
+    return c.start_inside ? c.t : 0.0;
+  }
+  // The bounding ball's cover holds the shape in every orientation.
+  const SegmentCover ball = motion_index_->Cover(p1, p2);
+  if (ball.whole()) return 1.0;
+  if (!p1.allFinite() || !p2.allFinite()) return 0.0;
+  const double theta = q1.angularDistance(q2);  // the shorter arc, as OMPL's SO(3) interpolates
+  const double reach_radius = shape_.BoundingRadius();
+  // Piece [ta, tb]: every state of it holds the shape at the middle orientation grown by the
+  // rotation's displacement (at most theta (tb - ta) / 2 x the bounding radius) placed on the
+  // piece's position segment; one region holding that at both ends holds it along the piece.
+  auto fits = [&](double ta, double tb) {
+    const Vec3 a = p1 + ta * (p2 - p1), b = p1 + tb * (p2 - p1);
+    const Mat3 R = q1.slerp(0.5 * (ta + tb), q2).toRotationMatrix();
+    const double grow = 0.5 * theta * (tb - ta) * reach_radius;
+    for (int i : index_->Candidates(a)) {
+      const Polytope& P = index_->eroded(i);
+      const Eigen::VectorXd s = Support(P, R, shape_).array() + grow;
+      if (((P.A() * a - P.b() + s).array() <= 0.0).all() &&
+          ((P.A() * b - P.b() + s).array() <= 0.0).all()) {
+        return true;
+      }
+    }
+    return false;
+  };
+  constexpr int kMaxDepth = 10;  // pieces down to 1/1024 of the motion
+  struct Piece {
+    double ta, tb;
+    int depth;
+  };
+  std::vector<Piece> stack = {{0.0, 1.0, 0}};
+  double reached = 0.0;
+  while (!stack.empty()) {  // the pieces in order along the motion, left halves first
+    const Piece p = stack.back();
+    stack.pop_back();
+    if (fits(p.ta, p.tb)) {
+      reached = p.tb;
+      continue;
+    }
+    if (p.depth >= kMaxDepth) return reached;
+    const double tm = 0.5 * (p.ta + p.tb);
+    stack.push_back({tm, p.tb, p.depth + 1});
+    stack.push_back({p.ta, tm, p.depth + 1});
+  }
+  return 1.0;
+}
+
+std::optional<Vec3> RegionQueries::Anchor(const Vec3& x, const Eigen::Quaterniond& q) const {
+  if (!Oriented(shape_) || !x.allFinite() || motion_index_->Contains(x)) return std::nullopt;
+  const Mat3 R = q.toRotationMatrix();
+  for (int i : index_->Candidates(x)) {
+    const Polytope& P = index_->eroded(i);
+    if (!((P.A() * x - P.b() + Support(P, R, shape_)).array() <= 0.0).all()) continue;
+    const Polytope& E = motion_index_->eroded(i);
+    if (E.num_faces() == 0) continue;
+    const ChebyshevBall ball = ComputeChebyshevBall(E, x);
+    if (ball.ok && ball.radius > 0.0 && E.SignedViolation(ball.center) < 0.0) return ball.center;
+  }
+  return std::nullopt;
+}
+
 double RegionQueries::Clearance(const Vec3& x, const Eigen::Quaterniond& q) const {
   if (!Oriented(shape_)) return index_->Clearance(x);
   const Mat3 R = q.toRotationMatrix();
@@ -120,12 +188,11 @@ RegionMotionValidator::RegionMotionValidator(const ob::SpaceInformationPtr& si,
   if (queries_ == nullptr) throw InputError("RegionMotionValidator: the region queries are null");
 }
 
-const RegionIndex& RegionMotionValidator::Index() const { return queries_->motion_index(); }
-
 bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  // SegmentInside tests the end state first, as OMPL's discrete validator does.
-  const bool ok =
-      si_->satisfiesBounds(s2) && Index().SegmentInside(reader_.Position(s1), reader_.Position(s2));
+  // The end state first, as OMPL's discrete validator does.
+  const bool ok = si_->satisfiesBounds(s2) &&
+                  queries_->MotionReach(reader_.Position(s1), reader_.Orientation(s1),
+                                        reader_.Position(s2), reader_.Orientation(s2)) >= 1.0;
   if (ok) {
     ++valid_;
   } else {
@@ -136,14 +203,14 @@ bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
 
 bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                         std::pair<ob::State*, double>& lastValid) const {
-  const SegmentCover c = Index().Cover(reader_.Position(s1), reader_.Position(s2));
-  if (c.whole() && si_->satisfiesBounds(s2)) {
+  double t = queries_->MotionReach(reader_.Position(s1), reader_.Orientation(s1),
+                                   reader_.Position(s2), reader_.Orientation(s2));
+  if (t >= 1.0 && si_->satisfiesBounds(s2)) {
     ++valid_;
     return true;
   }
   ++invalid_;
   // The bounds are a box: the straight motion of the position leaves it at most once.
-  double t = c.start_inside ? c.t : 0.0;
   if (!si_->satisfiesBounds(s2)) {
     const ob::RealVectorBounds& b =
         reader_.is_se3() ? si_->getStateSpace()->as<ob::SE3StateSpace>()->getBounds()
@@ -155,7 +222,7 @@ bool RegionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
       t1 = 0.0;
     t = std::min(t, t1);
   }
-  lastValid.second = t;
+  lastValid.second = std::min(t, 1.0);
   if (lastValid.first != nullptr) {
     si_->getStateSpace()->interpolate(s1, s2, lastValid.second, lastValid.first);
   }

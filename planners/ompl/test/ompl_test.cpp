@@ -201,6 +201,104 @@ TEST(RegionGraphPlanner, RunsInOmplsBenchmarkTool) {
   }
 }
 
+// Box robots in SE(3): states and motions agree. A state isValid() accepts is reached by the
+// motion validator (a zero-length motion is accepted exactly when the state is valid), every
+// accepted motion is valid at every state along it, and a goal beside a wall, where the box fits
+// but its bounding ball does not, is solved exactly by RRTConnect and by the region graph.
+TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
+  const auto& b = test::SquareLoop();
+  const RobotShape box = RobotShape::Box(Vec3(0.25, 0.06, 0.06));
+  const RegionSetup rs = MakeRegionSetup(b.map, box, SpaceKind::kSE3);
+  const ob::SpaceInformationPtr& si = rs.setup->getSpaceInformation();
+  si->setup();
+  const auto& checker = *si->getStateValidityChecker();
+  const auto& motion = *si->getMotionValidator();
+  const RegionIndex& ball = rs.queries->motion_index();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ob::StateSamplerPtr sampler = si->allocStateSampler();
+  // States near the driven path with random orientations; keep those the box fits but the
+  // bounding ball does not (beside a wall).
+  std::vector<ob::State*> beside;
+  ob::State* s = si->allocState();
+  int valid = 0;
+  for (int k = 0; k < 40000 && beside.size() < 60; ++k) {
+    const Vec3 x = b.world.trajectory[k % b.world.trajectory.size()].position +
+                   0.6 * Vec3(u(rng), u(rng), 0.3 * u(rng));
+    sampler->sampleUniform(s);
+    s->as<ob::SE3StateSpace::StateType>()->setXYZ(x.x(), x.y(), x.z());
+    const bool v = checker.isValid(s);
+    // Zero-length motions: accepted exactly when the state is valid.
+    ASSERT_EQ(motion.checkMotion(s, s), v && si->satisfiesBounds(s));
+    if (!v) continue;
+    ++valid;
+    if (!ball.Contains(x)) beside.push_back(si->cloneState(s));
+  }
+  ASSERT_GE(beside.size(), 30u) << valid;
+
+  // Motions from each such state to a nearby valid one: every accepted motion is valid at 200
+  // states along it, and most are accepted (the old bounding-ball check accepted none).
+  int accepted = 0, tried = 0;
+  ob::State* mid = si->allocState();
+  for (ob::State* a : beside) {
+    for (int k = 0; k < 20; ++k) {
+      sampler->sampleUniformNear(s, a, 0.15);
+      if (!checker.isValid(s)) continue;
+      ++tried;
+      if (!motion.checkMotion(a, s)) continue;
+      ++accepted;
+      for (int j = 1; j < 200; ++j) {
+        si->getStateSpace()->interpolate(a, s, j / 200.0, mid);
+        ASSERT_TRUE(checker.isValid(mid)) << j;
+      }
+    }
+  }
+  EXPECT_GT(accepted, tried / 4) << accepted << " of " << tried;
+
+  // A goal beside a wall: exact solutions, every state along the paths valid.
+  ob::ScopedState<> start(si);
+  start = *beside.front();
+  const Vec3 s0 = b.world.trajectory.front().position;
+  SetPosition(s0, start.get(), true);
+  ASSERT_TRUE(checker.isValid(start.get()));
+  auto path_valid = [&](const og::PathGeometric& path) {
+    for (size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+      if (!motion.checkMotion(path.getState(i), path.getState(i + 1))) return false;
+      for (int j = 0; j <= 50; ++j) {
+        si->getStateSpace()->interpolate(path.getState(i), path.getState(i + 1), j / 50.0, mid);
+        if (!checker.isValid(mid)) return false;
+      }
+    }
+    return true;
+  };
+  int solved_graph = 0, solved_rrt = 0;
+  for (size_t g = 0; g < beside.size(); g += 6) {
+    ob::ScopedState<> goal(si);
+    goal = *beside[g];
+    rs.setup->clear();
+    rs.setup->setStartAndGoalStates(start, goal);
+    auto planner = std::make_shared<RegionGraphPlanner>(si, b.map, rs.queries);
+    rs.setup->setPlanner(planner);
+    const ob::PlannerStatus st = rs.setup->solve(1.0);
+    if (st == ob::PlannerStatus::EXACT_SOLUTION) {
+      ++solved_graph;
+      EXPECT_TRUE(path_valid(rs.setup->getSolutionPath())) << g;
+    }
+    rs.setup->clear();
+    rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));
+    if (rs.setup->solve(2.0) == ob::PlannerStatus::EXACT_SOLUTION) {
+      ++solved_rrt;
+      EXPECT_TRUE(path_valid(rs.setup->getSolutionPath())) << g;
+    }
+  }
+  const int goals = static_cast<int>((beside.size() + 5) / 6);
+  EXPECT_EQ(solved_graph, goals);
+  EXPECT_EQ(solved_rrt, goals);
+  si->freeState(s);
+  si->freeState(mid);
+  for (ob::State* a : beside) si->freeState(a);
+}
+
 TEST(RegionValidityChecker, ThreadSafe) {
   const auto& b = test::SquareLoop();
   const RegionSetup rs =

@@ -39,6 +39,7 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
     ob::StateSamplerPtr sampler = si->allocStateSampler();
     ob::State* s = si->allocState();
     ob::State* t = si->allocState();
+    ob::State* mid = si->allocState();
     const StateReader reader(si->getStateSpace());
     // The robot FCL checks: grown by the margin. A box grown by margin / sqrt(3) along each
     // axis lies inside the box swept by a ball of radius margin, which the certificate clears.
@@ -59,13 +60,24 @@ TEST(RegionsVersusFcl, ValidStatesAndMotionsAreFreeOfKeptPoints) {
       sampler->sampleUniformNear(t, s, 1.5);
       if (!si->satisfiesBounds(t) || !si->checkMotion(s, t)) continue;
       ++valid_motions;
-      const double swept = c.shape.BoundingRadius() + margin * (1.0 - 1e-6);
-      ASSERT_TRUE(checker.PathFree({x, reader.Position(t)}, swept)) << x.transpose();
+      if (c.shape.kind == RobotShape::Kind::kSphere) {
+        const double swept = c.shape.BoundingRadius() + margin * (1.0 - 1e-6);
+        ASSERT_TRUE(checker.PathFree({x, reader.Position(t)}, swept)) << x.transpose();
+      } else {
+        // Boxes and capsules turn along the motion: FCL checks the grown shape at the
+        // interpolated states (position linear, orientation along the shorter arc).
+        for (int j = 0; j <= 40; ++j) {
+          si->getStateSpace()->interpolate(s, t, j / 40.0, mid);
+          ASSERT_TRUE(checker.Free(grown, reader.Position(mid), reader.Orientation(mid)))
+              << x.transpose() << " at " << j;
+        }
+      }
     }
     EXPECT_GT(valid_states, 400);
     EXPECT_GT(valid_motions, 100);
     si->freeState(s);
     si->freeState(t);
+    si->freeState(mid);
   }
 }
 

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <optional>
 
 #include "navspace/pipeline/free_space_map.h"
 #include "navspace/planning/region_index.h"
@@ -53,6 +54,24 @@ class RegionQueries {
 
   /// Exact validity of the robot at position x with orientation q.
   bool Valid(const Vec3& x, const Eigen::Quaterniond& q) const;
+  /// The largest t in [0, 1] such that the motion from (p1, q1) to (p2, q2) (position linear,
+  /// orientation along the shorter great arc, as OMPL's SE(3) interpolates) is valid on [0, t]:
+  /// 1 for a valid motion. Points and spheres: exact (the segment cover). Boxes and capsules:
+  /// certified, and exact at the ends: where the bounding ball's cover does not accept the whole
+  /// motion, pieces of it are accepted when the shape at the piece's middle orientation, grown
+  /// by the most any of its points moves by the rotation over the piece (angle x bounding
+  /// radius), fits in one region at both ends of the piece (convexity then holds it along the
+  /// piece); a piece that does not is halved, down to 1/1024 of the motion. A motion of zero
+  /// length is accepted exactly when Valid() accepts its state, so states and motions agree.
+  double MotionReach(const Vec3& p1, const Eigen::Quaterniond& q1, const Vec3& p2,
+                     const Eigen::Quaterniond& q2) const;
+  /// Boxes and capsules at x with orientation q where the shape fits (Valid) but its bounding ball
+  /// does not (beside a wall): a point from which the ball fits, in a region that holds the shape
+  /// at x (the Chebyshev centre of that region eroded by the bounding radius), so the motion
+  /// from x to it at orientation q stays valid (convexity) and from it on any orientation is.
+  /// nullopt where the ball fits at x already, or no region allows it (or for points and
+  /// spheres).
+  std::optional<Vec3> Anchor(const Vec3& x, const Eigen::Quaterniond& q) const;
   /// Certified lower bound on the clearance (see RegionIndex::Clearance); for boxes and capsules,
   /// the depth of the shape-eroded region holding x, or minus a lower bound on the distance to
   /// the union.
@@ -79,11 +98,12 @@ class RegionValidityChecker : public ::ompl::base::StateValidityChecker {
   StateReader reader_;
 };
 
-/// Exact motion checking, with no resolution: the straight motion of the position is valid iff
-/// the regions' clip intervals cover [0, 1] (each region is convex, so each interval is exact).
-/// Points and spheres: exact. Boxes and capsules: the regions are eroded by the shape's bounding
-/// radius, so an accepted motion is valid in every orientation along it (conservative, never
-/// unsafe).
+/// Motion checking with no resolution (RegionQueries::MotionReach): for points and spheres the
+/// straight motion of the position is valid iff the regions' clip intervals cover [0, 1] (each
+/// region is convex, so each interval is exact); for boxes and capsules every accepted motion is
+/// valid in every state along it (certified pieces), and a state that isValid() accepts can be
+/// reached (the pieces end in the exact per-state test), so planners do not stop short of a
+/// valid goal beside a wall.
 /// The end state must also satisfy the space's bounds.
 class RegionMotionValidator : public ::ompl::base::MotionValidator {
  public:
@@ -98,7 +118,6 @@ class RegionMotionValidator : public ::ompl::base::MotionValidator {
  private:
   std::shared_ptr<const RegionQueries> queries_;
   StateReader reader_;
-  const RegionIndex& Index() const;
 };
 
 /// Bounds of the space from the regions' union (grown by `pad` map units on each side).
