@@ -164,11 +164,13 @@ def evaluate(map, truth, **kwargs):
 
 
 class IncrementalBuilder(_navspace.IncrementalBuilder):
-    """Free space for a robot that is still mapping: add(poses, points) as keyframes arrive.
+    """Free space for a robot that is still mapping: add(poses, points, observations) or
+    add_keyframe(pose, points, seen_again) as keyframes arrive.
 
-    Options as for build_free_space; every length the build uses must be given (an auto length
-    would depend on data that has not arrived yet): the OptionError names those missing.
+    Options as for build_free_space. The first `warmup_keyframes` keyframes are gathered, then the
+    auto lengths and the body frame are fixed from them (``options``); from then on the map equals
+    build_free_space on everything so far with those options.
     """
 
-    def __init__(self, options=None, **kwargs):
-        super().__init__(build_options(options, **kwargs))
+    def __init__(self, options=None, warmup_keyframes=20, **kwargs):
+        super().__init__(build_options(options, **kwargs), warmup_keyframes)

@@ -306,48 +306,86 @@ void BindGraph(py::module_& m) {
       "again).");
 }
 
+Trajectory PosesOf(py::handle poses) {
+  if (py::isinstance<Trajectory>(poses)) return poses.cast<const Trajectory&>();
+  Trajectory traj;
+  for (const Vec3& p : ToPoints(poses, "poses")) {
+    Pose pose;
+    pose.position = p;
+    traj.push_back(pose);
+  }
+  return traj;
+}
+
 void BindIncremental(py::module_& m) {
   py::class_<IncrementalBuilder::Update>(m, "IncrementalUpdate", "What one add() changed.")
+      .def_readonly("built", &IncrementalBuilder::Update::built,
+                    "False while the first keyframes are gathered.")
       .def_readonly("new_regions", &IncrementalBuilder::Update::new_regions)
       .def_readonly("changed_regions", &IncrementalBuilder::Update::changed_regions)
-      .def_readonly("reused", &IncrementalBuilder::Update::reused);
+      .def_readonly("reused", &IncrementalBuilder::Update::reused)
+      .def_readonly("time_s", &IncrementalBuilder::Update::time_s);
 
   py::class_<IncrementalBuilder>(
       m, "IncrementalBuilder",
-      "Free space for a robot that is still mapping: add poses and points as they arrive "
-      "(pipeline/incremental_builder.h). Every length the build uses must be given.")
-      .def(py::init<BuildOptions>(), py::arg("options"))
+      "Free space for a robot that is still mapping: add keyframes and their points as they "
+      "arrive (pipeline/incremental_builder.h). The auto lengths are fixed from the first "
+      "warmup_keyframes keyframes.")
+      .def(py::init<BuildOptions, int>(), py::arg("options"),
+           py::arg("warmup_keyframes") = IncrementalBuilder::kDefaultWarmupKeyframes)
       .def(
           "add",
-          [](IncrementalBuilder& b, py::handle poses, py::handle points) {
-            Trajectory traj;
-            if (py::isinstance<Trajectory>(poses)) {
-              traj = poses.cast<const Trajectory&>();
-            } else {
-              for (const Vec3& p : ToPoints(poses, "poses")) {
-                Pose pose;
-                pose.position = p;
-                traj.push_back(pose);
+          [](IncrementalBuilder& b, py::handle poses, py::handle points, py::handle observations) {
+            const Trajectory traj = PosesOf(poses);
+            const Points pts = ToPoints(points, "points");
+            std::vector<Observation> obs;
+            if (!observations.is_none()) {
+              auto o = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(
+                  observations);
+              if (!o || o.ndim() != 2 || o.shape(1) != 2) {
+                PyErr_Clear();
+                throw InputError("observations: expected an (M, 2) integer array (pose, point)");
+              }
+              for (py::ssize_t i = 0; i < o.shape(0); ++i) {
+                obs.push_back({o.data()[2 * i], o.data()[2 * i + 1]});
               }
             }
+            py::gil_scoped_release release;
+            return b.Add(traj, pts, obs);
+          },
+          py::arg("poses"), py::arg("points"), py::arg("observations") = py::none(),
+          "Appends poses (a Trajectory or (N, 3) positions), points (M, 3) and observations "
+          "(K, 2) rows (pose, point) indexing everything added so far.")
+      .def(
+          "add_keyframe",
+          [](IncrementalBuilder& b, py::handle pose, py::handle points,
+             const std::vector<int>& seen_again) {
+            const Trajectory traj = PosesOf(pose);
+            if (traj.size() != 1) throw InputError("add_keyframe: one pose, got " +
+                                                   std::to_string(traj.size()));
             const Points pts = ToPoints(points, "points");
             py::gil_scoped_release release;
-            return b.Add(traj, pts);
+            return b.AddKeyframe(traj.front(), pts, seen_again);
           },
-          py::arg("poses"), py::arg("points"),
-          "Appends poses (a Trajectory or (N, 3) positions) and points (M, 3).")
+          py::arg("pose"), py::arg("points"), py::arg("seen_again") = std::vector<int>(),
+          "One keyframe: its pose (a one-pose Trajectory or a (1, 3) position), the points it saw "
+          "first, the indices of earlier points it saw again.")
+      .def_property_readonly("built", &IncrementalBuilder::built)
+      .def_property_readonly("options", &IncrementalBuilder::options,
+                             "The options of the builds (auto lengths fixed at the first).")
       .def_property_readonly(
           "map",
           [](const IncrementalBuilder& b) {
             Map map;
             map.map = b.map();
-            map.report = b.report();
-            map.options = b.report().options;
+            if (b.built()) map.report = b.report();
+            map.options = b.options();
             return map;
           },
           "The map so far (a copy).")
       .def_property_readonly("points",
-                             [](const IncrementalBuilder& b) { return FromPoints(b.points()); });
+                             [](const IncrementalBuilder& b) { return FromPoints(b.points()); })
+      .def_property_readonly("trajectory", &IncrementalBuilder::trajectory);
 }
 
 void BindExports(py::module_& m) {

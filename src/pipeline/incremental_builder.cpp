@@ -1,30 +1,31 @@
 #include "navspace/pipeline/incremental_builder.h"
 
-#include "pipeline/pipeline_internal.h"
+#include "core/clock_internal.h"
+#include "navspace/carving/observed_free.h"
 #include "navspace/core/error.h"
+#include "pipeline/pipeline_internal.h"
 
 namespace navspace {
 
 struct IncrementalBuilder::Impl {
-  BuildOptions options;
-  Points points;
+  BuildOptions options;  // as given, then as fixed at the first build
+  int warmup = IncrementalBuilder::kDefaultWarmupKeyframes;
+  bool built = false;
+  MapPoints input;
   Trajectory trajectory;
   FreeSpaceMap map;
   BuildReport report;
   internal::PipelineState state;
 };
 
-IncrementalBuilder::IncrementalBuilder(BuildOptions options) : impl_(std::make_unique<Impl>()) {
+IncrementalBuilder::IncrementalBuilder(BuildOptions options, int warmup_keyframes)
+    : impl_(std::make_unique<Impl>()) {
   options.Validate();
-  const std::vector<std::string> from_data = LengthsFromData(options);
-  if (!from_data.empty()) {
-    std::string names;
-    for (const std::string& n : from_data) names += (names.empty() ? "" : ", ") + n;
-    throw OptionError(
-        names, "auto",
-        "explicit lengths: these would be taken from the map's scale, and incremental "
-        "results may not depend on data that has not arrived yet");
+  if (warmup_keyframes < 1 || warmup_keyframes > 1000000) {
+    throw OptionError("warmup_keyframes", std::to_string(warmup_keyframes), "in [1, 1e6]");
   }
+  // Every length given: nothing to fix from the data, the first keyframe builds.
+  impl_->warmup = LengthsFromData(options).empty() ? 1 : warmup_keyframes;
   impl_->options = std::move(options);
 }
 
@@ -34,34 +35,65 @@ IncrementalBuilder& IncrementalBuilder::operator=(IncrementalBuilder&&) noexcept
 
 const FreeSpaceMap& IncrementalBuilder::map() const { return impl_->map; }
 const BuildReport& IncrementalBuilder::report() const { return impl_->report; }
-const Points& IncrementalBuilder::points() const { return impl_->points; }
+const BuildOptions& IncrementalBuilder::options() const { return impl_->options; }
+bool IncrementalBuilder::built() const { return impl_->built; }
+const Points& IncrementalBuilder::points() const { return impl_->input.points; }
+const std::vector<Observation>& IncrementalBuilder::observations() const {
+  return impl_->input.observations;
+}
+const Trajectory& IncrementalBuilder::trajectory() const { return impl_->trajectory; }
 
-IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
-                                                   const Points& new_points) {
+IncrementalBuilder::Update IncrementalBuilder::Add(
+    const Trajectory& new_poses, const Points& new_points,
+    const std::vector<Observation>& new_observations) {
+  const auto t0 = internal::Clock::now();
   Impl& m = *impl_;
-  const BuildOptions& o = m.options;
   internal::CheckInputs(new_points, new_poses, "new map point", "new pose");
-  Points points = m.points;
-  points.insert(points.end(), new_points.begin(), new_points.end());
+  MapPoints input = m.input;
+  input.points.insert(input.points.end(), new_points.begin(), new_points.end());
+  input.observations.insert(input.observations.end(), new_observations.begin(),
+                            new_observations.end());
   Trajectory trajectory = m.trajectory;
   trajectory.insert(trajectory.end(), new_poses.begin(), new_poses.end());
   if (trajectory.empty()) throw InputError("no poses yet: add keyframes with their points");
-  if (points.empty()) throw InputError("no map points yet");
+  CheckObservations(input, trajectory.size());
+
+  Update update;
+  if (!m.built && static_cast<int>(trajectory.size()) < m.warmup) {
+    // Gathering the first keyframes: the auto lengths are fixed from them once there are enough.
+    m.input = std::move(input);
+    m.trajectory = std::move(trajectory);
+    update.time_s = internal::Seconds(t0);
+    return update;
+  }
+  if (input.points.empty()) throw InputError("no map points yet");
 
   BuildReport report;
   internal::PipelineState state;
   std::vector<char> recomputed;
-  MapPoints input;
-  input.points = points;
-  FreeSpaceMap map =
-      internal::RunPipeline(input, trajectory, o, &m.state, &state, &recomputed, &report);
+  FreeSpaceMap map = internal::RunPipeline(
+      input, trajectory, m.options, m.built ? &m.state : nullptr, &state, &recomputed, &report);
+  BuildOptions options = m.options;
+  if (!m.built) {
+    // Fix what the first build took from the data: every auto length, the body frame.
+    options = report.options;
+    options.num_threads = m.options.num_threads;
+    // (Positions only: no frame to detect, the given one stays.)
+    options.body_frame = m.options.body_frame;
+    for (const Pose& p : trajectory) {
+      if (p.has_orientation) {
+        options.body_frame = report.body_frame.frame;
+        break;
+      }
+    }
+  }
 
   // Region ids of the seeds that changed.
-  Update update;
+  update.built = true;
   int id = 0;
   for (size_t s = 0; s < state.outcomes.size(); ++s) {
     if (state.outcomes[s].status == RegionStatus::kSeedBlocked) continue;
-    if (s >= m.state.problems.size()) {
+    if (!m.built || s >= m.state.problems.size()) {
       update.new_regions.push_back(id);
     } else if (recomputed[s]) {
       update.changed_regions.push_back(id);
@@ -71,12 +103,36 @@ IncrementalBuilder::Update IncrementalBuilder::Add(const Trajectory& new_poses,
     ++id;
   }
   // Commit only now: a throw above leaves the builder as it was.
-  m.points = std::move(points);
+  m.input = std::move(input);
   m.trajectory = std::move(trajectory);
   m.map = std::move(map);
   m.report = std::move(report);
   m.state = std::move(state);
+  m.options = std::move(options);
+  m.built = true;
+  update.time_s = internal::Seconds(t0);
   return update;
+}
+
+IncrementalBuilder::Update IncrementalBuilder::AddKeyframe(const Pose& pose,
+                                                           const Points& new_points,
+                                                           const std::vector<int>& seen_again) {
+  const std::int32_t pose_index = static_cast<std::int32_t>(impl_->trajectory.size());
+  const std::int32_t first = static_cast<std::int32_t>(impl_->input.points.size());
+  std::vector<Observation> obs;
+  obs.reserve(new_points.size() + seen_again.size());
+  for (size_t i = 0; i < new_points.size(); ++i) {
+    obs.push_back({pose_index, first + static_cast<std::int32_t>(i)});
+  }
+  for (const int p : seen_again) {
+    if (p < 0 || p >= first) {
+      throw InputError("keyframe " + std::to_string(pose_index) + " sees point " +
+                       std::to_string(p) + " again, but only " + std::to_string(first) +
+                       " points were added before it");
+    }
+    obs.push_back({pose_index, p});
+  }
+  return Add({pose}, new_points, obs);
 }
 
 }  // namespace navspace

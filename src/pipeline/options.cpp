@@ -60,7 +60,11 @@ void ForEachLength(BuildOptions& o,
 
 }  // namespace
 
-BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) {
+namespace {
+
+// The auto lengths as numbers for `scale`, without the checks against it (LengthsFromData
+// resolves for made-up scales).
+BuildOptions ResolveLengths(const BuildOptions& options, const MapScale& scale) {
   options.Validate();
   BuildOptions o = options;
   const bool occupied = o.unknown == UnknownPolicy::kOccupied;
@@ -77,6 +81,20 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
     o.observed_free.num_threads = o.num_threads;
   }
   if (!o.seed_spacing) o.seed_spacing = (occupied ? 0.35 : 1.0) * scale.local;
+  // The box holds the next seed and reaches the structure around the path; with floor and
+  // ceiling bounding regions, both from any seed between them.
+  if (!o.box_half_extent) {
+    const double extent = std::max(scale.extent, scale.local);
+    o.box_half_extent = std::min(
+        extent, std::max({3.0 * scale.local, scale.spread, 1.5 * *o.seed_spacing, scale.height}));
+  }
+  return o;
+}
+
+// Lengths far below the map's detail, or a box beyond its extent: OptionError (see
+// ResolveOptions).
+void CheckAgainstScale(const BuildOptions& o, const MapScale& scale) {
+  const bool occupied = o.unknown == UnknownPolicy::kOccupied;
   // Seeds far closer than the map's detail grow regions that overlap by the thousand: the
   // adjacency grows with their square (minutes and gigabytes), for no region a coarser spacing
   // would not give.
@@ -105,7 +123,7 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
     }
   }
   const double extent = std::max(scale.extent, scale.local);
-  if (o.box_half_extent && *o.box_half_extent > extent) {
+  if (*o.box_half_extent > extent * (1.0 + 1e-12)) {
     throw OptionError(
         "box_half_extent", internal::ShortNumber(*o.box_half_extent),
         "at most the extent of the map points (" + internal::ShortNumber(extent) + " map units)");
@@ -113,17 +131,18 @@ BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) 
   // A box far below the map's detail holds no region the geometric tolerances can tell from a
   // point (the regions came out with one vertex and no overlaps).
   const double smallest = std::max(kMinLocalScale, 1e-3 * scale.local);
-  if (o.box_half_extent && !(*o.box_half_extent >= smallest)) {
+  if (!(*o.box_half_extent >= smallest)) {
     throw OptionError("box_half_extent", internal::ShortNumber(*o.box_half_extent),
                       "at least 1e-3 of the map's local scale (" + internal::ShortNumber(smallest) +
                           " map units)");
   }
-  // The box holds the next seed and reaches the structure around the path; with floor and
-  // ceiling bounding regions, both from any seed between them.
-  if (!o.box_half_extent) {
-    o.box_half_extent = std::min(
-        extent, std::max({3.0 * scale.local, scale.spread, 1.5 * *o.seed_spacing, scale.height}));
-  }
+}
+
+}  // namespace
+
+BuildOptions ResolveOptions(const BuildOptions& options, const MapScale& scale) {
+  const BuildOptions o = ResolveLengths(options, scale);
+  CheckAgainstScale(o, scale);
   return o;
 }
 
@@ -132,7 +151,7 @@ std::vector<std::string> LengthsFromData(const BuildOptions& options) {
   MapScale a, b;
   a.local = 1.0, a.spread = 1.0, a.extent = 1e12, a.height = 1.0;
   b.local = 2.0, b.spread = 3.0, b.extent = 2e12, b.height = 50.0;
-  BuildOptions ra = ResolveOptions(options, a), rb = ResolveOptions(options, b);
+  BuildOptions ra = ResolveLengths(options, a), rb = ResolveLengths(options, b);
   std::vector<std::optional<double>> values;
   ForEachLength(ra, [&](const char*, std::optional<double>& v) { values.push_back(v); });
   std::vector<std::string> out;

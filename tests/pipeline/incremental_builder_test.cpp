@@ -80,16 +80,96 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
   EXPECT_GT(reused_total, 0);
 }
 
-TEST(IncrementalBuilder, RejectsAutoLengthsAndKeepsStateOnError) {
-  // Every length taken from the data is named, in one message.
-  NAVSPACE_EXPECT_THROW_MESSAGE(
-      IncrementalBuilder{BuildOptions()}, OptionError,
-      "^seed_spacing, box_half_extent, filters.trajectory_distance, "
-      "filters.swept_radius, vertical.plane_tolerance, .*observed_free.max_range = auto");
-  BuildOptions no_range = ExplicitOptions();
-  no_range.observed_free.max_range.reset();
-  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder{no_range}, OptionError,
-                                "^observed_free.max_range = auto");
+// Defaults work: the first keyframes are buffered, then the auto lengths and the body frame are
+// fixed from them; keyframes come with which points they saw (observations passed through, new
+// points and points seen again); the result equals the batch build with the fixed options.
+TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 2);
+  // Per pose: the points it observed first, and the earlier points it observed again.
+  const size_t n = w.trajectory.size();
+  std::vector<int> first(w.map.points.size(), -1);
+  for (const Observation& ob : w.map.observations) {
+    if (first[ob.point] < 0 || ob.pose < first[ob.point]) first[ob.point] = ob.pose;
+  }
+  std::vector<std::vector<int>> firsts(n), again(n);
+  for (size_t i = 0; i < first.size(); ++i) firsts[std::max(0, first[i])].push_back(i);
+  for (const Observation& ob : w.map.observations) {
+    if (ob.pose != first[ob.point]) again[ob.pose].push_back(ob.point);
+  }
+  IncrementalBuilder inc;  // every length auto
+  EXPECT_FALSE(LengthsFromData(inc.options()).empty());
+  std::vector<int> new_id(w.map.points.size(), -1);  // a point's index in the builder
+  int next = 0;
+  MapPoints all;
+  auto keyframe = [&](size_t k) {
+    Points pts;
+    for (int i : firsts[k]) {
+      pts.push_back(w.map.points[i]);
+      new_id[i] = next++;
+    }
+    std::vector<int> seen;
+    for (int i : again[k]) {
+      if (new_id[i] >= 0) seen.push_back(new_id[i]);
+    }
+    return inc.AddKeyframe(w.trajectory[k], pts, seen);
+  };
+  for (size_t k = 0; k + 1 < IncrementalBuilder::kDefaultWarmupKeyframes; ++k) {
+    const IncrementalBuilder::Update u = keyframe(k);
+    EXPECT_FALSE(u.built) << k;
+    EXPECT_TRUE(inc.map().regions.empty());
+  }
+  const IncrementalBuilder::Update first_build =
+      keyframe(IncrementalBuilder::kDefaultWarmupKeyframes - 1);
+  ASSERT_TRUE(first_build.built);
+  EXPECT_FALSE(first_build.new_regions.empty());
+  // Fixed: no length is taken from the data any more, the body frame is the detected one.
+  const BuildOptions fixed = inc.options();
+  EXPECT_TRUE(LengthsFromData(fixed).empty());
+  EXPECT_EQ(fixed.body_frame, BodyFrame::kCamera);
+  auto expect_batch = [&](const std::string& when) {
+    SCOPED_TRACE(when);
+    MapPoints input;
+    input.points = inc.points();
+    input.observations = inc.observations();
+    ExpectSameMaps(inc.map(), BuildFreeSpace(input, inc.trajectory(), fixed));
+    EXPECT_EQ(inc.report().certificate_violations, 0);
+  };
+  // Keyframe by keyframe for a while, then (to keep the test short) the rest in chunks of 40
+  // through Add() with the observations renumbered to the builder's points.
+  const size_t one_by_one = 30;
+  for (size_t k = IncrementalBuilder::kDefaultWarmupKeyframes; k < one_by_one; ++k) {
+    EXPECT_TRUE(keyframe(k).built);
+  }
+  expect_batch("after keyframe " + std::to_string(one_by_one - 1));
+  for (size_t start = one_by_one; start < n; start += 40) {
+    const size_t end = std::min(n, start + 40);
+    Trajectory poses(w.trajectory.begin() + start, w.trajectory.begin() + end);
+    Points pts;
+    std::vector<Observation> obs;
+    for (size_t k = start; k < end; ++k) {
+      for (int i : firsts[k]) {
+        pts.push_back(w.map.points[i]);
+        new_id[i] = next++;
+      }
+    }
+    for (size_t k = start; k < end; ++k) {
+      for (int i : firsts[k]) obs.push_back({static_cast<std::int32_t>(k), new_id[i]});
+      for (int i : again[k]) obs.push_back({static_cast<std::int32_t>(k), new_id[i]});
+    }
+    EXPECT_TRUE(inc.Add(poses, pts, obs).built);
+  }
+  expect_batch("after the last keyframe");
+  EXPECT_EQ(inc.options().seed_spacing, fixed.seed_spacing);  // never changed after the first
+  // Every observation of the world, renumbered, reached the builder.
+  EXPECT_EQ(inc.observations().size(), w.map.observations.size());
+  EXPECT_EQ(inc.points().size(), w.map.points.size());
+  NAVSPACE_EXPECT_THROW_MESSAGE(inc.AddKeyframe(w.trajectory.back(), {}, {100000}), InputError,
+                                "sees point 100000 again, but only");
+}
+
+TEST(IncrementalBuilder, KeepsStateOnError) {
+  NAVSPACE_EXPECT_THROW_MESSAGE(IncrementalBuilder(BuildOptions(), 0), OptionError,
+                                "warmup_keyframes");
   IncrementalBuilder inc(ExplicitOptions());
   NAVSPACE_EXPECT_THROW_MESSAGE(inc.Add({}, {Vec3(1, 2, 3)}), InputError, "no poses");
   Pose p;

@@ -122,9 +122,6 @@ def test_evaluate_equals_cli(built, world, cli, cli_map_dir):
 
 
 def test_incremental_builder_equals_batch(world):
-    with pytest.raises(navspace.OptionError) as e:
-        navspace.IncrementalBuilder()
-    assert "seed_spacing" in str(e.value)
     lengths = dict(seed_spacing=0.6, box_half_extent=1.8,
                    filters={"trajectory_distance": 3.0, "swept_radius": 0.15},
                    observed_free={"cell_size": 0.15, "max_range": 5.0},
@@ -137,9 +134,40 @@ def test_incremental_builder_equals_batch(world):
     added = []
     for pose_idx, point_idx in zip(poses, chunks):
         update = b.add(navspace.Trajectory(positions[pose_idx]), pts[point_idx])
-        assert len(update.new_regions) > 0
+        assert update.built and len(update.new_regions) > 0 and update.time_s > 0
         added.append(pts[point_idx])
     batch = navspace.build_free_space(np.concatenate(added), positions, **lengths)
+    assert_same_regions(b.map, batch)
+
+
+def test_incremental_keyframes_with_defaults(world):
+    """Defaults work: lengths fixed after the warm-up keyframes, observations passed through."""
+    b = navspace.IncrementalBuilder(warmup_keyframes=5)
+    obs = world.points.observations
+    first = np.full(len(world.points), len(world.trajectory))
+    np.minimum.at(first, obs[:, 1], obs[:, 0])
+    order = np.argsort(first, kind="stable")  # points in order of first sight
+    new_index = np.empty_like(order)
+    new_index[order] = np.arange(len(order))
+    pts = world.points.points
+    t = world.trajectory
+    for k in range(5):
+        seen = new_index[obs[(obs[:, 0] == k) & (first[obs[:, 1]] < k), 1]]
+        u = b.add_keyframe(navspace.Trajectory(t.positions[k:k + 1], t.quaternions[k:k + 1]),
+                           pts[order[first[order] == k]], sorted(seen.tolist()))
+        assert u.built == (k == 4)
+    assert b.options.seed_spacing is not None and b.options.body_frame == "camera"
+    # The rest in one chunk, observations renumbered to the builder's points.
+    rest = obs[obs[:, 0] >= 5]
+    mapped = np.stack([rest[:, 0], new_index[rest[:, 1]]], axis=1)
+    later = order[first[order] >= 5]
+    u = b.add(navspace.Trajectory(t.positions[5:], t.quaternions[5:]), pts[later], mapped)
+    assert u.built and len(u.new_regions) > 50
+    batch = navspace.build_free_space(
+        navspace.MapPoints(b.points, np.concatenate(
+            [np.stack([obs[obs[:, 0] < 5, 0], new_index[obs[obs[:, 0] < 5, 1]]], axis=1),
+             mapped])),
+        b.trajectory, b.options)
     assert_same_regions(b.map, batch)
 
 

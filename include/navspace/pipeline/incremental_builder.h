@@ -1,16 +1,23 @@
 #pragma once
 /// @file
 /// Incremental free space, as the paper describes for a robot that is still mapping: add
-/// keyframes and the points they brought as they arrive, and get regions for the new seeds.
+/// keyframes and the points they brought as they arrive (with which keyframe saw which point,
+/// where the SLAM system says so), and get regions for the new seeds.
 ///
-/// The result after any sequence of Add() calls equals BuildFreeSpace() on all points and poses
-/// so far (points in the order added) with the same options: each region is a function of its
-/// seed, the next seed and the kept points that can reach its box, and a region is recomputed
-/// exactly when one of those changed (new seeds, the moved last seed, new or newly filtered
-/// points near it). The filters run again over all points on each Add() (statistical outlier
-/// removal is a global statistic), so an Add() costs a filter pass plus the changed regions.
+/// The lengths the build takes from the map's scale (`auto`) are fixed once, at the first build:
+/// the first `warmup_keyframes` keyframes are buffered, then the auto lengths and the body frame
+/// are resolved from the data so far and kept for every later build (options() gives them).
+/// Given lengths stay as given.
 ///
-/// Lengths cannot be `auto` here: an auto length would depend on data that has not arrived yet.
+/// From then on the result after any sequence of Add() calls equals BuildFreeSpace() on all
+/// points, poses and observations so far (points in the order added) with options(): each region
+/// is a function of its seed, the next seed and the kept points (and frontier walls, floor and
+/// ceiling) that can reach its box, and a region is recomputed exactly when one of those changed
+/// (new seeds, the moved last seed, new or newly filtered points near it, new seen space next to
+/// it). The filters, the vertical structure and the observed free space are computed again over
+/// everything on each Add() (statistical outlier removal is a global statistic, and so are up,
+/// floor and ceiling), so an Add() costs those passes plus the changed regions; an up, floor and
+/// ceiling given in the options let far regions be reused under the occupied policy.
 /// Not thread safe; one writer at a time.
 
 #include <memory>
@@ -22,32 +29,54 @@ namespace navspace {
 
 class IncrementalBuilder {
  public:
-  /// @throws OptionError if options are invalid or a length the build uses is auto: those
-  ///         LengthsFromData names (seed_spacing, box_half_extent, the filter lengths where a
-  ///         filter is on, and under the occupied policy the filters' robot radius and the
-  ///         vertical and observed-free lengths), all named in one message. The points carry no
-  ///         observations here: viewers are inferred.
-  explicit IncrementalBuilder(BuildOptions options);
+  /// Keyframes buffered before the first build (when the auto lengths are fixed), by default.
+  static constexpr int kDefaultWarmupKeyframes = 20;
+
+  /// @param warmup_keyframes keyframes to gather before the first build, [1, 1e6]; where every
+  ///        length is given, the first Add() builds whatever this says.
+  /// @throws OptionError if options are invalid.
+  explicit IncrementalBuilder(BuildOptions options = {},
+                              int warmup_keyframes = kDefaultWarmupKeyframes);
 
   /// What one Add() changed. Region ids refer to map() after the call.
   struct Update {
+    /// False while the first keyframes are buffered (no map yet).
+    bool built = false;
     /// Regions of seeds that did not exist before.
     std::vector<int> new_regions;
     /// Regions of earlier seeds that were recomputed because their inputs changed.
     std::vector<int> changed_regions;
     /// Seeds whose regions were reused unchanged.
     int reused = 0;
+    /// Wall time of the call, seconds.
+    double time_s = 0.0;
   };
 
-  /// Appends poses (in driving order, after those already added) and map points.
-  /// @throws InputError on non-finite values, or if no pose has been added yet after this call,
-  ///         or if every point so far is filtered away (the builder then keeps its last state).
-  Update Add(const Trajectory& new_poses, const Points& new_points);
+  /// Appends poses (in driving order, after those already added), map points and observations.
+  /// An observation's pose indexes every pose added so far (these included), its point every
+  /// point added so far (so a keyframe can see earlier points again).
+  /// @throws InputError on non-finite values, an observation naming a missing pose or point, no
+  ///         pose so far, or every point so far filtered away; OptionError where a fixed length
+  ///         is out of the data's range. The builder then keeps its last state.
+  Update Add(const Trajectory& new_poses, const Points& new_points,
+             const std::vector<Observation>& new_observations = {});
+
+  /// One keyframe: its pose, the points it observed first, and the indices (into points()) of
+  /// earlier points it observed again.
+  Update AddKeyframe(const Pose& pose, const Points& new_points,
+                     const std::vector<int>& seen_again = {});
 
   const FreeSpaceMap& map() const;
   const BuildReport& report() const;
-  /// All points added so far, in order.
+  /// The options of the builds: those given, with the auto lengths and the body frame as fixed
+  /// at the first build; those given before it.
+  const BuildOptions& options() const;
+  /// True once the first build ran.
+  bool built() const;
+  /// All points added so far, in order, and the observations.
   const Points& points() const;
+  const std::vector<Observation>& observations() const;
+  const Trajectory& trajectory() const;
 
   ~IncrementalBuilder();
   IncrementalBuilder(IncrementalBuilder&&) noexcept;
