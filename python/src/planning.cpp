@@ -361,8 +361,8 @@ void BindIncremental(py::module_& m) {
           [](IncrementalBuilder& b, py::handle pose, py::handle points,
              const std::vector<int>& seen_again) {
             const Trajectory traj = PosesOf(pose);
-            if (traj.size() != 1) throw InputError("add_keyframe: one pose, got " +
-                                                   std::to_string(traj.size()));
+            if (traj.size() != 1)
+              throw InputError("add_keyframe: one pose, got " + std::to_string(traj.size()));
             const Points pts = ToPoints(points, "points");
             py::gil_scoped_release release;
             return b.AddKeyframe(traj.front(), pts, seen_again);

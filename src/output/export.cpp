@@ -126,9 +126,8 @@ OccupancyGrid ComputeOccupancyGrid(const FreeSpaceMap& map, const OccupancyGridO
   // points are no obstacles), up by as much or the robot radius.
   const double below = 0.5 * std::max(0.0, grid.band_min - floor);
   grid.obstacle_min = options.obstacle_min ? *options.obstacle_min : grid.band_min - below;
-  grid.obstacle_max = options.obstacle_max
-                          ? *options.obstacle_max
-                          : grid.band_max + std::max(below, options.robot_radius);
+  grid.obstacle_max = options.obstacle_max ? *options.obstacle_max
+                                           : grid.band_max + std::max(below, options.robot_radius);
 
   // The grid covers the regions' footprint, one cell of margin about it.
   Eigen::AlignedBox2d box;
