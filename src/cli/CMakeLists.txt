@@ -20,12 +20,12 @@ if(_with_plan)
 endif()
 
 add_library(navspace_commands MODULE run.cpp build_command.cpp eval_command.cpp demo_data_command.cpp
-            dense_command.cpp export_command.cpp map_folder.cpp output_folder.cpp)
+            dense_command.cpp export_command.cpp follow.cpp map_folder.cpp output_folder.cpp)
 set_target_properties(navspace_commands PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 navspace_load_pcl_first(navspace_commands)
 target_link_libraries(navspace_commands PRIVATE navspace::navspace navspace::dense navspace::sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
 target_include_directories(navspace_commands PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(_with_plan)
   target_sources(navspace_commands PRIVATE plan_command.cpp)

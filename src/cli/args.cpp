@@ -39,6 +39,20 @@ void RegisterBuild(CLI::App& app, BuildArgs* a) {
               "also regulate the points onto the hulls and refine them into "
               "a dense cloud (as navspace regulate)");
   AddDenseOptions(c, &a->dense_options);
+  c->add_flag("--follow", a->follow,
+              "replay the input keyframe by keyframe through the incremental builder, as a live "
+              "SLAM system would feed it (points arrive with the keyframe that saw them first, "
+              "or the first pose near them without observations), printing the update time per "
+              "keyframe; the final map is checked against the batch build");
+  c->add_option("--follow-every", a->follow_every,
+                "--follow: keyframes per update (for trajectories at camera rate)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  c->add_option("--warmup", a->warmup,
+                "--follow: keyframes gathered before the first build, from which the auto "
+                "lengths are fixed")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   c->add_option("--points", a->points,
                 "map points file (PLY, PCD, xyz text, ORB-SLAM dump, BAL, COLMAP points3D.txt)");
   c->add_option(

@@ -42,6 +42,10 @@ struct BuildArgs {
   /// --dense: also regulate and refine (see DenseArgs).
   bool dense = false;
   DenseArgs dense_options;
+  /// --follow: replay the input keyframe by keyframe through the incremental builder.
+  bool follow = false;
+  int follow_every = 1;
+  int warmup = 20;
 };
 
 struct EvalArgs {

@@ -117,7 +117,11 @@ int RunBuild(const BuildArgs& a) {
   }
 
   BuildReport report;
-  const FreeSpaceMap map = BuildFreeSpace(input, trajectory, o, &report);
+  std::string follow_json;
+  bool follow_equal = true;
+  const FreeSpaceMap map = a.follow ? FollowBuild(input, trajectory, o, a.follow_every, a.warmup,
+                                                  &report, &follow_json, &follow_equal)
+                                    : BuildFreeSpace(input, trajectory, o, &report);
   const Points& points = input.points;
   if (map.regions.empty()) {
     // Nothing navigable: a failure, with what blocked the seeds; nothing is written.
@@ -151,10 +155,21 @@ int RunBuild(const BuildArgs& a) {
   if (world) WriteTextFileAtomically(out.Stage("truth.json"), GroundTruthToJson(world->truth));
   std::cout << BuildSummary(report);
   if (a.dense) RunDense(map, points, world ? &world->truth : nullptr, a.dense_options, out);
-  WriteTextFileAtomically(out.Stage("report.json"),
-                          BuildReportToJson(report, o, map, inputs.dump()));
+  std::string report_json = BuildReportToJson(report, o, map, inputs.dump());
+  if (a.follow) {
+    nlohmann::json j = nlohmann::json::parse(report_json);
+    j["follow"] = nlohmann::json::parse(follow_json);
+    report_json = j.dump(1) + "\n";
+  }
+  WriteTextFileAtomically(out.Stage("report.json"), report_json);
   out.Commit(MapFolderFiles(), "report.json");
   std::cout << "output: " << out.dir() << "\n";
+  if (!follow_equal) {
+    std::fprintf(stderr,
+                 "navspace: the incremental map differs from the batch build with the same "
+                 "options (a bug)\n");
+    return 3;
+  }
   if (report.certificate_violations > 0) {
     std::fprintf(
         stderr,

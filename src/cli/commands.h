@@ -20,6 +20,16 @@ class OutputFolder;
 
 int RunBuild(const BuildArgs& args);
 
+/// `navspace build --follow`: `input` replayed keyframe by keyframe through the incremental
+/// builder (points arrive with their first observer, or without observations with the first pose
+/// within 1.5 times their distance to the path plus the local scale; `every` keyframes per
+/// update), a line per update, then the final map compared with the batch build under the
+/// options the stream fixed. Returns the final map and report; *follow gets the per-update
+/// figures (report.json "follow"); *equal whether the batch build agreed.
+FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
+                         const BuildOptions& options, int every, int warmup, BuildReport* report,
+                         std::string* follow_json, bool* equal);
+
 int RunEval(const EvalArgs& args);
 
 int RunDemoData(const DemoDataArgs& args);

@@ -857,5 +857,37 @@ TEST(Cli, ExportWritesWhatNavStacksLoad) {
   EXPECT_EQ(Navspace("export --map " + map + "/missing --format graph --out " + bad).status, 2);
 }
 
+// build --follow replays the input keyframe by keyframe through the incremental builder: the
+// built-in world (observations), the same world as plain files (arrival by distance) and the
+// real ORB-SLAM2 map; each final map equal to the batch build under the options the stream fixed.
+TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
+  const std::string data = test::ScratchDir("follow_data");
+  ASSERT_EQ(Navspace("demo-data --out " + data).status, 0);
+  std::vector<std::string> inputs = {"--follow-every 25",
+                                     "--points " + data + "/points.ply --trajectory " + data +
+                                         "/trajectory_tum.txt --follow-every 40 --warmup 30"};
+  const std::string shared = test::SharedDataDir();
+  if (!shared.empty()) {
+    const std::string orb = shared + "/orbslam2_mono_keyframes_mappoints";
+    inputs.push_back("--points " + orb + "/MapPointsInKeyFrames.txt --trajectory " + orb +
+                     "/KeyFrameTrajectory.txt --follow-every 30");
+  }
+  for (const std::string& in : inputs) {
+    const std::string out = test::ScratchDir("follow_out");
+    const CliRun run = Navspace("build --follow " + in + " --out " + out);
+    ASSERT_EQ(run.status, 0) << in << "\n" << Tail(run.output);
+    EXPECT_NE(run.output.find("equal to the batch build with the fixed options: yes"),
+              std::string::npos)
+        << Tail(run.output);
+    EXPECT_NE(run.output.find("keyframe "), std::string::npos);
+    const nlohmann::json r = nlohmann::json::parse(Slurp(out + "/report.json"));
+    EXPECT_TRUE(r["follow"]["equals_batch"].get<bool>()) << in;
+    EXPECT_GE(r["follow"]["updates"].size(), 3u) << in;
+    EXPECT_TRUE(r["certificate"]["all_certified"].get<bool>()) << in;
+  }
+  EXPECT_EQ(Navspace("build --follow --follow-every 0 --out " + test::ScratchDir("f0")).status, 2);
+  EXPECT_EQ(Navspace("build --follow --warmup -3 --out " + test::ScratchDir("f1")).status, 2);
+}
+
 }  // namespace
 }  // namespace navspace
