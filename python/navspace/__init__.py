@@ -119,12 +119,17 @@ def build_options(options=None, **kwargs):
     Raises TypeError for an unknown name, OptionError for a value of the wrong type; ranges are
     checked by BuildOptions.validate() and by the build.
     """
+    return _options_from(options, kwargs, "build_options")
+
+
+def _options_from(options, kwargs, where):
     result = BuildOptions()
     if options is not None:
         if not isinstance(options, BuildOptions):
-            raise TypeError(f"options: expected a navspace.BuildOptions, got {type(options).__name__}")
+            raise TypeError(f"{where}() options: expected a navspace.BuildOptions, got "
+                            f"{type(options).__name__}")
         _copy_into(result, options)
-    _set_options(result, kwargs, "build_options")
+    _set_options(result, kwargs, where)
     return result
 
 
@@ -145,12 +150,7 @@ def build_free_space(points, trajectory, options=None, **kwargs):
     options: a BuildOptions; keyword options override it (names as in the C++ options).
     Returns a FreeSpaceMap with the build's report (``m.report``, ``m.summary``).
     """
-    opts = BuildOptions()
-    if options is not None:
-        if not isinstance(options, BuildOptions):
-            raise TypeError(f"options: expected a navspace.BuildOptions, got {type(options).__name__}")
-        _copy_into(opts, options)
-    _set_options(opts, kwargs, "build_free_space")
+    opts = _options_from(options, kwargs, "build_free_space")
     return _navspace._build_free_space(points, trajectory, opts)
 
 
@@ -173,4 +173,4 @@ class IncrementalBuilder(_navspace.IncrementalBuilder):
     """
 
     def __init__(self, options=None, warmup_keyframes=20, **kwargs):
-        super().__init__(build_options(options, **kwargs), warmup_keyframes)
+        super().__init__(_options_from(options, kwargs, "IncrementalBuilder"), warmup_keyframes)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "navspace/core/types.h"
+#include "navspace/geometry/polytope.h"
 
 // A Trajectory is a class in Python (navspace.Trajectory, with array properties), not a list of
 // poses: every translation unit sees it opaque.
@@ -28,6 +29,13 @@ Vec3 ToVec3(py::handle object, const char* what);
 /// Points as a new (N, 3) float64 array.
 py::array_t<double> FromPoints(const Points& points);
 py::array_t<double> FromVec3(const Vec3& v);
+
+/// A polytope's A (K, 3) and b (K,) as new arrays.
+py::array_t<double> FacesOf(const Polytope& P);
+py::array_t<double> OffsetsOf(const Polytope& P);
+
+/// Positions (N, 3) as poses without orientation.
+Trajectory PosesOfPositions(py::handle positions, const char* what);
 
 /// A query argument: one point (3,) or many (N, 3). `single` says which, so that a function
 /// answers a scalar for a point and an array for an array.

@@ -102,6 +102,27 @@ py::array_t<double> FromVec3(const Vec3& v) {
   return a;
 }
 
+py::array_t<double> FacesOf(const Polytope& P) {
+  py::array_t<double> a({static_cast<py::ssize_t>(P.num_faces()), py::ssize_t{3}});
+  for (int i = 0; i < P.num_faces(); ++i) {
+    for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = P.A()(i, k);
+  }
+  return a;
+}
+
+py::array_t<double> OffsetsOf(const Polytope& P) {
+  py::array_t<double> a(static_cast<py::ssize_t>(P.num_faces()));
+  for (int i = 0; i < P.num_faces(); ++i) a.mutable_data()[i] = P.b()(i);
+  return a;
+}
+
+Trajectory PosesOfPositions(py::handle positions, const char* what) {
+  const Points p = ToPoints(positions, what);
+  Trajectory t(p.size());
+  for (size_t i = 0; i < p.size(); ++i) t[i].position = p[i];
+  return t;
+}
+
 std::string ToPath(py::handle object) {
   return py::str(py::module_::import("os").attr("fspath")(object));
 }
@@ -272,16 +293,15 @@ void BindOptions(py::module_& m) {
 namespace {
 
 Trajectory MakeTrajectory(py::handle positions, py::handle quaternions, py::handle timestamps) {
-  const Points p = ToPoints(positions, "positions");
-  Trajectory t(p.size());
-  for (size_t i = 0; i < p.size(); ++i) t[i].position = p[i];
+  Trajectory t = PosesOfPositions(positions, "positions");
+  const size_t n = t.size();
   if (!quaternions.is_none()) {
     const DoubleArray q = AsDoubles(quaternions, "quaternions");
-    if (q.ndim() != 2 || q.shape(1) != 4 || static_cast<size_t>(q.shape(0)) != p.size()) {
+    if (q.ndim() != 2 || q.shape(1) != 4 || static_cast<size_t>(q.shape(0)) != n) {
       throw InputError("quaternions: expected an (N, 4) array (x, y, z, w) with N = " +
-                       std::to_string(p.size()) + ", got shape " + ShapeOf(q));
+                       std::to_string(n) + ", got shape " + ShapeOf(q));
     }
-    for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       const double* r = q.data() + 4 * i;
       Eigen::Quaterniond qi(r[3], r[0], r[1], r[2]);
       const double norm = qi.norm();
@@ -295,11 +315,11 @@ Trajectory MakeTrajectory(py::handle positions, py::handle quaternions, py::hand
   }
   if (!timestamps.is_none()) {
     const DoubleArray s = AsDoubles(timestamps, "timestamps");
-    if (s.ndim() != 1 || static_cast<size_t>(s.shape(0)) != p.size()) {
-      throw InputError("timestamps: expected an (N,) array with N = " + std::to_string(p.size()) +
+    if (s.ndim() != 1 || static_cast<size_t>(s.shape(0)) != n) {
+      throw InputError("timestamps: expected an (N,) array with N = " + std::to_string(n) +
                        ", got shape " + ShapeOf(s));
     }
-    for (size_t i = 0; i < p.size(); ++i) t[i].timestamp = s.data()[i];
+    for (size_t i = 0; i < n; ++i) t[i].timestamp = s.data()[i];
   }
   return t;
 }
@@ -434,24 +454,6 @@ void BindValues(py::module_& m) {
 
 namespace {
 
-py::array_t<double> FromMatrix(
-    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& M) {
-  py::array_t<double> a({static_cast<py::ssize_t>(M.rows()), py::ssize_t{3}});
-  if (M.rows() > 0) std::memcpy(a.mutable_data(), M.data(), sizeof(double) * 3 * M.rows());
-  return a;
-}
-
-py::array_t<double> AOf(const Polytope& P) {
-  const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> A = P.A();
-  return FromMatrix(A);
-}
-
-py::array_t<double> BOf(const Polytope& P) {
-  py::array_t<double> a(static_cast<py::ssize_t>(P.num_faces()));
-  for (int i = 0; i < P.num_faces(); ++i) a.mutable_data()[i] = P.b()(i);
-  return a;
-}
-
 Map MapOf(FreeSpaceMap map) {
   Map m;
   m.map = std::move(map);
@@ -478,9 +480,9 @@ void BindMaps(py::module_& m) {
       .def_property_readonly("seed", [](const Region& r) { return FromVec3(r.seed); })
       .def_readonly("path_length", &Region::path_length, "Arc length of the seed.")
       .def_property_readonly(
-          "A", [](const Region& r) { return AOf(r.polytope); }, "(K, 3) unit face normals.")
+          "A", [](const Region& r) { return FacesOf(r.polytope); }, "(K, 3) unit face normals.")
       .def_property_readonly(
-          "b", [](const Region& r) { return BOf(r.polytope); }, "(K,) offsets.")
+          "b", [](const Region& r) { return OffsetsOf(r.polytope); }, "(K,) offsets.")
       .def_readonly("ellipsoid", &Region::ellipsoid, "The inscribed ellipsoid.")
       .def_property_readonly(
           "vertices", [](const Region& r) { return FromPoints(r.vertices); }, "(V, 3).")
@@ -609,7 +611,7 @@ void BindMaps(py::module_& m) {
         if (py::isinstance<Trajectory>(trajectory)) {
           traj = trajectory.cast<const Trajectory&>();
         } else {
-          traj = MakeTrajectory(trajectory, py::none(), py::none());
+          traj = PosesOfPositions(trajectory, "trajectory");
         }
         Map result;
         result.options = options;

@@ -83,20 +83,6 @@ std::shared_ptr<RegionIndex> MakeIndex(const Map& map, double robot_radius,
   return std::make_shared<RegionIndex>(map.map.regions, o);
 }
 
-py::array_t<double> BOfPolytope(const Polytope& P) {
-  py::array_t<double> a(static_cast<py::ssize_t>(P.num_faces()));
-  for (int i = 0; i < P.num_faces(); ++i) a.mutable_data()[i] = P.b()(i);
-  return a;
-}
-
-py::array_t<double> AOfPolytope(const Polytope& P) {
-  py::array_t<double> a({static_cast<py::ssize_t>(P.num_faces()), py::ssize_t{3}});
-  for (int i = 0; i < P.num_faces(); ++i) {
-    for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = P.A()(i, k);
-  }
-  return a;
-}
-
 void BindIndex(py::module_& m) {
   py::class_<RegionIndex, std::shared_ptr<RegionIndex>>(
       m, "RegionIndex",
@@ -124,7 +110,7 @@ void BindIndex(py::module_& m) {
               throw InputError("eroded: region " + std::to_string(i) + " out of range [0, " +
                                std::to_string(idx.size()) + ")");
             }
-            return py::make_tuple(AOfPolytope(idx.eroded(i)), BOfPolytope(idx.eroded(i)));
+            return py::make_tuple(FacesOf(idx.eroded(i)), OffsetsOf(idx.eroded(i)));
           },
           py::arg("i"), "(A, b) of region i eroded by the robot radius.")
       .def(
@@ -308,13 +294,7 @@ void BindGraph(py::module_& m) {
 
 Trajectory PosesOf(py::handle poses) {
   if (py::isinstance<Trajectory>(poses)) return poses.cast<const Trajectory&>();
-  Trajectory traj;
-  for (const Vec3& p : ToPoints(poses, "poses")) {
-    Pose pose;
-    pose.position = p;
-    traj.push_back(pose);
-  }
-  return traj;
+  return PosesOfPositions(poses, "poses");
 }
 
 void BindIncremental(py::module_& m) {
