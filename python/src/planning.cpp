@@ -219,6 +219,16 @@ void BindGraph(py::module_& m) {
              return std::make_shared<RegionGraph>(map.map, std::move(index));
            }),
            py::arg("map"), py::kw_only(), py::arg("robot_radius") = 0.0)
+      .def(
+          "update",
+          [](RegionGraph& g, const Map& map, std::shared_ptr<RegionIndex> index) {
+            py::gil_scoped_release release;
+            const RegionGraphUpdate u = g.Update(map.map, std::move(index));
+            return std::make_pair(u.reused_pairs, u.computed_pairs);
+          },
+          py::arg("map"), py::arg("index"),
+          "In place, for the map after an incremental step (and its index): the overlaps of pairs "
+          "of unchanged regions are taken over. Returns (pairs taken over, pairs computed).")
       .def_property_readonly("num_nodes", &RegionGraph::num_nodes)
       .def_property_readonly("num_edges", &RegionGraph::num_edges)
       .def_property_readonly(

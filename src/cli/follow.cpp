@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "cli/commands.h"
 #include "core/kdtree_internal.h"
 #include "navspace/core/primitives.h"
+#include "core/clock_internal.h"
 #include "navspace/pipeline/incremental_builder.h"
+#include "navspace/planning/region_graph.h"
+#include "navspace/planning/region_index.h"
 
 namespace navspace::cli {
 
@@ -75,7 +79,10 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
   std::int32_t next = 0;
 
   IncrementalBuilder builder(options, warmup);
-  std::vector<double> times;
+  // The planning side kept up to date with the map: the index rebuilt, the graph updated in
+  // place (only the pairs of new and recomputed regions cost a Chebyshev ball).
+  std::unique_ptr<RegionGraph> graph;
+  std::vector<double> times, graph_times;
   nlohmann::json updates = nlohmann::json::array();
   for (size_t k = 0; k < n; k += static_cast<size_t>(every)) {
     const size_t end = std::min(n, k + static_cast<size_t>(every));
@@ -94,17 +101,31 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
     const IncrementalBuilder::Update u = builder.Add(poses, points, obs);
     if (!u.built) continue;
     times.push_back(u.time_s);
+    const auto t_graph = internal::Clock::now();
+    auto index = std::make_shared<RegionIndex>(builder.map().regions);
+    RegionGraphUpdate g;
+    if (graph) {
+      g = graph->Update(builder.map(), index);
+    } else {
+      graph = std::make_unique<RegionGraph>(builder.map(), index);
+      g.computed_pairs = static_cast<int>(builder.map().adjacency.size());
+    }
+    graph_times.push_back(internal::Seconds(t_graph));
     std::printf(
         "keyframe %zu/%zu: +%zu points, %d regions (%zu new, %zu recomputed, %d reused), "
-        "%.1f ms\n",
+        "%.1f ms; index and graph %.1f ms (%d of %d overlaps taken over)\n",
         end, n, points.size(), builder.report().regions, u.new_regions.size(),
-        u.changed_regions.size(), u.reused, 1e3 * u.time_s);
+        u.changed_regions.size(), u.reused, 1e3 * u.time_s, 1e3 * graph_times.back(),
+        g.reused_pairs, g.reused_pairs + g.computed_pairs);
     updates.push_back({{"keyframes", end},
                        {"points", builder.points().size()},
                        {"new", u.new_regions.size()},
                        {"recomputed", u.changed_regions.size()},
                        {"reused", u.reused},
-                       {"time_s", u.time_s}});
+                       {"time_s", u.time_s},
+                       {"graph_time_s", graph_times.back()},
+                       {"overlaps_taken_over", g.reused_pairs},
+                       {"overlaps_computed", g.computed_pairs}});
   }
   // The batch build under the options the stream fixed, on the same points in the same order.
   MapPoints ordered;
@@ -132,11 +153,11 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
   for (double t : times) total += t;
   std::printf(
       "follow: %zu updates of %d keyframe%s after %d gathered; update time median %.1f ms, 95th "
-      "percentile %.1f, max %.1f, %.0f ms in all (the batch build %.0f ms); equal to the batch "
-      "build with the fixed options: %s\n",
+      "percentile %.1f, max %.1f, %.0f ms in all (the batch build %.0f ms); index and graph "
+      "update median %.1f ms; equal to the batch build with the fixed options: %s\n",
       times.size(), every, every == 1 ? "" : "s", warmup, 1e3 * Median(times), 1e3 * quantile(0.95),
       1e3 * (sorted.empty() ? 0.0 : sorted.back()), 1e3 * total, 1e3 * batch_report.total_s,
-      *equal ? "yes" : "NO");
+      1e3 * Median(graph_times), *equal ? "yes" : "NO");
   nlohmann::json j = {{"every", every},
                       {"warmup", warmup},
                       {"updates", updates},
@@ -144,6 +165,7 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
                       {"p95_update_s", quantile(0.95)},
                       {"max_update_s", sorted.empty() ? 0.0 : sorted.back()},
                       {"total_s", total},
+                      {"median_graph_update_s", Median(graph_times)},
                       {"batch_s", batch_report.total_s},
                       {"equals_batch", *equal}};
   *follow_json = j.dump();

@@ -7,6 +7,7 @@
 #include <boost/graph/connected_components.hpp>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <limits>
 #include <utility>
@@ -73,25 +74,72 @@ const char* ToString(PlanStatus status) {
 }
 
 RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index)
-    : impl_(std::make_unique<Impl>()), index_(std::move(index)) {
-  if (index_ == nullptr) throw InputError("RegionGraph: the index is null");
+    : impl_(std::make_unique<Impl>()) {
+  Build(map, std::move(index), nullptr);
+}
+
+RegionGraphUpdate RegionGraph::Update(const FreeSpaceMap& map,
+                                      std::shared_ptr<const RegionIndex> index) {
+  RegionGraph previous(std::move(*this));
+  impl_ = std::make_unique<Impl>();
+  try {
+    return Build(map, std::move(index), &previous);
+  } catch (...) {
+    *this = std::move(previous);  // a refused update leaves the graph as it was
+    throw;
+  }
+}
+
+RegionGraph::RegionGraph(RegionGraph&&) noexcept = default;
+RegionGraph& RegionGraph::operator=(RegionGraph&&) noexcept = default;
+
+RegionGraphUpdate RegionGraph::Build(const FreeSpaceMap& map,
+                                     std::shared_ptr<const RegionIndex> index,
+                                     const RegionGraph* previous) {
+  if (index == nullptr) throw InputError("RegionGraph: the index is null");
   const int n = static_cast<int>(map.regions.size());
-  if (index_->size() != n) {
-    throw InputError("RegionGraph: the index holds " + std::to_string(index_->size()) +
+  if (index->size() != n) {
+    throw InputError("RegionGraph: the index holds " + std::to_string(index->size()) +
                      " regions, the map " + std::to_string(n) +
                      ": build the index from the map's regions");
   }
+  index_ = std::move(index);
   centres_.resize(n);
   for (int i = 0; i < n; ++i) centres_[i] = map.regions[i].ellipsoid.d;
   impl_->graph = Graph(n);
   impl_->incident.assign(n, {});
   const double r = index_->robot_radius();
+  // A pair's overlap depends on both regions' polytopes and centres and on the radius: where
+  // those are as in `previous`, its result (overlap or none) is taken over.
+  std::vector<char> same(n, 0);
+  std::map<std::pair<int, int>, size_t> before;
+  if (previous != nullptr && previous->index_->robot_radius() == r) {
+    const int m = std::min(n, static_cast<int>(previous->centres_.size()));
+    for (int i = 0; i < m; ++i) {
+      const Polytope& P = previous->index_->eroded(i);
+      const Polytope& Q = index_->eroded(i);
+      same[i] = previous->centres_[i] == centres_[i] && P.A() == Q.A() && P.b() == Q.b();
+    }
+    for (size_t k = 0; k < previous->pairs_.size(); ++k) before[previous->pairs_[k]] = k;
+  }
   // The overlaps' Chebyshev balls in parallel (the costly part), then the edges in pair order:
   // the graph does not depend on the thread count.
-  const auto& pairs = map.adjacency;
-  std::vector<std::optional<RegionOverlap>> found(pairs.size());
-  internal::ParallelFor(pairs.size(), 0, [&](size_t k) {
-    const auto [a, b] = pairs[k];
+  pairs_ = map.adjacency;
+  found_.assign(pairs_.size(), std::nullopt);
+  std::vector<char> todo(pairs_.size(), 1);
+  RegionGraphUpdate update;
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    const auto [a, b] = pairs_[k];
+    if (a < 0 || b < 0 || a >= n || b >= n || a == b || !same[a] || !same[b]) continue;
+    const auto it = before.find(pairs_[k]);
+    if (it == before.end()) continue;
+    found_[k] = previous->found_[it->second];
+    todo[k] = 0;
+    ++update.reused_pairs;
+  }
+  internal::ParallelFor(pairs_.size(), 0, [&](size_t k) {
+    if (!todo[k]) return;
+    const auto [a, b] = pairs_[k];
     if (a < 0 || b < 0 || a >= n || b >= n || a == b) return;
     // Erosion by r shrinks every face by r, so the eroded overlap's ball has radius - r. The
     // radius is the one the returned centre achieves (exact for it, even if the solver stops
@@ -112,9 +160,11 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
     o.point = ball.center;
     o.radius = ball.radius - r;
     o.cost = (centres_[o.a] - o.point).norm() + (o.point - centres_[o.b]).norm();
-    found[k] = o;
+    found_[k] = o;
   });
-  for (const auto& o : found) {
+  for (const char t : todo) update.computed_pairs += t;
+  overlaps_.clear();
+  for (const auto& o : found_) {
     if (!o) continue;
     const int id = static_cast<int>(overlaps_.size());
     overlaps_.push_back(*o);
@@ -126,6 +176,7 @@ RegionGraph::RegionGraph(const FreeSpaceMap& map, std::shared_ptr<const RegionIn
   std::vector<int> comp(n);
   boost::connected_components(impl_->graph, comp.data());
   for (int i = 0; i < n; ++i) component_[i] = index_->eroded(i).num_faces() > 0 ? comp[i] : -1;
+  return update;
 }
 
 RegionGraph::~RegionGraph() = default;

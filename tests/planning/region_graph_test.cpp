@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "navspace/core/error.h"
+#include "navspace/pipeline/incremental_builder.h"
+#include "navspace/world/synthetic_world.h"
 #include "planning_fixture.h"
 #include "test_util.h"
 
@@ -115,6 +117,76 @@ TEST(RegionGraph, DisconnectedRegionsHaveNoPath) {
 }
 
 // Planning from many threads at once gives the same answers (queries are const).
+// After each step of an incremental build, the graph updated in place equals the graph built
+// afresh, overlap for overlap, while taking over the pairs of unchanged regions.
+TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  BuildOptions o;
+  o.seed_spacing = 0.6;
+  o.box_half_extent = 1.8;
+  o.filters.trajectory_distance = 3.0;
+  o.filters.swept_radius = 0.15;
+  o.observed_free.cell_size = 0.15;
+  o.observed_free.max_range = 5.0;
+  o.vertical.up = Vec3::UnitZ();
+  o.vertical.floor_height = 0.0;
+  o.vertical.ceiling_height = 2.5;
+  IncrementalBuilder inc(o);
+  std::unique_ptr<RegionGraph> graph;
+  constexpr double kRadius = 0.05;
+  RegionIndexOptions io;
+  io.robot_radius = kRadius;
+  int reused = 0;
+  for (size_t start = 0; start < w.trajectory.size(); start += 45) {
+    const size_t end = std::min(w.trajectory.size(), start + 45);
+    Trajectory poses(w.trajectory.begin() + start, w.trajectory.begin() + end);
+    Points pts;
+    for (size_t i = 0; i < w.map.points.size(); ++i) {
+      // Points by the pose nearest to them, in chunks along the drive.
+      size_t best = 0;
+      double d = 1e300;
+      for (size_t k = 0; k < w.trajectory.size(); ++k) {
+        const double dk = (w.trajectory[k].position - w.map.points[i]).squaredNorm();
+        if (dk < d) d = dk, best = k;
+      }
+      if (best >= start && best < end) pts.push_back(w.map.points[i]);
+    }
+    inc.Add(poses, pts);
+    const FreeSpaceMap& map = inc.map();
+    auto index = std::make_shared<RegionIndex>(map.regions, io);
+    const RegionGraph fresh(map, index);
+    if (!graph) {
+      graph = std::make_unique<RegionGraph>(map, index);
+      continue;
+    }
+    const RegionGraphUpdate u = graph->Update(map, index);
+    reused += u.reused_pairs;
+    EXPECT_EQ(u.reused_pairs + u.computed_pairs, static_cast<int>(map.adjacency.size()));
+    ASSERT_EQ(graph->num_edges(), fresh.num_edges()) << "after pose " << end;
+    for (int e = 0; e < fresh.num_edges(); ++e) {
+      const RegionOverlap& a = graph->overlaps()[e];
+      const RegionOverlap& b = fresh.overlaps()[e];
+      ASSERT_EQ(a.a, b.a);
+      ASSERT_EQ(a.b, b.b);
+      ASSERT_EQ(a.point, b.point);
+      ASSERT_EQ(a.radius, b.radius);
+      ASSERT_EQ(a.cost, b.cost);
+    }
+    EXPECT_EQ(graph->components(), fresh.components());
+  }
+  EXPECT_GT(reused, 200);  // 320 measured
+  // Planning on the updated graph gives the fresh graph's path.
+  const Vec3 s = w.trajectory.front().position, g = w.trajectory[w.trajectory.size() / 2].position;
+  const RegionGraph fresh(inc.map(), std::make_shared<RegionIndex>(inc.map().regions, io));
+  EXPECT_EQ(graph->Plan(s, g).waypoints, fresh.Plan(s, g).waypoints);
+  // An update refused (an index of another map) leaves the graph as it was.
+  const int edges = graph->num_edges();
+  std::vector<Region> fewer(inc.map().regions.begin(), inc.map().regions.begin() + 3);
+  EXPECT_THROW(graph->Update(inc.map(), std::make_shared<RegionIndex>(fewer, io)), InputError);
+  EXPECT_EQ(graph->num_edges(), edges);
+  EXPECT_TRUE(graph->Plan(s, g).solved());
+}
+
 TEST(RegionGraph, ThreadSafePlanning) {
   const auto& b = test::SquareLoop();
   auto index = std::make_shared<RegionIndex>(b.map.regions);

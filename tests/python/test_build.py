@@ -138,6 +138,14 @@ def test_incremental_builder_equals_batch(world):
         added.append(pts[point_idx])
     batch = navspace.build_free_space(np.concatenate(added), positions, **lengths)
     assert_same_regions(b.map, batch)
+    # A graph updated in place equals the graph built afresh.
+    graph = navspace.RegionGraph(batch, robot_radius=0.05)
+    index = navspace.RegionIndex(b.map, robot_radius=0.05)
+    taken, computed = graph.update(b.map, index)
+    assert taken == len(b.map.adjacency) and computed == 0  # nothing changed
+    fresh = navspace.RegionGraph(b.map, index)
+    np.testing.assert_array_equal(graph.edges, fresh.edges)
+    np.testing.assert_array_equal(graph.edge_points, fresh.edge_points)
 
 
 def test_incremental_keyframes_with_defaults(world):

@@ -8,6 +8,7 @@
 /// shortcut pass replaces runs of pieces by straight segments the exact segment cover accepts.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,14 @@ struct RegionPlanOptions {
   bool shortcut = true;
 };
 
+/// What RegionGraph::Update() took over and what it computed afresh.
+struct RegionGraphUpdate {
+  /// Adjacency pairs whose result (an overlap or none) was taken over: both regions unchanged.
+  int reused_pairs = 0;
+  /// Pairs computed afresh (a new or changed region, or a new pair).
+  int computed_pairs = 0;
+};
+
 class RegionGraph {
  public:
   /// Overlaps are computed for the map's adjacency pairs on the index's eroded polytopes; pairs
@@ -66,6 +75,17 @@ class RegionGraph {
   ~RegionGraph();
   RegionGraph(const RegionGraph&) = delete;
   RegionGraph& operator=(const RegionGraph&) = delete;
+  RegionGraph(RegionGraph&&) noexcept;
+  RegionGraph& operator=(RegionGraph&&) noexcept;
+
+  /// The graph of `map` (as the constructor builds it, equal to RegionGraph(map, index)), in
+  /// place, taking over the overlap of every adjacency pair whose two regions are as before (the
+  /// same ids, eroded polytopes and centres, the same robot radius), so that after an
+  /// incremental build only the pairs of new and recomputed regions cost a Chebyshev ball.
+  /// Regions that moved to other ids are computed afresh, never taken for others. Not thread
+  /// safe against concurrent Plan() calls. @throws InputError as the constructor (the graph is
+  /// then left as it was).
+  RegionGraphUpdate Update(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index);
 
   int num_nodes() const;
   int num_edges() const { return static_cast<int>(overlaps_.size()); }
@@ -83,10 +103,17 @@ class RegionGraph {
   RegionPath Plan(const Vec3& start, const Vec3& goal, const RegionPlanOptions& options = {}) const;
 
  private:
+  RegionGraphUpdate Build(const FreeSpaceMap& map, std::shared_ptr<const RegionIndex> index,
+                          const RegionGraph* previous);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::shared_ptr<const RegionIndex> index_;
   std::vector<RegionOverlap> overlaps_;
+  // The map's adjacency pairs and each one's overlap (none where the eroded overlap has no
+  // interior), for Update().
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<std::optional<RegionOverlap>> found_;
   std::vector<Vec3> centres_;
   std::vector<int> component_;
 };
