@@ -1,5 +1,6 @@
 // Which regions of a map overlap: the region graph's edges.
 #include <algorithm>
+#include <functional>
 
 #include "core/parallel_internal.h"
 #include "navspace/geometry/chebyshev.h"
@@ -43,7 +44,8 @@ bool SeparatedByAFace(const Region& a, const Region& b) {
 
 }  // namespace
 
-void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report) {
+void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report,
+                      const std::function<int(int, int)>& known) {
   map->adjacency.clear();
   report->consecutive_overlaps = 0;
   const std::vector<Region>& regions = map->regions;
@@ -57,6 +59,13 @@ void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildRep
   ParallelFor(regions.size(), num_threads, [&](size_t i) {
     for (size_t j = i + 1; j < regions.size(); ++j) {
       if (!boxes[i].intersects(boxes[j])) continue;
+      if (known) {
+        const int k = known(static_cast<int>(i), static_cast<int>(j));
+        if (k >= 0) {
+          if (k == 1) neighbours[i].push_back(static_cast<int>(j));
+          continue;
+        }
+      }
       const Region& ri = regions[i];
       const Region& rj = regions[j];
       // Quick accept: an ellipsoid centre deep inside both regions holds a ball inside both.

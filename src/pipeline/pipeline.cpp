@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
+#include <set>
 
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
@@ -50,6 +52,64 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
                      std::to_string(f.removed_clearance) + ")");
   }
   return kept;
+}
+
+bool SameHeights(const std::optional<VerticalEstimate>& a,
+                 const std::optional<VerticalEstimate>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  if (a->up != b->up || a->floor_height != b->floor_height ||
+      a->ceiling_height != b->ceiling_height || a->tile_size != b->tile_size ||
+      a->tile_origin != b->tile_origin || a->tiles.size() != b->tiles.size()) {
+    return false;
+  }
+  for (size_t i = 0; i < a->tiles.size(); ++i) {
+    const VerticalEstimate::Tile& x = a->tiles[i];
+    const VerticalEstimate::Tile& y = b->tiles[i];
+    if (x.i != y.i || x.j != y.j || x.floor_height != y.floor_height ||
+        x.ceiling_height != y.ceiling_height || x.min != y.min || x.max != y.max) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool EvidenceChange::Touches(const Vec3& origin, double reach) const {
+  // Points as MakeSeedProblem takes them (within the box grown by margin); walls by their
+  // bounding box (a superset of those that meet it).
+  const double r = reach * (1.0 + 1e-12);
+  for (const Vec3& p : points) {
+    if ((p - origin).cwiseAbs().maxCoeff() <= r) return true;
+  }
+  const Eigen::AlignedBox3d box(origin - Vec3::Constant(r), origin + Vec3::Constant(r));
+  for (const Segment& g : walls) {
+    Eigen::AlignedBox3d b(g.a);
+    b.extend(g.b);
+    if (box.intersects(b)) return true;
+  }
+  return false;
+}
+
+EvidenceChange ChangeSince(const PipelineState& previous, const PipelineState& now,
+                           const Points& points) {
+  EvidenceChange c;
+  if (!SameHeights(previous.vertical, now.vertical)) return c;  // every seed computed afresh
+  c.comparable = true;
+  std::vector<int> diff;
+  std::set_symmetric_difference(previous.kept_idx.begin(), previous.kept_idx.end(),
+                                now.kept_idx.begin(), now.kept_idx.end(), std::back_inserter(diff));
+  for (int i : diff) c.points.push_back(points[i]);
+  auto less = [](const Segment& x, const Segment& y) {
+    return std::lexicographical_compare(x.a.data(), x.a.data() + 3, y.a.data(), y.a.data() + 3) ||
+           (x.a == y.a &&
+            std::lexicographical_compare(x.b.data(), x.b.data() + 3, y.b.data(), y.b.data() + 3));
+  };
+  Segments before = previous.walls, after = now.walls;
+  std::sort(before.begin(), before.end(), less);
+  std::sort(after.begin(), after.end(), less);
+  std::set_symmetric_difference(before.begin(), before.end(), after.begin(), after.end(),
+                                std::back_inserter(c.walls), less);
+  return c;
 }
 
 FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_trajectory,
@@ -153,7 +213,27 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   const WallIndex walls(map.frontier_walls);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
+  state->kept_idx = kept_idx;
+  state->walls = map.frontier_walls;
+  state->vertical = vertical;
+  // What changed since `previous` (whose input is a prefix of this one): kept points added or
+  // removed, frontier walls added or removed. With the same floor, ceiling and tiles, a seed that
+  // stayed where it was and whose box (grown by margin) holds none of it has its old problem.
+  const EvidenceChange change =
+      previous != nullptr ? ChangeSince(*previous, *state, points) : EvidenceChange{};
+  const double reach = h + margin;
   ParallelFor(seeds.size(), options.num_threads, [&](size_t s) {
+    if (change.comparable && s < previous->problems.size()) {
+      const SeedProblem& q = previous->problems[s];
+      const bool has_next = s + 1 < seeds.size();
+      if (q.origin == seeds[s].position && q.path_length == seeds[s].path_length &&
+          q.has_next == has_next && (!has_next || q.next == seeds[s + 1].position - q.origin) &&
+          !change.Touches(q.origin, reach)) {
+        state->problems[s] = q;
+        (*recomputed)[s] = 0;
+        return;
+      }
+    }
     state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
                                          static_cast<size_t>(options.k_nearest));
     if (vertical) {
@@ -193,9 +273,31 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   AssembleMap(state->outcomes, &map, report);
   report->assemble_s = Seconds(t);
 
-  // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap.
+  // 6. Adjacency: non-empty intersection, tested where vertex bounding boxes overlap; a pair of
+  // regions both reused from `previous` keeps its answer.
   t = Clock::now();
-  ComputeAdjacency(TouchTolerance(h), options.num_threads, &map, report);
+  std::vector<int> seed_of;  // region id -> seed index
+  for (size_t s = 0; s < state->outcomes.size(); ++s) {
+    if (state->outcomes[s].status != RegionStatus::kSeedBlocked)
+      seed_of.push_back(static_cast<int>(s));
+  }
+  std::function<int(int, int)> known;
+  std::set<std::pair<int, int>> adjacent_before;
+  if (previous != nullptr) {
+    adjacent_before.insert(previous->adjacent_seeds.begin(), previous->adjacent_seeds.end());
+    known = [&](int i, int j) {
+      const int a = seed_of[i], b = seed_of[j];
+      const auto reused = [&](int s) {
+        return static_cast<size_t>(s) < previous->problems.size() && !(*recomputed)[s];
+      };
+      if (!reused(a) || !reused(b)) return -1;
+      return adjacent_before.count({a, b}) > 0 ? 1 : 0;
+    };
+  }
+  ComputeAdjacency(TouchTolerance(h), options.num_threads, &map, report, known);
+  state->adjacent_seeds.clear();
+  for (const auto& [i, j] : map.adjacency)
+    state->adjacent_seeds.emplace_back(seed_of[i], seed_of[j]);
   report->adjacency_s = Seconds(t);
   report->total_s = Seconds(t_start);
   return map;

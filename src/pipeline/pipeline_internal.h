@@ -2,7 +2,10 @@
 // Pieces of the pipeline shared by the batch builder and the incremental one, so that both
 // compute each region by the same function of the same inputs.
 
+#include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/clock_internal.h"
@@ -124,7 +127,10 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
                                               int num_threads, std::vector<SeedOutcome> outcomes);
 /// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
-void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report);
+/// `known(i, j)` (optional) answers a pair without testing it: 1 adjacent, 0 not, -1 test it
+/// (the incremental builder's pairs of regions it reused).
+void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report,
+                      const std::function<int(int, int)>& known = {});
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
                                FilterReport* report);
@@ -133,7 +139,30 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
 struct PipelineState {
   std::vector<SeedProblem> problems;
   std::vector<SeedOutcome> outcomes;
+  /// Pairs (s, t), s < t, of seeds whose regions are adjacent.
+  std::vector<std::pair<int, int>> adjacent_seeds;
+  /// The evidence the problems were made from: kept points (input indices, ascending), frontier
+  /// walls, floor, ceiling and tiles.
+  std::vector<int> kept_idx;
+  Segments walls;
+  std::optional<VerticalEstimate> vertical;
 };
+
+/// The evidence of a run that differs from an earlier run's, whose input points were a prefix
+/// of this one's: kept points added or removed, walls added or removed. Not `comparable` where
+/// floor, ceiling or tiles differ (every seed is then computed afresh).
+struct EvidenceChange {
+  bool comparable = false;
+  Points points;
+  Segments walls;
+  /// True iff a changed point lies within `reach` (max norm) of origin, or a changed wall's
+  /// bounding box meets that box.
+  bool Touches(const Vec3& origin, double reach) const;
+};
+EvidenceChange ChangeSince(const PipelineState& previous, const PipelineState& now,
+                           const Points& points);
+bool SameHeights(const std::optional<VerticalEstimate>& a,
+                 const std::optional<VerticalEstimate>& b);
 
 /// filter -> seeds -> per seed (inflate, certify, mesh) -> assemble -> adjacency. A seed whose
 /// problem equals the one at the same index in `previous` keeps its outcome; `recomputed` says
