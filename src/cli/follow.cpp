@@ -102,7 +102,9 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
     if (!u.built) continue;
     times.push_back(u.time_s);
     const auto t_graph = internal::Clock::now();
-    auto index = std::make_shared<RegionIndex>(builder.map().regions);
+    auto index = graph ? std::make_shared<RegionIndex>(builder.map().regions, RegionIndexOptions(),
+                                                       graph->index())
+                       : std::make_shared<RegionIndex>(builder.map().regions);
     RegionGraphUpdate g;
     if (graph) {
       g = graph->Update(builder.map(), index);

@@ -1,6 +1,8 @@
 #include "navspace/core/primitives.h"
 #include "navspace/planning/region_index.h"
 
+#include "core/parallel_internal.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -30,13 +32,23 @@ void RegionIndexOptions::Validate() const {
   }
 }
 
-RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options) {
+RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options)
+    : RegionIndex(regions, options, nullptr) {}
+
+RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
+                         const RegionIndex& previous)
+    : RegionIndex(regions, options, &previous) {}
+
+RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
+                         const RegionIndex* previous) {
   options.Validate();
   radius_ = options.robot_radius;
   const int n = static_cast<int>(regions.size());
   eroded_.reserve(n);
   usable_.assign(n, 0);
-  std::vector<Eigen::AlignedBox3d> boxes(n);
+  boxes_.assign(n, Eigen::AlignedBox3d());
+  std::vector<Eigen::AlignedBox3d>& boxes = boxes_;
+  if (previous != nullptr && previous->radius_ != radius_) previous = nullptr;
   std::vector<double> smallest_sides;
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
@@ -49,6 +61,18 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     b.array() -= radius_;
     eroded_.emplace_back(r.polytope.A(), b);
     if (r.polytope.num_faces() == 0) continue;  // unbounded: never produced by the builder
+    if (previous != nullptr && i < previous->size() &&
+        previous->eroded_[i].A() == eroded_.back().A() &&
+        previous->eroded_[i].b() == eroded_.back().b()) {
+      // The same eroded polytope as in `previous`: its usability and box as found there.
+      if (!previous->usable_[i]) continue;
+      boxes[i] = previous->boxes_[i];
+      usable_[i] = 1;
+      ++num_usable_;
+      bounds_.extend(boxes[i]);
+      smallest_sides.push_back(boxes[i].sizes().minCoeff());
+      continue;
+    }
     // Usable where a ball of the robot's radius fits strictly inside. The radius reported is
     // the one the returned centre achieves, a lower bound even where the solver stops early.
     const double scale = 1.0 + r.ellipsoid.d.cwiseAbs().maxCoeff();
@@ -76,51 +100,78 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   dims_ = (extent.array() / cell_).ceil().max(1.0).cast<int>();
   const long num_cells = static_cast<long>(dims_.prod());
 
-  // Rasterise each region's box; keep the cells it can meet with the faces whose planes cross
-  // them (a face with the whole cell inside cannot reject a point of the cell), note the cells
-  // it holds.
+  // Rasterise each region's box (regions in parallel, each into its own buffers, joined in
+  // region order: the index does not depend on the thread count); keep the cells it can meet
+  // with the faces whose planes cross them (a face with the whole cell inside cannot reject a
+  // point of the cell), note the cells it holds.
   struct Entry {
+    long cell;
     double depth;
     int region;
+    int face_begin, face_count;  // into the region's face buffer
+  };
+  struct Raster {
+    std::vector<Entry> entries;
     std::vector<std::uint16_t> faces;
   };
-  std::vector<std::vector<Entry>> lists(num_cells);
+  std::vector<Raster> rasters(n);
   const double h = 0.5 * cell_;
-  for (int i = 0; i < n; ++i) {
-    if (!usable_[i]) continue;
+  internal::ParallelFor(static_cast<size_t>(n), 0, [&](size_t region) {
+    const int i = static_cast<int>(region);
+    if (!usable_[i]) return;
     const Polytope& P = eroded_[i];
+    const int nf = P.num_faces();
+    NAVSPACE_DEMAND(nf <= 0x10000, "a region has at most 65535 faces");
     const Eigen::Array3i lo =
         ((boxes[i].min() - bounds_.min()).array() / cell_).floor().cast<int>().max(0);
     const Eigen::Array3i hi =
         ((boxes[i].max() - bounds_.min()).array() / cell_).floor().cast<int>().min(dims_ - 1);
     const Eigen::VectorXd l1 = P.A().cwiseAbs().rowwise().sum();
+    std::vector<double> at(nf);
+    Raster& out = rasters[region];
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Vec3 centre = bounds_.min() + cell_ * Vec3(x + 0.5, y + 0.5, z + 0.5);
-          const Eigen::VectorXd at_centre = P.A() * centre - P.b();
           // Outside a face with all eight corners: the region misses the cell.
-          if (((at_centre - h * l1).array() > 0.0).any()) continue;
+          bool misses = false;
+          double worst = -std::numeric_limits<double>::infinity();
+          for (int f = 0; f < nf; ++f) {
+            at[f] = P.A().row(f).dot(centre) - P.b()(f);
+            if (at[f] - h * l1(f) > 0.0) {
+              misses = true;
+              break;
+            }
+            worst = std::max(worst, at[f]);
+          }
+          if (misses) continue;
           const long c = x + static_cast<long>(dims_.x()) * (y + static_cast<long>(dims_.y()) * z);
-          Entry e{-at_centre.maxCoeff(), i, {}};
+          Entry e{c, -worst, i, static_cast<int>(out.faces.size()), 0};
           // A face keeps the whole cell inside where all eight corners are, with a little room
           // for rounding; the others are the ones a point of the cell must be tested against.
           const double slack = 1e-12 * (1.0 + centre.cwiseAbs().maxCoeff() + cell_);
-          const Eigen::VectorXd at_corners = at_centre + h * l1;
-          for (int f = 0; f < P.num_faces(); ++f) {
-            if (at_corners(f) > -slack) e.faces.push_back(static_cast<std::uint16_t>(f));
-            NAVSPACE_DEMAND(f <= 0xffff, "a region has at most 65535 faces");
+          for (int f = 0; f < nf; ++f) {
+            if (at[f] + h * l1(f) > -slack) out.faces.push_back(static_cast<std::uint16_t>(f));
           }
-          lists[c].push_back(std::move(e));
+          e.face_count = static_cast<int>(out.faces.size()) - e.face_begin;
+          out.entries.push_back(e);
         }
       }
     }
-  }
+  });
   // Packed per cell: entries (region, first plane), a region holding the whole cell first, the
   // others deepest at the cell centre first; the crossing planes of each entry contiguous.
   cell_begin_.assign(num_cells + 1, 0);
-  for (long c = 0; c < num_cells; ++c) {
-    cell_begin_[c + 1] = cell_begin_[c] + static_cast<int>(lists[c].size());
+  for (const Raster& r : rasters) {
+    for (const Entry& e : r.entries) ++cell_begin_[e.cell + 1];
+  }
+  for (long c = 0; c < num_cells; ++c) cell_begin_[c + 1] += cell_begin_[c];
+  std::vector<const Entry*> by_cell(cell_begin_.back());
+  {
+    std::vector<int> fill(cell_begin_.begin(), cell_begin_.end() - 1);
+    for (const Raster& r : rasters) {
+      for (const Entry& e : r.entries) by_cell[fill[e.cell]++] = &e;
+    }
   }
   region_plane_begin_.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) {
@@ -133,15 +184,20 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   }
   region_plane_begin_[n] = static_cast<int>(planes_.size());
   entries_.reserve(cell_begin_.back() + 1);
-  for (auto& list : lists) {
-    std::sort(list.begin(), list.end(), [](const Entry& a, const Entry& b) {
-      const bool ha = a.faces.empty(), hb = b.faces.empty();
+  for (long c = 0; c < num_cells; ++c) {
+    const auto first = by_cell.begin() + cell_begin_[c],
+               last = by_cell.begin() + cell_begin_[c + 1];
+    std::sort(first, last, [](const Entry* a, const Entry* b) {
+      const bool ha = a->face_count == 0, hb = b->face_count == 0;
       if (ha != hb) return ha;
-      return a.depth > b.depth || (a.depth == b.depth && a.region < b.region);
+      return a->depth > b->depth || (a->depth == b->depth && a->region < b->region);
     });
-    for (const Entry& e : list) {
+    for (auto it = first; it != last; ++it) {
+      const Entry& e = **it;
       entries_.push_back({e.region, static_cast<int>(plane_ids_.size())});
-      plane_ids_.insert(plane_ids_.end(), e.faces.begin(), e.faces.end());
+      const std::vector<std::uint16_t>& faces = rasters[e.region].faces;
+      plane_ids_.insert(plane_ids_.end(), faces.begin() + e.face_begin,
+                        faces.begin() + e.face_begin + e.face_count);
     }
   }
   entries_.push_back({-1, static_cast<int>(plane_ids_.size())});  // sentinel

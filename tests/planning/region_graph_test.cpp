@@ -153,11 +153,24 @@ TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
     }
     inc.Add(poses, pts);
     const FreeSpaceMap& map = inc.map();
-    auto index = std::make_shared<RegionIndex>(map.regions, io);
-    const RegionGraph fresh(map, index);
+    auto fresh_index = std::make_shared<RegionIndex>(map.regions, io);
+    const RegionGraph fresh(map, fresh_index);
     if (!graph) {
-      graph = std::make_unique<RegionGraph>(map, index);
+      graph = std::make_unique<RegionGraph>(map, fresh_index);
       continue;
+    }
+    // The index taking over the previous step's per-region work answers as the fresh one.
+    auto index = std::make_shared<RegionIndex>(map.regions, io, graph->index());
+    ASSERT_EQ(index->num_usable(), fresh_index->num_usable());
+    ASSERT_EQ(index->cell_size(), fresh_index->cell_size());
+    ASSERT_TRUE(index->bounds().isApprox(fresh_index->bounds(), 0.0));
+    std::mt19937_64 rng(static_cast<unsigned>(start));
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int q = 0; q < 2000; ++q) {
+      const Vec3 x = fresh_index->bounds().min() + fresh_index->bounds().sizes().cwiseProduct(
+                                                       Vec3(unit(rng), unit(rng), unit(rng)));
+      ASSERT_EQ(index->Find(x), fresh_index->Find(x));
+      ASSERT_EQ(index->Clearance(x), fresh_index->Clearance(x));
     }
     const RegionGraphUpdate u = graph->Update(map, index);
     reused += u.reused_pairs;

@@ -75,6 +75,12 @@ class RegionIndex {
   /// @throws OptionError on invalid options. A region left without interior by the erosion is
   /// skipped (see num_usable()), not an error.
   explicit RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options = {});
+  /// The same index, taking over from `previous` (an index of an earlier step of an incremental
+  /// build, with the same robot radius) the per-region work (the interior check, the box) of
+  /// every region whose polytope is the same at the same position: equal to the index built
+  /// without it.
+  RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
+              const RegionIndex& previous);
 
   int size() const { return static_cast<int>(eroded_.size()); }
   /// Regions that keep a non-empty interior after erosion.
@@ -124,6 +130,8 @@ class RegionIndex {
   std::vector<int> Candidates(const Vec3& x) const;
 
  private:
+  RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
+              const RegionIndex* previous);
   long CellOf(const Vec3& x) const;  // -1 outside the grid
   // The raw end of the covered prefix (no rounding step-back); *start_inside false if p is out.
   double Reach(const Vec3& p, const Vec3& q, bool* start_inside) const;
@@ -133,6 +141,7 @@ class RegionIndex {
 
   std::vector<Polytope> eroded_;
   std::vector<char> usable_;
+  std::vector<Eigen::AlignedBox3d> boxes_;  // each usable region's vertex box
   int num_usable_ = 0;
   double radius_ = 0.0;
   double cell_ = 1.0;
