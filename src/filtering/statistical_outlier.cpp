@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel_internal.h"
 #include "core/pcl_cloud_internal.h"
 #include "navspace/filtering/filters.h"
 
@@ -51,15 +52,21 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   pcl::search::KdTree<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   // As PCL's filter: the mean of the k nearest distances (the point itself excluded), in float.
+  // The queries in parallel (the tree's searches are const, as PCL's NormalEstimationOMP uses
+  // them), each point writing its own slot.
   std::vector<double> distance(n, 0.0);
-  pcl::Indices neighbours(k + 1);
-  std::vector<float> squared(k + 1);
-  for (int i = 0; i < n; ++i) {
-    if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0) continue;  // kept
-    double sum = 0.0;
-    for (int j = 1; j < static_cast<int>(squared.size()); ++j) sum += std::sqrt(squared[j]);
-    distance[i] = static_cast<float>(sum / k);
-  }
+  constexpr size_t kChunk = 256;
+  internal::ParallelFor((static_cast<size_t>(n) + kChunk - 1) / kChunk, 0, [&](size_t chunk) {
+    pcl::Indices neighbours(k + 1);
+    std::vector<float> squared(k + 1);
+    const int end = std::min(n, static_cast<int>((chunk + 1) * kChunk));
+    for (int i = static_cast<int>(chunk * kChunk); i < end; ++i) {
+      if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0) continue;  // kept
+      double sum = 0.0;
+      for (int j = 1; j < static_cast<int>(squared.size()); ++j) sum += std::sqrt(squared[j]);
+      distance[i] = static_cast<float>(sum / k);
+    }
+  });
   const double median = Median(distance);
   std::vector<double> deviation(n);
   for (int i = 0; i < n; ++i) deviation[i] = std::abs(distance[i] - median);
