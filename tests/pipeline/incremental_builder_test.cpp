@@ -6,26 +6,13 @@
 
 #include "navspace/core/error.h"
 #include "navspace/world/synthetic_world.h"
+#include "incremental_options.h"
 #include "test_util.h"
 
 namespace navspace {
 namespace {
 
-BuildOptions ExplicitOptions() {
-  BuildOptions o;
-  o.seed_spacing = 0.6;
-  o.box_half_extent = 1.8;
-  o.filters.trajectory_distance = 3.0;
-  o.filters.swept_radius = 0.15;
-  o.observed_free.cell_size = 0.15;
-  // Up, floor and ceiling fixed: estimated afresh from each chunk they would move a little and
-  // touch every region (still equal to the batch build, but nothing could be reused).
-  o.vertical.up = Vec3::UnitZ();
-  o.vertical.floor_height = 0.0;
-  o.vertical.ceiling_height = 2.5;
-  o.observed_free.max_range = 5.0;
-  return o;
-}
+BuildOptions ExplicitOptions() { return test::SquareLoopIncrementalOptions(); }
 
 void ExpectSameMaps(const FreeSpaceMap& a, const FreeSpaceMap& b) {
   ASSERT_EQ(a.regions.size(), b.regions.size());

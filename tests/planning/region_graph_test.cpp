@@ -10,6 +10,7 @@
 #include "navspace/core/error.h"
 #include "navspace/pipeline/incremental_builder.h"
 #include "navspace/world/synthetic_world.h"
+#include "incremental_options.h"
 #include "planning_fixture.h"
 #include "test_util.h"
 
@@ -121,17 +122,7 @@ TEST(RegionGraph, DisconnectedRegionsHaveNoPath) {
 // afresh, overlap for overlap, while taking over the pairs of unchanged regions.
 TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
   const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
-  BuildOptions o;
-  o.seed_spacing = 0.6;
-  o.box_half_extent = 1.8;
-  o.filters.trajectory_distance = 3.0;
-  o.filters.swept_radius = 0.15;
-  o.observed_free.cell_size = 0.15;
-  o.observed_free.max_range = 5.0;
-  o.vertical.up = Vec3::UnitZ();
-  o.vertical.floor_height = 0.0;
-  o.vertical.ceiling_height = 2.5;
-  IncrementalBuilder inc(o);
+  IncrementalBuilder inc(test::SquareLoopIncrementalOptions());
   std::unique_ptr<RegionGraph> graph;
   constexpr double kRadius = 0.05;
   RegionIndexOptions io;
