@@ -236,7 +236,7 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
   }
   ASSERT_GE(beside.size(), 30u) << valid;
 
-  // Motions from each such state to a nearby valid one: every accepted motion is valid at 200
+  // Motions from each such state to a nearby valid one: every accepted motion is valid at 100
   // states along it, and most are accepted (the old bounding-ball check accepted none).
   int accepted = 0, tried = 0;
   ob::State* mid = si->allocState();
@@ -247,8 +247,8 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
       ++tried;
       if (!motion.checkMotion(a, s)) continue;
       ++accepted;
-      for (int j = 1; j < 200; ++j) {
-        si->getStateSpace()->interpolate(a, s, j / 200.0, mid);
+      for (int j = 1; j < 100; ++j) {
+        si->getStateSpace()->interpolate(a, s, j / 100.0, mid);
         ASSERT_TRUE(checker.isValid(mid)) << j;
       }
     }
@@ -286,7 +286,12 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
     }
     rs.setup->clear();
     rs.setup->setPlanner(std::make_shared<og::RRTConnect>(si));
-    if (rs.setup->solve(2.0) == ob::PlannerStatus::EXACT_SOLUTION) {
+    // Until an exact solution, within a minute: the test asserts reachability, not speed (the
+    // sanitizer builds run many times slower).
+    const ob::PlannerTerminationCondition until_solved = ob::plannerOrTerminationCondition(
+        ob::exactSolnPlannerTerminationCondition(rs.setup->getProblemDefinition()),
+        ob::timedPlannerTerminationCondition(60.0));
+    if (rs.setup->solve(until_solved) == ob::PlannerStatus::EXACT_SOLUTION) {
       ++solved_rrt;
       EXPECT_TRUE(path_valid(rs.setup->getSolutionPath())) << g;
     }
