@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 #include "navspace/core/types.h"
 #include "navspace/geometry/polytope.h"
@@ -36,6 +37,10 @@ py::array_t<double> OffsetsOf(const Polytope& P);
 
 /// Positions (N, 3) as poses without orientation.
 Trajectory PosesOfPositions(py::handle positions, const char* what);
+/// A navspace.Trajectory as it is, or positions (N, 3) as poses without orientation.
+Trajectory ToTrajectory(py::handle object, const char* what);
+/// An (M, 2) integer array-like of rows (pose, point); None gives none.
+std::vector<Observation> ToObservations(py::handle object);
 
 /// A query argument: one point (3,) or many (N, 3). `single` says which, so that a function
 /// answers a scalar for a point and an array for an array.

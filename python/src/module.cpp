@@ -123,6 +123,24 @@ Trajectory PosesOfPositions(py::handle positions, const char* what) {
   return t;
 }
 
+Trajectory ToTrajectory(py::handle object, const char* what) {
+  if (py::isinstance<Trajectory>(object)) return object.cast<const Trajectory&>();
+  return PosesOfPositions(object, what);
+}
+
+std::vector<Observation> ToObservations(py::handle object) {
+  std::vector<Observation> out;
+  if (object.is_none()) return out;
+  auto o = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(object);
+  if (!o || o.ndim() != 2 || o.shape(1) != 2) {
+    PyErr_Clear();
+    throw InputError("observations: expected an (M, 2) integer array (pose, point)");
+  }
+  out.resize(static_cast<size_t>(o.shape(0)));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {o.data()[2 * i], o.data()[2 * i + 1]};
+  return out;
+}
+
 std::string ToPath(py::handle object) {
   return py::str(py::module_::import("os").attr("fspath")(object));
 }
@@ -378,19 +396,7 @@ void BindValues(py::module_& m) {
       .def(py::init([](py::handle points, py::handle observations) {
              MapPoints mp;
              mp.points = ToPoints(points, "points");
-             if (!observations.is_none()) {
-               auto o =
-                   py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(
-                       observations);
-               if (!o || o.ndim() != 2 || o.shape(1) != 2) {
-                 PyErr_Clear();
-                 throw InputError("observations: expected an (M, 2) integer array (pose, point)");
-               }
-               mp.observations.resize(static_cast<size_t>(o.shape(0)));
-               for (size_t i = 0; i < mp.observations.size(); ++i) {
-                 mp.observations[i] = {o.data()[2 * i], o.data()[2 * i + 1]};
-               }
-             }
+             mp.observations = ToObservations(observations);
              return mp;
            }),
            py::arg("points"), py::arg("observations") = py::none(),
@@ -607,12 +613,7 @@ void BindMaps(py::module_& m) {
         } else {
           input.points = ToPoints(points, "points");
         }
-        Trajectory traj;
-        if (py::isinstance<Trajectory>(trajectory)) {
-          traj = trajectory.cast<const Trajectory&>();
-        } else {
-          traj = PosesOfPositions(trajectory, "trajectory");
-        }
+        const Trajectory traj = ToTrajectory(trajectory, "trajectory");
         Map result;
         result.options = options;
         py::gil_scoped_release release;

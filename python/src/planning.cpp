@@ -302,11 +302,6 @@ void BindGraph(py::module_& m) {
       "again).");
 }
 
-Trajectory PosesOf(py::handle poses) {
-  if (py::isinstance<Trajectory>(poses)) return poses.cast<const Trajectory&>();
-  return PosesOfPositions(poses, "poses");
-}
-
 void BindIncremental(py::module_& m) {
   py::class_<IncrementalBuilder::Update>(m, "IncrementalUpdate", "What one add() changed.")
       .def_readonly("built", &IncrementalBuilder::Update::built,
@@ -326,20 +321,9 @@ void BindIncremental(py::module_& m) {
       .def(
           "add",
           [](IncrementalBuilder& b, py::handle poses, py::handle points, py::handle observations) {
-            const Trajectory traj = PosesOf(poses);
+            const Trajectory traj = ToTrajectory(poses, "poses");
             const Points pts = ToPoints(points, "points");
-            std::vector<Observation> obs;
-            if (!observations.is_none()) {
-              auto o = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(
-                  observations);
-              if (!o || o.ndim() != 2 || o.shape(1) != 2) {
-                PyErr_Clear();
-                throw InputError("observations: expected an (M, 2) integer array (pose, point)");
-              }
-              for (py::ssize_t i = 0; i < o.shape(0); ++i) {
-                obs.push_back({o.data()[2 * i], o.data()[2 * i + 1]});
-              }
-            }
+            const std::vector<Observation> obs = ToObservations(observations);
             py::gil_scoped_release release;
             return b.Add(traj, pts, obs);
           },
@@ -350,7 +334,7 @@ void BindIncremental(py::module_& m) {
           "add_keyframe",
           [](IncrementalBuilder& b, py::handle pose, py::handle points,
              const std::vector<int>& seen_again) {
-            const Trajectory traj = PosesOf(pose);
+            const Trajectory traj = ToTrajectory(pose, "pose");
             if (traj.size() != 1)
               throw InputError("add_keyframe: one pose, got " + std::to_string(traj.size()));
             const Points pts = ToPoints(points, "points");
