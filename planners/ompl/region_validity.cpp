@@ -141,13 +141,30 @@ double RegionQueries::MotionReach(const Vec3& p1, const Eigen::Quaterniond& q1, 
 std::optional<Vec3> RegionQueries::Anchor(const Vec3& x, const Eigen::Quaterniond& q) const {
   if (!Oriented(shape_) || !x.allFinite() || motion_index_->Contains(x)) return std::nullopt;
   const Mat3 R = q.toRotationMatrix();
+  // An anchor in region j's ball erosion E_j, reached from x at orientation q inside region i
+  // eroded by the shape at q (a polytope: the support is fixed for fixed q), which holds both
+  // ends and so (convexity) the segment. Region i's own E_i lies inside it; a thin region whose
+  // E_i is empty passes to an overlapping region j that the ball fits.
+  auto anchor_in = [&](const Polytope& shaped, int j) -> std::optional<Vec3> {
+    const Polytope& E = motion_index_->eroded(j);
+    if (E.num_faces() == 0) return std::nullopt;
+    const ChebyshevBall ball = ComputeIntersectionBall(shaped, E, x);
+    if (ball.ok && ball.radius > 0.0 && E.SignedViolation(ball.center) < 0.0 &&
+        shaped.SignedViolation(ball.center) < 0.0) {
+      return ball.center;
+    }
+    return std::nullopt;
+  };
   for (int i : index_->Candidates(x)) {
     const Polytope& P = index_->eroded(i);
-    if (!((P.A() * x - P.b() + Support(P, R, shape_)).array() <= 0.0).all()) continue;
-    const Polytope& E = motion_index_->eroded(i);
-    if (E.num_faces() == 0) continue;
-    const ChebyshevBall ball = ComputeChebyshevBall(E, x);
-    if (ball.ok && ball.radius > 0.0 && E.SignedViolation(ball.center) < 0.0) return ball.center;
+    const Eigen::VectorXd support = Support(P, R, shape_);
+    if (!((P.A() * x - P.b() + support).array() <= 0.0).all()) continue;
+    const Polytope shaped(P.A(), P.b() - support);
+    if (auto a = anchor_in(shaped, i)) return a;
+    for (int j = 0; j < motion_index_->size(); ++j) {
+      if (j == i) continue;
+      if (auto a = anchor_in(shaped, j)) return a;
+    }
   }
   return std::nullopt;
 }

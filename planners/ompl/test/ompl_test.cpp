@@ -9,6 +9,7 @@
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -38,6 +39,24 @@ void SetPosition(const Vec3& x, ob::State* s, bool se3) {
     v[1] = x.y();
     v[2] = x.z();
   }
+}
+
+void SetPose(const Vec3& x, const Eigen::Quaterniond& q, ob::State* s) {
+  auto* t = s->as<ob::SE3StateSpace::StateType>();
+  t->setXYZ(x.x(), x.y(), x.z());
+  t->rotation().w = q.w();
+  t->rotation().x = q.x();
+  t->rotation().y = q.y();
+  t->rotation().z = q.z();
+}
+
+// A uniformly random rotation (Shoemake's method), from the test's own generator so that the
+// test does not depend on OMPL's per-process seed.
+Eigen::Quaterniond RandomRotation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double u1 = u(rng), u2 = 2.0 * M_PI * u(rng), u3 = 2.0 * M_PI * u(rng);
+  const double a = std::sqrt(1.0 - u1), c = std::sqrt(u1);
+  return Eigen::Quaterniond(c * std::cos(u3), a * std::sin(u2), a * std::cos(u2), c * std::sin(u3));
 }
 
 TEST(RegionValidityChecker, AgreesWithTheIndexAndReportsBoundedClearance) {
@@ -214,9 +233,10 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
   const auto& checker = *si->getStateValidityChecker();
   const auto& motion = *si->getMotionValidator();
   const RegionIndex& ball = rs.queries->motion_index();
-  std::mt19937_64 rng(11);
+  // Seed 3 draws a goal in a region too thin for the bounding ball (no anchor of its own), which
+  // the region graph once reported as "the goal lies in no region".
+  std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  ob::StateSamplerPtr sampler = si->allocStateSampler();
   // States near the driven path with random orientations; keep those the box fits but the
   // bounding ball does not (beside a wall).
   std::vector<ob::State*> beside;
@@ -225,8 +245,7 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
   for (int k = 0; k < 40000 && beside.size() < 60; ++k) {
     const Vec3 x = b.world.trajectory[k % b.world.trajectory.size()].position +
                    0.6 * Vec3(u(rng), u(rng), 0.3 * u(rng));
-    sampler->sampleUniform(s);
-    s->as<ob::SE3StateSpace::StateType>()->setXYZ(x.x(), x.y(), x.z());
+    SetPose(x, RandomRotation(rng), s);
     const bool v = checker.isValid(s);
     // Zero-length motions: accepted exactly when the state is valid.
     ASSERT_EQ(motion.checkMotion(s, s), v && si->satisfiesBounds(s));
@@ -242,7 +261,14 @@ TEST(RegionMotionValidator, BoxStatesAndMotionsAgree) {
   ob::State* mid = si->allocState();
   for (ob::State* a : beside) {
     for (int k = 0; k < 20; ++k) {
-      sampler->sampleUniformNear(s, a, 0.15);
+      // Within 0.15 in position and 0.15 rad in orientation of a.
+      const auto* sa = a->as<ob::SE3StateSpace::StateType>();
+      const auto& ra = sa->rotation();
+      const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      SetPose(Vec3(sa->getX(), sa->getY(), sa->getZ()) + 0.15 * Vec3(u(rng), u(rng), u(rng)),
+              Eigen::Quaterniond(ra.w, ra.x, ra.y, ra.z) *
+                  Eigen::Quaterniond(Eigen::AngleAxisd(0.15 * u(rng), axis)),
+              s);
       if (!checker.isValid(s)) continue;
       ++tried;
       if (!motion.checkMotion(a, s)) continue;

@@ -66,11 +66,12 @@ class RegionQueries {
   double MotionReach(const Vec3& p1, const Eigen::Quaterniond& q1, const Vec3& p2,
                      const Eigen::Quaterniond& q2) const;
   /// Boxes and capsules at x with orientation q where the shape fits (Valid) but its bounding ball
-  /// does not (beside a wall): a point from which the ball fits, in a region that holds the shape
-  /// at x (the Chebyshev centre of that region eroded by the bounding radius), so the motion
-  /// from x to it at orientation q stays valid (convexity) and from it on any orientation is.
-  /// nullopt where the ball fits at x already, or no region allows it (or for points and
-  /// spheres).
+  /// does not (beside a wall): a point where the ball fits, inside a region that holds the shape
+  /// at x eroded by the shape at q, so the motion from x to it at orientation q stays valid
+  /// (convexity) and from it on any orientation is. That region's own ball erosion is tried
+  /// first (its Chebyshev centre); a region too thin for the ball passes to an overlapping one
+  /// (the Chebyshev centre of the intersection). nullopt where the ball fits at x already, or no
+  /// region allows it (or for points and spheres).
   std::optional<Vec3> Anchor(const Vec3& x, const Eigen::Quaterniond& q) const;
   /// Certified lower bound on the clearance (see RegionIndex::Clearance); for boxes and capsules,
   /// the depth of the shape-eroded region holding x, or minus a lower bound on the distance to
