@@ -168,8 +168,9 @@ class IncrementalBuilder(_navspace.IncrementalBuilder):
     add_keyframe(pose, points, seen_again) as keyframes arrive.
 
     Options as for build_free_space. The first `warmup_keyframes` keyframes are gathered, then the
-    auto lengths and the body frame are fixed from them (``options``); from then on the map equals
-    build_free_space on everything so far with those options.
+    auto lengths are fixed from them (``options``); from then on the map equals build_free_space
+    on everything so far with those options. The body frame, up, floor and ceiling are detected
+    again on every build.
     """
 
     def __init__(self, options=None, warmup_keyframes=20, **kwargs):

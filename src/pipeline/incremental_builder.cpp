@@ -75,17 +75,13 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
       input, trajectory, m.options, m.built ? &m.state : nullptr, &state, &recomputed, &report);
   BuildOptions options = m.options;
   if (!m.built) {
-    // Fix what the first build took from the data: every auto length, the body frame.
+    // Fix every auto length the first build took from the data. The body frame stays as given:
+    // resolved again on every build, as the batch build resolves it from the whole trajectory
+    // (a hand-held camera's first keyframes can look like a robot's travel, and a wrong frame
+    // turns up upside down).
     options = report.options;
     options.num_threads = m.options.num_threads;
-    // (Positions only: no frame to detect, the given one stays.)
     options.body_frame = m.options.body_frame;
-    for (const Pose& p : trajectory) {
-      if (p.has_orientation) {
-        options.body_frame = report.body_frame.frame;
-        break;
-      }
-    }
   }
 
   // Region ids of the seeds that changed.

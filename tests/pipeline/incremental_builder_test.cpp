@@ -67,9 +67,10 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
   EXPECT_GT(reused_total, 0);
 }
 
-// Defaults work: the first keyframes are buffered, then the auto lengths and the body frame are
-// fixed from them; keyframes come with which points they saw (observations passed through, new
-// points and points seen again); the result equals the batch build with the fixed options.
+// Defaults work: the first keyframes are buffered, then the auto lengths are fixed from them
+// (the body frame is detected on every build); keyframes come with which points they saw
+// (observations passed through, new points and points seen again); the result equals the batch
+// build with the fixed options.
 TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
   const SyntheticWorld w = MakeBuiltInWorld("square_loop", 2);
   // Per pose: the points it observed first, and the earlier points it observed again.
@@ -109,10 +110,12 @@ TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
       keyframe(IncrementalBuilder::kDefaultWarmupKeyframes - 1);
   ASSERT_TRUE(first_build.built);
   EXPECT_FALSE(first_build.new_regions.empty());
-  // Fixed: no length is taken from the data any more, the body frame is the detected one.
+  // Fixed: no length is taken from the data any more. The body frame stays auto, detected on
+  // every build from the whole trajectory as the batch build does.
   const BuildOptions fixed = inc.options();
   EXPECT_TRUE(LengthsFromData(fixed).empty());
-  EXPECT_EQ(fixed.body_frame, BodyFrame::kCamera);
+  EXPECT_EQ(fixed.body_frame, BodyFrame::kAuto);
+  EXPECT_EQ(inc.report().body_frame.frame, BodyFrame::kCamera);
   auto expect_batch = [&](const std::string& when) {
     SCOPED_TRACE(when);
     MapPoints input;

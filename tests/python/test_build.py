@@ -164,7 +164,8 @@ def test_incremental_keyframes_with_defaults(world):
         u = b.add_keyframe(navspace.Trajectory(t.positions[k:k + 1], t.quaternions[k:k + 1]),
                            pts[order[first[order] == k]], sorted(seen.tolist()))
         assert u.built == (k == 4)
-    assert b.options.seed_spacing is not None and b.options.body_frame == "camera"
+    assert b.options.seed_spacing is not None and b.options.body_frame == "auto"
+    assert b.map.report["body_frame"]["frame"] == "camera"
     # The rest in one chunk, observations renumbered to the builder's points.
     rest = obs[obs[:, 0] >= 5]
     mapped = np.stack([rest[:, 0], new_index[rest[:, 1]]], axis=1)

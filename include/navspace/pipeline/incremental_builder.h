@@ -5,9 +5,11 @@
 /// where the SLAM system says so), and get regions for the new seeds.
 ///
 /// The lengths the build takes from the map's scale (`auto`) are fixed once, at the first build:
-/// the first `warmup_keyframes` keyframes are buffered, then the auto lengths and the body frame
-/// are resolved from the data so far and kept for every later build (options() gives them).
-/// Given lengths stay as given.
+/// the first `warmup_keyframes` keyframes are buffered, then the auto lengths are resolved from
+/// the data so far and kept for every later build (options() gives them). Given lengths stay as
+/// given. The body frame is not fixed: like up, floor and ceiling it is detected again on every
+/// build from the whole trajectory (a hand-held camera's first keyframes can travel sideways
+/// like a robot, and the wrong frame turns up upside down).
 ///
 /// From then on the result after any sequence of Add() calls equals BuildFreeSpace() on all
 /// points, poses and observations so far (points in the order added) with options(): each region
@@ -68,8 +70,8 @@ class IncrementalBuilder {
 
   const FreeSpaceMap& map() const;
   const BuildReport& report() const;
-  /// The options of the builds: those given, with the auto lengths and the body frame as fixed
-  /// at the first build; those given before it.
+  /// The options of the builds: those given, with the auto lengths as fixed at the first build;
+  /// those given before it.
   const BuildOptions& options() const;
   /// True once the first build ran.
   bool built() const;
