@@ -46,6 +46,9 @@ struct BuildArgs {
   bool follow = false;
   int follow_every = 1;
   int warmup = 20;
+  /// Not an option: when the program started (std::chrono::steady_clock, nanoseconds since its
+  /// epoch), for the start-up time in report.json; 0 where unknown.
+  std::int64_t program_started_ns = 0;
 };
 
 struct EvalArgs {

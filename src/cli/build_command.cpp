@@ -1,12 +1,16 @@
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <sstream>
 
 #include "cli/commands.h"
 #include "cli/output_folder.h"
+#include "core/clock_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/io/map_reader.h"
@@ -43,6 +47,15 @@ Vec3 ParseXyz(const std::string& field, const std::string& text) {
 }
 
 int RunBuild(const BuildArgs& a) {
+  // The whole process in stages: start (program start to here, mostly loading the libraries),
+  // read (the inputs, or making the built-in world), build, write (every output).
+  const auto command_start = internal::Clock::now();
+  double start_s = 0.0;
+  if (a.program_started_ns > 0) {
+    start_s = std::chrono::duration<double>(command_start.time_since_epoch() -
+                                            std::chrono::nanoseconds(a.program_started_ns))
+                  .count();
+  }
   BuildOptions o = a.options;
   o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);
   o.box_half_extent = ParseAutoLength("box_half_extent", a.box_half_extent);
@@ -116,6 +129,8 @@ int RunBuild(const BuildArgs& a) {
               {"points_dropped_nan", input.dropped_nan}};
   }
 
+  const double read_s = internal::Seconds(command_start);
+  const auto build_start = internal::Clock::now();
   BuildReport report;
   std::string follow_json;
   bool follow_equal = true;
@@ -138,6 +153,8 @@ int RunBuild(const BuildArgs& a) {
     return 3;
   }
 
+  const double build_s = internal::Seconds(build_start);
+  const auto write_start = internal::Clock::now();
   // Everything is computed (dense included) before the folder changes: the files are staged and
   // moved into place together, report.json last, and what an earlier build left is removed.
   TopViewOptions view;
@@ -149,20 +166,34 @@ int RunBuild(const BuildArgs& a) {
       view.reference_segments.push_back({Vec3(w.a.x(), w.a.y(), z), Vec3(w.b.x(), w.b.y(), z)});
     }
   }
-  const std::string svg = RenderTopViewSvg(map, points, view);
+  // The top view is drawn while the map files are written (about 5 ms each here).
+  std::future<std::string> svg =
+      std::async(std::launch::async, [&] { return RenderTopViewSvg(map, points, view); });
   for (const std::string& name : SaveMap(map, out.staging_dir())) out.Stage(name);
-  WriteTextFileAtomically(out.Stage("top_view.svg"), svg);
+  WriteTextFileAtomically(out.Stage("top_view.svg"), svg.get());
   if (world) WriteTextFileAtomically(out.Stage("truth.json"), GroundTruthToJson(world->truth));
   std::cout << BuildSummary(report);
   if (a.dense) RunDense(map, points, world ? &world->truth : nullptr, a.dense_options, out);
   std::string report_json = BuildReportToJson(report, o, map, inputs.dump());
-  if (a.follow) {
+  // The dense stage has its own report (dense_report.json); "write" counts it. The report
+  // counts up to here; the commit (renaming the staged files into place) follows.
+  const double write_s = internal::Seconds(write_start);
+  const double total_s = start_s + internal::Seconds(command_start);
+  {
     nlohmann::json j = nlohmann::json::parse(report_json);
-    j["follow"] = nlohmann::json::parse(follow_json);
+    if (a.follow) j["follow"] = nlohmann::json::parse(follow_json);
+    j["process_s"] = {{"start", start_s}, {"read", read_s},   {"build", build_s},
+                      {"write", write_s}, {"total", total_s}, {"pipeline", report.total_s}};
     report_json = j.dump(1) + "\n";
   }
   WriteTextFileAtomically(out.Stage("report.json"), report_json);
   out.Commit(MapFolderFiles(), "report.json");
+  const double done_s = start_s + internal::Seconds(command_start);
+  std::printf(
+      "process: %.1f ms (start %.1f, read %.1f, build %.1f, write %.1f), %.2f times the "
+      "pipeline\n",
+      1e3 * done_s, 1e3 * start_s, 1e3 * read_s, 1e3 * build_s,
+      1e3 * (done_s - start_s - read_s - build_s), done_s / std::max(report.total_s, 1e-9));
   std::cout << "output: " << out.dir() << "\n";
   if (!follow_equal) {
     std::fprintf(stderr,

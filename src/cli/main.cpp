@@ -5,13 +5,16 @@
 //   navspace plan      --map DIR [--start x,y,z] [--goal x,y,z] [--planner NAME]
 //
 // The program itself parses the command line, prints help and checks a --config file (args.h,
-// no navspace library); it loads the commands library, which links PCL, OMPL, FCL and the rest,
-// only to run a subcommand. So `navspace --help` or a typo costs a few milliseconds, not the
-// 80 ms of loading those libraries.
+// no navspace library); it loads a commands module only to run a subcommand. So `navspace
+// --help` or a typo costs a few milliseconds, not the 80 ms of loading those libraries. Build
+// (without --dense), eval and demo-data run from the core module, which links navspace's core
+// library alone (about 12 ms to load); the rest from the whole one, which links PCL's surface
+// methods (and so VTK), OMPL, FCL and Ipopt (about 55 ms).
 #include <CLI/CLI.hpp>
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <climits>
 #include <cctype>
 #include <cstdio>
@@ -36,12 +39,17 @@ std::string ProgramFolder() {
 
 using RunFunction = int (*)(const char*, const void*);
 
-// The commands library: beside the program (the build tree), else where it is installed
+// Whether `command` needs the whole commands module (the planning and dense libraries).
+bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::CommandArgs& args) {
+  if (command == "build") return args.build.dense;
+  return command != "eval" && command != "demo-data";
+}
+
+// The commands module `name`: beside the program (the build tree), else where it is installed
 // (NAVSPACE_COMMANDS_FROM_BIN, relative to the program's folder).
-RunFunction LoadCommands() {
+RunFunction LoadCommands(const std::string& name) {
   const std::string folder = ProgramFolder();
-  const std::string candidates[] = {folder + "navspace_commands.so",
-                                    folder + NAVSPACE_COMMANDS_FROM_BIN "/navspace_commands.so"};
+  const std::string candidates[] = {folder + name, folder + NAVSPACE_COMMANDS_FROM_BIN "/" + name};
   std::string errors;
   for (const std::string& path : candidates) {
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -52,7 +60,8 @@ RunFunction LoadCommands() {
     if (void* run = dlsym(handle, "navspace_cli_run_v1")) return reinterpret_cast<RunFunction>(run);
     errors += "\n  " + path + ": no navspace_cli_run_v1 (a commands library of another version)";
   }
-  std::fprintf(stderr, "navspace: cannot load the commands library:%s\n", errors.c_str());
+  std::fprintf(stderr, "navspace: cannot load the commands module %s:%s\n", name.c_str(),
+               errors.c_str());
   return nullptr;
 }
 
@@ -84,6 +93,7 @@ class TemporaryFiles {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto started = std::chrono::steady_clock::now();
   CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
   app.set_version_flag("--version", NAVSPACE_VERSION);
   app.require_subcommand(1);
@@ -157,6 +167,10 @@ int main(int argc, char** argv) {
       if (!on_command_line(name)) args.config_origin[name] = where;
     }
   }
-  const RunFunction run = LoadCommands();
+  args.build.program_started_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(started.time_since_epoch()).count();
+  const RunFunction run =
+      LoadCommands(CommandNeedsAllLibraries(command, args) ? "navspace_commands.so"
+                                                           : "navspace_core_commands.so");
   return run == nullptr ? 1 : run(command.c_str(), &args);
 }

@@ -1,6 +1,7 @@
-// The entry point of the commands library (navspace_commands.so), which the tool loads to run a
-// parsed subcommand. Every exception ends here as a message and an exit status: nothing crosses
-// the library boundary but the status.
+// The entry point of the commands modules (navspace_commands.so, every subcommand, and
+// navspace_core_commands.so, those that need only the core library), which the tool loads to run
+// a parsed subcommand. Every exception ends here as a message and an exit status: nothing
+// crosses the library boundary but the status.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -17,12 +18,14 @@ extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const 
     if (c == "build") return navspace::cli::RunBuild(args.build);
     if (c == "eval") return navspace::cli::RunEval(args.eval);
     if (c == "demo-data") return navspace::cli::RunDemoData(args.demo_data);
+#ifdef NAVSPACE_ALL_COMMANDS
     if (c == "regulate") return navspace::cli::RunRegulate(args.regulate);
     if (c == "export") return navspace::cli::RunExport(args.export_);
+#endif
 #ifdef NAVSPACE_WITH_PLAN
     if (c == "plan") return navspace::cli::RunPlan(args.plan);
 #endif
-    std::fprintf(stderr, "navspace: no command '%s' in this build\n", command);
+    std::fprintf(stderr, "navspace: no command '%s' in this module\n", command);
     return 2;
   } catch (const navspace::InputError& e) {
     std::fprintf(stderr, "navspace: input error: %s\n", e.what());

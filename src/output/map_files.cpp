@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/text_internal.h"
+#include "output/json_writer_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
@@ -255,71 +256,134 @@ RegionStatus ParseStatus(const json& j, const std::string& source, const std::st
 }  // namespace
 
 std::string RegionsToJson(const FreeSpaceMap& map) {
-  json root;
-  root["format"] = "navspace.regions/1";
-  root["units"] = "map";
-  root["margin"] = map.margin;
-  json regions = json::array();
+  // Streamed (json_writer_internal.h): the built-in world's 2 MB took 28 ms through a document.
+  using Layout = internal::JsonWriter::Layout;
+  internal::JsonWriter w;
+  w.BeginObject();
+  w.Key("format");
+  w.String("navspace.regions/1");
+  w.Key("units");
+  w.String("map");
+  w.Key("margin");
+  w.Number(map.margin);
+  w.Key("regions");
+  w.BeginArray(Layout::kLines);
   for (const Region& r : map.regions) {
-    json jr;
-    jr["id"] = r.id;
-    jr["seed"] = Vec(r.seed);
-    jr["path_length"] = r.path_length;
-    json A = json::array();
-    for (int i = 0; i < r.polytope.num_faces(); ++i) {
-      A.push_back(Vec(r.polytope.A().row(i).transpose()));
+    w.BeginObject();
+    w.Key("id");
+    w.Integer(r.id);
+    w.Key("seed");
+    w.Vector3(r.seed);
+    w.Key("path_length");
+    w.Number(r.path_length);
+    w.Key("A");
+    w.BeginArray(Layout::kLines);
+    for (int i = 0; i < r.polytope.num_faces(); ++i) w.Vector3(r.polytope.A().row(i));
+    w.EndArray();
+    w.Key("b");
+    w.BeginArray();
+    for (int i = 0; i < r.polytope.num_faces(); ++i) w.Number(r.polytope.b()(i));
+    w.EndArray();
+    w.Key("ellipsoid");
+    w.BeginObject();
+    w.Key("C");
+    w.BeginArray(Layout::kLines);
+    for (int i = 0; i < 3; ++i) w.Vector3(r.ellipsoid.C.row(i));
+    w.EndArray();
+    w.Key("d");
+    w.Vector3(r.ellipsoid.d);
+    w.EndObject();
+    w.Key("vertices");
+    w.BeginArray(Layout::kLines);
+    for (const Vec3& v : r.vertices) w.Vector3(v);
+    w.EndArray();
+    w.Key("triangles");
+    w.BeginArray(Layout::kLines);
+    for (const auto& t : r.triangles) {
+      w.BeginArray();
+      for (const int k : t) w.Integer(k);
+      w.EndArray();
     }
-    jr["A"] = A;
-    jr["b"] =
-        std::vector<double>(r.polytope.b().data(), r.polytope.b().data() + r.polytope.b().size());
-    json C = json::array();
-    for (int i = 0; i < 3; ++i) C.push_back(Vec(r.ellipsoid.C.row(i).transpose()));
-    jr["ellipsoid"] = {{"C", C}, {"d", Vec(r.ellipsoid.d)}};
-    json V = json::array();
-    for (const Vec3& v : r.vertices) V.push_back(Vec(v));
-    jr["vertices"] = V;
-    jr["triangles"] = r.triangles;
-    jr["status"] = ToString(r.status);
-    jr["iterations"] = r.iterations;
-    jr["contains_next_seed"] = r.contains_next_seed;
-    jr["obstacle_points"] = r.obstacle_points;
-    jr["time_s"] = r.time_s;
-    jr["certificate"] = {{"points_checked", r.certificate.points_checked},
-                         {"segments_checked", r.certificate.segments_checked},
-                         {"violations", r.certificate.violations},
-                         {"min_point_clearance", r.certificate.min_point_clearance}};
-    regions.push_back(jr);
+    w.EndArray();
+    w.Key("status");
+    w.String(ToString(r.status));
+    w.Key("iterations");
+    w.Integer(r.iterations);
+    w.Key("contains_next_seed");
+    w.Bool(r.contains_next_seed);
+    w.Key("obstacle_points");
+    w.Integer(r.obstacle_points);
+    w.Key("time_s");
+    w.Number(r.time_s);
+    w.Key("certificate");
+    w.BeginObject();
+    w.Key("points_checked");
+    w.Integer(r.certificate.points_checked);
+    w.Key("segments_checked");
+    w.Integer(r.certificate.segments_checked);
+    w.Key("violations");
+    w.Integer(r.certificate.violations);
+    w.Key("min_point_clearance");
+    w.Number(r.certificate.min_point_clearance);
+    w.EndObject();
+    w.EndObject();
   }
-  root["regions"] = regions;
-  json adj = json::array();
-  for (const auto& [i, j] : map.adjacency) adj.push_back({i, j});
-  root["adjacency"] = adj;
+  w.EndArray();
+  w.Key("adjacency");
+  w.BeginArray(Layout::kLines);
+  for (const auto& [i, j] : map.adjacency) {
+    w.BeginArray();
+    w.Integer(i);
+    w.Integer(j);
+    w.EndArray();
+  }
+  w.EndArray();
   // Positions as [x, y, z] (what every reader of the format takes), orientations (qx, qy, qz,
   // qw, camera convention) and time stamps beside them, null where the input had none.
-  json traj = json::array(), orientations = json::array(), stamps = json::array();
+  w.Key("trajectory");
+  w.BeginArray(Layout::kLines);
+  for (const Pose& p : map.trajectory) w.Vector3(p.position);
+  w.EndArray();
+  w.Key("trajectory_orientations");
+  w.BeginArray(Layout::kLines);
   for (const Pose& p : map.trajectory) {
-    traj.push_back(Vec(p.position));
+    if (!p.has_orientation) {
+      w.Null();
+      continue;
+    }
     const Eigen::Quaterniond& q = p.orientation;
-    orientations.push_back(p.has_orientation ? json::array({q.x(), q.y(), q.z(), q.w()})
-                                             : json(nullptr));
-    stamps.push_back(std::isfinite(p.timestamp) ? json(p.timestamp) : json(nullptr));
+    w.BeginArray();
+    for (const double c : {q.x(), q.y(), q.z(), q.w()}) w.Number(c);
+    w.EndArray();
   }
-  root["trajectory"] = traj;
-  root["trajectory_orientations"] = orientations;
-  root["trajectory_timestamps"] = stamps;
-  root["up"] = Vec(map.up);
-  if (map.vertical) root["vertical"] = VerticalJson(*map.vertical);
-  json walls = json::array();
+  w.EndArray();
+  w.Key("trajectory_timestamps");
+  w.BeginArray();
+  for (const Pose& p : map.trajectory) w.Number(p.timestamp);  // null where not finite
+  w.EndArray();
+  w.Key("up");
+  w.Vector3(map.up);
+  if (map.vertical) {
+    w.Key("vertical");
+    w.Raw(VerticalJson(*map.vertical).dump());
+  }
+  w.Key("frontier_walls");
+  w.BeginArray(Layout::kLines);
   for (const Segment& g : map.frontier_walls) {
-    walls.push_back({g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()});
+    w.BeginArray();
+    for (const double c : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) w.Number(c);
+    w.EndArray();
   }
-  root["frontier_walls"] = walls;
-  root["obstacles"] = {{"file", "obstacles.ply"}, {"count", map.obstacles.size()}};
-  // 17 significant digits round-trip doubles exactly.
-  std::ostringstream out;
-  out.precision(17);
-  out << root.dump(1);
-  return out.str() + "\n";
+  w.EndArray();
+  w.Key("obstacles");
+  w.BeginObject();
+  w.Key("file");
+  w.String("obstacles.ply");
+  w.Key("count");
+  w.Integer(static_cast<long long>(map.obstacles.size()));
+  w.EndObject();
+  w.EndObject();
+  return w.Finish();
 }
 
 FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source) {

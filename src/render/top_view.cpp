@@ -1,9 +1,11 @@
 #include "navspace/render/top_view.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace navspace {
 namespace {
@@ -85,22 +87,34 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   const double title_h = options.title.empty() ? 0.0 : 28.0;
   auto X = [&](double x) { return (x - frame.min().x()) * s; };
   auto Y = [&](double y) { return title_h + (frame.max().y() - y) * s; };
+  // Page coordinates with two decimals (to_chars: an ostringstream per point took most of the
+  // 10 ms the built-in world's view took).
+  auto fixed = [](double v, std::string* out) {
+    char buf[64];
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, 2);
+    if (ec == std::errc()) {
+      out->append(buf, end);
+    } else {
+      out->append("0");  // beyond 1e60 px: off the page anyway
+    }
+  };
   // "x,y" on the page of a map point.
   auto at = [&](const Vec3& p) {
     const Vec2 q = view(p);
-    std::ostringstream xy;
-    xy.setf(std::ios::fixed);
-    xy.precision(2);
-    xy << X(q.x()) << "," << Y(q.y());
-    return xy.str();
+    std::string xy;
+    fixed(X(q.x()), &xy);
+    xy += ',';
+    fixed(Y(q.y()), &xy);
+    return xy;
   };
   auto circle = [&](const Vec3& p) {
     const Vec2 q = view(p);
-    std::ostringstream c;
-    c.setf(std::ios::fixed);
-    c.precision(2);
-    c << "cx=\"" << X(q.x()) << "\" cy=\"" << Y(q.y()) << "\"";
-    return c.str();
+    std::string c = "cx=\"";
+    fixed(X(q.x()), &c);
+    c += "\" cy=\"";
+    fixed(Y(q.y()), &c);
+    c += '"';
+    return c;
   };
 
   std::ostringstream out;

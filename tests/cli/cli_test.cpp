@@ -73,10 +73,35 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   }
   const CliRun version = Navspace("--version");
   EXPECT_NE(version.output.find("0."), std::string::npos) << version.output;
-  // A subcommand does load them.
-  const CliRun data = Navspace("demo-data --out " + test::ScratchDir("loads"), "LD_DEBUG=files ");
-  ASSERT_EQ(data.status, 0) << Tail(data.output);
-  EXPECT_NE(data.output.find("navspace_commands"), std::string::npos);
+  // A subcommand does load them: build, eval and demo-data the core module, which links
+  // navspace's core library and no VTK, OMPL, FCL or Ipopt; build --dense and the rest the whole
+  // one.
+  const std::string built = test::ScratchDir("loads_build");
+  for (const std::string& args : {"demo-data --out " + test::ScratchDir("loads"),
+                                  "build --out " + built, "eval --map " + built}) {
+    const CliRun run = Navspace(args, "LD_DEBUG=files ");
+    ASSERT_EQ(run.status, 0) << args << "\n" << Tail(run.output);
+    EXPECT_NE(run.output.find("navspace_core_commands.so"), std::string::npos) << args;
+    EXPECT_NE(run.output.find("libnavspace.so"), std::string::npos) << args;
+    for (const char* lib : {"libvtk", "libompl", "libfcl", "libipopt", "navspace_commands.so"}) {
+      EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib;
+    }
+  }
+  const nlohmann::json report = nlohmann::json::parse(Slurp(built + "/report.json"));
+  const nlohmann::json& process = report.at("process_s");
+  double stages = 0.0;
+  for (const char* stage : {"start", "read", "build", "write"}) {
+    EXPECT_GT(process.at(stage).get<double>(), 0.0) << stage;
+    stages += process.at(stage).get<double>();
+  }
+  EXPECT_NEAR(process.at("total").get<double>(), stages, 1e-3);
+  EXPECT_GE(process.at("build").get<double>(), report.at("timings_s").at("total").get<double>());
+  const CliRun all =
+      Navspace("export --map " + built + " --format obj --out " + test::ScratchDir("loads_export"),
+               "LD_DEBUG=files ");
+  ASSERT_EQ(all.status, 0) << Tail(all.output);
+  EXPECT_NE(all.output.find("navspace_commands.so"), std::string::npos);
+  EXPECT_EQ(all.output.find("navspace_core_commands.so"), std::string::npos);
 }
 
 // One name per concept: build's radius of the body that drove the path is --swept-radius; the

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 
 #include "corridor_scene.h"
 #include "navspace/core/error.h"
 #include "navspace/render/top_view.h"
+#include "output/json_writer_internal.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -27,7 +30,71 @@ TEST(MapFiles, RegionsJsonRoundTripIsExact) {
     EXPECT_EQ(back.regions[i].triangles, map.regions[i].triangles);
   }
   EXPECT_EQ(back.adjacency, map.adjacency);
-  EXPECT_EQ(back.trajectory.size(), map.trajectory.size());
+  ASSERT_EQ(back.trajectory.size(), map.trajectory.size());
+  for (size_t i = 0; i < map.trajectory.size(); ++i) {
+    EXPECT_EQ(back.trajectory[i].position, map.trajectory[i].position);
+  }
+}
+
+// The streaming writer regions.json is written with: valid JSON that reads back to the same
+// values, doubles exactly (whole ones still floats), NaN and infinities as null (as nlohmann
+// writes them), strings escaped.
+TEST(MapFiles, JsonWriterWritesWhatReadsBackExactly) {
+  using Layout = internal::JsonWriter::Layout;
+  const std::vector<double> numbers = {
+      0.0,         -0.0, 1.0,    -3.0, 0.1, 1.0 / 3.0, 1e-300, 5e-324, 1.7976931348623157e308,
+      123456789.0, 1e21, -2.5e-7};
+  internal::JsonWriter w;
+  w.BeginObject();
+  w.Key("numbers");
+  w.BeginArray();
+  for (const double v : numbers) w.Number(v);
+  w.EndArray();
+  w.Key("not finite");
+  w.BeginArray();
+  w.Number(std::nan(""));
+  w.Number(std::numeric_limits<double>::infinity());
+  w.EndArray();
+  w.Key("nested");
+  w.BeginArray(Layout::kLines);
+  w.Vector3(Vec3(1.5, -2.0, 3.25));
+  w.BeginObject();
+  w.EndObject();
+  w.BeginArray();
+  w.EndArray();
+  w.BeginObject();
+  w.Key("int");
+  w.Integer(-9007199254740993LL);
+  w.Key("yes");
+  w.Bool(true);
+  w.Key("none");
+  w.Null();
+  w.EndObject();
+  w.EndArray();
+  w.Key("text \"quoted\"");
+  w.String("back\\slash, tab\t, newline\n, \x01");
+  w.Key("raw");
+  w.Raw(R"({"a": [1, 2]})");
+  w.EndObject();
+  const std::string text = w.Finish();
+  const nlohmann::json j = nlohmann::json::parse(text);
+  ASSERT_EQ(j["numbers"].size(), numbers.size());
+  for (size_t i = 0; i < numbers.size(); ++i) {
+    EXPECT_TRUE(j["numbers"][i].is_number_float()) << i;
+    EXPECT_EQ(j["numbers"][i].get<double>(), numbers[i]) << i;
+  }
+  EXPECT_TRUE(std::signbit(j["numbers"][1].get<double>()));
+  EXPECT_TRUE(j["not finite"][0].is_null());
+  EXPECT_TRUE(j["not finite"][1].is_null());
+  EXPECT_EQ(j["nested"][0], nlohmann::json::parse("[1.5, -2.0, 3.25]"));
+  EXPECT_TRUE(j["nested"][1].is_object() && j["nested"][1].empty());
+  EXPECT_TRUE(j["nested"][2].is_array() && j["nested"][2].empty());
+  EXPECT_EQ(j["nested"][3]["int"].get<long long>(), -9007199254740993LL);
+  EXPECT_EQ(j["nested"][3]["yes"], true);
+  EXPECT_TRUE(j["nested"][3]["none"].is_null());
+  EXPECT_EQ(j["text \"quoted\""], "back\\slash, tab\t, newline\n, \x01");
+  EXPECT_EQ(j["raw"]["a"][1], 2);
+  EXPECT_EQ(text.back(), '\n');
 }
 
 TEST(MapFiles, MalformedRegionsRejected) {
