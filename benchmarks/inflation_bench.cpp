@@ -84,6 +84,15 @@ void BuildWorld(benchmark::State& state, const char* name) {
     benchmark::DoNotOptimize(map);
     state.counters["regions"] = rep.regions;
     state.counters["ms_per_seed_inflation"] = 1e3 * rep.inflation_s / std::max(1, rep.seeds);
+    // The per-seed breakdown: rounds, Newton steps, obstacles tested, and the time (summed over
+    // threads) in the inflation (with certificate and repair) and in the mesh.
+    const navspace::BuildReport::SeedWork& sw = rep.seed_work;
+    const double n = std::max(1, sw.seeds);
+    state.counters["rounds"] = sw.rounds / n;
+    state.counters["newton"] = sw.newton_iterations / n;
+    state.counters["tested"] = sw.obstacles_tested / n;
+    state.counters["us_inflate"] = 1e6 * sw.inflate_s / n;
+    state.counters["us_mesh"] = 1e6 * sw.mesh_s / n;
   }
 }
 void BM_BuildBuiltInWorld(benchmark::State& state) { BuildWorld(state, "square_loop"); }
@@ -158,7 +167,14 @@ void BM_BuildGrowingMap(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(seeds), benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
 }
+// 4k to 32k points, repeated; 128k, 500k and 1M points once each (12 s for 1M).
 BENCHMARK(BM_BuildGrowingMap)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildGrowingMap)
+    ->Arg(320)
+    ->Arg(1250)
+    ->Arg(2500)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "core/path_internal.h"
 
@@ -45,7 +47,7 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
 
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
                               const MapScale& scale, const FilterOptions& given,
-                              FilterReport* report) {
+                              FilterReport* report, int num_threads) {
   given.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   const FilterOptions options = ResolveFilterOptions(given, scale);
@@ -75,7 +77,8 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     subset.reserve(idx.size());
     for (int i : idx) subset.push_back(points[i]);
     std::vector<char> inlier(idx.size(), 0);
-    for (int j : StatisticalOutlierRemoval(subset, options.sor_mean_k, options.sor_stddev_mul)) {
+    for (int j : StatisticalOutlierRemoval(subset, options.sor_mean_k, options.sor_stddev_mul,
+                                           num_threads)) {
       inlier[j] = 1;
     }
     for (size_t j = 0; j < idx.size(); ++j) {
@@ -113,23 +116,43 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     subset.reserve(idx.size());
     for (int i : idx) subset.push_back(points[i]);
     const internal::KdTree point_tree(subset);
-    // Centroid of the points around each sample, computed once per sample that is used.
-    std::vector<Vec3> centroid(samples.points.size());
-    std::vector<char> has_centroid(samples.points.size(), 0);
+    // In parallel, each slot written by its own index: the nearest sample of every point, the
+    // centroids of the samples that a far point needs, then the decisions.
+    constexpr size_t kChunk = 256;
+    auto chunks = [&](size_t n, const std::function<void(size_t)>& body) {
+      internal::ParallelFor((n + kChunk - 1) / kChunk, num_threads, [&](size_t c) {
+        for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) body(i);
+      });
+    };
     const double limit2 = rep.trajectory_distance * rep.trajectory_distance;
-    for (size_t j = 0; j < idx.size(); ++j) {
+    std::vector<int> nearest_sample(idx.size(), -1);  // -1: within the distance of the path
+    chunks(idx.size(), [&](size_t j) {
       std::vector<double> d2;
       const int s = sample_tree.Nearest(subset[j], 1, &d2)[0];
-      if (d2[0] <= limit2) continue;
-      if (!has_centroid[s]) {
-        Vec3 c = Vec3::Zero();
-        const std::vector<int> near = point_tree.Nearest(
-            samples.points[s], static_cast<size_t>(options.trajectory_centroid_k));
-        for (int k : near) c += subset[k];
-        centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
-        has_centroid[s] = 1;
+      if (d2[0] > limit2) nearest_sample[j] = s;
+    });
+    std::vector<int> needed;  // samples whose centroid a far point is compared with
+    {
+      std::vector<char> marked(samples.points.size(), 0);
+      for (const int s : nearest_sample) {
+        if (s >= 0 && !marked[s]) {
+          marked[s] = 1;
+          needed.push_back(s);
+        }
       }
-      if ((subset[j] - centroid[s]).squaredNorm() > limit2) {
+    }
+    std::vector<Vec3> centroid(samples.points.size(), Vec3::Zero());
+    chunks(needed.size(), [&](size_t n) {
+      const int s = needed[n];
+      Vec3 c = Vec3::Zero();
+      const std::vector<int> near =
+          point_tree.Nearest(samples.points[s], static_cast<size_t>(options.trajectory_centroid_k));
+      for (int k : near) c += subset[k];
+      centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
+    });
+    for (size_t j = 0; j < idx.size(); ++j) {
+      const int s = nearest_sample[j];
+      if (s >= 0 && (subset[j] - centroid[s]).squaredNorm() > limit2) {
         keep[idx[j]] = 0;
         ++rep.removed_trajectory;
       }
@@ -137,9 +160,17 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   }
 
   if (options.clearance_filter && rep.swept_radius > 0.0) {
-    for (int i : surviving()) {
-      if (internal::DistanceToPath(path, sample_tree, samples, points[i]) < rep.swept_radius) {
-        keep[i] = 0;
+    const std::vector<int> idx = surviving();
+    std::vector<char> inside(idx.size(), 0);
+    internal::ParallelFor((idx.size() + 255) / 256, num_threads, [&](size_t c) {
+      for (size_t j = c * 256; j < std::min(idx.size(), (c + 1) * 256); ++j) {
+        inside[j] =
+            internal::DistanceToPath(path, sample_tree, samples, points[idx[j]]) < rep.swept_radius;
+      }
+    });
+    for (size_t j = 0; j < idx.size(); ++j) {
+      if (inside[j]) {
+        keep[idx[j]] = 0;
         ++rep.removed_clearance;
       }
     }

@@ -402,6 +402,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     // Each iteration rebuilds its faces, so whether they keep the next seed starts afresh.
     next_kept = keep_next != nullptr;
     AddSeparatingFaces(E, working, all, ctx, &trial, &next_kept, &blocked);
+    result.obstacles_tested += static_cast<long>(all.size());
     if (blocked) {
       // Only possible where the seed is within margin of an obstacle: checked above for
       // certify_points and segments; obstacles outside that set can still block.
@@ -410,6 +411,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       return result;
     }
     const MvieResult mvie = SolveMvie(trial, seed, options.mvie, &E);
+    result.newton_iterations += mvie.newton_iterations;
     result.iterations = iter + 1;
     P = std::move(trial);
     const double new_log_det = mvie.ellipsoid.LogDet();
@@ -443,6 +445,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     bool blocked = false;
     const int before = P.num_faces();
     AddSeparatingFaces(E, checked, violators, ctx, &P, &next_kept, &blocked);
+    result.obstacles_tested += static_cast<long>(violators.size());
     result.repair_faces += P.num_faces() - before;
     if (blocked) {
       result.status = RegionStatus::kSeedBlocked;
@@ -453,6 +456,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   if (result.repair_faces > 0) {
     // The ellipsoid must be inscribed in the final polytope.
     const MvieResult mvie = SolveMvie(P, seed, options.mvie, &E);
+    result.newton_iterations += mvie.newton_iterations;
     if (std::isfinite(mvie.ellipsoid.LogDet())) E = mvie.ellipsoid;
   }
   result.polytope = std::move(P);

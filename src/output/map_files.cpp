@@ -722,6 +722,13 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
                        {"seeding", r.seeding_s},   {"inflation", r.inflation_s},
                        {"assemble", r.assemble_s}, {"adjacency", r.adjacency_s},
                        {"total", r.total_s},       {"per_region", per_seed}};
+  const BuildReport::SeedWork& w = r.seed_work;
+  root["seed_work"] = {{"seeds", w.seeds},
+                       {"rounds", w.rounds},
+                       {"newton_iterations", w.newton_iterations},
+                       {"obstacles_tested", w.obstacles_tested},
+                       {"inflate_s", w.inflate_s},
+                       {"mesh_s", w.mesh_s}};
   return root.dump(1) + "\n";
 }
 

@@ -42,8 +42,8 @@ void CheckInputs(const Points& points, const Trajectory& trajectory, const std::
 
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
-                               FilterReport* report) {
-  std::vector<int> kept = FilterPoints(points, trajectory, scale, options, report);
+                               FilterReport* report, int num_threads) {
+  std::vector<int> kept = FilterPoints(points, trajectory, scale, options, report, num_threads);
   if (kept.empty()) {
     const FilterReport& f = *report;
     throw InputError("every map point was filtered away (" + std::to_string(f.input_points) +
@@ -129,8 +129,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 1. Filters.
   auto t = Clock::now();
-  const std::vector<int> kept_idx =
-      FilterOrThrow(points, trajectory, report->scale, options.filters, &report->filters);
+  const std::vector<int> kept_idx = FilterOrThrow(
+      points, trajectory, report->scale, options.filters, &report->filters, options.num_threads);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;
@@ -269,6 +269,18 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
                            options.inflation, options.num_threads, std::move(outcomes));
   report->inflation_s = Seconds(t);
+  report->seed_work = BuildReport::SeedWork();
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    if (!(*recomputed)[s]) continue;
+    const BuildReport::SeedWork& w = state->outcomes[s].work;
+    BuildReport::SeedWork& sum = report->seed_work;
+    sum.seeds += w.seeds;
+    sum.rounds += w.rounds;
+    sum.newton_iterations += w.newton_iterations;
+    sum.obstacles_tested += w.obstacles_tested;
+    sum.inflate_s += w.inflate_s;
+    sum.mesh_s += w.mesh_s;
+  }
   t = Clock::now();
   AssembleMap(state->outcomes, &map, report);
   report->assemble_s = Seconds(t);

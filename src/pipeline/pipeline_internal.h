@@ -91,6 +91,8 @@ struct SeedOutcome {
   std::string message;
   /// Faces added to keep the region under lower ceilings (over higher floors) of nearby tiles.
   int height_faces = 0;
+  /// This seed's work (BuildReport::SeedWork with seeds = 1).
+  BuildReport::SeedWork work;
   Region region;  // id unset; valid unless status is kSeedBlocked
 };
 
@@ -133,7 +135,7 @@ void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildRep
                       const std::function<int(int, int)>& known = {});
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
-                               FilterReport* report);
+                               FilterReport* report, int num_threads);
 
 /// The per-seed inputs and results of one pipeline run, kept by the incremental builder.
 struct PipelineState {

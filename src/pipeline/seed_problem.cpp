@@ -76,11 +76,18 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
     bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
   const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
   const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
+  const auto t_inflate = Clock::now();
   const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
                                           near, p.in_reach, p.walls_in_reach, options);
   SeedOutcome out;
   out.status = r.status;
   out.message = r.message;
+  out.work.seeds = 1;
+  out.work.rounds = r.iterations;
+  out.work.newton_iterations = r.newton_iterations;
+  out.work.obstacles_tested = r.obstacles_tested;
+  out.work.inflate_s = Seconds(t_inflate);
+  const auto t_mesh = Clock::now();
   if (r.status == RegionStatus::kSeedBlocked) return out;
   Region& region = out.region;
   region.seed = p.origin;
@@ -129,6 +136,7 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, dou
   region.contains_next_seed =
       r.contains_next_seed && (!p.has_next || polytope.Contains(p.next, 0.0));
   region.certificate = r.certificate;
+  out.work.mesh_s = Seconds(t_mesh);
   region.time_s = Seconds(t_seed);
   return out;
 }

@@ -67,6 +67,27 @@ TEST(Filters, EachFilterRemovesWhatItShouldAndReportsIt) {
   EXPECT_GT(rep.kept_points, 1900);
 }
 
+// The per-point queries run in parallel; the kept points and the counts do not depend on the
+// thread count (the trajectory filter removes some here: its distance is below the scene's).
+TEST(Filters, SameResultOnAnyNumberOfThreads) {
+  const Scene s = MakeScene();
+  FilterOptions o;
+  o.swept_radius = 0.2;
+  o.trajectory_distance = 1.0;
+  FilterReport one;
+  const std::vector<int> serial = FilterPoints(s.points, s.trajectory, {1.0, 1.0}, o, &one, 1);
+  EXPECT_GT(one.removed_trajectory, 0);
+  EXPECT_GT(one.removed_clearance + one.removed_statistical, 0);
+  for (const int threads : {2, 3, 0}) {
+    FilterReport rep;
+    EXPECT_EQ(FilterPoints(s.points, s.trajectory, {1.0, 1.0}, o, &rep, threads), serial)
+        << threads;
+    EXPECT_EQ(rep.removed_statistical, one.removed_statistical);
+    EXPECT_EQ(rep.removed_trajectory, one.removed_trajectory);
+    EXPECT_EQ(rep.removed_clearance, one.removed_clearance);
+  }
+}
+
 TEST(Filters, SwitchedOffFiltersRemoveNothing) {
   const Scene s = MakeScene();
   FilterOptions o;

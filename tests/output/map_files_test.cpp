@@ -253,6 +253,13 @@ TEST(MapFiles, ReportNamesEveryOption) {
                           "\"all_certified\": true", "\"per_region\"", "\"swept_radius\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  // The per-seed work: every seed solved, at least one round and Newton step each.
+  const nlohmann::json work = nlohmann::json::parse(json).at("seed_work");
+  EXPECT_EQ(work.at("seeds").get<int>(), rep.seeds);
+  EXPECT_GE(work.at("rounds").get<long>(), rep.seeds);
+  EXPECT_GE(work.at("newton_iterations").get<long>(), work.at("rounds").get<long>());
+  EXPECT_GT(work.at("obstacles_tested").get<long>(), 0);
+  EXPECT_GT(work.at("inflate_s").get<double>(), 0.0);
 }
 
 TEST(TopView, HullOfSquareAndSvgHasEveryRegion) {

@@ -63,16 +63,19 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
 /// Filters `points` and returns the indices of the kept points, in input order. Auto lengths are
 /// resolved as ResolveFilterOptions does.
 /// @param scale the map's length scales (for auto lengths), both > 0.
+/// @param num_threads threads for the per-point queries (0: all hardware threads); the result
+///        does not depend on it.
 /// @throws InputError if the trajectory is empty.
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
                               const MapScale& scale, const FilterOptions& options,
-                              FilterReport* report);
+                              FilterReport* report, int num_threads = 0);
 
 /// Statistical outlier removal alone: PCL's StatisticalOutlierRemoval statistic (mean distance
 /// to the k nearest neighbours, kept within mean + stddev_mul standard deviations), made robust
 /// to gross outliers (beyond the median plus max(20, sqrt(n)) scaled median absolute deviations:
 /// removed, and left out of the mean and deviation, so one far point cannot switch the filter
-/// off). Returns kept indices.
-std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul);
+/// off). Returns kept indices. `num_threads` as for FilterPoints.
+std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, double stddev_mul,
+                                           int num_threads = 0);
 
 }  // namespace navspace

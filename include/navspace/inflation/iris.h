@@ -84,6 +84,10 @@ struct InflationResult {
   int active_points = 0;
   /// Faces added by certify-and-repair (points among certify_points that the k nearest missed).
   int repair_faces = 0;
+  /// The work it took: Newton steps of every ellipsoid solve, and obstacles (points and
+  /// segments) tested for a separating face, summed over the rounds and the repair.
+  int newton_iterations = 0;
+  long obstacles_tested = 0;
   Certificate certificate;
   std::string message;
 };

@@ -47,6 +47,16 @@ struct BuildReport {
   /// What the build noticed in its input and went on with (a trajectory mostly outside the
   /// points' box, say), one sentence each; the CLI prints them and report.json keeps them.
   std::vector<std::string> warnings;
+  /// The per-seed work, summed over the seeds solved in this build (reused ones not counted):
+  /// IRIS rounds, Newton steps of the ellipsoid solves, obstacles tested for a separating face,
+  /// and the time in the inflation (rounds, certificate, repair) and in the mesh (vertices,
+  /// facets, height-limit faces), summed over the threads.
+  struct SeedWork {
+    int seeds = 0;
+    long rounds = 0, newton_iterations = 0, obstacles_tested = 0;
+    double inflate_s = 0.0, mesh_s = 0.0;
+  };
+  SeedWork seed_work;
   /// Wall times, seconds. `carve_s` is up (and under the occupied policy the floor, ceiling and
   /// observed free space); `inflation_s` covers the per-seed work in parallel (inflation,
   /// certificate, vertices and facets); `assemble_s` the numbering of regions after it.
