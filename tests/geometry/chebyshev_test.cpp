@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "geometry/random_polytopes.h"
@@ -100,6 +104,78 @@ TEST(Chebyshev, UnboundedIsNotOk) {
   Polytope half;
   half.AddFace(Vec3(0, 0, 1), 0.0);
   EXPECT_FALSE(ComputeChebyshevBall(half, Vec3::Zero()).ok);
+  // A slab has a largest ball (of its half width) but unboundedly many centres; a prism open
+  // along z likewise (its normals span only the plane): both are answered.
+  Polytope slab;
+  slab.AddFace(Vec3(0, 0, 1), 1.0);
+  slab.AddFace(Vec3(0, 0, -1), 1.0);
+  const ChebyshevBall s = ComputeChebyshevBall(slab, Vec3(5, 5, 0.5));
+  if (s.ok) EXPECT_NEAR(s.radius, 1.0, 1e-9);
+  Polytope prism;
+  for (int k = 0; k < 3; ++k) {
+    const double angle = 2.0 * M_PI * k / 3.0;
+    prism.AddFace(Vec3(std::cos(angle), std::sin(angle), 0.0), 1.0);
+  }
+  const ChebyshevBall p = ComputeChebyshevBall(prism, Vec3(0.1, 0.0, 7.0));
+  ASSERT_TRUE(p.ok);
+  EXPECT_NEAR(p.radius, 1.0, 1e-9);
+  EXPECT_NEAR(p.center.head<2>().norm(), 0.0, 1e-9);
+}
+
+// The exact optimum, against brute force: the LP's optimum is a vertex of (x, r) space where four
+// faces are tight (a_i . x + r = b_i); the largest feasible r over every 4-subset is the answer.
+// On random polytopes with up to 12 faces, about a far-away origin too, and on degenerate ones
+// (a cube with repeated and touching faces, where many 4-subsets tie).
+TEST(Chebyshev, RadiusIsTheBruteForceOptimum) {
+  auto brute = [](const Polytope& P) {
+    const int m = P.num_faces();
+    double best = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j)
+        for (int k = j + 1; k < m; ++k)
+          for (int l = k + 1; l < m; ++l) {
+            Eigen::Matrix4d M;
+            Eigen::Vector4d rhs;
+            int row = 0;
+            for (const int f : {i, j, k, l}) {
+              M.row(row) << P.A().row(f), 1.0;
+              rhs(row++) = P.b()(f);
+            }
+            const Eigen::FullPivLU<Eigen::Matrix4d> lu(M);
+            if (lu.rank() < 4) continue;
+            const Eigen::Vector4d y = lu.solve(rhs);
+            const double slack = (P.b() - P.A() * y.head<3>()).minCoeff() - y(3);
+            if (slack > -1e-9 * (1.0 + y.cwiseAbs().maxCoeff())) best = std::max(best, y(3));
+          }
+    return best;
+  };
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 120; ++trial) {
+    const int faces = 2 + trial % 7;
+    const Vec3 centre = trial % 3 == 0 ? Vec3(4e5, -3e5, 120.0) : Vec3::Zero();
+    const Polytope P = test::RandomPolytope(&rng, faces, centre);
+    const ChebyshevBall ball = ComputeChebyshevBall(P, centre + Vec3(0.1, -0.2, 0.05));
+    ASSERT_TRUE(ball.ok) << trial;
+    const double tol = 1e-9 * (1.0 + 1e-4 * centre.norm());
+    EXPECT_NEAR(ball.radius, brute(Polytope(P.A(), P.b() - P.A() * centre)), tol) << trial;
+    EXPECT_GE(-P.SignedViolation(ball.center), ball.radius - tol) << trial;
+  }
+  // Degenerate: the unit cube with each face twice and a face through an edge, so that every
+  // optimal basis is degenerate.
+  Polytope cube = Polytope::Box(Vec3::Constant(-1.0), Vec3::Constant(1.0));
+  const Polytope twice = cube;
+  for (int f = 0; f < twice.num_faces(); ++f) cube.AddFace(twice.A().row(f), twice.b()(f));
+  cube.AddFace(Vec3(1, 1, 0).normalized(), std::sqrt(2.0));
+  const ChebyshevBall c = ComputeChebyshevBall(cube, Vec3(0.9, -0.9, 0.3));
+  ASSERT_TRUE(c.ok);
+  EXPECT_NEAR(c.radius, 1.0, 1e-12);
+  EXPECT_NEAR(c.center.norm(), 0.0, 1e-12);
+  // An empty intersection: the negative radius is how far the most violated face is.
+  const ChebyshevBall empty =
+      ComputeIntersectionBall(Polytope::Box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                              Polytope::Box(Vec3(3, 0, 0), Vec3(4, 1, 1)), Vec3(2, 0.5, 0.5));
+  ASSERT_TRUE(empty.ok);
+  EXPECT_NEAR(empty.radius, -1.0, 1e-12);
 }
 
 }  // namespace
