@@ -183,9 +183,19 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 2. Seeds, and what each seed's region depends on.
   t = Clock::now();
-  // With floor and ceiling bounding regions, the box may reach both from any seed between them.
+  // With floor and ceiling bounding regions, the box may reach both from any seed between them:
+  // those that points show. A height cap (where no plane was found) is no structure to reach;
+  // counted, it made the box of a map seen by 20 keyframes three times the whole map's (the
+  // incremental builder fixes its lengths from such a start).
   if (vertical) {
-    report->scale.height = vertical->HighestCeiling() - vertical->LowestFloor();
+    double top = vertical->path_max_height, bottom = vertical->path_min_height;
+    if (vertical->ceiling_from_points) top = std::max(top, vertical->ceiling_height);
+    if (vertical->floor_from_points) bottom = std::min(bottom, vertical->floor_height);
+    for (const VerticalEstimate::Tile& tile : vertical->tiles) {
+      if (tile.ceiling_support > 0) top = std::max(top, tile.ceiling_height);
+      if (tile.floor_support > 0) bottom = std::min(bottom, tile.floor_height);
+    }
+    report->scale.height = top - bottom;
     options = ResolveOptions(given, report->scale);
   }
   report->options = options;

@@ -14,8 +14,9 @@ struct MapScale {
   double spread = 1.0;
   /// The diagonal of the map points' bounding box (at least `local`): no box grows beyond it.
   double extent = 1.0;
-  /// Floor to ceiling (the highest ceiling above the lowest floor) under the occupied policy,
-  /// once the vertical structure is estimated; 0 before and under the free policy.
+  /// Floor to ceiling under the occupied policy, once the vertical structure is estimated: from
+  /// the lowest floor to the highest ceiling that points show (a height cap, where no plane was
+  /// found, counts only as far as the path's own heights); 0 before and under the free policy.
   double height = 0.0;
 };
 
