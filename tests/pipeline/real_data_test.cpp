@@ -2,6 +2,9 @@
 // (checked here again by brute force against every kept point) and consecutive regions overlap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "navspace/pipeline/build.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/io/trajectory_reader.h"
@@ -51,6 +54,41 @@ TEST(RealDataBuild, OrbSlam2MonocularMap) {
   EXPECT_GT(rep.observed_free.free_area, 0.0);
   EXPECT_GT(rep.observed_free.unknown_area, 0.0);
   EXPECT_FALSE(map.frontier_walls.empty());
+}
+
+// A live map's first keyframes: the auto lengths taken from them (what the incremental builder
+// fixes) are near the whole map's. No floor or ceiling plane is found in the first 20 keyframes;
+// their height caps once made the box three times the whole map's (2.17 against 0.72).
+TEST(RealDataBuild, OrbSlam2LengthsFromTheFirstKeyframes) {
+  NAVSPACE_REQUIRE_SHARED_DATA(dir);
+  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
+  const MapPoints all = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
+  const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  BuildReport whole;
+  BuildFreeSpace(all, traj, {}, &whole);
+  constexpr int kFirst = 20;
+  std::vector<int> first(all.points.size(), kFirst);
+  for (const Observation& o : all.observations) first[o.point] = std::min(first[o.point], o.pose);
+  MapPoints early;
+  std::vector<int> index(all.points.size(), -1);
+  for (size_t i = 0; i < all.points.size(); ++i) {
+    if (first[i] >= kFirst) continue;
+    index[i] = static_cast<int>(early.points.size());
+    early.points.push_back(all.points[i]);
+  }
+  for (const Observation& o : all.observations) {
+    if (o.pose < kFirst && index[o.point] >= 0)
+      early.observations.push_back({o.pose, index[o.point]});
+  }
+  const Trajectory start(traj.begin(), traj.begin() + kFirst);
+  BuildReport rep;
+  const FreeSpaceMap map = BuildFreeSpace(early, start, {}, &rep);
+  EXPECT_FALSE(map.regions.empty());
+  const double box = *rep.options.box_half_extent, whole_box = *whole.options.box_half_extent;
+  EXPECT_GT(box, 0.75 * whole_box) << box << " against " << whole_box;
+  EXPECT_LT(box, 1.25 * whole_box) << box << " against " << whole_box;
+  EXPECT_GT(*rep.options.seed_spacing, 0.75 * *whole.options.seed_spacing);
+  EXPECT_LT(*rep.options.seed_spacing, 1.25 * *whole.options.seed_spacing);
 }
 
 TEST(RealDataBuild, BalLadybugStreet) {
