@@ -10,10 +10,13 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace navspace {
 namespace {
@@ -60,6 +63,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     dual[i] = Point3(y.x(), y.y(), y.z());
     face_of_dual.emplace(std::array<double, 3>{y.x(), y.y(), y.z()}, i);
   }
+  auto dual_of = [&](int i) { return Vec3(dual[i].x(), dual[i].y(), dual[i].z()); };
   Mesh hull;
   CGAL::convex_hull_3(dual.begin(), dual.end(), hull);
   if (hull.number_of_faces() < 4) {
@@ -91,34 +95,46 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   }
 
   PolytopeMesh out;
-  // One primal vertex per dual facet: the point where its three faces meet.
-  std::vector<int> vertex_of_facet(hull.num_faces(), -1);
+  // The hull's facets and vertices come in an order that depends on its memory (the same input
+  // gave other orders on other threads), so the mesh is made in an order of the input's own:
+  // facets by their sorted face triple, polygons by face, each from its lowest vertex. The
+  // result is then a function of P and `interior` alone.
+  std::vector<std::pair<std::array<int, 3>, int>> facets;  // sorted face triple, facet index
+  facets.reserve(hull.num_faces());
   for (Mesh::Face_index f : hull.faces()) {
-    int face_ids[3];
+    std::array<int, 3> face_ids;
     int n = 0;
     for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
       const Point3& p = hull.point(v);
       face_ids[n++] = face_of_dual.at({p.x(), p.y(), p.z()});
     }
+    std::sort(face_ids.begin(), face_ids.end());
+    facets.emplace_back(face_ids, static_cast<int>(f.idx()));
+  }
+  std::sort(facets.begin(), facets.end());
+  // One primal vertex per dual facet: the point where its three faces meet.
+  std::vector<int> vertex_of_facet(hull.num_faces(), -1);
+  for (const auto& [face_ids, facet] : facets) {
     Vec3 x;
     if (!IntersectPlanes(P, face_ids[0], face_ids[1], face_ids[2], &x)) {
       // A sliver facet of three nearly parallel planes: fall back to the dual facet's plane,
       // n . y = 1, whose normal n is the vertex relative to the interior point.
       Mat3 Y;
-      int r = 0;
-      for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
-        const Point3& p = hull.point(v);
-        Y.row(r++) << p.x(), p.y(), p.z();
-      }
+      for (int r = 0; r < 3; ++r) Y.row(r) = dual_of(face_ids[r]).transpose();
       x = interior + Y.fullPivLu().solve(Vec3::Ones());
     }
-    vertex_of_facet[f.idx()] = FindOrAdd(&out.vertices, x, merge_tolerance);
+    vertex_of_facet[facet] = FindOrAdd(&out.vertices, x, merge_tolerance);
   }
 
-  // One primal face polygon per dual vertex: the facets around it, in order.
+  // One primal face polygon per dual vertex: the facets around it, in order, from its lowest
+  // vertex; the faces in order.
+  std::vector<std::pair<int, Mesh::Vertex_index>> by_face;
   for (Mesh::Vertex_index v : hull.vertices()) {
     const Point3& p = hull.point(v);
-    const int face = face_of_dual.at({p.x(), p.y(), p.z()});
+    by_face.emplace_back(face_of_dual.at({p.x(), p.y(), p.z()}), v);
+  }
+  std::sort(by_face.begin(), by_face.end());
+  for (const auto& [face, v] : by_face) {
     std::vector<int> polygon;
     for (Mesh::Face_index f : CGAL::faces_around_target(hull.halfedge(v), hull)) {
       if (f == Mesh::null_face()) continue;
@@ -126,6 +142,7 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
       if (polygon.empty() || (polygon.back() != id && polygon.front() != id)) polygon.push_back(id);
     }
     if (polygon.size() < 3) continue;
+    std::rotate(polygon.begin(), std::min_element(polygon.begin(), polygon.end()), polygon.end());
     const Vec3 normal = P.A().row(face).transpose();
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {
       std::array<int, 3> tri{polygon[0], polygon[k], polygon[k + 1]};

@@ -70,6 +70,19 @@ class JsonWriter {
     Separate();
     out_ += json;
   }
+  /// Key and value in one call.
+  void NumberField(std::string_view name, double v) {
+    Key(name);
+    Number(v);
+  }
+  void IntegerField(std::string_view name, long long v) {
+    Key(name);
+    Integer(v);
+  }
+  void StringField(std::string_view name, std::string_view v) {
+    Key(name);
+    String(v);
+  }
   /// Three numbers as an inline array.
   template <typename V>
   void Vector3(const V& v) {

@@ -281,15 +281,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   report->inflation_s = Seconds(t);
   report->seed_work = BuildReport::SeedWork();
   for (size_t s = 0; s < seeds.size(); ++s) {
-    if (!(*recomputed)[s]) continue;
-    const BuildReport::SeedWork& w = state->outcomes[s].work;
-    BuildReport::SeedWork& sum = report->seed_work;
-    sum.seeds += w.seeds;
-    sum.rounds += w.rounds;
-    sum.newton_iterations += w.newton_iterations;
-    sum.obstacles_tested += w.obstacles_tested;
-    sum.inflate_s += w.inflate_s;
-    sum.mesh_s += w.mesh_s;
+    if ((*recomputed)[s]) report->seed_work += state->outcomes[s].work;
   }
   t = Clock::now();
   AssembleMap(state->outcomes, &map, report);

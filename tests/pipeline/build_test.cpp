@@ -6,6 +6,7 @@
 
 #include "corridor_scene.h"
 #include "navspace/core/error.h"
+#include "navspace/world/synthetic_world.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -40,20 +41,32 @@ TEST(Builder, CorridorRegionsCertifiedAndChained) {
   EXPECT_GT(mean_volume, 0.5);
 }
 
+// Bit for bit, meshes included (CGAL's hull orders its facets by memory: the mesh is made in an
+// order of the input's own), on a corridor and on the built-in world under the occupied policy.
 TEST(Builder, IdenticalForAnyThreadCount) {
   const test::CorridorScene s = test::MakeCorridor(2);
-  BuildOptions one, two;
-  one.num_threads = 1;
-  two.num_threads = 2;
-  const FreeSpaceMap a = BuildFreeSpace(s.points, s.trajectory, one);
-  const FreeSpaceMap b = BuildFreeSpace(s.points, s.trajectory, two);
-  ASSERT_EQ(a.regions.size(), b.regions.size());
-  for (size_t i = 0; i < a.regions.size(); ++i) {
-    EXPECT_EQ(a.regions[i].polytope.A(), b.regions[i].polytope.A());
-    EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b());
-    EXPECT_EQ(a.regions[i].ellipsoid.C, b.regions[i].ellipsoid.C);
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  for (const bool world : {false, true}) {
+    SCOPED_TRACE(world ? "built-in world" : "corridor");
+    BuildOptions one, two;
+    one.num_threads = 1;
+    two.num_threads = 2;
+    const FreeSpaceMap a = world ? BuildFreeSpace(w.map, w.trajectory, one)
+                                 : BuildFreeSpace(s.points, s.trajectory, one);
+    for (int run = 0; run < 2; ++run) {
+      const FreeSpaceMap b = world ? BuildFreeSpace(w.map, w.trajectory, two)
+                                   : BuildFreeSpace(s.points, s.trajectory, two);
+      ASSERT_EQ(a.regions.size(), b.regions.size());
+      for (size_t i = 0; i < a.regions.size(); ++i) {
+        EXPECT_EQ(a.regions[i].polytope.A(), b.regions[i].polytope.A()) << i;
+        EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b()) << i;
+        EXPECT_EQ(a.regions[i].ellipsoid.C, b.regions[i].ellipsoid.C) << i;
+        EXPECT_EQ(a.regions[i].vertices, b.regions[i].vertices) << i;
+        EXPECT_EQ(a.regions[i].triangles, b.regions[i].triangles) << i;
+      }
+      EXPECT_EQ(a.adjacency, b.adjacency);
+    }
   }
-  EXPECT_EQ(a.adjacency, b.adjacency);
 }
 
 // Coordinates offset by millions (UTM-like) give the same regions up to the offset, and the

@@ -55,6 +55,15 @@ struct BuildReport {
     int seeds = 0;
     long rounds = 0, newton_iterations = 0, obstacles_tested = 0;
     double inflate_s = 0.0, mesh_s = 0.0;
+    SeedWork& operator+=(const SeedWork& o) {
+      seeds += o.seeds;
+      rounds += o.rounds;
+      newton_iterations += o.newton_iterations;
+      obstacles_tested += o.obstacles_tested;
+      inflate_s += o.inflate_s;
+      mesh_s += o.mesh_s;
+      return *this;
+    }
   };
   SeedWork seed_work;
   /// Wall times, seconds. `carve_s` is up (and under the occupied policy the floor, ceiling and
