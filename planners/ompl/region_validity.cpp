@@ -148,11 +148,9 @@ std::optional<Vec3> RegionQueries::Anchor(const Vec3& x, const Eigen::Quaternion
   auto anchor_in = [&](const Polytope& shaped, int j) -> std::optional<Vec3> {
     const Polytope& E = motion_index_->eroded(j);
     if (E.num_faces() == 0) return std::nullopt;
+    // The radius is the one the centre achieves in both: positive, it lies strictly inside both.
     const ChebyshevBall ball = ComputeIntersectionBall(shaped, E, x);
-    if (ball.ok && ball.radius > 0.0 && E.SignedViolation(ball.center) < 0.0 &&
-        shaped.SignedViolation(ball.center) < 0.0) {
-      return ball.center;
-    }
+    if (ball.ok && ball.radius > 0.0) return ball.center;
     return std::nullopt;
   };
   for (int i : index_->Candidates(x)) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
@@ -118,15 +117,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     const internal::KdTree point_tree(subset);
     // In parallel, each slot written by its own index: the nearest sample of every point, the
     // centroids of the samples that a far point needs, then the decisions.
-    constexpr size_t kChunk = 256;
-    auto chunks = [&](size_t n, const std::function<void(size_t)>& body) {
-      internal::ParallelFor((n + kChunk - 1) / kChunk, num_threads, [&](size_t c) {
-        for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) body(i);
-      });
-    };
     const double limit2 = rep.trajectory_distance * rep.trajectory_distance;
     std::vector<int> nearest_sample(idx.size(), -1);  // -1: within the distance of the path
-    chunks(idx.size(), [&](size_t j) {
+    internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
       std::vector<double> d2;
       const int s = sample_tree.Nearest(subset[j], 1, &d2)[0];
       if (d2[0] > limit2) nearest_sample[j] = s;
@@ -142,7 +135,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
       }
     }
     std::vector<Vec3> centroid(samples.points.size(), Vec3::Zero());
-    chunks(needed.size(), [&](size_t n) {
+    internal::ParallelFor(needed.size(), num_threads, [&](size_t n) {
       const int s = needed[n];
       Vec3 c = Vec3::Zero();
       const std::vector<int> near =
@@ -162,11 +155,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   if (options.clearance_filter && rep.swept_radius > 0.0) {
     const std::vector<int> idx = surviving();
     std::vector<char> inside(idx.size(), 0);
-    internal::ParallelFor((idx.size() + 255) / 256, num_threads, [&](size_t c) {
-      for (size_t j = c * 256; j < std::min(idx.size(), (c + 1) * 256); ++j) {
-        inside[j] =
-            internal::DistanceToPath(path, sample_tree, samples, points[idx[j]]) < rep.swept_radius;
-      }
+    internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
+      inside[j] =
+          internal::DistanceToPath(path, sample_tree, samples, points[idx[j]]) < rep.swept_radius;
     });
     for (size_t j = 0; j < idx.size(); ++j) {
       if (inside[j]) {

@@ -57,20 +57,19 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   // them), each point writing its own slot.
   std::vector<double> distance(n, 0.0);
   constexpr size_t kChunk = 256;
+  auto mean_distances = [&](size_t chunk) {  // one chunk of points, its buffers reused
+    pcl::Indices neighbours(k + 1);
+    std::vector<float> squared(k + 1);
+    const int end = std::min(n, static_cast<int>((chunk + 1) * kChunk));
+    for (int i = static_cast<int>(chunk * kChunk); i < end; ++i) {
+      if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0) continue;  // kept
+      double sum = 0.0;
+      for (int j = 1; j < static_cast<int>(squared.size()); ++j) sum += std::sqrt(squared[j]);
+      distance[i] = static_cast<float>(sum / k);
+    }
+  };
   internal::ParallelFor((static_cast<size_t>(n) + kChunk - 1) / kChunk, num_threads,
-                        [&](size_t chunk) {
-                          pcl::Indices neighbours(k + 1);
-                          std::vector<float> squared(k + 1);
-                          const int end = std::min(n, static_cast<int>((chunk + 1) * kChunk));
-                          for (int i = static_cast<int>(chunk * kChunk); i < end; ++i) {
-                            if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0)
-                              continue;  // kept
-                            double sum = 0.0;
-                            for (int j = 1; j < static_cast<int>(squared.size()); ++j)
-                              sum += std::sqrt(squared[j]);
-                            distance[i] = static_cast<float>(sum / k);
-                          }
-                        });
+                        mean_distances);
   const double median = Median(distance);
   std::vector<double> deviation(n);
   for (int i = 0; i < n; ++i) deviation[i] = std::abs(distance[i] - median);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "navspace/pipeline/build.h"
@@ -13,6 +14,17 @@
 
 namespace navspace {
 namespace {
+
+// The shared ORB-SLAM2 map: its points with their observations, and its keyframes.
+struct OrbSlam2Map {
+  MapPoints points;
+  Trajectory trajectory;
+};
+OrbSlam2Map LoadOrbSlam2(const std::string& shared) {
+  const std::string base = shared + "/orbslam2_mono_keyframes_mappoints/";
+  return {ReadMapPoints(base + "MapPointsInKeyFrames.txt"),
+          ReadTrajectory(base + "KeyFrameTrajectory.txt")};
+}
 
 void ExpectSafeChain(const FreeSpaceMap& map, const BuildReport& rep) {
   ASSERT_GE(map.regions.size(), 5u);
@@ -41,9 +53,7 @@ void ExpectSafeChain(const FreeSpaceMap& map, const BuildReport& rep) {
 
 TEST(RealDataBuild, OrbSlam2MonocularMap) {
   NAVSPACE_REQUIRE_SHARED_DATA(dir);
-  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
-  const MapPoints pts = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
-  const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  const auto [pts, traj] = LoadOrbSlam2(dir);
   BuildReport rep;
   const FreeSpaceMap map = BuildFreeSpace(pts, traj, {}, &rep);  // unknown = occupied
   ExpectSafeChain(map, rep);
@@ -61,9 +71,7 @@ TEST(RealDataBuild, OrbSlam2MonocularMap) {
 // their height caps once made the box three times the whole map's (2.17 against 0.72).
 TEST(RealDataBuild, OrbSlam2LengthsFromTheFirstKeyframes) {
   NAVSPACE_REQUIRE_SHARED_DATA(dir);
-  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
-  const MapPoints all = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
-  const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  const auto [all, traj] = LoadOrbSlam2(dir);
   BuildReport whole;
   BuildFreeSpace(all, traj, {}, &whole);
   constexpr int kFirst = 20;
@@ -112,9 +120,7 @@ TEST(RealDataBuild, BalLadybugStreet) {
 // With a margin, every kept point stays that far outside every region.
 TEST(RealDataBuild, OrbSlam2WithMargin) {
   NAVSPACE_REQUIRE_SHARED_DATA(dir);
-  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
-  const MapPoints pts = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
-  const Trajectory traj = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  const auto [pts, traj] = LoadOrbSlam2(dir);
   BuildOptions o;
   o.inflation.margin = 0.02;
   o.filters.swept_radius = 0.03;
