@@ -4,7 +4,9 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
 #include <memory>
+#include <numeric>
 #include <vector>
 
 #include "navspace/core/types.h"
@@ -44,6 +46,79 @@ class KdTree {
     out.reserve(matches.size());
     for (const auto& m : matches) out.push_back(static_cast<int>(m.first));
     return out;
+  }
+
+  /// Indices of all points in the closed box [lo, hi] (per axis), in index order, into `out`
+  /// (cleared first; pass a buffer kept across calls). Walks the tree's split planes with each
+  /// node's box, testing points only in leaves the query box does not hold whole (a sphere
+  /// query holding the box returns 2.7 times as many points); where the box holds a large share
+  /// of the points, marks and a scan put them in order in linear time.
+  void WithinBox(const Vec3& lo, const Vec3& hi, std::vector<int>* out) const {
+    out->clear();
+    if (size() == 0) return;
+    const auto inside = [&](const Vec3& p) {
+      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    };
+    // A box holding a large share of the points (a sample of every 64th tells): a scan is in
+    // order already and cheaper than the walk.
+    size_t sampled = 0, hits = 0;
+    for (size_t k = 0; k < size(); k += 64, ++sampled) hits += inside(adaptor_.points[k]);
+    if (hits * 4 >= sampled) {
+      for (size_t k = 0; k < size(); ++k) {
+        if (inside(adaptor_.points[k])) out->push_back(static_cast<int>(k));
+      }
+      return;
+    }
+    struct Visit {
+      const Index::Node* node;
+      Vec3 lo, hi;  // the node's box
+    };
+    thread_local std::vector<Visit> stack;
+    stack.clear();
+    Vec3 root_lo, root_hi;
+    for (int d = 0; d < 3; ++d) {
+      root_lo[d] = index_.root_bbox[d].low;
+      root_hi[d] = index_.root_bbox[d].high;
+    }
+    stack.push_back({index_.root_node, root_lo, root_hi});
+    while (!stack.empty()) {
+      const Visit v = stack.back();
+      stack.pop_back();
+      const bool whole = (v.lo.array() >= lo.array()).all() && (v.hi.array() <= hi.array()).all();
+      if (v.node->child1 == nullptr && v.node->child2 == nullptr) {
+        for (auto i = v.node->node_type.lr.left; i < v.node->node_type.lr.right; ++i) {
+          const unsigned k = index_.vAcc[i];
+          if (whole || inside(adaptor_.points[k])) {
+            out->push_back(static_cast<int>(k));
+          }
+        }
+        continue;
+      }
+      const int d = v.node->node_type.sub.divfeat;
+      if (lo[d] <= v.node->node_type.sub.divlow) {
+        Visit c{v.node->child1, v.lo, v.hi};
+        c.hi[d] = v.node->node_type.sub.divlow;
+        stack.push_back(c);
+      }
+      if (hi[d] >= v.node->node_type.sub.divhigh) {
+        Visit c{v.node->child2, v.lo, v.hi};
+        c.lo[d] = v.node->node_type.sub.divhigh;
+        stack.push_back(c);
+      }
+    }
+    if (out->size() == size()) {
+      std::iota(out->begin(), out->end(), 0);
+    } else if (out->size() * 16 < size()) {
+      std::sort(out->begin(), out->end());
+    } else {
+      thread_local std::vector<char> in;
+      in.assign(size(), 0);
+      for (int k : *out) in[k] = 1;
+      size_t n = 0;
+      for (size_t k = 0; k < in.size(); ++k) {
+        if (in[k]) (*out)[n++] = static_cast<int>(k);
+      }
+    }
   }
 
  private:

@@ -240,11 +240,13 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
           q.has_next == has_next && (!has_next || q.next == seeds[s + 1].position - q.origin) &&
           !change.Touches(q.origin, reach)) {
         state->problems[s] = q;
+        // The same walls, numbered as this run's.
+        state->problems[s].walls_in_reach = WallsInReach(q.origin, reach, walls);
         (*recomputed)[s] = 0;
         return;
       }
     }
-    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, walls, h, margin,
+    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, kept_idx, walls, h, margin,
                                          static_cast<size_t>(options.k_nearest));
     if (vertical) {
       // Floor and ceiling of the seed's tile bound the region, `margin` inside them, where the
@@ -265,7 +267,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       }
     }
     if (previous != nullptr && s < previous->problems.size()) {
-      (*recomputed)[s] = !(state->problems[s] == previous->problems[s]);
+      (*recomputed)[s] =
+          !SameProblem(state->problems[s], state->walls, previous->problems[s], previous->walls);
     }
   });
   report->seeding_s = Seconds(t);
@@ -275,9 +278,9 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   std::vector<SeedOutcome> outcomes =
       previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
   outcomes.resize(seeds.size());
-  state->outcomes =
-      SolveSeedsInParallel(state->problems, seeds, *recomputed, options.k_nearest, h,
-                           options.inflation, options.num_threads, std::move(outcomes));
+  state->outcomes = SolveSeedsInParallel(state->problems, seeds, points, state->walls, *recomputed,
+                                         options.k_nearest, h, options.inflation,
+                                         options.num_threads, std::move(outcomes));
   report->inflation_s = Seconds(t);
   report->seed_work = BuildReport::SeedWork();
   for (size_t s = 0; s < seeds.size(); ++s) {

@@ -68,23 +68,25 @@ struct SeedProblem {
   double path_length = 0.0;
   bool has_next = false;
   Vec3 next = Vec3::Zero();
-  /// Kept points within the box grown by margin: the k_nearest nearest
-  /// first, in order (ties by index), then the rest by index.
-  Points in_reach;
-  /// Frontier walls that can meet the box grown by margin, by index.
-  Segments walls_in_reach;
+  /// Kept points within the box grown by margin, as indices into the input points (stable as a
+  /// live map grows: its input is a prefix of the next): the k_nearest nearest first, in order
+  /// (ties by index), then the rest by index. Indices, not points: on a map the box covers whole,
+  /// every seed holds every point, and 24 bytes each freshly allocated cost more in page faults
+  /// than the gathering (the solve centres them in a buffer of its own thread).
+  std::vector<int> in_reach;
+  /// Frontier walls that meet the box grown by margin, as indices into the run's walls
+  /// (PipelineState::walls), ascending.
+  std::vector<int> walls_in_reach;
   /// Extra bounding faces (floor and ceiling), in coordinates centred on the seed.
   Polytope::MatrixX3 extra_A;
   Eigen::VectorXd extra_b;
   /// Nearby tiles with a lower ceiling or a higher floor than the seed's own.
   std::vector<HeightLimit> height_limits;
-  bool operator==(const SeedProblem& o) const {
-    return origin == o.origin && path_length == o.path_length && has_next == o.has_next &&
-           (!has_next || next == o.next) && in_reach == o.in_reach &&
-           walls_in_reach == o.walls_in_reach && extra_A == o.extra_A && extra_b == o.extra_b &&
-           height_limits == o.height_limits;
-  }
 };
+
+/// True iff the problems are the same, `a`'s walls indexing `walls_a` and `b`'s `walls_b`.
+bool SameProblem(const SeedProblem& a, const Segments& walls_a, const SeedProblem& b,
+                 const Segments& walls_b);
 
 struct SeedOutcome {
   RegionStatus status = RegionStatus::kConverged;
@@ -116,17 +118,24 @@ void CheckInputs(const Points& points, const Trajectory& trajectory, const std::
 /// points' extent is refused by CheckMapScale).
 std::vector<std::string> InputWarnings(const Points& points, const Trajectory& trajectory);
 
+/// `tree` over `obstacles`, the input points `kept_idx` names (ascending).
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
-                            const Points& obstacles, const WallIndex& walls, double h,
-                            double margin, size_t nearest_ordered);
-SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
+                            const Points& obstacles, const std::vector<int>& kept_idx,
+                            const WallIndex& walls, double h, double margin,
+                            size_t nearest_ordered);
+/// The walls of `index` that meet the box of half side `reach` about `origin`, ascending.
+std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index);
+/// `points` and `walls`: what the problem's indices refer to.
+SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& points,
+                      const Segments& walls, int k_nearest, double h,
                       const InflationOptions& options);
 /// Solves the seeds marked in `todo`, keeping the other entries of `outcomes`.
 std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& problems,
-                                              const std::vector<Seed>& seeds,
-                                              const std::vector<char>& todo, int k_nearest,
-                                              double h, const InflationOptions& options,
-                                              int num_threads, std::vector<SeedOutcome> outcomes);
+                                              const std::vector<Seed>& seeds, const Points& points,
+                                              const Segments& walls, const std::vector<char>& todo,
+                                              int k_nearest, double h,
+                                              const InflationOptions& options, int num_threads,
+                                              std::vector<SeedOutcome> outcomes);
 /// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
 /// `known(i, j)` (optional) answers a pair without testing it: 1 adjacent, 0 not, -1 test it

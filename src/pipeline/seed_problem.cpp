@@ -2,6 +2,8 @@
 // inflate, limit under local ceilings, mesh, certify.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "navspace/core/error.h"
@@ -29,8 +31,9 @@ WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tre
 }
 
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
-                            const Points& obstacles, const WallIndex& walls, double h,
-                            double margin, size_t nearest_ordered) {
+                            const Points& obstacles, const std::vector<int>& kept_idx,
+                            const WallIndex& walls, double h, double margin,
+                            size_t nearest_ordered) {
   SeedProblem p;
   p.origin = seeds[s].position;
   p.path_length = seeds[s].path_length;
@@ -39,46 +42,117 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   // Every kept point that can lie in the box or within margin of it, nearest first (ties by
   // index, so the order is a function of the point set alone).
   const double reach = h + margin;
-  std::vector<std::pair<double, int>> found;
-  for (int i : tree.WithinRadius(p.origin, std::sqrt(3.0) * reach)) {
-    const Vec3 q = obstacles[i] - p.origin;
-    if (q.cwiseAbs().maxCoeff() <= reach) found.emplace_back(q.squaredNorm(), i);
+  const Vec3 lo = p.origin - Vec3::Constant(reach), hi = p.origin + Vec3::Constant(reach);
+  // Scratch kept by the thread: fresh buffers of a box holding the whole map cost page faults.
+  // Squared distances as their bit patterns: for non-negative doubles the same order, compared
+  // as integers.
+  thread_local std::vector<int> inside;
+  thread_local std::vector<std::uint64_t> d2, kth;
+  thread_local std::vector<std::pair<std::uint64_t, int>> nearest;
+  tree.WithinBox(lo, hi, &inside);  // by index
+  d2.resize(inside.size());
+  for (size_t t = 0; t < inside.size(); ++t) {
+    const double v = (obstacles[inside[t]] - p.origin).squaredNorm();
+    std::memcpy(&d2[t], &v, sizeof v);
   }
   // The k nearest in order (the inflation reads them), the rest by index (only the certificate
-  // reads them): both a function of the point set, at a fraction of a full sort.
-  const size_t k = std::min(found.size(), nearest_ordered);
-  std::nth_element(found.begin(), found.begin() + k, found.end());
-  std::sort(found.begin(), found.begin() + k);
-  std::sort(found.begin() + k, found.end(),
-            [](const auto& x, const auto& y) { return x.second < y.second; });
-  p.in_reach.reserve(found.size());
-  for (const auto& [d2, i] : found) p.in_reach.push_back(obstacles[i] - p.origin);
-  // Walls that meet the box grown by margin, by index.
-  if (walls.tree.size() > 0) {
-    std::vector<int> near =
-        walls.tree.WithinRadius(p.origin, std::sqrt(3.0) * reach + walls.max_half_length);
-    std::sort(near.begin(), near.end());
-    const Polytope box = Polytope::Box(Vec3::Constant(-reach), Vec3::Constant(reach));
-    for (int i : near) {
-      const Segment g{walls.walls[i].a - p.origin, walls.walls[i].b - p.origin};
-      double t0, t1;
-      if (box.ClipSegment(g.a, g.b, &t0, &t1)) p.walls_in_reach.push_back(g);
+  // reads them): both a function of the point set, at a fraction of a full sort. The k nearest
+  // are those below the k-th smallest distance and, at it, the first by index.
+  const size_t k = std::min(inside.size(), nearest_ordered);
+  std::uint64_t cut = std::numeric_limits<std::uint64_t>::max();
+  size_t at_cut = inside.size();  // how many at `cut` are among the k
+  if (k < inside.size()) {
+    kth.assign(d2.begin(), d2.end());
+    std::nth_element(kth.begin(), kth.begin() + k, kth.end());
+    cut = kth[k];
+    at_cut = k - static_cast<size_t>(std::count_if(kth.begin(), kth.begin() + k,
+                                                   [&](std::uint64_t x) { return x < cut; }));
+  }
+  nearest.clear();
+  p.in_reach.resize(inside.size());
+  size_t rest = k;
+  for (size_t t = 0; t < inside.size(); ++t) {
+    if (d2[t] < cut || (d2[t] == cut && at_cut > 0)) {
+      if (d2[t] == cut) --at_cut;
+      nearest.emplace_back(d2[t], kept_idx[inside[t]]);
+    } else {
+      p.in_reach[rest++] = kept_idx[inside[t]];
     }
   }
+  std::sort(nearest.begin(), nearest.end());
+  for (size_t t = 0; t < k; ++t) p.in_reach[t] = nearest[t].second;
+  if (walls.tree.size() > 0) p.walls_in_reach = WallsInReach(p.origin, reach, walls);
   return p;
 }
 
-SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, int k_nearest, double h,
+std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index) {
+  std::vector<int> out;
+  if (index.tree.size() == 0) return out;
+  const Vec3 grow = Vec3::Constant(reach + index.max_half_length);
+  thread_local std::vector<int> near;
+  index.tree.WithinBox(origin - grow, origin + grow, &near);
+  for (int i : near) {
+    // Polytope::ClipSegment against the box, face by face, in its arithmetic (a unit normal's
+    // dot product is the coordinate itself): the same answers, without making the box.
+    const Vec3 a = index.walls[i].a - origin, dir = (index.walls[i].b - origin) - a;
+    double lo = 0.0, hi = 1.0;
+    bool meets = true;
+    for (int d = 0; d < 3 && meets; ++d) {
+      for (const double sign : {1.0, -1.0}) {
+        const double num = reach - sign * a[d], den = sign * dir[d];
+        if (den == 0.0) {
+          if (num < 0.0) meets = false;
+        } else if (den > 0.0) {
+          hi = std::min(hi, num / den);
+        } else {
+          lo = std::max(lo, num / den);
+        }
+        if (lo > hi) meets = false;
+      }
+    }
+    if (meets) out.push_back(i);
+  }
+  return out;
+}
+
+bool SameProblem(const SeedProblem& a, const Segments& walls_a, const SeedProblem& b,
+                 const Segments& walls_b) {
+  if (!(a.origin == b.origin && a.path_length == b.path_length && a.has_next == b.has_next &&
+        (!a.has_next || a.next == b.next) && a.in_reach == b.in_reach &&
+        a.walls_in_reach.size() == b.walls_in_reach.size() && a.extra_A == b.extra_A &&
+        a.extra_b == b.extra_b && a.height_limits == b.height_limits)) {
+    return false;
+  }
+  for (size_t t = 0; t < a.walls_in_reach.size(); ++t) {
+    const Segment& x = walls_a[a.walls_in_reach[t]];
+    const Segment& y = walls_b[b.walls_in_reach[t]];
+    if (!(x.a == y.a && x.b == y.b)) return false;
+  }
+  return true;
+}
+
+SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& points,
+                      const Segments& walls, int k_nearest, double h,
                       const InflationOptions& options) {
   const auto t_seed = Clock::now();
   Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
   for (int i = 0; i < p.extra_A.rows(); ++i)
     bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
-  const size_t k = std::min(p.in_reach.size(), static_cast<size_t>(k_nearest));
-  const Points near(p.in_reach.begin(), p.in_reach.begin() + k);
+  // The points centred on the seed, in a buffer the thread keeps.
+  thread_local Points in_reach;
+  in_reach.resize(p.in_reach.size());
+  for (size_t t = 0; t < p.in_reach.size(); ++t) in_reach[t] = points[p.in_reach[t]] - p.origin;
+  thread_local Segments walls_in_reach;
+  walls_in_reach.resize(p.walls_in_reach.size());
+  for (size_t t = 0; t < p.walls_in_reach.size(); ++t) {
+    const Segment& g = walls[p.walls_in_reach[t]];
+    walls_in_reach[t] = {g.a - p.origin, g.b - p.origin};
+  }
+  const size_t k = std::min(in_reach.size(), static_cast<size_t>(k_nearest));
+  const Points near(in_reach.begin(), in_reach.begin() + k);
   const auto t_inflate = Clock::now();
   const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
-                                          near, p.in_reach, p.walls_in_reach, options);
+                                          near, in_reach, walls_in_reach, options);
   SeedOutcome out;
   out.status = r.status;
   out.message = r.message;

@@ -5,13 +5,15 @@
 namespace navspace::internal {
 
 std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& problems,
-                                              const std::vector<Seed>& seeds,
-                                              const std::vector<char>& todo, int k_nearest,
-                                              double h, const InflationOptions& options,
-                                              int num_threads, std::vector<SeedOutcome> outcomes) {
+                                              const std::vector<Seed>& seeds, const Points& points,
+                                              const Segments& walls, const std::vector<char>& todo,
+                                              int k_nearest, double h,
+                                              const InflationOptions& options, int num_threads,
+                                              std::vector<SeedOutcome> outcomes) {
   outcomes.resize(problems.size());
   ParallelFor(problems.size(), num_threads, [&](size_t s) {
-    if (todo[s]) outcomes[s] = SolveSeed(problems[s], seeds[s], k_nearest, h, options);
+    if (todo[s])
+      outcomes[s] = SolveSeed(problems[s], seeds[s], points, walls, k_nearest, h, options);
   });
   return outcomes;
 }

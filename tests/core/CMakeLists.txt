@@ -1,1 +1,2 @@
 navspace_add_test(core_error_policy_test error_policy_test.cpp)
+navspace_add_test(core_kdtree_test kdtree_test.cpp)
