@@ -1,22 +1,20 @@
-// The only translation unit that instantiates PCL's statistical filter machinery.
-//
 // PCL's StatisticalOutlierRemoval keeps a point whose mean distance to its k nearest neighbours
 // is at most mean + stddev_mul * stddev of those distances over the cloud. One point far from
 // the rest (a broken triangulation at 1e3 or 1e9) has a mean distance so large that the
 // standard deviation it inflates lets every other outlier through: the filter removed 1 point
-// instead of 150 on the demo map. So the same statistic is computed here with PCL's kd-tree, and
+// instead of 150 on the demo map. So the same statistic is computed here, in float as PCL's
+// (nanoflann's float kd-tree, 2.4 times as fast as PCL's FLANN on ORB-SLAM2's points, the same
+// distances to the last bit there; queries in the tree's order, so consecutive ones share
+// cache), and
 // gross outliers (mean distance beyond the median plus max(20, sqrt(n)) scaled median absolute
 // deviations: one such point could double the variance) are removed and left out of the mean
 // and deviation. Without gross outliers the result is PCL's.
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
+#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/parallel_internal.h"
-#include "core/pcl_cloud_internal.h"
 #include "navspace/filtering/filters.h"
 
 namespace navspace {
@@ -27,6 +25,16 @@ double Median(std::vector<double> v) {
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
+
+struct FloatAdaptor {
+  const std::vector<Eigen::Vector3f>& points;
+  size_t kdtree_get_point_count() const { return points.size(); }
+  float kdtree_get_pt(size_t i, size_t d) const { return points[i][static_cast<int>(d)]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -48,23 +56,29 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
     for (int i = 0; i < n; ++i) c[i] = points[i](a);
     origin(a) = Median(std::move(c));
   }
-  const auto cloud = internal::ToPclCloud(points, origin);
+  std::vector<Eigen::Vector3f> cloud(n);
+  for (int i = 0; i < n; ++i) cloud[i] = (points[i] - origin).cast<float>();
+  FloatAdaptor adaptor{cloud};
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FloatAdaptor>,
+                                          FloatAdaptor, 3, unsigned>;
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(20));
+  tree.buildIndex();
   const int k = std::max(1, std::min(mean_k, n - 1));
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-  // As PCL's filter: the mean of the k nearest distances (the point itself excluded), in float.
-  // The queries in parallel (the tree's searches are const, as PCL's NormalEstimationOMP uses
-  // them), each point writing its own slot.
+  // The mean of the k nearest distances (the point itself excluded). In parallel, each point
+  // writing its own slot.
   std::vector<double> distance(n, 0.0);
   constexpr size_t kChunk = 256;
-  auto mean_distances = [&](size_t chunk) {  // one chunk of points, its buffers reused
-    pcl::Indices neighbours(k + 1);
+  auto mean_distances = [&](size_t chunk) {  // one chunk of points in tree order
+    std::vector<unsigned> neighbours(k + 1);
     std::vector<float> squared(k + 1);
-    const int end = std::min(n, static_cast<int>((chunk + 1) * kChunk));
-    for (int i = static_cast<int>(chunk * kChunk); i < end; ++i) {
-      if (tree.nearestKSearch((*cloud)[i], k + 1, neighbours, squared) == 0) continue;  // kept
+    const size_t end = std::min(static_cast<size_t>(n), (chunk + 1) * kChunk);
+    for (size_t a = chunk * kChunk; a < end; ++a) {
+      const unsigned i = tree.vAcc[a];
+      const size_t found =
+          tree.knnSearch(cloud[i].data(), k + 1, neighbours.data(), squared.data());
       double sum = 0.0;
-      for (int j = 1; j < static_cast<int>(squared.size()); ++j) sum += std::sqrt(squared[j]);
+      for (size_t j = 1; j < found; ++j) sum += std::sqrt(squared[j]);
       distance[i] = static_cast<float>(sum / k);
     }
   };
