@@ -9,6 +9,7 @@ namespace navspace {
 
 struct IncrementalBuilder::Impl {
   BuildOptions options;  // as given, then as fixed at the first build
+  BuildOptions last;     // those of the last build: with the up it held, if it held one
   int warmup = IncrementalBuilder::kDefaultWarmupKeyframes;
   bool built = false;
   MapPoints input;
@@ -26,6 +27,7 @@ IncrementalBuilder::IncrementalBuilder(BuildOptions options, int warmup_keyframe
   }
   // Every length given: nothing to fix from the data, the first keyframe builds.
   impl_->warmup = LengthsFromData(options).empty() ? 1 : warmup_keyframes;
+  impl_->last = options;
   impl_->options = std::move(options);
 }
 
@@ -35,7 +37,7 @@ IncrementalBuilder& IncrementalBuilder::operator=(IncrementalBuilder&&) noexcept
 
 const FreeSpaceMap& IncrementalBuilder::map() const { return impl_->map; }
 const BuildReport& IncrementalBuilder::report() const { return impl_->report; }
-const BuildOptions& IncrementalBuilder::options() const { return impl_->options; }
+const BuildOptions& IncrementalBuilder::options() const { return impl_->last; }
 bool IncrementalBuilder::built() const { return impl_->built; }
 const Points& IncrementalBuilder::points() const { return impl_->input.points; }
 const std::vector<Observation>& IncrementalBuilder::observations() const {
@@ -99,6 +101,8 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
     ++id;
   }
   // Commit only now: a throw above leaves the builder as it was.
+  m.last = options;
+  m.last.vertical.up = report.options.vertical.up;  // as given, or held from the build before
   m.input = std::move(input);
   m.trajectory = std::move(trajectory);
   m.map = std::move(map);

@@ -13,6 +13,7 @@
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
+#include "navspace/core/primitives.h"
 #include "navspace/seeding/seeds.h"
 #include "navspace/structure/body_frame.h"
 #include "pipeline/pipeline_internal.h"
@@ -124,8 +125,26 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   CheckMapScale(points, trajectory, report->scale);
   report->warnings = InputWarnings(points, trajectory);
   report->unknown = given.unknown;
+  // A live map holds the up of its last build while the estimate from everything stays within
+  // kHeldUpDegrees of it: the estimate moves with every keyframe (the built-in world's plane of
+  // motion by about 1e-4 rad), and every region's floor and ceiling faces follow it.
+  std::optional<Vec3> held_up;
+  std::string held_source;
+  if (previous != nullptr && previous->vertical && !given.vertical.up &&
+      given.unknown == UnknownPolicy::kOccupied) {
+    const UpEstimate fresh = EstimateUp(points, trajectory, report->scale);
+    if (fresh.up.dot(previous->vertical->up) >= std::cos(kHeldUpDegrees * kDegree)) {
+      held_up = previous->vertical->up;
+      held_source = fresh.source;
+    }
+  }
+  const auto resolve = [&]() {
+    BuildOptions o = ResolveOptions(given, report->scale);
+    if (held_up) o.vertical.up = held_up;
+    return o;
+  };
   // Every auto length a number, once (the box again below, once the height is known).
-  BuildOptions options = ResolveOptions(given, report->scale);
+  BuildOptions options = resolve();
 
   // 1. Filters.
   auto t = Clock::now();
@@ -145,6 +164,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   if (options.unknown == UnknownPolicy::kOccupied) {
     t = Clock::now();
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
+    if (held_up) vertical->up_source = held_source + ", held from the last update";
     // A floor or ceiling given beyond the trajectory leaves every seed outside: say so.
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (const Pose& pose : trajectory) {
@@ -196,7 +216,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
       if (tile.floor_support > 0) bottom = std::min(bottom, tile.floor_height);
     }
     report->scale.height = top - bottom;
-    options = ResolveOptions(given, report->scale);
+    options = resolve();
   }
   report->options = options;
   report->options.body_frame = report->body_frame.frame;

@@ -61,6 +61,9 @@ std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* nex
 std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& origin, double reach,
                                       double floor, double ceiling, double margin);
 
+/// A live map keeps the up of its last build while the estimate stays this close to it.
+constexpr double kHeldUpDegrees = 0.25;
+
 /// Everything one seed's region depends on, in coordinates centred on the seed. Two equal
 /// problems give bit-identical regions.
 struct SeedProblem {

@@ -208,6 +208,15 @@ std::optional<Band> LocalBand(std::vector<Extreme> h, double global, double tole
   return std::nullopt;
 }
 
+// Heights from points are rounded to an eighth of the plane tolerance: a growing map's floor
+// and ceiling then stay put while new points move their fit by less than that (every region of
+// a live map has faces at them, and would be recomputed on each keyframe: on the built-in world
+// the fit moves by about 1e-3 per keyframe), and are still a function of the points alone.
+double RoundHeight(double h, double tolerance) {
+  const double step = tolerance / 8.0;
+  return step > 0.0 ? std::round(h / step) * step : h;
+}
+
 }  // namespace
 
 namespace {}  // namespace
@@ -443,6 +452,7 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
     out.up = Vec3::UnitZ();
     out.source = "default";
   }
+
   return out;
 }
 
@@ -492,7 +502,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     const Plane floor = FitPerpendicularPlane(below, out.up, mean, tolerance, tilt, support(below));
     out.floor_from_points = floor.found;
     out.floor_support = floor.support;
-    out.floor_height = floor.found ? floor.height : out.path_min_height - cap;
+    out.floor_height =
+        floor.found ? RoundHeight(floor.height, tolerance) : out.path_min_height - cap;
   }
   if (options.ceiling_height) {
     out.ceiling_height = *options.ceiling_height;
@@ -501,7 +512,8 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
         FitPerpendicularPlane(above, out.up, mean, tolerance, tilt, support(above));
     out.ceiling_from_points = ceiling.found;
     out.ceiling_support = ceiling.support;
-    out.ceiling_height = ceiling.found ? ceiling.height : out.path_max_height + cap;
+    out.ceiling_height =
+        ceiling.found ? RoundHeight(ceiling.height, tolerance) : out.path_max_height + cap;
   }
 
   // Floor and ceiling per tile, from the same column extremes.
@@ -536,13 +548,13 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
       };
       if (const auto f =
               LocalBand(extremes.first, -out.floor_height, tolerance, options.min_tile_support)) {
-        tile.floor_height = -f->height;
+        tile.floor_height = RoundHeight(-f->height, tolerance);
         tile.floor_support = f->support;
         extend(*f);
       }
       if (const auto c =
               LocalBand(extremes.second, out.ceiling_height, tolerance, options.min_tile_support)) {
-        tile.ceiling_height = c->height;
+        tile.ceiling_height = RoundHeight(c->height, tolerance);
         tile.ceiling_support = c->support;
         extend(*c);
       }

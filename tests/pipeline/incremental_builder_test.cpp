@@ -121,7 +121,11 @@ TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
     MapPoints input;
     input.points = inc.points();
     input.observations = inc.observations();
-    ExpectSameMaps(inc.map(), BuildFreeSpace(input, inc.trajectory(), fixed));
+    // The lengths stay fixed; the up may be held from the build before (options() carries it).
+    BuildOptions now = inc.options();
+    EXPECT_EQ(now.seed_spacing, fixed.seed_spacing);
+    EXPECT_EQ(now.box_half_extent, fixed.box_half_extent);
+    ExpectSameMaps(inc.map(), BuildFreeSpace(input, inc.trajectory(), now));
     EXPECT_EQ(inc.report().certificate_violations, 0);
   };
   // Keyframe by keyframe for a while, then (to keep the test short) the rest in chunks of 40

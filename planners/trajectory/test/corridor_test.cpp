@@ -312,7 +312,9 @@ TEST(CorridorProblem, BandedSolverEqualsIpopt) {
          {}};
   for (int id : w.path.regions) k.regions.push_back(w.map.regions[id].polytope);
   k.o.robot_radius = 0.05;
-  k.T = Eigen::VectorXd::Constant(static_cast<int>(k.regions.size()), 3.0);
+  // 5 s per region: at 1 m/s a piece may cross up to 5 m of a region (3 s left no room where
+  // the path crosses a region lengthwise: both solvers then find the problem infeasible).
+  k.T = Eigen::VectorXd::Constant(static_cast<int>(k.regions.size()), 5.0);
   cases.push_back(k);
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
