@@ -130,10 +130,18 @@ TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
   };
   // Keyframe by keyframe for a while, then (to keep the test short) the rest in chunks of 40
   // through Add() with the observations renumbered to the builder's points.
+  // Under the default options the up is held and the heights rounded, so a keyframe leaves far
+  // regions as they were (every region was recomputed on every keyframe while up, floor and
+  // ceiling moved a little with each).
   const size_t one_by_one = 30;
+  int reused = 0;
   for (size_t k = IncrementalBuilder::kDefaultWarmupKeyframes; k < one_by_one; ++k) {
-    EXPECT_TRUE(keyframe(k).built);
+    const IncrementalBuilder::Update u = keyframe(k);
+    EXPECT_TRUE(u.built);
+    reused += u.reused;
   }
+  EXPECT_GT(reused, 0);
+  EXPECT_TRUE(inc.options().vertical.up.has_value());  // held from the build before
   expect_batch("after keyframe " + std::to_string(one_by_one - 1));
   for (size_t start = one_by_one; start < n; start += 40) {
     const size_t end = std::min(n, start + 40);
