@@ -71,6 +71,18 @@ BENCHMARK(BM_InflateSeed)
     ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
 
+// Every stage of the build, in milliseconds (as report.json's timings_s; the last iteration's,
+// as the other counters).
+void StageCounters(benchmark::State& state, const navspace::BuildReport& rep) {
+  const std::pair<const char*, double> stages[] = {
+      {"ms_filter", rep.filter_s},       {"ms_carve", rep.carve_s},
+      {"ms_seeding", rep.seeding_s},     {"ms_inflation", rep.inflation_s},
+      {"ms_adjacency", rep.adjacency_s}, {"ms_total", rep.total_s}};
+  for (const auto& [name, s] : stages) {
+    state.counters[name] = 1e3 * s;
+  }
+}
+
 // A built-in world from loaded points to certified regions; second argument 1 for the
 // occupied policy (carving included), 0 for the free one (the paper's pipeline).
 void BuildWorld(benchmark::State& state, const char* name) {
@@ -82,6 +94,7 @@ void BuildWorld(benchmark::State& state, const char* name) {
     navspace::BuildReport rep;
     auto map = navspace::BuildFreeSpace(w.map, w.trajectory, o, &rep);
     benchmark::DoNotOptimize(map);
+    StageCounters(state, rep);
     state.counters["regions"] = rep.regions;
     state.counters["ms_per_seed_inflation"] = 1e3 * rep.inflation_s / std::max(1, rep.seeds);
     // The per-seed breakdown: rounds, Newton steps, obstacles tested, and the time (summed over
@@ -126,6 +139,7 @@ void BM_BuildOrbSlam2Map(benchmark::State& state) {
     navspace::BuildReport rep;
     auto map = navspace::BuildFreeSpace(pts, traj, o, &rep);
     benchmark::DoNotOptimize(map);
+    StageCounters(state, rep);
     state.counters["regions"] = rep.regions;
   }
 }

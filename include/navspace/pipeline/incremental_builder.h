@@ -7,9 +7,12 @@
 /// The lengths the build takes from the map's scale (`auto`) are fixed once, at the first build:
 /// the first `warmup_keyframes` keyframes are buffered, then the auto lengths are resolved from
 /// the data so far and kept for every later build (options() gives them). Given lengths stay as
-/// given. The body frame is not fixed: like up, floor and ceiling it is detected again on every
+/// given. The body frame is not fixed: like floor and ceiling it is detected again on every
 /// build from the whole trajectory (a hand-held camera's first keyframes can travel sideways
-/// like a robot, and the wrong frame turns up upside down).
+/// like a robot, and the wrong frame turns up upside down). Up is estimated on every build too,
+/// but the up of the last build is held while the estimate stays within 0.25 degrees of it (it
+/// moves a little with every keyframe, and every region's floor and ceiling faces follow it);
+/// options() then carries it as given.
 ///
 /// From then on the result after any sequence of Add() calls equals BuildFreeSpace() on all
 /// points, poses and observations so far (points in the order added) with options(): each region
@@ -18,8 +21,9 @@
 /// (new seeds, the moved last seed, new or newly filtered points near it, new seen space next to
 /// it). The filters, the vertical structure and the observed free space are computed again over
 /// everything on each Add() (statistical outlier removal is a global statistic, and so are up,
-/// floor and ceiling), so an Add() costs those passes plus the changed regions; an up, floor and
-/// ceiling given in the options let far regions be reused under the occupied policy.
+/// floor and ceiling), so an Add() costs those passes plus the changed regions. Floor and
+/// ceiling fitted to points are rounded (see structure/vertical.h), so far regions are reused
+/// under the occupied policy while the fits stay within a rounding step.
 /// Not thread safe; one writer at a time.
 
 #include <memory>
@@ -70,8 +74,8 @@ class IncrementalBuilder {
 
   const FreeSpaceMap& map() const;
   const BuildReport& report() const;
-  /// The options of the builds: those given, with the auto lengths as fixed at the first build;
-  /// those given before it.
+  /// The options of the last build: those given, with the auto lengths as fixed at the first
+  /// build and the up it held (if it held one); those given before it.
   const BuildOptions& options() const;
   /// True once the first build ran.
   bool built() const;

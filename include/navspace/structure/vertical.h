@@ -18,7 +18,9 @@
 /// up, found with PCL's RANSAC, among the lowest (highest) points of the columns of a grid
 /// across up, taken from the points below (above) the path: walls end at floor and ceiling, so
 /// their columns agree with them. Where too few columns support a plane, a height cap below
-/// (above) the path stands in, as outdoors on KITTI.
+/// (above) the path stands in, as outdoors on KITTI. Heights found from points (global and per
+/// tile) are rounded to an eighth of the plane tolerance, so a growing map's floor and ceiling
+/// stay put while new points move their fit by less than that.
 ///
 /// ## Local floor and ceiling
 /// One height is wrong where rooms differ (a hall higher than its corridors). The same column
