@@ -110,9 +110,18 @@ class Barrier {
     G_.row(7) = (w * s * a1).matrix().transpose();
     G_.row(8) = (w * s * a2).matrix().transpose();
     *g = t * (*g0) + G_.rowwise().sum();
-    H->noalias() += G_ * G_.transpose();
-    // S = sum_i (2 / q_i) a_i a_i^T.
-    const Mat3 S = A_.transpose() * (w.matrix().asDiagonal() * A_);
+    // H += G G^T and S = sum_i (2 / q_i) a_i a_i^T, face by face into the lower triangles: at
+    // a few dozen faces the general matrix product's packing costs more than the products.
+    Mat9 GG = Mat9::Zero();
+    Mat3 S = Mat3::Zero();
+    for (int i = 0; i < m_; ++i) {
+      const Vec9 gi = G_.col(i);
+      for (int c = 0; c < 9; ++c) GG.col(c).tail(9 - c) += gi(c) * gi.tail(9 - c);
+      const Vec3 ai = A_.row(i).transpose();
+      for (int c = 0; c < 3; ++c) S.col(c).tail(3 - c) += (w(i) * ai(c)) * ai.tail(3 - c);
+    }
+    *H += GG.selfadjointView<Eigen::Lower>();
+    S = S.selfadjointView<Eigen::Lower>();
     for (int k = 0; k < 6; ++k) {
       for (int l = 0; l < 6; ++l) (*H)(k, l) += (EE_[k][l].array() * S.array()).sum();
     }
@@ -230,6 +239,9 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     const double t_best = -gb.dot(h0) / g0.dot(h0);
     if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
   }
+  // The objective at (x, t) where known: the accepted trial's, or the predictor's best.
+  double fx = 0.0;
+  bool fx_known = false;
   while (true) {
     const bool last_stage = t >= t_final;
     const double centring = last_stage ? kCentering : kLooseCentring;
@@ -249,7 +261,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         centred = true;
         break;
       }
-      const double f0 = barrier.Value(x, t);
+      const double f0 = fx_known ? fx : barrier.Value(x, t);
       double alpha = 1.0;
       Vec9 trial = x + step;
       double f1 = barrier.Value(trial, t);
@@ -266,6 +278,8 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         break;
       }
       x = trial;
+      fx = f1;
+      fx_known = true;
       if (x.head<6>().cwiseAbs().maxCoeff() > unbounded) {
         result.message = "polytope appears unbounded (ellipsoid grew past 1e12 times its start)";
         result.ellipsoid = {UnpackC(x), x.tail<3>()};
@@ -304,6 +318,10 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         }
       }
       x += best_alpha * jump;
+      fx = best;
+      fx_known = true;
+    } else {
+      fx_known = false;
     }
     t = t_next;
   }
