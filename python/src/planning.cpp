@@ -345,8 +345,10 @@ void BindIncremental(py::module_& m) {
           "One keyframe: its pose (a one-pose Trajectory or a (1, 3) position), the points it saw "
           "first, the indices of earlier points it saw again.")
       .def_property_readonly("built", &IncrementalBuilder::built)
-      .def_property_readonly("options", &IncrementalBuilder::options,
-                             "The options of the builds (auto lengths fixed at the first).")
+      .def_property_readonly(
+          "options", &IncrementalBuilder::options,
+          "The options of the last build: auto lengths fixed at the first, and the "
+          "up held from the build before (if one was held).")
       .def_property_readonly(
           "map",
           [](const IncrementalBuilder& b) {

@@ -36,6 +36,13 @@ class KdTree {
     return std::vector<int>(idx.begin(), idx.end());
   }
 
+  /// The same into caller arrays of k entries (no allocation: for queries per point); returns
+  /// how many were found.
+  size_t Nearest(const Vec3& q, size_t k, unsigned* idx, double* sq_dist) const {
+    k = std::min(k, size());
+    return k > 0 ? index_.knnSearch(q.data(), k, idx, sq_dist) : 0;
+  }
+
   /// Indices of all points within `radius` of q (unsorted).
   std::vector<int> WithinRadius(const Vec3& q, double radius) const {
     std::vector<int> out;

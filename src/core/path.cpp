@@ -53,8 +53,11 @@ double DistanceToPath(const Points& path, const KdTree& sample_tree, const PathS
                       const Vec3& x) {
   if (path.size() == 1) return (x - path[0]).norm();
   double best = std::numeric_limits<double>::infinity();
-  for (int s : sample_tree.Nearest(x, 4)) {
-    const int seg = samples.segment[s];
+  unsigned idx[4];
+  double d2[4];
+  const size_t found = sample_tree.Nearest(x, 4, idx, d2);
+  for (size_t n = 0; n < found; ++n) {
+    const int seg = samples.segment[idx[n]];
     for (int j = std::max(0, seg - 1); j <= std::min<int>(seg + 1, path.size() - 2); ++j) {
       best = std::min(best, DistanceToSegment(x, path[j], path[j + 1]));
     }

@@ -120,9 +120,11 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     const double limit2 = rep.trajectory_distance * rep.trajectory_distance;
     std::vector<int> nearest_sample(idx.size(), -1);  // -1: within the distance of the path
     internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
-      std::vector<double> d2;
-      const int s = sample_tree.Nearest(subset[j], 1, &d2)[0];
-      if (d2[0] > limit2) nearest_sample[j] = s;
+      unsigned s;
+      double d2;
+      if (sample_tree.Nearest(subset[j], 1, &s, &d2) == 1 && d2 > limit2) {
+        nearest_sample[j] = static_cast<int>(s);
+      }
     });
     std::vector<int> needed;  // samples whose centroid a far point is compared with
     {
