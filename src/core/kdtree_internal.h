@@ -91,8 +91,8 @@ class KdTree {
     while (!stack.empty()) {
       const Visit v = stack.back();
       stack.pop_back();
-      const bool whole = (v.lo.array() >= lo.array()).all() && (v.hi.array() <= hi.array()).all();
       if (v.node->child1 == nullptr && v.node->child2 == nullptr) {
+        const bool whole = inside(v.lo) && inside(v.hi);  // the leaf's box in the query's
         for (auto i = v.node->node_type.lr.left; i < v.node->node_type.lr.right; ++i) {
           const unsigned k = index_.vAcc[i];
           if (whole || inside(adaptor_.points[k])) {

@@ -219,8 +219,6 @@ double RoundHeight(double h, double tolerance) {
 
 }  // namespace
 
-namespace {}  // namespace
-
 std::pair<Vec3, Vec3> AxesAcross(const Vec3& up) {
   Vec3 e1 = up.unitOrthogonal();
   for (const Vec3 a : {Vec3::UnitX(), Vec3::UnitY()}) {
@@ -452,7 +450,6 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
     out.up = Vec3::UnitZ();
     out.source = "default";
   }
-
   return out;
 }
 
