@@ -280,6 +280,8 @@ void BindOptions(py::module_& m) {
       .field("keep_seed_segment", &InflationOptions::keep_seed_segment, "Keep the next seed in.")
       .field("seed_clearance_fraction", &InflationOptions::seed_clearance_fraction, "(0, 0.1].")
       .field("certificate_tolerance", &InflationOptions::certificate_tolerance, ">= 0.")
+      .field("round_gap_tolerance", &InflationOptions::round_gap_tolerance,
+             "Ellipsoid gap inside the rounds, [mvie.gap_tolerance, 1].")
       .field("mvie", &InflationOptions::mvie, "MvieOptions.")
       .done();
   Options<BuildOptions>(m, "BuildOptions",

@@ -148,9 +148,9 @@ double MinSlack(const Polytope& P, const Vec3& x) { return -P.SignedViolation(x)
 }  // namespace
 
 void MvieOptions::Validate() const {
-  if (!(gap_tolerance >= 1e-12 && gap_tolerance <= 1e-2)) {
+  if (!(gap_tolerance >= 1e-12 && gap_tolerance <= 1.0)) {
     throw OptionError("mvie.gap_tolerance", std::to_string(gap_tolerance),
-                      "1e-12 <= gap_tolerance <= 1e-2 (finer is beyond double precision)");
+                      "1e-12 <= gap_tolerance <= 1 (finer is beyond double precision)");
   }
   if (max_newton_iterations < 1) {
     throw OptionError("mvie.max_newton_iterations", std::to_string(max_newton_iterations),
@@ -174,24 +174,27 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     return result;
   }
 
-  // Feasible start: an ellipsoid shrunk about its centre until it fits with room to spare. The
-  // warm start where given, else the Dikin ellipsoid of the faces' log barrier at the interior
-  // point, {x : (x - c)^T H (x - c) <= 1} with H = sum a_i a_i^T / s_i^2, which already follows
-  // the polytope's shape (a ball would leave the first barrier stage much more to do).
-  auto fit = [&](const Mat3& C, const Vec3& d) {
+  // Feasible start: the warm start where given, else the Dikin ellipsoid of the faces' log
+  // barrier at the interior point, {x : (x - c)^T H (x - c) <= 1} with H = sum a_i a_i^T / s_i^2,
+  // which already follows the polytope's shape (a ball would leave the first barrier stage much
+  // more to do). The Dikin ellipsoid is shrunk about its centre until it fits with room to spare
+  // (reach 0.9). A warm start strictly inside is kept as it is: it is typically a solve of a
+  // nearby polytope or a looser solve of this one, near the central path, which shrinking would
+  // leave; only one reaching a face is shrunk.
+  auto fit = [&](const Mat3& C, const Vec3& d, double keep_below) {
     double reach = 0.0;
     for (int i = 0; i < m; ++i) {
       const Vec3 a = P.A().row(i).transpose();
       reach = std::max(reach, (C * a).norm() / (P.b()(i) - a.dot(d)));
     }
-    return Mat3(std::min(1.0, 0.9 / reach) * C);
+    return Mat3((reach < keep_below ? 1.0 : 0.9 / reach) * C);
   };
   Mat3 C0 = 0.5 * slack * Mat3::Identity();
   Vec3 d0 = interior;
   bool warm = false;
   if (start != nullptr && start->C.allFinite() && start->d.allFinite()) {
     if (MinSlack(P, start->d) > 0.0 && Eigen::LLT<Mat3>(start->C).info() == Eigen::Success) {
-      C0 = fit(start->C, start->d);
+      C0 = fit(start->C, start->d, 1.0 - 1e-6);
       d0 = start->d;
       warm = true;
     }
@@ -208,7 +211,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
       const Mat3 dikin = eig.eigenvectors() *
                          eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
                          eig.eigenvectors().transpose();
-      C0 = fit(dikin, interior);
+      C0 = fit(dikin, interior, 0.9);
     }
   }
 
@@ -216,15 +219,22 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   Vec9 x = Pack(C0, d0);
   double t = 1.0;
   constexpr double kMu = 20.0;  // barrier parameter growth per stage
-  // Intermediate stages are centred loosely (Newton decrement^2 / 2 below kLooseCentring, well
-  // inside Newton's quadratic region); the last one tightly, so its suboptimality adds at most
-  // kCentering / t to the duality-gap bound 2m / t (the cone barrier has parameter 2 per face).
-  constexpr double kLooseCentring = 0.02;
-  constexpr double kCentering = 1e-6;
+  // Intermediate stages are centred loosely (Newton decrement lambda with lambda^2 / 2 below
+  // kLooseCentring): they only lead to the last, whose point must be near enough to the central
+  // one for the gap bound. There lambda^2 / 2 <= kCentering (lambda <= 0.1), and a point with
+  // decrement lambda < 1 at parameter t is at most (nu + (lambda + sqrt(nu)) lambda / (1 - lambda))
+  // / t from the optimum, nu = 2m the barrier parameter (the cone barrier has 2 per face;
+  // Nesterov & Nemirovski's bound for approximately centred points).
+  constexpr double kLooseCentring = 0.25;
+  constexpr double kCentering = 0.005;
+  const double nu = 2.0 * m;
+  auto gap_times_t = [nu](double lambda) {
+    return nu + (lambda + std::sqrt(nu)) * lambda / (1.0 - lambda);
+  };
   // |C| beyond 1e12 times the start's size means the polytope is unbounded. Relative, so the
   // answer does not depend on the units (an absolute 1e12 cut maps at scale 1e12 short).
   const double unbounded = 1e12 * std::max(slack, C0.cwiseAbs().maxCoeff());
-  const double t_final = (2.0 * m + kCentering) / (0.5 * options.gap_tolerance);
+  const double t_final = gap_times_t(std::sqrt(2.0 * kCentering)) / (0.5 * options.gap_tolerance);
   int iterations = 0;
   Vec9 g, g0;
   Mat9 H;
@@ -287,7 +297,10 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
         return result;
       }
     }
-    result.gap_bound = (2.0 * m + std::max(centring, decrement2 / 2.0)) / t;
+    // The bound at the decrement reached (none beyond lambda = 1).
+    const double lambda = std::sqrt(decrement2);
+    result.gap_bound =
+        lambda < 1.0 ? gap_times_t(lambda) / t : std::numeric_limits<double>::infinity();
     if (!centred) {
       result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
                        " reached with gap bound " + std::to_string(result.gap_bound);

@@ -140,13 +140,73 @@ bool SegmentNormal(const Segment& g, const Vec3& p, const PlaneContext& ctx, dou
   return true;
 }
 
-// Adds separating faces to `P` for the obstacles (selected by `candidates`) that are not yet
-// `margin` outside it, nearest to the ellipsoid first. Returns the number of faces added and
-// sets *next_kept false if a face could not keep the next seed.
-int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs,
-                       const std::vector<int>& candidates, const PlaneContext& ctx, Polytope* P,
-                       bool* next_kept, bool* seed_blocked) {
-  // Only obstacles not yet `margin` outside the current faces need a face.
+// Obstacles as arrays, for the face step's passes: their two ends (equal for a point, which
+// then gives the same minimum as a segment) and their index in the ObstacleSet, points first.
+// Built once per inflation: every round starts from the same bounds, so the same obstacles.
+struct ObstacleArrays {
+  std::vector<double> x0, y0, z0, x1, y1, z1;
+  std::vector<int> index;
+  size_t num_points = 0;
+  size_t size() const { return index.size(); }
+  bool any_segment() const { return num_points < size(); }
+  // The obstacles of `which` (ascending) not `margin` beyond a face of P.
+  void Assign(const ObstacleSet& obs, const std::vector<int>& which, const Polytope& P,
+              double margin) {
+    for (std::vector<double>* v : {&x0, &y0, &z0, &x1, &y1, &z1}) v->clear();
+    index.clear();
+    num_points = 0;
+    for (int i : which) {
+      if (BeyondAFace(P, obs, i, margin)) continue;
+      const bool segment = obs.is_segment(i);
+      const Vec3& a = segment ? obs.segment(i).a : obs.points[i];
+      const Vec3& b = segment ? obs.segment(i).b : obs.points[i];
+      x0.push_back(a.x());
+      y0.push_back(a.y());
+      z0.push_back(a.z());
+      x1.push_back(b.x());
+      y1.push_back(b.y());
+      z1.push_back(b.z());
+      index.push_back(i);
+      if (!segment) ++num_points;
+    }
+  }
+};
+
+// Positions (into ObstacleArrays) of the obstacles still needing a face, with their keys (the
+// squared distance in the ellipsoid's unit-ball coordinates).
+struct Survivors {
+  std::vector<int> live;
+  std::vector<double> key;
+  // The position in `live` of the smallest key, ties to the smaller index.
+  size_t Nearest(const ObstacleArrays& o) const {
+    size_t best = 0;
+    for (size_t j = 1; j < live.size(); ++j) {
+      const double kj = key[live[j]], kb = key[live[best]];
+      if (kj < kb || (kj == kb && o.index[live[j]] < o.index[live[best]])) best = j;
+    }
+    return best;
+  }
+  // Drops the obstacle at position `chosen` and those with min over their ends of n . x - b >=
+  // margin, keeping the order of the rest. Without segments only the first ends are read.
+  template <bool kSegments>
+  void Retire(const ObstacleArrays& o, const Vec3& n, double b, double margin, int chosen) {
+    const double nx = n.x(), ny = n.y(), nz = n.z();
+    size_t kept = 0;
+    for (const int j : live) {
+      double lo = nx * o.x0[j] + ny * o.y0[j] + nz * o.z0[j];
+      if (kSegments) lo = std::min(lo, nx * o.x1[j] + ny * o.y1[j] + nz * o.z1[j]);
+      live[kept] = j;
+      kept += static_cast<size_t>(!(lo - b >= margin) & (j != chosen));
+    }
+    live.resize(kept);
+  }
+};
+
+// Adds separating faces to `P` for the obstacles of `o` (none `margin` outside P), nearest to
+// the ellipsoid first. Returns the number of faces added and sets *next_kept false if a face
+// could not keep the next seed.
+int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const ObstacleArrays& o,
+                       const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked) {
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
@@ -164,32 +224,31 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs,
     *key = (w + t * v).squaredNorm();
     return g.a + t * (g.b - g.a);
   };
-  // Remaining obstacles with their squared distance in the ellipsoid's unit-ball coordinates.
-  struct Item {
-    double key;
-    int index;
-  };
-  std::vector<Item> remaining;
-  remaining.reserve(candidates.size());
-  for (int i : candidates) {
-    if (BeyondAFace(*P, obs, i, ctx.margin)) continue;
-    double key;
-    touch(i, &key);
-    remaining.push_back({key, i});
-  }
-  // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
-  // separates. The next one is the nearest survivor, found while filtering, so no sort.
-  auto before = [](const Item& x, const Item& y) {
-    return x.key < y.key || (x.key == y.key && x.index < y.index);
-  };
-  size_t best = 0;
-  for (size_t j = 1; j < remaining.size(); ++j) {
-    if (before(remaining[j], remaining[best])) best = j;
+  thread_local Survivors remaining;
+  const size_t n = o.size();
+  remaining.key.resize(n);
+  remaining.live.resize(n);
+  {
+    const double q00 = Q(0, 0), q01 = Q(0, 1), q02 = Q(0, 2), q11 = Q(1, 1), q12 = Q(1, 2),
+                 q22 = Q(2, 2);
+    const double dx = E.d.x(), dy = E.d.y(), dz = E.d.z();
+    for (size_t j = 0; j < o.num_points; ++j) {
+      const double px = o.x0[j] - dx, py = o.y0[j] - dy, pz = o.z0[j] - dz;
+      const double u = q00 * px + q01 * py + q02 * pz;
+      const double v = q01 * px + q11 * py + q12 * pz;
+      const double w = q02 * px + q12 * py + q22 * pz;
+      remaining.key[j] = u * u + v * v + w * w;
+    }
+    for (size_t j = o.num_points; j < n; ++j) touch(o.index[j], &remaining.key[j]);
+    std::iota(remaining.live.begin(), remaining.live.end(), 0);
   }
   int added = 0;
   const double need = ctx.margin + ctx.clearance;
-  while (!remaining.empty()) {
-    const int chosen = remaining[best].index;
+  while (!remaining.live.empty()) {
+    // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
+    // separates.
+    const int position = remaining.live[remaining.Nearest(o)];
+    const int chosen = o.index[position];
     double key;
     const Vec3 p = touch(chosen, &key);
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
@@ -236,16 +295,12 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs,
         8.0 * std::numeric_limits<double>::epsilon() * (obs.L1(chosen) + ctx.margin + 1.0);
     P->AddFace(a, b);
     ++added;
-    // Keep the survivors of the new face, tracking the nearest of them.
-    size_t kept = 0;
-    best = 0;
-    for (const Item& item : remaining) {
-      if (item.index == chosen || obs.Lowest(a, item.index) - b >= ctx.margin) continue;
-      remaining[kept] = item;
-      if (kept == 0 || before(item, remaining[best])) best = kept;
-      ++kept;
+    // Keep the survivors of the new face.
+    if (o.any_segment()) {
+      remaining.Retire<true>(o, a, b, ctx.margin, position);
+    } else {
+      remaining.Retire<false>(o, a, b, ctx.margin, position);
     }
-    remaining.resize(kept);
   }
   return added;
 }
@@ -307,6 +362,10 @@ void InflationOptions::Validate() const {
                       "certificate_tolerance >= 0 and finite");
   }
   mvie.Validate();
+  if (!(round_gap_tolerance >= mvie.gap_tolerance && round_gap_tolerance <= 1.0)) {
+    throw OptionError("inflation.round_gap_tolerance", std::to_string(round_gap_tolerance),
+                      "mvie.gap_tolerance <= round_gap_tolerance <= 1");
+  }
 }
 
 Certificate CertifyRegion(const Polytope& P, const Points& points, const Segments& segments,
@@ -388,6 +447,10 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   const ObstacleSet checked{certify_points, segments};
   std::vector<int> all(working.size());
   std::iota(all.begin(), all.end(), 0);
+  // Every round starts from the bounds, so the obstacles beyond them are dropped once.
+  ObstacleArrays round_obstacles;
+  round_obstacles.Assign(working, all, bounds, options.margin);
+  ObstacleArrays repair_obstacles;
 
   // IRIS starts from a small ball at the seed.
   Ellipsoid E;
@@ -395,14 +458,16 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   E.d = seed;
   double log_det = E.LogDet();
   Polytope P = bounds;
+  MvieOptions round_mvie = options.mvie;
+  round_mvie.gap_tolerance = options.round_gap_tolerance;
   result.status = RegionStatus::kIterationLimit;
   for (int iter = 0; iter < options.max_iterations; ++iter) {
     Polytope trial = bounds;
     bool blocked = false;
     // Each iteration rebuilds its faces, so whether they keep the next seed starts afresh.
     next_kept = keep_next != nullptr;
-    AddSeparatingFaces(E, working, all, ctx, &trial, &next_kept, &blocked);
-    result.obstacles_tested += static_cast<long>(all.size());
+    AddSeparatingFaces(E, working, round_obstacles, ctx, &trial, &next_kept, &blocked);
+    result.obstacles_tested += static_cast<long>(round_obstacles.size());
     if (blocked) {
       // Only possible where the seed is within margin of an obstacle: checked above for
       // certify_points and segments; obstacles outside that set can still block.
@@ -410,7 +475,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       result.message = "an obstacle (point or frontier wall) lies within margin of the seed";
       return result;
     }
-    const MvieResult mvie = SolveMvie(trial, seed, options.mvie, &E);
+    const MvieResult mvie = SolveMvie(trial, seed, round_mvie, &E);
     result.newton_iterations += mvie.newton_iterations;
     result.iterations = iter + 1;
     P = std::move(trial);
@@ -444,7 +509,8 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     }
     bool blocked = false;
     const int before = P.num_faces();
-    AddSeparatingFaces(E, checked, violators, ctx, &P, &next_kept, &blocked);
+    repair_obstacles.Assign(checked, violators, P, options.margin);
+    AddSeparatingFaces(E, checked, repair_obstacles, ctx, &P, &next_kept, &blocked);
     result.obstacles_tested += static_cast<long>(violators.size());
     result.repair_faces += P.num_faces() - before;
     if (blocked) {
@@ -453,8 +519,8 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       return result;
     }
   }
-  if (result.repair_faces > 0) {
-    // The ellipsoid must be inscribed in the final polytope.
+  if (result.repair_faces > 0 || round_mvie.gap_tolerance > options.mvie.gap_tolerance) {
+    // The ellipsoid must be inscribed in the final polytope, and solved to the final tolerance.
     const MvieResult mvie = SolveMvie(P, seed, options.mvie, &E);
     result.newton_iterations += mvie.newton_iterations;
     if (std::isfinite(mvie.ellipsoid.LogDet())) E = mvie.ellipsoid;

@@ -599,6 +599,7 @@ json OptionsJson(const BuildOptions& o, const json& unset) {
             {"keep_seed_segment", o.inflation.keep_seed_segment},
             {"seed_clearance_fraction", o.inflation.seed_clearance_fraction},
             {"certificate_tolerance", o.inflation.certificate_tolerance},
+            {"round_gap_tolerance", o.inflation.round_gap_tolerance},
             {"mvie_gap_tolerance", o.inflation.mvie.gap_tolerance},
             {"mvie_max_newton_iterations", o.inflation.mvie.max_newton_iterations}}},
           {"observed_free",

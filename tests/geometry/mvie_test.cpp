@@ -119,6 +119,32 @@ TEST(Mvie, WarmStartReachesSameOptimum) {
   }
 }
 
+// A loose solve's gap bound holds against the tight optimum, and a tight solve warm-started from
+// the loose one (the IRIS rounds' polish) reaches that optimum in fewer Newton steps than a cold
+// start: a start strictly inside is kept, not shrunk off the central path.
+TEST(Mvie, LooseSolveBoundsItsGapAndWarmsAPolish) {
+  std::mt19937_64 rng(31);
+  MvieOptions loose;
+  loose.gap_tolerance = 0.2;
+  int cold_steps = 0, polish_steps = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Polytope P = test::RandomPolytope(&rng, 20);
+    const MvieResult l = SolveMvie(P, Vec3::Zero(), loose);
+    const MvieResult cold = SolveMvie(P, Vec3::Zero());
+    ASSERT_TRUE(l.converged && cold.converged) << l.message << " / " << cold.message;
+    const double shortfall = cold.ellipsoid.LogDet() - l.ellipsoid.LogDet();
+    EXPECT_GE(shortfall, -kLogDetTol);
+    EXPECT_LE(shortfall, l.gap_bound + kLogDetTol);
+    EXPECT_LE(l.gap_bound, loose.gap_tolerance);
+    const MvieResult polish = SolveMvie(P, Vec3::Zero(), {}, &l.ellipsoid);
+    ASSERT_TRUE(polish.converged) << polish.message;
+    EXPECT_NEAR(polish.ellipsoid.LogDet(), cold.ellipsoid.LogDet(), kLogDetTol);
+    cold_steps += cold.newton_iterations;
+    polish_steps += polish.newton_iterations;
+  }
+  EXPECT_LT(polish_steps, cold_steps * 3 / 4) << polish_steps << " against " << cold_steps;
+}
+
 TEST(Mvie, BadInputIsAStatusNotACrash) {
   const Polytope cube = Polytope::Box(-Vec3::Ones(), Vec3::Ones());
   const MvieResult outside = SolveMvie(cube, Vec3(2, 0, 0));

@@ -42,6 +42,26 @@ TEST(Iris, RandomCloudsCertified) {
   }
 }
 
+// The rounds solve the ellipsoid loosely (round_gap_tolerance); the returned one is polished: it
+// is the final polytope's inscribed ellipsoid to mvie.gap_tolerance, against a tight solve. The
+// rounds' own looseness would leave it up to round_gap_tolerance short.
+TEST(Iris, ReturnedEllipsoidIsPolished) {
+  std::mt19937_64 rng(7);
+  const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  InflationOptions o;
+  o.round_gap_tolerance = 0.2;  // far looser than the polish's 1e-3
+  for (int trial = 0; trial < 20; ++trial) {
+    Points kept;
+    for (const Vec3& p : RandomCloud(&rng, 100 + 20 * trial, 2.5))
+      if (p.norm() > 0.15) kept.push_back(p);
+    const InflationResult r = InflateRegion(Vec3::Zero(), nullptr, box, kept, kept, o);
+    ASSERT_NE(r.status, RegionStatus::kSeedBlocked) << r.message;
+    const MvieResult tight = SolveMvie(r.polytope, Vec3::Zero());
+    ASSERT_TRUE(tight.converged) << tight.message;
+    EXPECT_LE(tight.ellipsoid.LogDet() - r.ellipsoid.LogDet(), o.mvie.gap_tolerance);
+  }
+}
+
 // The k nearest are not enough: points beyond them are caught by certify-and-repair.
 TEST(Iris, RepairsPointsTheNearestMissed) {
   std::mt19937_64 rng(3);
@@ -249,6 +269,15 @@ TEST(Iris, OptionsValidated) {
   o = InflationOptions();
   o.max_iterations = 0;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "max_iterations");
+  o = InflationOptions();
+  o.round_gap_tolerance = 2.0;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "inflation.round_gap_tolerance = 2");
+  o.round_gap_tolerance = 0.5 * o.mvie.gap_tolerance;  // tighter than the final polish
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError,
+                                "mvie.gap_tolerance <= round_gap_tolerance <= 1");
+  o = InflationOptions();
+  o.mvie.gap_tolerance = 1.5;
+  NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "mvie.gap_tolerance = 1.5");
 }
 
 }  // namespace

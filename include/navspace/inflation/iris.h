@@ -62,8 +62,16 @@ struct InflationOptions {
   double seed_clearance_fraction = 1e-4;
   /// Points within margin - certificate_tolerance count as violations (map units, >= 0).
   double certificate_tolerance = 1e-9;
-  /// The ellipsoid step. Its gap tolerance (absolute, on log det) defaults looser than the
-  /// solver's own: the outer loop stops at volume_growth_tolerance, far above it.
+  /// Gap tolerance (absolute, on log det) of the ellipsoid step inside the rounds. A round's
+  /// ellipsoid only places the next round's faces, which are tangent to its level sets: they
+  /// depend on its centre and shape, not on its scale. A looser solve stays further from the
+  /// faces, which biases the regions a little: on the built-in world 0.2 instead of 0.01 saves a
+  /// quarter of the inflation time and loses half a point of coverage. The returned ellipsoid is
+  /// polished to `mvie.gap_tolerance`. [mvie.gap_tolerance, 1].
+  double round_gap_tolerance = 0.01;
+  /// The ellipsoid step of the returned ellipsoid. Its gap tolerance (absolute, on log det)
+  /// defaults looser than the solver's own: the outer loop stops at volume_growth_tolerance,
+  /// far above it.
   MvieOptions mvie = DefaultMvie();
   static MvieOptions DefaultMvie() {
     MvieOptions o;
