@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -33,23 +35,17 @@ Vec9 Pack(const Mat3& C, const Vec3& d) {
 // The barrier objective
 //   f_t(x) = t (-log det C) - sum_i log(s_i^2 - |C a_i|^2),   s_i = b_i - a_i . d > 0,
 // whose terms are the standard self-concordant barrier of the second-order cone |C a_i| <= s_i
-// (parameter 2 per face), so damped Newton needs few steps per stage. Evaluated for all faces
-// at once: V = A C (row i is C a_i, C symmetric), s = b - A d.
+// (parameter 2 per face), so damped Newton needs few steps per stage. Evaluated face by face in
+// one pass (v = C a_i, C symmetric): at a few dozen faces, matrix products' packing would cost
+// more than the arithmetic.
 class Barrier {
  public:
   explicit Barrier(const Polytope& P)
-      : A_(P.A()), b_(P.b()), m_(P.num_faces()), G_(9, m_), V_(m_, 3), s_(m_), q_(m_), w_(m_) {
-    // tr(E_k E_l S) for the symmetric basis E_k of the six entries of C: the Gauss-Newton block
-    // sum_i w_i M_i^T M_i, with M_i c = C a_i, is linear in S = sum_i w_i a_i a_i^T.
-    for (int k = 0; k < 6; ++k) {
-      E_[k].setZero();
-      E_[k](kRow[k], kCol[k]) = 1.0;
-      E_[k](kCol[k], kRow[k]) = 1.0;
-    }
-    for (int k = 0; k < 6; ++k) {
-      for (int l = 0; l < 6; ++l) EE_[k][l] = E_[k] * E_[l];
-    }
-  }
+      : a0_(P.A().col(0).data()),
+        a1_(P.A().col(1).data()),
+        a2_(P.A().col(2).data()),
+        b_(P.b().data()),
+        m_(P.num_faces()) {}
 
   // +inf outside the domain.
   double Value(const Vec9& x, double t) const {
@@ -59,87 +55,133 @@ class Barrier {
     const Mat3& L = llt.matrixL();
     const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1) * L(2, 2));
     if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
-    // Workspace members are reused: no allocation per evaluation.
-    s_.matrix().noalias() = b_ - A_ * x.tail<3>();
-    V_.noalias() = A_ * C;
-    q_ = s_.square() - V_.rowwise().squaredNorm().array();
-    if (!(s_.minCoeff() > 0.0) || !(q_.minCoeff() > 0.0)) {
-      return std::numeric_limits<double>::infinity();
+    // sum log q_i as the log of a product kept in range: each q_i split into mantissa in
+    // [1, 2) and exponent (from its bits), the mantissas multiplied in groups of 16 (below
+    // 2^16), so a few logarithms instead of one per face.
+    double sum_log = 0.0, product = 1.0;
+    long exponent = 0;
+    int grouped = 0;
+    for (int i = 0; i < m_; ++i) {
+      const double ax = a0_[i], ay = a1_[i], az = a2_[i];
+      const double vx = x(0) * ax + x(3) * ay + x(4) * az;
+      const double vy = x(3) * ax + x(1) * ay + x(5) * az;
+      const double vz = x(4) * ax + x(5) * ay + x(2) * az;
+      const double s = b_[i] - (ax * x(6) + ay * x(7) + az * x(8));
+      const double q = s * s - (vx * vx + vy * vy + vz * vz);
+      if (!(s > 0.0) || !(q >= std::numeric_limits<double>::min()) ||
+          !(q < std::numeric_limits<double>::infinity())) {
+        if (!(s > 0.0) || !(q > 0.0) || !(q < std::numeric_limits<double>::infinity())) {
+          return std::numeric_limits<double>::infinity();
+        }
+        sum_log += std::log(q);  // subnormal: no exponent field to split off
+        continue;
+      }
+      std::uint64_t bits;
+      std::memcpy(&bits, &q, sizeof bits);
+      exponent += static_cast<long>((bits >> 52) & 0x7ff) - 1023;
+      bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+      double mantissa;
+      std::memcpy(&mantissa, &bits, sizeof mantissa);
+      product *= mantissa;
+      if (++grouped == 16) {
+        sum_log += std::log(product);
+        product = 1.0;
+        grouped = 0;
+      }
     }
-    return -t * log_det - q_.log().sum();
+    sum_log += std::log(product) + static_cast<double>(exponent) * kLn2;
+    return -t * log_det - sum_log;
   }
 
   // Gradient g and Hessian H of f_t at x (in the domain), and g0, the gradient of -log det C
   // alone (for the central-path tangent).
-  void Derivatives(const Vec9& x, double t, Vec9* g, Mat9* H, Vec9* g0) {
+  void Derivatives(const Vec9& x, double t, Vec9* g, Mat9* H, Vec9* g0) const {
     const Mat3 C = UnpackC(x);
     const Mat3 Q = C.inverse();
-    // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l).
-    Mat3 QE[6];
+    // -log q_i: grad q_i = (-2 M_i^T v_i, -2 s_i a_i), hess q_i = blockdiag(-2 M_i^T M_i, 2 a a^T)
+    // with M_i c = C a_i; grad(-log q) = -grad q / q, hess(-log q) = grad q grad q^T / q^2 -
+    // hess q / q. Summed face by face: the gradients gi = -grad q_i / q_i, the lower triangle of
+    // sum gi gi^T, and S = sum_i (2 / q_i) a_i a_i^T (lower triangle), in which the
+    // Gauss-Newton block sum_i w_i M_i^T M_i is linear.
+    double gs[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double gg[9][9] = {};
+    double s00 = 0, s10 = 0, s20 = 0, s11 = 0, s21 = 0, s22 = 0;
+    for (int i = 0; i < m_; ++i) {
+      const double ax = a0_[i], ay = a1_[i], az = a2_[i];
+      const double vx = x(0) * ax + x(3) * ay + x(4) * az;
+      const double vy = x(3) * ax + x(1) * ay + x(5) * az;
+      const double vz = x(4) * ax + x(5) * ay + x(2) * az;
+      const double s = b_[i] - (ax * x(6) + ay * x(7) + az * x(8));
+      const double q = s * s - (vx * vx + vy * vy + vz * vz);
+      const double w = 2.0 / q;
+      const double ws = w * s;
+      const double gi[9] = {w * ax * vx,
+                            w * ay * vy,
+                            w * az * vz,
+                            w * (ay * vx + ax * vy),
+                            w * (az * vx + ax * vz),
+                            w * (az * vy + ay * vz),
+                            ws * ax,
+                            ws * ay,
+                            ws * az};
+      for (int c = 0; c < 9; ++c) {
+        gs[c] += gi[c];
+        for (int r = c; r < 9; ++r) gg[c][r] += gi[r] * gi[c];
+      }
+      const double wx = w * ax, wy = w * ay, wz = w * az;
+      s00 += wx * ax;
+      s10 += wy * ax;
+      s20 += wz * ax;
+      s11 += wy * ay;
+      s21 += wz * ay;
+      s22 += wz * az;
+    }
+    const double S[3][3] = {{s00, s10, s20}, {s10, s11, s21}, {s20, s21, s22}};
+    // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l), E_k the symmetric basis of the
+    // six entries of C (one 1 on the diagonal, or two off it). With E_k = sum over its entries
+    // (p, q) of e_p e_q^T: tr(Q E_k Q E_l) = sum Q_qr Q_sp and tr(E_k E_l S) = sum [q = r] S_sp
+    // over (p, q) in k, (r, s) in l.
     for (int k = 0; k < 6; ++k) {
-      QE[k] = Q * E_[k];
-      (*g0)(k) = -QE[k].trace();
+      double trace = 0.0;
+      for (int e = 0; e < kEntries[k]; ++e) trace += Q(kEntry[k][e][1], kEntry[k][e][0]);
+      (*g0)(k) = -trace;
     }
     g0->tail<3>().setZero();
-    H->setZero();
+    for (int k = 0; k < 9; ++k) (*g)(k) = t * (*g0)(k) + gs[k];
+    for (int c = 0; c < 9; ++c) {
+      for (int r = c; r < 9; ++r) (*H)(r, c) = gg[c][r];
+    }
     for (int k = 0; k < 6; ++k) {
       for (int l = k; l < 6; ++l) {
-        const double h = t * (QE[k].array() * QE[l].transpose().array()).sum();
-        (*H)(k, l) = h;
-        (*H)(l, k) = h;
+        double qq = 0.0, gn = 0.0;
+        for (int e = 0; e < kEntries[k]; ++e) {
+          const int p = kEntry[k][e][0], q = kEntry[k][e][1];
+          for (int f = 0; f < kEntries[l]; ++f) {
+            const int r = kEntry[l][f][0], s = kEntry[l][f][1];
+            qq += Q(q, r) * Q(s, p);
+            if (q == r) gn += S[s][p];
+          }
+        }
+        (*H)(l, k) += t * qq + gn;
       }
     }
-    // -log q_i: grad q_i = (-2 M_i^T v_i, -2 s_i a_i), hess q_i = blockdiag(-2 M_i^T M_i, 2 a a^T);
-    // grad(-log q) = -grad q / q, hess(-log q) = grad q grad q^T / q^2 - hess q / q.
-    V_.noalias() = A_ * C;
-    s_.matrix().noalias() = b_ - A_ * x.tail<3>();
-    const Eigen::ArrayXd& s = s_;
-    q_ = s_.square() - V_.rowwise().squaredNorm().array();
-    const auto a0 = A_.col(0).array(), a1 = A_.col(1).array(), a2 = A_.col(2).array();
-    const auto v0 = V_.col(0).array(), v1 = V_.col(1).array(), v2 = V_.col(2).array();
-    // Columns of G: -grad q_i / q_i = (2 M_i^T v_i, 2 s_i a_i) / q_i.
-    w_ = 2.0 * q_.inverse();
-    const Eigen::ArrayXd& w = w_;
-    G_.row(0) = (w * a0 * v0).matrix().transpose();
-    G_.row(1) = (w * a1 * v1).matrix().transpose();
-    G_.row(2) = (w * a2 * v2).matrix().transpose();
-    G_.row(3) = (w * (a1 * v0 + a0 * v1)).matrix().transpose();
-    G_.row(4) = (w * (a2 * v0 + a0 * v2)).matrix().transpose();
-    G_.row(5) = (w * (a2 * v1 + a1 * v2)).matrix().transpose();
-    G_.row(6) = (w * s * a0).matrix().transpose();
-    G_.row(7) = (w * s * a1).matrix().transpose();
-    G_.row(8) = (w * s * a2).matrix().transpose();
-    *g = t * (*g0) + G_.rowwise().sum();
-    // H += G G^T and S = sum_i (2 / q_i) a_i a_i^T, face by face into the lower triangles: at
-    // a few dozen faces the general matrix product's packing costs more than the products.
-    Mat9 GG = Mat9::Zero();
-    Mat3 S = Mat3::Zero();
-    for (int i = 0; i < m_; ++i) {
-      const Vec9 gi = G_.col(i);
-      for (int c = 0; c < 9; ++c) GG.col(c).tail(9 - c) += gi(c) * gi.tail(9 - c);
-      const Vec3 ai = A_.row(i).transpose();
-      for (int c = 0; c < 3; ++c) S.col(c).tail(3 - c) += (w(i) * ai(c)) * ai.tail(3 - c);
+    for (int c = 0; c < 3; ++c) {
+      for (int r = c; r < 3; ++r) (*H)(6 + r, 6 + c) -= S[r][c];
     }
-    *H += GG.selfadjointView<Eigen::Lower>();
-    S = S.selfadjointView<Eigen::Lower>();
-    for (int k = 0; k < 6; ++k) {
-      for (int l = 0; l < 6; ++l) (*H)(k, l) += (EE_[k][l].array() * S.array()).sum();
-    }
-    H->bottomRightCorner<3, 3>() -= S;
+    *H = H->selfadjointView<Eigen::Lower>();
   }
 
  private:
-  static constexpr int kRow[6] = {0, 1, 2, 0, 0, 1};
-  static constexpr int kCol[6] = {0, 1, 2, 1, 2, 2};
-  const Polytope::MatrixX3& A_;
-  const Eigen::VectorXd& b_;
+  static constexpr double kLn2 = 0.69314718055994530942;
+  // The entries (row, column) of the basis matrices E_k: C00, C11, C22, C01, C02, C12.
+  static constexpr int kEntries[6] = {1, 1, 1, 2, 2, 2};
+  static constexpr int kEntry[6][2][2] = {{{0, 0}, {0, 0}}, {{1, 1}, {1, 1}}, {{2, 2}, {2, 2}},
+                                          {{0, 1}, {1, 0}}, {{0, 2}, {2, 0}}, {{1, 2}, {2, 1}}};
+  const double* a0_;
+  const double* a1_;
+  const double* a2_;
+  const double* b_;
   int m_;
-  Eigen::Matrix<double, 9, Eigen::Dynamic> G_;
-  mutable Eigen::Matrix<double, Eigen::Dynamic, 3> V_;
-  mutable Eigen::ArrayXd s_, q_;
-  Eigen::ArrayXd w_;
-  Mat3 E_[6];
-  Mat3 EE_[6][6];
 };
 
 // Smallest slack of the polytope at x and its face.
