@@ -72,10 +72,11 @@ struct SeedProblem {
   bool has_next = false;
   Vec3 next = Vec3::Zero();
   /// Kept points within the box grown by margin, as indices into the input points (stable as a
-  /// live map grows: its input is a prefix of the next): the k_nearest nearest first, in order
-  /// (ties by index), then the rest by index. Indices, not points: on a map the box covers whole,
-  /// every seed holds every point, and 24 bytes each freshly allocated cost more in page faults
-  /// than the gathering (the solve centres them in a buffer of its own thread).
+  /// live map grows: its input is a prefix of the next): the k_nearest nearest first (at the
+  /// k-th distance the first by index), then the rest, each part by index. Indices, not points: on
+  /// a map the box covers whole, every seed holds every point, and 24 bytes each freshly allocated
+  /// cost more in page faults than the gathering (the solve centres them in a buffer of its own
+  /// thread).
   std::vector<int> in_reach;
   /// Frontier walls that meet the box grown by margin, as indices into the run's walls
   /// (PipelineState::walls), ascending.

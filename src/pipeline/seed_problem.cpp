@@ -48,15 +48,14 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   // as integers.
   thread_local std::vector<int> inside;
   thread_local std::vector<std::uint64_t> d2, kth;
-  thread_local std::vector<std::pair<std::uint64_t, int>> nearest;
   tree.WithinBox(lo, hi, &inside);  // by index
   d2.resize(inside.size());
   for (size_t t = 0; t < inside.size(); ++t) {
     const double v = (obstacles[inside[t]] - p.origin).squaredNorm();
     std::memcpy(&d2[t], &v, sizeof v);
   }
-  // The k nearest in order (the inflation reads them), the rest by index (only the certificate
-  // reads them): both a function of the point set, at a fraction of a full sort. The k nearest
+  // The k nearest first (the inflation reads them), then the rest (only the certificate reads
+  // them), each by index: a function of the point set, at a fraction of a sort. The k nearest
   // are those below the k-th smallest distance and, at it, the first by index.
   const size_t k = std::min(inside.size(), nearest_ordered);
   std::uint64_t cut = std::numeric_limits<std::uint64_t>::max();
@@ -68,19 +67,16 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
     at_cut = k - static_cast<size_t>(std::count_if(kth.begin(), kth.begin() + k,
                                                    [&](std::uint64_t x) { return x < cut; }));
   }
-  nearest.clear();
   p.in_reach.resize(inside.size());
-  size_t rest = k;
+  size_t first = 0, rest = k;
   for (size_t t = 0; t < inside.size(); ++t) {
     if (d2[t] < cut || (d2[t] == cut && at_cut > 0)) {
       if (d2[t] == cut) --at_cut;
-      nearest.emplace_back(d2[t], kept_idx[inside[t]]);
+      p.in_reach[first++] = kept_idx[inside[t]];
     } else {
       p.in_reach[rest++] = kept_idx[inside[t]];
     }
   }
-  std::sort(nearest.begin(), nearest.end());
-  for (size_t t = 0; t < k; ++t) p.in_reach[t] = nearest[t].second;
   if (walls.tree.size() > 0) p.walls_in_reach = WallsInReach(p.origin, reach, walls);
   return p;
 }
