@@ -4,7 +4,8 @@
 #include "navspace/core/error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
+#include <CGAL/Convex_hull_3/internal/Indexed_triangle_set.h>
+#include <CGAL/Convex_hull_traits_3.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <Eigen/LU>
@@ -23,17 +24,16 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
-using Mesh = CGAL::Surface_mesh<Point3>;
 
-// Intersection of three face planes, or false if they are (nearly) parallel.
+// Intersection of three face planes (unit normals), or false if they are (nearly) parallel:
+// Cramer's rule, x = (b_i n_j x n_k + b_j n_k x n_i + b_k n_i x n_j) / (n_i . n_j x n_k).
 bool IntersectPlanes(const Polytope& P, int i, int j, int k, Vec3* x) {
-  Mat3 M;
-  M.row(0) = P.A().row(i);
-  M.row(1) = P.A().row(j);
-  M.row(2) = P.A().row(k);
-  const Eigen::FullPivLU<Mat3> lu(M);
-  if (lu.rank() < 3 || std::abs(M.determinant()) < 1e-12) return false;
-  *x = lu.solve(Vec3(P.b()(i), P.b()(j), P.b()(k)));
+  const Vec3 ni = P.A().row(i).transpose(), nj = P.A().row(j).transpose(),
+             nk = P.A().row(k).transpose();
+  const Vec3 jk = nj.cross(nk), ki = nk.cross(ni), ij = ni.cross(nj);
+  const double det = ni.dot(jk);
+  if (!(std::abs(det) >= 1e-12)) return false;
+  *x = (P.b()(i) * jk + P.b()(j) * ki + P.b()(k) * ij) / det;
   return x->allFinite();
 }
 
@@ -64,9 +64,20 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     face_of_dual.emplace(std::array<double, 3>{y.x(), y.y(), y.z()}, i);
   }
   auto dual_of = [&](int i) { return Vec3(dual[i].x(), dual[i].y(), dual[i].z()); };
-  Mesh hull;
-  CGAL::convex_hull_3(dual.begin(), dual.end(), hull);
-  if (hull.number_of_faces() < 4) {
+  // The hull as an indexed triangle set (outward, counterclockwise): lighter than a halfedge
+  // mesh, and all the walk below needs. CGAL 5.5's public overload for it runs quickhull with
+  // the kernel's own traits, whose inexact plane constructions left degenerate facets where
+  // faces nearly coincide; the traits with exact plane predicates, the mesh overload's default,
+  // go in here through the same adaptor.
+  std::vector<Point3> hull_points;
+  std::vector<std::array<std::size_t, 3>> hull_triangles;
+  {
+    CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<Point3>,
+                                                        std::vector<std::array<std::size_t, 3>>>
+        its(hull_points, hull_triangles);
+    CGAL::convex_hull_3(dual.begin(), dual.end(), its, CGAL::Convex_hull_traits_3<Kernel>());
+  }
+  if (hull_triangles.size() < 4) {
     throw InputError("ComputePolytopeMesh: polytope is unbounded (dual hull is flat)");
   }
   // Bounded iff the face normals positively span space: the origin strictly inside the dual
@@ -80,18 +91,21 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     }
     const Point3 centroid(cx / m, cy / m, cz / m);
     const Point3 origin(0.0, 0.0, 0.0);
-    for (Mesh::Face_index f : hull.faces()) {
-      Point3 q[3];
-      int n = 0;
-      for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull))
-        q[n++] = hull.point(v);
-      const CGAL::Orientation o = CGAL::orientation(q[0], q[1], q[2], origin);
-      if (o == CGAL::COPLANAR || o != CGAL::orientation(q[0], q[1], q[2], centroid)) {
+    for (const auto& t : hull_triangles) {
+      const Point3 &q0 = hull_points[t[0]], &q1 = hull_points[t[1]], &q2 = hull_points[t[2]];
+      const CGAL::Orientation o = CGAL::orientation(q0, q1, q2, origin);
+      if (o == CGAL::COPLANAR || o != CGAL::orientation(q0, q1, q2, centroid)) {
         throw InputError(
             "ComputePolytopeMesh: polytope is unbounded (its face normals do "
             "not positively span space)");
       }
     }
+  }
+  // The polytope face of each hull vertex.
+  std::vector<int> face_of_vertex(hull_points.size());
+  for (size_t v = 0; v < hull_points.size(); ++v) {
+    const Point3& p = hull_points[v];
+    face_of_vertex[v] = face_of_dual.at({p.x(), p.y(), p.z()});
   }
 
   PolytopeMesh out;
@@ -100,20 +114,16 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   // facets by their sorted face triple, polygons by face, each from its lowest vertex. The
   // result is then a function of P and `interior` alone.
   std::vector<std::pair<std::array<int, 3>, int>> facets;  // sorted face triple, facet index
-  facets.reserve(hull.num_faces());
-  for (Mesh::Face_index f : hull.faces()) {
+  facets.reserve(hull_triangles.size());
+  for (size_t f = 0; f < hull_triangles.size(); ++f) {
     std::array<int, 3> face_ids;
-    int n = 0;
-    for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
-      const Point3& p = hull.point(v);
-      face_ids[n++] = face_of_dual.at({p.x(), p.y(), p.z()});
-    }
+    for (int c = 0; c < 3; ++c) face_ids[c] = face_of_vertex[hull_triangles[f][c]];
     std::sort(face_ids.begin(), face_ids.end());
-    facets.emplace_back(face_ids, static_cast<int>(f.idx()));
+    facets.emplace_back(face_ids, static_cast<int>(f));
   }
   std::sort(facets.begin(), facets.end());
   // One primal vertex per dual facet: the point where its three faces meet.
-  std::vector<int> vertex_of_facet(hull.num_faces(), -1);
+  std::vector<int> vertex_of_facet(hull_triangles.size(), -1);
   for (const auto& [face_ids, facet] : facets) {
     Vec3 x;
     if (!IntersectPlanes(P, face_ids[0], face_ids[1], face_ids[2], &x)) {
@@ -126,20 +136,37 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     vertex_of_facet[facet] = FindOrAdd(&out.vertices, x, merge_tolerance);
   }
 
-  // One primal face polygon per dual vertex: the facets around it, in order, from its lowest
+  // One primal face polygon per dual vertex: the facets around it, in order (counterclockwise
+  // seen from outside: facet (v, a, b) is followed by the facet (v, b, c)), from its lowest
   // vertex; the faces in order.
-  std::vector<std::pair<int, Mesh::Vertex_index>> by_face;
-  for (Mesh::Vertex_index v : hull.vertices()) {
-    const Point3& p = hull.point(v);
-    by_face.emplace_back(face_of_dual.at({p.x(), p.y(), p.z()}), v);
+  struct Corner {
+    size_t after, before;  // the facet's next and previous vertex after v, counterclockwise
+    int facet;
+  };
+  std::vector<std::vector<Corner>> corners(hull_points.size());
+  for (size_t f = 0; f < hull_triangles.size(); ++f) {
+    const auto& t = hull_triangles[f];
+    for (int c = 0; c < 3; ++c) {
+      corners[t[c]].push_back({t[(c + 1) % 3], t[(c + 2) % 3], static_cast<int>(f)});
+    }
   }
+  std::vector<std::pair<int, size_t>> by_face;
+  for (size_t v = 0; v < hull_points.size(); ++v) by_face.emplace_back(face_of_vertex[v], v);
   std::sort(by_face.begin(), by_face.end());
   for (const auto& [face, v] : by_face) {
+    const std::vector<Corner>& ring = corners[v];
     std::vector<int> polygon;
-    for (Mesh::Face_index f : CGAL::faces_around_target(hull.halfedge(v), hull)) {
-      if (f == Mesh::null_face()) continue;
-      const int id = vertex_of_facet[f.idx()];
+    size_t at = 0;
+    for (size_t step = 0; step < ring.size(); ++step) {
+      const int id = vertex_of_facet[ring[at].facet];
       if (polygon.empty() || (polygon.back() != id && polygon.front() != id)) polygon.push_back(id);
+      // The facet after this one around v shares its edge (v, after).
+      size_t next = ring.size();
+      for (size_t r = 0; r < ring.size(); ++r) {
+        if (ring[r].before == ring[at].after) next = r;
+      }
+      if (next == ring.size()) break;  // not a closed fan: cannot happen on a closed hull
+      at = next;
     }
     if (polygon.size() < 3) continue;
     std::rotate(polygon.begin(), std::min_element(polygon.begin(), polygon.end()), polygon.end());
