@@ -318,10 +318,28 @@ Certificate Check(const Polytope& P, const Points& points, const Segments& segme
   Certificate c;
   c.min_point_clearance = std::numeric_limits<double>::infinity();
   const double violating = margin - tolerance;
+  const double* a0 = P.A().col(0).data();
+  const double* a1 = P.A().col(1).data();
+  const double* a2 = P.A().col(2).data();
+  const double* b = P.b().data();
+  const int m = P.num_faces();
+  int hint = 0;  // the face that last had a point beyond the level: nearby points often share it
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
-    // Exact where it matters: a value at or above both levels changes neither the minimum nor
-    // the count.
-    const double v = P.SignedViolationBelow(points[i], std::max(c.min_point_clearance, violating));
+    // max_f (a_f . p - b_f), exact where it matters: a value at or above both levels changes
+    // neither the minimum nor the count, so the scan stops at the first such face (from the
+    // hint on, cyclically), as Polytope::SignedViolationBelow does from the first face.
+    const double level = std::max(c.min_point_clearance, violating);
+    const double x = points[i].x(), y = points[i].y(), z = points[i].z();
+    double v = -std::numeric_limits<double>::infinity();
+    for (int k = 0, f = hint; k < m; ++k, f = f + 1 == m ? 0 : f + 1) {
+      const double value = a0[f] * x + a1[f] * y + a2[f] * z - b[f];
+      if (value >= level) {
+        v = value;
+        hint = f;
+        break;
+      }
+      v = std::max(v, value);
+    }
     c.min_point_clearance = std::min(c.min_point_clearance, v);
     if (v < violating) {
       ++c.violations;
