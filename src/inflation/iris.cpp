@@ -423,8 +423,11 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
 
   // An obstacle within margin of the seed blocks it: no region can both hold the seed and
   // exclude it.
+  // Squared, as every point is tested: a point within rounding of `need` that passes here
+  // still cannot get a face keeping the seed `need` inside, and blocks it there.
+  const double need_squared = need * need;
   for (const Vec3& p : certify_points) {
-    if ((p - seed).norm() <= need) {
+    if ((p - seed).squaredNorm() <= need_squared) {
       result.status = RegionStatus::kSeedBlocked;
       result.message = "a kept point lies within margin of the seed";
       return result;
@@ -445,8 +448,12 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       -bounds.SignedViolation(*next_seed) > clearance) {
     const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
     bool free = true;
+    // SquaredDistanceToSegment with the segment's terms taken out of the loop.
+    const Vec3 dir = *next_seed - seed;
+    const double len2 = dir.squaredNorm();
     for (const Vec3& p : certify_points) {
-      if (SquaredDistanceToSegment(p, seed, *next_seed) <= need2) {
+      const double t = len2 > 0.0 ? std::clamp((p - seed).dot(dir) / len2, 0.0, 1.0) : 0.0;
+      if ((seed + t * dir - p).squaredNorm() <= need2) {
         free = false;
         break;
       }
