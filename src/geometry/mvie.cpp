@@ -62,12 +62,8 @@ class Barrier {
     long exponent = 0;
     int grouped = 0;
     for (int i = 0; i < m_; ++i) {
-      const double ax = a0_[i], ay = a1_[i], az = a2_[i];
-      const double vx = x(0) * ax + x(3) * ay + x(4) * az;
-      const double vy = x(3) * ax + x(1) * ay + x(5) * az;
-      const double vz = x(4) * ax + x(5) * ay + x(2) * az;
-      const double s = b_[i] - (ax * x(6) + ay * x(7) + az * x(8));
-      const double q = s * s - (vx * vx + vy * vy + vz * vz);
+      const FaceTerms f = Face(x, i);
+      const double s = f.s, q = f.q;
       if (!(s > 0.0) || !(q >= std::numeric_limits<double>::min()) ||
           !(q < std::numeric_limits<double>::infinity())) {
         if (!(s > 0.0) || !(q > 0.0) || !(q < std::numeric_limits<double>::infinity())) {
@@ -107,12 +103,9 @@ class Barrier {
     double gg[9][9] = {};
     double s00 = 0, s10 = 0, s20 = 0, s11 = 0, s21 = 0, s22 = 0;
     for (int i = 0; i < m_; ++i) {
-      const double ax = a0_[i], ay = a1_[i], az = a2_[i];
-      const double vx = x(0) * ax + x(3) * ay + x(4) * az;
-      const double vy = x(3) * ax + x(1) * ay + x(5) * az;
-      const double vz = x(4) * ax + x(5) * ay + x(2) * az;
-      const double s = b_[i] - (ax * x(6) + ay * x(7) + az * x(8));
-      const double q = s * s - (vx * vx + vy * vy + vz * vz);
+      const FaceTerms f = Face(x, i);
+      const double ax = f.ax, ay = f.ay, az = f.az, vx = f.vx, vy = f.vy, vz = f.vz;
+      const double s = f.s, q = f.q;
       const double w = 2.0 / q;
       const double ws = w * s;
       const double gi[9] = {w * ax * vx,
@@ -172,6 +165,23 @@ class Barrier {
   }
 
  private:
+  // Face i's normal a, v = C a, s = b - a . d and q = s^2 - |v|^2 at x.
+  struct FaceTerms {
+    double ax, ay, az, vx, vy, vz, s, q;
+  };
+  FaceTerms Face(const Vec9& x, int i) const {
+    FaceTerms f;
+    f.ax = a0_[i];
+    f.ay = a1_[i];
+    f.az = a2_[i];
+    f.vx = x(0) * f.ax + x(3) * f.ay + x(4) * f.az;
+    f.vy = x(3) * f.ax + x(1) * f.ay + x(5) * f.az;
+    f.vz = x(4) * f.ax + x(5) * f.ay + x(2) * f.az;
+    f.s = b_[i] - (f.ax * x(6) + f.ay * x(7) + f.az * x(8));
+    f.q = f.s * f.s - (f.vx * f.vx + f.vy * f.vy + f.vz * f.vz);
+    return f;
+  }
+
   static constexpr double kLn2 = 0.69314718055994530942;
   // The entries (row, column) of the basis matrices E_k: C00, C11, C22, C01, C02, C12.
   static constexpr int kEntries[6] = {1, 1, 1, 2, 2, 2};
