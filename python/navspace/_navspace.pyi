@@ -1,4 +1,4 @@
-#Type stubs of the extension module navspace._navspace(python / src/*.cpp), for editors and type
+# Type stubs of the extension module navspace._navspace (python/src/*.cpp), for editors and type
 # checkers. tests/python/test_stubs.py checks that every name and attribute here exists at run
 # time and the other way round.
 from os import PathLike

@@ -309,7 +309,8 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     const double centring = last_stage ? kCentering : kLooseCentring;
     // Centre for the current t by damped Newton.
     bool centred = false;
-    double decrement2 = 0.0;
+    // Unknown (no bound) until a Newton step of this stage computes it.
+    double decrement2 = std::numeric_limits<double>::infinity();
     Eigen::LLT<Mat9> llt;
     while (iterations < options.max_newton_iterations) {
       barrier.Derivatives(x, t, &g, &H, &g0);
@@ -354,8 +355,12 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     result.gap_bound =
         lambda < 1.0 ? gap_times_t(lambda) / t : std::numeric_limits<double>::infinity();
     if (!centred) {
-      result.message = "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
-                       " reached with gap bound " + std::to_string(result.gap_bound);
+      result.message =
+          (iterations >= options.max_newton_iterations
+               ? "Newton iteration limit " + std::to_string(options.max_newton_iterations) +
+                     " reached"
+               : std::string("Newton step failed (Hessian not positive definite, or no descent)")) +
+          " with gap bound " + std::to_string(result.gap_bound);
       break;
     }
     if (last_stage) {

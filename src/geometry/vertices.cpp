@@ -77,7 +77,14 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
         its(hull_points, hull_triangles);
     CGAL::convex_hull_3(dual.begin(), dual.end(), its, CGAL::Convex_hull_traits_3<Kernel>());
   }
-  if (hull_triangles.size() < 4) {
+  // A closed triangulated hull has 2V - 4 facets. Anything else is the flat hull of normals in
+  // one plane, which CGAL 5.5 writes as a polygon fan whose last index is one past its points:
+  // read none of it.
+  bool closed = hull_points.size() >= 4 && hull_triangles.size() == 2 * hull_points.size() - 4;
+  for (const auto& t : hull_triangles) {
+    for (const std::size_t v : t) closed = closed && v < hull_points.size();
+  }
+  if (!closed) {
     throw InputError("ComputePolytopeMesh: polytope is unbounded (dual hull is flat)");
   }
   // Bounded iff the face normals positively span space: the origin strictly inside the dual
@@ -136,9 +143,9 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     vertex_of_facet[facet] = FindOrAdd(&out.vertices, x, merge_tolerance);
   }
 
-  // One primal face polygon per dual vertex: the facets around it, in order (counterclockwise
-  // seen from outside: facet (v, a, b) is followed by the facet (v, b, c)), from its lowest
-  // vertex; the faces in order.
+  // One primal face polygon per dual vertex: the facets around it, in order (clockwise seen
+  // from outside, as CGAL's faces_around_target gave them: facet (v, a, b) is followed by the
+  // facet (v, c, a)), from its lowest vertex; the faces in order.
   struct Corner {
     size_t after, before;  // the facet's next and previous vertex after v, counterclockwise
     int facet;

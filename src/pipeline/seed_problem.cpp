@@ -39,8 +39,8 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   p.path_length = seeds[s].path_length;
   p.has_next = s + 1 < seeds.size();
   if (p.has_next) p.next = seeds[s + 1].position - p.origin;
-  // Every kept point that can lie in the box or within margin of it, nearest first (ties by
-  // index, so the order is a function of the point set alone).
+  // Every kept point that can lie in the box or within margin of it, the k nearest first (each
+  // part by index, so the order is a function of the point set alone).
   const double reach = h + margin;
   const Vec3 lo = p.origin - Vec3::Constant(reach), hi = p.origin + Vec3::Constant(reach);
   // Scratch kept by the thread: fresh buffers of a box holding the whole map cost page faults.

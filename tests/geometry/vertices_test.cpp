@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "geometry/random_polytopes.h"
+#include "navspace/core/error.h"
+#include "navspace/core/primitives.h"
+#include "test_util.h"
 #include "random_draws.h"
 
 namespace navspace {
@@ -74,6 +78,14 @@ TEST(Vertices, RejectsOutsideInteriorAndUnbounded) {
   slab.AddFace(Vec3(1, 0, 0), 1.0);
   slab.AddFace(Vec3(-1, 0, 0), 1.0);
   EXPECT_THROW(ComputePolytopeMesh(slab, Vec3::Zero()), std::invalid_argument);
+  // An open prism: six normals in one plane, a flat dual hull of six points (CGAL writes its fan
+  // with an index past the points; the mesh must refuse it without reading them).
+  Polytope prism;
+  for (int k = 0; k < 6; ++k) {
+    const double a = k * kPi / 3.0;
+    prism.AddFace(Vec3(std::cos(a), std::sin(a), 0.0), 1.0 + 0.1 * k);
+  }
+  NAVSPACE_EXPECT_THROW_MESSAGE(ComputePolytopeMesh(prism, Vec3::Zero()), InputError, "unbounded");
 }
 
 }  // namespace

@@ -40,8 +40,10 @@ struct MvieResult {
 /// @param P the polytope, bounded with non-empty interior (else converged = false, message says
 /// why)
 /// @param interior a point strictly inside P; the start of the barrier path.
-/// @param start optional ellipsoid to warm-start from, shrunk about its own centre until it fits
-///        (ignored if that centre is not strictly inside P).
+/// @param start optional ellipsoid to warm-start from: kept as it is where it lies strictly
+///        inside P (reach below 1 - 1e-6: typically a solve of a nearby polytope, or a looser
+///        solve of this one, near the central path), else shrunk about its own centre to reach
+///        0.9 (ignored if that centre is not strictly inside P).
 MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions& options = {},
                      const Ellipsoid* start = nullptr);
 

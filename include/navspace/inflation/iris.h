@@ -66,12 +66,14 @@ struct InflationOptions {
   /// ellipsoid only places the next round's faces, which are tangent to its level sets: they
   /// depend on its centre and shape, not on its scale. A looser solve stays further from the
   /// faces, which biases the regions a little: on the built-in world 0.2 instead of 0.01 saves a
-  /// quarter of the inflation time and loses half a point of coverage. The returned ellipsoid is
-  /// polished to `mvie.gap_tolerance`. [mvie.gap_tolerance, 1].
+  /// quarter of the inflation time and loses half a point of coverage. The loop's growth test
+  /// compares these loose log dets, so keep it below log(1 + volume_growth_tolerance) (0.0198
+  /// by default) for the test to measure growth rather than solver error. The returned
+  /// ellipsoid is polished to `mvie.gap_tolerance`. [mvie.gap_tolerance, 1].
   double round_gap_tolerance = 0.01;
-  /// The ellipsoid step of the returned ellipsoid. Its gap tolerance (absolute, on log det)
-  /// defaults looser than the solver's own: the outer loop stops at volume_growth_tolerance,
-  /// far above it.
+  /// The ellipsoid step: its gap tolerance (absolute, on log det) is the returned ellipsoid's,
+  /// looser by default than the solver's own (the ellipsoid is a region's summary, not a
+  /// certificate); its Newton step limit holds for every solve, the rounds' included.
   MvieOptions mvie = DefaultMvie();
   static MvieOptions DefaultMvie() {
     MvieOptions o;
