@@ -64,11 +64,10 @@ class Barrier {
     for (int i = 0; i < m_; ++i) {
       const FaceTerms f = Face(x, i);
       const double s = f.s, q = f.q;
-      if (!(s > 0.0) || !(q >= std::numeric_limits<double>::min()) ||
-          !(q < std::numeric_limits<double>::infinity())) {
-        if (!(s > 0.0) || !(q > 0.0) || !(q < std::numeric_limits<double>::infinity())) {
-          return std::numeric_limits<double>::infinity();
-        }
+      if (!(s > 0.0) || !(q > 0.0) || !(q < std::numeric_limits<double>::infinity())) {
+        return std::numeric_limits<double>::infinity();
+      }
+      if (q < std::numeric_limits<double>::min()) {
         sum_log += std::log(q);  // subnormal: no exponent field to split off
         continue;
       }

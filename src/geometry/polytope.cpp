@@ -54,16 +54,20 @@ double Polytope::SignedViolation(const Vec3& x) const {
   return SignedViolationBelow(x, std::numeric_limits<double>::infinity());
 }
 
-double Polytope::SignedViolationBelow(const Vec3& x, double level) const {
+double Polytope::SignedViolationBelow(const Vec3& x, double level, int* hint) const {
   double worst = -std::numeric_limits<double>::infinity();
   const Eigen::Index m = b_.size();
   const double* a0 = A_.col(0).data();
   const double* a1 = A_.col(1).data();
   const double* a2 = A_.col(2).data();
   const double* b = b_.data();
-  for (Eigen::Index i = 0; i < m; ++i) {
+  const Eigen::Index start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
+  for (Eigen::Index k = 0, i = start; k < m; ++k, i = i + 1 == m ? 0 : i + 1) {
     const double v = a0[i] * x.x() + a1[i] * x.y() + a2[i] * x.z() - b[i];
-    if (v >= level) return v;
+    if (v >= level) {
+      if (hint != nullptr) *hint = static_cast<int>(i);
+      return v;
+    }
     worst = std::max(worst, v);
   }
   return worst;

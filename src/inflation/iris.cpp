@@ -318,28 +318,12 @@ Certificate Check(const Polytope& P, const Points& points, const Segments& segme
   Certificate c;
   c.min_point_clearance = std::numeric_limits<double>::infinity();
   const double violating = margin - tolerance;
-  const double* a0 = P.A().col(0).data();
-  const double* a1 = P.A().col(1).data();
-  const double* a2 = P.A().col(2).data();
-  const double* b = P.b().data();
-  const int m = P.num_faces();
   int hint = 0;  // the face that last had a point beyond the level: nearby points often share it
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
-    // max_f (a_f . p - b_f), exact where it matters: a value at or above both levels changes
-    // neither the minimum nor the count, so the scan stops at the first such face (from the
-    // hint on, cyclically), as Polytope::SignedViolationBelow does from the first face.
-    const double level = std::max(c.min_point_clearance, violating);
-    const double x = points[i].x(), y = points[i].y(), z = points[i].z();
-    double v = -std::numeric_limits<double>::infinity();
-    for (int k = 0, f = hint; k < m; ++k, f = f + 1 == m ? 0 : f + 1) {
-      const double value = a0[f] * x + a1[f] * y + a2[f] * z - b[f];
-      if (value >= level) {
-        v = value;
-        hint = f;
-        break;
-      }
-      v = std::max(v, value);
-    }
+    // Exact where it matters: a value at or above both levels changes neither the minimum nor
+    // the count.
+    const double v =
+        P.SignedViolationBelow(points[i], std::max(c.min_point_clearance, violating), &hint);
     c.min_point_clearance = std::min(c.min_point_clearance, v);
     if (v < violating) {
       ++c.violations;
@@ -448,12 +432,8 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       -bounds.SignedViolation(*next_seed) > clearance) {
     const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
     bool free = true;
-    // SquaredDistanceToSegment with the segment's terms taken out of the loop.
-    const Vec3 dir = *next_seed - seed;
-    const double len2 = dir.squaredNorm();
     for (const Vec3& p : certify_points) {
-      const double t = len2 > 0.0 ? std::clamp((p - seed).dot(dir) / len2, 0.0, 1.0) : 0.0;
-      if ((seed + t * dir - p).squaredNorm() <= need2) {
+      if (SquaredDistanceToSegment(p, seed, *next_seed) <= need2) {
         free = false;
         break;
       }

@@ -33,6 +33,35 @@ TEST(Polytope, BoxContainment) {
   EXPECT_NEAR(box.SignedViolation(Vec3(0, 0, 0)), -1.0, 1e-15);
 }
 
+// The early-exit scan, from the first face or from a hint: below the level it is the full
+// evaluation to the bit; at or above it, a value at or above the level, and the hint names a face
+// that gives that value (to rounding: the dot product here sums in its own order).
+TEST(Polytope, SignedViolationBelowWithAHint) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), uz(-3.0, 3.0);
+  Polytope P = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+  for (int f = 0; f < 20; ++f) P.AddFace(test::Draw3(u, rng), 1.0);
+  int hint = 7;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec3 x = test::Draw3(uz, rng);
+    const double level = u(rng);
+    const double full = P.SignedViolation(x);
+    const int before = hint;
+    const double v = P.SignedViolationBelow(x, level, &hint);
+    EXPECT_EQ(v < level, full < level);
+    if (full < level) {
+      EXPECT_EQ(v, full);
+      EXPECT_EQ(hint, before);
+    } else {
+      EXPECT_GE(v, level);
+      ASSERT_GE(hint, 0);
+      ASSERT_LT(hint, P.num_faces());
+      EXPECT_NEAR(v, P.A().row(hint).dot(x) - P.b()(hint), 1e-12);
+    }
+    EXPECT_EQ(P.SignedViolationBelow(x, level) < level, full < level);
+  }
+}
+
 // Exact clipping agrees with dense sampling along random segments.
 TEST(Polytope, ClipSegmentMatchesSampling) {
   const Polytope box = Polytope::Box(Vec3(-1, -1, -1), Vec3(1, 1, 1));

@@ -39,7 +39,9 @@ class Polytope {
   /// SignedViolation(x) where it is below `level`; otherwise some value >= level, returned at the
   /// first face that reaches it. Same rounding as SignedViolation, so tests such as
   /// `v < level` agree exactly with the full evaluation; a far point costs a few faces.
-  double SignedViolationBelow(const Vec3& x, double level) const;
+  /// With `hint`, the scan starts at face *hint (cyclically) and *hint becomes the face that
+  /// reached `level`: nearby points, scanned in turn, are often beyond the same face.
+  double SignedViolationBelow(const Vec3& x, double level, int* hint = nullptr) const;
 
   /// True iff A x <= b + tol for every face.
   bool Contains(const Vec3& x, double tol = 1e-9) const { return SignedViolation(x) <= tol; }
