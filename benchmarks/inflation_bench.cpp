@@ -2,12 +2,14 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <random>
 
 #include "corridor_scene.h"
+#include "navspace/filtering/filters.h"
 #include "navspace/pipeline/build.h"
 #include "navspace/inflation/iris.h"
 #include "navspace/io/map_reader.h"
@@ -149,6 +151,72 @@ BENCHMARK(BM_BuildOrbSlam2Map)
     ->Args({2, 0})
     ->Args({1, 1})
     ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// The filters alone (ms_filter of the builds), on the built-in world (0), the ORB-SLAM2 map (1)
+// and a 16k-point corridor (2); each filter timed on its own (ms_statistical, ms_trajectory,
+// ms_clearance: the input of the whole chain) and the chain as the pipeline runs it (ms_all).
+void BM_Filters(benchmark::State& state) {
+  navspace::Points points;
+  navspace::Trajectory traj;
+  const int which = static_cast<int>(state.range(0));
+  if (which == 0) {
+    const navspace::SyntheticWorld w = navspace::MakeBuiltInWorld("square_loop", 1);
+    points = w.map.points;
+    traj = w.trajectory;
+  } else if (which == 1) {
+    const std::string dir = NAVSPACE_SHARED_DATA_DIR "/orbslam2_mono_keyframes_mappoints/";
+    if (!std::filesystem::exists(dir)) {
+      state.SkipWithError("../shared/data not found");
+      return;
+    }
+    points = navspace::ReadMapPoints(dir + "MapPointsInKeyFrames.txt").points;
+    traj = navspace::ReadTrajectory(dir + "KeyFrameTrajectory.txt");
+  } else {
+    const navspace::test::CorridorScene s = navspace::test::MakeCorridor(5, 16000, 40.0);
+    points = s.points;
+    traj = s.trajectory;
+  }
+  const int threads = static_cast<int>(state.range(1));
+  const navspace::MapScale scale = navspace::EstimateScale(points, traj);
+  navspace::FilterOptions all;
+  auto only = [&](int f) {
+    navspace::FilterOptions o;
+    o.statistical_outlier_removal = f == 0;
+    o.trajectory_filter = f == 1;
+    o.clearance_filter = f == 2;
+    // Each alone resolves the lengths as the chain does.
+    const navspace::FilterOptions r = navspace::ResolveFilterOptions(all, scale);
+    o.trajectory_distance = r.trajectory_distance;
+    o.swept_radius = r.swept_radius;
+    return o;
+  };
+  const char* names[] = {"ms_statistical", "ms_trajectory", "ms_clearance"};
+  for (auto _ : state) {
+    for (int f = 0; f < 3; ++f) {
+      const auto t = std::chrono::steady_clock::now();
+      navspace::FilterReport rep;
+      auto kept = navspace::FilterPoints(points, traj, scale, only(f), &rep, threads);
+      benchmark::DoNotOptimize(kept);
+      state.counters[names[f]] =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    }
+    const auto t = std::chrono::steady_clock::now();
+    navspace::FilterReport rep;
+    auto kept = navspace::FilterPoints(points, traj, scale, all, &rep, threads);
+    benchmark::DoNotOptimize(kept);
+    state.counters["ms_all"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    state.counters["points"] = static_cast<double>(points.size());
+    state.counters["kept"] = rep.kept_points;
+  }
+}
+BENCHMARK(BM_Filters)
+    ->ArgNames({"map", "threads"})
+    ->Args({0, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 2})
     ->Unit(benchmark::kMillisecond);
 
 // As the map grows: a corridor of growing length at constant point density. Time per seed

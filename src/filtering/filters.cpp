@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
@@ -109,47 +110,78 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   const internal::PathSamples samples = internal::DensifyPath(path, step);
   const internal::KdTree sample_tree(samples.points);
 
+  // The nearest sample of every point still kept, once for both filters: the trajectory filter
+  // compares it with its distance, the clearance filter needs the exact distance to the path
+  // only where it can be under the swept radius (every point of the path lies within half a
+  // step of a sample).
+  std::vector<double> sample_d2(points.size(), 0.0);
+  std::vector<unsigned> sample_of(points.size(), 0);
+  {
+    const std::vector<int> idx = surviving();
+    internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
+      const int i = idx[j];
+      unsigned s = 0;
+      double d2 = 0.0;
+      sample_tree.Nearest(points[i], 1, &s, &d2);
+      sample_of[i] = s;
+      sample_d2[i] = d2;
+    });
+  }
+
   if (options.trajectory_filter) {
     const std::vector<int> idx = surviving();
-    Points subset;
-    subset.reserve(idx.size());
-    for (int i : idx) subset.push_back(points[i]);
-    const internal::KdTree point_tree(subset);
-    // In parallel, each slot written by its own index: the nearest sample of every point, the
-    // centroids of the samples that a far point needs, then the decisions.
+    // A point within the distance of the path stays; a far one is compared with the centroid of
+    // the points around its nearest sample.
     const double limit2 = rep.trajectory_distance * rep.trajectory_distance;
     std::vector<int> nearest_sample(idx.size(), -1);  // -1: within the distance of the path
-    internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
-      unsigned s;
-      double d2;
-      if (sample_tree.Nearest(subset[j], 1, &s, &d2) == 1 && d2 > limit2) {
-        nearest_sample[j] = static_cast<int>(s);
-      }
-    });
     std::vector<int> needed;  // samples whose centroid a far point is compared with
     {
       std::vector<char> marked(samples.points.size(), 0);
-      for (const int s : nearest_sample) {
-        if (s >= 0 && !marked[s]) {
+      for (size_t j = 0; j < idx.size(); ++j) {
+        if (!(sample_d2[idx[j]] > limit2)) continue;
+        const unsigned s = sample_of[idx[j]];
+        nearest_sample[j] = static_cast<int>(s);
+        if (!marked[s]) {
           marked[s] = 1;
-          needed.push_back(s);
+          needed.push_back(static_cast<int>(s));
         }
       }
     }
-    std::vector<Vec3> centroid(samples.points.size(), Vec3::Zero());
-    internal::ParallelFor(needed.size(), num_threads, [&](size_t n) {
-      const int s = needed[n];
-      Vec3 c = Vec3::Zero();
-      const std::vector<int> near =
-          point_tree.Nearest(samples.points[s], static_cast<size_t>(options.trajectory_centroid_k));
-      for (int k : near) c += subset[k];
-      centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
-    });
-    for (size_t j = 0; j < idx.size(); ++j) {
-      const int s = nearest_sample[j];
-      if (s >= 0 && (subset[j] - centroid[s]).squaredNorm() > limit2) {
-        keep[idx[j]] = 0;
-        ++rep.removed_trajectory;
+    if (!needed.empty()) {
+      Points subset;
+      subset.reserve(idx.size());
+      for (int i : idx) subset.push_back(points[i]);
+      const size_t k = std::min(subset.size(), static_cast<size_t>(options.trajectory_centroid_k));
+      std::vector<Vec3> centroid(samples.points.size(), Vec3::Zero());
+      // The k nearest points of each needed sample, nearest first (ties by index). A map with few
+      // far points needs a few samples: a scan of the points for each costs less than a tree.
+      constexpr size_t kScannedSamples = 32;
+      std::unique_ptr<internal::KdTree> point_tree;
+      if (needed.size() > kScannedSamples) point_tree = std::make_unique<internal::KdTree>(subset);
+      internal::ParallelFor(needed.size(), num_threads, [&](size_t n) {
+        const int s = needed[n];
+        const Vec3& q = samples.points[s];
+        std::vector<int> near;
+        if (point_tree) {
+          near = point_tree->Nearest(q, k);
+        } else {
+          std::vector<std::pair<double, int>> by_distance(subset.size());
+          for (size_t j = 0; j < subset.size(); ++j)
+            by_distance[j] = {(subset[j] - q).squaredNorm(), static_cast<int>(j)};
+          std::nth_element(by_distance.begin(), by_distance.begin() + (k - 1), by_distance.end());
+          std::sort(by_distance.begin(), by_distance.begin() + k);
+          for (size_t j = 0; j < k; ++j) near.push_back(by_distance[j].second);
+        }
+        Vec3 c = Vec3::Zero();
+        for (int j : near) c += subset[j];
+        centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
+      });
+      for (size_t j = 0; j < idx.size(); ++j) {
+        const int s = nearest_sample[j];
+        if (s >= 0 && (subset[j] - centroid[s]).squaredNorm() > limit2) {
+          keep[idx[j]] = 0;
+          ++rep.removed_trajectory;
+        }
       }
     }
   }
@@ -157,9 +189,14 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   if (options.clearance_filter && rep.swept_radius > 0.0) {
     const std::vector<int> idx = surviving();
     std::vector<char> inside(idx.size(), 0);
+    // Beyond this from its nearest sample a point is beyond the swept radius from the path
+    // (with a relative slack for rounding).
+    const double clear = (rep.swept_radius + 0.5 * step) * (1.0 + 1e-9);
     internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
+      const int i = idx[j];
+      if (sample_d2[i] > clear * clear) return;
       inside[j] =
-          internal::DistanceToPath(path, sample_tree, samples, points[idx[j]]) < rep.swept_radius;
+          internal::DistanceToPath(path, sample_tree, samples, points[i]) < rep.swept_radius;
     });
     for (size_t j = 0; j < idx.size(); ++j) {
       if (inside[j]) {

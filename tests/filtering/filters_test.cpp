@@ -100,6 +100,41 @@ TEST(Filters, SwitchedOffFiltersRemoveNothing) {
   EXPECT_EQ(rep.removed_statistical + rep.removed_trajectory + rep.removed_clearance, 0);
 }
 
+// The trajectory filter alone: a point beyond its distance from the path goes when it is also
+// beyond it from the centroid of the points around its nearest path sample. A wall near the path
+// (its points within the distance) or beyond it (every point compared with its centroid: many
+// samples needed), with 10 or 40 points of noise high above the path (few or many samples).
+TEST(Filters, TrajectoryFilterRemovesFarNoiseWithFewOrManySamplesNeeded) {
+  for (const double wall_y : {1.0, 3.5}) {
+    for (const int noise : {10, 40}) {
+      std::mt19937_64 rng(11);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      Points pts;
+      for (int i = 0; i < 2000; ++i) {
+        const Vec3 r = test::Draw3(u, rng);
+        pts.emplace_back(10.0 * r.x(), wall_y + 0.01 * r.y(), 2.0 * r.z() - 1.0);
+      }
+      for (int i = 0; i < noise; ++i) pts.emplace_back(10.0 * (i + 0.5) / noise, 0.0, 20.0);
+      Trajectory traj;
+      for (int i = 0; i <= 50; ++i) {
+        Pose p;
+        p.position = Vec3(0.2 * i, 0.0, 0.0);
+        traj.push_back(p);
+      }
+      FilterOptions o;
+      o.statistical_outlier_removal = false;
+      o.clearance_filter = false;
+      o.trajectory_distance = 3.0;
+      o.swept_radius = 0.2;
+      FilterReport rep;
+      const std::vector<int> kept = FilterPoints(pts, traj, {1.0, 1.0}, o, &rep);
+      EXPECT_EQ(rep.removed_trajectory, noise) << "wall at " << wall_y << ", " << noise;
+      ASSERT_EQ(kept.size(), 2000u) << "wall at " << wall_y << ", " << noise;
+      EXPECT_EQ(kept.back(), 1999);
+    }
+  }
+}
+
 // The clearance filter alone removes exactly the points within the robot radius of the path.
 TEST(Filters, ClearanceFilterMatchesBruteForce) {
   Scene s = MakeScene();

@@ -1,0 +1,150 @@
+// PCL is the reference for navspace's statistical filter: on clouds without gross outliers its
+// StatisticalOutlierRemoval keeps the same points, point for point; on any cloud, PCL's kd-tree
+// neighbour distances with the documented gross-outlier rule keep the same points.
+#include <gtest/gtest.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <random>
+
+#include "navspace/filtering/filters.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/world/synthetic_world.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The float cloud navspace filters: centred on the coordinate-wise median.
+pcl::PointCloud<pcl::PointXYZ>::Ptr Centred(const Points& points) {
+  const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  Vec3 origin;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> c;
+    for (const Vec3& p : points) c.push_back(p(a));
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    origin(a) = c[c.size() / 2];
+  }
+  for (const Vec3& p : points) {
+    const Eigen::Vector3f f = (p - origin).cast<float>();
+    cloud->push_back(pcl::PointXYZ(f.x(), f.y(), f.z()));
+  }
+  return cloud;
+}
+
+std::vector<int> PclKept(const Points& points, int mean_k, double stddev_mul) {
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(Centred(points));
+  sor.setMeanK(mean_k);
+  sor.setStddevMulThresh(stddev_mul);
+  pcl::Indices kept;
+  sor.filter(kept);
+  return std::vector<int>(kept.begin(), kept.end());
+}
+
+// PCL's mean distances (as its StatisticalOutlierRemoval computes them), then the rule of
+// navspace/filtering/filters.h: gross outliers beyond the median plus max(20, sqrt(n)) scaled
+// median absolute deviations go and stay out of the mean and deviation.
+std::vector<int> ReferenceKept(const Points& points, int mean_k, double stddev_mul) {
+  const auto cloud = Centred(points);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  const int n = static_cast<int>(points.size());
+  std::vector<double> distance(n);
+  pcl::Indices idx;
+  std::vector<float> d2;
+  for (int i = 0; i < n; ++i) {
+    tree.nearestKSearch(static_cast<pcl::index_t>(i), mean_k + 1, idx, d2);
+    double sum = 0.0;
+    for (int j = 1; j <= mean_k; ++j) sum += std::sqrt(d2[j]);
+    distance[i] = static_cast<float>(sum / mean_k);
+  }
+  const double median = Median(distance);
+  std::vector<double> deviation(n);
+  for (int i = 0; i < n; ++i) deviation[i] = std::abs(distance[i] - median);
+  const double mad = 1.4826 * Median(deviation);
+  const double gross = median + std::max(20.0, std::sqrt(static_cast<double>(n))) * mad;
+  double sum = 0.0, squares = 0.0;
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    if (distance[i] > gross) continue;
+    sum += distance[i];
+    squares += distance[i] * distance[i];
+    ++count;
+  }
+  const double threshold =
+      sum / count + stddev_mul * std::sqrt((squares - sum * sum / count) / (count - 1));
+  std::vector<int> kept;
+  for (int i = 0; i < n; ++i) {
+    if (distance[i] <= gross && distance[i] <= threshold) kept.push_back(i);
+  }
+  return kept;
+}
+
+void ExpectSameAsReference(const Points& points, int mean_k, double stddev_mul) {
+  const std::vector<int> ours = StatisticalOutlierRemoval(points, mean_k, stddev_mul, 2);
+  EXPECT_LT(ours.size(), points.size()) << "the case removes nothing, so tests nothing";
+  EXPECT_EQ(ours, ReferenceKept(points, mean_k, stddev_mul))
+      << points.size() << " points, k = " << mean_k;
+  EXPECT_EQ(ours, StatisticalOutlierRemoval(points, mean_k, stddev_mul, 1)) << "1 thread";
+}
+
+void ExpectSameAsPcl(const Points& points, int mean_k, double stddev_mul) {
+  const std::vector<int> ours = StatisticalOutlierRemoval(points, mean_k, stddev_mul, 2);
+  const std::vector<int> pcl_kept = PclKept(points, mean_k, stddev_mul);
+  EXPECT_LT(ours.size(), points.size()) << "the case removes nothing, so tests nothing";
+  EXPECT_EQ(ours, pcl_kept) << points.size() << " points, k = " << mean_k;
+}
+
+TEST(StatisticalFilterReference, SameAsPclWithoutGrossOutliers) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  for (const int k : {1, 5, 20, 50}) ExpectSameAsPcl(w.map.points, k, 1.0);
+  ExpectSameAsPcl(w.map.points, 20, 2.0);
+  // Duplicates (ties at distance 0) and a lattice (many equal distances) in a Gaussian cloud.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Points pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(g(rng), g(rng), 0.1 * g(rng));
+  for (int i = 0; i < 300; ++i) pts.push_back(pts[i]);
+  for (int x = 0; x < 12; ++x)
+    for (int y = 0; y < 12; ++y)
+      for (int z = 0; z < 6; ++z) pts.emplace_back(1 + 0.05 * x, 0.05 * y, 0.05 * z);
+  ExpectSameAsPcl(pts, 20, 1.0);
+  ExpectSameAsPcl(pts, 10, 0.5);
+}
+
+TEST(StatisticalFilterReference, OrbSlam2MapAsPclsDistancesWithTheGrossRule) {
+  NAVSPACE_REQUIRE_SHARED_DATA(data);
+  const MapPoints map =
+      ReadMapPoints(data + "/orbslam2_mono_keyframes_mappoints/MapPointsInKeyFrames.txt");
+  for (const int k : {8, 20}) ExpectSameAsReference(map.points, k, 1.0);
+  ExpectSameAsReference(map.points, 20, 3.0);
+}
+
+// Duplicates, a lattice, clusters of different density and a sparse halo, near the origin and
+// far from it.
+TEST(StatisticalFilterReference, TiesClustersAndFarMapsAsPclsDistancesWithTheGrossRule) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Points pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(g(rng), g(rng), 0.1 * g(rng));
+  for (int i = 0; i < 300; ++i) pts.push_back(pts[i]);
+  for (int x = 0; x < 12; ++x)
+    for (int y = 0; y < 12; ++y)
+      for (int z = 0; z < 6; ++z) pts.emplace_back(5 + 0.1 * x, 0.1 * y, 0.1 * z);
+  for (int i = 0; i < 200; ++i) pts.emplace_back(-8 + 4 * g(rng), 4 * g(rng), 4 * g(rng));
+  pts.emplace_back(1e4, 0, 0);
+  for (const int k : {1, 3, 20, 100}) ExpectSameAsReference(pts, k, 1.0);
+  Points far = pts;
+  for (Vec3& p : far) p += Vec3(4.2e5, -1.3e6, 250.0);
+  ExpectSameAsReference(far, 20, 1.0);
+}
+
+}  // namespace
+}  // namespace navspace
