@@ -73,6 +73,10 @@ class LineReader {
   std::string_view text_;
   std::size_t pos_ = 0;
   long line_number_ = 0;
+  // The first '\n' at or after pos_ (text_.size() if none), found once for all the lines of an
+  // old Mac file ('\r' only) before it.
+  std::size_t newline_ = 0;
+  bool newline_known_ = false;
 };
 
 std::string_view Trim(std::string_view s);
