@@ -44,7 +44,11 @@ class JsonWriter {
     NAVSPACE_DEMAND(ec == std::errc(), "to_chars failed");
     const std::string_view text(buf, static_cast<size_t>(end - buf));
     out_ += text;
-    if (text.find_first_of(".e") == std::string_view::npos) out_ += ".0";
+    // A number that reads as an integer gets ".0" (a loop: find_first_of calls memchr once per
+    // character).
+    bool has_point_or_exponent = false;
+    for (const char c : text) has_point_or_exponent |= c == '.' || c == 'e';
+    if (!has_point_or_exponent) out_ += ".0";
   }
   void Integer(long long v) {
     Separate();
