@@ -2,11 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "core/parallel_internal.h"
 #include "io/text_internal.h"
 #include "output/json_writer_internal.h"
 #include "navspace/core/error.h"
@@ -253,68 +255,90 @@ RegionStatus ParseStatus(const json& j, const std::string& source, const std::st
       where + ".status is '" + text + "', expected converged, iteration_limit or seed_blocked");
 }
 
+// One region of regions.json's "regions" array (as an element of it, in writer w).
+void WriteRegion(const Region& r, internal::JsonWriter& w) {
+  using Layout = internal::JsonWriter::Layout;
+  w.BeginObject();
+  w.IntegerField("id", r.id);
+  w.Key("seed");
+  w.Vector3(r.seed);
+  w.NumberField("path_length", r.path_length);
+  w.Key("A");
+  w.BeginArray(Layout::kLines);
+  for (int i = 0; i < r.polytope.num_faces(); ++i) w.Vector3(r.polytope.A().row(i));
+  w.EndArray();
+  w.Key("b");
+  w.BeginArray();
+  for (int i = 0; i < r.polytope.num_faces(); ++i) w.Number(r.polytope.b()(i));
+  w.EndArray();
+  w.Key("ellipsoid");
+  w.BeginObject();
+  w.Key("C");
+  w.BeginArray(Layout::kLines);
+  for (int i = 0; i < 3; ++i) w.Vector3(r.ellipsoid.C.row(i));
+  w.EndArray();
+  w.Key("d");
+  w.Vector3(r.ellipsoid.d);
+  w.EndObject();
+  w.Key("vertices");
+  w.BeginArray(Layout::kLines);
+  for (const Vec3& v : r.vertices) w.Vector3(v);
+  w.EndArray();
+  w.Key("triangles");
+  w.BeginArray(Layout::kLines);
+  for (const auto& t : r.triangles) {
+    w.BeginArray();
+    for (const int k : t) w.Integer(k);
+    w.EndArray();
+  }
+  w.EndArray();
+  w.StringField("status", ToString(r.status));
+  w.IntegerField("iterations", r.iterations);
+  w.Key("contains_next_seed");
+  w.Bool(r.contains_next_seed);
+  w.IntegerField("obstacle_points", r.obstacle_points);
+  w.NumberField("time_s", r.time_s);
+  w.Key("certificate");
+  w.BeginObject();
+  w.IntegerField("points_checked", r.certificate.points_checked);
+  w.IntegerField("segments_checked", r.certificate.segments_checked);
+  w.IntegerField("violations", r.certificate.violations);
+  w.NumberField("min_point_clearance", r.certificate.min_point_clearance);
+  w.EndObject();
+  w.EndObject();
+}
+
 }  // namespace
 
 std::string RegionsToJson(const FreeSpaceMap& map) {
   // Streamed (json_writer_internal.h): the built-in world's 2 MB took 28 ms through a document.
   using Layout = internal::JsonWriter::Layout;
   internal::JsonWriter w;
+  // About 30 bytes a number (the built-in world's 1.4 MB, 167 regions): one allocation.
+  size_t numbers = 64 * (map.adjacency.size() + map.trajectory.size() + map.frontier_walls.size());
+  for (const Region& r : map.regions) {
+    numbers += 4 * r.polytope.num_faces() + 3 * r.vertices.size() + 3 * r.triangles.size() + 32;
+  }
+  w.Reserve(30 * numbers);
   w.BeginObject();
   w.StringField("format", "navspace.regions/1");
   w.StringField("units", "map");
   w.NumberField("margin", map.margin);
   w.Key("regions");
   w.BeginArray(Layout::kLines);
-  for (const Region& r : map.regions) {
-    w.BeginObject();
-    w.IntegerField("id", r.id);
-    w.Key("seed");
-    w.Vector3(r.seed);
-    w.NumberField("path_length", r.path_length);
-    w.Key("A");
-    w.BeginArray(Layout::kLines);
-    for (int i = 0; i < r.polytope.num_faces(); ++i) w.Vector3(r.polytope.A().row(i));
-    w.EndArray();
-    w.Key("b");
-    w.BeginArray();
-    for (int i = 0; i < r.polytope.num_faces(); ++i) w.Number(r.polytope.b()(i));
-    w.EndArray();
-    w.Key("ellipsoid");
-    w.BeginObject();
-    w.Key("C");
-    w.BeginArray(Layout::kLines);
-    for (int i = 0; i < 3; ++i) w.Vector3(r.ellipsoid.C.row(i));
-    w.EndArray();
-    w.Key("d");
-    w.Vector3(r.ellipsoid.d);
-    w.EndObject();
-    w.Key("vertices");
-    w.BeginArray(Layout::kLines);
-    for (const Vec3& v : r.vertices) w.Vector3(v);
-    w.EndArray();
-    w.Key("triangles");
-    w.BeginArray(Layout::kLines);
-    for (const auto& t : r.triangles) {
-      w.BeginArray();
-      for (const int k : t) w.Integer(k);
-      w.EndArray();
-    }
-    w.EndArray();
-    w.StringField("status", ToString(r.status));
-    w.IntegerField("iterations", r.iterations);
-    w.Key("contains_next_seed");
-    w.Bool(r.contains_next_seed);
-    w.IntegerField("obstacle_points", r.obstacle_points);
-    w.NumberField("time_s", r.time_s);
-    w.Key("certificate");
-    w.BeginObject();
-    w.IntegerField("points_checked", r.certificate.points_checked);
-    w.IntegerField("segments_checked", r.certificate.segments_checked);
-    w.IntegerField("violations", r.certificate.violations);
-    w.NumberField("min_point_clearance", r.certificate.min_point_clearance);
-    w.EndObject();
-    w.EndObject();
-  }
+  // The regions in chunks written in parallel (formatting the numbers is most of the time),
+  // spliced in order: the same text as one writer's.
+  constexpr size_t kPerChunk = 16;
+  const size_t chunks = (map.regions.size() + kPerChunk - 1) / kPerChunk;
+  std::vector<std::string> parts(chunks);
+  internal::ParallelFor(chunks, 0, [&](size_t c) {
+    internal::JsonWriter part =
+        internal::JsonWriter::Inside({Layout::kLines, Layout::kLines}, c == 0);
+    const size_t end = std::min(map.regions.size(), (c + 1) * kPerChunk);
+    for (size_t i = c * kPerChunk; i < end; ++i) WriteRegion(map.regions[i], part);
+    parts[c] = part.Fragment();
+  });
+  for (const std::string& part : parts) w.Splice(part);
   w.EndArray();
   w.Key("adjacency");
   w.BeginArray(Layout::kLines);
