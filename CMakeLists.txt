@@ -80,7 +80,7 @@ endif()
 find_package(PCL 1.10 REQUIRED COMPONENTS ${_navspace_pcl_components})
 # The PCL libraries each navspace library links: the core's load without VTK, the dense ones'
 # (surface) with it.
-set(NAVSPACE_PCL_CORE_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_sample_consensus)
+set(NAVSPACE_PCL_CORE_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters)
 set(NAVSPACE_PCL_DENSE_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_surface)
 
 # navspace_load_pcl_first(TARGET): for a program of this build that loads both navspace::dense

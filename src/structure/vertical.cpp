@@ -1,4 +1,7 @@
-// The only translation unit that instantiates PCL's sample consensus.
+// The only translation unit that instantiates PCL's sample consensus: from PCL's template
+// sources (PCL_NO_PRECOMPILE), not libpcl_sample_consensus, whose 14 MB of bound-now symbols took
+// 6 ms of every start of navspace to load for the two models used here.
+#define PCL_NO_PRECOMPILE
 #include "navspace/core/primitives.h"
 #include "navspace/structure/vertical.h"
 
