@@ -12,6 +12,8 @@
 // methods (and so VTK), OMPL, FCL and Ipopt (about 55 ms).
 #include <CLI/CLI.hpp>
 #include <dlfcn.h>
+#include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -47,41 +49,28 @@ bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::C
 
 // The commands module `name`: beside the program (the build tree), else where it is installed
 // (NAVSPACE_COMMANDS_FROM_BIN, relative to the program's folder).
-// glibc's allocator on transparent huge pages, with the heap grown 64 MiB at a time: a build
-// touches a few hundred MB of fresh memory, and on 4 KiB pages its page faults cost a sixth of
-// the process (ORB-SLAM2 map: 121 to 107 ms; reading 16 to 9, writing 14 to 9). glibc reads its
-// tunables only as a program starts, so the program runs itself again once with them set, unless
-// GLIBC_TUNABLES is set already or NAVSPACE_NO_HUGE_HEAP is. Where the kernel gives no huge pages
-// (transparent_hugepage "never") nothing changes. The first start's time is handed on, so the
-// reported start stage includes it.
-constexpr const char* kStartedVariable = "NAVSPACE_PROGRAM_STARTED_NS";
-
-void RunAgainWithHugePageHeap(char** argv, std::chrono::steady_clock::time_point started) {
-  if (std::getenv("NAVSPACE_NO_HUGE_HEAP") != nullptr || std::getenv("GLIBC_TUNABLES") != nullptr) {
-    return;
-  }
-  const long long ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(started.time_since_epoch()).count();
-  if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864", 1) != 0 ||
-      setenv(kStartedVariable, std::to_string(ns).c_str(), 1) != 0) {
-    return;
-  }
-  execv("/proc/self/exe", argv);
-  // Could not (no /proc): carry on as started.
-  unsetenv("GLIBC_TUNABLES");
-  unsetenv(kStartedVariable);
-}
-
-// The start of the first of the program's runs (see RunAgainWithHugePageHeap).
-std::chrono::steady_clock::time_point FirstStart(std::chrono::steady_clock::time_point started) {
-  const char* handed = std::getenv(kStartedVariable);
-  if (handed == nullptr) return started;
-  char* end = nullptr;
-  const long long ns = std::strtoll(handed, &end, 10);
-  unsetenv(kStartedVariable);  // not for the programs this one starts
-  if (end == handed || *end != '\0' || ns <= 0) return started;
-  const std::chrono::steady_clock::time_point first{std::chrono::nanoseconds(ns)};
-  return first <= started ? first : started;
+// The main heap on transparent huge pages. A build touches a hundred MB or more of fresh memory,
+// and on 4 KiB pages its page faults cost a tenth of the process here (a virtual machine makes
+// each fault dear): the ORB-SLAM2 map's whole build 126 to 115 ms, the built-in world's 95 to 85.
+// Blocks up to 32 MiB come from the heap (glibc's largest mmap threshold), which is grown 256 MiB
+// ahead, never trimmed, and advised to use huge pages where the kernel allows it
+// (transparent_hugepage "madvise" or "always"); the untouched reserve costs no memory. The
+// allocations of other threads' arenas stay as they are. Off with NAVSPACE_NO_HUGE_HEAP set. The
+// program only: a program embedding the library chooses its own allocator.
+void UseHugePageHeap() {
+  if (std::getenv("NAVSPACE_NO_HUGE_HEAP") != nullptr) return;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+  // A block from the top of the heap, freed again: the heap's free top runs from it to the break.
+  void* block = std::malloc(size_t{16} << 20);
+  if (block == nullptr) return;
+  const uintptr_t from = reinterpret_cast<uintptr_t>(block);
+  std::free(block);
+  const uintptr_t to = reinterpret_cast<uintptr_t>(sbrk(0));
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  const uintptr_t lo = (from + kHuge - 1) & ~(kHuge - 1), hi = to & ~(kHuge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 }
 
 RunFunction LoadCommands(const std::string& name) {
@@ -130,8 +119,8 @@ class TemporaryFiles {
 }  // namespace
 
 int main(int argc, char** argv) {
-  RunAgainWithHugePageHeap(argv, std::chrono::steady_clock::now());
-  const auto started = FirstStart(std::chrono::steady_clock::now());
+  const auto started = std::chrono::steady_clock::now();
+  UseHugePageHeap();
   CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
   app.set_version_flag("--version", NAVSPACE_VERSION);
   app.require_subcommand(1);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -105,46 +104,23 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   EXPECT_EQ(all.output.find("navspace_core_commands.so"), std::string::npos);
 }
 
-// The program runs itself once more with glibc's huge-page heap (main.cpp), unless the user set
-// GLIBC_TUNABLES or NAVSPACE_NO_HUGE_HEAP; the first start's time is handed on and counted in the
-// start stage, and a handed time that is garbage or in the future is ignored.
-TEST(Cli, RunsItselfOnceOnAHugePageHeapAndCountsTheFirstStart) {
-  auto programs = [](const std::string& before) {
-    const CliRun run = Navspace("--version", "LD_DEBUG=files " + before);
+// The program puts its heap on huge pages (main.cpp); that changes speed only: the same map
+// with and without it (NAVSPACE_NO_HUGE_HEAP).
+TEST(Cli, HugePageHeapChangesNothingButSpeed) {
+  auto regions = [](const std::string& before) {
+    const std::string out = test::ScratchDir("huge_heap");
+    const CliRun run = Navspace("build --out " + out, before);
     EXPECT_EQ(run.status, 0) << Tail(run.output);
-    size_t n = 0;
-    for (size_t at = run.output.find("initialize program:"); at != std::string::npos;
-         at = run.output.find("initialize program:", at + 1)) {
-      ++n;
+    std::istringstream in(Slurp(out + "/regions.json"));
+    std::string text, line;
+    while (std::getline(in, line)) {
+      if (line.find("\"time_s\"") == std::string::npos) text += line + "\n";
     }
-    return n;
+    return text;
   };
-  EXPECT_EQ(programs(""), 2u);
-  EXPECT_EQ(programs("NAVSPACE_NO_HUGE_HEAP=1 "), 1u);
-  EXPECT_EQ(programs("GLIBC_TUNABLES=glibc.malloc.hugetlb=0 "), 1u);
-
-  auto start_stage = [](const std::string& handed) {
-    const std::string out = test::ScratchDir("first_start");
-    const CliRun run = Navspace(
-        "build --unknown free --out " + out,
-        "GLIBC_TUNABLES=glibc.malloc.hugetlb=1 NAVSPACE_PROGRAM_STARTED_NS=" + handed + " ");
-    EXPECT_EQ(run.status, 0) << Tail(run.output);
-    return nlohmann::json::parse(Slurp(out + "/report.json"))
-        .at("process_s")
-        .at("start")
-        .get<double>();
-  };
-  const long long now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                            std::chrono::steady_clock::now().time_since_epoch())
-                            .count();
-  // Handed from 3 s ago (the clock is the system's monotonic one, shared by both processes).
-  EXPECT_GE(start_stage(std::to_string(now - 3'000'000'000LL)), 3.0);
-  for (const std::string& bad :
-       std::vector<std::string>{"garbage", "-5", "12x", std::to_string(now + 100'000'000'000LL)}) {
-    const double s = start_stage(bad);
-    EXPECT_GT(s, 0.0) << bad;
-    EXPECT_LT(s, 2.0) << bad;
-  }
+  const std::string with = regions(""), without = regions("NAVSPACE_NO_HUGE_HEAP=1 ");
+  EXPECT_GT(with.size(), 100000u);
+  EXPECT_EQ(with, without);
 }
 
 // One name per concept: build's radius of the body that drove the path is --swept-radius; the
