@@ -47,8 +47,6 @@ bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::C
   return command != "eval" && command != "demo-data";
 }
 
-// The commands module `name`: beside the program (the build tree), else where it is installed
-// (NAVSPACE_COMMANDS_FROM_BIN, relative to the program's folder).
 // The main heap on transparent huge pages. A build touches a hundred MB or more of fresh memory,
 // and on 4 KiB pages its page faults cost a tenth of the process here (a virtual machine makes
 // each fault dear): the ORB-SLAM2 map's whole build 126 to 115 ms, the built-in world's 95 to 85.
@@ -73,6 +71,8 @@ void UseHugePageHeap() {
   if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 }
 
+// The commands module `name`: beside the program (the build tree), else where it is installed
+// (NAVSPACE_COMMANDS_FROM_BIN, relative to the program's folder).
 RunFunction LoadCommands(const std::string& name) {
   const std::string folder = ProgramFolder();
   const std::string candidates[] = {folder + name, folder + NAVSPACE_COMMANDS_FROM_BIN "/" + name};
