@@ -10,9 +10,14 @@
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+// Hidden: navspace's instances of the sample consensus templates stay its own. Exported, they
+// would be interposed by libpcl_sample_consensus's (compiled with other flags) in a program that
+// loads that library first (the dense commands), and the floor and ceiling could differ by build.
+#pragma GCC visibility push(hidden)
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
+#pragma GCC visibility pop
 
 #include <Eigen/Eigenvalues>
 
