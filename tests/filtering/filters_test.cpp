@@ -23,6 +23,17 @@ struct Scene {
   int far = -1;
 };
 
+// 51 poses along x from 0 to 10.
+Trajectory PathAlongX() {
+  Trajectory t;
+  for (int i = 0; i <= 50; ++i) {
+    Pose p;
+    p.position = Vec3(0.2 * i, 0.0, 0.0);
+    t.push_back(p);
+  }
+  return t;
+}
+
 Scene MakeScene() {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -35,11 +46,7 @@ Scene MakeScene() {
   s.points.emplace_back(5.0, 0.05, 0.0);
   s.far = static_cast<int>(s.points.size());
   s.points.emplace_back(5.0, 40.0, 30.0);
-  for (int i = 0; i <= 50; ++i) {
-    Pose p;
-    p.position = Vec3(0.2 * i, 0.0, 0.0);
-    s.trajectory.push_back(p);
-  }
+  s.trajectory = PathAlongX();
   return s;
 }
 
@@ -115,12 +122,7 @@ TEST(Filters, TrajectoryFilterRemovesFarNoiseWithFewOrManySamplesNeeded) {
         pts.emplace_back(10.0 * r.x(), wall_y + 0.01 * r.y(), 2.0 * r.z() - 1.0);
       }
       for (int i = 0; i < noise; ++i) pts.emplace_back(10.0 * (i + 0.5) / noise, 0.0, 20.0);
-      Trajectory traj;
-      for (int i = 0; i <= 50; ++i) {
-        Pose p;
-        p.position = Vec3(0.2 * i, 0.0, 0.0);
-        traj.push_back(p);
-      }
+      const Trajectory traj = PathAlongX();
       FilterOptions o;
       o.statistical_outlier_removal = false;
       o.clearance_filter = false;

@@ -102,11 +102,9 @@ void ExpectSameAsPcl(const Points& points, int mean_k, double stddev_mul) {
   EXPECT_EQ(ours, pcl_kept) << points.size() << " points, k = " << mean_k;
 }
 
-TEST(StatisticalFilterReference, SameAsPclWithoutGrossOutliers) {
-  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
-  for (const int k : {1, 5, 20, 50}) ExpectSameAsPcl(w.map.points, k, 1.0);
-  ExpectSameAsPcl(w.map.points, 20, 2.0);
-  // Duplicates (ties at distance 0) and a lattice (many equal distances) in a Gaussian cloud.
+// A Gaussian sheet with 300 duplicates (ties at distance 0) and a lattice at `lattice_x` of the
+// given spacing (many equal distances).
+Points SheetWithTies(double lattice_x, double spacing) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
   Points pts;
@@ -114,7 +112,16 @@ TEST(StatisticalFilterReference, SameAsPclWithoutGrossOutliers) {
   for (int i = 0; i < 300; ++i) pts.push_back(pts[i]);
   for (int x = 0; x < 12; ++x)
     for (int y = 0; y < 12; ++y)
-      for (int z = 0; z < 6; ++z) pts.emplace_back(1 + 0.05 * x, 0.05 * y, 0.05 * z);
+      for (int z = 0; z < 6; ++z)
+        pts.emplace_back(lattice_x + spacing * x, spacing * y, spacing * z);
+  return pts;
+}
+
+TEST(StatisticalFilterReference, SameAsPclWithoutGrossOutliers) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  for (const int k : {1, 5, 20, 50}) ExpectSameAsPcl(w.map.points, k, 1.0);
+  ExpectSameAsPcl(w.map.points, 20, 2.0);
+  const Points pts = SheetWithTies(1.0, 0.05);
   ExpectSameAsPcl(pts, 20, 1.0);
   ExpectSameAsPcl(pts, 10, 0.5);
 }
@@ -130,14 +137,9 @@ TEST(StatisticalFilterReference, OrbSlam2MapAsPclsDistancesWithTheGrossRule) {
 // Duplicates, a lattice, clusters of different density and a sparse halo, near the origin and
 // far from it.
 TEST(StatisticalFilterReference, TiesClustersAndFarMapsAsPclsDistancesWithTheGrossRule) {
-  std::mt19937_64 rng(3);
+  Points pts = SheetWithTies(5.0, 0.1);
+  std::mt19937_64 rng(4);
   std::normal_distribution<double> g(0.0, 1.0);
-  Points pts;
-  for (int i = 0; i < 2000; ++i) pts.emplace_back(g(rng), g(rng), 0.1 * g(rng));
-  for (int i = 0; i < 300; ++i) pts.push_back(pts[i]);
-  for (int x = 0; x < 12; ++x)
-    for (int y = 0; y < 12; ++y)
-      for (int z = 0; z < 6; ++z) pts.emplace_back(5 + 0.1 * x, 0.1 * y, 0.1 * z);
   for (int i = 0; i < 200; ++i) pts.emplace_back(-8 + 4 * g(rng), 4 * g(rng), 4 * g(rng));
   pts.emplace_back(1e4, 0, 0);
   for (const int k : {1, 3, 20, 100}) ExpectSameAsReference(pts, k, 1.0);
