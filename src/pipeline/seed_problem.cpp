@@ -1,6 +1,7 @@
 // One seed's problem (what its region depends on, centred on the seed) and its solution:
 // inflate, limit under local ceilings, mesh, certify.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -23,6 +24,33 @@ Points Midpoints(const Segments& walls) {
   for (const Segment& g : walls) m.push_back(0.5 * (g.a + g.b));
   return m;
 }
+
+// The k-th smallest (0-based) of `values`: a histogram of their high bits finds the bucket that
+// holds it, and nth_element runs on that bucket alone (`scratch` holds it). The same value as
+// nth_element over all of them, in about a third of the time when a box holds the whole map.
+std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
+                          std::vector<std::uint64_t>* scratch) {
+  std::uint64_t lo = std::numeric_limits<std::uint64_t>::max(), hi = 0;
+  for (const std::uint64_t v : values) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  constexpr int kBucketBits = 11;
+  int shift = 0;
+  while (shift < 64 && ((hi - lo) >> shift) >= (std::uint64_t{1} << kBucketBits)) ++shift;
+  std::array<std::uint32_t, (1 << kBucketBits)> count{};
+  for (const std::uint64_t v : values) ++count[(v - lo) >> shift];
+  size_t bucket = 0, before = 0;
+  while (before + count[bucket] <= k) before += count[bucket++];
+  scratch->clear();
+  for (const std::uint64_t v : values) {
+    if (((v - lo) >> shift) == bucket) scratch->push_back(v);
+  }
+  const auto nth = scratch->begin() + static_cast<std::ptrdiff_t>(k - before);
+  std::nth_element(scratch->begin(), nth, scratch->end());
+  return *nth;
+}
+
 }  // namespace
 
 WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tree(midpoints) {
@@ -61,11 +89,10 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   std::uint64_t cut = std::numeric_limits<std::uint64_t>::max();
   size_t at_cut = inside.size();  // how many at `cut` are among the k
   if (k < inside.size()) {
-    kth.assign(d2.begin(), d2.end());
-    std::nth_element(kth.begin(), kth.begin() + k, kth.end());
-    cut = kth[k];
-    at_cut = k - static_cast<size_t>(std::count_if(kth.begin(), kth.begin() + k,
-                                                   [&](std::uint64_t x) { return x < cut; }));
+    cut = KthSmallest(d2, k, &kth);
+    size_t below = 0;
+    for (const std::uint64_t x : d2) below += x < cut;
+    at_cut = k - below;
   }
   p.in_reach.resize(inside.size());
   size_t first = 0, rest = k;
