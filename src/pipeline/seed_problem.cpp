@@ -25,9 +25,13 @@ Points Midpoints(const Segments& walls) {
   return m;
 }
 
-// The k-th smallest (0-based) of `values`: a histogram of their high bits finds the bucket that
-// holds it, and nth_element runs on that bucket alone (`scratch` holds it). The same value as
-// nth_element over all of them, in about a third of the time when a box holds the whole map.
+}  // namespace
+
+WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tree(midpoints) {
+  for (const Segment& g : walls)
+    max_half_length = std::max(max_half_length, 0.5 * (g.b - g.a).norm());
+}
+
 std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
                           std::vector<std::uint64_t>* scratch) {
   std::uint64_t lo = std::numeric_limits<std::uint64_t>::max(), hi = 0;
@@ -49,13 +53,6 @@ std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
   const auto nth = scratch->begin() + static_cast<std::ptrdiff_t>(k - before);
   std::nth_element(scratch->begin(), nth, scratch->end());
   return *nth;
-}
-
-}  // namespace
-
-WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tree(midpoints) {
-  for (const Segment& g : walls)
-    max_half_length = std::max(max_half_length, 0.5 * (g.b - g.a).norm());
 }
 
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,

@@ -6,3 +6,4 @@ navspace_add_test(pipeline_height_limits_test height_limits_test.cpp)
 navspace_add_test(pipeline_options_test options_test.cpp)
 # The test reads report.json back; nlohmann-json is only a private dependency of navspace.
 target_link_libraries(pipeline_options_test PRIVATE nlohmann_json::nlohmann_json)
+navspace_add_test(pipeline_seed_problem_test seed_problem_test.cpp)
