@@ -49,6 +49,9 @@ struct BuildArgs {
   /// Not an option: when the program started (std::chrono::steady_clock, nanoseconds since its
   /// epoch), for the start-up time in report.json; 0 where unknown.
   std::int64_t program_started_ns = 0;
+  /// Not an option: heap bytes the program advised onto transparent huge pages (main.cpp), for
+  /// report.json; 0 for none.
+  std::int64_t huge_page_heap_bytes = 0;
 };
 
 struct EvalArgs {

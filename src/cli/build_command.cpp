@@ -182,6 +182,7 @@ int RunBuild(const BuildArgs& a) {
   {
     nlohmann::json j = nlohmann::json::parse(report_json);
     if (a.follow) j["follow"] = nlohmann::json::parse(follow_json);
+    j["huge_page_heap_bytes"] = a.huge_page_heap_bytes;
     j["process_s"] = {{"start", start_s}, {"read", read_s},   {"build", build_s},
                       {"write", write_s}, {"total", total_s}, {"pipeline", report.total_s}};
     report_json = j.dump(1) + "\n";

@@ -12,16 +12,20 @@
 // methods (and so VTK), OMPL, FCL and Ipopt (about 55 ms).
 #include <CLI/CLI.hpp>
 #include <dlfcn.h>
+#if defined(__GLIBC__)
 #include <malloc.h>
+#endif
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <climits>
 #include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -50,25 +54,42 @@ bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::C
 // The main heap on transparent huge pages. A build touches a hundred MB or more of fresh memory,
 // and on 4 KiB pages its page faults cost a tenth of the process here (a virtual machine makes
 // each fault dear): the ORB-SLAM2 map's whole build 126 to 115 ms, the built-in world's 95 to 85.
-// Blocks up to 32 MiB come from the heap (glibc's largest mmap threshold), which is grown 256 MiB
-// ahead, never trimmed, and advised to use huge pages where the kernel allows it
-// (transparent_hugepage "madvise" or "always"); the untouched reserve costs no memory. The
-// allocations of other threads' arenas stay as they are. Off with NAVSPACE_NO_HUGE_HEAP set. The
-// program only: a program embedding the library chooses its own allocator.
-void UseHugePageHeap() {
-  if (std::getenv("NAVSPACE_NO_HUGE_HEAP") != nullptr) return;
+// Where the kernel offers transparent huge pages (transparent_hugepage "madvise" or "always"),
+// blocks up to 32 MiB come from glibc's main heap (its largest mmap threshold), which is grown
+// 256 MiB ahead and never trimmed, and that first stretch of heap (about 270 MiB) is advised to
+// use huge pages; the untouched reserve costs no memory. Heap grown beyond it, and other threads'
+// arenas, stay on small pages. Off with NAVSPACE_NO_HUGE_HEAP set, and where the heap is not
+// glibc's (a sanitizer's or a preloaded allocator: the block must come from the break's heap).
+// The program only: a program embedding the library chooses its own allocator. Returns the bytes
+// advised (0: none), for report.json.
+std::int64_t UseHugePageHeap() {
+#if defined(__GLIBC__)
+  if (std::getenv("NAVSPACE_NO_HUGE_HEAP") != nullptr) return 0;
+  {
+    std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string text;
+    if (!std::getline(mode, text) || text.find("[never]") != std::string::npos) return 0;
+  }
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 256 << 20);
-  // A block from the top of the heap, freed again: the heap's free top runs from it to the break.
-  void* block = std::malloc(size_t{16} << 20);
-  if (block == nullptr) return;
+  constexpr size_t kPad = size_t{256} << 20, kBlock = size_t{16} << 20;
+  mallopt(M_TOP_PAD, kPad);
+  // A block from the top of the heap, freed again: the heap's free top then runs from it to the
+  // break, which the block's allocation moved.
+  const uintptr_t break_before = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* block = std::malloc(kBlock);
+  if (block == nullptr) return 0;
   const uintptr_t from = reinterpret_cast<uintptr_t>(block);
   std::free(block);
   const uintptr_t to = reinterpret_cast<uintptr_t>(sbrk(0));
   constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  if (!(to > break_before && from < to && from + kBlock + kPad + kHuge >= to)) return 0;
   const uintptr_t lo = (from + kHuge - 1) & ~(kHuge - 1), hi = to & ~(kHuge - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  if (hi <= lo || madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE) != 0) return 0;
+  return static_cast<std::int64_t>(hi - lo);
+#else
+  return 0;
+#endif
 }
 
 // The commands module `name`: beside the program (the build tree), else where it is installed
@@ -120,7 +141,7 @@ class TemporaryFiles {
 
 int main(int argc, char** argv) {
   const auto started = std::chrono::steady_clock::now();
-  UseHugePageHeap();
+  const std::int64_t huge_heap_bytes = UseHugePageHeap();
   CLI::App app{"navspace: navigable free space from sparse noisy SLAM map points"};
   app.set_version_flag("--version", NAVSPACE_VERSION);
   app.require_subcommand(1);
@@ -194,6 +215,7 @@ int main(int argc, char** argv) {
       if (!on_command_line(name)) args.config_origin[name] = where;
     }
   }
+  args.build.huge_page_heap_bytes = huge_heap_bytes;
   args.build.program_started_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(started.time_since_epoch()).count();
   const RunFunction run =

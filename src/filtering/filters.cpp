@@ -116,7 +116,7 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
   // step of a sample).
   std::vector<double> sample_d2(points.size(), 0.0);
   std::vector<unsigned> sample_of(points.size(), 0);
-  {
+  if (options.trajectory_filter || (options.clearance_filter && rep.swept_radius > 0.0)) {
     const std::vector<int> idx = surviving();
     internal::ParallelFor(idx.size(), num_threads, [&](size_t j) {
       const int i = idx[j];
@@ -153,25 +153,34 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
       for (int i : idx) subset.push_back(points[i]);
       const size_t k = std::min(subset.size(), static_cast<size_t>(options.trajectory_centroid_k));
       std::vector<Vec3> centroid(samples.points.size(), Vec3::Zero());
-      // The k nearest points of each needed sample, nearest first (ties by index). A map with few
-      // far points needs a few samples: a scan of the points for each costs less than a tree.
+      // The k nearest points of each needed sample, nearest first, ties by index: among every
+      // point (a map with few far points needs a few samples, and a scan of the points for each
+      // costs less than a tree), or among those of the tree's box that holds every point as near
+      // as the tree's k-th nearest (ties included), so both ways choose the same points.
       constexpr size_t kScannedSamples = 32;
       std::unique_ptr<internal::KdTree> point_tree;
       if (needed.size() > kScannedSamples) point_tree = std::make_unique<internal::KdTree>(subset);
       internal::ParallelFor(needed.size(), num_threads, [&](size_t n) {
         const int s = needed[n];
         const Vec3& q = samples.points[s];
-        std::vector<int> near;
+        std::vector<std::pair<double, int>> by_distance;
         if (point_tree) {
-          near = point_tree->Nearest(q, k);
-        } else {
-          std::vector<std::pair<double, int>> by_distance(subset.size());
+          std::vector<double> d2;
+          point_tree->Nearest(q, k, &d2);
+          const double r = std::sqrt(d2.back()) * (1.0 + 1e-9);
+          thread_local std::vector<int> box;
+          point_tree->WithinBox(q - Vec3::Constant(r), q + Vec3::Constant(r), &box);
+          for (const int j : box) by_distance.emplace_back((subset[j] - q).squaredNorm(), j);
+        }
+        if (by_distance.size() < k) {  // the scan (or a box short by rounding: never seen)
+          by_distance.resize(subset.size());
           for (size_t j = 0; j < subset.size(); ++j)
             by_distance[j] = {(subset[j] - q).squaredNorm(), static_cast<int>(j)};
-          std::nth_element(by_distance.begin(), by_distance.begin() + (k - 1), by_distance.end());
-          std::sort(by_distance.begin(), by_distance.begin() + k);
-          for (size_t j = 0; j < k; ++j) near.push_back(by_distance[j].second);
         }
+        std::nth_element(by_distance.begin(), by_distance.begin() + (k - 1), by_distance.end());
+        std::sort(by_distance.begin(), by_distance.begin() + k);
+        std::vector<int> near;
+        for (size_t j = 0; j < k; ++j) near.push_back(by_distance[j].second);
         Vec3 c = Vec3::Zero();
         for (int j : near) c += subset[j];
         centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));

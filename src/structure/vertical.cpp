@@ -7,13 +7,38 @@
 
 #include "core/format_internal.h"
 
+#include <pcl/common/centroid.h>
+#include <pcl/common/common.h>
+#include <pcl/common/concatenate.h>
+#include <pcl/common/eigen.h>
 #include <pcl/console/print.h>
+#include <pcl/memory.h>
+#include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/search/search.h>
+#include <pcl/types.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/uniform_01.hpp>
+#include <boost/random/uniform_int.hpp>
+#include <boost/random/variate_generator.hpp>
+
+#include <ctime>
+#include <memory>
+#include <set>
 // Hidden: navspace's instances of the sample consensus templates stay its own. Exported, they
 // would be interposed by libpcl_sample_consensus's (compiled with other flags) in a program that
 // loads that library first (the dense commands), and the floor and ceiling could differ by build.
+// What those headers include from elsewhere (PCL's common and search, boost, the C++ library)
+// comes first, above, so that it keeps its own visibility.
 #pragma GCC visibility push(hidden)
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/sample_consensus/sac.h>
+#include <pcl/sample_consensus/sac_model.h>
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 #include <pcl/sample_consensus/sac_model_plane.h>

@@ -104,23 +104,53 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   EXPECT_EQ(all.output.find("navspace_core_commands.so"), std::string::npos);
 }
 
-// The program puts its heap on huge pages (main.cpp); that changes speed only: the same map
-// with and without it (NAVSPACE_NO_HUGE_HEAP).
+// The program puts its heap on huge pages (main.cpp) where the kernel offers them, and says how
+// much in report.json; that changes speed only: the same map with and without it
+// (NAVSPACE_NO_HUGE_HEAP).
 TEST(Cli, HugePageHeapChangesNothingButSpeed) {
-  auto regions = [](const std::string& before) {
+  struct Built {
+    std::string regions;  // regions.json without the times
+    long long advised = -1;
+  };
+  auto build = [](const std::string& before) {
     const std::string out = test::ScratchDir("huge_heap");
     const CliRun run = Navspace("build --out " + out, before);
     EXPECT_EQ(run.status, 0) << Tail(run.output);
+    Built b;
     std::istringstream in(Slurp(out + "/regions.json"));
-    std::string text, line;
+    std::string line;
     while (std::getline(in, line)) {
-      if (line.find("\"time_s\"") == std::string::npos) text += line + "\n";
+      if (line.find("\"time_s\"") == std::string::npos) b.regions += line + "\n";
     }
-    return text;
+    b.advised = nlohmann::json::parse(Slurp(out + "/report.json"))
+                    .at("huge_page_heap_bytes")
+                    .get<long long>();
+    return b;
   };
-  const std::string with = regions(""), without = regions("NAVSPACE_NO_HUGE_HEAP=1 ");
-  EXPECT_GT(with.size(), 100000u);
-  EXPECT_EQ(with, without);
+  const Built with = build("env -u NAVSPACE_NO_HUGE_HEAP ");
+  const Built without = build("NAVSPACE_NO_HUGE_HEAP=1 ");
+  EXPECT_GT(with.regions.size(), 100000u);
+  EXPECT_EQ(with.regions, without.regions);
+  EXPECT_EQ(without.advised, 0);
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string text;
+  const bool offered = std::getline(mode, text) && text.find("[never]") == std::string::npos;
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  const bool glibc_heap = false;  // the sanitizer's allocator: nothing is advised
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+  const bool glibc_heap = false;
+#else
+  const bool glibc_heap = true;
+#endif
+#else
+  const bool glibc_heap = true;
+#endif
+  if (offered && glibc_heap) {
+    EXPECT_GE(with.advised, 256LL << 20) << text;
+  } else {
+    EXPECT_EQ(with.advised, 0) << text;
+  }
 }
 
 // One name per concept: build's radius of the body that drove the path is --swept-radius; the

@@ -73,7 +73,7 @@ std::vector<int> ReferenceKept(const Points& points, int mean_k, double stddev_m
   double sum = 0.0, squares = 0.0;
   int count = 0;
   for (int i = 0; i < n; ++i) {
-    if (distance[i] > gross) continue;
+    if (mad > 0.0 && distance[i] > gross) continue;
     sum += distance[i];
     squares += distance[i] * distance[i];
     ++count;
@@ -82,7 +82,7 @@ std::vector<int> ReferenceKept(const Points& points, int mean_k, double stddev_m
       sum / count + stddev_mul * std::sqrt((squares - sum * sum / count) / (count - 1));
   std::vector<int> kept;
   for (int i = 0; i < n; ++i) {
-    if (distance[i] <= gross && distance[i] <= threshold) kept.push_back(i);
+    if (!(mad > 0.0 && distance[i] > gross) && distance[i] <= threshold) kept.push_back(i);
   }
   return kept;
 }
