@@ -179,11 +179,9 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
         }
         std::nth_element(by_distance.begin(), by_distance.begin() + (k - 1), by_distance.end());
         std::sort(by_distance.begin(), by_distance.begin() + k);
-        std::vector<int> near;
-        for (size_t j = 0; j < k; ++j) near.push_back(by_distance[j].second);
         Vec3 c = Vec3::Zero();
-        for (int j : near) c += subset[j];
-        centroid[s] = c / static_cast<double>(std::max<size_t>(1, near.size()));
+        for (size_t j = 0; j < k; ++j) c += subset[by_distance[j].second];
+        centroid[s] = c / static_cast<double>(k);
       });
       for (size_t j = 0; j < idx.size(); ++j) {
         const int s = nearest_sample[j];

@@ -239,11 +239,10 @@ bool LineReader::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   // A line ends at the first '\r' or '\n'. Two memchr scans (string_view::find_first_of calls
   // memchr on its set once per character: a third of the time of reading an ORB-SLAM dump).
-  if (!newline_known_ || newline_ < pos_) {
+  if (pos_ == 0 || newline_ < pos_) {
     const void* nl = std::memchr(text_.data() + pos_, '\n', text_.size() - pos_);
     newline_ =
         nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - text_.data()) : text_.size();
-    newline_known_ = true;
   }
   const void* cr = std::memchr(text_.data() + pos_, '\r', newline_ - pos_);
   const std::size_t end =

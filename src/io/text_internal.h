@@ -74,9 +74,9 @@ class LineReader {
   std::size_t pos_ = 0;
   long line_number_ = 0;
   // The first '\n' at or after pos_ (text_.size() if none), found once for all the lines of an
-  // old Mac file ('\r' only) before it; valid while newline_known_ and newline_ >= pos_.
+  // old Mac file ('\r' only) before it; valid once a line was read (pos_ > 0) while
+  // newline_ >= pos_.
   std::size_t newline_ = 0;
-  bool newline_known_ = false;
 };
 
 std::string_view Trim(std::string_view s);

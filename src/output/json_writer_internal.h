@@ -97,19 +97,18 @@ class JsonWriter {
     EndArray();
   }
 
-  /// A writer for part of a document written elsewhere: it starts inside the given open
-  /// levels (outermost first; `first` says whether nothing has been written at the innermost
-  /// yet), and Fragment() returns what it wrote, for Splice() into the main writer at the same
-  /// place. Lets independent parts (regions) be written in parallel into one document.
-  static JsonWriter Inside(const std::vector<Layout>& levels, bool first) {
+  /// A writer for a part of this document at the current place, written elsewhere (in parallel)
+  /// and spliced back in order with Splice(): it starts inside this writer's open levels;
+  /// `first` says whether it writes the first values of the innermost one.
+  JsonWriter Part(bool first) const {
     JsonWriter w;
-    for (const Layout l : levels) w.stack_.push_back({l, false});
+    w.stack_ = stack_;
     if (!w.stack_.empty()) w.stack_.back().empty = first;
     return w;
   }
   /// The text written (the writer back at the levels it started in).
   std::string Fragment() { return std::move(out_); }
-  /// Text from a writer made by Inside() with this writer's levels, appended as its values.
+  /// Text from a writer made by Part() at this writer's place, appended as its values.
   void Splice(std::string_view fragment) {
     if (fragment.empty()) return;
     NAVSPACE_DEMAND(!stack_.empty(), "JsonWriter: nothing open to splice into");

@@ -314,8 +314,10 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   // Streamed (json_writer_internal.h): the built-in world's 2 MB took 28 ms through a document.
   using Layout = internal::JsonWriter::Layout;
   internal::JsonWriter w;
-  // About 30 bytes a number (the built-in world's 1.4 MB, 167 regions): one allocation.
-  size_t numbers = 64 * (map.adjacency.size() + map.trajectory.size() + map.frontier_walls.size());
+  // About 30 bytes a number (the built-in world's 1.4 MB, 167 regions): one allocation. A pair
+  // of regions writes 2 numbers, a pose 8 (position, orientation, time), a frontier wall 6.
+  size_t numbers =
+      2 * map.adjacency.size() + 8 * map.trajectory.size() + 6 * map.frontier_walls.size() + 256;
   for (const Region& r : map.regions) {
     numbers += 4 * r.polytope.num_faces() + 3 * r.vertices.size() + 3 * r.triangles.size() + 32;
   }
@@ -332,8 +334,7 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   const size_t chunks = (map.regions.size() + kPerChunk - 1) / kPerChunk;
   std::vector<std::string> parts(chunks);
   internal::ParallelFor(chunks, 0, [&](size_t c) {
-    internal::JsonWriter part =
-        internal::JsonWriter::Inside({Layout::kLines, Layout::kLines}, c == 0);
+    internal::JsonWriter part = w.Part(c == 0);
     const size_t end = std::min(map.regions.size(), (c + 1) * kPerChunk);
     for (size_t i = c * kPerChunk; i < end; ++i) WriteRegion(map.regions[i], part);
     parts[c] = part.Fragment();

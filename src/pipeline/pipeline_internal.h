@@ -123,12 +123,13 @@ void CheckInputs(const Points& points, const Trajectory& trajectory, const std::
 /// points' extent is refused by CheckMapScale).
 std::vector<std::string> InputWarnings(const Points& points, const Trajectory& trajectory);
 
-/// The k-th smallest (0-based) of `values`, k < values.size(): a histogram of their high bits
-/// finds the bucket that holds it, and nth_element runs on that bucket alone (in `scratch`). The
-/// same value as nth_element over all of them, in about a third of the time when a seed's box
-/// holds the whole map (the squared distances' bit patterns, ordered as the doubles).
+/// The k-th smallest (0-based) of `values`, k < values.size(), and in *below how many values
+/// are smaller than it: a histogram of their high bits finds the bucket that holds it, and
+/// nth_element runs on that bucket alone (in `scratch`). The same value as nth_element over all
+/// of them, in about a third of the time when a seed's box holds the whole map (the squared
+/// distances' bit patterns, ordered as the doubles).
 std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
-                          std::vector<std::uint64_t>* scratch);
+                          std::vector<std::uint64_t>* scratch, size_t* below);
 
 /// `tree` over `obstacles`, the input points `kept_idx` names (ascending).
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,

@@ -33,7 +33,7 @@ WallIndex::WallIndex(const Segments& w) : walls(w), midpoints(Midpoints(w)), tre
 }
 
 std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
-                          std::vector<std::uint64_t>* scratch) {
+                          std::vector<std::uint64_t>* scratch, size_t* below) {
   std::uint64_t lo = std::numeric_limits<std::uint64_t>::max(), hi = 0;
   for (const std::uint64_t v : values) {
     lo = std::min(lo, v);
@@ -52,7 +52,11 @@ std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
   }
   const auto nth = scratch->begin() + static_cast<std::ptrdiff_t>(k - before);
   std::nth_element(scratch->begin(), nth, scratch->end());
-  return *nth;
+  // The lower buckets' values, and those of the bucket before the k-th that are smaller.
+  const std::uint64_t kth = *nth;
+  *below = before + static_cast<size_t>(std::count_if(scratch->begin(), nth,
+                                                      [&](std::uint64_t x) { return x < kth; }));
+  return kth;
 }
 
 SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
@@ -86,9 +90,8 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   std::uint64_t cut = std::numeric_limits<std::uint64_t>::max();
   size_t at_cut = inside.size();  // how many at `cut` are among the k
   if (k < inside.size()) {
-    cut = KthSmallest(d2, k, &kth);
     size_t below = 0;
-    for (const std::uint64_t x : d2) below += x < cut;
+    cut = KthSmallest(d2, k, &kth, &below);
     at_cut = k - below;
   }
   p.in_reach.resize(inside.size());

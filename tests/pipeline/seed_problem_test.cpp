@@ -1,5 +1,5 @@
 // The seeds' selection of their k nearest: the k-th smallest distance by buckets of high bits is
-// nth_element's, whatever the spread of the values.
+// nth_element's, and the count below it right, whatever the spread of the values.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,12 +23,19 @@ void ExpectAsNthElement(const std::vector<std::uint64_t>& values, const char* wh
   for (size_t k = 0; k < values.size(); k += std::max<size_t>(1, values.size() / 37)) {
     std::vector<std::uint64_t> sorted = values;
     std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
-    EXPECT_EQ(KthSmallest(values, k, &scratch), sorted[k]) << what << ", k = " << k;
+    size_t below = 0;
+    EXPECT_EQ(KthSmallest(values, k, &scratch, &below), sorted[k]) << what << ", k = " << k;
+    EXPECT_EQ(below,
+              static_cast<size_t>(std::count_if(values.begin(), values.end(),
+                                                [&](std::uint64_t x) { return x < sorted[k]; })))
+        << what << ", k = " << k;
   }
   std::vector<std::uint64_t> sorted = values;
   std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(KthSmallest(values, values.size() - 1, &scratch), sorted.back()) << what;
-  EXPECT_EQ(KthSmallest(values, 0, &scratch), sorted.front()) << what;
+  size_t below = 0;
+  EXPECT_EQ(KthSmallest(values, values.size() - 1, &scratch, &below), sorted.back()) << what;
+  EXPECT_EQ(KthSmallest(values, 0, &scratch, &below), sorted.front()) << what;
+  EXPECT_EQ(below, 0u) << what;
 }
 
 TEST(SeedSelection, KthSmallestIsNthElementsOnEverySpread) {
