@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -57,11 +58,36 @@ bool SameMaps(const FreeSpaceMap& a, const FreeSpaceMap& b) {
   for (size_t i = 0; i < a.regions.size(); ++i) {
     const Region& x = a.regions[i];
     const Region& y = b.regions[i];
-    if (x.seed != y.seed || x.polytope.A() != y.polytope.A() || x.polytope.b() != y.polytope.b()) {
+    if (x.seed != y.seed || x.polytope.A() != y.polytope.A() || x.polytope.b() != y.polytope.b() ||
+        x.ellipsoid.C != y.ellipsoid.C || x.ellipsoid.d != y.ellipsoid.d) {
+      return false;
+    }
+    // A replayed region's certificate is brought up to date, not computed afresh: the same.
+    const Certificate& c = x.certificate;
+    const Certificate& d = y.certificate;
+    if (c.points_checked != d.points_checked || c.segments_checked != d.segments_checked ||
+        c.violations != d.violations || c.min_point_clearance != d.min_point_clearance) {
       return false;
     }
   }
   return true;
+}
+
+// The pipeline's stages as the report times them, for each update's breakdown.
+struct Stage {
+  const char* name;
+  double BuildReport::*time;
+};
+constexpr Stage kStages[] = {{"filter", &BuildReport::filter_s},
+                             {"carve", &BuildReport::carve_s},
+                             {"seeding", &BuildReport::seeding_s},
+                             {"inflation", &BuildReport::inflation_s},
+                             {"adjacency", &BuildReport::adjacency_s}};
+
+nlohmann::json StagesJson(const BuildReport& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Stage& s : kStages) j[s.name] = r.*s.time;
+  return j;
 }
 
 }  // namespace
@@ -83,6 +109,7 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
   // place (only the pairs of new and recomputed regions cost a Chebyshev ball).
   std::unique_ptr<RegionGraph> graph;
   std::vector<double> times, graph_times;
+  std::vector<std::vector<double>> stage_times(std::size(kStages));
   nlohmann::json updates = nlohmann::json::array();
   for (size_t k = 0; k < n; k += static_cast<size_t>(every)) {
     const size_t end = std::min(n, k + static_cast<size_t>(every));
@@ -114,20 +141,25 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
     }
     graph_times.push_back(internal::Seconds(t_graph));
     std::printf(
-        "keyframe %zu/%zu: +%zu points, %d regions (%zu new, %zu recomputed, %d reused), "
-        "%.1f ms; index and graph %.1f ms (%d of %d overlaps taken over)\n",
+        "keyframe %zu/%zu: +%zu points, %d regions (%zu new, %zu recomputed, %d reused, %d of "
+        "them replayed), %.1f ms; index and graph %.1f ms (%d of %d overlaps taken over)\n",
         end, n, points.size(), builder.report().regions, u.new_regions.size(),
-        u.changed_regions.size(), u.reused, 1e3 * u.time_s, 1e3 * graph_times.back(),
+        u.changed_regions.size(), u.reused, u.replayed, 1e3 * u.time_s, 1e3 * graph_times.back(),
         g.reused_pairs, g.reused_pairs + g.computed_pairs);
     updates.push_back({{"keyframes", end},
                        {"points", builder.points().size()},
                        {"new", u.new_regions.size()},
                        {"recomputed", u.changed_regions.size()},
                        {"reused", u.reused},
+                       {"replayed", u.replayed},
                        {"time_s", u.time_s},
                        {"graph_time_s", graph_times.back()},
                        {"overlaps_taken_over", g.reused_pairs},
-                       {"overlaps_computed", g.computed_pairs}});
+                       {"overlaps_computed", g.computed_pairs},
+                       {"stages_s", StagesJson(builder.report())}});
+    for (size_t i = 0; i < std::size(kStages); ++i) {
+      stage_times[i].push_back(builder.report().*kStages[i].time);
+    }
   }
   // The batch build under the options the stream fixed, on the same points in the same order.
   MapPoints ordered;
@@ -160,6 +192,16 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
       times.size(), every, every == 1 ? "" : "s", warmup, 1e3 * Median(times), 1e3 * quantile(0.95),
       1e3 * (sorted.empty() ? 0.0 : sorted.back()), 1e3 * total, 1e3 * batch_report.total_s,
       1e3 * Median(graph_times), *equal ? "yes" : "NO");
+  nlohmann::json median_stages = nlohmann::json::object();
+  if (!times.empty()) {
+    std::printf("follow: median per stage:");
+    for (size_t i = 0; i < std::size(kStages); ++i) {
+      median_stages[kStages[i].name] = Median(stage_times[i]);
+      std::printf("%s %s %.1f ms", i == 0 ? "" : ",", kStages[i].name,
+                  1e3 * Median(stage_times[i]));
+    }
+    std::printf("\n");
+  }
   nlohmann::json j = {{"every", every},
                       {"warmup", warmup},
                       {"updates", updates},
@@ -168,6 +210,7 @@ FreeSpaceMap FollowBuild(const MapPoints& input, const Trajectory& trajectory,
                       {"max_update_s", sorted.empty() ? 0.0 : sorted.back()},
                       {"total_s", total},
                       {"median_graph_update_s", Median(graph_times)},
+                      {"median_stages_s", median_stages},
                       {"batch_s", batch_report.total_s},
                       {"equals_batch", *equal}};
   *follow_json = j.dump();

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 
+#include "inflation/iris_internal.h"
 #include "navspace/core/error.h"
 
 namespace navspace {
@@ -65,6 +66,47 @@ void ClosestPointsOfSegments(const Vec3& p0, const Vec3& p1, const Vec3& q0, con
   }
   *x = p0 + s * d1;
   *y = q0 + t * d2;
+}
+
+// Squared distances in an ellipsoid's unit-ball metric, |Q (x - d)|^2 with Q = C^-1, in the one
+// arithmetic both the face step and the replay test use (their keys must agree to the bit).
+struct PointMetric {
+  double q00, q01, q02, q11, q12, q22, dx, dy, dz;
+  PointMetric(const Mat3& Q, const Vec3& d)
+      : q00(Q(0, 0)),
+        q01(Q(0, 1)),
+        q02(Q(0, 2)),
+        q11(Q(1, 1)),
+        q12(Q(1, 2)),
+        q22(Q(2, 2)),
+        dx(d.x()),
+        dy(d.y()),
+        dz(d.z()) {}
+  double Key(double x, double y, double z) const {
+    const double px = x - dx, py = y - dy, pz = z - dz;
+    const double u = q00 * px + q01 * py + q02 * pz;
+    const double v = q01 * px + q11 * py + q12 * pz;
+    const double w = q02 * px + q12 * py + q22 * pz;
+    return u * u + v * v + w * w;
+  }
+};
+
+// The point of segment g nearest d in the metric of Q, and its squared distance in *key.
+Vec3 SegmentTouch(const Mat3& Q, const Vec3& d, const Segment& g, double* key) {
+  const Vec3 w = Q * (g.a - d), v = Q * (g.b - g.a);
+  const double vv = v.squaredNorm();
+  const double t = vv > 0.0 ? std::clamp(-w.dot(v) / vv, 0.0, 1.0) : 0.0;
+  *key = (w + t * v).squaredNorm();
+  return g.a + t * (g.b - g.a);
+}
+
+// The smallest over the segment's two ends of n . x, as the face step's retire pass computes it
+// (a point is a segment with equal ends).
+double RetireLow(const Vec3& n, const Vec3& x0, const Vec3& x1) {
+  const double nx = n.x(), ny = n.y(), nz = n.z();
+  const double lo0 = nx * x0.x() + ny * x0.y() + nz * x0.z();
+  const double lo1 = nx * x1.x() + ny * x1.y() + nz * x1.z();
+  return std::min(lo0, lo1);
 }
 
 struct PlaneContext {
@@ -206,7 +248,8 @@ struct Survivors {
 // the ellipsoid first. Returns the number of faces added and sets *next_kept false if a face
 // could not keep the next seed.
 int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const ObstacleArrays& o,
-                       const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked) {
+                       const PlaneContext& ctx, Polytope* P, bool* next_kept, bool* seed_blocked,
+                       std::vector<internal::InflationTrace::Face>* faces = nullptr) {
   const Eigen::LLT<Mat3> llt(E.C);
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
@@ -217,27 +260,16 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
       *key = (Q * (obs.points[i] - E.d)).squaredNorm();
       return obs.points[i];
     }
-    const Segment& g = obs.segment(i);
-    const Vec3 w = Q * (g.a - E.d), v = Q * (g.b - g.a);
-    const double vv = v.squaredNorm();
-    const double t = vv > 0.0 ? std::clamp(-w.dot(v) / vv, 0.0, 1.0) : 0.0;
-    *key = (w + t * v).squaredNorm();
-    return g.a + t * (g.b - g.a);
+    return SegmentTouch(Q, E.d, obs.segment(i), key);
   };
   thread_local Survivors remaining;
   const size_t n = o.size();
   remaining.key.resize(n);
   remaining.live.resize(n);
   {
-    const double q00 = Q(0, 0), q01 = Q(0, 1), q02 = Q(0, 2), q11 = Q(1, 1), q12 = Q(1, 2),
-                 q22 = Q(2, 2);
-    const double dx = E.d.x(), dy = E.d.y(), dz = E.d.z();
+    const PointMetric metric(Q, E.d);
     for (size_t j = 0; j < o.num_points; ++j) {
-      const double px = o.x0[j] - dx, py = o.y0[j] - dy, pz = o.z0[j] - dz;
-      const double u = q00 * px + q01 * py + q02 * pz;
-      const double v = q01 * px + q11 * py + q12 * pz;
-      const double w = q02 * px + q12 * py + q22 * pz;
-      remaining.key[j] = u * u + v * v + w * w;
+      remaining.key[j] = metric.Key(o.x0[j], o.y0[j], o.z0[j]);
     }
     for (size_t j = o.num_points; j < n; ++j) touch(o.index[j], &remaining.key[j]);
     std::iota(remaining.live.begin(), remaining.live.end(), 0);
@@ -295,6 +327,7 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
         8.0 * std::numeric_limits<double>::epsilon() * (obs.L1(chosen) + ctx.margin + 1.0);
     P->AddFace(a, b);
     ++added;
+    if (faces != nullptr) faces->push_back({a, b, remaining.key[position], chosen});
     // Keep the survivors of the new face.
     if (o.any_segment()) {
       remaining.Retire<true>(o, a, b, ctx.margin, position);
@@ -386,10 +419,14 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   return InflateRegion(seed, next_seed, bounds, obstacles, certify_points, Segments(), options);
 }
 
-InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
-                              const Points& obstacles, const Points& certify_points,
-                              const Segments& segments, const InflationOptions& options) {
+namespace {
+
+InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                        const Points& obstacles, const Points& certify_points,
+                        const Segments& segments, const InflationOptions& options,
+                        internal::InflationTrace* trace) {
   options.Validate();
+  if (trace != nullptr) *trace = internal::InflationTrace();
   InflationResult result;
   const double bound_slack = -bounds.SignedViolation(seed);
   if (!(bound_slack > 0.0)) {
@@ -430,6 +467,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   const Vec3* keep_next = nullptr;
   if (options.keep_seed_segment && next_seed != nullptr &&
       -bounds.SignedViolation(*next_seed) > clearance) {
+    if (trace != nullptr) trace->next_candidate = true;
     const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
     bool free = true;
     for (const Vec3& p : certify_points) {
@@ -444,6 +482,7 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
       if ((x - y).squaredNorm() <= need2) free = false;
     }
     if (free) keep_next = next_seed;
+    if (trace != nullptr) trace->next_free = free;
   }
   bool next_kept = keep_next != nullptr;
   const PlaneContext ctx{seed, keep_next, options.margin, clearance};
@@ -471,7 +510,12 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     bool blocked = false;
     // Each iteration rebuilds its faces, so whether they keep the next seed starts afresh.
     next_kept = keep_next != nullptr;
-    AddSeparatingFaces(E, working, round_obstacles, ctx, &trial, &next_kept, &blocked);
+    std::vector<internal::InflationTrace::Face>* faces = nullptr;
+    if (trace != nullptr) {
+      trace->rounds.push_back({E.C, E.d, {}});
+      faces = &trace->rounds.back().faces;
+    }
+    AddSeparatingFaces(E, working, round_obstacles, ctx, &trial, &next_kept, &blocked, faces);
     result.obstacles_tested += static_cast<long>(round_obstacles.size());
     if (blocked) {
       // Only possible where the seed is within margin of an obstacle: checked above for
@@ -515,7 +559,12 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
     bool blocked = false;
     const int before = P.num_faces();
     repair_obstacles.Assign(checked, violators, P, options.margin);
-    AddSeparatingFaces(E, checked, repair_obstacles, ctx, &P, &next_kept, &blocked);
+    std::vector<internal::InflationTrace::Face>* faces = nullptr;
+    if (trace != nullptr) {
+      trace->repairs.push_back({E.C, E.d, {}});
+      faces = &trace->repairs.back().faces;
+    }
+    AddSeparatingFaces(E, checked, repair_obstacles, ctx, &P, &next_kept, &blocked, faces);
     result.obstacles_tested += static_cast<long>(violators.size());
     result.repair_faces += P.num_faces() - before;
     if (blocked) {
@@ -541,8 +590,168 @@ InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Pol
   }
   NAVSPACE_DEMAND(result.polytope.SignedViolation(seed) < 0.0,
                   "the seed must stay strictly inside its region");
+  if (trace != nullptr) trace->complete = true;
   return result;
 }
+
+}  // namespace
+
+InflationResult InflateRegion(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                              const Points& obstacles, const Points& certify_points,
+                              const Segments& segments, const InflationOptions& options) {
+  return Inflate(seed, next_seed, bounds, obstacles, certify_points, segments, options, nullptr);
+}
+
+namespace internal {
+
+InflationResult InflateRegionTraced(const Vec3& seed, const Vec3* next_seed, const Polytope& bounds,
+                                    const Points& obstacles, const Points& certify_points,
+                                    const Segments& segments, const InflationOptions& options,
+                                    InflationTrace* trace) {
+  return Inflate(seed, next_seed, bounds, obstacles, certify_points, segments, options, trace);
+}
+
+bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, const Vec3& seed,
+                 const Vec3* next_seed, const Polytope& bounds, const InflationChange& change,
+                 const InflationOptions& options, Certificate* certificate) {
+  if (!trace.complete || result.status == RegionStatus::kSeedBlocked ||
+      !result.certificate.certified()) {
+    return false;
+  }
+  // A kept segment that was not free may be free without what left.
+  if (trace.next_candidate && !trace.next_free &&
+      (change.removed_certified || change.removed_segments)) {
+    return false;
+  }
+  const bool next_free = trace.next_candidate && trace.next_free && next_seed != nullptr;
+  // The run's derived lengths, as Inflate computes them.
+  double half_extent = 0.0;
+  for (int i = 0; i < bounds.num_faces(); ++i) {
+    half_extent = std::max(half_extent, bounds.b()(i) - bounds.A().row(i).dot(seed));
+  }
+  const double clearance = options.seed_clearance_fraction * half_extent;
+  const double need = options.margin + clearance;
+  const double need_squared = need * need;
+  const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
+  const double margin = options.margin;
+  const Polytope& P = result.polytope;
+  const double violating = margin - options.certificate_tolerance;
+
+  // The seed's checks: no added point or segment may block the seed or the kept segment, or
+  // reach into the region.
+  for (const Vec3& p : change.added_certified) {
+    if ((p - seed).squaredNorm() <= need_squared) return false;
+    if (next_free && SquaredDistanceToSegment(p, seed, *next_seed) <= need2) return false;
+    if (!(P.SignedViolation(p) >= violating)) return false;
+  }
+  for (const Segment& g : change.added_segments) {
+    if (SquaredDistanceToSegment(seed, g.a, g.b) <= need * need) return false;
+    if (next_free) {
+      Vec3 x, y;
+      ClosestPointsOfSegments(g.a, g.b, seed, *next_seed, &x, &y);
+      if ((x - y).squaredNorm() <= need2) return false;
+    }
+    if (SegmentMeets(P, g, violating)) return false;
+  }
+
+  // The rounds: an added obstacle changes nothing iff a face its round made for a strictly
+  // nearer obstacle separates it (the face step takes obstacles nearest first, so such a face
+  // came before its turn and retired it), or the bounds drop it before the rounds. The keys and
+  // the retire test in the face step's arithmetic; a relative allowance makes near-ties fail
+  // (conservatively) should a compiler contract the two sites differently.
+  constexpr double kKeyAllowance = 1e-12;
+  const ObstacleSet added{change.added_obstacles, change.added_segments};
+  auto separated = [&](const InflationTrace::Round& round, double key, const Vec3& x0,
+                       const Vec3& x1) {
+    for (const InflationTrace::Face& face : round.faces) {
+      if (!(face.key < key * (1.0 - kKeyAllowance))) return false;  // its turn came first
+      const double lo = RetireLow(face.a, x0, x1);
+      const double allowance = kKeyAllowance * (std::abs(lo) + std::abs(face.b) + margin);
+      if (lo - face.b >= margin + allowance) return true;
+    }
+    return false;  // it would have been taken after every face
+  };
+  std::vector<char> live_points(change.added_obstacles.size()),
+      live_segments(change.added_segments.size());
+  // Dropped before the rounds, as the rounds' obstacle arrays drop them.
+  for (size_t i = 0; i < live_points.size(); ++i) {
+    live_points[i] = !BeyondAFace(bounds, added, static_cast<int>(i), margin);
+  }
+  for (size_t i = 0; i < live_segments.size(); ++i) {
+    live_segments[i] =
+        !BeyondAFace(bounds, added, static_cast<int>(live_points.size() + i), margin);
+  }
+  auto all_separated = [&](const InflationTrace::Round& round, const Points& points,
+                           const std::vector<char>& live_p, const Segments& segments,
+                           const std::vector<char>& live_s) {
+    const Eigen::LLT<Mat3> llt(round.C);
+    const Mat3 Q = llt.solve(Mat3::Identity());
+    const PointMetric metric(Q, round.d);
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (!live_p[i]) continue;
+      const Vec3& x = points[i];
+      if (!separated(round, metric.Key(x.x(), x.y(), x.z()), x, x)) return false;
+    }
+    for (size_t i = 0; i < segments.size(); ++i) {
+      if (!live_s[i]) continue;
+      const Segment& g = segments[i];
+      double key = 0.0;
+      SegmentTouch(Q, round.d, g, &key);
+      if (!separated(round, key, g.a, g.b)) return false;
+    }
+    return true;
+  };
+  for (const InflationTrace::Round& round : trace.rounds) {
+    if (!all_separated(round, change.added_obstacles, live_points, change.added_segments,
+                       live_segments)) {
+      return false;
+    }
+  }
+  // The repair: the first pass takes the certified points and segments the rounds' polytope
+  // holds (within margin); one it separates stays outside every later pass's polytope, one it
+  // does not take stays outside too (passes only add faces).
+  const int round_faces = P.num_faces() - result.repair_faces;
+  const Polytope rounds_polytope(P.A().topRows(round_faces), P.b().head(round_faces));
+  std::vector<char> inside_points(change.added_certified.size()),
+      inside_segments(change.added_segments.size());
+  bool any_inside = false;
+  for (size_t i = 0; i < inside_points.size(); ++i) {
+    inside_points[i] = !(rounds_polytope.SignedViolation(change.added_certified[i]) >= violating);
+    any_inside |= inside_points[i] != 0;
+  }
+  for (size_t i = 0; i < inside_segments.size(); ++i) {
+    inside_segments[i] = SegmentMeets(rounds_polytope, change.added_segments[i], violating);
+    any_inside |= inside_segments[i] != 0;
+  }
+  if (any_inside) {
+    if (trace.repairs.empty()) return false;  // it would have needed a repair pass of its own
+    if (!all_separated(trace.repairs.front(), change.added_certified, inside_points,
+                       change.added_segments, inside_segments)) {
+      return false;
+    }
+  }
+
+  // The same region: its certificate against the changed inputs.
+  Certificate c = result.certificate;
+  c.points_checked = change.points_checked;
+  c.segments_checked = change.segments_checked;
+  bool min_left = false;  // a point that left may have held the smallest clearance
+  for (const Vec3& p : change.removed_certified_points) {
+    if (!(P.SignedViolation(p) > result.certificate.min_point_clearance)) min_left = true;
+  }
+  if (min_left || (change.removed_certified && change.removed_certified_points.empty())) {
+    if (!change.min_clearance) return false;
+    c.min_point_clearance = change.min_clearance();
+  } else {
+    for (const Vec3& p : change.added_certified) {
+      c.min_point_clearance = std::min(c.min_point_clearance, P.SignedViolation(p));
+    }
+  }
+  *certificate = c;
+  return true;
+}
+
+}  // namespace internal
 
 const char* ToString(RegionStatus status) {
   switch (status) {

@@ -72,6 +72,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
 
   BuildReport report;
   internal::PipelineState state;
+  state.trace = true;
   std::vector<char> recomputed;
   FreeSpaceMap map = internal::RunPipeline(
       input, trajectory, m.options, m.built ? &m.state : nullptr, &state, &recomputed, &report);
@@ -88,6 +89,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
 
   // Region ids of the seeds that changed.
   update.built = true;
+  update.replayed = report.regions_replayed;
   int id = 0;
   for (size_t s = 0; s < state.outcomes.size(); ++s) {
     if (state.outcomes[s].status == RegionStatus::kSeedBlocked) continue;

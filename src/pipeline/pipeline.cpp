@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <set>
 
 #include "core/kdtree_internal.h"
@@ -94,22 +95,49 @@ bool EvidenceChange::Touches(const Vec3& origin, double reach) const {
 EvidenceChange ChangeSince(const PipelineState& previous, const PipelineState& now,
                            const Points& points) {
   EvidenceChange c;
-  if (!SameHeights(previous.vertical, now.vertical)) return c;  // every seed computed afresh
-  c.comparable = true;
-  std::vector<int> diff;
-  std::set_symmetric_difference(previous.kept_idx.begin(), previous.kept_idx.end(),
-                                now.kept_idx.begin(), now.kept_idx.end(), std::back_inserter(diff));
-  for (int i : diff) c.points.push_back(points[i]);
+  std::set_difference(now.kept_idx.begin(), now.kept_idx.end(), previous.kept_idx.begin(),
+                      previous.kept_idx.end(), std::back_inserter(c.added_kept));
+  std::set_difference(previous.kept_idx.begin(), previous.kept_idx.end(), now.kept_idx.begin(),
+                      now.kept_idx.end(), std::back_inserter(c.removed_kept));
+  // Walls by their ends, as index permutations of either run's walls.
   auto less = [](const Segment& x, const Segment& y) {
     return std::lexicographical_compare(x.a.data(), x.a.data() + 3, y.a.data(), y.a.data() + 3) ||
            (x.a == y.a &&
             std::lexicographical_compare(x.b.data(), x.b.data() + 3, y.b.data(), y.b.data() + 3));
   };
-  Segments before = previous.walls, after = now.walls;
-  std::sort(before.begin(), before.end(), less);
-  std::sort(after.begin(), after.end(), less);
-  std::set_symmetric_difference(before.begin(), before.end(), after.begin(), after.end(),
-                                std::back_inserter(c.walls), less);
+  auto sorted = [&](const Segments& walls) {
+    std::vector<int> order(walls.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int i, int j) {
+      return less(walls[i], walls[j]) || (!less(walls[j], walls[i]) && i < j);
+    });
+    return order;
+  };
+  const std::vector<int> before = sorted(previous.walls), after = sorted(now.walls);
+  std::vector<std::pair<int, int>> common;  // (new index, old index)
+  size_t i = 0, j = 0;
+  while (i < before.size() || j < after.size()) {
+    if (j == after.size() ||
+        (i < before.size() && less(previous.walls[before[i]], now.walls[after[j]]))) {
+      c.removed_walls.push_back(before[i++]);
+    } else if (i == before.size() || less(now.walls[after[j]], previous.walls[before[i]])) {
+      c.added_walls.push_back(after[j++]);
+    } else {
+      common.emplace_back(after[j++], before[i++]);
+    }
+  }
+  std::sort(c.added_walls.begin(), c.added_walls.end());
+  std::sort(c.removed_walls.begin(), c.removed_walls.end());
+  std::sort(common.begin(), common.end());
+  for (size_t t = 1; t < common.size(); ++t) {
+    if (common[t].second < common[t - 1].second) c.walls_in_order = false;
+  }
+  if (!SameHeights(previous.vertical, now.vertical)) return c;  // every seed computed afresh
+  c.comparable = true;
+  for (int k : c.added_kept) c.points.push_back(points[k]);
+  for (int k : c.removed_kept) c.points.push_back(points[k]);
+  for (int k : c.added_walls) c.walls.push_back(now.walls[k]);
+  for (int k : c.removed_walls) c.walls.push_back(previous.walls[k]);
   return c;
 }
 
@@ -298,13 +326,33 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   std::vector<SeedOutcome> outcomes =
       previous != nullptr ? previous->outcomes : std::vector<SeedOutcome>();
   outcomes.resize(seeds.size());
-  state->outcomes = SolveSeedsInParallel(state->problems, seeds, points, state->walls, *recomputed,
+  // A live map's seeds whose problem changed by points and walls in reach alone: replay their
+  // inflation against the change, and inflate only those it does not certify unchanged.
+  std::vector<char> todo = *recomputed;
+  if (previous != nullptr && state->trace) {
+    std::vector<char> replayed(seeds.size(), 0);
+    ParallelFor(seeds.size(), options.num_threads, [&](size_t s) {
+      if (!todo[s] || s >= previous->problems.size()) return;
+      bool refinished = false;
+      SeedOutcome out;
+      if (ReplaySeed(previous->problems[s], previous->walls, previous->outcomes[s],
+                     state->problems[s], state->walls, change, seeds[s], points, options.k_nearest,
+                     h, options.inflation, &out, &refinished)) {
+        outcomes[s] = std::move(out);
+        todo[s] = 0;
+        (*recomputed)[s] = refinished;
+        replayed[s] = 1;
+      }
+    });
+    report->regions_replayed = static_cast<int>(std::count(replayed.begin(), replayed.end(), 1));
+  }
+  state->outcomes = SolveSeedsInParallel(state->problems, seeds, points, state->walls, todo,
                                          options.k_nearest, h, options.inflation,
-                                         options.num_threads, std::move(outcomes));
+                                         options.num_threads, std::move(outcomes), state->trace);
   report->inflation_s = Seconds(t);
   report->seed_work = BuildReport::SeedWork();
   for (size_t s = 0; s < seeds.size(); ++s) {
-    if ((*recomputed)[s]) report->seed_work += state->outcomes[s].work;
+    if (todo[s]) report->seed_work += state->outcomes[s].work;
   }
   t = Clock::now();
   AssembleMap(state->outcomes, &map, report);

@@ -12,6 +12,7 @@
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
+#include "inflation/iris_internal.h"
 #include "navspace/pipeline/build.h"
 #include "navspace/geometry/vertices.h"
 #include "navspace/seeding/seeds.h"
@@ -101,6 +102,13 @@ struct SeedOutcome {
   /// This seed's work (BuildReport::SeedWork with seeds = 1).
   BuildReport::SeedWork work;
   Region region;  // id unset; valid unless status is kSeedBlocked
+  /// Where traced (a live map): the inflation's result and its choices, to replay, and the
+  /// obstacles its faces were made for (input points ascending, walls in map coordinates; the
+  /// trace numbers them as the problem it was solved from did).
+  InflationResult inflation;
+  InflationTrace trace;
+  std::vector<int> generator_points;
+  Segments generator_walls;
 };
 
 /// Walls with a kd-tree over their midpoints, for gathering those near a seed.
@@ -138,17 +146,35 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
                             size_t nearest_ordered);
 /// The walls of `index` that meet the box of half side `reach` about `origin`, ascending.
 std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index);
-/// `points` and `walls`: what the problem's indices refer to.
+/// The box of half side h about the seed with the problem's extra faces: what it inflates in.
+Polytope SeedBounds(const SeedProblem& p, double h);
+/// `points` and `walls`: what the problem's indices refer to. With `trace`, the outcome keeps
+/// the inflation's result and choices (for a live map to replay them against new evidence).
 SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& points,
                       const Segments& walls, int k_nearest, double h,
-                      const InflationOptions& options);
+                      const InflationOptions& options, bool trace = false);
+/// The region from an inflation's result: limited under local ceilings, meshed, in map
+/// coordinates. Its work holds the mesh time alone.
+SeedOutcome FinishSeed(const SeedProblem& p, const Seed& seed, const InflationResult& r, double h,
+                       const InflationOptions& options);
+struct EvidenceChange;
+/// A seed whose problem went from `q` (walls indexing `walls_q`; solved and traced as `old`) to
+/// `p` (walls indexing `walls_p`): true iff only the points and walls in reach changed (the same
+/// origin, next seed and extra faces) and ReplayHolds certifies the inflation unchanged against
+/// that change. *out is then `old` with its certificate against the new evidence, finished afresh
+/// (FinishSeed) where the height limits changed (*refinished true).
+bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome& old,
+                const SeedProblem& p, const Segments& walls_p, const EvidenceChange& change,
+                const Seed& seed, const Points& points, int k_nearest, double h,
+                const InflationOptions& options, SeedOutcome* out, bool* refinished);
 /// Solves the seeds marked in `todo`, keeping the other entries of `outcomes`.
 std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& problems,
                                               const std::vector<Seed>& seeds, const Points& points,
                                               const Segments& walls, const std::vector<char>& todo,
                                               int k_nearest, double h,
                                               const InflationOptions& options, int num_threads,
-                                              std::vector<SeedOutcome> outcomes);
+                                              std::vector<SeedOutcome> outcomes,
+                                              bool trace = false);
 /// Numbers the regions of unblocked seeds in seed order and fills the report's counts.
 void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, BuildReport* report);
 /// `known(i, j)` (optional) answers a pair without testing it: 1 adjacent, 0 not, -1 test it
@@ -170,6 +196,10 @@ struct PipelineState {
   std::vector<int> kept_idx;
   Segments walls;
   std::optional<VerticalEstimate> vertical;
+  /// Keep each inflation's choices (set by the incremental builder before a run): a seed whose
+  /// problem changed only by points and walls in reach is then replayed against the change
+  /// (ReplayHolds) instead of inflated again.
+  bool trace = false;
 };
 
 /// The evidence of a run that differs from an earlier run's, whose input points were a prefix
@@ -179,6 +209,11 @@ struct EvidenceChange {
   bool comparable = false;
   Points points;
   Segments walls;
+  /// The same as indices, whether or not comparable: kept points added and removed (input
+  /// indices, ascending), walls added (into the new run's walls) and removed (into the earlier
+  /// run's), ascending; and whether the walls both runs have come in the same order in both.
+  std::vector<int> added_kept, removed_kept, added_walls, removed_walls;
+  bool walls_in_order = true;
   /// True iff a changed point lies within `reach` (max norm) of origin, or a changed wall's
   /// bounding box meets that box.
   bool Touches(const Vec3& origin, double reach) const;

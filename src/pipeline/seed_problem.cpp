@@ -154,13 +154,18 @@ bool SameProblem(const SeedProblem& a, const Segments& walls_a, const SeedProble
   return true;
 }
 
-SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& points,
-                      const Segments& walls, int k_nearest, double h,
-                      const InflationOptions& options) {
-  const auto t_seed = Clock::now();
+Polytope SeedBounds(const SeedProblem& p, double h) {
   Polytope bounds = Polytope::Box(Vec3::Constant(-h), Vec3::Constant(h));
   for (int i = 0; i < p.extra_A.rows(); ++i)
     bounds.AddFace(p.extra_A.row(i).transpose(), p.extra_b(i));
+  return bounds;
+}
+
+SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& points,
+                      const Segments& walls, int k_nearest, double h,
+                      const InflationOptions& options, bool trace) {
+  const auto t_seed = Clock::now();
+  const Polytope bounds = SeedBounds(p, h);
   // The points centred on the seed, in a buffer the thread keeps.
   thread_local Points in_reach;
   in_reach.resize(p.in_reach.size());
@@ -174,16 +179,53 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& poin
   const size_t k = std::min(in_reach.size(), static_cast<size_t>(k_nearest));
   const Points near(in_reach.begin(), in_reach.begin() + k);
   const auto t_inflate = Clock::now();
-  const InflationResult r = InflateRegion(Vec3::Zero(), p.has_next ? &p.next : nullptr, bounds,
-                                          near, in_reach, walls_in_reach, options);
-  SeedOutcome out;
-  out.status = r.status;
-  out.message = r.message;
+  InflationTrace inflation_trace;
+  const Vec3* next = p.has_next ? &p.next : nullptr;
+  const InflationResult r =
+      trace ? InflateRegionTraced(Vec3::Zero(), next, bounds, near, in_reach, walls_in_reach,
+                                  options, &inflation_trace)
+            : InflateRegion(Vec3::Zero(), next, bounds, near, in_reach, walls_in_reach, options);
+  const double inflate_s = Seconds(t_inflate);
+  SeedOutcome out = FinishSeed(p, seed, r, h, options);
   out.work.seeds = 1;
   out.work.rounds = r.iterations;
   out.work.newton_iterations = r.newton_iterations;
   out.work.obstacles_tested = r.obstacles_tested;
-  out.work.inflate_s = Seconds(t_inflate);
+  out.work.inflate_s = inflate_s;
+  if (trace) {
+    out.inflation = r;
+    out.trace = std::move(inflation_trace);
+    for (const InflationTrace::Round& round : out.trace.rounds) {
+      for (const InflationTrace::Face& f : round.faces) {
+        const size_t o = static_cast<size_t>(f.obstacle);
+        if (o < k) {
+          out.generator_points.push_back(p.in_reach[o]);
+        } else {
+          out.generator_walls.push_back(walls[p.walls_in_reach[o - k]]);
+        }
+      }
+    }
+    for (const InflationTrace::Round& pass : out.trace.repairs) {
+      for (const InflationTrace::Face& f : pass.faces) {
+        const size_t o = static_cast<size_t>(f.obstacle);
+        if (o < p.in_reach.size()) {
+          out.generator_points.push_back(p.in_reach[o]);
+        } else {
+          out.generator_walls.push_back(walls[p.walls_in_reach[o - p.in_reach.size()]]);
+        }
+      }
+    }
+    std::sort(out.generator_points.begin(), out.generator_points.end());
+  }
+  out.region.time_s = Seconds(t_seed);
+  return out;
+}
+
+SeedOutcome FinishSeed(const SeedProblem& p, const Seed& seed, const InflationResult& r, double h,
+                       const InflationOptions& options) {
+  SeedOutcome out;
+  out.status = r.status;
+  out.message = r.message;
   const auto t_mesh = Clock::now();
   if (r.status == RegionStatus::kSeedBlocked) return out;
   Region& region = out.region;
@@ -234,8 +276,108 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& poin
       r.contains_next_seed && (!p.has_next || polytope.Contains(p.next, 0.0));
   region.certificate = r.certificate;
   out.work.mesh_s = Seconds(t_mesh);
-  region.time_s = Seconds(t_seed);
+  region.time_s = out.work.mesh_s;
   return out;
+}
+
+bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome& old,
+                const SeedProblem& p, const Segments& walls_p, const EvidenceChange& change,
+                const Seed& seed, const Points& points, int k_nearest, double h,
+                const InflationOptions& options, SeedOutcome* out, bool* refinished) {
+  if (!old.trace.complete || old.status == RegionStatus::kSeedBlocked) return false;
+  if (!(q.origin == p.origin && q.path_length == p.path_length && q.has_next == p.has_next &&
+        (!q.has_next || q.next == p.next) && q.extra_A == p.extra_A && q.extra_b == p.extra_b)) {
+    return false;
+  }
+  if (!change.walls_in_order && !p.walls_in_reach.empty()) return false;
+  const size_t k = static_cast<size_t>(k_nearest);
+  const size_t kq = std::min(q.in_reach.size(), k), kp = std::min(p.in_reach.size(), k);
+  // No obstacle a face was made for may leave.
+  auto is_generator = [&](int i) {
+    return std::binary_search(old.generator_points.begin(), old.generator_points.end(), i);
+  };
+  auto is_generator_wall = [&](const Segment& g) {
+    for (const Segment& w : old.generator_walls) {
+      if (w.a == g.a && w.b == g.b) return true;
+    }
+    return false;
+  };
+  // The k nearest, before and after (each by index): who joined, and whether a face's left.
+  InflationChange c;
+  {
+    size_t i = 0, j = 0;
+    while (i < kq || j < kp) {
+      if (j == kp || (i < kq && q.in_reach[i] < p.in_reach[j])) {
+        if (is_generator(q.in_reach[i])) return false;
+        ++i;
+      } else if (i == kq || p.in_reach[j] < q.in_reach[i]) {
+        c.added_obstacles.push_back(points[p.in_reach[j]] - p.origin);
+        ++j;
+      } else {
+        ++i;
+        ++j;
+      }
+    }
+  }
+  // Every point in reach: the kept points added or removed since (few) that the problems hold.
+  auto holds = [&](const SeedProblem& s, int i) {
+    const size_t ks = std::min(s.in_reach.size(), k);
+    return std::binary_search(s.in_reach.begin(), s.in_reach.begin() + ks, i) ||
+           std::binary_search(s.in_reach.begin() + ks, s.in_reach.end(), i);
+  };
+  for (int i : change.added_kept) {
+    if (holds(p, i)) c.added_certified.push_back(points[i] - p.origin);
+  }
+  for (int i : change.removed_kept) {
+    if (!holds(q, i)) continue;
+    if (is_generator(i)) return false;  // a repair face's
+    c.removed_certified_points.push_back(points[i] - p.origin);
+  }
+  c.removed_certified = !c.removed_certified_points.empty();
+  // Walls in reach that joined or left (both lists ascending).
+  {
+    size_t t = 0;
+    for (int w : change.added_walls) {
+      while (t < p.walls_in_reach.size() && p.walls_in_reach[t] < w) ++t;
+      if (t < p.walls_in_reach.size() && p.walls_in_reach[t] == w) {
+        c.added_segments.push_back({walls_p[w].a - p.origin, walls_p[w].b - p.origin});
+      }
+    }
+    t = 0;
+    for (int w : change.removed_walls) {
+      while (t < q.walls_in_reach.size() && q.walls_in_reach[t] < w) ++t;
+      if (t < q.walls_in_reach.size() && q.walls_in_reach[t] == w) {
+        if (is_generator_wall(walls_q[w])) return false;
+        c.removed_segments = true;
+      }
+    }
+  }
+  c.points_checked = static_cast<int>(p.in_reach.size());
+  c.segments_checked = static_cast<int>(p.walls_in_reach.size());
+  const Polytope& P = old.inflation.polytope;
+  c.min_clearance = [&]() {
+    double m = std::numeric_limits<double>::infinity();
+    for (int i : p.in_reach) m = std::min(m, P.SignedViolation(points[i] - p.origin));
+    return m;
+  };
+  Certificate certificate;
+  if (!ReplayHolds(old.trace, old.inflation, Vec3::Zero(), p.has_next ? &p.next : nullptr,
+                   SeedBounds(p, h), c, options, &certificate)) {
+    return false;
+  }
+  *refinished = !(p.height_limits == q.height_limits);
+  if (*refinished) {
+    InflationResult r = old.inflation;
+    r.certificate = certificate;
+    *out = FinishSeed(p, seed, r, h, options);
+    out->inflation = std::move(r);
+    out->trace = old.trace;
+  } else {
+    *out = old;
+    out->inflation.certificate = certificate;
+    out->region.certificate = certificate;
+  }
+  return true;
 }
 
 std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& origin, double reach,

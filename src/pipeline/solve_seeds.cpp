@@ -9,11 +9,11 @@ std::vector<SeedOutcome> SolveSeedsInParallel(const std::vector<SeedProblem>& pr
                                               const Segments& walls, const std::vector<char>& todo,
                                               int k_nearest, double h,
                                               const InflationOptions& options, int num_threads,
-                                              std::vector<SeedOutcome> outcomes) {
+                                              std::vector<SeedOutcome> outcomes, bool trace) {
   outcomes.resize(problems.size());
   ParallelFor(problems.size(), num_threads, [&](size_t s) {
     if (todo[s])
-      outcomes[s] = SolveSeed(problems[s], seeds[s], points, walls, k_nearest, h, options);
+      outcomes[s] = SolveSeed(problems[s], seeds[s], points, walls, k_nearest, h, options, trace);
   });
   return outcomes;
 }

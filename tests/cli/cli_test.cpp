@@ -945,6 +945,10 @@ TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
     const std::string orb = shared + "/orbslam2_mono_keyframes_mappoints";
     inputs.push_back("--points " + orb + "/MapPointsInKeyFrames.txt --trajectory " + orb +
                      "/KeyFrameTrajectory.txt --follow-every 30");
+    // Every seed's box holds the whole map there, so new points land in every box: most regions
+    // are replayed against them, not inflated again.
+    inputs.push_back("--points " + orb + "/MapPointsInKeyFrames.txt --trajectory " + orb +
+                     "/KeyFrameTrajectory.txt --follow-every 4 --unknown free");
   }
   for (const std::string& in : inputs) {
     const std::string out = test::ScratchDir("follow_out");
@@ -958,6 +962,16 @@ TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
     EXPECT_TRUE(r["follow"]["equals_batch"].get<bool>()) << in;
     EXPECT_GE(r["follow"]["updates"].size(), 3u) << in;
     EXPECT_TRUE(r["certificate"]["all_certified"].get<bool>()) << in;
+    int replayed = 0, reused = 0;
+    for (const nlohmann::json& u : r["follow"]["updates"]) {
+      replayed += u["replayed"].get<int>();
+      reused += u["reused"].get<int>();
+      EXPECT_GE(u["stages_s"]["inflation"].get<double>(), 0.0);
+    }
+    EXPECT_GT(r["follow"]["median_stages_s"]["filter"].get<double>(), 0.0) << in;
+    if (in.find("--unknown free") != std::string::npos) {
+      EXPECT_GT(replayed, reused / 2) << in;
+    }
   }
   EXPECT_EQ(Navspace("build --follow --follow-every 0 --out " + test::ScratchDir("f0")).status, 2);
   EXPECT_EQ(Navspace("build --follow --warmup -3 --out " + test::ScratchDir("f1")).status, 2);

@@ -1,1 +1,2 @@
 navspace_add_test(inflation_iris_test iris_test.cpp)
+navspace_add_test(inflation_replay_test replay_test.cpp)

@@ -21,6 +21,13 @@ void ExpectSameMaps(const FreeSpaceMap& a, const FreeSpaceMap& b) {
     EXPECT_EQ(a.regions[i].polytope.A(), b.regions[i].polytope.A()) << i;
     EXPECT_EQ(a.regions[i].polytope.b(), b.regions[i].polytope.b()) << i;
     EXPECT_EQ(a.regions[i].ellipsoid.C, b.regions[i].ellipsoid.C) << i;
+    EXPECT_EQ(a.regions[i].ellipsoid.d, b.regions[i].ellipsoid.d) << i;
+    const Certificate& x = a.regions[i].certificate;
+    const Certificate& y = b.regions[i].certificate;
+    EXPECT_EQ(x.points_checked, y.points_checked) << i;
+    EXPECT_EQ(x.segments_checked, y.segments_checked) << i;
+    EXPECT_EQ(x.violations, y.violations) << i;
+    EXPECT_EQ(x.min_point_clearance, y.min_point_clearance) << i;
   }
   EXPECT_EQ(a.adjacency, b.adjacency);
   EXPECT_EQ(a.obstacles, b.obstacles);
@@ -44,7 +51,7 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
   Points all;
   Trajectory traj;
   constexpr int kChunk = 40;
-  int reused_total = 0;
+  int reused_total = 0, replayed_total = 0;
   for (size_t start = 0; start < w.trajectory.size(); start += kChunk) {
     Trajectory poses(w.trajectory.begin() + start,
                      w.trajectory.begin() + std::min(w.trajectory.size(), start + kChunk));
@@ -58,13 +65,16 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
     all.insert(all.end(), pts.begin(), pts.end());
     traj.insert(traj.end(), poses.begin(), poses.end());
     reused_total += up.reused;
+    replayed_total += up.replayed;
     const FreeSpaceMap batch = BuildFreeSpace(all, traj, o);
     SCOPED_TRACE("after pose " + std::to_string(start + poses.size()));
     ExpectSameMaps(inc.map(), batch);
     EXPECT_EQ(inc.report().certificate_violations, 0);
   }
-  // Later chunks reuse earlier regions instead of recomputing everything.
+  // Later chunks reuse earlier regions instead of recomputing everything, some of them with new
+  // points in their box (replayed).
   EXPECT_GT(reused_total, 0);
+  EXPECT_GT(replayed_total, 0);
 }
 
 // Defaults work: the first keyframes are buffered, then the auto lengths are fixed from them

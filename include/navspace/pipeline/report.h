@@ -40,6 +40,11 @@ struct BuildReport {
   int certificate_violations = 0;
   /// Faces that keep regions under the lower ceilings (over the higher floors) of nearby tiles.
   int height_limit_faces = 0;
+  /// In a live map's update (IncrementalBuilder): regions whose kept points or walls in reach
+  /// changed, kept without inflating them again because a replay of their inflation's rounds
+  /// against the change showed every new point or wall separated by a face made before its
+  /// turn (the same region, bit for bit, with its certificate brought up to date).
+  int regions_replayed = 0;
   int adjacency_pairs = 0;
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
   int consecutive_overlaps = 0;
