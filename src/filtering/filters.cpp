@@ -8,6 +8,7 @@
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "core/path_internal.h"
+#include "filtering/filters_internal.h"
 
 namespace navspace {
 
@@ -48,6 +49,13 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
                               const MapScale& scale, const FilterOptions& given,
                               FilterReport* report, int num_threads) {
+  return internal::FilterPoints(points, trajectory, scale, given, report, num_threads, nullptr);
+}
+
+std::vector<int> internal::FilterPoints(const Points& points, const Trajectory& trajectory,
+                                        const MapScale& scale, const FilterOptions& given,
+                                        FilterReport* report, int num_threads,
+                                        StatisticalState* state) {
   given.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   const FilterOptions options = ResolveFilterOptions(given, scale);
@@ -77,8 +85,8 @@ std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory
     subset.reserve(idx.size());
     for (int i : idx) subset.push_back(points[i]);
     std::vector<char> inlier(idx.size(), 0);
-    for (int j : StatisticalOutlierRemoval(subset, options.sor_mean_k, options.sor_stddev_mul,
-                                           num_threads)) {
+    for (int j : internal::StatisticalOutlierRemoval(subset, options.sor_mean_k,
+                                                     options.sor_stddev_mul, num_threads, state)) {
       inlier[j] = 1;
     }
     for (size_t j = 0; j < idx.size(); ++j) {

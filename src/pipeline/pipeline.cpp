@@ -44,8 +44,10 @@ void CheckInputs(const Points& points, const Trajectory& trajectory, const std::
 
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
-                               FilterReport* report, int num_threads) {
-  std::vector<int> kept = FilterPoints(points, trajectory, scale, options, report, num_threads);
+                               FilterReport* report, int num_threads,
+                               StatisticalState* statistical) {
+  std::vector<int> kept =
+      FilterPoints(points, trajectory, scale, options, report, num_threads, statistical);
   if (kept.empty()) {
     const FilterReport& f = *report;
     throw InputError("every map point was filtered away (" + std::to_string(f.input_points) +
@@ -176,8 +178,11 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
 
   // 1. Filters.
   auto t = Clock::now();
-  const std::vector<int> kept_idx = FilterOrThrow(
-      points, trajectory, report->scale, options.filters, &report->filters, options.num_threads);
+  // A live map brings the statistical filter's neighbours up to date instead of searching again.
+  if (state->trace && previous != nullptr) state->statistical = previous->statistical;
+  const std::vector<int> kept_idx =
+      FilterOrThrow(points, trajectory, report->scale, options.filters, &report->filters,
+                    options.num_threads, state->trace ? &state->statistical : nullptr);
   FreeSpaceMap map;
   map.trajectory = trajectory;
   map.margin = options.inflation.margin;

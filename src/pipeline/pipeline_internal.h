@@ -12,6 +12,7 @@
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
+#include "filtering/filters_internal.h"
 #include "inflation/iris_internal.h"
 #include "navspace/pipeline/build.h"
 #include "navspace/geometry/vertices.h"
@@ -181,9 +182,11 @@ void AssembleMap(const std::vector<SeedOutcome>& outcomes, FreeSpaceMap* map, Bu
 /// (the incremental builder's pairs of regions it reused).
 void ComputeAdjacency(double touch, int num_threads, FreeSpaceMap* map, BuildReport* report,
                       const std::function<int(int, int)>& known = {});
+/// `statistical` (optional): as for internal::FilterPoints.
 std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajectory,
                                const MapScale& scale, const FilterOptions& options,
-                               FilterReport* report, int num_threads);
+                               FilterReport* report, int num_threads,
+                               StatisticalState* statistical = nullptr);
 
 /// The per-seed inputs and results of one pipeline run, kept by the incremental builder.
 struct PipelineState {
@@ -200,6 +203,8 @@ struct PipelineState {
   /// problem changed only by points and walls in reach is then replayed against the change
   /// (ReplayHolds) instead of inflated again.
   bool trace = false;
+  /// Where traced: what the statistical filter learnt of the points, to bring it up to date.
+  StatisticalState statistical;
 };
 
 /// The evidence of a run that differs from an earlier run's, whose input points were a prefix

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 
+#include "filtering/filters_internal.h"
 #include "navspace/core/error.h"
 #include "test_util.h"
 #include "random_draws.h"
@@ -201,6 +202,54 @@ TEST(Filters, OneFarPointDoesNotSwitchTheStatisticalFilterOff) {
     const std::vector<int> kept = StatisticalOutlierRemoval(with, 20, 1.0);
     EXPECT_EQ(kept, clean);  // the same points kept, the far one (index 3100) not among them
   }
+}
+
+// A live map's statistical filter brings its neighbours up to date as points arrive: after each
+// chunk (one point to a few hundred, past the size where it searches afresh) the same kept points,
+// neighbour distances and mean distances as a fresh pass; duplicates, a far map, and a shift of
+// the median that moves the origin included.
+TEST(Filters, StatisticalFilterGrownEqualsAFreshPass) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (const double offset : {0.0, 1e6}) {
+    Points all;
+    for (int i = 0; i < 2500; ++i) {
+      Vec3 p = test::Draw3(g, rng) + Vec3::Constant(offset);
+      if (i % 97 == 0) p *= 25.0;                       // outliers, some gross
+      if (i % 50 == 1 && !all.empty()) p = all.back();  // duplicates
+      if (i > 1800) p += Vec3(6.0, 0.0, 0.0);           // the median moves: a new origin
+      all.push_back(p);
+    }
+    internal::StatisticalState state;
+    Points grown;
+    size_t at = 0;
+    int chunks = 0;
+    for (const size_t chunk : {30, 1, 1, 7, 40, 300, 3, 120, 1000, 5, 993}) {
+      if (at >= all.size()) break;
+      const size_t end = std::min(all.size(), at + chunk);
+      grown.insert(grown.end(), all.begin() + at, all.begin() + end);
+      at = end;
+      SCOPED_TRACE(::testing::Message()
+                   << "offset " << offset << ", " << grown.size() << " points");
+      const std::vector<int> live = internal::StatisticalOutlierRemoval(grown, 20, 1.0, 2, &state);
+      internal::StatisticalState fresh;
+      EXPECT_EQ(live, internal::StatisticalOutlierRemoval(grown, 20, 1.0, 1, &fresh));
+      EXPECT_EQ(live, StatisticalOutlierRemoval(grown, 20, 1.0));
+      EXPECT_EQ(state.origin, fresh.origin);
+      EXPECT_EQ(state.nearest, fresh.nearest);
+      EXPECT_EQ(state.distance, fresh.distance);
+      ++chunks;
+    }
+    EXPECT_GE(chunks, 10);
+  }
+  // The origin is the median rounded to a power of two below a quarter of the widest
+  // interquartile range: it stays while the median moves a little.
+  Points a;
+  for (int i = 0; i < 400; ++i) a.push_back(Vec3(0.01 * i, 0.002 * i, 5.0 + 0.001 * i));
+  const Vec3 o = internal::StatisticalOrigin(a);
+  a.push_back(Vec3(10.0, 10.0, 10.0));
+  EXPECT_EQ(internal::StatisticalOrigin(a), o);
+  EXPECT_LE((o - Vec3(2.0, 0.4, 5.2)).cwiseAbs().maxCoeff(), 0.5);
 }
 
 }  // namespace

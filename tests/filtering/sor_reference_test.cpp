@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "filtering/filters_internal.h"
 #include "navspace/filtering/filters.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/world/synthetic_world.h"
@@ -21,16 +22,11 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The float cloud navspace filters: centred on the coordinate-wise median.
+// The float cloud navspace filters: about the coordinate-wise median, rounded (see
+// filters_internal.h).
 pcl::PointCloud<pcl::PointXYZ>::Ptr Centred(const Points& points) {
   const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  Vec3 origin;
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> c;
-    for (const Vec3& p : points) c.push_back(p(a));
-    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
-    origin(a) = c[c.size() / 2];
-  }
+  const Vec3 origin = internal::StatisticalOrigin(points);
   for (const Vec3& p : points) {
     const Eigen::Vector3f f = (p - origin).cast<float>();
     cloud->push_back(pcl::PointXYZ(f.x(), f.y(), f.z()));
