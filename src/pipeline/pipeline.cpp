@@ -134,6 +134,14 @@ EvidenceChange ChangeSince(const PipelineState& previous, const PipelineState& n
   for (size_t t = 1; t < common.size(); ++t) {
     if (common[t].second < common[t - 1].second) c.walls_in_order = false;
   }
+  c.wall_now.assign(previous.walls.size(), -1);
+  for (const auto& [now_index, before_index] : common) c.wall_now[before_index] = now_index;
+  auto longest = [](const Segments& walls) {  // as WallIndex measures it
+    double m = 0.0;
+    for (const Segment& g : walls) m = std::max(m, 0.5 * (g.b - g.a).norm());
+    return m;
+  };
+  c.walls_comparable = c.walls_in_order && longest(previous.walls) == longest(now.walls);
   if (!SameHeights(previous.vertical, now.vertical)) return c;  // every seed computed afresh
   c.comparable = true;
   for (int k : c.added_kept) c.points.push_back(points[k]);
@@ -272,7 +280,10 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     }
   }
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, spacing);
-  const KdTree tree(obstacles);
+  // A live map gathers few seeds afresh (new ones, and those whose k nearest lost a point): a
+  // scan of the kept points each costs less than a kd-tree over them (1.3 ms on ORB-SLAM2).
+  std::optional<KdTree> tree;
+  if (previous == nullptr) tree.emplace(obstacles);
   const WallIndex walls(map.frontier_walls);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
@@ -294,13 +305,20 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
           !change.Touches(q.origin, reach)) {
         state->problems[s] = q;
         // The same walls, numbered as this run's.
-        state->problems[s].walls_in_reach = WallsInReach(q.origin, reach, walls);
+        state->problems[s].walls_in_reach =
+            WallsInReachSince(q.walls_in_reach, change, q.origin, reach, walls);
         (*recomputed)[s] = 0;
         return;
       }
     }
-    state->problems[s] = MakeSeedProblem(seeds, s, tree, obstacles, kept_idx, walls, h, margin,
-                                         static_cast<size_t>(options.k_nearest));
+    // A live map's seed that stayed: its points in reach brought up to date, not gathered.
+    if (previous == nullptr || s >= previous->problems.size() ||
+        !UpdateSeedProblem(previous->problems[s], seeds, s, change, points, walls, h, margin,
+                           static_cast<size_t>(options.k_nearest), &state->problems[s])) {
+      state->problems[s] =
+          MakeSeedProblem(seeds, s, tree ? &*tree : nullptr, obstacles, kept_idx, walls, h, margin,
+                          static_cast<size_t>(options.k_nearest));
+    }
     if (vertical) {
       // Floor and ceiling of the seed's tile bound the region, `margin` inside them, where the
       // seed lies between; nearby tiles with a lower ceiling or higher floor limit it over them.

@@ -140,13 +140,27 @@ std::vector<std::string> InputWarnings(const Points& points, const Trajectory& t
 std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
                           std::vector<std::uint64_t>* scratch, size_t* below);
 
-/// `tree` over `obstacles`, the input points `kept_idx` names (ascending).
-SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
+/// `tree` over `obstacles` (or null: a scan of them), the input points `kept_idx` names
+/// (ascending).
+SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree* tree,
                             const Points& obstacles, const std::vector<int>& kept_idx,
                             const WallIndex& walls, double h, double margin,
                             size_t nearest_ordered);
+struct EvidenceChange;
+/// MakeSeedProblem's problem for seed s where the last run's problem `q` had the same seed and
+/// next seed: its points in reach brought up to date by the kept points added and removed since
+/// (`change`, input indices) instead of gathered again, its walls gathered again. False (and
+/// *p untouched) where a removed point was among q's k nearest. `points` are the input points.
+bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, size_t s,
+                       const EvidenceChange& change, const Points& points, const WallIndex& walls,
+                       double h, double margin, size_t nearest_ordered, SeedProblem* p);
 /// The walls of `index` that meet the box of half side `reach` about `origin`, ascending.
 std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index);
+/// The same from `before`, the last run's answer for that box (its walls' indices): the walls
+/// both runs have renumbered, those added tested (where the change is not walls_comparable,
+/// WallsInReach).
+std::vector<int> WallsInReachSince(const std::vector<int>& before, const EvidenceChange& change,
+                                   const Vec3& origin, double reach, const WallIndex& index);
 /// The box of half side h about the seed with the problem's extra faces: what it inflates in.
 Polytope SeedBounds(const SeedProblem& p, double h);
 /// `points` and `walls`: what the problem's indices refer to. With `trace`, the outcome keeps
@@ -158,7 +172,6 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& poin
 /// coordinates. Its work holds the mesh time alone.
 SeedOutcome FinishSeed(const SeedProblem& p, const Seed& seed, const InflationResult& r, double h,
                        const InflationOptions& options);
-struct EvidenceChange;
 /// A seed whose problem went from `q` (walls indexing `walls_q`; solved and traced as `old`) to
 /// `p` (walls indexing `walls_p`): true iff only the points and walls in reach changed (the same
 /// origin, next seed and extra faces) and ReplayHolds certifies the inflation unchanged against
@@ -219,6 +232,10 @@ struct EvidenceChange {
   /// run's), ascending; and whether the walls both runs have come in the same order in both.
   std::vector<int> added_kept, removed_kept, added_walls, removed_walls;
   bool walls_in_order = true;
+  /// Each earlier wall's index among the new run's walls, -1 if removed; and whether a box's
+  /// walls can be brought up to date from them (in order, and the same longest wall).
+  std::vector<int> wall_now;
+  bool walls_comparable = false;
   /// True iff a changed point lies within `reach` (max norm) of origin, or a changed wall's
   /// bounding box meets that box.
   bool Touches(const Vec3& origin, double reach) const;

@@ -59,7 +59,7 @@ std::uint64_t KthSmallest(const std::vector<std::uint64_t>& values, size_t k,
   return kth;
 }
 
-SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree& tree,
+SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTree* tree,
                             const Points& obstacles, const std::vector<int>& kept_idx,
                             const WallIndex& walls, double h, double margin,
                             size_t nearest_ordered) {
@@ -77,7 +77,17 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   // as integers.
   thread_local std::vector<int> inside;
   thread_local std::vector<std::uint64_t> d2, kth;
-  tree.WithinBox(lo, hi, &inside);  // by index
+  if (tree != nullptr) {
+    tree->WithinBox(lo, hi, &inside);  // by index
+  } else {
+    inside.clear();  // the same test in the same order
+    for (size_t t = 0; t < obstacles.size(); ++t) {
+      const Vec3& x = obstacles[t];
+      if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all()) {
+        inside.push_back(static_cast<int>(t));
+      }
+    }
+  }
   d2.resize(inside.size());
   for (size_t t = 0; t < inside.size(); ++t) {
     const double v = (obstacles[inside[t]] - p.origin).squaredNorm();
@@ -108,6 +118,109 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   return p;
 }
 
+bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, size_t s,
+                       const EvidenceChange& change, const Points& points, const WallIndex& walls,
+                       double h, double margin, size_t nearest_ordered, SeedProblem* p) {
+  const Vec3 origin = seeds[s].position;
+  const bool has_next = s + 1 < seeds.size();
+  if (!(q.origin == origin && q.path_length == seeds[s].path_length && q.has_next == has_next &&
+        (!has_next || q.next == seeds[s + 1].position - origin))) {
+    return false;
+  }
+  // The box test of the kd-tree's WithinBox, on the same corners as MakeSeedProblem's.
+  const double reach = h + margin;
+  const Vec3 lo = origin - Vec3::Constant(reach), hi = origin + Vec3::Constant(reach);
+  auto inside = [&](const Vec3& x) {
+    return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+  };
+  const size_t kq = std::min(q.in_reach.size(), nearest_ordered);
+  const auto near_begin = q.in_reach.begin(), near_end = q.in_reach.begin() + kq;
+  thread_local std::vector<int> removed, added;
+  removed.clear();
+  added.clear();
+  for (int i : change.removed_kept) {
+    if (!inside(points[i])) continue;
+    if (std::binary_search(near_begin, near_end, i)) return false;  // the k nearest from scratch
+    removed.push_back(i);
+  }
+  for (int i : change.added_kept) {
+    if (inside(points[i])) added.push_back(i);
+  }
+  // The k nearest by (distance, index), as MakeSeedProblem's cut takes them: among q's k
+  // nearest and the added points (every other point in reach lies beyond q's k-th).
+  struct Candidate {
+    double d2;
+    int index;
+    bool operator<(const Candidate& o) const {
+      return d2 < o.d2 || (d2 == o.d2 && index < o.index);
+    }
+  };
+  thread_local std::vector<Candidate> candidates;
+  candidates.clear();
+  for (auto it = near_begin; it != near_end; ++it) {
+    candidates.push_back({(points[*it] - origin).squaredNorm(), *it});
+  }
+  for (int i : added) candidates.push_back({(points[i] - origin).squaredNorm(), i});
+  const size_t in_reach = q.in_reach.size() - removed.size() + added.size();
+  const size_t k = std::min(in_reach, nearest_ordered);
+  if (k < candidates.size()) {
+    std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
+                     candidates.end());
+  }
+  auto by_index = [](const Candidate& a, const Candidate& b) { return a.index < b.index; };
+  std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), by_index);
+  std::sort(candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end(), by_index);
+  SeedProblem out;
+  out.origin = origin;
+  out.path_length = seeds[s].path_length;
+  out.has_next = has_next;
+  out.next = q.next;
+  out.in_reach.resize(in_reach);
+  for (size_t t = 0; t < k; ++t) out.in_reach[t] = candidates[t].index;
+  // The rest by index: q's rest without the removed, merged with the candidates left out.
+  size_t w = k, c = k;
+  for (auto it = near_end; it != q.in_reach.end(); ++it) {
+    if (!removed.empty() && std::binary_search(removed.begin(), removed.end(), *it)) continue;
+    while (c < candidates.size() && candidates[c].index < *it) {
+      out.in_reach[w++] = candidates[c++].index;
+    }
+    out.in_reach[w++] = *it;
+  }
+  while (c < candidates.size()) out.in_reach[w++] = candidates[c++].index;
+  NAVSPACE_DEMAND(w == in_reach, "the points in reach must add up");
+  if (walls.tree.size() > 0) {
+    out.walls_in_reach = WallsInReachSince(q.walls_in_reach, change, origin, reach, walls);
+  }
+  *p = std::move(out);
+  return true;
+}
+
+namespace {
+
+// Polytope::ClipSegment of g against the box of half side `reach` about origin, face by face,
+// in its arithmetic (a unit normal's dot product is the coordinate itself): the same answers,
+// without making the box.
+bool WallMeetsBox(const Vec3& origin, double reach, const Segment& g) {
+  const Vec3 a = g.a - origin, dir = (g.b - origin) - a;
+  double lo = 0.0, hi = 1.0;
+  for (int d = 0; d < 3; ++d) {
+    for (const double sign : {1.0, -1.0}) {
+      const double num = reach - sign * a[d], den = sign * dir[d];
+      if (den == 0.0) {
+        if (num < 0.0) return false;
+      } else if (den > 0.0) {
+        hi = std::min(hi, num / den);
+      } else {
+        lo = std::max(lo, num / den);
+      }
+      if (lo > hi) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index) {
   std::vector<int> out;
   if (index.tree.size() == 0) return out;
@@ -115,25 +228,40 @@ std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex&
   thread_local std::vector<int> near;
   index.tree.WithinBox(origin - grow, origin + grow, &near);
   for (int i : near) {
-    // Polytope::ClipSegment against the box, face by face, in its arithmetic (a unit normal's
-    // dot product is the coordinate itself): the same answers, without making the box.
-    const Vec3 a = index.walls[i].a - origin, dir = (index.walls[i].b - origin) - a;
-    double lo = 0.0, hi = 1.0;
-    bool meets = true;
-    for (int d = 0; d < 3 && meets; ++d) {
-      for (const double sign : {1.0, -1.0}) {
-        const double num = reach - sign * a[d], den = sign * dir[d];
-        if (den == 0.0) {
-          if (num < 0.0) meets = false;
-        } else if (den > 0.0) {
-          hi = std::min(hi, num / den);
-        } else {
-          lo = std::max(lo, num / den);
-        }
-        if (lo > hi) meets = false;
-      }
+    if (WallMeetsBox(origin, reach, index.walls[i])) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<int> WallsInReachSince(const std::vector<int>& before, const EvidenceChange& change,
+                                   const Vec3& origin, double reach, const WallIndex& index) {
+  if (!change.walls_comparable) return WallsInReach(origin, reach, index);
+  // The tests WallsInReach makes: the midpoint in the box grown by the longest half wall (the
+  // same length both runs), then the clip.
+  const Vec3 grow = Vec3::Constant(reach + index.max_half_length);
+  const Vec3 lo = origin - grow, hi = origin + grow;
+  std::vector<int> out;
+  out.reserve(before.size() + change.added_walls.size());
+  auto b = before.begin();
+  auto next_before = [&]() {
+    while (b != before.end() && change.wall_now[*b] < 0) ++b;  // removed
+    return b != before.end() ? change.wall_now[*b] : std::numeric_limits<int>::max();
+  };
+  for (int w : change.added_walls) {
+    const Vec3& m = index.midpoints[w];
+    if (!((m.array() >= lo.array()).all() && (m.array() <= hi.array()).all()) ||
+        !WallMeetsBox(origin, reach, index.walls[w])) {
+      continue;
     }
-    if (meets) out.push_back(i);
+    for (int x = next_before(); x < w; x = next_before()) {
+      out.push_back(x);
+      ++b;
+    }
+    out.push_back(w);
+  }
+  for (int x = next_before(); x != std::numeric_limits<int>::max(); x = next_before()) {
+    out.push_back(x);
+    ++b;
   }
   return out;
 }
