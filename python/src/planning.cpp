@@ -309,6 +309,9 @@ void BindIncremental(py::module_& m) {
       .def_readonly("new_regions", &IncrementalBuilder::Update::new_regions)
       .def_readonly("changed_regions", &IncrementalBuilder::Update::changed_regions)
       .def_readonly("reused", &IncrementalBuilder::Update::reused)
+      .def_readonly("replayed", &IncrementalBuilder::Update::replayed,
+                    "Of the reused and changed regions, those whose new points or walls in reach "
+                    "a replay of the inflation showed to change nothing (not inflated again).")
       .def_readonly("time_s", &IncrementalBuilder::Update::time_s);
 
   py::class_<IncrementalBuilder>(

@@ -159,7 +159,9 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   // 0. Orientations in the camera convention, whatever body frame the input was written in.
   report->body_frame = ResolveBodyFrame(input_trajectory, given.body_frame);
   const Trajectory trajectory = ToCameraFrame(input_trajectory, report->body_frame.frame);
-  report->scale = EstimateScale(points, trajectory);
+  if (state->trace && previous != nullptr) state->scale = previous->scale;
+  report->scale =
+      EstimateScale(points, trajectory, given.num_threads, state->trace ? &state->scale : nullptr);
   CheckMapScale(points, trajectory, report->scale);
   report->warnings = InputWarnings(points, trajectory);
   report->unknown = given.unknown;

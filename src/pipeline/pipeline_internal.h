@@ -2,6 +2,7 @@
 // Pieces of the pipeline shared by the batch builder and the incremental one, so that both
 // compute each region by the same function of the same inputs.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -63,6 +64,19 @@ std::pair<Vec3, double> HeightLimitFace(const HeightLimit& tile, const Vec3* nex
 /// whose floor lies above `floor`, as limits `margin` inside them, centred on `origin`.
 std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& origin, double reach,
                                       double floor, double ceiling, double margin);
+
+/// What EstimateScale keeps between a live map's builds (points and poses only appended): each
+/// pose's 10 smallest squared distances to the points (ascending, +inf where fewer points), over
+/// the first `points` points.
+struct ScaleState {
+  size_t points = 0;
+  std::vector<std::array<double, 10>> nearest;
+};
+/// EstimateScale, its per-point queries on `num_threads` threads; with `state`, the poses'
+/// nearest distances brought up to date from the last call where most points are old (the same
+/// scale either way), and `state` describing these points and poses afterwards.
+MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int num_threads,
+                       ScaleState* state);
 
 /// A live map keeps the up of its last build while the estimate stays this close to it.
 constexpr double kHeldUpDegrees = 0.25;
@@ -216,8 +230,10 @@ struct PipelineState {
   /// problem changed only by points and walls in reach is then replayed against the change
   /// (ReplayHolds) instead of inflated again.
   bool trace = false;
-  /// Where traced: what the statistical filter learnt of the points, to bring it up to date.
+  /// Where traced: what the statistical filter learnt of the points, to bring it up to date,
+  /// and the scale's nearest distances of the poses.
   StatisticalState statistical;
+  ScaleState scale;
 };
 
 /// The evidence of a run that differs from an earlier run's, whose input points were a prefix

@@ -1,6 +1,8 @@
 // The map's length scales (what auto lengths are multiples of) and the coordinates a build
 // supports.
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -8,6 +10,7 @@
 
 #include "core/format_internal.h"
 #include "core/kdtree_internal.h"
+#include "core/parallel_internal.h"
 #include "navspace/core/primitives.h"
 #include "navspace/core/error.h"
 #include "navspace/pipeline/build.h"
@@ -147,6 +150,41 @@ std::vector<std::string> InputWarnings(const Points& points, const Trajectory& t
 }  // namespace internal
 
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
+  return internal::EstimateScale(points, trajectory, 1, nullptr);
+}
+
+namespace internal {
+
+namespace {
+
+constexpr size_t kNeighbour = 10;
+
+// Puts d2 among the ascending kNeighbour smallest of `list` where it is smaller than the
+// largest.
+void Insert(std::array<double, kNeighbour>* list, double d2) {
+  if (!(d2 < list->back())) return;
+  size_t j = kNeighbour - 1;
+  while (j > 0 && (*list)[j - 1] > d2) {
+    (*list)[j] = (*list)[j - 1];
+    --j;
+  }
+  (*list)[j] = d2;
+}
+
+// The squared distance the kd-tree's double L2 adaptor computes (query q, point p), to the bit.
+double SquaredDistance(const Vec3& q, const Vec3& p) {
+  double result = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const double diff = q[d] - p[d];
+    result += diff * diff;
+  }
+  return result;
+}
+
+}  // namespace
+
+MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int num_threads,
+                       ScaleState* state) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckMapExtent(points, trajectory);
@@ -154,15 +192,49 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   const double fallback = std::max(box.diagonal().norm() * 0.05, 1e-6);
   MapScale scale;
   {
-    const internal::KdTree tree(points);
-    constexpr size_t kNeighbour = 10;
+    // The median over poses (at most kMaxSamples, evenly) of the distance to their 10th
+    // nearest point.
     constexpr size_t kMaxSamples = 256;
     const size_t stride = std::max<size_t>(1, trajectory.size() / kMaxSamples);
     std::vector<double> d;
-    for (size_t i = 0; i < trajectory.size(); i += stride) {
+    const size_t count = std::min(kNeighbour, points.size());
+    if (state != nullptr && state->points <= points.size() &&
+        state->nearest.size() <= trajectory.size() && state->points * 8 >= points.size() * 7) {
+      // A live map's poses keep their nearest squared distances: the new points update them,
+      // a new pose scans every point. The same values as the tree's search.
+      const size_t old_poses = state->nearest.size();
+      ParallelFor(old_poses, num_threads, [&](size_t i) {
+        for (size_t j = state->points; j < points.size(); ++j) {
+          Insert(&state->nearest[i], SquaredDistance(trajectory[i].position, points[j]));
+        }
+      });
+      state->nearest.resize(trajectory.size());
+      ParallelFor(trajectory.size() - old_poses, num_threads, [&](size_t t) {
+        std::array<double, kNeighbour>& list = state->nearest[old_poses + t];
+        list.fill(std::numeric_limits<double>::infinity());
+        const Vec3& q = trajectory[old_poses + t].position;
+        for (const Vec3& p : points) Insert(&list, SquaredDistance(q, p));
+      });
+      state->points = points.size();
+      for (size_t i = 0; i < trajectory.size(); i += stride) {
+        d.push_back(std::sqrt(state->nearest[i][count - 1]));
+      }
+    } else {
+      const internal::KdTree tree(points);
+      if (state != nullptr) {
+        state->points = points.size();
+        state->nearest.assign(trajectory.size(), {});
+      }
       std::vector<double> d2;
-      tree.Nearest(trajectory[i].position, kNeighbour, &d2);
-      d.push_back(std::sqrt(d2.back()));
+      for (size_t i = 0; i < trajectory.size(); ++i) {
+        if (state == nullptr && i % stride != 0) continue;
+        tree.Nearest(trajectory[i].position, kNeighbour, &d2);
+        if (i % stride == 0) d.push_back(std::sqrt(d2.back()));
+        if (state != nullptr) {
+          state->nearest[i].fill(std::numeric_limits<double>::infinity());
+          std::copy(d2.begin(), d2.end(), state->nearest[i].begin());
+        }
+      }
     }
     scale.local = Median(std::move(d));
   }
@@ -173,10 +245,10 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
     const internal::KdTree sample_tree(samples.points);
     constexpr size_t kMaxPoints = 4096;
     const size_t stride = std::max<size_t>(1, points.size() / kMaxPoints);
-    std::vector<double> d;
-    for (size_t i = 0; i < points.size(); i += stride) {
-      d.push_back(internal::DistanceToPath(path, sample_tree, samples, points[i]));
-    }
+    std::vector<double> d((points.size() + stride - 1) / stride);
+    ParallelFor(d.size(), num_threads, [&](size_t i) {
+      d[i] = internal::DistanceToPath(path, sample_tree, samples, points[i * stride]);
+    });
     scale.spread = Median(std::move(d));
   }
   // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
@@ -185,5 +257,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory) {
   scale.extent = std::max(box.diagonal().norm(), scale.local);
   return scale;
 }
+
+}  // namespace internal
 
 }  // namespace navspace

@@ -59,5 +59,39 @@ TEST(SeedSelection, KthSmallestIsNthElementsOnEverySpread) {
   ExpectAsNthElement({Bits(0.0), Bits(1e-320)}, "zero and a denormal");
 }
 
+// A live map's scale: the poses' nearest distances brought up to date as points and poses
+// arrive give the scale a fresh estimate gives, to the bit (fewer than 10 points at first, a
+// jump in the number of points that makes it search afresh, and more than 256 poses, where it
+// samples them).
+TEST(ScaleState, GrownEqualsAFreshEstimate) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Points points;
+  Trajectory trajectory;
+  ScaleState state;
+  int updates = 0;
+  for (int step = 0; step < 320; ++step) {
+    Pose pose;
+    pose.position = Vec3(0.05 * step, std::sin(0.02 * step), 0.1 * g(rng));
+    trajectory.push_back(pose);
+    const int arriving = step == 150 ? 2000 : static_cast<int>(rng() % 12);
+    for (int i = 0; i < arriving; ++i) {
+      points.push_back(pose.position + Vec3(g(rng), g(rng), 0.3 * g(rng)));
+    }
+    if (points.empty()) continue;
+    const MapScale live = EstimateScale(points, trajectory, 2, &state);
+    const MapScale fresh = navspace::EstimateScale(points, trajectory);
+    SCOPED_TRACE(::testing::Message()
+                 << points.size() << " points, " << trajectory.size() << " poses");
+    ASSERT_EQ(live.local, fresh.local);
+    ASSERT_EQ(live.spread, fresh.spread);
+    ASSERT_EQ(live.extent, fresh.extent);
+    EXPECT_EQ(state.points, points.size());
+    EXPECT_EQ(state.nearest.size(), trajectory.size());
+    ++updates;
+  }
+  EXPECT_GT(updates, 300);
+}
+
 }  // namespace
 }  // namespace navspace::internal

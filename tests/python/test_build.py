@@ -135,6 +135,7 @@ def test_incremental_builder_equals_batch(world):
     for pose_idx, point_idx in zip(poses, chunks):
         update = b.add(navspace.Trajectory(positions[pose_idx]), pts[point_idx])
         assert update.built and len(update.new_regions) > 0 and update.time_s > 0
+        assert 0 <= update.replayed <= update.reused + len(update.changed_regions)
         added.append(pts[point_idx])
     batch = navspace.build_free_space(np.concatenate(added), positions, **lengths)
     assert_same_regions(b.map, batch)
