@@ -18,6 +18,8 @@ struct StatisticalState {
   std::vector<Eigen::Vector3f> cloud;
   std::vector<float> nearest;  // (k + 1) per point
   std::vector<double> distance;
+  /// Whether the last call brought the state up to date (rather than searching afresh).
+  bool grown = false;
 };
 
 /// The origin the statistical filter subtracts before it works in float: the coordinate-wise

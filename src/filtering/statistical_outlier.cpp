@@ -185,6 +185,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
     state->origin = origin;
     state->k = k;
     state->cloud = std::move(cloud);
+    state->grown = grow;
   }
   const double median = Median(distance);
   std::vector<double> deviation(n);

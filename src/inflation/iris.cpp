@@ -620,7 +620,7 @@ bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, con
   }
   // A kept segment that was not free may be free without what left.
   if (trace.next_candidate && !trace.next_free &&
-      (change.removed_certified || change.removed_segments)) {
+      (!change.removed_certified_points.empty() || change.removed_segments)) {
     return false;
   }
   const bool next_free = trace.next_candidate && trace.next_free && next_seed != nullptr;
@@ -739,7 +739,7 @@ bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, con
   for (const Vec3& p : change.removed_certified_points) {
     if (!(P.SignedViolation(p) > result.certificate.min_point_clearance)) min_left = true;
   }
-  if (min_left || (change.removed_certified && change.removed_certified_points.empty())) {
+  if (min_left) {
     if (!change.min_clearance) return false;
     c.min_point_clearance = change.min_clearance();
   } else {

@@ -54,8 +54,7 @@ struct InflationChange {
   Points added_certified;
   /// Segments that joined `segments` (both read them).
   Segments added_segments;
-  /// Whether any point left `certify_points` or any segment left `segments`.
-  bool removed_certified = false;
+  /// Whether any segment left `segments`.
   bool removed_segments = false;
   /// Sizes of the new `certify_points` and `segments`.
   int points_checked = 0;
@@ -63,7 +62,7 @@ struct InflationChange {
   /// The certificate's smallest clearance over the new `certify_points`, computed from them all:
   /// called only where a removed point may have held the old minimum.
   std::function<double()> min_clearance;
-  /// The points that left `certify_points` (for that test); may be empty where none did.
+  /// The points that left `certify_points`.
   Points removed_certified_points;
 };
 

@@ -4,10 +4,12 @@
 #include "navspace/pipeline/build.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <set>
 
@@ -79,17 +81,22 @@ bool SameHeights(const std::optional<VerticalEstimate>& a,
 }
 
 bool EvidenceChange::Touches(const Vec3& origin, double reach) const {
-  // Points as MakeSeedProblem takes them (within the box grown by margin); walls by their
-  // bounding box (a superset of those that meet it).
+  // Points as MakeSeedProblem takes them (its box's corners, rounded as it rounds them: far from
+  // the origin a test relative to it would round otherwise), or a little beyond; walls as
+  // WallsInReach clips them, or by their bounding box (a superset of those that meet it).
   const double r = reach * (1.0 + 1e-12);
+  const Vec3 lo = origin - Vec3::Constant(reach), hi = origin + Vec3::Constant(reach);
   for (const Vec3& p : points) {
-    if ((p - origin).cwiseAbs().maxCoeff() <= r) return true;
+    if ((p - origin).cwiseAbs().maxCoeff() <= r ||
+        ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())) {
+      return true;
+    }
   }
   const Eigen::AlignedBox3d box(origin - Vec3::Constant(r), origin + Vec3::Constant(r));
   for (const Segment& g : walls) {
     Eigen::AlignedBox3d b(g.a);
     b.extend(g.b);
-    if (box.intersects(b)) return true;
+    if (box.intersects(b) || WallMeetsBox(origin, reach, g)) return true;
   }
   return false;
 }
@@ -283,9 +290,20 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   }
   const std::vector<Seed> seeds = PlaceSeeds(trajectory, spacing);
   // A live map gathers few seeds afresh (new ones, and those whose k nearest lost a point): a
-  // scan of the kept points each costs less than a kd-tree over them (1.3 ms on ORB-SLAM2).
+  // scan of the kept points each costs less than a kd-tree over them (1.3 ms on ORB-SLAM2), up
+  // to kScannedGathers of them; then the tree is built (once) for the rest. Either gives the
+  // same points in the same order.
+  constexpr int kScannedGathers = 16;
   std::optional<KdTree> tree;
+  std::once_flag tree_built;
+  std::atomic<int> gathers{0};
   if (previous == nullptr) tree.emplace(obstacles);
+  auto gathering_tree = [&]() -> const KdTree* {
+    if (previous == nullptr) return &*tree;
+    if (gathers.fetch_add(1) < kScannedGathers) return nullptr;
+    std::call_once(tree_built, [&]() { tree.emplace(obstacles); });
+    return &*tree;
+  };
   const WallIndex walls(map.frontier_walls);
   state->problems.resize(seeds.size());
   recomputed->assign(seeds.size(), 1);
@@ -317,9 +335,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     if (previous == nullptr || s >= previous->problems.size() ||
         !UpdateSeedProblem(previous->problems[s], seeds, s, change, points, walls, h, margin,
                            static_cast<size_t>(options.k_nearest), &state->problems[s])) {
-      state->problems[s] =
-          MakeSeedProblem(seeds, s, tree ? &*tree : nullptr, obstacles, kept_idx, walls, h, margin,
-                          static_cast<size_t>(options.k_nearest));
+      state->problems[s] = MakeSeedProblem(seeds, s, gathering_tree(), obstacles, kept_idx, walls,
+                                           h, margin, static_cast<size_t>(options.k_nearest));
     }
     if (vertical) {
       // Floor and ceiling of the seed's tile bound the region, `margin` inside them, where the

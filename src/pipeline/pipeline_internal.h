@@ -105,6 +105,8 @@ struct SeedProblem {
   std::vector<HeightLimit> height_limits;
 };
 
+/// True iff the problems' extra faces (floor and ceiling) are the same.
+bool SameExtraFaces(const SeedProblem& a, const SeedProblem& b);
 /// True iff the problems are the same, `a`'s walls indexing `walls_a` and `b`'s `walls_b`.
 bool SameProblem(const SeedProblem& a, const Segments& walls_a, const SeedProblem& b,
                  const Segments& walls_b);
@@ -163,11 +165,15 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
 struct EvidenceChange;
 /// MakeSeedProblem's problem for seed s where the last run's problem `q` had the same seed and
 /// next seed: its points in reach brought up to date by the kept points added and removed since
-/// (`change`, input indices) instead of gathered again, its walls gathered again. False (and
-/// *p untouched) where a removed point was among q's k nearest. `points` are the input points.
+/// (`change`, input indices) instead of gathered again, its walls by WallsInReachSince. False
+/// (and *p untouched) where a removed point was among q's k nearest or missing from q.
+/// `points` are the input points.
 bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, size_t s,
                        const EvidenceChange& change, const Points& points, const WallIndex& walls,
                        double h, double margin, size_t nearest_ordered, SeedProblem* p);
+/// Whether segment g meets the box of half side `reach` about `origin` (Polytope::ClipSegment's
+/// arithmetic): the test WallsInReach makes of each wall near the box.
+bool WallMeetsBox(const Vec3& origin, double reach, const Segment& g);
 /// The walls of `index` that meet the box of half side `reach` about `origin`, ascending.
 std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index);
 /// The same from `before`, the last run's answer for that box (its walls' indices): the walls
@@ -187,9 +193,10 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& poin
 SeedOutcome FinishSeed(const SeedProblem& p, const Seed& seed, const InflationResult& r, double h,
                        const InflationOptions& options);
 /// A seed whose problem went from `q` (walls indexing `walls_q`; solved and traced as `old`) to
-/// `p` (walls indexing `walls_p`): true iff only the points and walls in reach changed (the same
-/// origin, next seed and extra faces) and ReplayHolds certifies the inflation unchanged against
-/// that change. *out is then `old` with its certificate against the new evidence, finished afresh
+/// `p` (walls indexing `walls_p`): true iff its origin, next seed and extra faces stayed (the
+/// points and walls in reach and the height limits may differ), the change accounts for every
+/// point and wall in reach, and ReplayHolds certifies the inflation unchanged against it. *out
+/// is then `old` with its certificate against the new evidence, the region finished afresh
 /// (FinishSeed) where the height limits changed (*refinished true).
 bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome& old,
                 const SeedProblem& p, const Segments& walls_p, const EvidenceChange& change,

@@ -141,6 +141,8 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
   for (int i : change.removed_kept) {
     if (!inside(points[i])) continue;
     if (std::binary_search(near_begin, near_end, i)) return false;  // the k nearest from scratch
+    // q must hold it (it was kept and in the box): otherwise gather afresh, never guess.
+    if (!std::binary_search(near_end, q.in_reach.end(), i)) return false;
     removed.push_back(i);
   }
   for (int i : change.added_kept) {
@@ -187,15 +189,12 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
     out.in_reach[w++] = *it;
   }
   while (c < candidates.size()) out.in_reach[w++] = candidates[c++].index;
-  NAVSPACE_DEMAND(w == in_reach, "the points in reach must add up");
   if (walls.tree.size() > 0) {
     out.walls_in_reach = WallsInReachSince(q.walls_in_reach, change, origin, reach, walls);
   }
   *p = std::move(out);
   return true;
 }
-
-namespace {
 
 // Polytope::ClipSegment of g against the box of half side `reach` about origin, face by face,
 // in its arithmetic (a unit normal's dot product is the coordinate itself): the same answers,
@@ -218,8 +217,6 @@ bool WallMeetsBox(const Vec3& origin, double reach, const Segment& g) {
   }
   return true;
 }
-
-}  // namespace
 
 std::vector<int> WallsInReach(const Vec3& origin, double reach, const WallIndex& index) {
   std::vector<int> out;
@@ -266,12 +263,18 @@ std::vector<int> WallsInReachSince(const std::vector<int>& before, const Evidenc
   return out;
 }
 
+bool SameExtraFaces(const SeedProblem& a, const SeedProblem& b) {
+  // Sizes first: Eigen's == of different sizes compares a prefix (or reads past one).
+  return a.extra_A.rows() == b.extra_A.rows() && a.extra_b.size() == b.extra_b.size() &&
+         a.extra_A == b.extra_A && a.extra_b == b.extra_b;
+}
+
 bool SameProblem(const SeedProblem& a, const Segments& walls_a, const SeedProblem& b,
                  const Segments& walls_b) {
   if (!(a.origin == b.origin && a.path_length == b.path_length && a.has_next == b.has_next &&
         (!a.has_next || a.next == b.next) && a.in_reach == b.in_reach &&
-        a.walls_in_reach.size() == b.walls_in_reach.size() && a.extra_A == b.extra_A &&
-        a.extra_b == b.extra_b && a.height_limits == b.height_limits)) {
+        a.walls_in_reach.size() == b.walls_in_reach.size() && SameExtraFaces(a, b) &&
+        a.height_limits == b.height_limits)) {
     return false;
   }
   for (size_t t = 0; t < a.walls_in_reach.size(); ++t) {
@@ -414,7 +417,7 @@ bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome
                 const InflationOptions& options, SeedOutcome* out, bool* refinished) {
   if (!old.trace.complete || old.status == RegionStatus::kSeedBlocked) return false;
   if (!(q.origin == p.origin && q.path_length == p.path_length && q.has_next == p.has_next &&
-        (!q.has_next || q.next == p.next) && q.extra_A == p.extra_A && q.extra_b == p.extra_b)) {
+        (!q.has_next || q.next == p.next) && SameExtraFaces(q, p))) {
     return false;
   }
   if (!change.walls_in_order && !p.walls_in_reach.empty()) return false;
@@ -461,8 +464,8 @@ bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome
     if (is_generator(i)) return false;  // a repair face's
     c.removed_certified_points.push_back(points[i] - p.origin);
   }
-  c.removed_certified = !c.removed_certified_points.empty();
   // Walls in reach that joined or left (both lists ascending).
+  size_t removed_walls = 0;
   {
     size_t t = 0;
     for (int w : change.added_walls) {
@@ -477,11 +480,20 @@ bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome
       if (t < q.walls_in_reach.size() && q.walls_in_reach[t] == w) {
         if (is_generator_wall(walls_q[w])) return false;
         c.removed_segments = true;
+        ++removed_walls;
       }
     }
   }
   c.points_checked = static_cast<int>(p.in_reach.size());
   c.segments_checked = static_cast<int>(p.walls_in_reach.size());
+  // The change accounts for every point and wall in reach (a box test rounded otherwise than the
+  // gathering's would show here): else inflate afresh.
+  if (p.in_reach.size() + c.removed_certified_points.size() !=
+          q.in_reach.size() + c.added_certified.size() ||
+      p.walls_in_reach.size() + removed_walls !=
+          q.walls_in_reach.size() + c.added_segments.size()) {
+    return false;
+  }
   const Polytope& P = old.inflation.polytope;
   c.min_clearance = [&]() {
     double m = std::numeric_limits<double>::infinity();
@@ -494,15 +506,17 @@ bool ReplaySeed(const SeedProblem& q, const Segments& walls_q, const SeedOutcome
     return false;
   }
   *refinished = !(p.height_limits == q.height_limits);
+  // The old outcome (its trace and the obstacles its faces were made for, which later replays
+  // check removals against), with its certificate brought up to date and, where the local
+  // ceilings changed, the region finished afresh from the same inflation.
+  *out = old;
+  out->inflation.certificate = certificate;
   if (*refinished) {
-    InflationResult r = old.inflation;
-    r.certificate = certificate;
-    *out = FinishSeed(p, seed, r, h, options);
-    out->inflation = std::move(r);
-    out->trace = old.trace;
+    SeedOutcome finished = FinishSeed(p, seed, out->inflation, h, options);
+    out->region = std::move(finished.region);
+    out->height_faces = finished.height_faces;
+    out->work = finished.work;
   } else {
-    *out = old;
-    out->inflation.certificate = certificate;
     out->region.certificate = certificate;
   }
   return true;

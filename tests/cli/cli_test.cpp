@@ -943,8 +943,10 @@ TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
   const std::string shared = test::SharedDataDir();
   if (!shared.empty()) {
     const std::string orb = shared + "/orbslam2_mono_keyframes_mappoints";
+    // Few keyframes an update: replays chain over many updates, through moving floors,
+    // ceilings and frontier walls.
     inputs.push_back("--points " + orb + "/MapPointsInKeyFrames.txt --trajectory " + orb +
-                     "/KeyFrameTrajectory.txt --follow-every 30");
+                     "/KeyFrameTrajectory.txt --follow-every 3");
     // Every seed's box holds the whole map there, so new points land in every box: most regions
     // are replayed against them, not inflated again.
     inputs.push_back("--points " + orb + "/MapPointsInKeyFrames.txt --trajectory " + orb +
@@ -972,6 +974,7 @@ TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
     if (in.find("--unknown free") != std::string::npos) {
       EXPECT_GT(replayed, reused / 2) << in;
     }
+    if (in.find("--follow-every 3") != std::string::npos) EXPECT_GT(replayed, 100) << in;
   }
   EXPECT_EQ(Navspace("build --follow --follow-every 0 --out " + test::ScratchDir("f0")).status, 2);
   EXPECT_EQ(Navspace("build --follow --warmup -3 --out " + test::ScratchDir("f1")).status, 2);

@@ -223,7 +223,7 @@ TEST(Filters, StatisticalFilterGrownEqualsAFreshPass) {
     internal::StatisticalState state;
     Points grown;
     size_t at = 0;
-    int chunks = 0;
+    int chunks = 0, grew = 0;
     for (const size_t chunk : {30, 1, 1, 7, 40, 300, 3, 120, 1000, 5, 993}) {
       if (at >= all.size()) break;
       const size_t end = std::min(all.size(), at + chunk);
@@ -239,8 +239,10 @@ TEST(Filters, StatisticalFilterGrownEqualsAFreshPass) {
       EXPECT_EQ(state.nearest, fresh.nearest);
       EXPECT_EQ(state.distance, fresh.distance);
       ++chunks;
+      grew += state.grown;
     }
     EXPECT_GE(chunks, 10);
+    EXPECT_GE(grew, 5);  // brought up to date, not searched afresh, in most chunks
   }
   // The origin is the median rounded to a power of two below a quarter of the widest
   // interquartile range: it stays while the median moves a little.

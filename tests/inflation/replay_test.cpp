@@ -83,7 +83,9 @@ void Trial(std::mt19937_64* rng, bool walls, bool next, bool remove, double spre
 
   // The change: points anywhere within `spread` of the seed, a wall now and then.
   std::uniform_int_distribution<int> how_many(1, 12);
-  const Points fresh = RandomCloud(rng, how_many(*rng), spread, 0.25);
+  // Close to the seed some land on it or on the kept segment (the seed then blocked, or the
+  // segment lost: never replayed away).
+  const Points fresh = RandomCloud(rng, how_many(*rng), spread, spread < 1.0 ? 0.0 : 0.25);
   InflationChange change;
   Points all_after = all;
   for (const Vec3& p : fresh) all_after.push_back(p);
@@ -120,7 +122,27 @@ void Trial(std::mt19937_64* rng, bool walls, bool next, bool remove, double spre
       }
     }
     all_after = kept;
-    change.removed_certified = !change.removed_certified_points.empty();
+    // And a wall no face was made for.
+    std::vector<char> wall_generator(segments.size(), 0);
+    for (const auto& round : trace.rounds) {
+      for (const auto& f : round.faces) {
+        if (static_cast<size_t>(f.obstacle) >= near.size())
+          wall_generator[f.obstacle - near.size()] = 1;
+      }
+    }
+    for (const auto& pass : trace.repairs) {
+      for (const auto& f : pass.faces) {
+        if (static_cast<size_t>(f.obstacle) >= all.size())
+          wall_generator[f.obstacle - all.size()] = 1;
+      }
+    }
+    for (size_t j = 0; j < segments.size(); ++j) {
+      if (!wall_generator[j]) {
+        segments_after.erase(segments_after.begin() + static_cast<std::ptrdiff_t>(j));
+        change.removed_segments = true;
+        break;
+      }
+    }
   }
   const Points near_after = Nearest(all_after, k);
   // Who joined the k nearest, and whether a face's obstacle left them (then no replay).

@@ -52,12 +52,14 @@ class IncrementalBuilder {
     std::vector<int> new_regions;
     /// Regions of earlier seeds that were recomputed because their inputs changed.
     std::vector<int> changed_regions;
-    /// Seeds whose regions were reused unchanged.
+    /// Seeds whose regions were reused: the same polytope (a replayed region's certificate
+    /// counts the points now in reach).
     int reused = 0;
-    /// Of the reused and changed regions, those whose kept points or walls in reach changed
-    /// but were not inflated again: a replay of the inflation's rounds showed every new point
-    /// and wall separated by a face made before its turn, so the inflation is the same (a region
-    /// changes then only where a nearby tile's ceiling or floor moved its limiting face).
+    /// Of the reused and changed regions, those whose problem changed (kept points or walls in
+    /// reach, or a nearby tile's height limit) but were not inflated again: a replay of the
+    /// inflation's rounds showed every new point and wall separated by a face made before its
+    /// turn, so the inflation is the same (a region changes then only where a nearby tile's
+    /// ceiling or floor moved its limiting face).
     int replayed = 0;
     /// Wall time of the call, seconds.
     double time_s = 0.0;

@@ -40,10 +40,11 @@ struct BuildReport {
   int certificate_violations = 0;
   /// Faces that keep regions under the lower ceilings (over the higher floors) of nearby tiles.
   int height_limit_faces = 0;
-  /// In a live map's update (IncrementalBuilder): regions whose kept points or walls in reach
-  /// changed, kept without inflating them again because a replay of their inflation's rounds
-  /// against the change showed every new point or wall separated by a face made before its
-  /// turn (the same region, bit for bit, with its certificate brought up to date).
+  /// In a live map's update (IncrementalBuilder): regions whose problem changed (kept points or
+  /// walls in reach, or only the nearby tiles' height limits) but not their inflation: a replay
+  /// of its rounds against the change showed every new point or wall separated by a face made
+  /// before its turn. The same inflation, bit for bit, its certificate brought up to date (and
+  /// the region finished afresh where the height limits changed).
   int regions_replayed = 0;
   int adjacency_pairs = 0;
   /// Consecutive region pairs (i, i+1) that intersect, and how many consecutive pairs there are.
