@@ -109,6 +109,19 @@ double RetireLow(const Vec3& n, const Vec3& x0, const Vec3& x1) {
   return std::min(lo0, lo1);
 }
 
+// The scale of an inflation (the largest distance from the seed to a bounding face), the
+// clearance the seed keeps inside its faces, and what any obstacle must stay from it.
+struct SeedClearance {
+  double half_extent = 0.0, clearance = 0.0, need = 0.0;
+  SeedClearance(const Polytope& bounds, const Vec3& seed, const InflationOptions& options) {
+    for (int i = 0; i < bounds.num_faces(); ++i) {
+      half_extent = std::max(half_extent, bounds.b()(i) - bounds.A().row(i).dot(seed));
+    }
+    clearance = options.seed_clearance_fraction * half_extent;
+    need = options.margin + clearance;
+  }
+};
+
 struct PlaneContext {
   const Vec3& seed;
   const Vec3* keep_next;  // nullptr where the segment is not kept
@@ -434,13 +447,9 @@ InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope&
                      std::to_string(-bound_slack) + " outside a face)");
   }
 
-  // Scale of the problem: the largest distance from the seed to a bounding face.
-  double half_extent = 0.0;
-  for (int i = 0; i < bounds.num_faces(); ++i) {
-    half_extent = std::max(half_extent, bounds.b()(i) - bounds.A().row(i).dot(seed));
-  }
-  const double clearance = options.seed_clearance_fraction * half_extent;
-  const double need = options.margin + clearance;
+  const SeedClearance lengths(bounds, seed, options);
+  const double half_extent = lengths.half_extent, clearance = lengths.clearance,
+               need = lengths.need;
 
   // An obstacle within margin of the seed blocks it: no region can both hold the seed and
   // exclude it.
@@ -625,12 +634,7 @@ bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, con
   }
   const bool next_free = trace.next_candidate && trace.next_free && next_seed != nullptr;
   // The run's derived lengths, as Inflate computes them.
-  double half_extent = 0.0;
-  for (int i = 0; i < bounds.num_faces(); ++i) {
-    half_extent = std::max(half_extent, bounds.b()(i) - bounds.A().row(i).dot(seed));
-  }
-  const double clearance = options.seed_clearance_fraction * half_extent;
-  const double need = options.margin + clearance;
+  const double need = SeedClearance(bounds, seed, options).need;
   const double need_squared = need * need;
   const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
   const double margin = options.margin;
