@@ -110,15 +110,39 @@ double RetireLow(const Vec3& n, const Vec3& x0, const Vec3& x1) {
 }
 
 // The scale of an inflation (the largest distance from the seed to a bounding face), the
-// clearance the seed keeps inside its faces, and what any obstacle must stay from it.
+// clearance the seed keeps inside its faces, and what any obstacle must stay from it; and the
+// tests of an obstacle against the seed and the segment to the next seed, in the one arithmetic
+// the inflation and its replay share.
 struct SeedClearance {
   double half_extent = 0.0, clearance = 0.0, need = 0.0;
+  // Squared, as every point is tested: a point within rounding of `need` that passes here still
+  // cannot get a face keeping the seed `need` inside, and blocks it there.
+  double need_squared = 0.0;
+  // For the segment to the next seed, a hair wider: a point within rounding of `need` of it
+  // counts as on it (its faces are rotated to keep it `need` inside).
+  double segment_need_squared = 0.0;
   SeedClearance(const Polytope& bounds, const Vec3& seed, const InflationOptions& options) {
     for (int i = 0; i < bounds.num_faces(); ++i) {
       half_extent = std::max(half_extent, bounds.b()(i) - bounds.A().row(i).dot(seed));
     }
     clearance = options.seed_clearance_fraction * half_extent;
     need = options.margin + clearance;
+    need_squared = need * need;
+    segment_need_squared = need * need * (1.0 + 1e-9) + 1e-300;
+  }
+  bool Blocks(const Vec3& p, const Vec3& seed) const {
+    return (p - seed).squaredNorm() <= need_squared;
+  }
+  bool Blocks(const Segment& g, const Vec3& seed) const {
+    return SquaredDistanceToSegment(seed, g.a, g.b) <= need_squared;
+  }
+  bool BlocksSegment(const Vec3& p, const Vec3& seed, const Vec3& next) const {
+    return SquaredDistanceToSegment(p, seed, next) <= segment_need_squared;
+  }
+  bool BlocksSegment(const Segment& g, const Vec3& seed, const Vec3& next) const {
+    Vec3 x, y;
+    ClosestPointsOfSegments(g.a, g.b, seed, next, &x, &y);
+    return (x - y).squaredNorm() <= segment_need_squared;
   }
 };
 
@@ -448,23 +472,19 @@ InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope&
   }
 
   const SeedClearance lengths(bounds, seed, options);
-  const double half_extent = lengths.half_extent, clearance = lengths.clearance,
-               need = lengths.need;
+  const double half_extent = lengths.half_extent, clearance = lengths.clearance;
 
   // An obstacle within margin of the seed blocks it: no region can both hold the seed and
   // exclude it.
-  // Squared, as every point is tested: a point within rounding of `need` that passes here
-  // still cannot get a face keeping the seed `need` inside, and blocks it there.
-  const double need_squared = need * need;
   for (const Vec3& p : certify_points) {
-    if ((p - seed).squaredNorm() <= need_squared) {
+    if (lengths.Blocks(p, seed)) {
       result.status = RegionStatus::kSeedBlocked;
       result.message = "a kept point lies within margin of the seed";
       return result;
     }
   }
   for (const Segment& g : segments) {
-    if (SquaredDistanceToSegment(seed, g.a, g.b) <= need * need) {
+    if (lengths.Blocks(g, seed)) {
       result.status = RegionStatus::kSeedBlocked;
       result.message =
           "an obstacle segment (frontier of unknown space) lies within margin of the seed";
@@ -477,18 +497,15 @@ InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope&
   if (options.keep_seed_segment && next_seed != nullptr &&
       -bounds.SignedViolation(*next_seed) > clearance) {
     if (trace != nullptr) trace->next_candidate = true;
-    const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
     bool free = true;
     for (const Vec3& p : certify_points) {
-      if (SquaredDistanceToSegment(p, seed, *next_seed) <= need2) {
+      if (lengths.BlocksSegment(p, seed, *next_seed)) {
         free = false;
         break;
       }
     }
     for (size_t i = 0; free && i < segments.size(); ++i) {
-      Vec3 x, y;
-      ClosestPointsOfSegments(segments[i].a, segments[i].b, seed, *next_seed, &x, &y);
-      if ((x - y).squaredNorm() <= need2) free = false;
+      if (lengths.BlocksSegment(segments[i], seed, *next_seed)) free = false;
     }
     if (free) keep_next = next_seed;
     if (trace != nullptr) trace->next_free = free;
@@ -633,10 +650,8 @@ bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, con
     return false;
   }
   const bool next_free = trace.next_candidate && trace.next_free && next_seed != nullptr;
-  // The run's derived lengths, as Inflate computes them.
-  const double need = SeedClearance(bounds, seed, options).need;
-  const double need_squared = need * need;
-  const double need2 = need * need * (1.0 + 1e-9) + 1e-300;
+  // The run's derived lengths and seed tests, as Inflate has them.
+  const SeedClearance lengths(bounds, seed, options);
   const double margin = options.margin;
   const Polytope& P = result.polytope;
   const double violating = margin - options.certificate_tolerance;
@@ -644,17 +659,13 @@ bool ReplayHolds(const InflationTrace& trace, const InflationResult& result, con
   // The seed's checks: no added point or segment may block the seed or the kept segment, or
   // reach into the region.
   for (const Vec3& p : change.added_certified) {
-    if ((p - seed).squaredNorm() <= need_squared) return false;
-    if (next_free && SquaredDistanceToSegment(p, seed, *next_seed) <= need2) return false;
+    if (lengths.Blocks(p, seed)) return false;
+    if (next_free && lengths.BlocksSegment(p, seed, *next_seed)) return false;
     if (!(P.SignedViolation(p) >= violating)) return false;
   }
   for (const Segment& g : change.added_segments) {
-    if (SquaredDistanceToSegment(seed, g.a, g.b) <= need * need) return false;
-    if (next_free) {
-      Vec3 x, y;
-      ClosestPointsOfSegments(g.a, g.b, seed, *next_seed, &x, &y);
-      if ((x - y).squaredNorm() <= need2) return false;
-    }
+    if (lengths.Blocks(g, seed)) return false;
+    if (next_free && lengths.BlocksSegment(g, seed, *next_seed)) return false;
     if (SegmentMeets(P, g, violating)) return false;
   }
 
