@@ -13,6 +13,46 @@
 
 namespace navspace::internal {
 
+/// Whether x lies in the closed box [lo, hi] (per axis): the test of KdTree::WithinBox.
+inline bool InBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
+  return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+}
+
+/// What KdTree::WithinBox returns, by a scan of `points`: those in [lo, hi], in index order,
+/// into `out` (cleared first).
+inline void ScanBox(const Points& points, const Vec3& lo, const Vec3& hi, std::vector<int>* out) {
+  out->clear();
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (InBox(points[k], lo, hi)) out->push_back(static_cast<int>(k));
+  }
+}
+
+/// The squared distance nanoflann's L2_Simple_Adaptor computes from query a to point b (float
+/// or double), to the bit: what a brute force must compute to agree with a tree's search.
+template <class V>
+typename V::Scalar TreeSquaredDistance(const V& a, const V& b) {
+  typename V::Scalar result = 0;
+  for (int d = 0; d < 3; ++d) {
+    const typename V::Scalar diff = a[d] - b[d];
+    result += diff * diff;
+  }
+  return result;
+}
+
+/// Puts v among `list`, the ascending `size` smallest values so far (padded with +inf), where it
+/// is smaller than the largest; true if it did. What a k-nearest search keeps, as values.
+template <class T>
+bool InsertSmallest(T* list, size_t size, T v) {
+  if (!(v < list[size - 1])) return false;
+  size_t j = size - 1;
+  while (j > 0 && list[j - 1] > v) {
+    list[j] = list[j - 1];
+    --j;
+  }
+  list[j] = v;
+  return true;
+}
+
 class KdTree {
  public:
   explicit KdTree(const Points& points)
@@ -63,17 +103,13 @@ class KdTree {
   void WithinBox(const Vec3& lo, const Vec3& hi, std::vector<int>* out) const {
     out->clear();
     if (size() == 0) return;
-    const auto inside = [&](const Vec3& p) {
-      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
-    };
+    const auto inside = [&](const Vec3& p) { return InBox(p, lo, hi); };
     // A box holding a large share of the points (a sample of every 64th tells): a scan is in
     // order already and cheaper than the walk.
     size_t sampled = 0, hits = 0;
     for (size_t k = 0; k < size(); k += 64, ++sampled) hits += inside(adaptor_.points[k]);
     if (hits * 4 >= sampled) {
-      for (size_t k = 0; k < size(); ++k) {
-        if (inside(adaptor_.points[k])) out->push_back(static_cast<int>(k));
-      }
+      ScanBox(adaptor_.points, lo, hi, out);
       return;
     }
     struct Visit {

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
 #include "filtering/filters_internal.h"
 #include "navspace/filtering/filters.h"
@@ -71,29 +72,6 @@ Vec3 StatisticalOrigin(const Points& points) {
 
 namespace {
 
-// The squared distance nanoflann's float L2 adaptor computes (query a, point b), to the bit.
-inline float SquaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-  float result = 0.0f;
-  for (int d = 0; d < 3; ++d) {
-    const float diff = a[d] - b[d];
-    result += diff * diff;
-  }
-  return result;
-}
-
-// Puts v among the sorted `list` of `size` smallest values (dropping the largest) where it is
-// smaller than the largest; true if it did.
-inline bool Insert(float* list, int size, float v) {
-  if (!(v < list[size - 1])) return false;
-  int j = size - 1;
-  while (j > 0 && list[j - 1] > v) {
-    list[j] = list[j - 1];
-    --j;
-  }
-  list[j] = v;
-  return true;
-}
-
 // The mean of the k nearest distances from the k + 1 smallest squared ones (itself first), as
 // the kd-tree pass sums them.
 inline double MeanDistance(const float* squared, int k) {
@@ -121,7 +99,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   std::vector<Eigen::Vector3f> cloud(n);
   for (int i = 0; i < n; ++i) cloud[i] = (points[i] - origin).cast<float>();
   const int k = std::max(1, std::min(mean_k, n - 1));
-  const int width = k + 1;
+  const size_t width = static_cast<size_t>(k) + 1;
   // The last call's cloud, if this one only appended a few points to it.
   constexpr int kMaxAppended = 256;
   const int old = state != nullptr ? static_cast<int>(state->cloud.size()) : 0;
@@ -146,7 +124,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
         float* list = &nearest[i * width];
         bool changed = false;
         for (size_t j = 0; j < appended; ++j) {
-          changed |= Insert(list, width, SquaredDistance(cloud[i], cloud[old + j]));
+          changed |= InsertSmallest(list, width, TreeSquaredDistance(cloud[i], cloud[old + j]));
         }
         if (changed) distance[i] = MeanDistance(list, k);
       }
@@ -155,7 +133,8 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
       const size_t i = static_cast<size_t>(old) + j;
       float* list = &nearest[i * width];
       std::fill(list, list + width, std::numeric_limits<float>::infinity());
-      for (int t = 0; t < n; ++t) Insert(list, width, SquaredDistance(cloud[i], cloud[t]));
+      for (int t = 0; t < n; ++t)
+        InsertSmallest(list, width, TreeSquaredDistance(cloud[i], cloud[t]));
       distance[i] = MeanDistance(list, k);
     });
   } else {

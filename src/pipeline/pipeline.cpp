@@ -87,8 +87,7 @@ bool EvidenceChange::Touches(const Vec3& origin, double reach) const {
   const double r = reach * (1.0 + 1e-12);
   const Vec3 lo = origin - Vec3::Constant(reach), hi = origin + Vec3::Constant(reach);
   for (const Vec3& p : points) {
-    if ((p - origin).cwiseAbs().maxCoeff() <= r ||
-        ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())) {
+    if ((p - origin).cwiseAbs().maxCoeff() <= r || InBox(p, lo, hi)) {
       return true;
     }
   }

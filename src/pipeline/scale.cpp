@@ -159,26 +159,10 @@ namespace {
 
 constexpr size_t kNeighbour = 10;
 
-// Puts d2 among the ascending kNeighbour smallest of `list` where it is smaller than the
-// largest.
-void Insert(std::array<double, kNeighbour>* list, double d2) {
-  if (!(d2 < list->back())) return;
-  size_t j = kNeighbour - 1;
-  while (j > 0 && (*list)[j - 1] > d2) {
-    (*list)[j] = (*list)[j - 1];
-    --j;
-  }
-  (*list)[j] = d2;
-}
-
-// The squared distance the kd-tree's double L2 adaptor computes (query q, point p), to the bit.
-double SquaredDistance(const Vec3& q, const Vec3& p) {
-  double result = 0.0;
-  for (int d = 0; d < 3; ++d) {
-    const double diff = q[d] - p[d];
-    result += diff * diff;
-  }
-  return result;
+// Puts the squared distance from pose q to point p among the pose's kNeighbour smallest, as the
+// kd-tree's search computes it.
+void Insert(std::array<double, kNeighbour>* list, const Vec3& q, const Vec3& p) {
+  InsertSmallest(list->data(), kNeighbour, TreeSquaredDistance(q, p));
 }
 
 }  // namespace
@@ -205,7 +189,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int n
       const size_t old_poses = state->nearest.size();
       ParallelFor(old_poses, num_threads, [&](size_t i) {
         for (size_t j = state->points; j < points.size(); ++j) {
-          Insert(&state->nearest[i], SquaredDistance(trajectory[i].position, points[j]));
+          Insert(&state->nearest[i], trajectory[i].position, points[j]);
         }
       });
       state->nearest.resize(trajectory.size());
@@ -213,7 +197,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int n
         std::array<double, kNeighbour>& list = state->nearest[old_poses + t];
         list.fill(std::numeric_limits<double>::infinity());
         const Vec3& q = trajectory[old_poses + t].position;
-        for (const Vec3& p : points) Insert(&list, SquaredDistance(q, p));
+        for (const Vec3& p : points) Insert(&list, q, p);
       });
       state->points = points.size();
       for (size_t i = 0; i < trajectory.size(); i += stride) {

@@ -80,13 +80,7 @@ SeedProblem MakeSeedProblem(const std::vector<Seed>& seeds, size_t s, const KdTr
   if (tree != nullptr) {
     tree->WithinBox(lo, hi, &inside);  // by index
   } else {
-    inside.clear();  // the same test in the same order
-    for (size_t t = 0; t < obstacles.size(); ++t) {
-      const Vec3& x = obstacles[t];
-      if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all()) {
-        inside.push_back(static_cast<int>(t));
-      }
-    }
+    ScanBox(obstacles, lo, hi, &inside);  // the same points in the same order
   }
   d2.resize(inside.size());
   for (size_t t = 0; t < inside.size(); ++t) {
@@ -130,9 +124,7 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
   // The box test of the kd-tree's WithinBox, on the same corners as MakeSeedProblem's.
   const double reach = h + margin;
   const Vec3 lo = origin - Vec3::Constant(reach), hi = origin + Vec3::Constant(reach);
-  auto inside = [&](const Vec3& x) {
-    return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
-  };
+  auto inside = [&](const Vec3& x) { return InBox(x, lo, hi); };
   const size_t kq = std::min(q.in_reach.size(), nearest_ordered);
   const auto near_begin = q.in_reach.begin(), near_end = q.in_reach.begin() + kq;
   thread_local std::vector<int> removed, added;
@@ -245,9 +237,7 @@ std::vector<int> WallsInReachSince(const std::vector<int>& before, const Evidenc
     return b != before.end() ? change.wall_now[*b] : std::numeric_limits<int>::max();
   };
   for (int w : change.added_walls) {
-    const Vec3& m = index.midpoints[w];
-    if (!((m.array() >= lo.array()).all() && (m.array() <= hi.array()).all()) ||
-        !WallMeetsBox(origin, reach, index.walls[w])) {
+    if (!InBox(index.midpoints[w], lo, hi) || !WallMeetsBox(origin, reach, index.walls[w])) {
       continue;
     }
     for (int x = next_before(); x < w; x = next_before()) {
@@ -326,26 +316,22 @@ SeedOutcome SolveSeed(const SeedProblem& p, const Seed& seed, const Points& poin
   if (trace) {
     out.inflation = r;
     out.trace = std::move(inflation_trace);
-    for (const InflationTrace::Round& round : out.trace.rounds) {
-      for (const InflationTrace::Face& f : round.faces) {
-        const size_t o = static_cast<size_t>(f.obstacle);
-        if (o < k) {
-          out.generator_points.push_back(p.in_reach[o]);
-        } else {
-          out.generator_walls.push_back(walls[p.walls_in_reach[o - k]]);
+    // The obstacles the faces were made for: the rounds number the k nearest points and then
+    // the walls, the repair passes every point in reach and then the walls.
+    auto generators = [&](const std::vector<InflationTrace::Round>& rounds, size_t points) {
+      for (const InflationTrace::Round& round : rounds) {
+        for (const InflationTrace::Face& f : round.faces) {
+          const size_t o = static_cast<size_t>(f.obstacle);
+          if (o < points) {
+            out.generator_points.push_back(p.in_reach[o]);
+          } else {
+            out.generator_walls.push_back(walls[p.walls_in_reach[o - points]]);
+          }
         }
       }
-    }
-    for (const InflationTrace::Round& pass : out.trace.repairs) {
-      for (const InflationTrace::Face& f : pass.faces) {
-        const size_t o = static_cast<size_t>(f.obstacle);
-        if (o < p.in_reach.size()) {
-          out.generator_points.push_back(p.in_reach[o]);
-        } else {
-          out.generator_walls.push_back(walls[p.walls_in_reach[o - p.in_reach.size()]]);
-        }
-      }
-    }
+    };
+    generators(out.trace.rounds, k);
+    generators(out.trace.repairs, p.in_reach.size());
     std::sort(out.generator_points.begin(), out.generator_points.end());
   }
   out.region.time_s = Seconds(t_seed);
