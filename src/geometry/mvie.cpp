@@ -45,7 +45,9 @@ class Barrier {
         a1_(P.A().col(1).data()),
         a2_(P.A().col(2).data()),
         b_(P.b().data()),
-        m_(P.num_faces()) {}
+        m_(P.num_faces()),
+        stride_(static_cast<size_t>(m_)),
+        rows_(9 * stride_) {}
 
   // +inf outside the domain.
   double Value(const Vec9& x, double t) const {
@@ -95,31 +97,30 @@ class Barrier {
     const Mat3 Q = C.inverse();
     // -log q_i: grad q_i = (-2 M_i^T v_i, -2 s_i a_i), hess q_i = blockdiag(-2 M_i^T M_i, 2 a a^T)
     // with M_i c = C a_i; grad(-log q) = -grad q / q, hess(-log q) = grad q grad q^T / q^2 -
-    // hess q / q. Summed face by face: the gradients gi = -grad q_i / q_i, the lower triangle of
-    // sum gi gi^T, and S = sum_i (2 / q_i) a_i a_i^T (lower triangle), in which the
-    // Gauss-Newton block sum_i w_i M_i^T M_i is linear.
-    double gs[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    double gg[9][9] = {};
+    // hess q / q. Summed over the faces: the gradients gi = -grad q_i / q_i, the lower triangle
+    // of sum gi gi^T, and S = sum_i (2 / q_i) a_i a_i^T (lower triangle), in which the
+    // Gauss-Newton block sum_i w_i M_i^T M_i is linear. In two passes: the faces' gi, component
+    // by component into rows of `rows_`, then the 45 sums of products row by row, each with four
+    // running sums (a quarter of the dependent additions of a rank-one update per face; 0.49
+    // against 0.70 us at 26 faces on the development machine).
+    const int m = m_;
+    const size_t stride = stride_;
+    double* G = rows_.data();
     double s00 = 0, s10 = 0, s20 = 0, s11 = 0, s21 = 0, s22 = 0;
-    for (int i = 0; i < m_; ++i) {
+    for (int i = 0; i < m; ++i) {
       const FaceTerms f = Face(x, i);
       const double ax = f.ax, ay = f.ay, az = f.az, vx = f.vx, vy = f.vy, vz = f.vz;
-      const double s = f.s, q = f.q;
-      const double w = 2.0 / q;
-      const double ws = w * s;
-      const double gi[9] = {w * ax * vx,
-                            w * ay * vy,
-                            w * az * vz,
-                            w * (ay * vx + ax * vy),
-                            w * (az * vx + ax * vz),
-                            w * (az * vy + ay * vz),
-                            ws * ax,
-                            ws * ay,
-                            ws * az};
-      for (int c = 0; c < 9; ++c) {
-        gs[c] += gi[c];
-        for (int r = c; r < 9; ++r) gg[c][r] += gi[r] * gi[c];
-      }
+      const double w = 2.0 / f.q;
+      const double ws = w * f.s;
+      G[0 * stride + i] = w * ax * vx;
+      G[1 * stride + i] = w * ay * vy;
+      G[2 * stride + i] = w * az * vz;
+      G[3 * stride + i] = w * (ay * vx + ax * vy);
+      G[4 * stride + i] = w * (az * vx + ax * vz);
+      G[5 * stride + i] = w * (az * vy + ay * vz);
+      G[6 * stride + i] = ws * ax;
+      G[7 * stride + i] = ws * ay;
+      G[8 * stride + i] = ws * az;
       const double wx = w * ax, wy = w * ay, wz = w * az;
       s00 += wx * ax;
       s10 += wy * ax;
@@ -127,6 +128,13 @@ class Barrier {
       s11 += wy * ay;
       s21 += wz * ay;
       s22 += wz * az;
+    }
+    double gs[9];
+    double gg[9][9];
+    for (int c = 0; c < 9; ++c) {
+      const double* u = G + c * stride;
+      gs[c] = Sum(u, m);
+      for (int r = c; r < 9; ++r) gg[c][r] = Dot(u, G + r * stride, m);
     }
     const double S[3][3] = {{s00, s10, s20}, {s10, s11, s21}, {s20, s21, s22}};
     // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l), E_k the symmetric basis of the
@@ -181,6 +189,32 @@ class Barrier {
     return f;
   }
 
+  // Sums of u[0..m) and of u[i] v[i], with four running sums.
+  static double Sum(const double* u, int m) {
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    int i = 0;
+    for (; i + 4 <= m; i += 4) {
+      a0 += u[i];
+      a1 += u[i + 1];
+      a2 += u[i + 2];
+      a3 += u[i + 3];
+    }
+    for (; i < m; ++i) a0 += u[i];
+    return (a0 + a1) + (a2 + a3);
+  }
+  static double Dot(const double* u, const double* v, int m) {
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    int i = 0;
+    for (; i + 4 <= m; i += 4) {
+      a0 += u[i] * v[i];
+      a1 += u[i + 1] * v[i + 1];
+      a2 += u[i + 2] * v[i + 2];
+      a3 += u[i + 3] * v[i + 3];
+    }
+    for (; i < m; ++i) a0 += u[i] * v[i];
+    return (a0 + a1) + (a2 + a3);
+  }
+
   static constexpr double kLn2 = 0.69314718055994530942;
   // The entries (row, column) of the basis matrices E_k: C00, C11, C22, C01, C02, C12.
   static constexpr int kEntries[6] = {1, 1, 1, 2, 2, 2};
@@ -191,6 +225,9 @@ class Barrier {
   const double* a2_;
   const double* b_;
   int m_;
+  size_t stride_;
+  // The faces' gradients gi, one row of m per component (Derivatives' scratch).
+  mutable std::vector<double> rows_;
 };
 
 // Smallest slack of the polytope at x and its face.
@@ -269,14 +306,18 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   Barrier barrier(P);
   Vec9 x = Pack(C0, d0);
   double t = 1.0;
-  constexpr double kMu = 20.0;  // barrier parameter growth per stage
-  // Intermediate stages are centred loosely (Newton decrement lambda with lambda^2 / 2 below
-  // kLooseCentring): they only lead to the last, whose point must be near enough to the central
-  // one for the gap bound. There lambda^2 / 2 <= kCentering (lambda <= 0.1), and a point with
-  // decrement lambda < 1 at parameter t is at most (nu + (lambda + sqrt(nu)) lambda / (1 - lambda))
-  // / t from the optimum, nu = 2m the barrier parameter (the cone barrier has 2 per face;
-  // Nesterov & Nemirovski's bound for approximately centred points).
-  constexpr double kLooseCentring = 0.25;
+  // Barrier parameter growth per stage, and how loosely intermediate stages are centred (Newton
+  // decrement lambda with lambda^2 / 2 below kLooseCentring, lambda <= sqrt 2): they only lead
+  // to the last, whose point must be near enough to the central one for the gap bound. There
+  // lambda^2 / 2 <= kCentering (lambda <= 0.1), and a point with decrement lambda < 1 at
+  // parameter t is at most (nu + (lambda + sqrt(nu)) lambda / (1 - lambda)) / t from the optimum,
+  // nu = 2m the barrier parameter (the cone barrier has 2 per face; Nesterov & Nemirovski's bound
+  // for approximately centred points). Short stages loosely centred took the fewest Newton
+  // steps: on the built-in world (IRIS rounds to 0.01 in log det, the last solve to 1e-3) 87 per
+  // seed, against 112 at (20, 0.25) with the first round started from a small ball, and 83 at
+  // (8, 2), which left some of the tests' polytopes with a Newton step that found no descent.
+  constexpr double kMu = 8.0;
+  constexpr double kLooseCentring = 1.0;
   constexpr double kCentering = 0.005;
   const double nu = 2.0 * m;
   auto gap_times_t = [nu](double lambda) {
@@ -335,8 +376,10 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
       if (!(f1 < std::numeric_limits<double>::infinity())) break;
       if (f1 >= f0) {
         // No descent at machine precision: the centre is as good as doubles allow, which counts
-        // only where Newton's decrement is small; the gap bound below accounts for it.
-        centred = decrement2 / 2.0 <= 1e-2;
+        // only where Newton's decrement is small; the gap bound below accounts for it. In the
+        // last stage any decrement below 1 bounds the gap, and the bound decides (at 1e-9 with
+        // 30 to 60 faces, about 1 polytope in 150 stopped here with a gap far below it).
+        centred = decrement2 / 2.0 <= 1e-2 || (last_stage && decrement2 < 1.0);
         break;
       }
       x = trial;

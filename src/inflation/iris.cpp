@@ -550,7 +550,10 @@ InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope&
       result.message = "an obstacle (point or frontier wall) lies within margin of the seed";
       return result;
     }
-    const MvieResult mvie = SolveMvie(trial, seed, round_mvie, &E);
+    // The first round starts from the faces' own Dikin ellipsoid at the seed (SolveMvie's cold
+    // start), which already follows the polytope's shape; a later one from the last round's
+    // ellipsoid, which lies inside its faces (made for obstacles beyond it).
+    const MvieResult mvie = SolveMvie(trial, seed, round_mvie, iter == 0 ? nullptr : &E);
     result.newton_iterations += mvie.newton_iterations;
     result.iterations = iter + 1;
     P = std::move(trial);

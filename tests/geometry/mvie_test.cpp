@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <random>
 
 #include "geometry/random_polytopes.h"
@@ -143,6 +144,45 @@ TEST(Mvie, LooseSolveBoundsItsGapAndWarmsAPolish) {
     polish_steps += polish.newton_iterations;
   }
   EXPECT_LT(polish_steps, cold_steps * 3 / 4) << polish_steps << " against " << cold_steps;
+}
+
+// Stretched polytopes (axes up to 1000:1) of 4 to 63 faces at scales 1e-6 to 1e6, far from the
+// origin: cold and warm (a small ball) starts converge to 1e-2 and to 1e-9, the ellipsoid inside.
+// At 1e-9 with many faces the last stage can meet a Newton step without descent at machine
+// precision; its gap bound then decides (such a stop was a failure before: about 1 in 150).
+TEST(Mvie, ConvergesOnStretchedPolytopesAtEveryScale) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int faces = 4 + static_cast<int>(u(rng) * 60);
+    const double scale = std::pow(10.0, -6 + 12 * u(rng));
+    const Vec3 stretch(std::pow(10.0, 3 * u(rng)), std::pow(10.0, 2 * u(rng)), 1.0);
+    const Vec3 centre = 100 * scale * test::Draw3(n, rng);
+    Polytope P = Polytope::Box(centre - scale * stretch, centre + scale * stretch);
+    for (int i = 0; i < faces; ++i) {
+      const Vec3 a = test::Draw3(n, rng).cwiseQuotient(stretch).normalized();
+      P.AddFace(a, a.dot(centre) + scale * (0.05 + 2 * u(rng)) * a.cwiseProduct(stretch).norm());
+    }
+    Ellipsoid ball;
+    ball.C = scale * 1e-3 * Mat3::Identity();
+    ball.d = centre;
+    for (const double tolerance : {1e-2, 1e-9}) {
+      MvieOptions options;
+      options.gap_tolerance = tolerance;
+      for (const Ellipsoid* start : std::initializer_list<const Ellipsoid*>{nullptr, &ball}) {
+        const MvieResult r = SolveMvie(P, centre, options, start);
+        ASSERT_TRUE(r.converged) << "trial " << trial << ", " << faces << " faces, scale " << scale
+                                 << ", tolerance " << tolerance << ": " << r.message;
+        EXPECT_LE(r.gap_bound, tolerance);
+        for (int i = 0; i < P.num_faces(); ++i) {
+          const Vec3 a = P.A().row(i).transpose();
+          EXPECT_LE((r.ellipsoid.C * a).norm() + a.dot(r.ellipsoid.d),
+                    P.b()(i) + 1e-9 * (std::abs(P.b()(i)) + scale));
+        }
+      }
+    }
+  }
 }
 
 TEST(Mvie, BadInputIsAStatusNotACrash) {
