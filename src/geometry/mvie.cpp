@@ -35,9 +35,11 @@ Vec9 Pack(const Mat3& C, const Vec3& d) {
 // The barrier objective
 //   f_t(x) = t (-log det C) - sum_i log(s_i^2 - |C a_i|^2),   s_i = b_i - a_i . d > 0,
 // whose terms are the standard self-concordant barrier of the second-order cone |C a_i| <= s_i
-// (parameter 2 per face), so damped Newton needs few steps per stage. Evaluated face by face in
-// one pass (v = C a_i, C symmetric): at a few dozen faces, matrix products' packing would cost
-// more than the arithmetic.
+// (parameter 2 per face), so damped Newton needs few steps per stage. Evaluated with loops of
+// our own over the faces (v = C a_i, C symmetric): at a few dozen faces, matrix products'
+// packing costs more than the arithmetic (Eigen's lazyProduct and rankUpdate of the Hessian's
+// sum were slower than Derivatives' rows). One Barrier per solve: Derivatives writes its scratch
+// rows, so it is not for several threads at once.
 class Barrier {
  public:
   explicit Barrier(const Polytope& P)
@@ -236,9 +238,12 @@ double MinSlack(const Polytope& P, const Vec3& x) { return -P.SignedViolation(x)
 }  // namespace
 
 void MvieOptions::Validate() const {
-  if (!(gap_tolerance >= 1e-12 && gap_tolerance <= 1.0)) {
+  // The gap is absolute in log det, and the last stage's barrier value t log det C grows as
+  // 2m / gap: past 1e-9 a line search no longer resolves it on polytopes of 60 faces (of 2000
+  // stretched ones, 2 failed at 1e-10, 334 at 1e-11, 1468 at 1e-12; none at 1e-9).
+  if (!(gap_tolerance >= 1e-9 && gap_tolerance <= 1.0)) {
     throw OptionError("mvie.gap_tolerance", std::to_string(gap_tolerance),
-                      "1e-12 <= gap_tolerance <= 1 (finer is beyond double precision)");
+                      "1e-9 <= gap_tolerance <= 1 (finer is beyond double precision)");
   }
   if (max_newton_iterations < 1) {
     throw OptionError("mvie.max_newton_iterations", std::to_string(max_newton_iterations),
@@ -375,11 +380,11 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
       }
       if (!(f1 < std::numeric_limits<double>::infinity())) break;
       if (f1 >= f0) {
-        // No descent at machine precision: the centre is as good as doubles allow, which counts
-        // only where Newton's decrement is small; the gap bound below accounts for it. In the
-        // last stage any decrement below 1 bounds the gap, and the bound decides (at 1e-9 with
-        // 30 to 60 faces, about 1 polytope in 150 stopped here with a gap far below it).
-        centred = decrement2 / 2.0 <= 1e-2 || (last_stage && decrement2 < 1.0);
+        // No descent at machine precision (the decrement is above this stage's centring): the
+        // point is as good as doubles allow. An intermediate stage fails; in the last, any
+        // decrement below 1 bounds the gap, and the bound decides (at 1e-9 with 30 to 60 faces,
+        // about 1 polytope in 150 stopped here with a gap far below it).
+        centred = last_stage && decrement2 < 1.0;
         break;
       }
       x = trial;

@@ -522,7 +522,8 @@ InflationResult Inflate(const Vec3& seed, const Vec3* next_seed, const Polytope&
   round_obstacles.Assign(working, all, bounds, options.margin);
   ObstacleArrays repair_obstacles;
 
-  // IRIS starts from a small ball at the seed.
+  // IRIS starts from a small ball at the seed: the first round's faces, and the log det its
+  // growth is measured from (its ellipsoid solve starts from the faces' Dikin ellipsoid).
   Ellipsoid E;
   E.C = std::min(bound_slack, half_extent) * 1e-3 * Mat3::Identity();
   E.d = seed;

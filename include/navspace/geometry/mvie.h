@@ -19,7 +19,7 @@ namespace navspace {
 struct MvieOptions {
   /// Stop when the bound on the gap in log det C is below this: (nu + (l + sqrt(nu)) l / (1 - l))
   /// / t at barrier parameter t and Newton decrement l, nu = 2m (the cone barrier has parameter
-  /// 2 per face). [1e-12, 1].
+  /// 2 per face). [1e-9, 1]: finer is beyond double precision on polytopes of a few dozen faces.
   double gap_tolerance = 1e-9;
   /// Newton iterations over all barrier stages. >= 1.
   int max_newton_iterations = 200;
