@@ -314,16 +314,18 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   // Barrier parameter growth per stage, and how loosely intermediate stages are centred (Newton
   // decrement lambda with lambda^2 / 2 below kLooseCentring, lambda <= sqrt 2): they only lead
   // to the last, whose point must be near enough to the central one for the gap bound. There
-  // lambda^2 / 2 <= kCentering (lambda <= 0.1), and a point with decrement lambda < 1 at
+  // lambda^2 / 2 <= kCentering (lambda <= 1/2), and a point with decrement lambda < 1 at
   // parameter t is at most (nu + (lambda + sqrt(nu)) lambda / (1 - lambda)) / t from the optimum,
   // nu = 2m the barrier parameter (the cone barrier has 2 per face; Nesterov & Nemirovski's bound
-  // for approximately centred points). Short stages loosely centred took the fewest Newton
-  // steps: on the built-in world (IRIS rounds to 0.01 in log det, the last solve to 1e-3) 87 per
-  // seed, against 112 at (20, 0.25) with the first round started from a small ball, and 83 at
-  // (8, 2), which left some of the tests' polytopes with a Newton step that found no descent.
+  // for approximately centred points); t_final is set for that bound at lambda = 1/2, so the
+  // last stage stops two quadratic steps sooner than at lambda = 0.1 for a t 15% higher. Short
+  // stages loosely centred took the fewest Newton steps: on the built-in world (IRIS rounds to
+  // 0.01 in log det, the last solve to 1e-3) 79 per seed, against 87 with the last stage centred
+  // to 0.1, 112 at (20, 0.25) with the first round started from a small ball, and 83 at (8, 2)
+  // with 0.1, which left some of the tests' polytopes with a Newton step that found no descent.
   constexpr double kMu = 8.0;
   constexpr double kLooseCentring = 1.0;
-  constexpr double kCentering = 0.005;
+  constexpr double kCentering = 0.125;
   const double nu = 2.0 * m;
   auto gap_times_t = [nu](double lambda) {
     return nu + (lambda + std::sqrt(nu)) * lambda / (1.0 - lambda);
