@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 namespace navspace {
@@ -87,63 +86,72 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   const double title_h = options.title.empty() ? 0.0 : 28.0;
   auto X = [&](double x) { return (x - frame.min().x()) * s; };
   auto Y = [&](double y) { return title_h + (frame.max().y() - y) * s; };
-  // Page coordinates with two decimals (to_chars: an ostringstream per point took most of the
-  // 10 ms the built-in world's view took).
-  auto fixed = [](double v, std::string* out) {
+  // The page is appended to one string, every number with two decimals by to_chars (an
+  // ostringstream took 10 ms of the ORB-SLAM2 map's view, its 16,000 points' circles and its
+  // frontier; the same text).
+  std::string out;
+  out.reserve(64 * (raw_points.size() + map.obstacles.size() + map.frontier_walls.size()) + 4096);
+  auto num = [&out](double v) {
     char buf[64];
     const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, 2);
     if (ec == std::errc()) {
-      out->append(buf, end);
+      out.append(buf, end);
     } else {
-      out->append("0");  // beyond 1e60 px: off the page anyway
+      out += '0';  // beyond 1e60 px: off the page anyway
     }
   };
-  // "x,y" on the page of a map point.
+  // "x,y" on the page of a map point, and a circle's centre attributes.
   auto at = [&](const Vec3& p) {
     const Vec2 q = view(p);
-    std::string xy;
-    fixed(X(q.x()), &xy);
-    xy += ',';
-    fixed(Y(q.y()), &xy);
-    return xy;
+    num(X(q.x()));
+    out += ',';
+    num(Y(q.y()));
   };
-  auto circle = [&](const Vec3& p) {
+  auto circle = [&](const Vec3& p, const char* rest) {
     const Vec2 q = view(p);
-    std::string c = "cx=\"";
-    fixed(X(q.x()), &c);
-    c += "\" cy=\"";
-    fixed(Y(q.y()), &c);
-    c += '"';
-    return c;
+    out += "<circle cx=\"";
+    num(X(q.x()));
+    out += "\" cy=\"";
+    num(Y(q.y()));
+    out += '"';
+    out += rest;
   };
 
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(2);
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\""
-      << h + title_h + 40 << "\" viewBox=\"0 0 " << w << " " << h + title_h + 40 << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
+  num(w);
+  out += "\" height=\"";
+  num(h + title_h + 40);
+  out += "\" viewBox=\"0 0 ";
+  num(w);
+  out += ' ';
+  num(h + title_h + 40);
+  out += "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!options.title.empty()) {
-    out << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">" << options.title
-        << "</text>\n";
+    out += "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\">";
+    out += options.title;
+    out += "</text>\n";
   }
   // Hulls: filled, translucent, outlined.
-  out << "<g fill=\"#4a90d9\" fill-opacity=\"0.18\" stroke=\"#1f5fa8\" stroke-width=\"1\">\n";
+  out += "<g fill=\"#4a90d9\" fill-opacity=\"0.18\" stroke=\"#1f5fa8\" stroke-width=\"1\">\n";
   for (const Region& r : map.regions) {
     const std::vector<Vec2> hull = hull_of(r.vertices);
     if (hull.size() < 3) continue;
-    out << "<polygon points=\"";
-    for (const Vec2& p : hull) out << X(p.x()) << "," << Y(p.y()) << " ";
-    out << "\"/>\n";
+    out += "<polygon points=\"";
+    for (const Vec2& p : hull) {
+      num(X(p.x()));
+      out += ',';
+      num(Y(p.y()));
+      out += ' ';
+    }
+    out += "\"/>\n";
   }
-  out << "</g>\n";
+  out += "</g>\n";
   // Raw points in light grey, kept points darker.
-  out << "<g fill=\"#9a9a9a\">\n";
+  out += "<g fill=\"#9a9a9a\">\n";
   for (const Vec3& p : raw_points) {
-    if (!frame.contains(view(p))) continue;
-    out << "<circle " << circle(p) << " r=\"1\"/>\n";
+    if (frame.contains(view(p))) circle(p, " r=\"1\"/>\n");
   }
-  out << "</g>\n";
+  out += "</g>\n";
   // The frontier of unseen space (occupied policy), one dot per wall.
   if (!map.frontier_walls.empty()) {
     std::vector<std::pair<double, double>> walls;
@@ -157,67 +165,99 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
                                      std::abs(a.second - b.second) < 0.5;
                             }),
                 walls.end());
-    out << "<g fill=\"#e377c2\" fill-opacity=\"0.5\">\n";
+    out += "<g fill=\"#e377c2\" fill-opacity=\"0.5\">\n";
     for (const auto& [x, y] : walls) {
-      out << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"0.8\"/>\n";
+      out += "<circle cx=\"";
+      num(x);
+      out += "\" cy=\"";
+      num(y);
+      out += "\" r=\"0.8\"/>\n";
     }
-    out << "</g>\n";
+    out += "</g>\n";
   }
-  out << "<g fill=\"#222222\">\n";
+  out += "<g fill=\"#222222\">\n";
   for (const Vec3& p : map.obstacles) {
-    if (!frame.contains(view(p))) continue;
-    out << "<circle " << circle(p) << " r=\"1.2\"/>\n";
+    if (frame.contains(view(p))) circle(p, " r=\"1.2\"/>\n");
   }
-  out << "</g>\n";
+  out += "</g>\n";
   for (const Segment& seg : options.reference_segments) {
     const Vec2 a = view(seg.a), b = view(seg.b);
-    out << "<line x1=\"" << X(a.x()) << "\" y1=\"" << Y(a.y()) << "\" x2=\"" << X(b.x())
-        << "\" y2=\"" << Y(b.y()) << "\" stroke=\"#d62728\" stroke-width=\"2\"/>\n";
+    out += "<line x1=\"";
+    num(X(a.x()));
+    out += "\" y1=\"";
+    num(Y(a.y()));
+    out += "\" x2=\"";
+    num(X(b.x()));
+    out += "\" y2=\"";
+    num(Y(b.y()));
+    out += "\" stroke=\"#d62728\" stroke-width=\"2\"/>\n";
   }
   if (!map.trajectory.empty()) {
-    out << "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
-    for (const Pose& p : map.trajectory) out << at(p.position) << " ";
-    out << "\"/>\n";
+    out += "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
+    for (const Pose& p : map.trajectory) {
+      at(p.position);
+      out += ' ';
+    }
+    out += "\"/>\n";
   }
-  out << "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
-  for (const Region& r : map.regions) {
-    out << "<circle " << circle(r.seed) << " r=\"3\"/>\n";
-  }
-  out << "</g>\n";
+  out += "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
+  for (const Region& r : map.regions) circle(r.seed, " r=\"3\"/>\n");
+  out += "</g>\n";
   for (const Points& path : options.paths) {
     if (path.empty()) continue;
-    out << "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" "
-           "stroke-linejoin=\"round\" points=\"";
-    for (const Vec3& p : path) out << at(p) << " ";
-    out << "\"/>\n";
-    out << "<circle " << circle(path.front())
-        << " r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n";
-    out << "<circle " << circle(path.back()) << " r=\"6\" fill=\"#7b2cbf\"/>\n";
+    out +=
+        "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" "
+        "stroke-linejoin=\"round\" points=\"";
+    for (const Vec3& p : path) {
+      at(p);
+      out += ' ';
+    }
+    out += "\"/>\n";
+    circle(path.front(), " r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n");
+    circle(path.back(), " r=\"6\" fill=\"#7b2cbf\"/>\n");
   }
   for (const Points& curve : options.trajectories) {
     if (curve.empty()) continue;
-    out << "<polyline fill=\"none\" stroke=\"#e4572e\" stroke-width=\"2\" "
-           "stroke-linejoin=\"round\" points=\"";
-    for (const Vec3& p : curve) out << at(p) << " ";
-    out << "\"/>\n";
+    out +=
+        "<polyline fill=\"none\" stroke=\"#e4572e\" stroke-width=\"2\" "
+        "stroke-linejoin=\"round\" points=\"";
+    for (const Vec3& p : curve) {
+      at(p);
+      out += ' ';
+    }
+    out += "\"/>\n";
   }
   // Legend and scale bar.
   const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
   const double ly = h + title_h + 16;
-  out << "<line x1=\"10\" y1=\"" << ly << "\" x2=\"" << 10 + bar * s << "\" y2=\"" << ly
-      << "\" stroke=\"black\" stroke-width=\"2\"/>\n"
-      << "<text x=\"" << 16 + bar * s << "\" y=\"" << ly + 4
-      << "\" font-family=\"sans-serif\" font-size=\"12\">" << bar
-      << " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
-         "orange: seeds"
-      << (map.frontier_walls.empty() ? "" : ", pink: frontier of unseen space")
-      << (options.paths.empty() ? "" : ", purple: planned path (ring: start)")
-      << (options.trajectories.empty() ? "" : ", orange-red: optimized trajectory") << "</text>\n"
-      << "<text x=\"10\" y=\"" << ly + 20 << "\" font-family=\"sans-serif\" font-size=\"12\">"
-      << "seen from above: looking down up = (" << map.up.x() << ", " << map.up.y() << ", "
-      << map.up.z() << ") of the map frame</text>\n";
-  out << "</svg>\n";
-  return out.str();
+  out += "<line x1=\"10\" y1=\"";
+  num(ly);
+  out += "\" x2=\"";
+  num(10 + bar * s);
+  out += "\" y2=\"";
+  num(ly);
+  out += "\" stroke=\"black\" stroke-width=\"2\"/>\n<text x=\"";
+  num(16 + bar * s);
+  out += "\" y=\"";
+  num(ly + 4);
+  out += "\" font-family=\"sans-serif\" font-size=\"12\">";
+  num(bar);
+  out +=
+      " map units | blue: regions, black: kept points, grey: raw points, green: trajectory, "
+      "orange: seeds";
+  if (!map.frontier_walls.empty()) out += ", pink: frontier of unseen space";
+  if (!options.paths.empty()) out += ", purple: planned path (ring: start)";
+  if (!options.trajectories.empty()) out += ", orange-red: optimized trajectory";
+  out += "</text>\n<text x=\"10\" y=\"";
+  num(ly + 20);
+  out += "\" font-family=\"sans-serif\" font-size=\"12\">seen from above: looking down up = (";
+  num(map.up.x());
+  out += ", ";
+  num(map.up.y());
+  out += ", ";
+  num(map.up.z());
+  out += ") of the map frame</text>\n</svg>\n";
+  return out;
 }
 
 }  // namespace navspace
