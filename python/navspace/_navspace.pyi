@@ -45,6 +45,8 @@ class VerticalOptions:
     up: Optional[_F64]
     floor_height: Optional[float]
     ceiling_height: Optional[float]
+    held_floor_height: Optional[float]
+    held_ceiling_height: Optional[float]
     plane_tolerance: Optional[float]
     height_cap: Optional[float]
     max_plane_tilt_deg: float
@@ -324,6 +326,8 @@ class IncrementalUpdate:
     def reused(self) -> int: ...
     @property
     def replayed(self) -> int: ...
+    @property
+    def structure_changed(self) -> bool: ...
     @property
     def time_s(self) -> float: ...
 

@@ -245,6 +245,11 @@ void BindOptions(py::module_& m) {
       .field("up", &VerticalOptions::up, "Unit up vector; None: estimated.")
       .field("floor_height", &VerticalOptions::floor_height, "Along up; None: estimated.")
       .field("ceiling_height", &VerticalOptions::ceiling_height, "Along up; None: estimated.")
+      .field("held_floor_height", &VerticalOptions::held_floor_height,
+             "A floor plane of an earlier estimate, kept while the fit stays within two plane "
+             "tolerances of it (IncrementalBuilder holds its last build's); None: fit.")
+      .field("held_ceiling_height", &VerticalOptions::held_ceiling_height,
+             "As held_floor_height, for the ceiling.")
       .field("plane_tolerance", &VerticalOptions::plane_tolerance, "None: auto.")
       .field("height_cap", &VerticalOptions::height_cap, "None: auto.")
       .field("max_plane_tilt_deg", &VerticalOptions::max_plane_tilt_deg, "Degrees.")

@@ -312,6 +312,9 @@ void BindIncremental(py::module_& m) {
       .def_readonly("replayed", &IncrementalBuilder::Update::replayed,
                     "Of the reused and changed regions, those whose new points or walls in reach "
                     "a replay of the inflation showed to change nothing (not inflated again).")
+      .def_readonly("structure_changed", &IncrementalBuilder::Update::structure_changed,
+                    "True where up, floor, ceiling or a tile's heights moved since the last "
+                    "build (every region's floor and ceiling faces may have moved).")
       .def_readonly("time_s", &IncrementalBuilder::Update::time_s);
 
   py::class_<IncrementalBuilder>(

@@ -150,9 +150,11 @@ json VerticalJson(const VerticalEstimate& v) {
               {"up_source", v.up_source},
               {"floor_height", v.floor_height},
               {"floor_from_points", v.floor_from_points},
+              {"floor_held", v.floor_held},
               {"floor_support", v.floor_support},
               {"ceiling_height", v.ceiling_height},
               {"ceiling_from_points", v.ceiling_from_points},
+              {"ceiling_held", v.ceiling_held},
               {"ceiling_support", v.ceiling_support},
               {"path_min_height", v.path_min_height},
               {"path_max_height", v.path_max_height},
@@ -210,6 +212,8 @@ VerticalEstimate ReadVertical(const json& j, const std::string& source) {
   }
   v.floor_from_points = j.value("floor_from_points", false);
   v.ceiling_from_points = j.value("ceiling_from_points", false);
+  v.floor_held = j.value("floor_held", false);
+  v.ceiling_held = j.value("ceiling_held", false);
   v.floor_support = j.value("floor_support", 0);
   v.ceiling_support = j.value("ceiling_support", 0);
   v.path_min_height = ReadFinite(j, "path_min_height", source, where);
@@ -644,6 +648,8 @@ json OptionsJson(const BuildOptions& o, const json& unset) {
            {{"up", v.up ? json(Vec(*v.up)) : unset},
             {"floor_height", opt(v.floor_height)},
             {"ceiling_height", opt(v.ceiling_height)},
+            {"held_floor_height", v.held_floor_height ? json(*v.held_floor_height) : json()},
+            {"held_ceiling_height", v.held_ceiling_height ? json(*v.held_ceiling_height) : json()},
             {"plane_tolerance", opt(v.plane_tolerance)},
             {"height_cap", opt(v.height_cap)},
             {"max_plane_tilt_deg", v.max_plane_tilt_deg},
@@ -749,12 +755,13 @@ std::string BuildSummary(const BuildReport& r) {
   for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
   if (r.unknown == UnknownPolicy::kOccupied) {
     out << "unknown space occupied: up (" << r.vertical.up.transpose() << ") from "
-        << r.vertical.up_source << ", floor " << r.vertical.floor_height << ", ceiling "
-        << r.vertical.ceiling_height << " (" << r.vertical.tiles.size() << " tiles of "
-        << r.vertical.tile_size << " with their own, ceilings up to " << r.vertical.HighestCeiling()
-        << ", floors down to " << r.vertical.LowestFloor() << ", " << r.height_limit_faces
-        << " faces under them); seen free " << r.observed_free.free_area << " map units^2 in "
-        << r.observed_free.free_columns << " columns, unknown around it "
+        << r.vertical.up_source << ", floor " << r.vertical.floor_height
+        << (r.vertical.floor_held ? " (held)" : "") << ", ceiling " << r.vertical.ceiling_height
+        << (r.vertical.ceiling_held ? " (held)" : "") << " (" << r.vertical.tiles.size()
+        << " tiles of " << r.vertical.tile_size << " with their own, ceilings up to "
+        << r.vertical.HighestCeiling() << ", floors down to " << r.vertical.LowestFloor() << ", "
+        << r.height_limit_faces << " faces under them); seen free " << r.observed_free.free_area
+        << " map units^2 in " << r.observed_free.free_columns << " columns, unknown around it "
         << r.observed_free.unknown_area << ", frontier " << r.observed_free.frontier_columns
         << " columns\n";
     const ObservedFreeReport& f = r.observed_free;

@@ -90,6 +90,7 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
   // Region ids of the seeds that changed.
   update.built = true;
   update.replayed = report.regions_replayed;
+  update.structure_changed = m.built && !internal::SameHeights(m.state.vertical, state.vertical);
   int id = 0;
   for (size_t s = 0; s < state.outcomes.size(); ++s) {
     if (state.outcomes[s].status == RegionStatus::kSeedBlocked) continue;
@@ -102,9 +103,25 @@ IncrementalBuilder::Update IncrementalBuilder::Add(
     }
     ++id;
   }
+  // The floor and ceiling planes this build found, held by the next while their fit stays near
+  // them (VerticalOptions::held_floor_height), where no height is given.
+  if (report.unknown == UnknownPolicy::kOccupied) {
+    const VerticalEstimate& v = report.vertical;
+    options.vertical.held_floor_height.reset();
+    options.vertical.held_ceiling_height.reset();
+    if (!options.vertical.floor_height && v.floor_from_points) {
+      options.vertical.held_floor_height = v.floor_height;
+    }
+    if (!options.vertical.ceiling_height && v.ceiling_from_points) {
+      options.vertical.held_ceiling_height = v.ceiling_height;
+    }
+  }
   // Commit only now: a throw above leaves the builder as it was.
   m.last = options;
   m.last.vertical.up = report.options.vertical.up;  // as given, or held from the build before
+  // The heights this build held (none where its up moved), not those it passes on.
+  m.last.vertical.held_floor_height = report.options.vertical.held_floor_height;
+  m.last.vertical.held_ceiling_height = report.options.vertical.held_ceiling_height;
   m.input = std::move(input);
   m.trajectory = std::move(trajectory);
   m.map = std::move(map);

@@ -60,6 +60,14 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
   return kept;
 }
 
+double HeldUpDegrees(const std::vector<double>& steps) {
+  if (steps.empty()) return 0.25;
+  std::vector<double> v = steps;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return std::clamp(2.0 * *mid, 0.25, 2.0);
+}
+
 bool SameHeights(const std::optional<VerticalEstimate>& a,
                  const std::optional<VerticalEstimate>& b) {
   if (a.has_value() != b.has_value()) return false;
@@ -172,14 +180,25 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   report->warnings = InputWarnings(points, trajectory);
   report->unknown = given.unknown;
   // A live map holds the up of its last build while the estimate from everything stays within
-  // kHeldUpDegrees of it: the estimate moves with every keyframe (the built-in world's plane of
-  // motion by about 1e-4 rad), and every region's floor and ceiling faces follow it.
+  // HeldUpDegrees of it: the estimate moves with every keyframe (the built-in world's plane of
+  // motion by about 1e-4 rad, a hand-held camera's by a median 0.6 degrees), and every region's
+  // floor and ceiling faces follow it.
   std::optional<Vec3> held_up;
   std::string held_source;
+  std::optional<Vec3> fresh_up;
   if (previous != nullptr && previous->vertical && !given.vertical.up &&
       given.unknown == UnknownPolicy::kOccupied) {
     const UpEstimate fresh = EstimateUp(points, trajectory, report->scale);
-    if (fresh.up.dot(previous->vertical->up) >= std::cos(kHeldUpDegrees * kDegree)) {
+    fresh_up = fresh.up;
+    state->up_steps = previous->up_steps;
+    if (previous->fresh_up) {
+      const double step =
+          std::acos(std::clamp(fresh.up.dot(*previous->fresh_up), -1.0, 1.0)) / kDegree;
+      state->up_steps.push_back(step);
+      if (state->up_steps.size() > kUpSteps) state->up_steps.erase(state->up_steps.begin());
+    }
+    if (fresh.up.dot(previous->vertical->up) >=
+        std::cos(HeldUpDegrees(state->up_steps) * kDegree)) {
       held_up = previous->vertical->up;
       held_source = fresh.source;
     }
@@ -187,6 +206,11 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
   const auto resolve = [&]() {
     BuildOptions o = ResolveOptions(given, report->scale);
     if (held_up) o.vertical.up = held_up;
+    // Heights held along an up that moved are along another axis: fitted afresh.
+    if (previous != nullptr && !given.vertical.up && !held_up) {
+      o.vertical.held_floor_height.reset();
+      o.vertical.held_ceiling_height.reset();
+    }
     return o;
   };
   // Every auto length a number, once (the box again below, once the height is known).
@@ -214,6 +238,7 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     t = Clock::now();
     vertical = EstimateVertical(points, trajectory, report->scale, options.vertical);
     if (held_up) vertical->up_source = held_source + ", held from the last update";
+    state->fresh_up = fresh_up ? *fresh_up : vertical->up;
     // A floor or ceiling given beyond the trajectory leaves every seed outside: say so.
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (const Pose& pose : trajectory) {

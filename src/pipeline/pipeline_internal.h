@@ -78,8 +78,15 @@ struct ScaleState {
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int num_threads,
                        ScaleState* state);
 
-/// A live map keeps the up of its last build while the estimate stays this close to it.
-constexpr double kHeldUpDegrees = 0.25;
+/// A live map keeps the up of its last build while the estimate from everything stays within
+/// HeldUpDegrees(steps) of it: twice the median angle between its last kUpSteps consecutive
+/// estimates (`steps`, degrees), within [0.25, 2] degrees. So an up as steady as a ground
+/// robot's plane of motion is held within 0.25 degrees, and one that wanders with every keyframe
+/// (a hand-held camera's, a median 0.6 degrees on ORB-SLAM2) within its own wander: holding it
+/// there loses nothing the next estimate would have gained, and every region keeps its floor and
+/// ceiling faces.
+constexpr size_t kUpSteps = 16;
+double HeldUpDegrees(const std::vector<double>& steps);
 
 /// Everything one seed's region depends on, in coordinates centred on the seed. Two equal
 /// problems give bit-identical regions.
@@ -241,6 +248,10 @@ struct PipelineState {
   /// and the scale's nearest distances of the poses.
   StatisticalState statistical;
   ScaleState scale;
+  /// Where traced, under the occupied policy: up as estimated from everything (held or not), and
+  /// the angles between the last kUpSteps consecutive estimates (degrees).
+  std::optional<Vec3> fresh_up;
+  std::vector<double> up_steps;
 };
 
 /// The evidence of a run that differs from an earlier run's, whose input points were a prefix

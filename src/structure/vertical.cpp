@@ -368,6 +368,14 @@ void VerticalOptions::Validate() const {
     throw OptionError("vertical.ceiling_height", internal::ShortNumber(*ceiling_height),
                       "a finite height within 1e15, or auto");
   }
+  if (held_floor_height && !(std::abs(*held_floor_height) <= 1e15)) {
+    throw OptionError("vertical.held_floor_height", internal::ShortNumber(*held_floor_height),
+                      "a finite height within 1e15, or none");
+  }
+  if (held_ceiling_height && !(std::abs(*held_ceiling_height) <= 1e15)) {
+    throw OptionError("vertical.held_ceiling_height", internal::ShortNumber(*held_ceiling_height),
+                      "a finite height within 1e15, or none");
+  }
   if (up && !(up->allFinite() && up->norm() > 1e-9 && std::isfinite(up->norm()))) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
   }
@@ -486,6 +494,16 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
   return out;
 }
 
+namespace {
+
+// Whether a held plane height stands against this estimate's fit: where the fit found no plane,
+// or one within two plane tolerances of it.
+bool Holds(const std::optional<double>& held, bool found, double fitted, double tolerance) {
+  return held && (!found || std::abs(fitted - *held) <= 2.0 * tolerance);
+}
+
+}  // namespace
+
 VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajectory,
                                   const MapScale& scale, const VerticalOptions& options) {
   options.Validate();
@@ -534,6 +552,12 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     out.floor_support = floor.support;
     out.floor_height =
         floor.found ? RoundHeight(floor.height, tolerance) : out.path_min_height - cap;
+    if (Holds(options.held_floor_height, floor.found, out.floor_height, tolerance) &&
+        *options.held_floor_height < out.path_min_height) {
+      out.floor_height = *options.held_floor_height;
+      out.floor_from_points = true;
+      out.floor_held = true;
+    }
   }
   if (options.ceiling_height) {
     out.ceiling_height = *options.ceiling_height;
@@ -544,6 +568,12 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
     out.ceiling_support = ceiling.support;
     out.ceiling_height =
         ceiling.found ? RoundHeight(ceiling.height, tolerance) : out.path_max_height + cap;
+    if (Holds(options.held_ceiling_height, ceiling.found, out.ceiling_height, tolerance) &&
+        *options.held_ceiling_height > out.path_max_height) {
+      out.ceiling_height = *options.held_ceiling_height;
+      out.ceiling_from_points = true;
+      out.ceiling_held = true;
+    }
   }
 
   // Floor and ceiling per tile, from the same column extremes.

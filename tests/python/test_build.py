@@ -136,6 +136,7 @@ def test_incremental_builder_equals_batch(world):
         update = b.add(navspace.Trajectory(positions[pose_idx]), pts[point_idx])
         assert update.built and len(update.new_regions) > 0 and update.time_s > 0
         assert 0 <= update.replayed <= update.reused + len(update.changed_regions)
+        assert not update.structure_changed  # up, floor and ceiling given: no tiles either
         added.append(pts[point_idx])
     batch = navspace.build_free_space(np.concatenate(added), positions, **lengths)
     assert_same_regions(b.map, batch)

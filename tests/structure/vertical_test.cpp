@@ -10,6 +10,7 @@
 #include "test_util.h"
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include "random_draws.h"
 
@@ -207,6 +208,62 @@ TEST(Vertical, OptionsOverrideAndAreValidated) {
   o.ceiling_height = 1.0;
   NAVSPACE_EXPECT_THROW_MESSAGE(o.Validate(), OptionError, "ceiling_height > floor_height");
   NAVSPACE_EXPECT_THROW_MESSAGE(EstimateVertical(w.map.points, {}, scale), InputError, "no poses");
+}
+
+// A held floor (ceiling) stands while the fit finds a plane within two plane tolerances of it or
+// none, and gives way to a fit beyond that or a trajectory that reaches it; tiles are still
+// estimated about a held height (unlike a given one), and a held estimate says so.
+TEST(Vertical, HeldPlanesStandWhileTheFitStaysNear) {
+  const SyntheticWorld w = MakeBuiltInWorld("high_hall", 1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  const VerticalEstimate fit = EstimateVertical(w.map.points, w.trajectory, scale);
+  ASSERT_TRUE(fit.floor_from_points && fit.ceiling_from_points);
+  ASSERT_FALSE(fit.floor_held || fit.ceiling_held);
+  ASSERT_FALSE(fit.tiles.empty()) << "the hall's ceiling is a tile of its own";
+  const double tolerance = *ResolveVerticalOptions({}, scale).plane_tolerance;
+  auto held = [&](double floor, double ceiling) {
+    VerticalOptions o;
+    o.held_floor_height = floor;
+    o.held_ceiling_height = ceiling;
+    return EstimateVertical(w.map.points, w.trajectory, scale, o);
+  };
+  // Near the fit: held, tiles as before.
+  const VerticalEstimate near =
+      held(fit.floor_height - 1.5 * tolerance, fit.ceiling_height + 1.5 * tolerance);
+  EXPECT_TRUE(near.floor_held && near.ceiling_held);
+  EXPECT_TRUE(near.floor_from_points && near.ceiling_from_points);
+  EXPECT_EQ(near.floor_height, fit.floor_height - 1.5 * tolerance);
+  EXPECT_EQ(near.ceiling_height, fit.ceiling_height + 1.5 * tolerance);
+  EXPECT_EQ(near.tiles.size(), fit.tiles.size());
+  // Far from it: the fit stands.
+  const VerticalEstimate far =
+      held(fit.floor_height - 2.5 * tolerance, fit.ceiling_height + 2.5 * tolerance);
+  EXPECT_FALSE(far.floor_held || far.ceiling_held);
+  EXPECT_EQ(far.floor_height, fit.floor_height);
+  EXPECT_EQ(far.ceiling_height, fit.ceiling_height);
+  // A trajectory reaching the held height: the fit stands.
+  const VerticalEstimate reached = held(fit.path_min_height, fit.path_max_height);
+  EXPECT_FALSE(reached.floor_held || reached.ceiling_held);
+  EXPECT_EQ(reached.floor_height, fit.floor_height);
+  // Where the fit finds no plane (no ceiling points), a held ceiling stands instead of the cap.
+  const Scene open = Rotated(WorldWithCeiling(4), Mat3::Identity(), /*keep_ceiling=*/false);
+  VerticalOptions few;
+  few.min_plane_support = 1.0;  // no plane has every column: none is found
+  const MapScale open_scale = EstimateScale(open.points, open.trajectory);
+  const VerticalEstimate capped = EstimateVertical(open.points, open.trajectory, open_scale, few);
+  ASSERT_FALSE(capped.ceiling_from_points);
+  few.held_ceiling_height = capped.path_max_height + 0.5;
+  const VerticalEstimate kept = EstimateVertical(open.points, open.trajectory, open_scale, few);
+  EXPECT_TRUE(kept.ceiling_held && kept.ceiling_from_points);
+  EXPECT_EQ(kept.ceiling_height, capped.path_max_height + 0.5);
+  // Given heights win over held ones; held ones are validated.
+  VerticalOptions both;
+  both.floor_height = -0.5;
+  both.held_floor_height = fit.floor_height;
+  EXPECT_EQ(EstimateVertical(w.map.points, w.trajectory, scale, both).floor_height, -0.5);
+  both = VerticalOptions();
+  both.held_ceiling_height = std::numeric_limits<double>::infinity();
+  NAVSPACE_EXPECT_THROW_MESSAGE(both.Validate(), OptionError, "vertical.held_ceiling_height");
 }
 
 // The real ORB-SLAM2 map has camera y down: up comes out near the cameras' -y, not +z.

@@ -7,12 +7,18 @@
 /// The lengths the build takes from the map's scale (`auto`) are fixed once, at the first build:
 /// the first `warmup_keyframes` keyframes are buffered, then the auto lengths are resolved from
 /// the data so far and kept for every later build (options() gives them). Given lengths stay as
-/// given. The body frame is not fixed: like floor and ceiling it is detected again on every
-/// build from the whole trajectory (a hand-held camera's first keyframes can travel sideways
+/// given. The body frame is not fixed: it is detected again on every build from the whole
+/// trajectory (a hand-held camera's first keyframes can travel sideways
 /// like a robot, and the wrong frame turns up upside down). Up is estimated on every build too,
-/// but the up of the last build is held while the estimate stays within 0.25 degrees of it (it
-/// moves a little with every keyframe, and every region's floor and ceiling faces follow it);
-/// options() then carries it as given.
+/// but the up of the last build is held while the estimate stays near it (it moves a little
+/// with every keyframe, and every region's floor and ceiling faces follow it): within twice the
+/// median of its last 16 steps, from 0.25 degrees for a ground robot's steady plane of motion
+/// to 2 for a hand-held camera's (a median 0.6 degrees a keyframe on ORB-SLAM2). options() then
+/// carries it as given. Under a held up, the floor and ceiling planes of the
+/// last build are held too (VerticalOptions::held_floor_height, which options() carries) while
+/// their fit stays within two plane tolerances of them or finds no plane: ORB-SLAM2's floor fit
+/// wavers between planes 0.1 apart, its ceiling between a plane and none. Update says where
+/// the structure moved all the same.
 ///
 /// From then on the result after any sequence of Add() calls equals BuildFreeSpace() on all
 /// points, poses and observations so far (points in the order added) with options(): each region
@@ -61,6 +67,9 @@ class IncrementalBuilder {
     /// turn, so the inflation is the same (a region changes then only where a nearby tile's
     /// ceiling or floor moved its limiting face).
     int replayed = 0;
+    /// True where up, floor, ceiling or a tile's heights differ from the last build's (every
+    /// region's floor and ceiling faces may then have moved); false for the first build.
+    bool structure_changed = false;
     /// Wall time of the call, seconds.
     double time_s = 0.0;
   };

@@ -56,6 +56,15 @@ struct VerticalOptions {
   /// Floor and ceiling heights along up (map units). nullopt: estimate.
   std::optional<double> floor_height;
   std::optional<double> ceiling_height;
+  /// A floor (ceiling) plane found by an earlier estimate, to hold: where given and
+  /// floor_height (ceiling_height) is not, the estimate keeps it as its floor from points (tiles
+  /// with floors of their own are still estimated about it) unless the fit to these points finds
+  /// a plane more than 2 x plane_tolerance from it, or the trajectory reaches it; the fit stands
+  /// then. IncrementalBuilder holds its last build's planes so: a live map's floor and ceiling
+  /// stay put while their fit wavers between nearby planes (ORB-SLAM2's floor between -0.66 and
+  /// -0.77, its ceiling between a plane and none).
+  std::optional<double> held_floor_height;
+  std::optional<double> held_ceiling_height;
   /// Points within this distance of a plane support it (map units). nullopt: auto,
   /// 0.1 x MapScale::spread.
   std::optional<double> plane_tolerance;
@@ -87,6 +96,9 @@ struct VerticalEstimate {
   /// True where a plane of points gave the height; false for a height cap or an option.
   bool floor_from_points = false;
   bool ceiling_from_points = false;
+  /// True where the height is VerticalOptions::held_floor_height (held_ceiling_height) kept.
+  bool floor_held = false;
+  bool ceiling_held = false;
   int floor_support = 0;
   int ceiling_support = 0;
   /// Heights of the lowest and highest pose.
