@@ -169,8 +169,10 @@ class IncrementalBuilder(_navspace.IncrementalBuilder):
 
     Options as for build_free_space. The first `warmup_keyframes` keyframes are gathered, then the
     auto lengths are fixed from them (``options``); from then on the map equals build_free_space
-    on everything so far with those options. The body frame, up, floor and ceiling are detected
-    again on every build.
+    on everything so far with those options. The body frame is detected again on every build;
+    up is held while its estimate stays within its own wander, and floor and ceiling planes while
+    their fit stays within two plane tolerances (``options`` carries what was held; an update's
+    ``structure_changed`` says where they moved).
     """
 
     def __init__(self, options=None, warmup_keyframes=20, **kwargs):

@@ -8,8 +8,11 @@
 namespace navspace {
 
 struct IncrementalBuilder::Impl {
-  BuildOptions options;  // as given, then as fixed at the first build
-  BuildOptions last;     // those of the last build: with the up it held, if it held one
+  // As given, then as fixed at the first build, with the floor and ceiling planes of the last
+  // build to hold in the next.
+  BuildOptions options;
+  // Those of the last build: with the up it held, if it held one, and the heights passed to it.
+  BuildOptions last;
   int warmup = IncrementalBuilder::kDefaultWarmupKeyframes;
   bool built = false;
   MapPoints input;

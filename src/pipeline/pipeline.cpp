@@ -63,7 +63,7 @@ std::vector<int> FilterOrThrow(const Points& points, const Trajectory& trajector
 double HeldUpDegrees(const std::vector<double>& steps) {
   if (steps.empty()) return 0.25;
   std::vector<double> v = steps;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>((v.size() - 1) / 2);  // lower median
   std::nth_element(v.begin(), mid, v.end());
   return std::clamp(2.0 * *mid, 0.25, 2.0);
 }
@@ -194,7 +194,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     if (previous->fresh_up) {
       const double step =
           std::acos(std::clamp(fresh.up.dot(*previous->fresh_up), -1.0, 1.0)) / kDegree;
-      state->up_steps.push_back(step);
+      // A jump (the estimate's source changing: camera axes, plane of motion) is no wander.
+      if (step <= 2.0) state->up_steps.push_back(step);
       if (state->up_steps.size() > kUpSteps) state->up_steps.erase(state->up_steps.begin());
     }
     if (fresh.up.dot(previous->vertical->up) >=
@@ -207,7 +208,8 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
     BuildOptions o = ResolveOptions(given, report->scale);
     if (held_up) o.vertical.up = held_up;
     // Heights held along an up that moved are along another axis: fitted afresh.
-    if (previous != nullptr && !given.vertical.up && !held_up) {
+    if (previous != nullptr && given.unknown == UnknownPolicy::kOccupied && !given.vertical.up &&
+        !held_up) {
       o.vertical.held_floor_height.reset();
       o.vertical.held_ceiling_height.reset();
     }

@@ -976,16 +976,14 @@ TEST(Cli, FollowReplaysKeyframesAndEqualsTheBatchBuild) {
     }
     if (in.find("--follow-every 3") != std::string::npos) {
       EXPECT_GT(replayed, 100) << in;
-      // The live map holds its up, floor and ceiling while their fit wavers (34 of 60 updates
-      // moved them all the same here, 68 of 179 one keyframe at a time), and the final map
-      // says which it held.
+      // The live map holds its up, floor and ceiling while their fit wavers (about half the
+      // updates moved them all the same here; the report says which did).
       int moved = 0;
       for (const nlohmann::json& u : r["follow"]["updates"]) {
         moved += u["structure_changed"].get<bool>() ? 1 : 0;
       }
-      EXPECT_LT(moved, static_cast<int>(r["follow"]["updates"].size()) - 10);
-      EXPECT_TRUE(r["vertical"]["floor_held"].get<bool>() ||
-                  r["vertical"]["ceiling_held"].get<bool>());
+      EXPECT_LT(moved, static_cast<int>(r["follow"]["updates"].size()) - 10) << moved;
+      EXPECT_GT(moved, 0);
     }
   }
   EXPECT_EQ(Navspace("build --follow --follow-every 0 --out " + test::ScratchDir("f0")).status, 2);

@@ -34,6 +34,8 @@ void ExpectSameVertical(const VerticalEstimate& a, const VerticalEstimate& b) {
   EXPECT_EQ(a.ceiling_height, b.ceiling_height);
   EXPECT_EQ(a.floor_from_points, b.floor_from_points);
   EXPECT_EQ(a.ceiling_from_points, b.ceiling_from_points);
+  EXPECT_EQ(a.floor_held, b.floor_held);
+  EXPECT_EQ(a.ceiling_held, b.ceiling_held);
   EXPECT_EQ(a.floor_support, b.floor_support);
   EXPECT_EQ(a.ceiling_support, b.ceiling_support);
   EXPECT_EQ(a.path_min_height, b.path_min_height);
@@ -102,7 +104,11 @@ TEST(MapFolder, SaveAndLoadKeepEveryFieldOfTheBuiltInWorlds) {
   for (const char* name : {"square_loop", "high_hall"}) {
     SCOPED_TRACE(name);
     const SyntheticWorld w = MakeBuiltInWorld(name);
-    const FreeSpaceMap map = BuildFreeSpace(w.map, w.trajectory);
+    // The square loop's floor held as a live map holds it: the flag comes back too.
+    BuildOptions options;
+    if (std::string(name) == "square_loop") options.vertical.held_floor_height = -0.01;
+    const FreeSpaceMap map = BuildFreeSpace(w.map, w.trajectory, options);
+    if (std::string(name) == "square_loop") EXPECT_TRUE(map.vertical->floor_held);
     ASSERT_GT(map.obstacles.size(), 1000u);
     ASSERT_GT(map.frontier_walls.size(), 100u);
     ASSERT_TRUE(map.vertical.has_value());

@@ -6,6 +6,8 @@
 
 #include "navspace/core/error.h"
 #include "navspace/world/synthetic_world.h"
+#include "navspace/io/trajectory_reader.h"
+#include "navspace/io/map_reader.h"
 #include "incremental_options.h"
 #include "test_util.h"
 
@@ -177,6 +179,62 @@ TEST(IncrementalBuilder, FixesAutoLengthsAtTheFirstBuildAndPassesObservations) {
   EXPECT_EQ(inc.points().size(), w.map.points.size());
   NAVSPACE_EXPECT_THROW_MESSAGE(inc.AddKeyframe(w.trajectory.back(), {}, {100000}), InputError,
                                 "sees point 100000 again, but only");
+}
+
+// On a hand-held camera's map (ORB-SLAM2), whose up wanders and whose floor and ceiling fits
+// waver, the live map equals the batch build with options() after every keyframe, through
+// updates that hold up, floor and ceiling and updates that let them go; options() carries held
+// heights only with a held (or given) up.
+TEST(IncrementalBuilder, HoldsAWanderingStructureAndStillEqualsBatch) {
+  NAVSPACE_REQUIRE_SHARED_DATA(dir);
+  const std::string base = dir + "/orbslam2_mono_keyframes_mappoints/";
+  const MapPoints map = ReadMapPoints(base + "MapPointsInKeyFrames.txt");
+  const Trajectory trajectory = ReadTrajectory(base + "KeyFrameTrajectory.txt");
+  std::vector<int> first(map.points.size(), -1);
+  for (const Observation& ob : map.observations) {
+    if (first[ob.point] < 0 || ob.pose < first[ob.point]) first[ob.point] = ob.pose;
+  }
+  IncrementalBuilder inc;
+  std::vector<int> id(map.points.size(), -1);
+  int next = 0, held = 0, let_go = 0, compared = 0;
+  bool held_before = false;
+  constexpr size_t kKeyframes = 100;  // the first 100 of 198: the up jumps, then wanders
+  for (size_t k = 0; k < kKeyframes; ++k) {
+    Points pts;
+    for (size_t i = 0; i < map.points.size(); ++i) {
+      if (first[i] == static_cast<int>(k)) {
+        pts.push_back(map.points[i]);
+        id[i] = next++;
+      }
+    }
+    std::vector<int> seen;
+    for (const Observation& ob : map.observations) {
+      if (ob.pose == static_cast<std::int32_t>(k) && first[ob.point] != ob.pose) {
+        seen.push_back(id[ob.point]);
+      }
+    }
+    const IncrementalBuilder::Update u = inc.AddKeyframe(trajectory[k], pts, seen);
+    if (!u.built) continue;
+    const VerticalOptions& v = inc.options().vertical;
+    const bool heights = v.held_floor_height || v.held_ceiling_height;
+    if (heights) {
+      EXPECT_TRUE(v.up.has_value()) << "keyframe " << k << ": held heights need a held up";
+      ++held;
+    }
+    if (held_before && !v.up) ++let_go;  // heights were passed in, the up moved: fitted afresh
+    held_before =
+        inc.report().vertical.floor_from_points || inc.report().vertical.ceiling_from_points;
+    MapPoints input;
+    input.points = inc.points();
+    input.observations = inc.observations();
+    SCOPED_TRACE("keyframe " + std::to_string(k));
+    ExpectSameMaps(inc.map(), BuildFreeSpace(input, inc.trajectory(), inc.options()));
+    ++compared;
+  }
+  EXPECT_EQ(compared,
+            static_cast<int>(kKeyframes) - IncrementalBuilder::kDefaultWarmupKeyframes + 1);
+  EXPECT_GT(held, 5) << held;
+  EXPECT_GT(let_go, 0) << let_go;
 }
 
 TEST(IncrementalBuilder, KeepsStateOnError) {

@@ -59,19 +59,20 @@ TEST(SeedSelection, KthSmallestIsNthElementsOnEverySpread) {
   ExpectAsNthElement({Bits(0.0), Bits(1e-320)}, "zero and a denormal");
 }
 
-// A live map's scale: the poses' nearest distances brought up to date as points and poses
-// arrive give the scale a fresh estimate gives, to the bit (fewer than 10 points at first, a
-// jump in the number of points that makes it search afresh, and more than 256 poses, where it
-// samples them).
 // A live map holds its up within twice the median of its estimate's recent steps, from 0.25
 // degrees (a steady plane of motion) to 2 (an estimate that jumps).
 TEST(HeldUp, WithinTheEstimatesOwnWander) {
   EXPECT_EQ(internal::HeldUpDegrees({}), 0.25);
   EXPECT_EQ(internal::HeldUpDegrees({0.001, 0.002, 0.0005}), 0.25);
-  EXPECT_EQ(internal::HeldUpDegrees({0.6, 0.1, 0.6, 120.0, 0.7}), 1.2);
-  EXPECT_EQ(internal::HeldUpDegrees({5.0, 120.0, 3.0}), 2.0);
+  EXPECT_EQ(internal::HeldUpDegrees({0.6, 0.1, 0.6, 1.9, 0.7}), 1.2);
+  EXPECT_EQ(internal::HeldUpDegrees({0.1, 0.6}), 0.25);  // the lower median
+  EXPECT_EQ(internal::HeldUpDegrees({1.5, 1.9, 1.2}), 2.0);
 }
 
+// A live map's scale: the poses' nearest distances brought up to date as points and poses
+// arrive give the scale a fresh estimate gives, to the bit (fewer than 10 points at first, a
+// jump in the number of points that makes it search afresh, and more than 256 poses, where it
+// samples them).
 TEST(ScaleState, GrownEqualsAFreshEstimate) {
   std::mt19937_64 rng(9);
   std::normal_distribution<double> g(0.0, 1.0);

@@ -14,11 +14,11 @@
 /// with every keyframe, and every region's floor and ceiling faces follow it): within twice the
 /// median of its last 16 steps, from 0.25 degrees for a ground robot's steady plane of motion
 /// to 2 for a hand-held camera's (a median 0.6 degrees a keyframe on ORB-SLAM2). options() then
-/// carries it as given. Under a held up, the floor and ceiling planes of the
-/// last build are held too (VerticalOptions::held_floor_height, which options() carries) while
-/// their fit stays within two plane tolerances of them or finds no plane: ORB-SLAM2's floor fit
-/// wavers between planes 0.1 apart, its ceiling between a plane and none. Update says where
-/// the structure moved all the same.
+/// carries it as given. Under a held or given up, the floor and ceiling planes of the last
+/// build are held too (VerticalOptions::held_floor_height, which options() carries) while
+/// their fit stays within two plane tolerances of them or finds no plane, and the path does not
+/// reach them: ORB-SLAM2's floor fit wavers between planes 0.1 apart, its ceiling between a
+/// plane and none. Update::structure_changed says where the structure moved all the same.
 ///
 /// From then on the result after any sequence of Add() calls equals BuildFreeSpace() on all
 /// points, poses and observations so far (points in the order added) with options(): each region
@@ -91,7 +91,9 @@ class IncrementalBuilder {
   const FreeSpaceMap& map() const;
   const BuildReport& report() const;
   /// The options of the last build: those given, with the auto lengths as fixed at the first
-  /// build and the up it held (if it held one); those given before it.
+  /// build, the up it held (if it held one) and the floor and ceiling heights passed to it to
+  /// hold (VerticalOptions::held_floor_height; none where its up moved), so that
+  /// BuildFreeSpace with them equals map(); those given before it.
   const BuildOptions& options() const;
   /// True once the first build ran.
   bool built() const;

@@ -93,7 +93,8 @@ struct VerticalEstimate {
   std::string up_source;
   double floor_height = 0.0;
   double ceiling_height = 0.0;
-  /// True where a plane of points gave the height; false for a height cap or an option.
+  /// True where a plane of points gave the height, or a held height stood (then `support` is
+  /// the fit's, which may have found no plane); false for a height cap or an option.
   bool floor_from_points = false;
   bool ceiling_from_points = false;
   /// True where the height is VerticalOptions::held_floor_height (held_ceiling_height) kept.
