@@ -203,29 +203,25 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   out += "<g fill=\"#ff7f0e\" stroke=\"black\" stroke-width=\"0.5\">\n";
   for (const Region& r : map.regions) circle(r.seed, " r=\"3\"/>\n");
   out += "</g>\n";
-  for (const Points& path : options.paths) {
-    if (path.empty()) continue;
-    out +=
-        "<polyline fill=\"none\" stroke=\"#7b2cbf\" stroke-width=\"3\" "
-        "stroke-linejoin=\"round\" points=\"";
-    for (const Vec3& p : path) {
+  // A round-joined polyline through map points, in `stroke` (its colour and width attributes).
+  auto polyline = [&](const Points& points, const char* stroke) {
+    out += "<polyline fill=\"none\" ";
+    out += stroke;
+    out += " stroke-linejoin=\"round\" points=\"";
+    for (const Vec3& p : points) {
       at(p);
       out += ' ';
     }
     out += "\"/>\n";
+  };
+  for (const Points& path : options.paths) {
+    if (path.empty()) continue;
+    polyline(path, "stroke=\"#7b2cbf\" stroke-width=\"3\"");
     circle(path.front(), " r=\"6\" fill=\"white\" stroke=\"#7b2cbf\" stroke-width=\"3\"/>\n");
     circle(path.back(), " r=\"6\" fill=\"#7b2cbf\"/>\n");
   }
   for (const Points& curve : options.trajectories) {
-    if (curve.empty()) continue;
-    out +=
-        "<polyline fill=\"none\" stroke=\"#e4572e\" stroke-width=\"2\" "
-        "stroke-linejoin=\"round\" points=\"";
-    for (const Vec3& p : curve) {
-      at(p);
-      out += ' ';
-    }
-    out += "\"/>\n";
+    if (!curve.empty()) polyline(curve, "stroke=\"#e4572e\" stroke-width=\"2\"");
   }
   // Legend and scale bar.
   const double bar = std::pow(10.0, std::floor(std::log10(frame.sizes().x() / 4.0)));
