@@ -48,8 +48,7 @@ class Barrier {
         a2_(P.A().col(2).data()),
         b_(P.b().data()),
         m_(P.num_faces()),
-        stride_(static_cast<size_t>(m_)),
-        rows_(9 * stride_) {}
+        rows_(9 * static_cast<size_t>(m_)) {}
 
   // +inf outside the domain.
   double Value(const Vec9& x, double t) const {
@@ -106,7 +105,7 @@ class Barrier {
     // running sums (a quarter of the dependent additions of a rank-one update per face; 0.49
     // against 0.70 us at 26 faces on the development machine).
     const int m = m_;
-    const size_t stride = stride_;
+    const size_t stride = static_cast<size_t>(m);  // row c of G is G[c * m, (c + 1) * m)
     double* G = rows_.data();
     double s00 = 0, s10 = 0, s20 = 0, s11 = 0, s21 = 0, s22 = 0;
     for (int i = 0; i < m; ++i) {
@@ -227,7 +226,6 @@ class Barrier {
   const double* a2_;
   const double* b_;
   int m_;
-  size_t stride_;
   // The faces' gradients gi, one row of m per component (Derivatives' scratch).
   mutable std::vector<double> rows_;
 };

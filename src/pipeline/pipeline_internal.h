@@ -81,11 +81,10 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int n
 /// A live map keeps the up of its last build while the estimate from everything stays within
 /// HeldUpDegrees(steps) of it: twice the (lower) median angle between its last kUpSteps
 /// consecutive estimates (`steps`, degrees; jumps beyond 2 degrees left out), within [0.25, 2]
-/// degrees. So an up as steady as a ground
-/// robot's plane of motion is held within 0.25 degrees, and one that wanders with every keyframe
-/// (a hand-held camera's, a median 0.6 degrees on ORB-SLAM2) within its own wander: holding it
-/// there loses nothing the next estimate would have gained, and every region keeps its floor and
-/// ceiling faces.
+/// degrees. So an up as steady as a ground robot's plane of motion is held within 0.25 degrees,
+/// and one that wanders with every keyframe (a hand-held camera's, a median 0.6 degrees on
+/// ORB-SLAM2) within its own wander: holding it there loses nothing the next estimate would
+/// have gained, and every region keeps its floor and ceiling faces.
 constexpr size_t kUpSteps = 16;
 double HeldUpDegrees(const std::vector<double>& steps);
 

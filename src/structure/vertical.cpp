@@ -360,22 +360,17 @@ std::vector<VerticalEstimate::Patch> VerticalEstimate::PatchesNear(const Vec3& x
 void VerticalOptions::Validate() const {
   // Within the extent navspace supports (kMaxMapExtent): a plane at 1e308 overflowed the
   // regions' faces and every seed was reported blocked for a wrong reason.
-  if (floor_height && !(std::abs(*floor_height) <= 1e15)) {
-    throw OptionError("vertical.floor_height", internal::ShortNumber(*floor_height),
-                      "a finite height within 1e15, or auto");
-  }
-  if (ceiling_height && !(std::abs(*ceiling_height) <= 1e15)) {
-    throw OptionError("vertical.ceiling_height", internal::ShortNumber(*ceiling_height),
-                      "a finite height within 1e15, or auto");
-  }
-  if (held_floor_height && !(std::abs(*held_floor_height) <= 1e15)) {
-    throw OptionError("vertical.held_floor_height", internal::ShortNumber(*held_floor_height),
-                      "a finite height within 1e15, or none");
-  }
-  if (held_ceiling_height && !(std::abs(*held_ceiling_height) <= 1e15)) {
-    throw OptionError("vertical.held_ceiling_height", internal::ShortNumber(*held_ceiling_height),
-                      "a finite height within 1e15, or none");
-  }
+  auto check_height = [](const char* field, const std::optional<double>& height,
+                         const char* otherwise) {
+    if (height && !(std::abs(*height) <= 1e15)) {
+      throw OptionError(field, internal::ShortNumber(*height),
+                        std::string("a finite height within 1e15, or ") + otherwise);
+    }
+  };
+  check_height("vertical.floor_height", floor_height, "auto");
+  check_height("vertical.ceiling_height", ceiling_height, "auto");
+  check_height("vertical.held_floor_height", held_floor_height, "none");
+  check_height("vertical.held_ceiling_height", held_ceiling_height, "none");
   if (up && !(up->allFinite() && up->norm() > 1e-9 && std::isfinite(up->norm()))) {
     throw OptionError("vertical.up", "non-finite or zero vector", "a finite nonzero direction");
   }
