@@ -85,7 +85,7 @@ int RunBuild(const BuildArgs& a) {
     if (!a.trajectory.empty())
       throw OptionError("trajectory", a.trajectory, "--trajectory needs --points");
     world = MakeBuiltInWorld(a.world, a.world_seed);
-    input = world->map;
+    input = std::move(world->map);  // the world keeps its truth; the map is the input's
     trajectory = world->trajectory;
     inputs = {{"world", a.world}, {"world_seed", a.world_seed}};
   } else {

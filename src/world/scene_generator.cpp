@@ -116,16 +116,33 @@ struct Camera {
   double s;
 };
 
+/// Consecutive poses, bounded so that one test can tell that none of them sees a point: their
+/// centres lie within `radius` of `centre` and their optical axes within `spread` of `axis`.
+struct CameraGroup {
+  int begin, end;
+  Vec3 centre, axis;
+  double radius, spread;
+};
+constexpr int kCameraGroupSize = 8;
+
 struct Edge {
   Vec2 a, b;
 };
+
+/// An edge's axis-aligned box, widened by kEdgeBoxMargin: a segment whose box misses it cannot
+/// cross the edge (the margin covers the crossing test's rounding).
+struct EdgeBox {
+  double x0, x1, y0, y1;
+};
+constexpr double kEdgeBoxMargin = 1e-6;
 
 struct Generated {
   Vec3 true_p;
   Vec3 measured;  // before drift
   int pose;
   PointKind kind;
-  std::vector<int> visible;  // surface points: poses that see the true point
+  // Surface points: the poses that see the true point, visible_[visible_begin, visible_end).
+  size_t visible_begin = 0, visible_end = 0;
 };
 
 class Generator {
@@ -140,7 +157,11 @@ class Generator {
     for (const auto* set : {&truth_.outer_boundaries, &truth_.obstacles}) {
       for (const Polygon2& poly : *set) {
         for (size_t i = 0; i < poly.size(); ++i) {
-          edges_.push_back(Edge{poly[i], poly[(i + 1) % poly.size()]});
+          const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+          edges_.push_back(Edge{a, b});
+          edge_boxes_.push_back(EdgeBox{
+              std::min(a.x(), b.x()) - kEdgeBoxMargin, std::max(a.x(), b.x()) + kEdgeBoxMargin,
+              std::min(a.y(), b.y()) - kEdgeBoxMargin, std::max(a.y(), b.y()) + kEdgeBoxMargin});
         }
       }
     }
@@ -148,6 +169,7 @@ class Generator {
 
   SyntheticWorld Run() {
     MakeDrive();
+    GroupCameras();
     SampleWalls();
     SampleSteps();
     SamplePlan(false, m_.floor_density);
@@ -185,6 +207,38 @@ class Generator {
     }
   }
 
+  void GroupCameras() {
+    cos_view_ = 1.0 / std::sqrt(1.0 + m_.tan_half_fov_x * m_.tan_half_fov_x +
+                                m_.tan_half_fov_y * m_.tan_half_fov_y);
+    const int n = static_cast<int>(cams_.size());
+    for (int begin = 0; begin < n; begin += kCameraGroupSize) {
+      CameraGroup g{begin, std::min(n, begin + kCameraGroupSize), Vec3::Zero(), Vec3::Zero(), 0, 0};
+      for (int k = g.begin; k < g.end; ++k) {
+        g.centre += cams_[k].c;
+        g.axis += cams_[k].R.col(2);
+      }
+      g.centre /= g.end - g.begin;
+      g.axis = g.axis.norm() > 1e-9 ? g.axis.normalized() : Vec3::UnitX();
+      for (int k = g.begin; k < g.end; ++k) {
+        g.radius = std::max(g.radius, (cams_[k].c - g.centre).norm());
+        g.spread = std::max(g.spread, (cams_[k].R.col(2) - g.axis).norm());
+      }
+      groups_.push_back(g);
+    }
+  }
+
+  /// False only if no pose of the group can see p. A pose sees p only where p's depth, its axis
+  /// f times p - c, lies within the depth range and is at least cos_view_ |p - c| (the view's
+  /// corners are its widest angle). That depth differs from axis times p - centre by at most
+  /// spread |p - centre| + radius, and |p - c| >= |p - centre| - radius; the margin covers
+  /// rounding. Skipping a group changes nothing but the time: its poses would all fail InView.
+  bool MaySee(const CameraGroup& g, const Vec3& p) const {
+    const Vec3 d = p - g.centre;
+    const double r = d.norm(), depth = g.axis.dot(d), slack = g.spread * r + g.radius + 1e-6;
+    return depth + slack >= std::max(m_.min_depth, cos_view_ * (r - g.radius)) &&
+           depth - slack <= m_.max_depth;
+  }
+
   Vec3 Drift(double s, const Vec3& u) const {
     return m_.drift_max * std::sin(kPi * s / drive_.Length()) * u;
   }
@@ -197,11 +251,13 @@ class Generator {
     return std::clamp((2.0 * r - d) / r, 0.0, 1.0);
   }
 
+  /// The camera-frame coordinates one by one, depth first: most poses fail on it alone.
   bool InView(const Camera& cam, const Vec3& p) const {
-    const Vec3 v = cam.R.transpose() * (p - cam.c);
-    if (v.z() < m_.min_depth || v.z() > m_.max_depth) return false;
-    return std::abs(v.x()) <= m_.tan_half_fov_x * v.z() &&
-           std::abs(v.y()) <= m_.tan_half_fov_y * v.z();
+    const Vec3 d = p - cam.c;
+    const double z = cam.R.col(2).dot(d);
+    if (z < m_.min_depth || z > m_.max_depth) return false;
+    return std::abs(cam.R.col(0).dot(d)) <= m_.tan_half_fov_x * z &&
+           std::abs(cam.R.col(1).dot(d)) <= m_.tan_half_fov_y * z;
   }
 
   /// True if the segment camera -> p crosses a wall before reaching p (the x-y projection crosses
@@ -224,7 +280,12 @@ class Generator {
 
   bool CrossesEdge(const Vec3& c3, const Vec3& p3) const {
     const Vec2 c = c3.head<2>(), d = p3.head<2>() - c;
-    for (const Edge& e : edges_) {
+    const double x0 = std::min(c3.x(), p3.x()), x1 = std::max(c3.x(), p3.x());
+    const double y0 = std::min(c3.y(), p3.y()), y1 = std::max(c3.y(), p3.y());
+    for (size_t i = 0; i < edges_.size(); ++i) {
+      const EdgeBox& box = edge_boxes_[i];
+      if (box.x0 > x1 || box.x1 < x0 || box.y0 > y1 || box.y1 < y0) continue;
+      const Edge& e = edges_[i];
       const Vec2 f = e.b - e.a;
       const double den = Cross(d, f);
       if (std::abs(den) < 1e-15) continue;
@@ -243,19 +304,26 @@ class Generator {
     const double w = CornerWeight(p.head<2>());
     if (!rng_.Bernoulli(1.0 - (1.0 - m_.corner_density_factor) * w)) return;
     Generated g;
-    std::vector<double> weight;
-    for (int k = 0; k < static_cast<int>(cams_.size()); ++k) {
-      if (Sees(k, p)) {
-        g.visible.push_back(k);
-        weight.push_back(1.0 / std::max(1e-6, (p - cams_[k].c).norm()));
+    const size_t first = visible_.size();
+    weight_.clear();
+    for (const CameraGroup& group : groups_) {
+      if (!MaySee(group, p)) continue;
+      for (int k = group.begin; k < group.end; ++k) {
+        if (Sees(k, p)) {
+          visible_.push_back(k);
+          weight_.push_back(1.0 / std::max(1e-6, (p - cams_[k].c).norm()));
+        }
       }
     }
-    if (g.visible.empty()) return;
+    if (visible_.size() == first) return;
+    const std::vector<double>& weight = weight_;
     const double total = std::accumulate(weight.begin(), weight.end(), 0.0);
     double pick = rng_.Uniform() * total;
     size_t idx = 0;
     while (idx + 1 < weight.size() && pick >= weight[idx]) pick -= weight[idx++];
-    g.pose = g.visible[idx];
+    g.pose = visible_[first + idx];
+    g.visible_begin = first;
+    g.visible_end = visible_.size();
     const Vec3 c = cams_[g.pose].c;
     const double range = (p - c).norm();
     const Vec3 dir = (p - c) / range;
@@ -429,6 +497,11 @@ class Generator {
     world.turns = drive_.turns();
     const Vec3 u = DriftDirection();
     const int n_poses = static_cast<int>(cams_.size());
+    world.map.points.reserve(gen_.size());
+    world.true_points.reserve(gen_.size());
+    world.point_kind.reserve(gen_.size());
+    world.map.observations.reserve(gen_.size() *
+                                   static_cast<size_t>(std::max(1, m_.max_observations_per_point)));
     for (size_t idx : order) {
       const Generated& g = gen_[idx];
       const int id = static_cast<int>(world.map.points.size());
@@ -443,7 +516,8 @@ class Generator {
         for (const int j : {g.pose - off, g.pose + off}) {
           if (j < 0 || j >= n_poses || observed >= m_.max_observations_per_point) continue;
           const bool sees = g.kind == PointKind::kSurface
-                                ? std::binary_search(g.visible.begin(), g.visible.end(), j)
+                                ? std::binary_search(visible_.begin() + g.visible_begin,
+                                                     visible_.begin() + g.visible_end, j)
                                 : InView(cams_[j], g.measured);
           if (!sees) continue;
           const Pose& est = est_traj_[j];
@@ -463,9 +537,14 @@ class Generator {
   Rng rng_;
   Drive drive_;
   std::vector<Edge> edges_;
+  std::vector<EdgeBox> edge_boxes_;  // edges_'s boxes, in its order
   std::vector<Camera> cams_;
+  double cos_view_ = 0.0;            // cosine of the widest angle from the axis a pose sees
+  std::vector<CameraGroup> groups_;  // cams_ in groups of kCameraGroupSize, in order
   Trajectory true_traj_, est_traj_;
   std::vector<Generated> gen_;
+  std::vector<int> visible_;    // every surface point's seeing poses, one after another
+  std::vector<double> weight_;  // AddSurface's scratch: the seeing poses' weights
 };
 
 }  // namespace
