@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -14,6 +15,7 @@
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "core/path_internal.h"
+#include "carving/observed_free_internal.h"
 
 namespace navspace {
 namespace {
@@ -34,6 +36,10 @@ struct CellHash {
     return static_cast<size_t>(h);
   }
 };
+
+}  // namespace
+
+namespace internal {
 
 // The cells holding a kept point: a bitmap over their bounding box where that is at most 2^27
 // cells (16 MiB), else a hash set. Lookups are const and thread safe.
@@ -113,6 +119,12 @@ class OccupiedCells {
   std::unordered_set<Cell, CellHash> set_;
 };
 
+}  // namespace internal
+
+namespace {
+
+using internal::OccupiedCells;
+
 // Whether a point (carve-frame coordinates) lies within kMaxCellIndex cells of the origin.
 bool WithinGrid(const Vec3& local, double cell) {
   return (local / cell).cwiseAbs().maxCoeff() < kMaxCellIndex;
@@ -169,19 +181,30 @@ constexpr double kFar = 1e300;  // finite, so no inf - inf
 template <class Walk>
 RayResult WalkRay(Walk walk, const Cell& start, const Cell& end, const int step[3],
                   const double t[3], const double dt[3], long long remaining, long long z_lo,
-                  long long z_hi, std::vector<long long>* columns) {
+                  long long z_hi, std::vector<long long>* columns, std::vector<long long>* outside,
+                  Cell* blocker) {
   long long cx = start[0], cy = start[1], cz = start[2];
   double tx = t[0], ty = t[1], tz = t[2];
-  long long last = 0;
-  bool have_last = false;
+  long long last = 0, last_outside = 0;
+  bool have_last = false, have_outside = false;
   for (; remaining > 0; --remaining) {
-    if (walk.Occupied()) return RayResult::kBlocked;
+    if (walk.Occupied()) {
+      if (blocker != nullptr) *blocker = {cx, cy, cz};
+      return RayResult::kBlocked;
+    }
     if (cz >= z_lo && cz <= z_hi) {
       const long long column = ObservedFreeMap::Key(static_cast<long>(cx), static_cast<long>(cy));
       if (!have_last || column != last) {
         columns->push_back(column);
         last = column;
         have_last = true;
+      }
+    } else if (outside != nullptr) {
+      const long long column = ObservedFreeMap::Key(static_cast<long>(cx), static_cast<long>(cy));
+      if (!have_outside || column != last_outside) {
+        outside->push_back(column);
+        last_outside = column;
+        have_outside = true;
       }
     }
     const bool x = tx <= ty && tx <= tz;
@@ -204,10 +227,13 @@ RayResult WalkRay(Walk walk, const Cell& start, const Cell& end, const int step[
 // b's cell, so the walk ends exactly there. kBlocked at the first cell holding a kept point; else
 // kClear with `columns` the columns (ObservedFreeMap keys) of the cells whose centre height
 // index lies in [z_lo, z_hi], consecutive repeats once. kNotCast where an end lies beyond
-// kMaxCellIndex cells or is not finite.
+// kMaxCellIndex cells or is not finite. Where given, `outside` gets (appended) the columns of the
+// cells outside that range a clear ray crossed, and `blocker` a blocked ray's occupied cell.
 RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCells& occupied,
-                   long long z_lo, long long z_hi, std::vector<long long>* columns) {
+                   long long z_lo, long long z_hi, std::vector<long long>* columns,
+                   std::vector<long long>* outside = nullptr, Cell* blocker = nullptr) {
   columns->clear();
+  const size_t outside_before = outside != nullptr ? outside->size() : 0;
   if (!WithinGrid(a, cell) || !WithinGrid(b, cell)) return RayResult::kNotCast;
   const Vec3 ga = a / cell, gb = b / cell;
   const Vec3 d = gb - ga;
@@ -233,12 +259,13 @@ RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCell
       t[i] = kFar;
     }
   }
-  if (occupied.BitmapHolds(c, end)) {
-    return WalkRay(BitmapWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi,
-                   columns);
-  }
-  return WalkRay(CursorWalk(occupied, c, step), c, end, step, t, dt, remaining, z_lo, z_hi,
-                 columns);
+  const RayResult result = occupied.BitmapHolds(c, end)
+                               ? WalkRay(BitmapWalk(occupied, c, step), c, end, step, t, dt,
+                                         remaining, z_lo, z_hi, columns, outside, blocker)
+                               : WalkRay(CursorWalk(occupied, c, step), c, end, step, t, dt,
+                                         remaining, z_lo, z_hi, columns, outside, blocker);
+  if (result == RayResult::kBlocked && outside != nullptr) outside->resize(outside_before);
+  return result;
 }
 
 // The columns one point's rays cross, each once, with up to two different viewpoints of those
@@ -299,6 +326,48 @@ class PointColumns {
   std::vector<Slot> slots_;
   std::uint32_t stamp_ = 1;
   std::vector<Entry> entries_;
+};
+
+// A set of column keys, open addressing: the merge's test of whether a column is marked yet, some
+// five times as fast as the map's own set (which then sees each column once). Keys are never
+// kEmpty (a column index is below 2^30 in magnitude).
+class ColumnSet {
+ public:
+  explicit ColumnSet(size_t expected) {
+    size_t capacity = 1024;
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, kEmpty);
+  }
+  // True iff `column` was not in the set.
+  bool Insert(long long column) {
+    if (2 * (size_ + 1) > slots_.size()) Grow();
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = Hash(column) & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == column) return false;
+      if (slots_[i] == kEmpty) {
+        slots_[i] = column;
+        ++size_;
+        return true;
+      }
+    }
+  }
+
+ private:
+  static constexpr long long kEmpty = std::numeric_limits<long long>::min();
+  static size_t Hash(long long k) {
+    const std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ULL;
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+  void Grow() {
+    std::vector<long long> old(2 * slots_.size(), kEmpty);
+    old.swap(slots_);
+    size_ = 0;
+    for (const long long k : old) {
+      if (k != kEmpty) Insert(k);
+    }
+  }
+  std::vector<long long> slots_;
+  size_t size_ = 0;
 };
 
 // Candidate viewpoints along the path: one every `spacing` of path length, interpolated between
@@ -583,6 +652,17 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
                                   const Trajectory& trajectory, const VerticalEstimate& vertical,
                                   const MapScale& scale, const ObservedFreeOptions& options,
                                   ObservedFreeReport* report_out) {
+  return internal::BuildObservedFree(map, kept, trajectory, vertical, scale, options, report_out,
+                                     nullptr, nullptr);
+}
+
+namespace internal {
+
+ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& kept,
+                                  const Trajectory& trajectory, const VerticalEstimate& vertical,
+                                  const MapScale& scale, const ObservedFreeOptions& options,
+                                  ObservedFreeReport* report_out, const CarveState* before,
+                                  CarveState* after) {
   options.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckObservations(map, trajectory.size());
@@ -620,7 +700,8 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     const Vec3 g = local(map.points[i]);
     if (WithinGrid(g, cell)) kept_cells.push_back(CellOf(g, cell));
   }
-  const OccupiedCells occupied(kept_cells);
+  const auto occupied_cells = std::make_shared<const OccupiedCells>(kept_cells);
+  const OccupiedCells& occupied = *occupied_cells;
 
   // Viewers: as the input says, or inferred by geometry; grouped by point (stable, so each
   // point's rays come in the input's order).
@@ -654,18 +735,101 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   const bool inferring = map.observations.empty();
   const size_t need = inferring ? static_cast<size_t>(options.min_points_per_column) : 1;
   const double max_blocked_share = inferring ? options.max_blocked_share : 1.0;
-  struct ChunkResult {
-    struct Mark {
-      long long column;
-      int point;
-      int viewers[2];  // up to two different viewpoints of the point's rays through the column
+  const size_t n_kept = kept.size();
+
+  // A live map's last carve: the kept points whose rays cannot have changed take its columns.
+  using internal::CarveState;
+  const bool keep = after != nullptr && !inferring;
+  std::vector<char> reuse(n_kept, 0);
+  if (keep && before != nullptr && before->valid && before->occupied && before->origin == origin &&
+      before->up == vertical.up && before->cell == cell && before->min_stop == min_stop &&
+      before->max_range == max_range && before->noise_sigmas == options.noise_sigmas &&
+      before->relative_depth_noise == options.relative_depth_noise && before->z_lo == z_lo &&
+      before->z_hi == z_hi) {
+    // Poses that moved; cells that became occupied, by column (a bit per hashed column first).
+    std::vector<char> moved(trajectory.size(), 0);
+    for (size_t k = 0; k < std::min(trajectory.size(), before->cameras.size()); ++k) {
+      moved[k] = trajectory[k].position != before->cameras[k];
+    }
+    // A cell can only have become occupied by a point kept now that was not, or has moved.
+    std::vector<long long> new_columns;
+    {
+      for (const int point : kept) {
+        const bool stayed = static_cast<size_t>(point) < before->entry_of.size() &&
+                            before->entry_of[point] >= 0 &&
+                            before->entries[before->entry_of[point]].x == map.points[point];
+        if (stayed) continue;
+        const Vec3 g = local(map.points[point]);
+        if (!WithinGrid(g, cell)) continue;
+        const Cell c = CellOf(g, cell);
+        if (before->occupied->Contains(before->occupied->Start(c))) continue;
+        new_columns.push_back(
+            ObservedFreeMap::Key(static_cast<long>(c[0]), static_cast<long>(c[1])));
+      }
+      std::sort(new_columns.begin(), new_columns.end());
+      new_columns.erase(std::unique(new_columns.begin(), new_columns.end()), new_columns.end());
+    }
+    constexpr std::uint64_t kFilterBits = 4096;
+    std::vector<std::uint64_t> filter(kFilterBits / 64, 0);
+    auto bit = [](long long column) {
+      const std::uint64_t h = static_cast<std::uint64_t>(column) * 0x9E3779B97F4A7C15ULL;
+      return (h >> 52) & (kFilterBits - 1);
     };
-    std::vector<Mark> marks;  // each point's columns once
-    int rays = 0, blocked = 0, too_short = 0, distrusted_points = 0, distrusted_rays = 0,
-        skipped = 0;
+    for (const long long column : new_columns)
+      filter[bit(column) / 64] |= 1ULL << (bit(column) % 64);
+    auto crosses_new = [&](long long column) {
+      const std::uint64_t b = bit(column);
+      return ((filter[b / 64] >> (b % 64)) & 1ULL) != 0 &&
+             std::binary_search(new_columns.begin(), new_columns.end(), column);
+    };
+    internal::ParallelFor(n_kept, internal::ResolveThreads(options.num_threads), [&](size_t k) {
+      const int point = kept[k];
+      if (static_cast<size_t>(point) >= before->entry_of.size()) return;
+      const int e = before->entry_of[point];
+      if (e < 0) return;
+      const CarveState::Entry& entry = before->entries[static_cast<size_t>(e)];
+      if (entry.x != map.points[point]) return;
+      const int n_viewers = first[point + 1] - first[point];
+      if (n_viewers != static_cast<int>(entry.viewers[1] - entry.viewers[0])) return;
+      for (int v = 0; v < n_viewers; ++v) {
+        const int pose = viewer[first[point] + v];
+        if (pose != before->viewers[entry.viewers[0] + v]) return;
+        if (static_cast<size_t>(pose) >= before->cameras.size() || moved[pose]) return;
+      }
+      for (std::uint32_t b = entry.blockers[0]; b < entry.blockers[1]; ++b) {
+        if (!occupied.Contains(occupied.Start(before->blockers[b]))) return;
+      }
+      for (std::uint32_t m = entry.marks[0]; m < entry.marks[1]; ++m) {
+        if (crosses_new(before->marks[m].column)) return;
+      }
+      for (std::uint32_t m = entry.outside[0]; m < entry.outside[1]; ++m) {
+        if (crosses_new(before->outside[m])) return;
+      }
+      reuse[k] = 1;
+    });
+  }
+
+  // Viewing rays, stopped short of their points by the depth noise, per point in fixed chunks of
+  // points (so the order columns are first marked in does not depend on the thread count). Where
+  // viewers are inferred, a point whose rays are blocked more often than `max_blocked_share` lies
+  // behind a surface, seen through a gap or a stretch without features: none of its rays is
+  // trusted; and a column is seen free where trusted rays to at least `min_points_per_column`
+  // different points, from two different viewpoints, cross it.
+  // Observations the input gives are used as they are: each unblocked ray is trusted.
+  struct ChunkResult {
+    // Each traced point's counts and columns, in kept order (points taken from `before` have
+    // none here); `outside` and `blockers` only where the state is kept.
+    struct Traced {
+      int rays = 0, blocked = 0, too_short = 0;
+      size_t marks_end = 0, outside_end = 0, blockers_end = 0;
+    };
+    std::vector<Traced> traced;
+    std::vector<CarveState::Mark> marks;  // each point's columns once
+    std::vector<long long> outside;
+    std::vector<CarveState::Cell> blockers;
+    int distrusted_points = 0, distrusted_rays = 0, skipped = 0;
   };
   constexpr size_t kChunk = 64;
-  const size_t n_kept = kept.size();
   std::vector<ChunkResult> chunks((n_kept + kChunk - 1) / kChunk);
   internal::ParallelFor(
       chunks.size(), internal::ResolveThreads(options.num_threads), [&](size_t c) {
@@ -673,31 +837,37 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
         PointColumns columns;        // the point's unblocked rays' columns
         std::vector<long long> ray;  // one ray's columns between floor and ceiling
         for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
+          if (reuse[k]) continue;
           const int point = kept[k];
           const Vec3& x = map.points[point];
           columns.Clear();
-          int cast = 0, blocked_here = 0;
+          const size_t outside_begin = r.outside.size();
+          ChunkResult::Traced t;
+          int cast = 0;
           for (int v = first[point]; v < first[point + 1]; ++v) {
             const Vec3& cam = (*cameras)[viewer[v]].position;
             const double depth = (x - cam).norm();
             if (depth > max_range) continue;
             const double stop =
                 std::max(options.noise_sigmas * options.relative_depth_noise * depth, min_stop);
-            ++r.rays;
+            ++t.rays;
             if (depth <= stop) {
-              ++r.too_short;
+              ++t.too_short;
               continue;
             }
             const Vec3 end = cam + (x - cam) * (1.0 - stop / depth);
+            CarveState::Cell blocker;
             const RayResult traced =
-                TraceRay(local(cam), local(end), cell, occupied, z_lo, z_hi, &ray);
+                TraceRay(local(cam), local(end), cell, occupied, z_lo, z_hi, &ray,
+                         keep ? &r.outside : nullptr, keep ? &blocker : nullptr);
             if (traced == RayResult::kNotCast) continue;
             ++cast;
             if (traced == RayResult::kBlocked) {
-              ++blocked_here;
+              ++t.blocked;
+              if (keep) r.blockers.push_back(blocker);
               // Distrusted whatever the rays left to trace show: stop here.
               const int left = first[point + 1] - v - 1;
-              if (blocked_here > max_blocked_share * (cast + left)) {
+              if (t.blocked > max_blocked_share * (cast + left)) {
                 r.skipped += left;
                 break;
               }
@@ -705,18 +875,29 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
             }
             for (long long column : ray) columns.Add(column, viewer[v]);
           }
-          r.blocked += blocked_here;
-          if (cast > 0 && blocked_here > max_blocked_share * cast) {
+          if (keep) {  // the columns outside floor to ceiling once each
+            std::sort(r.outside.begin() + static_cast<std::ptrdiff_t>(outside_begin),
+                      r.outside.end());
+            r.outside.erase(
+                std::unique(r.outside.begin() + static_cast<std::ptrdiff_t>(outside_begin),
+                            r.outside.end()),
+                r.outside.end());
+          }
+          if (cast > 0 && t.blocked > max_blocked_share * cast) {
             ++r.distrusted_points;
-            r.distrusted_rays += cast - blocked_here;
-            continue;
+            r.distrusted_rays += cast - t.blocked;
+          } else {
+            for (const PointColumns::Entry& e : columns.entries()) {
+              r.marks.push_back({e.column, {e.viewers[0], e.viewers[1]}});
+            }
           }
-          for (const PointColumns::Entry& e : columns.entries()) {
-            r.marks.push_back({e.column, point, {e.viewers[0], e.viewers[1]}});
-          }
+          t.marks_end = r.marks.size();
+          t.outside_end = r.outside.size();
+          t.blockers_end = r.blockers.size();
+          r.traced.push_back(t);
         }
       });
-  // Merged in chunk order: a column is free once rays to `need` different points, from `need`
+  // Merged in kept order: a column is free once rays to `need` different points, from `need`
   // different viewpoints, crossed it (rays of one viewpoint to points in a line cross nothing).
   struct Support {
     int points = 0;
@@ -727,28 +908,128 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   std::unordered_map<long long, Support> support;
   size_t n_marks = 0;
   for (const ChunkResult& r : chunks) n_marks += r.marks.size();
-  support.reserve(n_marks / 4 + 16);
-  for (const ChunkResult& r : chunks) {
-    report.rays += r.rays;
-    report.rays_blocked += r.blocked;
-    report.rays_too_short += r.too_short;
-    report.distrusted_points += r.distrusted_points;
-    report.rays_distrusted += r.distrusted_rays;
-    report.rays_skipped += r.skipped;
-    for (const auto& m : r.marks) {
-      Support& c = support[m.column];
+  for (size_t k = 0; k < n_kept; ++k) {
+    if (reuse[k]) {
+      const CarveState::Entry& e = before->entries[before->entry_of[kept[k]]];
+      n_marks += e.marks[1] - e.marks[0];
+    }
+  }
+  if (need > 1) support.reserve(n_marks / 4 + 16);
+  ColumnSet marked(need == 1 ? n_marks / 4 : 0);
+  auto add_marks = [&](const CarveState::Mark* m, const CarveState::Mark* end) {
+    if (need == 1) {  // every mark has a viewer: its column is free
+      for (; m != end; ++m) {
+        if (marked.Insert(m->column)) out.MarkFreeKey(m->column);
+      }
+      return;
+    }
+    for (; m != end; ++m) {
+      Support& c = support[m->column];
       ++c.points;  // each point marks a column at most once: a count of different points
-      for (int v : m.viewers) {
+      for (int v : m->viewers) {
         if (v < 0 || c.n_viewers >= 2 || v == c.viewers[0]) continue;
         c.viewers[c.n_viewers++] = v;
       }
       if (!c.free && c.points >= static_cast<int>(need) &&
           c.n_viewers >= std::min<int>(2, static_cast<int>(need))) {
         c.free = true;
-        out.MarkFreeKey(m.column);
+        out.MarkFreeKey(m->column);
+      }
+    }
+  };
+  CarveState next;
+  if (keep) {
+    next.valid = true;
+    next.origin = origin;
+    next.up = vertical.up;
+    next.cell = cell;
+    next.min_stop = min_stop;
+    next.max_range = max_range;
+    next.noise_sigmas = options.noise_sigmas;
+    next.relative_depth_noise = options.relative_depth_noise;
+    next.z_lo = z_lo;
+    next.z_hi = z_hi;
+    next.cameras.reserve(trajectory.size());
+    for (const Pose& pose : trajectory) next.cameras.push_back(pose.position);
+    next.occupied = occupied_cells;
+    next.viewers.reserve(viewer.size());
+    if (before != nullptr) {
+      next.outside.reserve(before->outside.size() + 1024);
+      next.blockers.reserve(before->blockers.size() + 1024);
+    }
+    next.entry_of.assign(map.points.size(), -1);
+    next.entries.reserve(n_kept);
+    next.marks.reserve(n_marks);
+  }
+  auto append = [](auto* to, const auto* from, const auto* end) {
+    const auto at = static_cast<std::uint32_t>(to->size());
+    to->insert(to->end(), from, end);
+    return std::array<std::uint32_t, 2>{at, static_cast<std::uint32_t>(to->size())};
+  };
+  for (size_t c = 0; c < chunks.size(); ++c) {
+    const ChunkResult& r = chunks[c];
+    report.distrusted_points += r.distrusted_points;
+    report.rays_distrusted += r.distrusted_rays;
+    report.rays_skipped += r.skipped;
+    size_t traced = 0;
+    size_t marks = 0, outside = 0, blockers = 0;  // where the next traced point's begin
+    for (size_t k = c * kChunk; k < std::min(n_kept, (c + 1) * kChunk); ++k) {
+      const int point = kept[k];
+      CarveState::Entry entry;
+      entry.x = map.points[point];
+      if (reuse[k]) {
+        const CarveState::Entry& e = before->entries[before->entry_of[point]];
+        entry.rays = e.rays;
+        entry.blocked = e.blocked;
+        entry.too_short = e.too_short;
+        add_marks(before->marks.data() + e.marks[0], before->marks.data() + e.marks[1]);
+        if (keep) {
+          const auto& b = *before;
+          const auto mk =
+              append(&next.marks, b.marks.data() + e.marks[0], b.marks.data() + e.marks[1]);
+          const auto ou = append(&next.outside, b.outside.data() + e.outside[0],
+                                 b.outside.data() + e.outside[1]);
+          const auto bl = append(&next.blockers, b.blockers.data() + e.blockers[0],
+                                 b.blockers.data() + e.blockers[1]);
+          std::copy(mk.begin(), mk.end(), entry.marks);
+          std::copy(ou.begin(), ou.end(), entry.outside);
+          std::copy(bl.begin(), bl.end(), entry.blockers);
+        }
+        ++next.reused;
+      } else {
+        const ChunkResult::Traced& t = r.traced[traced++];
+        entry.rays = t.rays;
+        entry.blocked = t.blocked;
+        entry.too_short = t.too_short;
+        add_marks(r.marks.data() + marks, r.marks.data() + t.marks_end);
+        if (keep) {
+          const auto mk = append(&next.marks, r.marks.data() + marks, r.marks.data() + t.marks_end);
+          const auto ou =
+              append(&next.outside, r.outside.data() + outside, r.outside.data() + t.outside_end);
+          const auto bl = append(&next.blockers, r.blockers.data() + blockers,
+                                 r.blockers.data() + t.blockers_end);
+          std::copy(mk.begin(), mk.end(), entry.marks);
+          std::copy(ou.begin(), ou.end(), entry.outside);
+          std::copy(bl.begin(), bl.end(), entry.blockers);
+        }
+        marks = t.marks_end;
+        outside = t.outside_end;
+        blockers = t.blockers_end;
+        ++next.traced;
+      }
+      report.rays += entry.rays;
+      report.rays_blocked += entry.blocked;
+      report.rays_too_short += entry.too_short;
+      if (keep) {
+        const auto vw =
+            append(&next.viewers, viewer.data() + first[point], viewer.data() + first[point + 1]);
+        std::copy(vw.begin(), vw.end(), entry.viewers);
+        next.entry_of[point] = static_cast<int>(next.entries.size());
+        next.entries.push_back(entry);
       }
     }
   }
+  if (after != nullptr) *after = std::move(next);
   for (const auto& [column, c] : support) report.columns_unsupported += !c.free;
 
   // The robot's swept volume along its path.
@@ -785,4 +1066,5 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
   return out;
 }
 
+}  // namespace internal
 }  // namespace navspace

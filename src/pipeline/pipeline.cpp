@@ -258,9 +258,10 @@ FreeSpaceMap RunPipeline(const MapPoints& input, const Trajectory& input_traject
           "vertical.floor_height", internal::ShortNumber(*options.vertical.floor_height),
           "below the trajectory (its lowest pose at height " + internal::ShortNumber(lowest) + ")");
     }
-    const ObservedFreeMap observed =
-        BuildObservedFree(input, kept_idx, trajectory, *vertical, report->scale,
-                          options.observed_free, &report->observed_free);
+    const ObservedFreeMap observed = BuildObservedFree(
+        input, kept_idx, trajectory, *vertical, report->scale, options.observed_free,
+        &report->observed_free, previous != nullptr ? &previous->carve : nullptr,
+        state->trace ? &state->carve : nullptr);
     map.frontier_walls = observed.FrontierWalls();
     report->vertical = *vertical;
     report->frontier_walls = static_cast<int>(map.frontier_walls.size());

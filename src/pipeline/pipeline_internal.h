@@ -13,6 +13,7 @@
 #include "core/clock_internal.h"
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
+#include "carving/observed_free_internal.h"
 #include "filtering/filters_internal.h"
 #include "inflation/iris_internal.h"
 #include "navspace/pipeline/build.h"
@@ -248,6 +249,9 @@ struct PipelineState {
   /// and the scale's nearest distances of the poses.
   StatisticalState statistical;
   ScaleState scale;
+  /// Where traced and the map has observations: what the carve traced, so the next carve traces
+  /// again only the points whose rays can have changed.
+  CarveState carve;
   /// Where traced, under the occupied policy: up as estimated from everything (held or not), and
   /// the angles between the last kUpSteps consecutive estimates (degrees).
   std::optional<Vec3> fresh_up;

@@ -11,6 +11,7 @@
 #include "navspace/core/error.h"
 #include "navspace/structure/body_frame.h"
 #include "navspace/world/synthetic_world.h"
+#include "carving/observed_free_internal.h"
 #include "test_util.h"
 #include "random_draws.h"
 
@@ -279,6 +280,87 @@ TEST(ObservedFree, SameColumnsForAnyThreadCount) {
   const ObservedFreeMap three = BuildObservedFree(map, All(map.points), w.trajectory, v, scale, o);
   EXPECT_GT(one.free_columns(), 1000);
   EXPECT_EQ(one.free_list(), three.free_list());
+}
+
+// A live map's carve, the state of the last carve passed on, equals a fresh carve at every step:
+// the map growing keyframe by keyframe (new points, new observations of old points), the kept
+// points thinned (cells freed: rays they blocked pass), a pose moved and a point moved (their
+// points' rays traced again). Points whose rays cannot have changed are taken from the state.
+TEST(ObservedFree, CarveStateEqualsAFreshCarve) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  const VerticalEstimate v = EstimateVertical(w.map.points, w.trajectory, scale);
+  ObservedFreeOptions o;
+  o.num_threads = 2;
+  MapPoints map;
+  map.points = w.map.points;
+  std::vector<Observation> observations = w.map.observations;
+  internal::CarveState state;
+  bool have_state = false;
+  int steps_reusing = 0;
+  auto step = [&](int poses, const Trajectory& full, int thin, const char* what) {
+    SCOPED_TRACE(std::string(what) + ", " + std::to_string(poses) + " poses");
+    const Trajectory traj(full.begin(), full.begin() + poses);
+    map.observations.clear();
+    std::vector<char> seen(map.points.size(), 0);
+    for (const Observation& ob : observations) {
+      if (ob.pose < poses) {
+        map.observations.push_back(ob);
+        seen[ob.point] = 1;
+      }
+    }
+    std::vector<int> kept;
+    for (int i = 0; i < static_cast<int>(map.points.size()); ++i) {
+      if (seen[i] && (thin == 0 || i % thin != 0)) kept.push_back(i);
+    }
+    ObservedFreeReport fresh_report, live_report;
+    const ObservedFreeMap fresh = BuildObservedFree(map, kept, traj, v, scale, o, &fresh_report);
+    internal::CarveState next;
+    const ObservedFreeMap live = internal::BuildObservedFree(
+        map, kept, traj, v, scale, o, &live_report, have_state ? &state : nullptr, &next);
+    EXPECT_GT(fresh.free_columns(), 0);
+    EXPECT_EQ(live.free_list(), fresh.free_list());
+    EXPECT_EQ(live.FrontierWalls().size(), fresh.FrontierWalls().size());
+    EXPECT_EQ(live_report.rays, fresh_report.rays);
+    EXPECT_EQ(live_report.rays_blocked, fresh_report.rays_blocked);
+    EXPECT_EQ(live_report.rays_too_short, fresh_report.rays_too_short);
+    EXPECT_EQ(next.reused + next.traced, static_cast<int>(kept.size()));
+    steps_reusing += next.reused > 0;
+    const int reused = next.reused;
+    state = std::move(next);
+    have_state = true;
+    return reused;
+  };
+  const Trajectory& traj = w.trajectory;
+  const int n = static_cast<int>(traj.size());
+  EXPECT_EQ(step(40, traj, 0, "start"), 0);
+  for (int poses = 41; poses < 60; ++poses) step(poses, traj, 0, "growing");
+  EXPECT_GE(steps_reusing, 18);
+  const int thinned = step(60, traj, 7, "thinned");  // every 7th point dropped
+  EXPECT_GT(thinned, 0);
+  EXPECT_GT(step(61, traj, 0, "all again"), 0);  // the dropped cells occupied again
+  const int all = step(61, traj, 0, "unchanged");
+  EXPECT_EQ(all, static_cast<int>(state.entries.size()));  // nothing traced
+  Trajectory moved = traj;
+  moved[30].position += Vec3(0.01, -0.02, 0.0);
+  const int after_move = step(61, moved, 0, "pose 30 moved");
+  EXPECT_GT(after_move, 0);
+  EXPECT_LT(after_move, all);  // pose 30's points traced again
+  const int point = observations[100].point;
+  const Vec3 was = map.points[point];
+  map.points[point] += Vec3(0.3, 0.3, 0.0);
+  step(61, moved, 0, "a point moved");
+  map.points[point] = was;
+  observations[500].pose = (observations[500].pose + 30) % 61;  // another viewer, as many
+  step(61, moved, 0, "a viewer changed");
+  step(n, moved, 0, "every pose");
+  // Another frame: nothing is taken from a state of another up.
+  VerticalEstimate tilted = v;
+  tilted.up = Vec3(0.0, 0.01, 1.0).normalized();
+  internal::CarveState other;
+  internal::BuildObservedFree(map, All(map.points), traj, tilted, scale, o, nullptr, &state,
+                              &other);
+  EXPECT_EQ(other.reused, 0);
 }
 
 // The built-in world turned so that y is up: the grid lies across y, and the corridor is seen.
