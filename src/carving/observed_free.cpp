@@ -739,7 +739,9 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
 
   // A live map's last carve: the kept points whose rays cannot have changed take its columns.
   using internal::CarveState;
-  const bool keep = after != nullptr && !inferring;
+  // Only the input's own observations: every ray of a point is traced and its clear rays all
+  // mark (a share of 1 distrusts no point), which the invalidation below relies on.
+  const bool keep = after != nullptr && !inferring && max_blocked_share >= 1.0;
   std::vector<char> reuse(n_kept, 0);
   if (keep && before != nullptr && before->valid && before->occupied && before->origin == origin &&
       before->up == vertical.up && before->cell == cell && before->min_stop == min_stop &&
@@ -1028,6 +1030,12 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
         next.entries.push_back(entry);
       }
     }
+  }
+  // Offsets are 32 bits: a state past them (some 64 GiB of marks) is not kept.
+  constexpr size_t kMaxOffset = std::numeric_limits<std::uint32_t>::max();
+  if (std::max({next.viewers.size(), next.marks.size(), next.outside.size(),
+                next.blockers.size()}) > kMaxOffset) {
+    next = CarveState();
   }
   if (after != nullptr) *after = std::move(next);
   for (const auto& [column, c] : support) report.columns_unsupported += !c.free;

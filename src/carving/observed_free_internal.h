@@ -15,8 +15,9 @@ class OccupiedCells;  // the carve's occupied cells (observed_free.cpp)
 /// that the next carve traces again only the points whose rays can have changed. A point's rays
 /// depend on its position, its viewers and their positions, the frame (origin, up, cell, the
 /// floor-to-ceiling cell range) and the stop options; an unblocked ray on no cell that became
-/// occupied (it crosses none of the new cells' columns), a blocked one on its first occupied
-/// cell staying occupied. Where all of that held, the point's columns are the last carve's.
+/// occupied (it crosses none of the new cells' columns), a blocked one on an occupied cell it
+/// walked (the first, when it was traced) staying occupied. Where all of that held, the point's
+/// columns are the last carve's.
 /// Carves with inferred viewers keep nothing (a new pose can change any point's viewers).
 struct CarveState {
   using Cell = std::array<long long, 3>;
@@ -29,7 +30,7 @@ struct CarveState {
     int rays = 0, blocked = 0, too_short = 0;
     // [begin, end) into the arrays below: the viewers as the rays came, the columns the point
     // marks (between floor and ceiling), the columns its unblocked rays cross outside that range,
-    // and the first occupied cell of each blocked ray.
+    // and an occupied cell each blocked ray walked into (its first when traced).
     std::uint32_t viewers[2] = {0, 0}, marks[2] = {0, 0}, outside[2] = {0, 0}, blockers[2] = {0, 0};
   };
   bool valid = false;

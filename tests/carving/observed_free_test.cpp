@@ -293,7 +293,7 @@ TEST(ObservedFree, CarveStateEqualsAFreshCarve) {
   ObservedFreeOptions o;
   o.num_threads = 2;
   MapPoints map;
-  map.points = w.map.points;
+  Points all_points = w.map.points;
   std::vector<Observation> observations = w.map.observations;
   internal::CarveState state;
   bool have_state = false;
@@ -301,7 +301,13 @@ TEST(ObservedFree, CarveStateEqualsAFreshCarve) {
   auto step = [&](int poses, const Trajectory& full, int thin, const char* what) {
     SCOPED_TRACE(std::string(what) + ", " + std::to_string(poses) + " poses");
     const Trajectory traj(full.begin(), full.begin() + poses);
+    // The points up to the last one these poses see: the map grows as a live one does.
     map.observations.clear();
+    int last = -1;
+    for (const Observation& ob : observations) {
+      if (ob.pose < poses) last = std::max(last, ob.point);
+    }
+    map.points.assign(all_points.begin(), all_points.begin() + (last + 1));
     std::vector<char> seen(map.points.size(), 0);
     for (const Observation& ob : observations) {
       if (ob.pose < poses) {
@@ -320,7 +326,14 @@ TEST(ObservedFree, CarveStateEqualsAFreshCarve) {
         map, kept, traj, v, scale, o, &live_report, have_state ? &state : nullptr, &next);
     EXPECT_GT(fresh.free_columns(), 0);
     EXPECT_EQ(live.free_list(), fresh.free_list());
-    EXPECT_EQ(live.FrontierWalls().size(), fresh.FrontierWalls().size());
+    const Segments live_walls = live.FrontierWalls(), fresh_walls = fresh.FrontierWalls();
+    EXPECT_EQ(live_walls.size(), fresh_walls.size());
+    for (size_t i = 0; i < std::min(live_walls.size(), fresh_walls.size()); ++i) {
+      if (live_walls[i].a != fresh_walls[i].a || live_walls[i].b != fresh_walls[i].b) {
+        ADD_FAILURE() << "frontier wall " << i << " differs";
+        break;
+      }
+    }
     EXPECT_EQ(live_report.rays, fresh_report.rays);
     EXPECT_EQ(live_report.rays_blocked, fresh_report.rays_blocked);
     EXPECT_EQ(live_report.rays_too_short, fresh_report.rays_too_short);
@@ -347,20 +360,66 @@ TEST(ObservedFree, CarveStateEqualsAFreshCarve) {
   EXPECT_GT(after_move, 0);
   EXPECT_LT(after_move, all);  // pose 30's points traced again
   const int point = observations[100].point;
-  const Vec3 was = map.points[point];
-  map.points[point] += Vec3(0.3, 0.3, 0.0);
+  const Vec3 was = all_points[point];
+  all_points[point] += Vec3(0.3, 0.3, 0.0);
   step(61, moved, 0, "a point moved");
-  map.points[point] = was;
+  all_points[point] = was;
   observations[500].pose = (observations[500].pose + 30) % 61;  // another viewer, as many
   step(61, moved, 0, "a viewer changed");
   step(n, moved, 0, "every pose");
-  // Another frame: nothing is taken from a state of another up.
+  // Another frame: nothing is taken from a state of another up, and the carve is the fresh one.
   VerticalEstimate tilted = v;
   tilted.up = Vec3(0.0, 0.01, 1.0).normalized();
   internal::CarveState other;
-  internal::BuildObservedFree(map, All(map.points), traj, tilted, scale, o, nullptr, &state,
-                              &other);
+  const ObservedFreeMap turned = internal::BuildObservedFree(map, All(map.points), moved, tilted,
+                                                             scale, o, nullptr, &state, &other);
   EXPECT_EQ(other.reused, 0);
+  EXPECT_EQ(turned.free_list(),
+            BuildObservedFree(map, All(map.points), moved, tilted, scale, o).free_list());
+}
+
+// The part of a clear ray above the ceiling marks nothing, but a point appearing there blocks
+// the ray, and then the columns below the ceiling it marked are no longer seen free.
+TEST(ObservedFree, CarveStateSeesAPointAppearAboveTheCeiling) {
+  MapPoints map;
+  Trajectory traj(1);
+  traj[0].position = Vec3(0.0, 0.0, 1.0);
+  map.points = {Vec3(4.0, 0.05, 3.5)};  // above the ceiling, seen from the pose
+  map.observations = {{0, 0}};
+  VerticalEstimate v;
+  v.up = Vec3::UnitZ();
+  v.floor_height = 0.0;
+  v.ceiling_height = 2.0;
+  MapScale scale;
+  ObservedFreeOptions o;
+  o.cell_size = 0.1;
+  o.min_ray_stop = 0.05;
+  o.max_range = 10.0;
+  internal::CarveState state;
+  const ObservedFreeMap seen =
+      internal::BuildObservedFree(map, {0}, traj, v, scale, o, nullptr, nullptr, &state);
+  // The ray rises from height 1 to 3.5 over x in [0, 4]: it crosses the ceiling near x = 1.2.
+  auto column = [&](const ObservedFreeMap& m, double x) {
+    const auto [i, j] = m.ColumnOf(Vec3(x, 0.0125 * x, 1.0));
+    return m.state(i, j);
+  };
+  EXPECT_EQ(column(seen, 0.8), ObservedFreeMap::Column::kFree);
+  EXPECT_EQ(column(seen, 2.0), ObservedFreeMap::Column::kUnknown);
+  EXPECT_FALSE(state.outside.empty());
+  // A point on the ray at x = 3, height 2.875: above the ceiling, and the ray is blocked.
+  map.points.push_back(Vec3(3.0, 0.0375, 2.875));
+  internal::CarveState next;
+  const ObservedFreeMap blocked =
+      internal::BuildObservedFree(map, {0, 1}, traj, v, scale, o, nullptr, &state, &next);
+  EXPECT_EQ(next.reused, 0);
+  EXPECT_EQ(column(blocked, 0.8), ObservedFreeMap::Column::kUnknown);
+  EXPECT_EQ(blocked.free_list(), BuildObservedFree(map, {0, 1}, traj, v, scale, o).free_list());
+  // And gone again: the blocked ray's cell emptied, the ray is traced and marks again.
+  internal::CarveState again;
+  const ObservedFreeMap clear =
+      internal::BuildObservedFree(map, {0}, traj, v, scale, o, nullptr, &next, &again);
+  EXPECT_EQ(again.reused, 0);
+  EXPECT_EQ(clear.free_list(), seen.free_list());
 }
 
 // The built-in world turned so that y is up: the grid lies across y, and the corridor is seen.
