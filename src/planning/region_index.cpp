@@ -47,8 +47,13 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   eroded_.reserve(n);
   usable_.assign(n, 0);
   boxes_.assign(n, Eigen::AlignedBox3d());
+  rasters_.assign(n, nullptr);
   std::vector<Eigen::AlignedBox3d>& boxes = boxes_;
   if (previous != nullptr && previous->radius_ != radius_) previous = nullptr;
+  // Each region's counterpart in `previous`: the same eroded polytope at the same index or a few
+  // away (regions before it blocked or unblocked since), -1 if none.
+  constexpr int kMatchWindow = 8;
+  std::vector<int> before(n, -1);
   std::vector<double> smallest_sides;
   for (int i = 0; i < n; ++i) {
     const Region& r = regions[i];
@@ -61,12 +66,24 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     b.array() -= radius_;
     eroded_.emplace_back(r.polytope.A(), b);
     if (r.polytope.num_faces() == 0) continue;  // unbounded: never produced by the builder
-    if (previous != nullptr && i < previous->size() &&
-        previous->eroded_[i].A() == eroded_.back().A() &&
-        previous->eroded_[i].b() == eroded_.back().b()) {
+    if (previous != nullptr) {
+      auto same = [&](int j) {
+        return j >= 0 && j < previous->size() && previous->eroded_[j].b() == eroded_.back().b() &&
+               previous->eroded_[j].A() == eroded_.back().A();
+      };
+      for (int k = 0; k <= kMatchWindow && before[i] < 0; ++k) {
+        if (same(i + k)) {
+          before[i] = i + k;
+        } else if (k > 0 && same(i - k)) {
+          before[i] = i - k;
+        }
+      }
+    }
+    if (before[i] >= 0) {
       // The same eroded polytope as in `previous`: its usability and box as found there.
-      if (!previous->usable_[i]) continue;
-      boxes[i] = previous->boxes_[i];
+      const int j = before[i];
+      if (!previous->usable_[j]) continue;
+      boxes[i] = previous->boxes_[j];
       usable_[i] = 1;
       ++num_usable_;
       bounds_.extend(boxes[i]);
@@ -89,50 +106,67 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   }
   if (num_usable_ == 0) return;
 
+  // The cell: where automatic, a sixth of the median smallest side rounded down to a power of
+  // 2^(1/4) (so it stays put while a live map's regions change a little; down, so queries test
+  // no more planes than at the sixth itself), coarsened by 1.25 while the grid has too many
+  // cells. The grid is anchored at multiples of the cell: a region's cells do not depend on the
+  // others.
   const Vec3 extent = bounds_.sizes().cwiseMax(1e-12);
-  cell_ = options.cell_size.value_or(Median(smallest_sides) / 6.0);
-  if (!(cell_ > 0.0)) cell_ = extent.maxCoeff() / 64.0;
-  auto cells_for = [&](double c) {
-    const Eigen::Array3d d = (extent.array() / c).ceil().max(1.0);
-    return d.prod();
+  if (options.cell_size) {
+    cell_ = *options.cell_size;
+  } else {
+    const double sixth = Median(smallest_sides) / 6.0;
+    cell_ = sixth > 0.0 && std::isfinite(sixth)
+                ? std::exp2(std::floor(4.0 * std::log2(sixth)) / 4.0)
+                : extent.maxCoeff() / 64.0;
+  }
+  if (!(cell_ > 0.0) || !std::isfinite(cell_)) cell_ = extent.maxCoeff() / 64.0;
+  auto grid = [&](double c, long long* origin, Eigen::Array3i* dims) {
+    double total = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = std::floor(bounds_.min()[k] / c), hi = std::floor(bounds_.max()[k] / c);
+      total *= hi - lo + 1.0;
+      if (origin != nullptr) {
+        origin[k] = static_cast<long long>(lo);
+        (*dims)[k] = static_cast<int>(hi - lo + 1.0);
+      }
+    }
+    return total;
   };
-  while (cells_for(cell_) > static_cast<double>(options.max_cells)) cell_ *= 1.25;
-  dims_ = (extent.array() / cell_).ceil().max(1.0).cast<int>();
+  while (grid(cell_, nullptr, nullptr) > static_cast<double>(options.max_cells)) cell_ *= 1.25;
+  grid(cell_, origin_, &dims_);
   const long num_cells = static_cast<long>(dims_.prod());
 
-  // Rasterise each region's box (regions in parallel, each into its own buffers, joined in
-  // region order: the index does not depend on the thread count); keep the cells it can meet
-  // with the faces whose planes cross them (a face with the whole cell inside cannot reject a
-  // point of the cell), note the cells it holds.
-  struct Entry {
-    long cell;
-    double depth;
-    int region;
-    int face_begin, face_count;  // into the region's face buffer
-  };
-  struct Raster {
-    std::vector<Entry> entries;
-    std::vector<std::uint16_t> faces;
-  };
-  std::vector<Raster> rasters(n);
+  // Rasterise each region's box (regions in parallel, each into its own raster): keep the cells
+  // it can meet with the faces whose planes cross them (a face with the whole cell inside cannot
+  // reject a point of the cell). A region the previous index had, with the same cell, keeps its
+  // raster.
+  const bool same_cell = previous != nullptr && previous->cell_ == cell_;
   const double h = 0.5 * cell_;
   internal::ParallelFor(static_cast<size_t>(n), 0, [&](size_t region) {
     const int i = static_cast<int>(region);
     if (!usable_[i]) return;
+    if (same_cell && before[i] >= 0 && previous->rasters_[before[i]] != nullptr) {
+      rasters_[i] = previous->rasters_[before[i]];
+      return;
+    }
     const Polytope& P = eroded_[i];
     const int nf = P.num_faces();
     NAVSPACE_DEMAND(nf <= 0x10000, "a region has at most 65535 faces");
-    const Eigen::Array3i lo =
-        ((boxes[i].min() - bounds_.min()).array() / cell_).floor().cast<int>().max(0);
-    const Eigen::Array3i hi =
-        ((boxes[i].max() - bounds_.min()).array() / cell_).floor().cast<int>().min(dims_ - 1);
+    long long lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = static_cast<long long>(std::floor(boxes[i].min()[k] / cell_));
+      hi[k] = static_cast<long long>(std::floor(boxes[i].max()[k] / cell_));
+    }
     const Eigen::VectorXd l1 = P.A().cwiseAbs().rowwise().sum();
     std::vector<double> at(nf);
-    Raster& out = rasters[region];
-    for (int z = lo.z(); z <= hi.z(); ++z) {
-      for (int y = lo.y(); y <= hi.y(); ++y) {
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Vec3 centre = bounds_.min() + cell_ * Vec3(x + 0.5, y + 0.5, z + 0.5);
+    auto out = std::make_shared<Raster>();
+    for (long long z = lo[2]; z <= hi[2]; ++z) {
+      for (long long y = lo[1]; y <= hi[1]; ++y) {
+        for (long long x = lo[0]; x <= hi[0]; ++x) {
+          const Vec3 centre =
+              cell_ * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5,
+                           static_cast<double>(z) + 0.5);
           // Outside a face with all eight corners: the region misses the cell.
           bool misses = false;
           double worst = -std::numeric_limits<double>::infinity();
@@ -145,32 +179,49 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
             worst = std::max(worst, at[f]);
           }
           if (misses) continue;
-          const long c = x + static_cast<long>(dims_.x()) * (y + static_cast<long>(dims_.y()) * z);
-          Entry e{c, -worst, i, static_cast<int>(out.faces.size()), 0};
+          RasterEntry e{x, y, z, -worst, static_cast<int>(out->faces.size()), 0};
           // A face keeps the whole cell inside where all eight corners are, with a little room
           // for rounding; the others are the ones a point of the cell must be tested against.
           const double slack = 1e-12 * (1.0 + centre.cwiseAbs().maxCoeff() + cell_);
           for (int f = 0; f < nf; ++f) {
-            if (at[f] + h * l1(f) > -slack) out.faces.push_back(static_cast<std::uint16_t>(f));
+            if (at[f] + h * l1(f) > -slack) out->faces.push_back(static_cast<std::uint16_t>(f));
           }
-          e.face_count = static_cast<int>(out.faces.size()) - e.face_begin;
-          out.entries.push_back(e);
+          e.face_count = static_cast<int>(out->faces.size()) - e.face_begin;
+          out->entries.push_back(e);
         }
       }
     }
+    rasters_[i] = std::move(out);
   });
-  // Packed per cell: entries (region, first plane), a region holding the whole cell first, the
-  // others deepest at the cell centre first; the crossing planes of each entry contiguous.
+  // Packed per cell, regions in order (the index does not depend on the thread count): entries
+  // (region, first plane), a region holding the whole cell first, the others deepest at the cell
+  // centre first; the crossing planes of each entry contiguous.
+  auto cell_of = [&](const RasterEntry& e) {
+    return (e.x - origin_[0]) +
+           static_cast<long long>(dims_.x()) *
+               ((e.y - origin_[1]) + static_cast<long long>(dims_.y()) * (e.z - origin_[2]));
+  };
   cell_begin_.assign(num_cells + 1, 0);
-  for (const Raster& r : rasters) {
-    for (const Entry& e : r.entries) ++cell_begin_[e.cell + 1];
+  for (int i = 0; i < n; ++i) {
+    if (rasters_[i] == nullptr) continue;
+    for (const RasterEntry& e : rasters_[i]->entries) ++cell_begin_[cell_of(e) + 1];
   }
   for (long c = 0; c < num_cells; ++c) cell_begin_[c + 1] += cell_begin_[c];
-  std::vector<const Entry*> by_cell(cell_begin_.back());
+  // The sort keys by value (a region holding the cell, depth, region), not through the rasters.
+  struct Slot {
+    bool holds;
+    double depth;
+    int region;
+    const RasterEntry* entry;
+  };
+  std::vector<Slot> by_cell(cell_begin_.back());
   {
     std::vector<int> fill(cell_begin_.begin(), cell_begin_.end() - 1);
-    for (const Raster& r : rasters) {
-      for (const Entry& e : r.entries) by_cell[fill[e.cell]++] = &e;
+    for (int i = 0; i < n; ++i) {
+      if (rasters_[i] == nullptr) continue;
+      for (const RasterEntry& e : rasters_[i]->entries) {
+        by_cell[fill[cell_of(e)]++] = {e.face_count == 0, e.depth, i, &e};
+      }
     }
   }
   region_plane_begin_.assign(n + 1, 0);
@@ -187,35 +238,36 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   for (long c = 0; c < num_cells; ++c) {
     const auto first = by_cell.begin() + cell_begin_[c],
                last = by_cell.begin() + cell_begin_[c + 1];
-    std::sort(first, last, [](const Entry* a, const Entry* b) {
-      const bool ha = a->face_count == 0, hb = b->face_count == 0;
-      if (ha != hb) return ha;
-      return a->depth > b->depth || (a->depth == b->depth && a->region < b->region);
+    std::sort(first, last, [](const Slot& a, const Slot& b) {
+      if (a.holds != b.holds) return a.holds;
+      return a.depth > b.depth || (a.depth == b.depth && a.region < b.region);
     });
     for (auto it = first; it != last; ++it) {
-      const Entry& e = **it;
-      entries_.push_back({e.region, static_cast<int>(plane_ids_.size())});
-      const std::vector<std::uint16_t>& faces = rasters[e.region].faces;
+      const RasterEntry& e = *it->entry;
+      entries_.push_back({it->region, static_cast<int>(plane_ids_.size())});
+      const std::vector<std::uint16_t>& faces = rasters_[it->region]->faces;
       plane_ids_.insert(plane_ids_.end(), faces.begin() + e.face_begin,
                         faces.begin() + e.face_begin + e.face_count);
     }
   }
   entries_.push_back({-1, static_cast<int>(plane_ids_.size())});  // sentinel
+  if (same_cell) {
+    for (int i = 0; i < n; ++i) {
+      num_reused_ +=
+          before[i] >= 0 && rasters_[i] != nullptr && rasters_[i] == previous->rasters_[before[i]];
+    }
+  }
 }
 
 long RegionIndex::CellOf(const Vec3& x) const {
   if (num_usable_ == 0) return -1;
   long c[3];
   for (int k = 0; k < 3; ++k) {
-    const double f = (x[k] - bounds_.min()[k]) / cell_;
+    // The cell as the raster numbers it: floor(x / cell), from the grid's first.
+    const double f = std::floor(x[k] / cell_) - static_cast<double>(origin_[k]);
     if (!(f >= 0.0)) return -1;  // below the grid, or NaN
-    if (!(f < dims_[k])) {
-      // The far faces of the grid belong to the last cells.
-      if (!(x[k] <= bounds_.max()[k])) return -1;
-      c[k] = dims_[k] - 1;
-    } else {
-      c[k] = static_cast<long>(f);
-    }
+    if (!(f < dims_[k])) return -1;
+    c[k] = static_cast<long>(f);
   }
   return c[0] + static_cast<long>(dims_.x()) * (c[1] + static_cast<long>(dims_.y()) * c[2]);
 }
@@ -306,7 +358,7 @@ double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) cons
   const Vec3 d = q - p;
   Eigen::Array3i c;
   for (int k = 0; k < 3; ++k) {
-    c[k] = std::min(static_cast<int>((p[k] - bounds_.min()[k]) / cell_), dims_[k] - 1);
+    c[k] = static_cast<int>(std::floor(p[k] / cell_) - static_cast<double>(origin_[k]));
   }
   Eigen::Array3i step;
   Eigen::Array3d t_max, t_delta;
@@ -317,7 +369,8 @@ double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) cons
       t_delta[k] = kInf;
       continue;
     }
-    const double boundary = bounds_.min()[k] + cell_ * (c[k] + (step[k] > 0 ? 1 : 0));
+    const double boundary =
+        cell_ * (static_cast<double>(origin_[k] + c[k]) + (step[k] > 0 ? 1.0 : 0.0));
     t_max[k] = (boundary - p[k]) / d[k];
     t_delta[k] = cell_ / std::abs(d[k]);
   }

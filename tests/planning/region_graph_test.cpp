@@ -127,7 +127,7 @@ TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
   constexpr double kRadius = 0.05;
   RegionIndexOptions io;
   io.robot_radius = kRadius;
-  int reused = 0;
+  int reused = 0, reused_regions = 0;
   for (size_t start = 0; start < w.trajectory.size(); start += 45) {
     const size_t end = std::min(w.trajectory.size(), start + 45);
     Trajectory poses(w.trajectory.begin() + start, w.trajectory.begin() + end);
@@ -157,11 +157,18 @@ TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
     ASSERT_TRUE(index->bounds().isApprox(fresh_index->bounds(), 0.0));
     std::mt19937_64 rng(static_cast<unsigned>(start));
     std::uniform_real_distribution<double> unit(0.0, 1.0);
+    ASSERT_EQ(index->num_cells(), fresh_index->num_cells());
+    ASSERT_EQ(index->num_entries(), fresh_index->num_entries());
+    reused_regions += index->num_reused();
     for (int q = 0; q < 2000; ++q) {
       const Vec3 x = fresh_index->bounds().min() + fresh_index->bounds().sizes().cwiseProduct(
                                                        Vec3(unit(rng), unit(rng), unit(rng)));
+      const Vec3 y = fresh_index->bounds().min() + fresh_index->bounds().sizes().cwiseProduct(
+                                                       Vec3(unit(rng), unit(rng), unit(rng)));
       ASSERT_EQ(index->Find(x), fresh_index->Find(x));
+      ASSERT_EQ(index->Candidates(x), fresh_index->Candidates(x));
       ASSERT_EQ(index->Clearance(x), fresh_index->Clearance(x));
+      ASSERT_EQ(index->Cover(x, y).t, fresh_index->Cover(x, y).t);
     }
     const RegionGraphUpdate u = graph->Update(map, index);
     reused += u.reused_pairs;
@@ -179,6 +186,7 @@ TEST(RegionGraph, UpdateInPlaceEqualsAFreshGraph) {
     EXPECT_EQ(graph->components(), fresh.components());
   }
   EXPECT_GT(reused, 200);  // 320 measured
+  EXPECT_GT(reused_regions, 0);
   // Planning on the updated graph gives the fresh graph's path.
   const Vec3 s = w.trajectory.front().position, g = w.trajectory[w.trajectory.size() / 2].position;
   const RegionGraph fresh(inc.map(), std::make_shared<RegionIndex>(inc.map().regions, io));

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -32,7 +33,8 @@ struct RegionIndexOptions {
   /// are eroded by it.
   double robot_radius = 0.0;
   /// Grid cell, map units. nullopt: auto, a sixth of the median smallest side of the regions'
-  /// boxes, coarsened until the grid has at most `max_cells` cells.
+  /// boxes rounded down to a power of 2^(1/4) (so that it stays put while a live map
+  /// changes), coarsened by 1.25 until the grid has at most `max_cells` cells.
   std::optional<double> cell_size;
   /// Upper bound on the number of grid cells, [1, 2^26].
   long max_cells = 1L << 21;
@@ -126,6 +128,10 @@ class RegionIndex {
   long num_cells() const { return std::max(0L, static_cast<long>(cell_begin_.size()) - 1); }
   long num_entries() const { return std::max(0L, static_cast<long>(entries_.size()) - 1); }
 
+  /// Regions whose cells this index took over from the previous one it was given (the same
+  /// eroded polytope and cell size), not rasterised again.
+  int num_reused() const { return num_reused_; }
+
   /// Regions a cell lists for x (empty outside the grid); for tests and diagnostics.
   std::vector<int> Candidates(const Vec3& x) const;
 
@@ -139,14 +145,30 @@ class RegionIndex {
   // other faces hold the whole cell.
   bool InsideEntry(int e, const Vec3& x) const;
 
+  // One region's cells, in absolute grid coordinates (floor(x / cell) per axis), each with the
+  // faces whose planes cross it and the depth of its centre: kept, so that an index of a later
+  // step with the same cell size takes an unchanged region's cells over.
+  struct RasterEntry {
+    long long x, y, z;
+    double depth;
+    int face_begin, face_count;  // into `faces`
+  };
+  struct Raster {
+    std::vector<RasterEntry> entries;
+    std::vector<std::uint16_t> faces;
+  };
+
   std::vector<Polytope> eroded_;
   std::vector<char> usable_;
   std::vector<Eigen::AlignedBox3d> boxes_;  // each usable region's vertex box
   int num_usable_ = 0;
+  int num_reused_ = 0;
   double radius_ = 0.0;
   double cell_ = 1.0;
   Eigen::AlignedBox3d bounds_;
+  long long origin_[3] = {0, 0, 0};  // the grid's first cell, in absolute grid coordinates
   Eigen::Array3i dims_ = Eigen::Array3i::Zero();
+  std::vector<std::shared_ptr<const Raster>> rasters_;  // per region; null where not usable
   std::vector<int> cell_begin_;
   std::vector<CellEntry> entries_;
   std::vector<std::uint16_t> plane_ids_;
