@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -510,16 +509,68 @@ void ObservedFreeMap::MarkFreeKey(long long key) {
   }
 }
 
-std::vector<std::pair<long, long>> ObservedFreeMap::FrontierColumns() const {
-  std::set<std::pair<long, long>> frontier;
-  for (const auto& [i, j] : free_cells_) {
+namespace {
+
+// The free columns as a bitmap over their bounding rectangle grown by two columns (so every
+// neighbour of a frontier column is inside), where that is at most 2^26 columns; else the map's
+// own set answers.
+class FreeLookup {
+ public:
+  FreeLookup(const std::vector<std::pair<long, long>>& free,
+             const std::unordered_set<long long>& set)
+      : set_(set) {
+    if (free.empty()) return;
+    long i0 = free[0].first, i1 = i0, j0 = free[0].second, j1 = j0;
+    for (const auto& [i, j] : free) {
+      i0 = std::min(i0, i);
+      i1 = std::max(i1, i);
+      j0 = std::min(j0, j);
+      j1 = std::max(j1, j);
+    }
+    const double w = static_cast<double>(i1 - i0) + 5.0, h = static_cast<double>(j1 - j0) + 5.0;
+    if (w * h > static_cast<double>(1L << 26)) return;
+    i0_ = i0 - 2;
+    j0_ = j0 - 2;
+    width_ = static_cast<long>(w);
+    bits_.assign(static_cast<size_t>(w * h), 0);
+    for (const auto& [i, j] : free) bits_[Index(i, j)] = 1;
+  }
+  // For i, j within two columns of a free one (the only ones asked).
+  bool Free(long i, long j) const {
+    if (bits_.empty()) return set_.count(ObservedFreeMap::Key(i, j)) > 0;
+    return bits_[Index(i, j)] != 0;
+  }
+
+ private:
+  size_t Index(long i, long j) const {
+    return static_cast<size_t>(j - j0_) * static_cast<size_t>(width_) +
+           static_cast<size_t>(i - i0_);
+  }
+  const std::unordered_set<long long>& set_;
+  long i0_ = 0, j0_ = 0, width_ = 0;
+  std::vector<std::uint8_t> bits_;
+};
+
+// Unknown columns next to a free one (8-neighbours), sorted, once each.
+std::vector<std::pair<long, long>> Frontier(const std::vector<std::pair<long, long>>& free,
+                                            const FreeLookup& lookup) {
+  std::vector<std::pair<long, long>> frontier;
+  for (const auto& [i, j] : free) {
     for (long di = -1; di <= 1; ++di) {
       for (long dj = -1; dj <= 1; ++dj) {
-        if (state(i + di, j + dj) == Column::kUnknown) frontier.emplace(i + di, j + dj);
+        if (!lookup.Free(i + di, j + dj)) frontier.emplace_back(i + di, j + dj);
       }
     }
   }
-  return {frontier.begin(), frontier.end()};
+  std::sort(frontier.begin(), frontier.end());
+  frontier.erase(std::unique(frontier.begin(), frontier.end()), frontier.end());
+  return frontier;
+}
+
+}  // namespace
+
+std::vector<std::pair<long, long>> ObservedFreeMap::FrontierColumns() const {
+  return Frontier(free_cells_, FreeLookup(free_cells_, free_));
 }
 
 Vec3 ObservedFreeMap::ColumnCentre(long i, long j, double h) const {
@@ -532,33 +583,36 @@ Segments ObservedFreeMap::FrontierWalls() const {
   // and unseen columns, to within half the wall spacing, instead of reaching half a cell into
   // the unknown one. A column that touches seen space only diagonally keeps a wall at its
   // centre. Places are in doubled grid coordinates: (2i, 2j) is a corner, (2i+1, 2j+1) a centre.
-  std::set<std::pair<long, long>> places;
+  std::vector<std::pair<long, long>> places;  // sorted and made unique below
   auto edge = [&](long x0, long y0, long x1, long y1) {
-    places.emplace(x0, y0);
-    places.emplace((x0 + x1) / 2, (y0 + y1) / 2);
-    places.emplace(x1, y1);
+    places.emplace_back(x0, y0);
+    places.emplace_back((x0 + x1) / 2, (y0 + y1) / 2);
+    places.emplace_back(x1, y1);
   };
-  for (const auto& [i, j] : FrontierColumns()) {
+  const FreeLookup lookup(free_cells_, free_);
+  for (const auto& [i, j] : Frontier(free_cells_, lookup)) {
     const long x = 2 * i, y = 2 * j;
     bool side = false;
-    if (state(i - 1, j) == Column::kFree) {
+    if (lookup.Free(i - 1, j)) {
       edge(x, y, x, y + 2);
       side = true;
     }
-    if (state(i + 1, j) == Column::kFree) {
+    if (lookup.Free(i + 1, j)) {
       edge(x + 2, y, x + 2, y + 2);
       side = true;
     }
-    if (state(i, j - 1) == Column::kFree) {
+    if (lookup.Free(i, j - 1)) {
       edge(x, y, x + 2, y);
       side = true;
     }
-    if (state(i, j + 1) == Column::kFree) {
+    if (lookup.Free(i, j + 1)) {
       edge(x, y + 2, x + 2, y + 2);
       side = true;
     }
-    if (!side) places.emplace(x + 1, y + 1);
+    if (!side) places.emplace_back(x + 1, y + 1);
   }
+  std::sort(places.begin(), places.end());
+  places.erase(std::unique(places.begin(), places.end()), places.end());
   Segments out;
   out.reserve(places.size());
   for (const auto& [X, Y] : places) {
