@@ -68,8 +68,10 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     if (r.polytope.num_faces() == 0) continue;  // unbounded: never produced by the builder
     if (previous != nullptr) {
       auto same = [&](int j) {
-        return j >= 0 && j < previous->size() && previous->eroded_[j].b() == eroded_.back().b() &&
-               previous->eroded_[j].A() == eroded_.back().A();
+        if (j < 0 || j >= previous->size()) return false;
+        const Polytope& q = previous->eroded_[j];
+        return q.num_faces() == eroded_.back().num_faces() && q.b() == eroded_.back().b() &&
+               q.A() == eroded_.back().A();
       };
       for (int k = 0; k <= kMatchWindow && before[i] < 0; ++k) {
         if (same(i + k)) {
@@ -133,7 +135,16 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
     }
     return total;
   };
-  while (grid(cell_, nullptr, nullptr) > static_cast<double>(options.max_cells)) cell_ *= 1.25;
+  // Absolute cell coordinates stay exact integers in doubles (and in long long) up to 2^50.
+  const double farthest =
+      std::max(bounds_.min().cwiseAbs().maxCoeff(), bounds_.max().cwiseAbs().maxCoeff());
+  cell_ = std::max(cell_, std::ldexp(farthest, -50));
+  // However coarse, an anchored grid can keep 2 cells an axis (one each side of a multiple of the
+  // cell): it stops there, at most 8 cells whatever max_cells says.
+  while (grid(cell_, nullptr, nullptr) > static_cast<double>(options.max_cells) &&
+         cell_ < 2.0 * extent.maxCoeff()) {
+    cell_ *= 1.25;
+  }
   grid(cell_, origin_, &dims_);
   const long num_cells = static_cast<long>(dims_.prod());
 

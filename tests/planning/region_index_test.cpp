@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "navspace/core/error.h"
@@ -212,6 +214,59 @@ TEST(RegionIndex, AnswersDoNotDependOnTheCellSize) {
     ASSERT_EQ(a.Contains(x), c.Contains(x));
     ASSERT_EQ(a.SegmentInside(x, y), c.SegmentInside(x, y));
   }
+}
+
+// However few cells max_cells allows, the grid stays finite and the answers exact (an anchored
+// grid keeps up to 2 cells an axis, so at most 8 in all).
+TEST(RegionIndex, FewestCellsStillAnswerExactly) {
+  const auto& b = test::SquareLoop();
+  for (long max_cells : {1L, 4L, 8L}) {
+    RegionIndexOptions o;
+    o.max_cells = max_cells;
+    const RegionIndex index(b.map.regions, o);
+    ASSERT_TRUE(std::isfinite(index.cell_size()));
+    EXPECT_LE(index.num_cells(), std::max(max_cells, 8L));
+    std::mt19937_64 rng(11);
+    for (int k = 0; k < 3000; ++k) {
+      const Vec3 x = Uniform(&rng, index.bounds());
+      ASSERT_EQ(index.Contains(x), BruteContains(index, x)) << max_cells;
+    }
+  }
+}
+
+// An index given the previous step's takes over the cells of regions that moved up or down the
+// list (a seed before them blocked or unblocked) and equals the index built afresh.
+TEST(RegionIndex, PreviousIndexRegionsTakenOverWhereverTheyMoved) {
+  const auto& b = test::SquareLoop();
+  RegionIndexOptions o;
+  o.robot_radius = 0.05;
+  const RegionIndex first(b.map.regions, o);
+  std::vector<Region> moved = b.map.regions;
+  Region extra = moved[5];
+  extra.polytope = Polytope(extra.polytope.A(), extra.polytope.b().array() + 0.01);
+  extra.vertices.clear();
+  moved.insert(moved.begin() + 3, extra);  // every region from 3 on one place later
+  moved.erase(moved.begin() + 40);         // and from 40 on back where it was
+  const RegionIndex live(moved, o, first), fresh(moved, o);
+  EXPECT_GE(live.num_reused(), first.num_usable() - 2);
+  ASSERT_EQ(live.cell_size(), fresh.cell_size());
+  ASSERT_EQ(live.num_cells(), fresh.num_cells());
+  ASSERT_EQ(live.num_entries(), fresh.num_entries());
+  std::mt19937_64 rng(13);
+  Eigen::AlignedBox3d box = fresh.bounds();
+  box.extend(box.min() - Vec3::Constant(0.3));
+  box.extend(box.max() + Vec3::Constant(0.3));
+  for (int k = 0; k < 5000; ++k) {
+    Vec3 x = Uniform(&rng, box);
+    if (k % 4 == 0) {  // on a cell boundary
+      x.x() = fresh.cell_size() * std::round(x.x() / fresh.cell_size());
+    }
+    const Vec3 y = Uniform(&rng, box);
+    ASSERT_EQ(live.Find(x), fresh.Find(x));
+    ASSERT_EQ(live.Candidates(x), fresh.Candidates(x));
+    ASSERT_EQ(live.Cover(x, y).t, fresh.Cover(x, y).t);
+  }
+  EXPECT_EQ(live.Find(fresh.bounds().max()), fresh.Find(fresh.bounds().max()));
 }
 
 }  // namespace

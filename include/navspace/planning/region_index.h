@@ -34,7 +34,9 @@ struct RegionIndexOptions {
   double robot_radius = 0.0;
   /// Grid cell, map units. nullopt: auto, a sixth of the median smallest side of the regions'
   /// boxes rounded down to a power of 2^(1/4) (so that it stays put while a live map
-  /// changes), coarsened by 1.25 until the grid has at most `max_cells` cells.
+  /// changes), coarsened by 1.25 until the grid has at most `max_cells` cells. The grid is
+  /// anchored at multiples of the cell, which can leave 2 cells an axis however coarse: it has
+  /// at most max(max_cells, 8).
   std::optional<double> cell_size;
   /// Upper bound on the number of grid cells, [1, 2^26].
   long max_cells = 1L << 21;
@@ -78,9 +80,9 @@ class RegionIndex {
   /// skipped (see num_usable()), not an error.
   explicit RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options = {});
   /// The same index, taking over from `previous` (an index of an earlier step of an incremental
-  /// build, with the same robot radius) the per-region work (the interior check, the box) of
-  /// every region whose polytope is the same at the same position: equal to the index built
-  /// without it.
+  /// build, with the same robot radius) the per-region work (the interior check, the box, and
+  /// where the cell size is the same the region's grid cells) of every region whose polytope is
+  /// one of previous's at the same index or up to 8 away: equal to the index built without it.
   RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
               const RegionIndex& previous);
 
