@@ -74,12 +74,14 @@ const char* StatusName(PlanStatus status) {
 }
 
 std::shared_ptr<RegionIndex> MakeIndex(const Map& map, double robot_radius,
-                                       std::optional<double> cell_size, long max_cells) {
+                                       std::optional<double> cell_size, long max_cells,
+                                       std::shared_ptr<const RegionIndex> previous = nullptr) {
   RegionIndexOptions o;
   o.robot_radius = robot_radius;
   o.cell_size = cell_size;
   o.max_cells = max_cells;
   py::gil_scoped_release release;
+  if (previous) return std::make_shared<RegionIndex>(map.map.regions, o, *previous);
   return std::make_shared<RegionIndex>(map.map.regions, o);
 }
 
@@ -91,7 +93,12 @@ void BindIndex(py::module_& m) {
       "a scalar or an (N,) array; a non-finite point is in no region. Thread safe.")
       .def(py::init(&MakeIndex), py::arg("map"), py::arg("robot_radius") = 0.0,
            py::arg("cell_size") = py::none(), py::arg("max_cells") = 1L << 21,
-           "Erodes every region by robot_radius (a sphere robot becomes a point).")
+           py::arg("previous") = py::none(),
+           "Erodes every region by robot_radius (a sphere robot becomes a point). previous: the "
+           "index of an earlier step of a live map, whose work for unchanged regions is taken "
+           "over (the same index as without it).")
+      .def_property_readonly("num_reused", &RegionIndex::num_reused,
+                             "Regions whose grid cells were taken over from previous.")
       .def("__len__", &RegionIndex::size)
       .def_property_readonly("num_usable", &RegionIndex::num_usable,
                              "Regions with an interior after erosion.")

@@ -148,6 +148,14 @@ def test_incremental_builder_equals_batch(world):
     fresh = navspace.RegionGraph(b.map, index)
     np.testing.assert_array_equal(graph.edges, fresh.edges)
     np.testing.assert_array_equal(graph.edge_points, fresh.edge_points)
+    # An index given the last one takes its regions over and answers as a fresh one.
+    again = navspace.RegionIndex(b.map, robot_radius=0.05, previous=index)
+    assert again.num_reused == index.num_usable > 0 and index.num_reused == 0
+    lo, hi = index.bounds
+    states = lo + (hi - lo) * np.random.default_rng(3).random((2000, 3))
+    np.testing.assert_array_equal(again.find(states), index.find(states))
+    other = navspace.RegionIndex(b.map, robot_radius=0.1, previous=index)
+    assert other.num_reused == 0  # another radius: nothing to take over
 
 
 def test_incremental_keyframes_with_defaults(world):
