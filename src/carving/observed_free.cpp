@@ -267,6 +267,12 @@ RayResult TraceRay(const Vec3& a, const Vec3& b, double cell, const OccupiedCell
   return result;
 }
 
+// A column key's slot in the open-addressing tables below.
+size_t ColumnHash(long long k) {
+  const std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ULL;
+  return static_cast<size_t>(h ^ (h >> 31));
+}
+
 // The columns one point's rays cross, each once, with up to two different viewpoints of those
 // rays, in the order first crossed: an open-addressing table cleared per point by a stamp.
 class PointColumns {
@@ -285,7 +291,7 @@ class PointColumns {
   void Add(long long column, int viewer) {
     if (2 * (entries_.size() + 1) > slots_.size()) Grow();
     const size_t mask = slots_.size() - 1;
-    for (size_t i = Hash(column) & mask;; i = (i + 1) & mask) {
+    for (size_t i = ColumnHash(column) & mask;; i = (i + 1) & mask) {
       Slot& s = slots_[i];
       if (s.stamp != stamp_) {
         s = {column, stamp_, static_cast<int>(entries_.size())};
@@ -307,17 +313,13 @@ class PointColumns {
     std::uint32_t stamp = 0;
     int entry = 0;
   };
-  static size_t Hash(long long k) {
-    std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ULL;
-    return static_cast<size_t>(h ^ (h >> 31));
-  }
   void Grow() {
     slots_.assign(std::max<size_t>(1024, 2 * slots_.size()), Slot{});
     ++stamp_;
     if (stamp_ == 0) stamp_ = 1;
     const size_t mask = slots_.size() - 1;
     for (size_t e = 0; e < entries_.size(); ++e) {
-      size_t i = Hash(entries_[e].column) & mask;
+      size_t i = ColumnHash(entries_[e].column) & mask;
       while (slots_[i].stamp == stamp_) i = (i + 1) & mask;
       slots_[i] = {entries_[e].column, stamp_, static_cast<int>(e)};
     }
@@ -341,7 +343,7 @@ class ColumnSet {
   bool Insert(long long column) {
     if (2 * (size_ + 1) > slots_.size()) Grow();
     const size_t mask = slots_.size() - 1;
-    for (size_t i = Hash(column) & mask;; i = (i + 1) & mask) {
+    for (size_t i = ColumnHash(column) & mask;; i = (i + 1) & mask) {
       if (slots_[i] == column) return false;
       if (slots_[i] == kEmpty) {
         slots_[i] = column;
@@ -353,10 +355,6 @@ class ColumnSet {
 
  private:
   static constexpr long long kEmpty = std::numeric_limits<long long>::min();
-  static size_t Hash(long long k) {
-    const std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ULL;
-    return static_cast<size_t>(h ^ (h >> 29));
-  }
   void Grow() {
     std::vector<long long> old(2 * slots_.size(), kEmpty);
     old.swap(slots_);
@@ -807,14 +805,19 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     for (size_t k = 0; k < std::min(trajectory.size(), before->cameras.size()); ++k) {
       moved[k] = trajectory[k].position != before->cameras[k];
     }
+    // The point's entry in `before` where it was kept there at the same position, else null.
+    auto stayed = [&](int point) -> const CarveState::Entry* {
+      if (static_cast<size_t>(point) >= before->entry_of.size()) return nullptr;
+      const int e = before->entry_of[point];
+      if (e < 0) return nullptr;
+      const CarveState::Entry& entry = before->entries[static_cast<size_t>(e)];
+      return entry.x == map.points[point] ? &entry : nullptr;
+    };
     // A cell can only have become occupied by a point kept now that was not, or has moved.
     std::vector<long long> new_columns;
     {
       for (const int point : kept) {
-        const bool stayed = static_cast<size_t>(point) < before->entry_of.size() &&
-                            before->entry_of[point] >= 0 &&
-                            before->entries[before->entry_of[point]].x == map.points[point];
-        if (stayed) continue;
+        if (stayed(point) != nullptr) continue;
         const Vec3 g = local(map.points[point]);
         if (!WithinGrid(g, cell)) continue;
         const Cell c = CellOf(g, cell);
@@ -840,11 +843,9 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     };
     internal::ParallelFor(n_kept, internal::ResolveThreads(options.num_threads), [&](size_t k) {
       const int point = kept[k];
-      if (static_cast<size_t>(point) >= before->entry_of.size()) return;
-      const int e = before->entry_of[point];
-      if (e < 0) return;
-      const CarveState::Entry& entry = before->entries[static_cast<size_t>(e)];
-      if (entry.x != map.points[point]) return;
+      const CarveState::Entry* was = stayed(point);
+      if (was == nullptr) return;
+      const CarveState::Entry& entry = *was;
       const int n_viewers = first[point + 1] - first[point];
       if (n_viewers != static_cast<int>(entry.viewers[1] - entry.viewers[0])) return;
       for (int v = 0; v < n_viewers; ++v) {
@@ -1017,10 +1018,11 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
     next.entries.reserve(n_kept);
     next.marks.reserve(n_marks);
   }
-  auto append = [](auto* to, const auto* from, const auto* end) {
-    const auto at = static_cast<std::uint32_t>(to->size());
+  // Appends [from, end) to *to and sets range to where it went.
+  auto append = [](auto* to, const auto* from, const auto* end, std::uint32_t range[2]) {
+    range[0] = static_cast<std::uint32_t>(to->size());
     to->insert(to->end(), from, end);
-    return std::array<std::uint32_t, 2>{at, static_cast<std::uint32_t>(to->size())};
+    range[1] = static_cast<std::uint32_t>(to->size());
   };
   for (size_t c = 0; c < chunks.size(); ++c) {
     const ChunkResult& r = chunks[c];
@@ -1033,53 +1035,49 @@ ObservedFreeMap BuildObservedFree(const MapPoints& map, const std::vector<int>& 
       const int point = kept[k];
       CarveState::Entry entry;
       entry.x = map.points[point];
+      // The point's columns, outside columns and blockers: the last carve's, or traced now.
+      const CarveState::Mark *marks_begin, *marks_end;
+      const long long *outside_begin, *outside_end;
+      const CarveState::Cell *blockers_begin, *blockers_end;
       if (reuse[k]) {
-        const CarveState::Entry& e = before->entries[before->entry_of[point]];
+        const CarveState& b = *before;
+        const CarveState::Entry& e = b.entries[b.entry_of[point]];
         entry.rays = e.rays;
         entry.blocked = e.blocked;
         entry.too_short = e.too_short;
-        add_marks(before->marks.data() + e.marks[0], before->marks.data() + e.marks[1]);
-        if (keep) {
-          const auto& b = *before;
-          const auto mk =
-              append(&next.marks, b.marks.data() + e.marks[0], b.marks.data() + e.marks[1]);
-          const auto ou = append(&next.outside, b.outside.data() + e.outside[0],
-                                 b.outside.data() + e.outside[1]);
-          const auto bl = append(&next.blockers, b.blockers.data() + e.blockers[0],
-                                 b.blockers.data() + e.blockers[1]);
-          std::copy(mk.begin(), mk.end(), entry.marks);
-          std::copy(ou.begin(), ou.end(), entry.outside);
-          std::copy(bl.begin(), bl.end(), entry.blockers);
-        }
+        marks_begin = b.marks.data() + e.marks[0];
+        marks_end = b.marks.data() + e.marks[1];
+        outside_begin = b.outside.data() + e.outside[0];
+        outside_end = b.outside.data() + e.outside[1];
+        blockers_begin = b.blockers.data() + e.blockers[0];
+        blockers_end = b.blockers.data() + e.blockers[1];
         ++next.reused;
       } else {
         const ChunkResult::Traced& t = r.traced[traced++];
         entry.rays = t.rays;
         entry.blocked = t.blocked;
         entry.too_short = t.too_short;
-        add_marks(r.marks.data() + marks, r.marks.data() + t.marks_end);
-        if (keep) {
-          const auto mk = append(&next.marks, r.marks.data() + marks, r.marks.data() + t.marks_end);
-          const auto ou =
-              append(&next.outside, r.outside.data() + outside, r.outside.data() + t.outside_end);
-          const auto bl = append(&next.blockers, r.blockers.data() + blockers,
-                                 r.blockers.data() + t.blockers_end);
-          std::copy(mk.begin(), mk.end(), entry.marks);
-          std::copy(ou.begin(), ou.end(), entry.outside);
-          std::copy(bl.begin(), bl.end(), entry.blockers);
-        }
+        marks_begin = r.marks.data() + marks;
+        marks_end = r.marks.data() + t.marks_end;
+        outside_begin = r.outside.data() + outside;
+        outside_end = r.outside.data() + t.outside_end;
+        blockers_begin = r.blockers.data() + blockers;
+        blockers_end = r.blockers.data() + t.blockers_end;
         marks = t.marks_end;
         outside = t.outside_end;
         blockers = t.blockers_end;
         ++next.traced;
       }
+      add_marks(marks_begin, marks_end);
       report.rays += entry.rays;
       report.rays_blocked += entry.blocked;
       report.rays_too_short += entry.too_short;
       if (keep) {
-        const auto vw =
-            append(&next.viewers, viewer.data() + first[point], viewer.data() + first[point + 1]);
-        std::copy(vw.begin(), vw.end(), entry.viewers);
+        append(&next.marks, marks_begin, marks_end, entry.marks);
+        append(&next.outside, outside_begin, outside_end, entry.outside);
+        append(&next.blockers, blockers_begin, blockers_end, entry.blockers);
+        append(&next.viewers, viewer.data() + first[point], viewer.data() + first[point + 1],
+               entry.viewers);
         next.entry_of[point] = static_cast<int>(next.entries.size());
         next.entries.push_back(entry);
       }

@@ -117,10 +117,8 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   if (options.cell_size) {
     cell_ = *options.cell_size;
   } else {
-    const double sixth = Median(smallest_sides) / 6.0;
-    cell_ = sixth > 0.0 && std::isfinite(sixth)
-                ? std::exp2(std::floor(4.0 * std::log2(sixth)) / 4.0)
-                : extent.maxCoeff() / 64.0;
+    // A sixth that is 0 or not finite comes out 0, infinite or NaN: the line below then.
+    cell_ = std::exp2(std::floor(4.0 * std::log2(Median(smallest_sides) / 6.0)) / 4.0);
   }
   if (!(cell_ > 0.0) || !std::isfinite(cell_)) cell_ = extent.maxCoeff() / 64.0;
   auto grid = [&](double c, long long* origin, Eigen::Array3i* dims) {
@@ -270,16 +268,21 @@ RegionIndex::RegionIndex(const std::vector<Region>& regions, const RegionIndexOp
   }
 }
 
-long RegionIndex::CellOf(const Vec3& x) const {
-  if (num_usable_ == 0) return -1;
-  long c[3];
+bool RegionIndex::CellsOf(const Vec3& x, long c[3]) const {
+  if (num_usable_ == 0) return false;
   for (int k = 0; k < 3; ++k) {
     // The cell as the raster numbers it: floor(x / cell), from the grid's first.
     const double f = std::floor(x[k] / cell_) - static_cast<double>(origin_[k]);
-    if (!(f >= 0.0)) return -1;  // below the grid, or NaN
-    if (!(f < dims_[k])) return -1;
+    if (!(f >= 0.0)) return false;  // below the grid, or NaN
+    if (!(f < dims_[k])) return false;
     c[k] = static_cast<long>(f);
   }
+  return true;
+}
+
+long RegionIndex::CellOf(const Vec3& x) const {
+  long c[3];
+  if (!CellsOf(x, c)) return -1;
   return c[0] + static_cast<long>(dims_.x()) * (c[1] + static_cast<long>(dims_.y()) * c[2]);
 }
 
@@ -359,18 +362,16 @@ bool RegionIndex::SegmentInside(const Vec3& p, const Vec3& q) const {
 
 double RegionIndex::Reach(const Vec3& p, const Vec3& q, bool* start_inside) const {
   *start_inside = false;
-  const long first = CellOf(p);
-  if (first < 0 || Find(p) < 0) return 0.0;
+  long first[3];
+  if (!CellsOf(p, first) || Find(p) < 0) return 0.0;
   *start_inside = true;
   // Walk the cells the segment crosses (Amanatides-Woo). Within a cell, a region's part of the
   // segment is cut by the planes that cross the cell only (its other faces hold the whole
   // cell), so each listed region gives one exact interval cheaply; the covered prefix grows
   // through them, and a cell whose portion it cannot cover ends it.
   const Vec3 d = q - p;
-  Eigen::Array3i c;
-  for (int k = 0; k < 3; ++k) {
-    c[k] = static_cast<int>(std::floor(p[k] / cell_) - static_cast<double>(origin_[k]));
-  }
+  Eigen::Array3i c(static_cast<int>(first[0]), static_cast<int>(first[1]),
+                   static_cast<int>(first[2]));
   Eigen::Array3i step;
   Eigen::Array3d t_max, t_delta;
   for (int k = 0; k < 3; ++k) {

@@ -140,7 +140,8 @@ class RegionIndex {
  private:
   RegionIndex(const std::vector<Region>& regions, const RegionIndexOptions& options,
               const RegionIndex* previous);
-  long CellOf(const Vec3& x) const;  // -1 outside the grid
+  bool CellsOf(const Vec3& x, long c[3]) const;  // per axis; false outside the grid
+  long CellOf(const Vec3& x) const;              // -1 outside the grid
   // The raw end of the covered prefix (no rounding step-back); *start_inside false if p is out.
   double Reach(const Vec3& p, const Vec3& q, bool* start_inside) const;
   // x (in entry e's cell) against the planes of e's region that cross the cell; the region's
