@@ -19,6 +19,63 @@ namespace {
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
+// The factors A = L D L^T (L unit lower triangular, D diagonal) of a symmetric positive definite
+// N x N matrix, from its lower triangle, and solves with them. Loops of fixed length the
+// compiler unrolls, and no square roots on the chain of dependent steps: at N = 9, Eigen's LLT
+// (its blocked code's unblocked kernel and its triangular solves, with run-time lengths) took as
+// long as the Hessian's sums over a few dozen faces.
+template <int N>
+class FixedLdlt {
+ public:
+  // False where the matrix is not positive definite (or not finite).
+  bool Compute(const Eigen::Matrix<double, N, N>& A) {
+    for (int j = 0; j < N; ++j) {
+      double ld[N];  // L(j, k) D(k)
+      double d = A(j, j);
+      for (int k = 0; k < j; ++k) {
+        ld[k] = L_[j][k] * d_[k];
+        d -= L_[j][k] * ld[k];
+      }
+      if (!(d > 0.0) || !(d < std::numeric_limits<double>::infinity())) return false;
+      d_[j] = d;
+      inv_[j] = 1.0 / d;
+      for (int i = j + 1; i < N; ++i) {
+        double s = A(i, j);
+        for (int k = 0; k < j; ++k) s -= L_[i][k] * ld[k];
+        L_[i][j] = s * inv_[j];
+      }
+    }
+    return true;
+  }
+  // A^-1 b.
+  Eigen::Matrix<double, N, 1> Solve(const Eigen::Matrix<double, N, 1>& b) const {
+    double y[N];
+    for (int i = 0; i < N; ++i) {
+      double s = b(i);
+      for (int k = 0; k < i; ++k) s -= L_[i][k] * y[k];
+      y[i] = s;
+    }
+    Eigen::Matrix<double, N, 1> x;
+    for (int i = N - 1; i >= 0; --i) {
+      double s = y[i] * inv_[i];
+      for (int k = i + 1; k < N; ++k) s -= L_[k][i] * x(k);
+      x(i) = s;
+    }
+    return x;
+  }
+  // det A.
+  double Determinant() const {
+    double p = 1.0;
+    for (int i = 0; i < N; ++i) p *= d_[i];
+    return p;
+  }
+
+ private:
+  double L_[N][N];
+  double d_[N];
+  double inv_[N];
+};
+
 // Unknowns x = (C00, C11, C22, C01, C02, C12, d0, d1, d2).
 Mat3 UnpackC(const Vec9& x) {
   Mat3 C;
@@ -52,11 +109,9 @@ class Barrier {
 
   // +inf outside the domain.
   double Value(const Vec9& x, double t) const {
-    const Mat3 C = UnpackC(x);
-    const Eigen::LLT<Mat3> llt(C);
-    if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-    const Mat3& L = llt.matrixL();
-    const double log_det = 2.0 * std::log(L(0, 0) * L(1, 1) * L(2, 2));
+    FixedLdlt<3> ldlt;
+    if (!ldlt.Compute(UnpackC(x))) return std::numeric_limits<double>::infinity();
+    const double log_det = std::log(ldlt.Determinant());
     if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
     // sum log q_i as the log of a product kept in range: each q_i split into mantissa in
     // [1, 2) and exponent (from its bits), the mantissas multiplied in groups of 16 (below
@@ -91,8 +146,8 @@ class Barrier {
     return -t * log_det - sum_log;
   }
 
-  // Gradient g and Hessian H of f_t at x (in the domain), and g0, the gradient of -log det C
-  // alone (for the central-path tangent).
+  // Gradient g and Hessian H of f_t at x (in the domain; H's lower triangle only), and g0, the
+  // gradient of -log det C alone (for the central-path tangent).
   void Derivatives(const Vec9& x, double t, Vec9* g, Mat9* H, Vec9* g0) const {
     const Mat3 C = UnpackC(x);
     const Mat3 Q = C.inverse();
@@ -169,7 +224,6 @@ class Barrier {
     for (int c = 0; c < 3; ++c) {
       for (int r = c; r < 3; ++r) (*H)(6 + r, 6 + c) -= S[r][c];
     }
-    *H = H->selfadjointView<Eigen::Lower>();
   }
 
  private:
@@ -340,11 +394,13 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
     // then skips the early stages.
     barrier.Derivatives(x, 1.0, &g, &H, &g0);
-    const Eigen::LLT<Mat9> llt(H);
-    const Vec9 gb = g - g0;
-    const Vec9 h0 = llt.solve(g0);
-    const double t_best = -gb.dot(h0) / g0.dot(h0);
-    if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
+    FixedLdlt<9> ldlt;
+    if (ldlt.Compute(H)) {
+      const Vec9 gb = g - g0;
+      const Vec9 h0 = ldlt.Solve(g0);
+      const double t_best = -gb.dot(h0) / g0.dot(h0);
+      if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
+    }
   }
   // The objective at (x, t) where known: the accepted trial's, or the predictor's best.
   double fx = 0.0;
@@ -356,13 +412,12 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     bool centred = false;
     // Unknown (no bound) until a Newton step of this stage computes it.
     double decrement2 = std::numeric_limits<double>::infinity();
-    Eigen::LLT<Mat9> llt;
+    FixedLdlt<9> ldlt;
     while (iterations < options.max_newton_iterations) {
       barrier.Derivatives(x, t, &g, &H, &g0);
-      llt.compute(H);
       ++iterations;
-      if (llt.info() != Eigen::Success) break;  // Hessian lost definiteness: give up honestly
-      const Vec9 step = -llt.solve(g);
+      if (!ldlt.Compute(H)) break;  // Hessian lost definiteness: give up honestly
+      const Vec9 step = -ldlt.Solve(g);
       decrement2 = -g.dot(step);
       if (!step.allFinite() || !(decrement2 >= 0.0)) break;
       if (decrement2 / 2.0 <= centring) {
@@ -421,7 +476,7 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
     // take the one with the lowest barrier objective at t' (none if staying is better); the
     // corrector then starts close to the next centre.
     const double t_next = std::min(kMu * t, t_final);
-    const Vec9 jump = t * (1.0 - t / t_next) * (-llt.solve(g0));
+    const Vec9 jump = t * (1.0 - t / t_next) * (-ldlt.Solve(g0));
     if (jump.allFinite()) {
       double best = barrier.Value(x, t_next);
       double best_alpha = 0.0;
