@@ -140,6 +140,53 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
   for (int i : change.added_kept) {
     if (inside(points[i])) added.push_back(i);
   }
+  SeedProblem out;
+  out.origin = origin;
+  out.path_length = seeds[s].path_length;
+  out.has_next = has_next;
+  out.next = q.next;
+  const size_t in_reach = q.in_reach.size() - removed.size() + added.size();
+  out.in_reach.resize(in_reach);
+  // Where q held k nearest and no added point comes before its k-th by (distance, index), the k
+  // nearest stay q's (and in q's order), and the added points join the rest: the usual case on a
+  // map whose new keyframe sees another part than a seed's nearest (a seed's nearest then cost a
+  // distance each, not a selection and two sorts of them).
+  bool same_nearest = kq == nearest_ordered && kq > 0;
+  if (same_nearest && !added.empty()) {
+    double kth_d2 = -1.0;
+    int kth = -1;
+    for (auto it = near_begin; it != near_end; ++it) {
+      const double d2 = (points[*it] - origin).squaredNorm();
+      if (d2 > kth_d2 || (d2 == kth_d2 && *it > kth)) {
+        kth_d2 = d2;
+        kth = *it;
+      }
+    }
+    for (int i : added) {
+      const double d2 = (points[i] - origin).squaredNorm();
+      if (d2 < kth_d2 || (d2 == kth_d2 && i < kth)) {
+        same_nearest = false;
+        break;
+      }
+    }
+  }
+  if (same_nearest) {
+    std::copy(near_begin, near_end, out.in_reach.begin());
+    // The rest by index: q's rest without the removed, merged with the added (ascending).
+    size_t w = kq;
+    auto a = added.begin();
+    for (auto it = near_end; it != q.in_reach.end(); ++it) {
+      if (!removed.empty() && std::binary_search(removed.begin(), removed.end(), *it)) continue;
+      while (a != added.end() && *a < *it) out.in_reach[w++] = *a++;
+      out.in_reach[w++] = *it;
+    }
+    while (a != added.end()) out.in_reach[w++] = *a++;
+    if (walls.tree.size() > 0) {
+      out.walls_in_reach = WallsInReachSince(q.walls_in_reach, change, origin, reach, walls);
+    }
+    *p = std::move(out);
+    return true;
+  }
   // The k nearest by (distance, index), as MakeSeedProblem's cut takes them: among q's k
   // nearest and the added points (every other point in reach lies beyond q's k-th).
   struct Candidate {
@@ -155,7 +202,6 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
     candidates.push_back({(points[*it] - origin).squaredNorm(), *it});
   }
   for (int i : added) candidates.push_back({(points[i] - origin).squaredNorm(), i});
-  const size_t in_reach = q.in_reach.size() - removed.size() + added.size();
   const size_t k = std::min(in_reach, nearest_ordered);
   if (k < candidates.size()) {
     std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
@@ -164,12 +210,6 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
   auto by_index = [](const Candidate& a, const Candidate& b) { return a.index < b.index; };
   std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), by_index);
   std::sort(candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end(), by_index);
-  SeedProblem out;
-  out.origin = origin;
-  out.path_length = seeds[s].path_length;
-  out.has_next = has_next;
-  out.next = q.next;
-  out.in_reach.resize(in_reach);
   for (size_t t = 0; t < k; ++t) out.in_reach[t] = candidates[t].index;
   // The rest by index: q's rest without the removed, merged with the candidates left out.
   size_t w = k, c = k;
