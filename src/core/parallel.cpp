@@ -5,6 +5,9 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <map>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -37,12 +40,40 @@ void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& b
   for (std::thread& t : threads) t.join();
   return;
 #endif
-  tbb::task_arena arena(num_threads);
-  arena.execute([&] {
+  auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const auto& range) {
       for (size_t i = range.begin(); i != range.end(); ++i) body(i);
     });
-  });
+  };
+  // An arena per thread count, kept: making one costs 25 to 70 us (a live update calls this a few
+  // dozen times), entering a kept one under 3. A call that finds it in use (another thread's
+  // call, or one nested in it) makes its own, as every call did before, so concurrent callers
+  // never share their threads.
+  struct Kept {
+    explicit Kept(int threads) : arena(threads) {}
+    tbb::task_arena arena;
+    std::atomic<bool> in_use{false};
+  };
+  static std::mutex mutex;
+  static auto* kept = new std::map<int, Kept*>();  // never freed: no order of destruction at exit
+  Kept* k = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    Kept*& slot = (*kept)[num_threads];
+    if (slot == nullptr) slot = new Kept(num_threads);
+    k = slot;
+  }
+  bool expected = false;
+  if (k->in_use.compare_exchange_strong(expected, true)) {
+    struct Release {
+      std::atomic<bool>* flag;
+      ~Release() { flag->store(false); }
+    } release{&k->in_use};
+    k->arena.execute(run);
+    return;
+  }
+  tbb::task_arena arena(num_threads);
+  arena.execute(run);
 }
 
 }  // namespace navspace::internal
