@@ -1,2 +1,3 @@
 navspace_add_test(core_error_policy_test error_policy_test.cpp)
 navspace_add_test(core_kdtree_test kdtree_test.cpp)
+navspace_add_test(core_parallel_test parallel_test.cpp)
