@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -26,18 +27,59 @@ int ResolveThreads(int requested) {
 #endif
 #endif
 
+namespace {
+
+// The arena kept for a thread count, and whether a call is in it.
+struct KeptArena {
+  explicit KeptArena(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+  std::atomic<bool> in_use{false};
+};
+
+KeptArena* KeptArenaOf(int num_threads) {
+  // Never freed, the lock neither: no order of destruction at exit (TBB's own teardown).
+  static auto* mutex = new std::mutex();
+  static auto* kept = new std::map<int, KeptArena*>();
+  const std::lock_guard<std::mutex> lock(*mutex);
+  KeptArena*& slot = (*kept)[num_threads];
+  if (slot == nullptr) slot = new KeptArena(num_threads);
+  return slot;
+}
+
+}  // namespace
+
+bool KeptArenaInUse(int num_threads) {
+  return KeptArenaOf(ResolveThreads(num_threads))->in_use.load();
+}
+
+int ArenaConcurrency() {
+#ifdef NAVSPACE_TSAN
+  return 0;
+#else
+  return tbb::this_task_arena::max_concurrency();
+#endif
+}
+
 void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body) {
   num_threads = ResolveThreads(num_threads);
 #ifdef NAVSPACE_TSAN
   const size_t workers = std::min<size_t>(static_cast<size_t>(num_threads), n);
   std::vector<std::thread> threads;
+  std::vector<std::exception_ptr> errors(workers);
   threads.reserve(workers);
   for (size_t w = 0; w < workers; ++w) {
     threads.emplace_back([&, w] {
-      for (size_t i = w * n / workers; i < (w + 1) * n / workers; ++i) body(i);
+      try {
+        for (size_t i = w * n / workers; i < (w + 1) * n / workers; ++i) body(i);
+      } catch (...) {
+        errors[w] = std::current_exception();  // thrown on to the caller, as TBB does
+      }
     });
   }
   for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
   return;
 #endif
   auto run = [&] {
@@ -49,20 +91,7 @@ void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& b
   // dozen times), entering a kept one under 3. A call that finds it in use (another thread's
   // call, or one nested in it) makes its own, as every call did before, so concurrent callers
   // never share their threads.
-  struct Kept {
-    explicit Kept(int threads) : arena(threads) {}
-    tbb::task_arena arena;
-    std::atomic<bool> in_use{false};
-  };
-  static std::mutex mutex;
-  static auto* kept = new std::map<int, Kept*>();  // never freed: no order of destruction at exit
-  Kept* k = nullptr;
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    Kept*& slot = (*kept)[num_threads];
-    if (slot == nullptr) slot = new Kept(num_threads);
-    k = slot;
-  }
+  KeptArena* k = KeptArenaOf(num_threads);
   bool expected = false;
   if (k->in_use.compare_exchange_strong(expected, true)) {
     struct Release {

@@ -13,7 +13,15 @@ namespace navspace::internal {
 /// `requested` threads, or all hardware threads for 0.
 int ResolveThreads(int requested);
 
-/// Calls body(i) for i in [0, n) on `num_threads` threads (0: all hardware threads).
+/// Calls body(i) for i in [0, n) on `num_threads` threads (0: all hardware threads). An exception
+/// from a body reaches the caller (the first, where several threw) once the loop has stopped.
+/// Runs in a TBB task arena kept for the thread count, or a fresh one where that is in use (by
+/// another thread's call, or one this call is nested in).
 void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body);
+
+/// For tests: whether a call is in the arena kept for `num_threads`, and the thread count of the
+/// arena the caller runs in (0 under ThreadSanitizer's std::thread loops).
+bool KeptArenaInUse(int num_threads);
+int ArenaConcurrency();
 
 }  // namespace navspace::internal

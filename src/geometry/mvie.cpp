@@ -63,11 +63,12 @@ class FixedLdlt {
     }
     return x;
   }
-  // det A.
-  double Determinant() const {
+  // log det A. (The pivots' product stays in range as far as the solver reaches: with C's
+  // entries near 1e+-100 the cones' s^2 - |C a|^2 are at its ends.)
+  double LogDeterminant() const {
     double p = 1.0;
     for (int i = 0; i < N; ++i) p *= d_[i];
-    return p;
+    return std::log(p);
   }
 
  private:
@@ -111,7 +112,7 @@ class Barrier {
   double Value(const Vec9& x, double t) const {
     FixedLdlt<3> ldlt;
     if (!ldlt.Compute(UnpackC(x))) return std::numeric_limits<double>::infinity();
-    const double log_det = std::log(ldlt.Determinant());
+    const double log_det = ldlt.LogDeterminant();
     if (!std::isfinite(log_det)) return std::numeric_limits<double>::infinity();
     // sum log q_i as the log of a product kept in range: each q_i split into mantissa in
     // [1, 2) and exponent (from its bits), the mantissas multiplied in groups of 16 (below

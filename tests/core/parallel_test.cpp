@@ -1,6 +1,7 @@
 // ParallelFor keeps one task arena per thread count and makes a fresh one where that is busy:
-// every index must run exactly once whether calls come one after another, from several threads at
-// once, nested in one another, with other thread counts, or throw.
+// every index must run exactly once, on as many threads as asked, whether calls come one after
+// another, from several threads at once, nested in one another, with other thread counts, or
+// throw; and a throw must leave the kept arena free for the next call.
 #include "core/parallel_internal.h"
 
 #include <gtest/gtest.h>
@@ -13,11 +14,24 @@
 namespace navspace::internal {
 namespace {
 
-// Runs ParallelFor over n indices and checks each ran once.
+// The arena a body runs in has the thread count asked for (not checked under ThreadSanitizer,
+// whose loops run on plain threads).
+bool RightArena(int threads) {
+  const int c = ArenaConcurrency();
+  return c == 0 || c == ResolveThreads(threads);
+}
+
+// Runs ParallelFor over n indices and checks each ran once, in an arena of `threads`.
 void ExpectEachOnce(size_t n, int threads) {
   std::vector<std::atomic<int>> runs(n);
-  ParallelFor(n, threads, [&](size_t i) { runs[i].fetch_add(1); });
+  std::atomic<int> wrong_arena{0};
+  ParallelFor(n, threads, [&](size_t i) {
+    runs[i].fetch_add(1);
+    wrong_arena += !RightArena(threads);
+  });
   for (size_t i = 0; i < n; ++i) ASSERT_EQ(runs[i].load(), 1) << "index " << i << " of " << n;
+  EXPECT_EQ(wrong_arena.load(), 0) << n << " indices on " << threads << " threads";
+  EXPECT_FALSE(KeptArenaInUse(threads)) << "the kept arena stayed taken after the call";
 }
 
 TEST(ParallelFor, EachIndexOnceOneCallAfterAnother) {
@@ -27,39 +41,55 @@ TEST(ParallelFor, EachIndexOnceOneCallAfterAnother) {
 }
 
 TEST(ParallelFor, EachIndexOnceFromThreadsAtOnce) {
-  // Callers on the same thread count at once: one enters the kept arena, the others their own.
+  // Callers on the same thread count at once: one enters the kept arena, the others their own,
+  // each of two threads.
   std::vector<std::thread> callers;
-  std::atomic<int> failures{0};
+  std::atomic<int> failures{0}, wrong_arena{0};
   for (int t = 0; t < 6; ++t) {
     callers.emplace_back([&, t] {
       for (int rep = 0; rep < 50; ++rep) {
         const size_t n = 100 + 37 * static_cast<size_t>(t);
         std::vector<std::atomic<int>> runs(n);
-        ParallelFor(n, 2, [&](size_t i) { runs[i].fetch_add(1); });
+        ParallelFor(n, 2, [&](size_t i) {
+          runs[i].fetch_add(1);
+          wrong_arena += !RightArena(2);
+        });
         for (size_t i = 0; i < n; ++i) failures += runs[i].load() != 1;
       }
     });
   }
   for (std::thread& c : callers) c.join();
   EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(wrong_arena.load(), 0);
+  EXPECT_FALSE(KeptArenaInUse(2));
 }
 
 TEST(ParallelFor, EachIndexOnceNested) {
   const size_t outer = 20, inner = 50;
   std::vector<std::atomic<int>> runs(outer * inner);
+  std::atomic<int> wrong_arena{0};
   ParallelFor(outer, 2, [&](size_t i) {
     // The same thread count nested (the kept arena is busy), and another one.
-    ParallelFor(inner, i % 2 == 0 ? 2 : 3, [&](size_t j) { runs[i * inner + j].fetch_add(1); });
+    const int threads = i % 2 == 0 ? 2 : 3;
+    ParallelFor(inner, threads, [&](size_t j) {
+      runs[i * inner + j].fetch_add(1);
+      wrong_arena += !RightArena(threads);
+    });
+    wrong_arena += !RightArena(2);  // back in the outer loop's arena
   });
   for (size_t k = 0; k < runs.size(); ++k) ASSERT_EQ(runs[k].load(), 1) << "index " << k;
+  EXPECT_EQ(wrong_arena.load(), 0);
+  EXPECT_FALSE(KeptArenaInUse(2));
+  EXPECT_FALSE(KeptArenaInUse(3));
 }
 
-TEST(ParallelFor, AThrowLeavesTheArenaUsable) {
+TEST(ParallelFor, AThrowReachesTheCallerAndFreesTheArena) {
   EXPECT_THROW(ParallelFor(100, 2,
                            [](size_t i) {
                              if (i == 42) throw std::runtime_error("index 42");
                            }),
                std::runtime_error);
+  EXPECT_FALSE(KeptArenaInUse(2)) << "a throw left the kept arena taken";
   ExpectEachOnce(1000, 2);
 }
 

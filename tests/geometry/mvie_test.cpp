@@ -156,6 +156,20 @@ TEST(Mvie, LooseSolveBoundsItsGapAndWarmsAPolish) {
 // the ellipsoid inside, and every answer within its tolerance of the best of them (the gap bound
 // holds). At 1e-9 with many faces the last stage can meet a Newton step without descent at machine
 // precision; its gap bound then decides (such a stop was a failure before: about 1 in 150).
+TEST(Mvie, BoxesFromTinyToHuge) {
+  // The ball of a cube of half side s has log det 3 log s, from 1e-100 to 1e100 (the range the
+  // solver has reached since its Eigen factorisation; beyond it s^2 - |C a|^2 leaves doubles).
+  for (const double s : {1e-100, 1e-50, 1.0, 1e50, 1e100}) {
+    const Vec3 centre = Vec3(3.0, -2.0, 1.0) * s;
+    const Polytope P = Polytope::Box(centre - Vec3::Constant(s), centre + Vec3::Constant(s));
+    const MvieResult r = SolveMvie(P, centre);
+    ASSERT_TRUE(r.converged) << "half side " << s << ": " << r.message;
+    EXPECT_NEAR(r.ellipsoid.LogDet(), 3.0 * std::log(s), 1e-6 * (1.0 + std::abs(std::log(s))))
+        << "half side " << s;
+    EXPECT_LE((r.ellipsoid.d - centre).norm(), 1e-6 * s) << "half side " << s;
+  }
+}
+
 TEST(Mvie, ConvergesOnStretchedPolytopesAtEveryScale) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
