@@ -72,12 +72,15 @@ std::vector<HeightLimit> HeightLimits(const VerticalEstimate& v, const Vec3& ori
 struct ScaleState {
   size_t points = 0;
   std::vector<std::array<double, 10>> nearest;
+  /// The last spread measured.
+  double spread = 0.0;
 };
 /// EstimateScale, its per-point queries on `num_threads` threads; with `state`, the poses'
 /// nearest distances brought up to date from the last call where most points are old (the same
-/// scale either way), and `state` describing these points and poses afterwards.
+/// scale either way), and `state` describing these points and poses afterwards. Without
+/// `measure_spread` (and with a state that has one) the spread is the state's last.
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int num_threads,
-                       ScaleState* state);
+                       ScaleState* state, bool measure_spread = true);
 
 /// A live map keeps the up of its last build while the estimate from everything stays within
 /// HeldUpDegrees(steps) of it: twice the (lower) median angle between its last kUpSteps

@@ -168,7 +168,7 @@ void Insert(std::array<double, kNeighbour>* list, const Vec3& q, const Vec3& p) 
 }  // namespace
 
 MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int num_threads,
-                       ScaleState* state) {
+                       ScaleState* state, bool measure_spread) {
   if (points.empty()) throw InputError("no map points");
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   CheckMapExtent(points, trajectory);
@@ -222,7 +222,9 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int n
     }
     scale.local = Median(std::move(d));
   }
-  {
+  if (!measure_spread && state != nullptr && state->spread > 0.0) {
+    scale.spread = state->spread;
+  } else {
     const Points path = internal::PathPositions(trajectory);
     const double step = std::max(1e-9, 0.25 * scale.local);
     const internal::PathSamples samples = internal::DensifyPath(path, step);
@@ -234,6 +236,7 @@ MapScale EstimateScale(const Points& points, const Trajectory& trajectory, int n
       d[i] = internal::DistanceToPath(path, sample_tree, samples, points[i * stride]);
     });
     scale.spread = Median(std::move(d));
+    if (state != nullptr) state->spread = scale.spread;
   }
   // Degenerate maps (the path runs through coincident points): fall back to the cloud's extent.
   if (!(scale.local > 0.0)) scale.local = fallback;

@@ -415,7 +415,8 @@ VerticalOptions ResolveVerticalOptions(const VerticalOptions& options, const Map
 }
 
 UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const MapScale& scale,
-                      const std::optional<Vec3>& given) {
+                      const std::optional<Vec3>& given,
+                      const std::optional<double>& plane_tolerance) {
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   if (given) {
     VerticalOptions check;
@@ -476,7 +477,8 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
   } else if (camera_ok) {
     out.up = camera_up;
     out.source = "camera axes";
-  } else if (const auto plane = DominantPlaneNormal(points, mean, 0.1 * scale.spread)) {
+  } else if (const auto plane =
+                 DominantPlaneNormal(points, mean, plane_tolerance.value_or(0.1 * scale.spread))) {
     // A straight path without orientations: the dominant plane of the map (floor, road) is
     // taken as the ground, with the path on its upper side.
     out.up = *plane;
@@ -504,7 +506,10 @@ VerticalEstimate EstimateVertical(const Points& points, const Trajectory& trajec
   options.Validate();
   if (trajectory.empty()) throw InputError("the trajectory has no poses");
   VerticalEstimate out;
-  const UpEstimate up = EstimateUp(points, trajectory, scale, options.up);
+  // The dominant plane's tolerance as resolved (0.1 x spread where auto): a live map's fixed
+  // lengths then leave the estimate independent of the spread.
+  const UpEstimate up = EstimateUp(points, trajectory, scale, options.up,
+                                   ResolveVerticalOptions(options, scale).plane_tolerance);
   out.up = up.up;
   out.up_source = up.source;
   Vec3 mean = Vec3::Zero();

@@ -8,6 +8,7 @@
 #include "navspace/world/synthetic_world.h"
 #include "navspace/io/trajectory_reader.h"
 #include "navspace/io/map_reader.h"
+#include "corridor_scene.h"
 #include "incremental_options.h"
 #include "test_util.h"
 
@@ -77,6 +78,41 @@ TEST(IncrementalBuilder, EqualsBatchAfterEveryChunk) {
   // points in their box (replayed).
   EXPECT_GT(reused_total, 0);
   EXPECT_GT(replayed_total, 0);
+}
+
+// A straight corridor without orientations: up comes from the map's dominant plane, whose
+// tolerance is the fixed plane_tolerance (the live map measures the spread, which would set it,
+// only at its first build). Equal to the batch build with the fixed options after every chunk.
+TEST(IncrementalBuilder, DominantPlaneUpEqualsBatch) {
+  const test::CorridorScene s = test::MakeCorridor(9, 3000, 10.0);
+  Trajectory traj = s.trajectory;
+  for (Pose& p : traj) p.orientation = Eigen::Quaterniond::Identity();
+  IncrementalBuilder inc(BuildOptions{}, 20);
+  Points all;
+  Trajectory so_far;
+  std::vector<char> added(s.points.size(), 0);
+  int built = 0;
+  for (size_t start = 0; start < traj.size(); start += 20) {
+    const size_t end = std::min(traj.size(), start + 20);
+    const Trajectory poses(traj.begin() + start, traj.begin() + end);
+    Points pts;
+    for (size_t i = 0; i < s.points.size(); ++i) {
+      if (!added[i] && s.points[i].x() <= traj[end - 1].position.x() + 2.0) {
+        added[i] = 1;
+        pts.push_back(s.points[i]);
+      }
+    }
+    const IncrementalBuilder::Update u = inc.Add(poses, pts);
+    all.insert(all.end(), pts.begin(), pts.end());
+    so_far.insert(so_far.end(), poses.begin(), poses.end());
+    if (!u.built) continue;
+    ++built;
+    SCOPED_TRACE("after pose " + std::to_string(end));
+    EXPECT_EQ(inc.report().vertical.up_source.rfind("dominant plane", 0), 0u)
+        << inc.report().vertical.up_source;
+    ExpectSameMaps(inc.map(), BuildFreeSpace(all, so_far, inc.options()));
+  }
+  EXPECT_GE(built, 3);
 }
 
 // Defaults work: the first keyframes are buffered, then the auto lengths are fixed from them

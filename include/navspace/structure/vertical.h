@@ -149,9 +149,13 @@ struct UpEstimate {
 };
 
 /// @param given an up direction to take as it is (normalized): source "option".
+/// @param plane_tolerance how far from the map's dominant plane a point still lies on it (for a
+///   straight path without orientations), or 0.1 x MapScale::spread where not given (as
+///   ResolveVerticalOptions makes VerticalOptions::plane_tolerance).
 /// @throws InputError if there are no poses; OptionError if `given` is not finite or zero.
 UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const MapScale& scale,
-                      const std::optional<Vec3>& given = std::nullopt);
+                      const std::optional<Vec3>& given = std::nullopt,
+                      const std::optional<double>& plane_tolerance = std::nullopt);
 
 /// @throws InputError if there are no poses; OptionError on bad options.
 /// `options` with the auto lengths as numbers for a map of `scale`, where a floor or ceiling is
