@@ -170,57 +170,51 @@ bool UpdateSeedProblem(const SeedProblem& q, const std::vector<Seed>& seeds, siz
       }
     }
   }
+  // The k nearest first, by index; `joining` then holds the points outside them that join the
+  // rest, ascending.
+  size_t k = kq;
+  const std::vector<int>* joining = &added;
   if (same_nearest) {
     std::copy(near_begin, near_end, out.in_reach.begin());
-    // The rest by index: q's rest without the removed, merged with the added (ascending).
-    size_t w = kq;
-    auto a = added.begin();
-    for (auto it = near_end; it != q.in_reach.end(); ++it) {
-      if (!removed.empty() && std::binary_search(removed.begin(), removed.end(), *it)) continue;
-      while (a != added.end() && *a < *it) out.in_reach[w++] = *a++;
-      out.in_reach[w++] = *it;
+  } else {
+    // The k nearest by (distance, index), as MakeSeedProblem's cut takes them: among q's k
+    // nearest and the added points (every other point in reach lies beyond q's k-th).
+    struct Candidate {
+      double d2;
+      int index;
+      bool operator<(const Candidate& o) const {
+        return d2 < o.d2 || (d2 == o.d2 && index < o.index);
+      }
+    };
+    thread_local std::vector<Candidate> candidates;
+    candidates.clear();
+    for (auto it = near_begin; it != near_end; ++it) {
+      candidates.push_back({(points[*it] - origin).squaredNorm(), *it});
     }
-    while (a != added.end()) out.in_reach[w++] = *a++;
-    if (walls.tree.size() > 0) {
-      out.walls_in_reach = WallsInReachSince(q.walls_in_reach, change, origin, reach, walls);
+    for (int i : added) candidates.push_back({(points[i] - origin).squaredNorm(), i});
+    k = std::min(in_reach, nearest_ordered);
+    if (k < candidates.size()) {
+      std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
+                       candidates.end());
     }
-    *p = std::move(out);
-    return true;
+    auto by_index = [](const Candidate& a, const Candidate& b) { return a.index < b.index; };
+    std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), by_index);
+    std::sort(candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end(), by_index);
+    for (size_t t = 0; t < k; ++t) out.in_reach[t] = candidates[t].index;
+    thread_local std::vector<int> left_out;
+    left_out.clear();
+    for (size_t t = k; t < candidates.size(); ++t) left_out.push_back(candidates[t].index);
+    joining = &left_out;
   }
-  // The k nearest by (distance, index), as MakeSeedProblem's cut takes them: among q's k
-  // nearest and the added points (every other point in reach lies beyond q's k-th).
-  struct Candidate {
-    double d2;
-    int index;
-    bool operator<(const Candidate& o) const {
-      return d2 < o.d2 || (d2 == o.d2 && index < o.index);
-    }
-  };
-  thread_local std::vector<Candidate> candidates;
-  candidates.clear();
-  for (auto it = near_begin; it != near_end; ++it) {
-    candidates.push_back({(points[*it] - origin).squaredNorm(), *it});
-  }
-  for (int i : added) candidates.push_back({(points[i] - origin).squaredNorm(), i});
-  const size_t k = std::min(in_reach, nearest_ordered);
-  if (k < candidates.size()) {
-    std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k),
-                     candidates.end());
-  }
-  auto by_index = [](const Candidate& a, const Candidate& b) { return a.index < b.index; };
-  std::sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), by_index);
-  std::sort(candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end(), by_index);
-  for (size_t t = 0; t < k; ++t) out.in_reach[t] = candidates[t].index;
-  // The rest by index: q's rest without the removed, merged with the candidates left out.
-  size_t w = k, c = k;
+  // The rest by index: q's rest without the removed, merged with the joining points.
+  size_t w = k;
+  auto j = joining->begin();
   for (auto it = near_end; it != q.in_reach.end(); ++it) {
     if (!removed.empty() && std::binary_search(removed.begin(), removed.end(), *it)) continue;
-    while (c < candidates.size() && candidates[c].index < *it) {
-      out.in_reach[w++] = candidates[c++].index;
-    }
+    while (j != joining->end() && *j < *it) out.in_reach[w++] = *j++;
     out.in_reach[w++] = *it;
   }
-  while (c < candidates.size()) out.in_reach[w++] = candidates[c++].index;
+  while (j != joining->end()) out.in_reach[w++] = *j++;
   if (walls.tree.size() > 0) {
     out.walls_in_reach = WallsInReachSince(q.walls_in_reach, change, origin, reach, walls);
   }

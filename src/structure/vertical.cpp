@@ -60,6 +60,10 @@
 namespace navspace {
 namespace {
 
+// The auto plane tolerance over MapScale::spread (ResolveVerticalOptions, and EstimateUp's
+// dominant plane where no tolerance is given).
+constexpr double kPlaneTolerancePerSpread = 0.1;
+
 struct Plane {
   bool found = false;
   double height = 0.0;
@@ -408,7 +412,7 @@ VerticalOptions ResolveVerticalOptions(const VerticalOptions& options, const Map
   VerticalOptions o = options;
   // With floor and ceiling given nothing is fitted: no length is used.
   if (o.floor_height && o.ceiling_height) return o;
-  if (!o.plane_tolerance) o.plane_tolerance = 0.1 * scale.spread;
+  if (!o.plane_tolerance) o.plane_tolerance = kPlaneTolerancePerSpread * scale.spread;
   if (!o.height_cap) o.height_cap = 1.5 * scale.spread;
   if (!o.tile_size && o.local_heights) o.tile_size = 16.0 * *o.plane_tolerance;
   return o;
@@ -477,8 +481,8 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
   } else if (camera_ok) {
     out.up = camera_up;
     out.source = "camera axes";
-  } else if (const auto plane =
-                 DominantPlaneNormal(points, mean, plane_tolerance.value_or(0.1 * scale.spread))) {
+  } else if (const auto plane = DominantPlaneNormal(
+                 points, mean, plane_tolerance.value_or(kPlaneTolerancePerSpread * scale.spread))) {
     // A straight path without orientations: the dominant plane of the map (floor, road) is
     // taken as the ground, with the path on its upper side.
     out.up = *plane;
