@@ -25,7 +25,7 @@ struct StatisticalState {
 /// The origin the statistical filter subtracts before it works in float: the coordinate-wise
 /// median, rounded to a multiple of the largest power of two at most a quarter of the widest
 /// interquartile range (so it stays put while a live map grows, and far maps keep precision).
-Vec3 StatisticalOrigin(const Points& points);
+Vec3 StatisticalOrigin(const Points& points, int num_threads = 1);
 
 /// StatisticalOutlierRemoval; with `state`, the result of the last call on a prefix of `points`
 /// (same mean_k) is brought up to date where that is cheaper (few new points, the same origin),

@@ -14,6 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <numeric>
+#include <utility>
 
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
@@ -29,7 +32,28 @@ double Median(std::vector<double> v) {  // by value: callers keep their order
   return *mid;
 }
 
-struct FloatAdaptor {
+// A part of the cloud with its own kd-tree: the trees of the parts are built in parallel (one
+// tree of 16,000 points took 2.9 ms on one thread, a fifth of the filter on two), and a point's
+// k + 1 nearest are found in its own part, then in each other part whose box is nearer than the
+// (k + 1)-th so far. The same k + 1 smallest distances as one tree: a part is skipped only where
+// none of its points would enter the list (its box's squared distance, rounded as the points'
+// are, is at most any of theirs).
+struct Piece {
+  std::vector<unsigned> index;  // into the cloud
+  std::vector<Eigen::Vector3f> points;
+  Eigen::Vector3f lo, hi;  // the points' box
+
+  float SquaredDistance(const Eigen::Vector3f& q) const {
+    float result = 0.0f;
+    for (int d = 0; d < 3; ++d) {
+      const float diff = q[d] < lo[d] ? q[d] - lo[d] : q[d] > hi[d] ? q[d] - hi[d] : 0.0f;
+      result += diff * diff;
+    }
+    return result;
+  }
+};
+
+struct PieceAdaptor {
   const std::vector<Eigen::Vector3f>& points;
   size_t kdtree_get_point_count() const { return points.size(); }
   float kdtree_get_pt(size_t i, size_t d) const { return points[i][static_cast<int>(d)]; }
@@ -38,6 +62,90 @@ struct FloatAdaptor {
     return false;
   }
 };
+using PieceTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PieceAdaptor>,
+                                        PieceAdaptor, 3, unsigned>;
+
+// The `size` smallest squared distances found so far, ascending, in the caller's array (what
+// nanoflann's KNNResultSet keeps, without the indices, which the filter never reads). Kept
+// across searches of several trees.
+class SmallestSquared {
+ public:
+  SmallestSquared(float* list, size_t size) : list_(list), size_(size) {
+    std::fill(list, list + size, std::numeric_limits<float>::max());
+  }
+  size_t size() const { return count_; }
+  bool full() const { return count_ == size_; }
+  bool addPoint(float d, unsigned) {
+    // A leaf tests its points against the worst distance as it was when the leaf began.
+    if (count_ == size_ && !(d < list_[size_ - 1])) return true;
+    size_t j = count_ < size_ ? count_++ : size_ - 1;
+    for (; j > 0 && list_[j - 1] > d; --j) list_[j] = list_[j - 1];
+    list_[j] = d;
+    return true;
+  }
+  float worstDist() const { return list_[size_ - 1]; }
+
+ private:
+  float* list_;
+  size_t size_, count_ = 0;
+};
+
+// At least this many points in a part: below it one tree is as fast.
+constexpr size_t kMinPiecePoints = 1024;
+
+// The cloud cut in halves, each at the median of a sample along its box's widest axis, until
+// there is a part per thread (a power of two, at most 8).
+std::vector<Piece> SplitIntoPieces(const std::vector<Eigen::Vector3f>& cloud, int num_threads) {
+  const size_t n = cloud.size();
+  size_t parts = 1;
+  while (parts < 8 && 2 * parts <= static_cast<size_t>(std::max(num_threads, 1)) &&
+         n >= 2 * parts * kMinPiecePoints) {
+    parts *= 2;
+  }
+  std::vector<std::vector<unsigned>> sets(1, std::vector<unsigned>(n));
+  std::iota(sets[0].begin(), sets[0].end(), 0u);
+  auto box_of = [&](const std::vector<unsigned>& set, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
+    *lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+    *hi = -*lo;
+    for (const unsigned i : set) {
+      *lo = lo->cwiseMin(cloud[i]);
+      *hi = hi->cwiseMax(cloud[i]);
+    }
+  };
+  while (sets.size() < parts) {
+    std::vector<std::vector<unsigned>> next;
+    bool split = true;
+    for (std::vector<unsigned>& set : sets) {
+      Eigen::Vector3f lo, hi;
+      box_of(set, &lo, &hi);
+      int axis = 0;
+      (hi - lo).maxCoeff(&axis);
+      constexpr size_t kSample = 1024;
+      const size_t stride = std::max<size_t>(1, set.size() / kSample);
+      std::vector<float> sample;
+      for (size_t j = 0; j < set.size(); j += stride) sample.push_back(cloud[set[j]][axis]);
+      const auto mid = sample.begin() + static_cast<std::ptrdiff_t>(sample.size() / 2);
+      std::nth_element(sample.begin(), mid, sample.end());
+      const float cut = *mid;
+      std::vector<unsigned> below, above;
+      for (const unsigned i : set) (cloud[i][axis] < cut ? below : above).push_back(i);
+      split = split && !below.empty() && !above.empty();
+      next.push_back(std::move(below));
+      next.push_back(std::move(above));
+    }
+    if (!split) break;  // a part all on one value: keep the parts as they are
+    sets = std::move(next);
+  }
+  std::vector<Piece> pieces(sets.size());
+  for (size_t p = 0; p < sets.size(); ++p) {
+    box_of(sets[p], &pieces[p].lo, &pieces[p].hi);
+    pieces[p].points.reserve(sets[p].size());
+    for (const unsigned i : sets[p]) pieces[p].points.push_back(cloud[i]);
+    pieces[p].index = std::move(sets[p]);
+  }
+  return pieces;
+}
 
 }  // namespace
 
@@ -48,22 +156,27 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
 
 namespace internal {
 
-Vec3 StatisticalOrigin(const Points& points) {
+Vec3 StatisticalOrigin(const Points& points, int num_threads) {
   const size_t n = points.size();
   Vec3 origin = Vec3::Zero();
   if (n == 0) return origin;
-  double widest = 0.0;
-  std::vector<double> c(n);
-  for (int a = 0; a < 3; ++a) {
-    for (size_t i = 0; i < n; ++i) c[i] = points[i](a);
-    origin(a) = Median(c);
+  // Per axis, in parallel: the median, then the quartiles within the halves it leaves (the
+  // elements before it are no greater, those after no smaller: the same values as over all).
+  Vec3 range = Vec3::Zero();
+  ParallelFor(3, num_threads, [&](size_t a) {
+    std::vector<double> c(n);
+    for (size_t i = 0; i < n; ++i) c[i] = points[i](static_cast<int>(a));
+    const auto mid = c.begin() + static_cast<std::ptrdiff_t>(n / 2);
+    std::nth_element(c.begin(), mid, c.end());
+    origin(a) = *mid;
     const auto q1 = c.begin() + static_cast<std::ptrdiff_t>(n / 4);
     const auto q3 = c.begin() + static_cast<std::ptrdiff_t>((3 * n) / 4);
-    std::nth_element(c.begin(), q1, c.end());
-    const double lo = *q1;
-    std::nth_element(c.begin(), q3, c.end());
-    widest = std::max(widest, *q3 - lo);
-  }
+    std::nth_element(c.begin(), q1, mid);
+    if (q3 != mid) std::nth_element(mid + 1, q3, c.end());
+    range(a) = *q3 - *q1;
+  });
+  double widest = 0.0;
+  for (int a = 0; a < 3; ++a) widest = std::max(widest, range(a));
   if (!(widest > 0.0) || !std::isfinite(widest)) return origin;
   const double step = std::ldexp(1.0, std::ilogb(0.25 * widest));  // a power of two <= widest / 4
   for (int a = 0; a < 3; ++a) origin(a) = step * std::round(origin(a) / step);
@@ -95,7 +208,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   // PCL works in float: subtract an origin near the median first so maps far from the origin
   // keep precision (the centroid would follow a far point away from the map).
   const int n = static_cast<int>(points.size());
-  const Vec3 origin = StatisticalOrigin(points);
+  const Vec3 origin = StatisticalOrigin(points, num_threads);
   std::vector<Eigen::Vector3f> cloud(n);
   for (int i = 0; i < n; ++i) cloud[i] = (points[i] - origin).cast<float>();
   const int k = std::max(1, std::min(mean_k, n - 1));
@@ -138,23 +251,42 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
       distance[i] = MeanDistance(list, k);
     });
   } else {
-    FloatAdaptor adaptor{cloud};
-    using Tree =
-        nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FloatAdaptor>,
-                                            FloatAdaptor, 3, unsigned>;
-    Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(20));
-    tree.buildIndex();
-    // The mean of the k nearest distances (the point itself excluded). In parallel, each point
-    // writing its own slot.
     nearest.assign(static_cast<size_t>(n) * width, 0.0f);
     distance.assign(n, 0.0);
-    auto mean_distances = [&](size_t chunk) {  // one chunk of points in tree order
-      std::vector<unsigned> neighbours(width);
+    const std::vector<Piece> pieces = SplitIntoPieces(cloud, num_threads);
+    const int np = static_cast<int>(pieces.size());
+    std::vector<PieceAdaptor> adaptors;  // the trees hold them by reference
+    adaptors.reserve(np);
+    for (const Piece& piece : pieces) adaptors.push_back(PieceAdaptor{piece.points});
+    std::vector<std::unique_ptr<PieceTree>> trees(np);
+    ParallelFor(np, num_threads, [&](size_t p) {
+      trees[p] = std::make_unique<PieceTree>(3, adaptors[p],
+                                             nanoflann::KDTreeSingleIndexAdaptorParams(20));
+      trees[p]->buildIndex();
+    });
+    // The queries in each tree's order, so consecutive ones share cache: (piece, position).
+    std::vector<std::pair<int, unsigned>> order;
+    order.reserve(n);
+    for (int p = 0; p < np; ++p) {
+      for (const unsigned a : trees[p]->vAcc) order.emplace_back(p, a);
+    }
+    // The mean of the k nearest distances (the point itself excluded): each point's own piece
+    // first, then every other piece whose box is nearer than its k + 1 nearest so far. In
+    // parallel, each point writing its own slot.
+    const nanoflann::SearchParams params(32, 0.0f, false);
+    auto mean_distances = [&](size_t chunk) {
       const size_t end = std::min(static_cast<size_t>(n), (chunk + 1) * kChunk);
       for (size_t a = chunk * kChunk; a < end; ++a) {
-        const unsigned i = tree.vAcc[a];
+        const auto [p, local] = order[a];
+        const unsigned i = pieces[p].index[local];
         float* squared = &nearest[static_cast<size_t>(i) * width];
-        tree.knnSearch(cloud[i].data(), width, neighbours.data(), squared);
+        SmallestSquared result(squared, width);
+        const float* q = cloud[i].data();
+        trees[p]->findNeighbors(result, q, params);
+        for (int o = 0; o < np; ++o) {
+          if (o != p && pieces[o].SquaredDistance(cloud[i]) < result.worstDist())
+            trees[o]->findNeighbors(result, q, params);
+        }
         distance[i] = MeanDistance(squared, k);
       }
     };

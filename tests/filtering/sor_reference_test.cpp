@@ -12,6 +12,7 @@
 #include "navspace/filtering/filters.h"
 #include "navspace/io/map_reader.h"
 #include "navspace/world/synthetic_world.h"
+#include "corridor_scene.h"
 #include "test_util.h"
 
 namespace navspace {
@@ -142,6 +143,29 @@ TEST(StatisticalFilterReference, TiesClustersAndFarMapsAsPclsDistancesWithTheGro
   Points far = pts;
   for (Vec3& p : far) p += Vec3(4.2e5, -1.3e6, 250.0);
   ExpectSameAsReference(far, 20, 1.0);
+}
+
+// With two threads or more the cloud is cut into parts (one per thread, a power of two, at least
+// 1,024 points each), each with its own kd-tree, and a point near a cut finds some of its
+// neighbours across it. Every point's mean distance must be the one tree's to the bit, and the
+// points kept PCL's distances' (a corridor of 20,000 points cut into up to 8 parts, with
+// duplicates: ties at distance 0 on either side of a cut are one side's).
+TEST(StatisticalFilterReference, EveryThreadCountGivesOneTreesDistances) {
+  Points pts = test::MakeCorridor(7, 20000, 10.0).points;
+  for (int i = 0; i < 500; ++i) pts.push_back(pts[static_cast<size_t>(37 * i)]);
+  internal::StatisticalState one;
+  const std::vector<int> kept = internal::StatisticalOutlierRemoval(pts, 20, 1.0, 1, &one);
+  EXPECT_EQ(kept, ReferenceKept(pts, 20, 1.0));
+  for (const int threads : {2, 3, 4, 8}) {
+    internal::StatisticalState state;
+    EXPECT_EQ(internal::StatisticalOutlierRemoval(pts, 20, 1.0, threads, &state), kept)
+        << threads << " threads";
+    ASSERT_EQ(state.distance.size(), one.distance.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < pts.size(); ++i) differ += state.distance[i] != one.distance[i];
+    EXPECT_EQ(differ, 0u) << threads << " threads: points whose mean distance differs";
+    EXPECT_EQ(state.nearest, one.nearest) << threads << " threads";
+  }
 }
 
 }  // namespace
