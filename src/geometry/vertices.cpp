@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -37,10 +36,14 @@ bool IntersectPlanes(const Polytope& P, int i, int j, int k, Vec3* x) {
   return x->allFinite();
 }
 
-// Index of `p` among `points` within `tol` (linear scan: polytopes have tens of vertices).
+// Index of `p` among `points` within `tol` (linear scan: polytopes have tens of vertices), the
+// first such. The squared distance, against tol^2 with a relative allowance, passes every point
+// the norm would, so the norm decides as before, only for the few that pass.
 int FindOrAdd(Points* points, const Vec3& p, double tol) {
+  const double loose = tol * tol * (1.0 + 1e-6);
   for (size_t i = 0; i < points->size(); ++i) {
-    if (((*points)[i] - p).norm() <= tol) return static_cast<int>(i);
+    const Vec3 d = (*points)[i] - p;
+    if (d.squaredNorm() <= loose && d.norm() <= tol) return static_cast<int>(i);
   }
   points->push_back(p);
   return static_cast<int>(points->size()) - 1;
@@ -56,13 +59,16 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
                      std::to_string(slack) + ")");
   }
   std::vector<Point3> dual(m);
-  std::map<std::array<double, 3>, int> face_of_dual;
+  // The face of each dual point, by its coordinates, the first face where two coincide (what a
+  // map's emplace kept): sorted, then found by binary search.
+  std::vector<std::pair<std::array<double, 3>, int>> face_of_dual(m);
   for (int i = 0; i < m; ++i) {
     const Vec3 a = P.A().row(i).transpose();
     const Vec3 y = a / (P.b()(i) - a.dot(interior));
     dual[i] = Point3(y.x(), y.y(), y.z());
-    face_of_dual.emplace(std::array<double, 3>{y.x(), y.y(), y.z()}, i);
+    face_of_dual[i] = {{y.x(), y.y(), y.z()}, i};
   }
+  std::sort(face_of_dual.begin(), face_of_dual.end());
   auto dual_of = [&](int i) { return Vec3(dual[i].x(), dual[i].y(), dual[i].z()); };
   // The hull as an indexed triangle set (outward, counterclockwise): lighter than a halfedge
   // mesh, and all the walk below needs. CGAL 5.5's public overload for it runs quickhull with
@@ -112,7 +118,14 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
   std::vector<int> face_of_vertex(hull_points.size());
   for (size_t v = 0; v < hull_points.size(); ++v) {
     const Point3& p = hull_points[v];
-    face_of_vertex[v] = face_of_dual.at({p.x(), p.y(), p.z()});
+    const std::array<double, 3> key{p.x(), p.y(), p.z()};
+    const auto it = std::lower_bound(face_of_dual.begin(), face_of_dual.end(), key,
+                                     [](const std::pair<std::array<double, 3>, int>& e,
+                                        const std::array<double, 3>& k) { return e.first < k; });
+    if (it == face_of_dual.end() || it->first != key) {
+      throw std::logic_error("ComputePolytopeMesh: a hull vertex is no dual point");
+    }
+    face_of_vertex[v] = it->second;
   }
 
   PolytopeMesh out;
@@ -150,29 +163,43 @@ PolytopeMesh ComputePolytopeMesh(const Polytope& P, const Vec3& interior, double
     size_t after, before;  // the facet's next and previous vertex after v, counterclockwise
     int facet;
   };
-  std::vector<std::vector<Corner>> corners(hull_points.size());
-  for (size_t f = 0; f < hull_triangles.size(); ++f) {
-    const auto& t = hull_triangles[f];
-    for (int c = 0; c < 3; ++c) {
-      corners[t[c]].push_back({t[(c + 1) % 3], t[(c + 2) % 3], static_cast<int>(f)});
+  // The corners of each hull vertex, contiguous: those of v at [first[v], first[v + 1]), in
+  // facet order.
+  const size_t nv = hull_points.size();
+  std::vector<size_t> first(nv + 1, 0);
+  for (const auto& t : hull_triangles) {
+    for (int c = 0; c < 3; ++c) ++first[t[c] + 1];
+  }
+  for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  std::vector<Corner> corners(first[nv]);
+  {
+    std::vector<size_t> fill(first.begin(), first.end() - 1);
+    for (size_t f = 0; f < hull_triangles.size(); ++f) {
+      const auto& t = hull_triangles[f];
+      for (int c = 0; c < 3; ++c) {
+        corners[fill[t[c]]++] = {t[(c + 1) % 3], t[(c + 2) % 3], static_cast<int>(f)};
+      }
     }
   }
   std::vector<std::pair<int, size_t>> by_face;
-  for (size_t v = 0; v < hull_points.size(); ++v) by_face.emplace_back(face_of_vertex[v], v);
+  by_face.reserve(nv);
+  for (size_t v = 0; v < nv; ++v) by_face.emplace_back(face_of_vertex[v], v);
   std::sort(by_face.begin(), by_face.end());
+  std::vector<int> polygon;
   for (const auto& [face, v] : by_face) {
-    const std::vector<Corner>& ring = corners[v];
-    std::vector<int> polygon;
+    const Corner* ring = corners.data() + first[v];
+    const size_t degree = first[v + 1] - first[v];
+    polygon.clear();
     size_t at = 0;
-    for (size_t step = 0; step < ring.size(); ++step) {
+    for (size_t step = 0; step < degree; ++step) {
       const int id = vertex_of_facet[ring[at].facet];
       if (polygon.empty() || (polygon.back() != id && polygon.front() != id)) polygon.push_back(id);
       // The facet after this one around v shares its edge (v, after).
-      size_t next = ring.size();
-      for (size_t r = 0; r < ring.size(); ++r) {
+      size_t next = degree;
+      for (size_t r = 0; r < degree; ++r) {
         if (ring[r].before == ring[at].after) next = r;
       }
-      if (next == ring.size()) break;  // not a closed fan: cannot happen on a closed hull
+      if (next == degree) break;  // not a closed fan: cannot happen on a closed hull
       at = next;
     }
     if (polygon.size() < 3) continue;
