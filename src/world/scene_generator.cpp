@@ -122,6 +122,7 @@ struct CameraGroup {
   int begin, end;
   Vec3 centre, axis;
   double radius, spread;
+  double x0, x1, y0, y1;  // the box of the poses' centres (x-y)
 };
 constexpr int kCameraGroupSize = 8;
 
@@ -212,10 +213,23 @@ class Generator {
                                 m_.tan_half_fov_y * m_.tan_half_fov_y);
     const int n = static_cast<int>(cams_.size());
     for (int begin = 0; begin < n; begin += kCameraGroupSize) {
-      CameraGroup g{begin, std::min(n, begin + kCameraGroupSize), Vec3::Zero(), Vec3::Zero(), 0, 0};
+      CameraGroup g{begin,
+                    std::min(n, begin + kCameraGroupSize),
+                    Vec3::Zero(),
+                    Vec3::Zero(),
+                    0,
+                    0,
+                    std::numeric_limits<double>::infinity(),
+                    -std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity(),
+                    -std::numeric_limits<double>::infinity()};
       for (int k = g.begin; k < g.end; ++k) {
         g.centre += cams_[k].c;
         g.axis += cams_[k].R.col(2);
+        g.x0 = std::min(g.x0, cams_[k].c.x());
+        g.x1 = std::max(g.x1, cams_[k].c.x());
+        g.y0 = std::min(g.y0, cams_[k].c.y());
+        g.y1 = std::max(g.y1, cams_[k].c.y());
       }
       g.centre /= g.end - g.begin;
       g.axis = g.axis.norm() > 1e-9 ? g.axis.normalized() : Vec3::UnitX();
@@ -263,8 +277,8 @@ class Generator {
   /// True if the segment camera -> p crosses a wall before reaching p (the x-y projection crosses
   /// a polygon edge), or runs above ceiling_z outside a ceiling zone (through the slab over a
   /// lower part: its part above ceiling_z must lie in one zone, which is convex).
-  bool Occluded(const Vec3& c3, const Vec3& p3) const {
-    if (CrossesEdge(c3, p3)) return true;
+  bool Occluded(const Vec3& c3, const Vec3& p3, const std::vector<int>* edges = nullptr) const {
+    if (CrossesEdge(c3, p3, edges)) return true;
     const double top = std::max(c3.z(), p3.z());
     if (truth_.ceiling_zones.empty() || top <= truth_.ceiling_z) return false;
     const double t = (truth_.ceiling_z - c3.z()) / (p3.z() - c3.z());  // where z = ceiling_z
@@ -278,11 +292,15 @@ class Generator {
     return true;
   }
 
-  bool CrossesEdge(const Vec3& c3, const Vec3& p3) const {
+  /// With `edges`, only those (ascending): the edges whose boxes meet the segment's box must be
+  /// among them.
+  bool CrossesEdge(const Vec3& c3, const Vec3& p3, const std::vector<int>* edges = nullptr) const {
     const Vec2 c = c3.head<2>(), d = p3.head<2>() - c;
     const double x0 = std::min(c3.x(), p3.x()), x1 = std::max(c3.x(), p3.x());
     const double y0 = std::min(c3.y(), p3.y()), y1 = std::max(c3.y(), p3.y());
-    for (size_t i = 0; i < edges_.size(); ++i) {
+    const size_t count = edges != nullptr ? edges->size() : edges_.size();
+    for (size_t j = 0; j < count; ++j) {
+      const size_t i = edges != nullptr ? static_cast<size_t>((*edges)[j]) : j;
       const EdgeBox& box = edge_boxes_[i];
       if (box.x0 > x1 || box.x1 < x0 || box.y0 > y1 || box.y1 < y0) continue;
       const Edge& e = edges_[i];
@@ -297,6 +315,19 @@ class Generator {
     return false;
   }
 
+  /// The edges whose boxes meet the box of the group's centres and p (x-y), into group_edges_:
+  /// every sight line from the group to p lies in that box, so these are all its tests need.
+  void GroupEdges(const CameraGroup& g, const Vec3& p) {
+    const double x0 = std::min(g.x0, p.x()), x1 = std::max(g.x1, p.x());
+    const double y0 = std::min(g.y0, p.y()), y1 = std::max(g.y1, p.y());
+    group_edges_.clear();
+    for (size_t i = 0; i < edges_.size(); ++i) {
+      const EdgeBox& box = edge_boxes_[i];
+      if (box.x0 > x1 || box.x1 < x0 || box.y0 > y1 || box.y1 < y0) continue;
+      group_edges_.push_back(static_cast<int>(i));
+    }
+  }
+
   bool Sees(int k, const Vec3& p) const { return InView(cams_[k], p) && !Occluded(cams_[k].c, p); }
 
   /// Generates a surface point at p (true), if some pose sees it.
@@ -308,8 +339,14 @@ class Generator {
     weight_.clear();
     for (const CameraGroup& group : groups_) {
       if (!MaySee(group, p)) continue;
+      bool listed = false;  // group_edges_ made for this group (once a pose has p in view)
       for (int k = group.begin; k < group.end; ++k) {
-        if (Sees(k, p)) {
+        if (!InView(cams_[k], p)) continue;
+        if (!listed) {
+          GroupEdges(group, p);
+          listed = true;
+        }
+        if (!Occluded(cams_[k].c, p, &group_edges_)) {
           visible_.push_back(k);
           weight_.push_back(1.0 / std::max(1e-6, (p - cams_[k].c).norm()));
         }
@@ -543,8 +580,9 @@ class Generator {
   std::vector<CameraGroup> groups_;  // cams_ in groups of kCameraGroupSize, in order
   Trajectory true_traj_, est_traj_;
   std::vector<Generated> gen_;
-  std::vector<int> visible_;    // every surface point's seeing poses, one after another
-  std::vector<double> weight_;  // AddSurface's scratch: the seeing poses' weights
+  std::vector<int> visible_;      // every surface point's seeing poses, one after another
+  std::vector<double> weight_;    // AddSurface's scratch: the seeing poses' weights
+  std::vector<int> group_edges_;  // AddSurface's scratch: GroupEdges
 };
 
 }  // namespace
