@@ -134,9 +134,16 @@ bool SimplexBall(const Polytope& P, const Vec3& origin, Vec3* center, double* ra
   for (int j = 0; j < m; ++j) cost(j) = P.b()(j) - A.row(j).dot(origin);
   if (!cost.allFinite() || !A.allFinite()) return false;
   const double cost_scale = 1.0 + cost.cwiseAbs().maxCoeff();
+  // The faces' columns (a_j, 1), packed once: the pricing reads them column after column, and
+  // made from A's strided rows each time they went through the stack (a store the next load
+  // could not forward from), most of the method's time. The same numbers, the same sums.
+  thread_local Eigen::Matrix<double, 4, Eigen::Dynamic> faces;
+  faces.resize(4, m);
+  faces.topRows<3>() = A.transpose();
+  faces.row(3).setOnes();
   // Column j of the constraint matrix: (a_j, 1) for a face, e_(j - m) for an artificial.
   auto column = [&](int j) -> Vec4 {
-    if (j < m) return Vec4(A(j, 0), A(j, 1), A(j, 2), 1.0);
+    if (j < m) return faces.col(j);
     return Vec4::Unit(j - m);
   };
   std::array<int, 4> basis = {m, m + 1, m + 2, m + 3};
