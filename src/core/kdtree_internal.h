@@ -55,8 +55,13 @@ bool InsertSmallest(T* list, size_t size, T v) {
 
 class KdTree {
  public:
+  // nanoflann's constructor builds the tree unless told not to; it was built twice here (the
+  // second, identical, build half of every tree's cost).
   explicit KdTree(const Points& points)
-      : adaptor_{points}, index_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+      : adaptor_{points},
+        index_(3, adaptor_,
+               nanoflann::KDTreeSingleIndexAdaptorParams(
+                   10, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex)) {
     if (!points.empty()) index_.buildIndex();
   }
 

@@ -33,11 +33,13 @@ double Median(std::vector<double> v) {  // by value: callers keep their order
 }
 
 // A part of the cloud with its own kd-tree: the trees of the parts are built in parallel (one
-// tree of 16,000 points took 2.9 ms on one thread, a fifth of the filter on two), and a point's
-// k + 1 nearest are found in its own part, then in each other part whose box is nearer than the
-// (k + 1)-th so far. The same k + 1 smallest distances as one tree: a part is skipped only where
-// none of its points would enter the list (its box's squared distance, rounded as the points'
-// are, is at most any of theirs).
+// tree of 16,000 points takes about 1.4 ms on one thread), and a point's k + 1 nearest are found
+// in its own part, then in each other part whose box is nearer than the (k + 1)-th so far. The
+// same k + 1 smallest distances as a brute force: a part is skipped only where none of its
+// points would enter the list (its box's squared distance, rounded as the points' are, is at
+// most any of theirs), as far as nanoflann's own pruning within a tree is exact (it adds a
+// cell's distance up axis by axis; a point within rounding of both a cell's bound and the k-th
+// distance could be pruned by one tree's shape and not another's: never seen).
 struct Piece {
   std::vector<unsigned> index;  // into the cloud
   std::vector<Eigen::Vector3f> points;
@@ -71,8 +73,10 @@ using PieceTree =
 // across searches of several trees.
 class SmallestSquared {
  public:
+  // As KNNResultSet::init: only the last slot (the worst) is set; a list that never fills
+  // keeps what the caller's array held in the others.
   SmallestSquared(float* list, size_t size) : list_(list), size_(size) {
-    std::fill(list, list + size, std::numeric_limits<float>::max());
+    list[size - 1] = std::numeric_limits<float>::max();
   }
   size_t size() const { return count_; }
   bool full() const { return count_ == size_; }
@@ -260,9 +264,11 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
     for (const Piece& piece : pieces) adaptors.push_back(PieceAdaptor{piece.points});
     std::vector<std::unique_ptr<PieceTree>> trees(np);
     ParallelFor(np, num_threads, [&](size_t p) {
-      trees[p] = std::make_unique<PieceTree>(3, adaptors[p],
-                                             nanoflann::KDTreeSingleIndexAdaptorParams(20));
-      trees[p]->buildIndex();
+      trees[p] = std::make_unique<PieceTree>(
+          3, adaptors[p],
+          nanoflann::KDTreeSingleIndexAdaptorParams(
+              20, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
+      trees[p]->buildIndex();  // once (the constructor would build it too, without the flag)
     });
     // The queries in each tree's order, so consecutive ones share cache: (piece, position).
     std::vector<std::pair<int, unsigned>> order;

@@ -6,8 +6,10 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <random>
 
+#include "core/kdtree_internal.h"
 #include "filtering/filters_internal.h"
 #include "navspace/filtering/filters.h"
 #include "navspace/io/map_reader.h"
@@ -145,26 +147,53 @@ TEST(StatisticalFilterReference, TiesClustersAndFarMapsAsPclsDistancesWithTheGro
   ExpectSameAsReference(far, 20, 1.0);
 }
 
+// Each point's k + 1 smallest squared distances (itself first) by brute force, in the float
+// cloud the filter searches and with the tree's arithmetic: the reference a search must equal.
+std::vector<float> BruteForceNearest(const Points& points, int k) {
+  const Vec3 origin = internal::StatisticalOrigin(points);
+  std::vector<Eigen::Vector3f> cloud;
+  for (const Vec3& p : points) cloud.push_back((p - origin).cast<float>());
+  const size_t n = cloud.size(), width = static_cast<size_t>(k) + 1;
+  std::vector<float> nearest(n * width), all(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) all[j] = internal::TreeSquaredDistance(cloud[i], cloud[j]);
+    std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(width), all.end());
+    std::copy(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(width), &nearest[i * width]);
+  }
+  return nearest;
+}
+
 // With two threads or more the cloud is cut into parts (one per thread, a power of two, at least
 // 1,024 points each), each with its own kd-tree, and a point near a cut finds some of its
-// neighbours across it. Every point's mean distance must be the one tree's to the bit, and the
-// points kept PCL's distances' (a corridor of 20,000 points cut into up to 8 parts, with
-// duplicates: ties at distance 0 on either side of a cut are one side's).
-TEST(StatisticalFilterReference, EveryThreadCountGivesOneTreesDistances) {
-  Points pts = test::MakeCorridor(7, 20000, 10.0).points;
-  for (int i = 0; i < 500; ++i) pts.push_back(pts[static_cast<size_t>(37 * i)]);
-  internal::StatisticalState one;
-  const std::vector<int> kept = internal::StatisticalOutlierRemoval(pts, 20, 1.0, 1, &one);
-  EXPECT_EQ(kept, ReferenceKept(pts, 20, 1.0));
-  for (const int threads : {2, 3, 4, 8}) {
-    internal::StatisticalState state;
-    EXPECT_EQ(internal::StatisticalOutlierRemoval(pts, 20, 1.0, threads, &state), kept)
-        << threads << " threads";
-    ASSERT_EQ(state.distance.size(), one.distance.size());
-    size_t differ = 0;
-    for (size_t i = 0; i < pts.size(); ++i) differ += state.distance[i] != one.distance[i];
-    EXPECT_EQ(differ, 0u) << threads << " threads: points whose mean distance differs";
-    EXPECT_EQ(state.nearest, one.nearest) << threads << " threads";
+// neighbours across it. Every point's k + 1 nearest must be the brute force's to the bit, for
+// every thread count, and the points kept PCL's distances' with the gross rule: a corridor cut
+// into up to 8 parts (with duplicates); parts smaller than k + 1 (k = 1,500 on 2,100 points:
+// the own part's list never fills); a cloud half of it one point repeated (a part all on one
+// value cannot be cut further).
+TEST(StatisticalFilterReference, EveryThreadCountGivesTheBruteForceNearest) {
+  Points corridor = test::MakeCorridor(7, 9000, 10.0).points;
+  for (int i = 0; i < 300; ++i) corridor.push_back(corridor[static_cast<size_t>(29 * i)]);
+  Points small = test::MakeCorridor(8, 2100, 3.0).points;
+  Points repeated = test::MakeCorridor(9, 4200, 4.0).points;
+  for (int i = 0; i < 4200; ++i) repeated.emplace_back(1.0, 0.25, 0.5);
+  struct Case {
+    const Points* points;
+    int k;
+  };
+  for (const Case& c : {Case{&corridor, 20}, Case{&small, 1500}, Case{&repeated, 20}}) {
+    const Points& pts = *c.points;
+    const std::vector<float> reference = BruteForceNearest(pts, c.k);
+    const std::vector<int> kept = ReferenceKept(pts, c.k, 1.0);
+    for (const int threads : {1, 2, 3, 4, 8}) {
+      internal::StatisticalState state;
+      EXPECT_EQ(internal::StatisticalOutlierRemoval(pts, c.k, 1.0, threads, &state), kept)
+          << pts.size() << " points, k = " << c.k << ", " << threads << " threads";
+      ASSERT_EQ(state.nearest.size(), reference.size());
+      size_t differ = 0;
+      for (size_t i = 0; i < reference.size(); ++i) differ += state.nearest[i] != reference[i];
+      EXPECT_EQ(differ, 0u) << pts.size() << " points, k = " << c.k << ", " << threads
+                            << " threads: nearest distances that differ from the brute force's";
+    }
   }
 }
 
