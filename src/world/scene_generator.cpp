@@ -134,6 +134,10 @@ struct Edge {
 /// cross the edge (the margin covers the crossing test's rounding).
 struct EdgeBox {
   double x0, x1, y0, y1;
+  /// Whether the box meets [x0, x1] x [y0, y1].
+  bool Meets(double bx0, double bx1, double by0, double by1) const {
+    return !(x0 > bx1 || x1 < bx0 || y0 > by1 || y1 < by0);
+  }
 };
 constexpr double kEdgeBoxMargin = 1e-6;
 
@@ -301,8 +305,7 @@ class Generator {
     const size_t count = edges != nullptr ? edges->size() : edges_.size();
     for (size_t j = 0; j < count; ++j) {
       const size_t i = edges != nullptr ? static_cast<size_t>((*edges)[j]) : j;
-      const EdgeBox& box = edge_boxes_[i];
-      if (box.x0 > x1 || box.x1 < x0 || box.y0 > y1 || box.y1 < y0) continue;
+      if (!edge_boxes_[i].Meets(x0, x1, y0, y1)) continue;
       const Edge& e = edges_[i];
       const Vec2 f = e.b - e.a;
       const double den = Cross(d, f);
@@ -322,9 +325,7 @@ class Generator {
     const double y0 = std::min(g.y0, p.y()), y1 = std::max(g.y1, p.y());
     group_edges_.clear();
     for (size_t i = 0; i < edges_.size(); ++i) {
-      const EdgeBox& box = edge_boxes_[i];
-      if (box.x0 > x1 || box.x1 < x0 || box.y0 > y1 || box.y1 < y0) continue;
-      group_edges_.push_back(static_cast<int>(i));
+      if (edge_boxes_[i].Meets(x0, x1, y0, y1)) group_edges_.push_back(static_cast<int>(i));
     }
   }
 
