@@ -129,21 +129,41 @@ struct SeedClearance {
     need = options.margin + clearance;
     need_squared = need * need;
     segment_need_squared = need * need * (1.0 + 1e-9) + 1e-300;
+    far_squared = 4.0 * segment_need_squared;
   }
   bool Blocks(const Vec3& p, const Vec3& seed) const {
     return (p - seed).squaredNorm() <= need_squared;
   }
+  // The segment tests first ask whether the boxes of the two are twice `need` apart (no nearer
+  // than the segments, and cheaper: most obstacles in reach are far from the seed), which leaves
+  // the answer as it was: a distance at least twice `need` cannot come out below it by rounding.
   bool Blocks(const Segment& g, const Vec3& seed) const {
+    if (BoxesApart(g.a, g.b, seed, seed)) return false;
     return SquaredDistanceToSegment(seed, g.a, g.b) <= need_squared;
   }
   bool BlocksSegment(const Vec3& p, const Vec3& seed, const Vec3& next) const {
+    if (BoxesApart(p, p, seed, next)) return false;
     return SquaredDistanceToSegment(p, seed, next) <= segment_need_squared;
   }
   bool BlocksSegment(const Segment& g, const Vec3& seed, const Vec3& next) const {
+    if (BoxesApart(g.a, g.b, seed, next)) return false;
     Vec3 x, y;
     ClosestPointsOfSegments(g.a, g.b, seed, next, &x, &y);
     return (x - y).squaredNorm() <= segment_need_squared;
   }
+
+ private:
+  // Whether the boxes of [a0, a1] and [b0, b1] are more than twice `need` apart.
+  bool BoxesApart(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) const {
+    double gap = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      const double g = std::max({std::min(b0[d], b1[d]) - std::max(a0[d], a1[d]),
+                                 std::min(a0[d], a1[d]) - std::max(b0[d], b1[d]), 0.0});
+      gap += g * g;
+    }
+    return gap > far_squared;
+  }
+  double far_squared = 0.0;
 };
 
 struct PlaneContext {
@@ -176,14 +196,21 @@ struct ObstacleSet {
 };
 
 // True iff one face of P has the whole obstacle at least `margin` beyond it. For a point this is
-// exactly SignedViolation >= margin.
-bool BeyondAFace(const Polytope& P, const ObstacleSet& obs, int i, double margin) {
-  if (!obs.is_segment(i)) return P.SignedViolationBelow(obs.points[i], margin) >= margin;
+// exactly SignedViolation >= margin. Faces are tried from *hint on where given (the answer is the
+// same in any order), and *hint is set to the face found.
+bool BeyondAFace(const Polytope& P, const ObstacleSet& obs, int i, double margin,
+                 int* hint = nullptr) {
+  if (!obs.is_segment(i)) return P.SignedViolationBelow(obs.points[i], margin, hint) >= margin;
   const Segment& g = obs.segment(i);
   const Polytope::MatrixX3& A = P.A();
-  for (int f = 0; f < P.num_faces(); ++f) {
+  const int m = P.num_faces();
+  const int start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
+  for (int k = 0, f = start; k < m; ++k, f = f + 1 == m ? 0 : f + 1) {
     const double lo = std::min(A.row(f).dot(g.a), A.row(f).dot(g.b)) - P.b()(f);
-    if (lo >= margin) return true;
+    if (lo >= margin) {
+      if (hint != nullptr) *hint = f;
+      return true;
+    }
   }
   return false;
 }
@@ -234,8 +261,9 @@ struct ObstacleArrays {
     for (std::vector<double>* v : {&x0, &y0, &z0, &x1, &y1, &z1}) v->clear();
     index.clear();
     num_points = 0;
+    int hint = 0;
     for (int i : which) {
-      if (BeyondAFace(P, obs, i, margin)) continue;
+      if (BeyondAFace(P, obs, i, margin, &hint)) continue;
       const bool segment = obs.is_segment(i);
       const Vec3& a = segment ? obs.segment(i).a : obs.points[i];
       const Vec3& b = segment ? obs.segment(i).b : obs.points[i];
@@ -375,10 +403,43 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
   return added;
 }
 
-// True iff the segment meets P grown by `grow` (exact: P clips it to one interval).
-bool SegmentMeets(const Polytope& P, const Segment& g, double grow) {
-  double t0, t1;
-  return P.ClipSegment(g.a, g.b, &t0, &t1, grow);
+// True iff the segment meets P grown by `grow`: Polytope::ClipSegment's answer (its interval is
+// not empty), in its arithmetic, with the faces taken from *hint on where given, and *hint set to
+// the face that emptied the interval (the walls of a frontier lie side by side, and one face
+// often has several beyond it: tested first, it settles each at once). The answer does not
+// depend on the order: the interval only shrinks, and a face parallel to the segment with the
+// segment outside it empties the interval whenever it comes.
+bool SegmentMeets(const Polytope& P, const Segment& g, double grow, int* hint = nullptr) {
+  const int m = P.num_faces();
+  const double* a0 = P.A().col(0).data();
+  const double* a1 = P.A().col(1).data();
+  const double* a2 = P.A().col(2).data();
+  const double* b = P.b().data();
+  const Vec3 dir = g.b - g.a;
+  double lo = 0.0, hi = 1.0;
+  const int start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
+  for (int k = 0, i = start; k < m; ++k, i = i + 1 == m ? 0 : i + 1) {
+    const double num = b[i] + grow - (a0[i] * g.a.x() + a1[i] * g.a.y() + a2[i] * g.a.z());
+    const double den = a0[i] * dir.x() + a1[i] * dir.y() + a2[i] * dir.z();
+    if (den == 0.0) {
+      if (num < 0.0) {
+        if (hint != nullptr) *hint = i;
+        return false;
+      }
+      continue;
+    }
+    const double t = num / den;
+    if (den > 0.0) {
+      hi = std::min(hi, t);
+    } else {
+      lo = std::max(lo, t);
+    }
+    if (lo > hi) {
+      if (hint != nullptr) *hint = i;
+      return false;
+    }
+  }
+  return true;
 }
 
 // The certificate of P against points and segments; the violators (point i as i, segment j as
@@ -400,8 +461,9 @@ Certificate Check(const Polytope& P, const Points& points, const Segments& segme
       if (violators != nullptr) violators->push_back(i);
     }
   }
+  hint = 0;
   for (int j = 0; j < static_cast<int>(segments.size()); ++j) {
-    if (SegmentMeets(P, segments[j], violating)) {
+    if (SegmentMeets(P, segments[j], violating, &hint)) {
       ++c.violations;
       if (violators != nullptr) violators->push_back(static_cast<int>(points.size()) + j);
     }
