@@ -385,10 +385,24 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   }
   w.Key("frontier_walls");
   w.BeginArray(Layout::kLines);
-  for (const Segment& g : map.frontier_walls) {
-    w.BeginArray();
-    for (const double c : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) w.Number(c);
-    w.EndArray();
+  {
+    // In parallel chunks too (the built-in world's 2,763 walls are a quarter of the file).
+    constexpr size_t kWallsPerChunk = 512;
+    const size_t n = map.frontier_walls.size();
+    std::vector<std::string> wall_parts((n + kWallsPerChunk - 1) / kWallsPerChunk);
+    internal::ParallelFor(wall_parts.size(), 0, [&](size_t c) {
+      internal::JsonWriter part = w.Part(c == 0);
+      for (size_t i = c * kWallsPerChunk; i < std::min(n, (c + 1) * kWallsPerChunk); ++i) {
+        const Segment& g = map.frontier_walls[i];
+        part.BeginArray();
+        for (const double x : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) {
+          part.Number(x);
+        }
+        part.EndArray();
+      }
+      wall_parts[c] = part.Fragment();
+    });
+    for (const std::string& part : wall_parts) w.Splice(part);
   }
   w.EndArray();
   w.Key("obstacles");
