@@ -91,12 +91,48 @@ struct PointMetric {
   }
 };
 
+// A segment's point nearest d in the metric of Q (closed form: w = Q (a - d), v = Q (b - a), t
+// = clamp(-w . v / |v|^2, 0, 1)), in the one arithmetic of the face step's keys, its chosen
+// obstacle and the replay test, written out so the face step computes every wall's key in one
+// loop over its arrays.
+struct SegmentMetric {
+  double q00, q01, q02, q10, q11, q12, q20, q21, q22, dx, dy, dz;
+  SegmentMetric(const Mat3& Q, const Vec3& d)
+      : q00(Q(0, 0)),
+        q01(Q(0, 1)),
+        q02(Q(0, 2)),
+        q10(Q(1, 0)),
+        q11(Q(1, 1)),
+        q12(Q(1, 2)),
+        q20(Q(2, 0)),
+        q21(Q(2, 1)),
+        q22(Q(2, 2)),
+        dx(d.x()),
+        dy(d.y()),
+        dz(d.z()) {}
+  // The squared distance; the nearest point's parameter t in *t.
+  double Key(double ax, double ay, double az, double bx, double by, double bz, double* t) const {
+    const double px = ax - dx, py = ay - dy, pz = az - dz;
+    const double ex = bx - ax, ey = by - ay, ez = bz - az;
+    // The third row summed as Eigen 3.4's vectorised product of a 3 x 3 matrix sums it (the
+    // keys as they were before this was written out, so the regions are the same to the bit).
+    const double wx = q00 * px + q01 * py + q02 * pz;
+    const double wy = q10 * px + q11 * py + q12 * pz;
+    const double wz = q20 * px + (q21 * py + q22 * pz);
+    const double vx = q00 * ex + q01 * ey + q02 * ez;
+    const double vy = q10 * ex + q11 * ey + q12 * ez;
+    const double vz = q20 * ex + (q21 * ey + q22 * ez);
+    const double vv = vx * vx + vy * vy + vz * vz;
+    *t = vv > 0.0 ? std::clamp(-(wx * vx + wy * vy + wz * vz) / vv, 0.0, 1.0) : 0.0;
+    const double ux = wx + *t * vx, uy = wy + *t * vy, uz = wz + *t * vz;
+    return ux * ux + uy * uy + uz * uz;
+  }
+};
+
 // The point of segment g nearest d in the metric of Q, and its squared distance in *key.
 Vec3 SegmentTouch(const Mat3& Q, const Vec3& d, const Segment& g, double* key) {
-  const Vec3 w = Q * (g.a - d), v = Q * (g.b - g.a);
-  const double vv = v.squaredNorm();
-  const double t = vv > 0.0 ? std::clamp(-w.dot(v) / vv, 0.0, 1.0) : 0.0;
-  *key = (w + t * v).squaredNorm();
+  double t = 0.0;
+  *key = SegmentMetric(Q, d).Key(g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z(), &t);
   return g.a + t * (g.b - g.a);
 }
 
@@ -336,7 +372,11 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
     for (size_t j = 0; j < o.num_points; ++j) {
       remaining.key[j] = metric.Key(o.x0[j], o.y0[j], o.z0[j]);
     }
-    for (size_t j = o.num_points; j < n; ++j) touch(o.index[j], &remaining.key[j]);
+    const SegmentMetric walls(Q, E.d);
+    for (size_t j = o.num_points; j < n; ++j) {
+      double t;
+      remaining.key[j] = walls.Key(o.x0[j], o.y0[j], o.z0[j], o.x1[j], o.y1[j], o.z1[j], &t);
+    }
     std::iota(remaining.live.begin(), remaining.live.end(), 0);
   }
   int added = 0;
