@@ -172,7 +172,9 @@ struct SeedClearance {
   }
   // The segment tests first ask whether the boxes of the two are twice `need` apart (no nearer
   // than the segments, and cheaper: most obstacles in reach are far from the seed), which leaves
-  // the answer as it was: a distance at least twice `need` cannot come out below it by rounding.
+  // the answer as it was: a distance at least twice `need` cannot come out below it by rounding
+  // (unless `need` itself is within rounding of the coordinates, a clearance fraction near
+  // 1e-15, where the box test gives the true answer and the distance may not).
   bool Blocks(const Segment& g, const Vec3& seed) const {
     if (BoxesApart(g.a, g.b, seed, seed)) return false;
     return SquaredDistanceToSegment(seed, g.a, g.b) <= need_squared;
@@ -355,13 +357,11 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
   const Mat3 Q = llt.solve(Mat3::Identity());  // C^-1
   const Mat3 Q2 = Q * Q;
   // The point where an obstacle touches the ellipsoid's level sets first (a segment: its point
-  // nearest in the unit-ball metric, closed form), and that squared distance.
-  auto touch = [&](int i, double* key) -> Vec3 {
-    if (!obs.is_segment(i)) {
-      *key = (Q * (obs.points[i] - E.d)).squaredNorm();
-      return obs.points[i];
-    }
-    return SegmentTouch(Q, E.d, obs.segment(i), key);
+  // nearest in the unit-ball metric, closed form; its key is the face step's already).
+  auto touch = [&](int i) -> Vec3 {
+    if (!obs.is_segment(i)) return obs.points[i];
+    double key;
+    return SegmentTouch(Q, E.d, obs.segment(i), &key);
   };
   thread_local Survivors remaining;
   const size_t n = o.size();
@@ -386,8 +386,7 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
     // separates.
     const int position = remaining.live[remaining.Nearest(o)];
     const int chosen = o.index[position];
-    double key;
-    const Vec3 p = touch(chosen, &key);
+    const Vec3 p = touch(chosen);
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
     Vec3 a = Q2 * (p - E.d);
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);
@@ -459,8 +458,10 @@ bool SegmentMeets(const Polytope& P, const Segment& g, double grow, int* hint = 
   double lo = 0.0, hi = 1.0;
   const int start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
   for (int k = 0, i = start; k < m; ++k, i = i + 1 == m ? 0 : i + 1) {
-    const double num = b[i] + grow - (a0[i] * g.a.x() + a1[i] * g.a.y() + a2[i] * g.a.z());
-    const double den = a0[i] * dir.x() + a1[i] * dir.y() + a2[i] * dir.z();
+    // Summed as Eigen 3.4 sums a row of a column-major matrix with a vector (the unrolled
+    // reduction halves its range: x0 + (x1 + x2)), ClipSegment's A_.row(i).dot(p).
+    const double num = b[i] + grow - (a0[i] * g.a.x() + (a1[i] * g.a.y() + a2[i] * g.a.z()));
+    const double den = a0[i] * dir.x() + (a1[i] * dir.y() + a2[i] * dir.z());
     if (den == 0.0) {
       if (num < 0.0) {
         if (hint != nullptr) *hint = i;

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "navspace/core/error.h"
+#include "navspace/geometry/vertices.h"
 #include "obstacle_check.h"
 #include "test_util.h"
 #include "random_draws.h"
@@ -239,6 +241,55 @@ TEST(Iris, CertificateSeesASegmentCrossingBetweenItsEnds) {
   EXPECT_GE(test::SegmentClearance(r.polytope, crossing[0]), -1e-12);
   EXPECT_FALSE(r.polytope.Contains(Vec3(0.6, 0.0, 0.0), 0.0));
   EXPECT_TRUE(r.polytope.Contains(Vec3(-0.9, 0.0, 0.0), 0.0));
+}
+
+// The certificate's wall test is Polytope::ClipSegment's answer to the bit, whichever walls came
+// before (it starts from the face that settled the last one), also for walls through the
+// region's vertices, where the answer rests on the last bits of the faces' sums.
+TEST(Iris, CertificateWallTestIsClipSegmentsAnswer) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int walls_tested = 0, meeting = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Polytope box = Polytope::Box(Vec3::Constant(-2), Vec3::Constant(2));
+    const InflationResult r =
+        InflateRegion(Vec3::Zero(), nullptr, box, RandomCloud(&rng, 300, 2.0), Points());
+    ASSERT_TRUE(r.certificate.certified());
+    const Polytope& P = r.polytope;
+    const PolytopeMesh mesh = ComputePolytopeMesh(P, Vec3::Zero());
+    Segments walls;
+    for (const Vec3& v : mesh.vertices) {  // through a vertex, vertical and slanted
+      walls.push_back({v - Vec3(0, 0, 3), v + Vec3(0, 0, 3)});
+      const Vec3 d = test::Draw3(u, rng);
+      walls.push_back({v - d, v + d});
+      walls.push_back({v, v + d});  // ending on it
+    }
+    for (int i = 0; i < 200; ++i) {
+      walls.push_back({2.5 * test::Draw3(u, rng), 2.5 * test::Draw3(u, rng)});
+    }
+    for (const double grow : {0.0, 0.05, -0.05}) {
+      // margin - tolerance is the growth the test applies.
+      const double margin = std::max(grow, 0.0), tolerance = margin - grow;
+      int expected = 0;
+      std::vector<int> each(walls.size());
+      for (size_t j = 0; j < walls.size(); ++j) {
+        double t0, t1;
+        each[j] = P.ClipSegment(walls[j].a, walls[j].b, &t0, &t1, grow) ? 1 : 0;
+        expected += each[j];
+        EXPECT_EQ(CertifyRegion(P, Points(), Segments{walls[j]}, margin, tolerance).violations,
+                  each[j])
+            << "wall " << j << " of trial " << trial << ", growth " << grow;
+      }
+      EXPECT_EQ(CertifyRegion(P, Points(), walls, margin, tolerance).violations, expected);
+      Segments shuffled = walls;
+      std::shuffle(shuffled.begin(), shuffled.end(), rng);
+      EXPECT_EQ(CertifyRegion(P, Points(), shuffled, margin, tolerance).violations, expected);
+      walls_tested += static_cast<int>(walls.size());
+      meeting += expected;
+    }
+  }
+  EXPECT_GT(meeting, walls_tested / 10);  // both answers well represented
+  EXPECT_LT(meeting, walls_tested * 9 / 10);
 }
 
 TEST(Iris, WallThroughTheSeedBlocksIt) {
