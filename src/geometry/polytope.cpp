@@ -73,14 +73,20 @@ double Polytope::SignedViolationBelow(const Vec3& x, double level, int* hint) co
   return worst;
 }
 
-bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1, double tol) const {
+bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1, double tol,
+                           int* hint) const {
   double lo = 0.0, hi = 1.0;
   const Vec3 dir = q - p;
-  for (int i = 0; i < num_faces(); ++i) {
+  const int m = num_faces();
+  const int start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
+  for (int k = 0, i = start; k < m; ++k, i = i + 1 == m ? 0 : i + 1) {
     const double num = b_(i) + tol - A_.row(i).dot(p);
     const double den = A_.row(i).dot(dir);
     if (den == 0.0) {
-      if (num < 0.0) return false;
+      if (num < 0.0) {
+        if (hint != nullptr) *hint = i;
+        return false;
+      }
       continue;
     }
     const double t = num / den;
@@ -89,7 +95,10 @@ bool Polytope::ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1,
     } else {
       lo = std::max(lo, t);
     }
-    if (lo > hi) return false;
+    if (lo > hi) {
+      if (hint != nullptr) *hint = i;
+      return false;
+    }
   }
   *t0 = lo;
   *t1 = hi;

@@ -442,45 +442,11 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
   return added;
 }
 
-// True iff the segment meets P grown by `grow`: Polytope::ClipSegment's answer (its interval is
-// not empty), in its arithmetic, with the faces taken from *hint on where given, and *hint set to
-// the face that emptied the interval (the walls of a frontier lie side by side, and one face
-// often has several beyond it: tested first, it settles each at once). The answer does not
-// depend on the order: the interval only shrinks, and a face parallel to the segment with the
-// segment outside it empties the interval whenever it comes.
+// True iff the segment meets P grown by `grow` (exact: P clips it to one interval), its faces
+// taken from *hint on where given (Polytope::ClipSegment).
 bool SegmentMeets(const Polytope& P, const Segment& g, double grow, int* hint = nullptr) {
-  const int m = P.num_faces();
-  const double* a0 = P.A().col(0).data();
-  const double* a1 = P.A().col(1).data();
-  const double* a2 = P.A().col(2).data();
-  const double* b = P.b().data();
-  const Vec3 dir = g.b - g.a;
-  double lo = 0.0, hi = 1.0;
-  const int start = hint != nullptr && *hint >= 0 && *hint < m ? *hint : 0;
-  for (int k = 0, i = start; k < m; ++k, i = i + 1 == m ? 0 : i + 1) {
-    // Summed as Eigen 3.4 sums a row of a column-major matrix with a vector (the unrolled
-    // reduction halves its range: x0 + (x1 + x2)), ClipSegment's A_.row(i).dot(p).
-    const double num = b[i] + grow - (a0[i] * g.a.x() + (a1[i] * g.a.y() + a2[i] * g.a.z()));
-    const double den = a0[i] * dir.x() + (a1[i] * dir.y() + a2[i] * dir.z());
-    if (den == 0.0) {
-      if (num < 0.0) {
-        if (hint != nullptr) *hint = i;
-        return false;
-      }
-      continue;
-    }
-    const double t = num / den;
-    if (den > 0.0) {
-      hi = std::min(hi, t);
-    } else {
-      lo = std::max(lo, t);
-    }
-    if (lo > hi) {
-      if (hint != nullptr) *hint = i;
-      return false;
-    }
-  }
-  return true;
+  double t0, t1;
+  return P.ClipSegment(g.a, g.b, &t0, &t1, grow, hint);
 }
 
 // The certificate of P against points and segments; the violators (point i as i, segment j as

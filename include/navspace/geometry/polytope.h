@@ -48,7 +48,12 @@ class Polytope {
 
   /// Parameter interval [t0, t1] of the segment p + t (q - p), t in [0, 1], inside the polytope
   /// (grown by tol). Returns false if the segment misses it. Exact: the set is convex.
-  bool ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1, double tol = 0.0) const;
+  /// With `hint`, the faces are taken from face *hint on (cyclically) and, where the segment
+  /// misses, *hint becomes the face that showed it: the answer and the interval are the same in
+  /// any order (it only shrinks; an end at zero may come out as -0), and segments side by side
+  /// often miss by the same face.
+  bool ClipSegment(const Vec3& p, const Vec3& q, double* t0, double* t1, double tol = 0.0,
+                   int* hint = nullptr) const;
 
  private:
   MatrixX3 A_;
