@@ -312,6 +312,20 @@ void WriteRegion(const Region& r, internal::JsonWriter& w) {
   w.EndObject();
 }
 
+// Values 0 to n - 1 of the array open in `w`, written by write(i, part) in parallel chunks of
+// `per_chunk` (formatting the numbers is most of the time) and spliced in order: the same text
+// as one writer's.
+template <class WriteOne>
+void WriteInChunks(internal::JsonWriter& w, size_t n, size_t per_chunk, const WriteOne& write) {
+  std::vector<std::string> parts((n + per_chunk - 1) / per_chunk);
+  internal::ParallelFor(parts.size(), 0, [&](size_t c) {
+    internal::JsonWriter part = w.Part(c == 0);
+    for (size_t i = c * per_chunk; i < std::min(n, (c + 1) * per_chunk); ++i) write(i, part);
+    parts[c] = part.Fragment();
+  });
+  for (const std::string& part : parts) w.Splice(part);
+}
+
 }  // namespace
 
 std::string RegionsToJson(const FreeSpaceMap& map) {
@@ -332,18 +346,8 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   w.NumberField("margin", map.margin);
   w.Key("regions");
   w.BeginArray(Layout::kLines);
-  // The regions in chunks written in parallel (formatting the numbers is most of the time),
-  // spliced in order: the same text as one writer's.
-  constexpr size_t kPerChunk = 16;
-  const size_t chunks = (map.regions.size() + kPerChunk - 1) / kPerChunk;
-  std::vector<std::string> parts(chunks);
-  internal::ParallelFor(chunks, 0, [&](size_t c) {
-    internal::JsonWriter part = w.Part(c == 0);
-    const size_t end = std::min(map.regions.size(), (c + 1) * kPerChunk);
-    for (size_t i = c * kPerChunk; i < end; ++i) WriteRegion(map.regions[i], part);
-    parts[c] = part.Fragment();
-  });
-  for (const std::string& part : parts) w.Splice(part);
+  WriteInChunks(w, map.regions.size(), 16,
+                [&](size_t i, internal::JsonWriter& part) { WriteRegion(map.regions[i], part); });
   w.EndArray();
   w.Key("adjacency");
   w.BeginArray(Layout::kLines);
@@ -385,25 +389,13 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   }
   w.Key("frontier_walls");
   w.BeginArray(Layout::kLines);
-  {
-    // In parallel chunks too (the built-in world's 2,763 walls are a quarter of the file).
-    constexpr size_t kWallsPerChunk = 512;
-    const size_t n = map.frontier_walls.size();
-    std::vector<std::string> wall_parts((n + kWallsPerChunk - 1) / kWallsPerChunk);
-    internal::ParallelFor(wall_parts.size(), 0, [&](size_t c) {
-      internal::JsonWriter part = w.Part(c == 0);
-      for (size_t i = c * kWallsPerChunk; i < std::min(n, (c + 1) * kWallsPerChunk); ++i) {
-        const Segment& g = map.frontier_walls[i];
-        part.BeginArray();
-        for (const double x : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) {
-          part.Number(x);
-        }
-        part.EndArray();
-      }
-      wall_parts[c] = part.Fragment();
-    });
-    for (const std::string& part : wall_parts) w.Splice(part);
-  }
+  // In chunks too: the built-in world's 2,763 walls are a quarter of the file.
+  WriteInChunks(w, map.frontier_walls.size(), 512, [&](size_t i, internal::JsonWriter& part) {
+    const Segment& g = map.frontier_walls[i];
+    part.BeginArray();
+    for (const double x : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) part.Number(x);
+    part.EndArray();
+  });
   w.EndArray();
   w.Key("obstacles");
   w.BeginObject();
