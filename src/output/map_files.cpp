@@ -314,12 +314,15 @@ void WriteRegion(const Region& r, internal::JsonWriter& w) {
 
 // Values 0 to n - 1 of the array open in `w`, written by write(i, part) in parallel chunks of
 // `per_chunk` (formatting the numbers is most of the time) and spliced in order: the same text
-// as one writer's.
+// as one writer's. Each part reserves `bytes_per_value` a value (grown by doubling, a part copied
+// itself about once more).
 template <class WriteOne>
-void WriteInChunks(internal::JsonWriter& w, size_t n, size_t per_chunk, const WriteOne& write) {
+void WriteInChunks(internal::JsonWriter& w, size_t n, size_t per_chunk, size_t bytes_per_value,
+                   const WriteOne& write) {
   std::vector<std::string> parts((n + per_chunk - 1) / per_chunk);
   internal::ParallelFor(parts.size(), 0, [&](size_t c) {
     internal::JsonWriter part = w.Part(c == 0);
+    part.Reserve(bytes_per_value * std::min(per_chunk, n - c * per_chunk));
     for (size_t i = c * per_chunk; i < std::min(n, (c + 1) * per_chunk); ++i) write(i, part);
     parts[c] = part.Fragment();
   });
@@ -346,7 +349,8 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   w.NumberField("margin", map.margin);
   w.Key("regions");
   w.BeginArray(Layout::kLines);
-  WriteInChunks(w, map.regions.size(), 16,
+  const size_t region_bytes = map.regions.empty() ? 0 : 30 * (numbers / map.regions.size());
+  WriteInChunks(w, map.regions.size(), 16, region_bytes,
                 [&](size_t i, internal::JsonWriter& part) { WriteRegion(map.regions[i], part); });
   w.EndArray();
   w.Key("adjacency");
@@ -390,12 +394,14 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   w.Key("frontier_walls");
   w.BeginArray(Layout::kLines);
   // In chunks too: the built-in world's 2,763 walls are a quarter of the file.
-  WriteInChunks(w, map.frontier_walls.size(), 512, [&](size_t i, internal::JsonWriter& part) {
-    const Segment& g = map.frontier_walls[i];
-    part.BeginArray();
-    for (const double x : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()}) part.Number(x);
-    part.EndArray();
-  });
+  WriteInChunks(w, map.frontier_walls.size(), 512, 6 * 30,
+                [&](size_t i, internal::JsonWriter& part) {
+                  const Segment& g = map.frontier_walls[i];
+                  part.BeginArray();
+                  for (const double x : {g.a.x(), g.a.y(), g.a.z(), g.b.x(), g.b.y(), g.b.z()})
+                    part.Number(x);
+                  part.EndArray();
+                });
   w.EndArray();
   w.Key("obstacles");
   w.BeginObject();

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "core/format_internal.h"
+
 namespace navspace {
 namespace {
 
@@ -86,20 +88,12 @@ std::string RenderTopViewSvg(const FreeSpaceMap& map, const Points& raw_points,
   const double title_h = options.title.empty() ? 0.0 : 28.0;
   auto X = [&](double x) { return (x - frame.min().x()) * s; };
   auto Y = [&](double y) { return title_h + (frame.max().y() - y) * s; };
-  // The page is appended to one string, every number with two decimals by to_chars (an
-  // ostringstream took 10 ms of the ORB-SLAM2 map's view, its 16,000 points' circles and its
+  // The page is appended to one string, every number with two decimals as to_chars writes it
+  // (an ostringstream took 10 ms of the ORB-SLAM2 map's view, its 16,000 points' circles and its
   // frontier; the same text).
   std::string out;
   out.reserve(64 * (raw_points.size() + map.obstacles.size() + map.frontier_walls.size()) + 4096);
-  auto num = [&out](double v) {
-    char buf[64];
-    const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, 2);
-    if (ec == std::errc()) {
-      out.append(buf, end);
-    } else {
-      out += '0';  // beyond 1e60 px: off the page anyway
-    }
-  };
+  auto num = [&out](double v) { internal::AppendFixed2(&out, v); };
   // "x,y" on the page of a map point, and a circle's centre attributes.
   auto at = [&](const Vec3& p) {
     const Vec2 q = view(p);

@@ -1,3 +1,4 @@
 navspace_add_test(core_error_policy_test error_policy_test.cpp)
 navspace_add_test(core_kdtree_test kdtree_test.cpp)
 navspace_add_test(core_parallel_test parallel_test.cpp)
+navspace_add_test(core_format_test format_test.cpp)
