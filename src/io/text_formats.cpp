@@ -80,7 +80,9 @@ MapPoints ParseOrbSlamPoints(const std::string& text, const std::string& path) {
     }
     for (std::size_t i = 1; i < v.size(); i += 3) {
       const Vec3 p(v[i], v[i + 1], v[i + 2]);
-      const auto [it, inserted] = index.emplace(p, static_cast<std::int32_t>(out.points.size()));
+      // try_emplace makes a node only for a new point (emplace made one for every listing).
+      const auto [it, inserted] =
+          index.try_emplace(p, static_cast<std::int32_t>(out.points.size()));
       if (inserted) out.points.push_back(p);
       out.observations.push_back({keyframe, it->second});
     }
