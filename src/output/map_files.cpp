@@ -337,11 +337,13 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   internal::JsonWriter w;
   // About 30 bytes a number (the built-in world's 1.4 MB, 167 regions): one allocation. A pair
   // of regions writes 2 numbers, a pose 8 (position, orientation, time), a frontier wall 6.
-  size_t numbers =
-      2 * map.adjacency.size() + 8 * map.trajectory.size() + 6 * map.frontier_walls.size() + 256;
+  size_t region_numbers = 0;
   for (const Region& r : map.regions) {
-    numbers += 4 * r.polytope.num_faces() + 3 * r.vertices.size() + 3 * r.triangles.size() + 32;
+    region_numbers +=
+        4 * r.polytope.num_faces() + 3 * r.vertices.size() + 3 * r.triangles.size() + 32;
   }
+  const size_t numbers = region_numbers + 2 * map.adjacency.size() + 8 * map.trajectory.size() +
+                         6 * map.frontier_walls.size() + 256;
   w.Reserve(30 * numbers);
   w.BeginObject();
   w.StringField("format", "navspace.regions/1");
@@ -349,7 +351,7 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   w.NumberField("margin", map.margin);
   w.Key("regions");
   w.BeginArray(Layout::kLines);
-  const size_t region_bytes = map.regions.empty() ? 0 : 30 * (numbers / map.regions.size());
+  const size_t region_bytes = map.regions.empty() ? 0 : 30 * (region_numbers / map.regions.size());
   WriteInChunks(w, map.regions.size(), 16, region_bytes,
                 [&](size_t i, internal::JsonWriter& part) { WriteRegion(map.regions[i], part); });
   w.EndArray();

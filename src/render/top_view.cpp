@@ -1,7 +1,6 @@
 #include "navspace/render/top_view.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>

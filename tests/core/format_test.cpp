@@ -16,8 +16,9 @@
 namespace navspace::internal {
 namespace {
 
+// As AppendFixed2's own fallback: a 64-byte buffer, "0" beyond it (past 1e60, off any page).
 std::string Reference(double v) {
-  char buf[400];
+  char buf[64];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, 2);
   return ec == std::errc() ? std::string(buf, end) : std::string("0");
 }
@@ -54,6 +55,18 @@ TEST(Fixed2, WritesWhatToCharsWrites) {
       values.push_back(-v);
     }
   }
+  // About the fast path's end, 2^40 / 100: below it, beside it and above it, with halves.
+  for (int i = 0; i < 200000; ++i) {
+    const double k =
+        std::ldexp(1.0, 39 + static_cast<int>(rng() % 2)) + static_cast<double>(rng() % 1000000);
+    for (const double v : {k / 100.0, (k + 0.5) / 100.0, std::nextafter((k + 0.5) / 100.0, inf)}) {
+      values.push_back(v);
+      values.push_back(-v);
+    }
+  }
+  values.push_back(std::ldexp(1.0, 40) / 100.0);
+  values.push_back(std::nextafter(std::ldexp(1.0, 40) / 100.0, 0.0));
+  values.push_back(1e100);  // beyond the buffer: "0" by both
   // Dyadic values: their products with 100 are exact, halves among them.
   for (int i = 0; i < 200000; ++i) {
     values.push_back(
