@@ -51,9 +51,11 @@ bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::C
   return command != "eval" && command != "demo-data";
 }
 
-// The main heap on transparent huge pages. A build touches a hundred MB or more of fresh memory,
-// and on 4 KiB pages its page faults cost a tenth of the process here (a virtual machine makes
-// each fault dear): the ORB-SLAM2 map's whole build 126 to 115 ms, the built-in world's 95 to 85.
+// The main heap on transparent huge pages. A build touches some 20 MB of fresh memory, and on
+// 4 KiB pages its page faults cost a tenth of the process here (a virtual machine makes each
+// fault dear, several microseconds): the ORB-SLAM2 map's build took 3,341 faults (22 MB
+// resident) without, 1,200 with, the process 102 against 88 ms; the built-in world's 77
+// against 61.
 // Where the kernel offers transparent huge pages (transparent_hugepage "madvise" or "always"),
 // blocks up to 32 MiB come from glibc's main heap (its largest mmap threshold), which is grown
 // 256 MiB ahead and never trimmed, and that first stretch of heap (about 270 MiB) is advised to
