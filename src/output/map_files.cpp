@@ -321,9 +321,10 @@ void WriteInChunks(internal::JsonWriter& w, size_t n, size_t per_chunk, size_t b
                    const WriteOne& write) {
   std::vector<std::string> parts((n + per_chunk - 1) / per_chunk);
   internal::ParallelFor(parts.size(), 0, [&](size_t c) {
+    const size_t begin = c * per_chunk, end = std::min(n, begin + per_chunk);
     internal::JsonWriter part = w.Part(c == 0);
-    part.Reserve(bytes_per_value * std::min(per_chunk, n - c * per_chunk));
-    for (size_t i = c * per_chunk; i < std::min(n, (c + 1) * per_chunk); ++i) write(i, part);
+    part.Reserve(bytes_per_value * (end - begin));
+    for (size_t i = begin; i < end; ++i) write(i, part);
     parts[c] = part.Fragment();
   });
   for (const std::string& part : parts) w.Splice(part);
@@ -337,6 +338,7 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   internal::JsonWriter w;
   // About 30 bytes a number (the built-in world's 1.4 MB, 167 regions): one allocation. A pair
   // of regions writes 2 numbers, a pose 8 (position, orientation, time), a frontier wall 6.
+  constexpr size_t kBytesPerNumber = 30;
   size_t region_numbers = 0;
   for (const Region& r : map.regions) {
     region_numbers +=
@@ -344,14 +346,15 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   }
   const size_t numbers = region_numbers + 2 * map.adjacency.size() + 8 * map.trajectory.size() +
                          6 * map.frontier_walls.size() + 256;
-  w.Reserve(30 * numbers);
+  w.Reserve(kBytesPerNumber * numbers);
   w.BeginObject();
   w.StringField("format", "navspace.regions/1");
   w.StringField("units", "map");
   w.NumberField("margin", map.margin);
   w.Key("regions");
   w.BeginArray(Layout::kLines);
-  const size_t region_bytes = map.regions.empty() ? 0 : 30 * (region_numbers / map.regions.size());
+  const size_t region_bytes =
+      map.regions.empty() ? 0 : kBytesPerNumber * (region_numbers / map.regions.size());
   WriteInChunks(w, map.regions.size(), 16, region_bytes,
                 [&](size_t i, internal::JsonWriter& part) { WriteRegion(map.regions[i], part); });
   w.EndArray();
@@ -396,7 +399,7 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
   w.Key("frontier_walls");
   w.BeginArray(Layout::kLines);
   // In chunks too: the built-in world's 2,763 walls are a quarter of the file.
-  WriteInChunks(w, map.frontier_walls.size(), 512, 6 * 30,
+  WriteInChunks(w, map.frontier_walls.size(), 512, 6 * kBytesPerNumber,
                 [&](size_t i, internal::JsonWriter& part) {
                   const Segment& g = map.frontier_walls[i];
                   part.BeginArray();
