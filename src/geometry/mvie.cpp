@@ -20,18 +20,22 @@ using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
 // The factors A = L D L^T (L unit lower triangular, D diagonal) of a symmetric positive definite
-// N x N matrix, from its lower triangle, and solves with them. Loops of fixed length the
-// compiler unrolls, and no square roots on the chain of dependent steps: at N = 9, Eigen's LLT
-// (its blocked code's unblocked kernel and its triangular solves, with run-time lengths) took as
-// long as the Hessian's sums over a few dozen faces.
+// N x N matrix, from its lower triangle, and solves with them. Loops of fixed length, and no
+// square roots on the chain of dependent steps: at N = 9, Eigen's LLT (its blocked code's
+// unblocked kernel and its triangular solves, with run-time lengths) took as long as the
+// Hessian's sums over a few dozen faces. The nests are unrolled by pragma: GCC 12 at -O3 kept
+// them as loops whose inner bounds it tracked at run time (the built-in world's inflation 125 to
+// 114 us a seed, the same arithmetic in the same order).
 template <int N>
 class FixedLdlt {
  public:
   // False where the matrix is not positive definite (or not finite).
   bool Compute(const Eigen::Matrix<double, N, N>& A) {
+#pragma GCC unroll 9
     for (int j = 0; j < N; ++j) {
       double ld[N];  // L(j, k) D(k)
       double d = A(j, j);
+#pragma GCC unroll 9
       for (int k = 0; k < j; ++k) {
         ld[k] = L_[j][k] * d_[k];
         d -= L_[j][k] * ld[k];
@@ -39,8 +43,10 @@ class FixedLdlt {
       if (!(d > 0.0) || !(d < std::numeric_limits<double>::infinity())) return false;
       d_[j] = d;
       inv_[j] = 1.0 / d;
+#pragma GCC unroll 9
       for (int i = j + 1; i < N; ++i) {
         double s = A(i, j);
+#pragma GCC unroll 9
         for (int k = 0; k < j; ++k) s -= L_[i][k] * ld[k];
         L_[i][j] = s * inv_[j];
       }
@@ -50,14 +56,18 @@ class FixedLdlt {
   // A^-1 b.
   Eigen::Matrix<double, N, 1> Solve(const Eigen::Matrix<double, N, 1>& b) const {
     double y[N];
+#pragma GCC unroll 9
     for (int i = 0; i < N; ++i) {
       double s = b(i);
+#pragma GCC unroll 9
       for (int k = 0; k < i; ++k) s -= L_[i][k] * y[k];
       y[i] = s;
     }
     Eigen::Matrix<double, N, 1> x;
+#pragma GCC unroll 9
     for (int i = N - 1; i >= 0; --i) {
       double s = y[i] * inv_[i];
+#pragma GCC unroll 9
       for (int k = i + 1; k < N; ++k) s -= L_[k][i] * x(k);
       x(i) = s;
     }
@@ -67,6 +77,7 @@ class FixedLdlt {
   // entries near 1e+-100 the cones' s^2 - |C a|^2 are at its ends.)
   double LogDeterminant() const {
     double p = 1.0;
+#pragma GCC unroll 9
     for (int i = 0; i < N; ++i) p *= d_[i];
     return std::log(p);
   }
@@ -187,11 +198,11 @@ class Barrier {
       s22 += wz * az;
     }
     double gs[9];
-    double gg[9][9];
+    // Straight into H (a 9 x 9 scratch copied over took a fifteenth of the derivatives' time).
     for (int c = 0; c < 9; ++c) {
       const double* u = G + c * stride;
       gs[c] = Sum(u, m);
-      for (int r = c; r < 9; ++r) gg[c][r] = Dot(u, G + r * stride, m);
+      for (int r = c; r < 9; ++r) (*H)(r, c) = Dot(u, G + r * stride, m);
     }
     const double S[3][3] = {{s00, s10, s20}, {s10, s11, s21}, {s20, s21, s22}};
     // -log det C: gradient -tr(Q E_k), Hessian tr(Q E_k Q E_l), E_k the symmetric basis of the
@@ -205,9 +216,6 @@ class Barrier {
     }
     g0->tail<3>().setZero();
     for (int k = 0; k < 9; ++k) (*g)(k) = t * (*g0)(k) + gs[k];
-    for (int c = 0; c < 9; ++c) {
-      for (int r = c; r < 9; ++r) (*H)(r, c) = gg[c][r];
-    }
     for (int k = 0; k < 6; ++k) {
       for (int l = k; l < 6; ++l) {
         double qq = 0.0, gn = 0.0;
