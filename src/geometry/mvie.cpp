@@ -401,14 +401,19 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   {
     // Start at the t for which x is most nearly central: the t minimising the Newton decrement
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
-    // then skips the early stages.
+    // then skips the early stages. A warm start then begins kWarmLead times higher: its first
+    // centring takes a step or two more, but a stage (its predictor and centring) fewer. On the
+    // built-in world (free policy) 79 to 70 Newton steps a seed, the inflation 113 to 106 us,
+    // the regions' union the same within the volume estimate's error (119.36 and 119.43 units^3,
+    // +-0.18); 2 and 8 took 72 steps, 6 took 70.
+    constexpr double kWarmLead = 4.0;
     barrier.Derivatives(x, 1.0, &g, &H, &g0);
     FixedLdlt<9> ldlt;
     if (ldlt.Compute(H)) {
       const Vec9 gb = g - g0;
       const Vec9 h0 = ldlt.Solve(g0);
       const double t_best = -gb.dot(h0) / g0.dot(h0);
-      if (std::isfinite(t_best)) t = std::clamp(t_best, 1.0, t_final);
+      if (std::isfinite(t_best)) t = std::clamp((warm ? kWarmLead : 1.0) * t_best, 1.0, t_final);
     }
   }
   // The objective at (x, t) where known: the accepted trial's, or the predictor's best.
