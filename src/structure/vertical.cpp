@@ -7,11 +7,31 @@
 
 #include "core/format_internal.h"
 
+// PCL's console messages compiled out of this translation unit, the only one of the library
+// that includes PCL: RANSAC reports the degenerate samples the fit expects (and handles) through
+// them, and they were all the library took from libpcl_common, which then loaded (with libgomp)
+// at every start of navspace, about 1 ms. Nor does the library set PCL's verbosity, a global of
+// the program it is part of. print.h first, so that the headers below use these definitions.
+#include <pcl/console/print.h>
+#undef PCL_LOG_STREAM
+#undef PCL_ALWAYS
+#undef PCL_ERROR
+#undef PCL_WARN
+#undef PCL_INFO
+#undef PCL_DEBUG
+#undef PCL_VERBOSE
+#define PCL_LOG_STREAM(LEVEL, STREAM, CSTR, ATTR, FG, ARGS) static_cast<void>(0)
+#define PCL_ALWAYS(...) static_cast<void>(0)
+#define PCL_ERROR(...) static_cast<void>(0)
+#define PCL_WARN(...) static_cast<void>(0)
+#define PCL_INFO(...) static_cast<void>(0)
+#define PCL_DEBUG(...) static_cast<void>(0)
+#define PCL_VERBOSE(...) static_cast<void>(0)
+
 #include <pcl/common/centroid.h>
 #include <pcl/common/common.h>
 #include <pcl/common/concatenate.h>
 #include <pcl/common/eigen.h>
-#include <pcl/console/print.h>
 #include <pcl/memory.h>
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -427,8 +447,6 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
     check.up = given;
     check.Validate();  // the rule of the option
   }
-  // RANSAC's degenerate samples are expected here; PCL would print a warning for each.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   UpEstimate out;
 
   // Camera estimate: the mean of the body frames' up axes (-y).
