@@ -39,8 +39,9 @@ add_library(navspace_core_commands MODULE run.cpp no_dense.cpp
             $<TARGET_OBJECTS:navspace_commands_common>)
 target_compile_definitions(navspace_commands PRIVATE NAVSPACE_ALL_COMMANDS=1)
 navspace_load_pcl_first(navspace_commands)
+# pcl_common: the dense commands set PCL's console verbosity (dense_command.cpp).
 target_link_libraries(navspace_commands PRIVATE navspace::navspace navspace::dense navspace::sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann pcl_common)
 target_link_libraries(navspace_core_commands PRIVATE navspace::navspace navspace::sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
 if(_with_plan)

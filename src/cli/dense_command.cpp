@@ -1,6 +1,7 @@
 // navspace regulate (and build --dense): regulated and refined clouds, their mesh, the four
 // panels, a per-step table.
 #include <nlohmann/json.hpp>
+#include <pcl/console/print.h>
 
 #include <algorithm>
 #include <chrono>
@@ -81,6 +82,9 @@ std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs& a) {
 void RunDense(const FreeSpaceMap& map, const Points& raw, const GroundTruth* truth,
               const DenseArgs& a, OutputFolder& out) {
   const auto [ro, fo] = ParseDense(a);
+  // PCL's errors only: its surface methods warn of what the dense report already counts (the
+  // triangulation's neighbourhood growth). The program's choice, not the libraries'.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   const auto t0 = Clock::now();
   const RegulatedCloud regulated = RegulatePoints(map, ro);
   const double regulate_s = Seconds(t0);

@@ -24,8 +24,8 @@ using Mat9 = Eigen::Matrix<double, 9, 9>;
 // square roots on the chain of dependent steps: at N = 9, Eigen's LLT (its blocked code's
 // unblocked kernel and its triangular solves, with run-time lengths) took as long as the
 // Hessian's sums over a few dozen faces. The nests are unrolled by pragma: GCC 12 at -O3 kept
-// them as loops whose inner bounds it tracked at run time (the built-in world's inflation 125 to
-// 114 us a seed, the same arithmetic in the same order).
+// them as loops whose inner bounds it tracked at run time (the built-in world's inflation 125.5
+// to 114.5 us a seed, the same arithmetic in the same order).
 template <int N>
 class FixedLdlt {
  public:
@@ -401,9 +401,10 @@ MvieResult SolveMvie(const Polytope& P, const Vec3& interior, const MvieOptions&
   {
     // Start at the t for which x is most nearly central: the t minimising the Newton decrement
     // |t g0 + g_barrier| in the H^-1 norm (H taken at t = 1). A warm start close to the optimum
-    // then skips the early stages. A warm start then begins kWarmLead times higher: its first
-    // centring takes a step or two more, but a stage (its predictor and centring) fewer. On the
-    // built-in world (free policy) 79 to 70 Newton steps a seed, the inflation 113 to 106 us,
+    // then skips the early stages. Warm starts (shrunk to fit or not) begin kWarmLead times
+    // higher: the first centring takes a step or two more, but a stage (its predictor and
+    // centring) fewer. On the built-in world (free policy, 1 thread) 79 to 70 Newton steps a
+    // seed, the inflation 110 to 104 us (old and new alternating, medians of 5),
     // the regions' union the same within the volume estimate's error (119.36 and 119.43 units^3,
     // +-0.18); 2 and 8 took 72 steps, 6 took 70.
     constexpr double kWarmLead = 4.0;

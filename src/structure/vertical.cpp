@@ -10,7 +10,7 @@
 // PCL's console messages compiled out of this translation unit, the only one of the library
 // that includes PCL: RANSAC reports the degenerate samples the fit expects (and handles) through
 // them, and they were all the library took from libpcl_common, which then loaded (with libgomp)
-// at every start of navspace, about 1 ms. Nor does the library set PCL's verbosity, a global of
+// at every start of navspace, 0.7 ms. Nor does the library set PCL's verbosity, a global of
 // the program it is part of. print.h first, so that the headers below use these definitions.
 #include <pcl/console/print.h>
 #undef PCL_LOG_STREAM
