@@ -293,9 +293,12 @@ struct ObstacleArrays {
   size_t num_points = 0;
   size_t size() const { return index.size(); }
   bool any_segment() const { return num_points < size(); }
-  // The obstacles of `which` (ascending) not `margin` beyond a face of P.
+  // The obstacles of `which` (ascending: the face step's ties go to the first) not `margin`
+  // beyond a face of P.
   void Assign(const ObstacleSet& obs, const std::vector<int>& which, const Polytope& P,
               double margin) {
+    NAVSPACE_DEMAND(std::is_sorted(which.begin(), which.end()),
+                    "the face step's obstacles must come in ascending index");
     for (std::vector<double>* v : {&x0, &y0, &z0, &x1, &y1, &z1}) v->clear();
     index.clear();
     num_points = 0;
@@ -322,12 +325,17 @@ struct ObstacleArrays {
 struct Survivors {
   std::vector<int> live;
   std::vector<double> key;
-  // The position in `live` of the smallest key, ties to the smaller index.
-  size_t Nearest(const ObstacleArrays& o) const {
+  // The position in `live` of the smallest key, ties to the smaller index: the first smallest,
+  // as `live` ascends and the arrays hold their obstacles in ascending index (Assign).
+  size_t Nearest() const {
     size_t best = 0;
+    double best_key = key[live[0]];
     for (size_t j = 1; j < live.size(); ++j) {
-      const double kj = key[live[j]], kb = key[live[best]];
-      if (kj < kb || (kj == kb && o.index[live[j]] < o.index[live[best]])) best = j;
+      const double kj = key[live[j]];
+      if (kj < best_key) {
+        best_key = kj;
+        best = j;
+      }
     }
     return best;
   }
@@ -384,7 +392,7 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
   while (!remaining.live.empty()) {
     // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
     // separates.
-    const int position = remaining.live[remaining.Nearest(o)];
+    const int position = remaining.live[remaining.Nearest()];
     const int chosen = o.index[position];
     const Vec3 p = touch(chosen);
     // Normal of the ellipsoid level set through p: C^-2 (p - d).
