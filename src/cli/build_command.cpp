@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/output_folder.h"
+#include "cli/warm_up.h"
 #include "core/clock_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
@@ -55,6 +56,11 @@ int RunBuild(const BuildArgs& a) {
                                             std::chrono::nanoseconds(a.program_started_ns))
                   .count();
   }
+  // TBB's set-up beside the options, the output folder and the reading: with it in the
+  // pipeline's first loop, the pipeline took 1 to 6 ms longer (2 ms of it TBB's own set-up).
+  // This machine's second core slows the first while it works, so the whole process gained
+  // 0.7 to 3.5 ms.
+  const ThreadWarmUp warm_up(a.options.num_threads);
   BuildOptions o = a.options;
   o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);
   o.box_half_extent = ParseAutoLength("box_half_extent", a.box_half_extent);

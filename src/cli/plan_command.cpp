@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "navspace/output/map_folder.h"
 #include "cli/output_folder.h"
+#include "cli/warm_up.h"
 #include "navspace/core/error.h"
 #include "navspace/core/primitives.h"
 #include "navspace/fcl/point_cloud_checker.h"
@@ -95,6 +96,7 @@ int RunPlan(const PlanArgs& a) {
   if (amax) corridor.max_acceleration = *amax;
   if (a.optimize) corridor.Validate();  // before anything is computed
   const std::filesystem::path dir(a.map);
+  const ThreadWarmUp warm_up(0);  // the region index and graph are made on every core
   FreeSpaceMap map = LoadMap(a.map);
   if (map.regions.empty())
     throw InputError((dir / "regions.json").string(), 0, "the map has no regions");

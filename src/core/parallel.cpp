@@ -60,6 +60,19 @@ int ArenaConcurrency() {
 #endif
 }
 
+void WarmUpThreads(int num_threads) {
+#ifndef NAVSPACE_TSAN
+  num_threads = ResolveThreads(num_threads);
+  tbb::task_arena& arena = KeptArenaOf(num_threads)->arena;
+  arena.initialize();
+  // The workers start for a task. Not in an arena of one thread: a task there would bring it a
+  // worker (TBB's "mandatory concurrency"), and its loops would no longer run on one thread.
+  if (num_threads > 1) arena.enqueue([] {});
+#else
+  (void)num_threads;
+#endif
+}
+
 void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body) {
   num_threads = ResolveThreads(num_threads);
 #ifdef NAVSPACE_TSAN

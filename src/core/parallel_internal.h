@@ -19,6 +19,12 @@ int ResolveThreads(int requested);
 /// another thread's call, or one this call is nested in).
 void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body);
 
+/// Starts what the first ParallelFor on `num_threads` threads would start (TBB's set-up, some
+/// 2 ms here: its allocator library, the arena, the worker threads) and returns without waiting
+/// for the workers. A program calls it on a thread of its own, early, so that the set-up
+/// overlaps its own start. Safe beside any call of ParallelFor; it changes no loop's threads.
+void WarmUpThreads(int num_threads);
+
 /// For tests: whether a call is in the arena kept for `num_threads`, and the thread count of the
 /// arena the caller runs in (0 under ThreadSanitizer's std::thread loops).
 bool KeptArenaInUse(int num_threads);

@@ -1,7 +1,8 @@
 // ParallelFor keeps one task arena per thread count and makes a fresh one where that is busy:
 // every index must run exactly once, on as many threads as asked, whether calls come one after
 // another, from several threads at once, nested in one another, with other thread counts, or
-// throw; and a throw must leave the kept arena free for the next call.
+// throw; and a throw must leave the kept arena free for the next call. Warming the arenas up
+// (WarmUpThreads, on a thread of its own) must change none of it.
 #include "core/parallel_internal.h"
 
 #include <gtest/gtest.h>
@@ -91,6 +92,21 @@ TEST(ParallelFor, AThrowReachesTheCallerAndFreesTheArena) {
                std::runtime_error);
   EXPECT_FALSE(KeptArenaInUse(2)) << "a throw left the kept arena taken";
   ExpectEachOnce(1000, 2);
+}
+
+TEST(ParallelFor, WarmUpBesideCallsChangesNothing) {
+  // Warm-ups on other threads while loops run, on the loops' thread count and others, and
+  // before any loop of a count: every index still runs once, in the right arena, and the kept
+  // arenas are free afterwards.
+  std::vector<std::thread> warmers;
+  for (int threads : {0, 1, 2, 3, 5}) warmers.emplace_back([threads] { WarmUpThreads(threads); });
+  for (int rep = 0; rep < 20; ++rep) ExpectEachOnce(500, rep % 2 == 0 ? 2 : 5);
+  for (std::thread& w : warmers) w.join();
+  WarmUpThreads(2);  // again, with nothing running
+  for (int threads : {0, 1, 2, 3, 5}) {
+    ExpectEachOnce(300, threads);
+    EXPECT_FALSE(KeptArenaInUse(threads));
+  }
 }
 
 }  // namespace
