@@ -37,6 +37,17 @@ void AddCube(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
   for (const auto& f : faces) model->addTriangle(c[f[0]], c[f[1]], c[f[2]]);
 }
 
+// Two equilateral triangles centred on p, of circumradius h, upright in the x-z and y-z planes:
+// a shape touches them iff it comes within about h of p. A shape that just touches p has at
+// most one of the planes for its tangent plane, and the other triangle crosses it there.
+void AddPointTriangles(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
+  const double c = 0.5 * std::sqrt(3.0);
+  model->addTriangle(p + h * Vec3(0.0, 0.0, 1.0), p + h * Vec3(c, 0.0, -0.5),
+                     p + h * Vec3(-c, 0.0, -0.5));
+  model->addTriangle(p + h * Vec3(0.0, 0.0, 1.0), p + h * Vec3(0.0, c, -0.5),
+                     p + h * Vec3(0.0, -c, -0.5));
+}
+
 ::fcl::Transform3d Pose(const Vec3& t, const Eigen::Quaterniond& q) {
   ::fcl::Transform3d T = ::fcl::Transform3d::Identity();
   T.linear() = q.normalized().toRotationMatrix();
@@ -59,9 +70,22 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
   tiny_ = 1e-9 * extent;
   if (options.representation == PointCloudCheckerOptions::Representation::kBoxes) {
     resolution_ = options.resolution.value_or(1e-6 * extent);
+    // The points as they are (no resolution given): two triangles through each, as good as a
+    // cube of that size and a sixth of the triangles. The cubes took 250 of the 370 ms of
+    // `navspace plan` on the built-in world (two clouds of 4,500 points, the hierarchy built
+    // over every triangle).
+    const bool as_points = !options.resolution.has_value();
+    const int per_point = as_points ? 2 : 12;
     auto model = std::make_shared<::fcl::BVHModel<::fcl::OBBRSSd>>();
-    model->beginModel(static_cast<int>(12 * points.size()), static_cast<int>(8 * points.size()));
-    for (const Vec3& p : points) AddCube(p, 0.5 * resolution_, model.get());
+    model->beginModel(static_cast<int>(per_point * points.size()),
+                      static_cast<int>((as_points ? 6 : 8) * points.size()));
+    for (const Vec3& p : points) {
+      if (as_points) {
+        AddPointTriangles(p, 0.5 * resolution_, model.get());
+      } else {
+        AddCube(p, 0.5 * resolution_, model.get());
+      }
+    }
     model->endModel();
     impl_->geometry = model;
   } else {

@@ -81,6 +81,27 @@ TEST(PointCloudChecker, OcTreeLeavesBlurByTheirSize) {
   EXPECT_TRUE(checker.PathFree({Vec3(-1, 0.3, 0.0), Vec3(1, 0.3, 0.0)}, 0.1));
 }
 
+// A resolution given makes each point a cube of that side: a sphere reaching the cube's face
+// collides, one short of its corner stays free.
+TEST(PointCloudChecker, BoxesOfAGivenSideAreCubes) {
+  PointCloudCheckerOptions o;
+  o.resolution = 0.1;
+  const PointCloudChecker checker({Vec3(0.0, 0.0, 0.0)}, o);
+  EXPECT_DOUBLE_EQ(checker.resolution(), 0.1);
+  EXPECT_FALSE(checker.SphereFree(Vec3(0.5, 0.0, 0.0), 0.5 - 0.05 + 1e-3));  // the face
+  EXPECT_TRUE(checker.SphereFree(Vec3(0.5, 0.0, 0.0), 0.5 - 0.05 - 1e-3));
+  EXPECT_FALSE(checker.SphereFree(Vec3(0.5, 0.5, 0.5),
+                                  std::sqrt(0.75) - 0.05 * std::sqrt(3.0) + 1e-3));  // the corner
+  EXPECT_TRUE(
+      checker.SphereFree(Vec3(0.5, 0.5, 0.5), std::sqrt(0.75) - 0.05 * std::sqrt(3.0) - 1e-3));
+  // The points as they are (no resolution): a sphere within 1e-6 of the extent of the point.
+  const PointCloudChecker exact({Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0)});
+  EXPECT_FALSE(exact.SphereFree(Vec3(0.0, 0.0, 0.5), 0.5 + 1e-5));
+  EXPECT_TRUE(exact.SphereFree(Vec3(0.0, 0.0, 0.5), 0.5 - 1e-5));
+  EXPECT_NEAR(exact.PathClearance({Vec3(0.5, 0.3, -1.0), Vec3(0.5, 0.3, 1.0)}), std::sqrt(0.34),
+              1e-5);
+}
+
 TEST(PointCloudChecker, BoxRobotRespectsOrientation) {
   const PointCloudChecker checker({Vec3(0.0, 0.45, 0.0)});
   const RobotShape box = RobotShape::Box(Vec3(1.0, 0.1, 0.1));

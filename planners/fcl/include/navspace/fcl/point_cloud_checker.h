@@ -3,10 +3,11 @@
 /// The independent safety check: a robot shape at a pose, or a sphere swept along a path,
 /// tested against raw map points through FCL. The regions' answers are compared with it.
 ///
-/// Two representations of the points: kBoxes, a bounding-volume hierarchy (OBBRSS) of a tiny
-/// cube per point (side `resolution`, by default 1e-6 of the cloud's extent: the points as they
-/// are); kOcTree, an OctoMap occupancy tree at `resolution` (leaf size) through FCL's OcTree
-/// support, what an OctoMap-based planner sees. Queries are const and thread safe.
+/// Two representations of the points: kBoxes, a bounding-volume hierarchy (OBBRSS) of a cube of
+/// side `resolution` per point, or by default the points as they are (two triangles of 1e-6 of
+/// the cloud's extent through each, six times cheaper to build than cubes); kOcTree, an OctoMap
+/// occupancy tree at `resolution` (leaf size) through FCL's OcTree support, what an OctoMap-based
+/// planner sees. Queries are const and thread safe.
 
 #include <Eigen/Geometry>
 
@@ -21,8 +22,9 @@ namespace navspace::fcl {
 struct PointCloudCheckerOptions {
   enum class Representation { kBoxes, kOcTree };
   Representation representation = Representation::kBoxes;
-  /// kBoxes: cube side; kOcTree: leaf size (map units). nullopt: 1e-6 of the cloud's extent for
-  /// kBoxes, 0.05 for kOcTree.
+  /// kBoxes: cube side; kOcTree: leaf size (map units). nullopt: for kBoxes the points as they
+  /// are (resolution() then gives the 1e-6 of the cloud's extent they are blurred by), 0.05 for
+  /// kOcTree.
   std::optional<double> resolution;
   /// Throws OptionError naming field, value and rule.
   void Validate() const;
