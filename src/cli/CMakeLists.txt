@@ -9,6 +9,8 @@
 #   navspace::navspace and navspace::sim: loading it takes about 12 ms against 55 for the whole
 #   set (VTK through PCL's surface methods, OMPL, FCL, Ipopt), which for a build of the
 #   built-in world was half the pipeline's time.
+# - navspace_plan_commands (a module, with OMPL and FCL): plan and export, linking the planners
+#   and no PCL surface methods: about 20 ms to load against 70 for the whole set.
 # The program loads the module a parsed subcommand needs: from beside itself in the build tree,
 # from ${CMAKE_INSTALL_LIBDIR}/navspace when installed.
 set(_with_plan FALSE)
@@ -44,12 +46,22 @@ target_link_libraries(navspace_commands PRIVATE navspace::navspace navspace::den
                       CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann pcl_common)
 target_link_libraries(navspace_core_commands PRIVATE navspace::navspace navspace::sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
+set(_modules navspace_commands navspace_core_commands)
 if(_with_plan)
   target_sources(navspace_commands PRIVATE plan_command.cpp)
   target_link_libraries(navspace_commands PRIVATE navspace::ompl navspace::fcl navspace::trajectory)
   target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_PLAN=1 NAVSPACE_WITH_OCTOMAP=1)
+  add_library(navspace_plan_commands MODULE run.cpp no_dense.cpp plan_command.cpp
+              export_command.cpp $<TARGET_OBJECTS:navspace_commands_common>)
+  target_link_libraries(navspace_plan_commands PRIVATE navspace::navspace navspace::sim
+                        navspace::ompl navspace::fcl navspace::trajectory CLI11::CLI11
+                        nlohmann_json::nlohmann_json nanoflann::nanoflann)
+  target_compile_definitions(navspace_plan_commands PRIVATE NAVSPACE_WITH_PLAN=1
+                             NAVSPACE_WITH_OCTOMAP=1 NAVSPACE_WITH_EXPORT=1)
+  list(APPEND _modules navspace_plan_commands)
 endif()
-foreach(_module navspace_commands navspace_core_commands)
+target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_EXPORT=1)
+foreach(_module ${_modules})
   set_target_properties(${_module} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                         VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN/..")
   target_include_directories(${_module} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -67,7 +79,6 @@ set_target_properties(navspace_cli PROPERTIES OUTPUT_NAME navspace)
 target_link_libraries(navspace_cli PRIVATE navspace_cli_front ${CMAKE_DL_LIBS})
 target_compile_definitions(navspace_cli PRIVATE NAVSPACE_VERSION="${PROJECT_VERSION}"
                            NAVSPACE_COMMANDS_FROM_BIN="${_commands_from_bin}")
-add_dependencies(navspace_cli navspace_commands navspace_core_commands)
+add_dependencies(navspace_cli ${_modules})
 install(TARGETS navspace_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS navspace_commands navspace_core_commands
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/navspace)
+install(TARGETS ${_modules} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/navspace)

@@ -45,10 +45,16 @@ std::string ProgramFolder() {
 
 using RunFunction = int (*)(const char*, const void*);
 
-// Whether `command` needs the whole commands module (the planning and dense libraries).
-bool CommandNeedsAllLibraries(const std::string& command, const navspace::cli::CommandArgs& args) {
-  if (command == "build") return args.build.dense;
-  return command != "eval" && command != "demo-data";
+// The commands module `command` needs: the core one (navspace's core library alone) for build
+// without --dense, eval and demo-data; the planning one (the planners, no PCL surface methods)
+// for plan and export; the whole one for the rest (build --dense, regulate).
+const char* CommandsModule(const std::string& command, const navspace::cli::CommandArgs& args) {
+  if ((command == "build" && !args.build.dense) || command == "eval" || command == "demo-data")
+    return "navspace_core_commands.so";
+#ifdef NAVSPACE_WITH_PLAN
+  if (command == "plan" || command == "export") return "navspace_plan_commands.so";
+#endif
+  return "navspace_commands.so";
 }
 
 // The main heap on transparent huge pages. A build touches some 20 MB of fresh memory, and on
@@ -220,8 +226,6 @@ int main(int argc, char** argv) {
   args.build.huge_page_heap_bytes = huge_heap_bytes;
   args.build.program_started_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(started.time_since_epoch()).count();
-  const RunFunction run =
-      LoadCommands(CommandNeedsAllLibraries(command, args) ? "navspace_commands.so"
-                                                           : "navspace_core_commands.so");
+  const RunFunction run = LoadCommands(CommandsModule(command, args));
   return run == nullptr ? 1 : run(command.c_str(), &args);
 }

@@ -1,6 +1,7 @@
-// The entry point of the commands modules (navspace_commands.so, every subcommand, and
-// navspace_core_commands.so, those that need only the core library), which the tool loads to run
-// a parsed subcommand. Every exception ends here as a message and an exit status: nothing
+// The entry point of the commands modules (navspace_commands.so, every subcommand;
+// navspace_core_commands.so, those that need only the core library; navspace_plan_commands.so,
+// plan and export, with the planners and without PCL's surface methods), which the tool loads to
+// run a parsed subcommand. Every exception ends here as a message and an exit status: nothing
 // crosses the library boundary but the status.
 #include <algorithm>
 #include <cstdio>
@@ -20,6 +21,8 @@ extern "C" __attribute__((visibility("default"))) int navspace_cli_run_v1(const 
     if (c == "demo-data") return navspace::cli::RunDemoData(args.demo_data);
 #ifdef NAVSPACE_ALL_COMMANDS
     if (c == "regulate") return navspace::cli::RunRegulate(args.regulate);
+#endif
+#ifdef NAVSPACE_WITH_EXPORT
     if (c == "export") return navspace::cli::RunExport(args.export_);
 #endif
 #ifdef NAVSPACE_WITH_PLAN

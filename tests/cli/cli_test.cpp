@@ -74,8 +74,8 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   const CliRun version = Navspace("--version");
   EXPECT_NE(version.output.find("0."), std::string::npos) << version.output;
   // A subcommand does load them: build, eval and demo-data the core module, which links
-  // navspace's core library and no VTK, OMPL, FCL or Ipopt; build --dense and the rest the whole
-  // one.
+  // navspace's core library and no VTK, OMPL, FCL or Ipopt; plan and export the planning module;
+  // build --dense and regulate the whole one.
   const std::string built = test::ScratchDir("loads_build");
   for (const std::string& args : {"demo-data --out " + test::ScratchDir("loads"),
                                   "build --out " + built, "eval --map " + built}) {
@@ -96,9 +96,30 @@ TEST(Cli, HelpAndBadCommandLinesLoadNoLibraries) {
   }
   EXPECT_NEAR(process.at("total").get<double>(), stages, 1e-3);
   EXPECT_GE(process.at("build").get<double>(), report.at("timings_s").at("total").get<double>());
+  const std::string export_args =
+      "export --map " + built + " --format obj --out " + test::ScratchDir("loads_export");
+#ifdef NAVSPACE_WITH_PLAN
+  // plan and export: the planning module, with OMPL and FCL and without PCL's surface methods
+  // (and their VTK).
+  for (const std::string& args :
+       {export_args, "plan --map " + built + " --out " + test::ScratchDir("loads_plan")}) {
+    const CliRun run = Navspace(args, "LD_DEBUG=files ");
+    ASSERT_EQ(run.status, 0) << args << "\n" << Tail(run.output);
+    EXPECT_NE(run.output.find("navspace_plan_commands.so"), std::string::npos) << args;
+    EXPECT_NE(run.output.find("libfcl"), std::string::npos) << args;
+    for (const char* lib :
+         {"libvtk", "libpcl_surface", "navspace_commands.so", "navspace_core_commands.so"}) {
+      EXPECT_EQ(run.output.find(lib), std::string::npos) << args << " loads " << lib;
+    }
+  }
+#else
+  const CliRun run = Navspace(export_args, "LD_DEBUG=files ");
+  ASSERT_EQ(run.status, 0) << Tail(run.output);
+  EXPECT_NE(run.output.find("navspace_commands.so"), std::string::npos);
+#endif
+  // build --dense: the whole one.
   const CliRun all =
-      Navspace("export --map " + built + " --format obj --out " + test::ScratchDir("loads_export"),
-               "LD_DEBUG=files ");
+      Navspace("build --dense --out " + test::ScratchDir("loads_dense"), "LD_DEBUG=files ");
   ASSERT_EQ(all.status, 0) << Tail(all.output);
   EXPECT_NE(all.output.find("navspace_commands.so"), std::string::npos);
   EXPECT_EQ(all.output.find("navspace_core_commands.so"), std::string::npos);
