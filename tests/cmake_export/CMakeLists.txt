@@ -28,6 +28,15 @@ if(TARGET navspace_cli)
            COMMAND ${_prefix}/${CMAKE_INSTALL_BINDIR}/navspace demo-data --out ${CMAKE_CURRENT_BINARY_DIR}/installed_cli_data)
   set_tests_properties(cmake_export.installed_cli PROPERTIES FIXTURES_REQUIRED navspace_installed
                        PASS_REGULAR_EXPRESSION "wrote world")
+  if(TARGET navspace_plan_commands)
+    # And plan, from its own module (the planners' libraries, found the same way).
+    set(_map ${CMAKE_CURRENT_BINARY_DIR}/installed_cli_map)
+    add_test(NAME cmake_export.installed_cli_plan
+             COMMAND sh -c "'${_prefix}/${CMAKE_INSTALL_BINDIR}/navspace' build --out '${_map}' && '${_prefix}/${CMAKE_INSTALL_BINDIR}/navspace' plan --map '${_map}'")
+    set_tests_properties(cmake_export.installed_cli_plan PROPERTIES
+                         FIXTURES_REQUIRED navspace_installed
+                         PASS_REGULAR_EXPRESSION "free of the kept points: yes")
+  endif()
 endif()
 
 # The static package: the same sources, libraries only.
