@@ -11,6 +11,7 @@
 #include "core/parallel_internal.h"
 #include "io/text_internal.h"
 #include "output/json_writer_internal.h"
+#include "output/map_files_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/geometry/chebyshev.h"
 #include "navspace/geometry/vertices.h"
@@ -418,13 +419,21 @@ std::string RegionsToJson(const FreeSpaceMap& map) {
 }
 
 FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source) {
-  json root;
+  return internal::RegionsFromJsonDocument(internal::ParseRegionsJson(text, source), source);
+}
+
+namespace internal {
+
+json ParseRegionsJson(const std::string& text, const std::string& source) {
   try {
-    root = json::parse(text);
+    return json::parse(text);
   } catch (
       const json::exception& e) {  // parse_error, and out_of_range for a number beyond the doubles
     throw InputError(source, 0, std::string("not valid JSON: ") + e.what());
   }
+}
+
+FreeSpaceMap RegionsFromJsonDocument(const json& root, const std::string& source) {
   // The typed reads below (get, value) throw nlohmann's type errors on a field of the wrong kind.
   try {
     const json& format = Require(root, "format", source, "top level");
@@ -602,6 +611,8 @@ FreeSpaceMap RegionsFromJson(const std::string& text, const std::string& source)
     throw InputError(source, 0, std::string("malformed regions file: ") + e.what());
   }
 }
+
+}  // namespace internal
 
 FreeSpaceMap ReadRegionsFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "io/ply_internal.h"
+#include "output/map_files_internal.h"
 #include "navspace/core/error.h"
 #include "navspace/io/atomic_file.h"
 #include "navspace/io/ply.h"
@@ -83,14 +84,15 @@ FreeSpaceMap LoadMap(const std::string& dir) {
     throw InputError(regions_path.string(), 0,
                      "missing: not a map folder (navspace build writes regions.json)");
   }
-  const std::string text = Slurp(regions_path);
-  FreeSpaceMap map = RegionsFromJson(text, regions_path.string());
+  // Parsed once: the map, then its obstacles' file and count.
+  const nlohmann::json root =
+      internal::ParseRegionsJson(Slurp(regions_path), regions_path.string());
+  FreeSpaceMap map = internal::RegionsFromJsonDocument(root, regions_path.string());
 
   // How many obstacles regions.json says the map has (absent in hand-written files).
   long count = -1;
   std::string file = "obstacles.ply";
   try {
-    const nlohmann::json root = nlohmann::json::parse(text);
     if (root.contains("obstacles")) {
       const nlohmann::json& o = root.at("obstacles");
       count = o.at("count").get<long>();
