@@ -37,15 +37,15 @@ void AddCube(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
   for (const auto& f : faces) model->addTriangle(c[f[0]], c[f[1]], c[f[2]]);
 }
 
-// Two equilateral triangles centred on p, of circumradius h, upright in the x-z and y-z planes:
-// a shape touches them iff it comes within about h of p. A shape that just touches p has at
-// most one of the planes for its tangent plane, and the other triangle crosses it there.
-void AddPointTriangles(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
+// An equilateral triangle centred on p, of circumradius h, in the plane through p normal to
+// (1, 2, 3): a shape touches it iff it comes within about h of p. Tilted against the axes, so
+// that a shape that just touches p (an axis-aligned face or a sphere's cap) crosses it rather
+// than lying in its plane.
+void AddPointTriangle(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
+  const Vec3 n = Vec3(1.0, 2.0, 3.0).normalized();
+  const Vec3 u = n.cross(Vec3::UnitX()).normalized(), v = n.cross(u);
   const double c = 0.5 * std::sqrt(3.0);
-  model->addTriangle(p + h * Vec3(0.0, 0.0, 1.0), p + h * Vec3(c, 0.0, -0.5),
-                     p + h * Vec3(-c, 0.0, -0.5));
-  model->addTriangle(p + h * Vec3(0.0, 0.0, 1.0), p + h * Vec3(0.0, c, -0.5),
-                     p + h * Vec3(0.0, -c, -0.5));
+  model->addTriangle(p + h * u, p + h * (-0.5 * u + c * v), p + h * (-0.5 * u - c * v));
 }
 
 ::fcl::Transform3d Pose(const Vec3& t, const Eigen::Quaterniond& q) {
@@ -70,18 +70,18 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
   tiny_ = 1e-9 * extent;
   if (options.representation == PointCloudCheckerOptions::Representation::kBoxes) {
     resolution_ = options.resolution.value_or(1e-6 * extent);
-    // The points as they are (no resolution given): two triangles through each, as good as a
-    // cube of that size and a sixth of the triangles. The cubes took 250 of the 370 ms of
+    // The points as they are (no resolution given): a triangle through each, as good as a cube
+    // of that size and a twelfth of the triangles. The cubes took 250 of the 370 ms of
     // `navspace plan` on the built-in world (two clouds of 4,500 points, the hierarchy built
     // over every triangle).
     const bool as_points = !options.resolution.has_value();
-    const int per_point = as_points ? 2 : 12;
+    const int per_point = as_points ? 1 : 12;
     auto model = std::make_shared<::fcl::BVHModel<::fcl::OBBRSSd>>();
     model->beginModel(static_cast<int>(per_point * points.size()),
-                      static_cast<int>((as_points ? 6 : 8) * points.size()));
+                      static_cast<int>((as_points ? 3 : 8) * points.size()));
     for (const Vec3& p : points) {
       if (as_points) {
-        AddPointTriangles(p, 0.5 * resolution_, model.get());
+        AddPointTriangle(p, 0.5 * resolution_, model.get());
       } else {
         AddCube(p, 0.5 * resolution_, model.get());
       }

@@ -4,8 +4,8 @@
 /// tested against raw map points through FCL. The regions' answers are compared with it.
 ///
 /// Two representations of the points: kBoxes, a bounding-volume hierarchy (OBBRSS) of a cube of
-/// side `resolution` per point, or by default the points as they are (two triangles of 1e-6 of
-/// the cloud's extent through each, six times cheaper to build than cubes); kOcTree, an OctoMap
+/// side `resolution` per point, or by default the points as they are (a triangle of 1e-6 of
+/// the cloud's extent through each, twelve times cheaper to build than cubes); kOcTree, an OctoMap
 /// occupancy tree at `resolution` (leaf size) through FCL's OcTree support, what an OctoMap-based
 /// planner sees. Queries are const and thread safe.
 
