@@ -38,9 +38,9 @@ void AddCube(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
 }
 
 // An equilateral triangle centred on p, of circumradius h, in the plane through p normal to
-// (1, 2, 3): a shape touches it iff it comes within about h of p. Tilted against the axes, so
-// that a shape that just touches p (an axis-aligned face or a sphere's cap) crosses it rather
-// than lying in its plane.
+// (1, 2, 3): every point of it within h of p, so a shape that reaches p touches it and one that
+// touches it comes within h of p. Tilted against the axes, so that a shape that just touches p
+// (an axis-aligned face, say) crosses it rather than lying in its plane.
 void AddPointTriangle(const Vec3& p, double h, ::fcl::BVHModel<::fcl::OBBRSSd>* model) {
   const Vec3 n = Vec3(1.0, 2.0, 3.0).normalized();
   const Vec3 u = n.cross(Vec3::UnitX()).normalized(), v = n.cross(u);

@@ -1,16 +1,16 @@
-# The command line tool, in three parts:
+# The command line tool, in four parts:
 # - navspace_cli_front (static): the subcommands' options, their registration with CLI11 and the
 #   --config check (args.h). No navspace library: the program `navspace` is this and main.cpp,
 #   so --help, --version and a bad command line cost a few milliseconds. The config fuzzer
 #   checks files against these same options.
-# - navspace_commands (a module): every subcommand's work (commands.h), linking every library
-#   (PCL first, see navspace_load_pcl_first).
 # - navspace_core_commands (a module): build (without --dense), eval and demo-data, linking only
-#   navspace::navspace and navspace::sim: loading it takes about 12 ms against 55 for the whole
-#   set (VTK through PCL's surface methods, OMPL, FCL, Ipopt), which for a build of the
-#   built-in world was half the pipeline's time.
-# - navspace_plan_commands (a module, with OMPL and FCL): plan and export, linking the planners
-#   and no PCL surface methods: about 20 ms to load against 70 for the whole set.
+#   navspace::navspace and navspace::sim: loading it takes about 2 ms (12 with the libraries'
+#   own start), which for a build of the built-in world was once half the pipeline's time.
+# - navspace_plan_commands (a module, where OMPL and FCL are found): plan and export, linking the
+#   planners (OMPL, FCL, OctoMap, Ipopt) and no PCL surface methods, about 20 ms to load.
+# - navspace_commands (a module): build --dense and regulate (and export where there are no
+#   planners), linking PCL's surface methods and with them VTK (PCL first, see
+#   navspace_load_pcl_first), about 50 ms to load.
 # The program loads the module a parsed subcommand needs: from beside itself in the build tree,
 # from ${CMAKE_INSTALL_LIBDIR}/navspace when installed.
 set(_with_plan FALSE)
@@ -26,7 +26,7 @@ if(_with_plan)
   target_compile_definitions(navspace_cli_front PUBLIC NAVSPACE_WITH_PLAN=1)
 endif()
 
-# The commands both modules hold, compiled once.
+# The commands every module holds, compiled once.
 add_library(navspace_commands_common OBJECT build_command.cpp eval_command.cpp
             demo_data_command.cpp follow.cpp map_folder.cpp output_folder.cpp)
 set_target_properties(navspace_commands_common PROPERTIES POSITION_INDEPENDENT_CODE ON
@@ -35,7 +35,7 @@ target_link_libraries(navspace_commands_common PRIVATE navspace::navspace navspa
                       CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
 target_include_directories(navspace_commands_common PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-add_library(navspace_commands MODULE run.cpp dense_command.cpp export_command.cpp
+add_library(navspace_commands MODULE run.cpp dense_command.cpp
             $<TARGET_OBJECTS:navspace_commands_common>)
 add_library(navspace_core_commands MODULE run.cpp no_dense.cpp
             $<TARGET_OBJECTS:navspace_commands_common>)
@@ -48,9 +48,6 @@ target_link_libraries(navspace_core_commands PRIVATE navspace::navspace navspace
                       CLI11::CLI11 nlohmann_json::nlohmann_json nanoflann::nanoflann)
 set(_modules navspace_commands navspace_core_commands)
 if(_with_plan)
-  target_sources(navspace_commands PRIVATE plan_command.cpp)
-  target_link_libraries(navspace_commands PRIVATE navspace::ompl navspace::fcl navspace::trajectory)
-  target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_PLAN=1 NAVSPACE_WITH_OCTOMAP=1)
   add_library(navspace_plan_commands MODULE run.cpp no_dense.cpp plan_command.cpp
               export_command.cpp $<TARGET_OBJECTS:navspace_commands_common>)
   target_link_libraries(navspace_plan_commands PRIVATE navspace::navspace navspace::sim
@@ -59,8 +56,11 @@ if(_with_plan)
   target_compile_definitions(navspace_plan_commands PRIVATE NAVSPACE_WITH_PLAN=1
                              NAVSPACE_WITH_OCTOMAP=1 NAVSPACE_WITH_EXPORT=1)
   list(APPEND _modules navspace_plan_commands)
+else()
+  # No planners: export (without its OctoMap format) runs from the whole module.
+  target_sources(navspace_commands PRIVATE export_command.cpp)
+  target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_EXPORT=1)
 endif()
-target_compile_definitions(navspace_commands PRIVATE NAVSPACE_WITH_EXPORT=1)
 foreach(_module ${_modules})
   set_target_properties(${_module} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                         VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN/..")

@@ -56,11 +56,6 @@ int RunBuild(const BuildArgs& a) {
                                             std::chrono::nanoseconds(a.program_started_ns))
                   .count();
   }
-  // TBB's set-up beside the options, the output folder and the reading: with it in the
-  // pipeline's first loop, the pipeline took 1 to 6 ms longer (2 ms of it TBB's own set-up).
-  // This machine's second core slows the first while it works, so the whole process gained
-  // 0.7 to 3.5 ms.
-  const ThreadWarmUp warm_up(a.options.num_threads);
   BuildOptions o = a.options;
   o.seed_spacing = ParseAutoLength("seed_spacing", a.seed_spacing);
   o.box_half_extent = ParseAutoLength("box_half_extent", a.box_half_extent);
@@ -79,6 +74,10 @@ int RunBuild(const BuildArgs& a) {
   o.vertical.ceiling_height = ParseAutoLength("ceiling", a.ceiling);
   if (a.up != "auto") o.vertical.up = ParseXyz("up", a.up);
   o.Validate();
+  // TBB's set-up beside the output folder and the reading: with it in the pipeline's first
+  // loop, the pipeline took 1 to 6 ms longer (2 ms of it TBB's own set-up). This machine's
+  // second core slows the first while it works, so the whole process gained 0.7 to 3.5 ms.
+  const ThreadWarmUp warm_up(o.num_threads);
   if (a.dense) ParseDense(a.dense_options);  // bad dense options fail before anything is built
   OutputFolder out(a.out);                   // so does an output folder that cannot be written
 

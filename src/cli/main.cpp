@@ -8,8 +8,9 @@
 // no navspace library); it loads a commands module only to run a subcommand. So `navspace
 // --help` or a typo costs a few milliseconds, not the 80 ms of loading those libraries. Build
 // (without --dense), eval and demo-data run from the core module, which links navspace's core
-// library alone (about 12 ms to load); the rest from the whole one, which links PCL's surface
-// methods (and so VTK), OMPL, FCL and Ipopt (about 55 ms).
+// library alone; plan and export from the planning module (OMPL, FCL, Ipopt, about 20 ms to
+// load); build --dense and regulate from the whole one, which links PCL's surface methods and
+// so VTK (about 50 ms). See src/cli/CMakeLists.txt.
 #include <CLI/CLI.hpp>
 #include <dlfcn.h>
 #if defined(__GLIBC__)

@@ -1,6 +1,6 @@
-// The dense stage in the core commands module, which links no PCL surface code: the program
-// sends every command that asks for the dense stage (build --dense) to the whole commands module
-// (CommandNeedsAllLibraries in main.cpp), so reaching these is a routing error of the program.
+// The dense stage in the core and planning commands modules, which link no PCL surface code: the
+// program sends every command that asks for the dense stage (build --dense) to the whole
+// commands module (CommandsModule in main.cpp), so reaching these is a routing error.
 #include <stdexcept>
 
 #include "cli/commands.h"
@@ -8,12 +8,12 @@
 namespace navspace::cli {
 
 std::pair<RegulationOptions, RefinementOptions> ParseDense(const DenseArgs&) {
-  throw std::logic_error("the dense stage is not in the core commands module (a routing error)");
+  throw std::logic_error("the dense stage is not in this commands module (a routing error)");
 }
 
 void RunDense(const FreeSpaceMap&, const Points&, const GroundTruth*, const DenseArgs&,
               OutputFolder&) {
-  throw std::logic_error("the dense stage is not in the core commands module (a routing error)");
+  throw std::logic_error("the dense stage is not in this commands module (a routing error)");
 }
 
 }  // namespace navspace::cli

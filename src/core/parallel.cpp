@@ -1,6 +1,7 @@
 #include "core/parallel_internal.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -65,9 +66,11 @@ void WarmUpThreads(int num_threads) {
   num_threads = ResolveThreads(num_threads);
   tbb::task_arena& arena = KeptArenaOf(num_threads)->arena;
   arena.initialize();
-  // The workers start for a task. Not in an arena of one thread: a task there would bring it a
-  // worker (TBB's "mandatory concurrency"), and its loops would no longer run on one thread.
-  if (num_threads > 1) arena.enqueue([] {});
+  // The workers start for a task. Not in an arena of one thread, nor where TBB has no worker to
+  // give (one core in the process's affinity mask): a task there would bring the arena a worker
+  // of its own (TBB's "mandatory concurrency"), and its loops would run on more threads than
+  // they otherwise would.
+  if (num_threads > 1 && tbb::info::default_concurrency() > 1) arena.enqueue([] {});
 #else
   (void)num_threads;
 #endif

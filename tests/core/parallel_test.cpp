@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -106,6 +107,26 @@ TEST(ParallelFor, WarmUpBesideCallsChangesNothing) {
   for (int threads : {0, 1, 2, 3, 5}) {
     ExpectEachOnce(300, threads);
     EXPECT_FALSE(KeptArenaInUse(threads));
+  }
+}
+
+TEST(ParallelFor, WarmUpLeavesOneThreadLoopsOnOneThread) {
+  // A task enqueued in an arena of one thread would bring it a worker (its concurrency 2 until
+  // the task ran): the warm-up enqueues none there, so a one-thread loop right after it still
+  // runs in an arena of one thread, on the calling thread (under ThreadSanitizer every loop
+  // runs on threads of its own: only the arena is checked, which it skips).
+  const std::thread::id caller = std::this_thread::get_id();
+  for (int rep = 0; rep < 50; ++rep) {
+    WarmUpThreads(1);
+    std::atomic<int> elsewhere{0}, wrong_arena{0};
+    std::atomic<bool> plain_threads{false};
+    ParallelFor(200, 1, [&](size_t) {
+      if (ArenaConcurrency() == 0) plain_threads = true;
+      wrong_arena += !RightArena(1);
+      elsewhere += std::this_thread::get_id() != caller;
+    });
+    ASSERT_EQ(wrong_arena.load(), 0) << "repetition " << rep;
+    if (!plain_threads) ASSERT_EQ(elsewhere.load(), 0) << "repetition " << rep;
   }
 }
 

@@ -24,7 +24,7 @@ Points RandomCloud(int n, std::mt19937_64* rng) {
 }
 
 // Against brute force over the points: a sphere is free iff every point is farther than its
-// radius (boxes of 1e-6 of the extent: exact away from a thin shell).
+// radius (the points as they are, blurred by 1e-6 of the extent: exact away from a thin shell).
 TEST(PointCloudChecker, SphereAgreesWithBruteForce) {
   std::mt19937_64 rng(1);
   const Points cloud = RandomCloud(300, &rng);
@@ -100,6 +100,22 @@ TEST(PointCloudChecker, BoxesOfAGivenSideAreCubes) {
   EXPECT_TRUE(exact.SphereFree(Vec3(0.0, 0.0, 0.5), 0.5 - 1e-5));
   EXPECT_NEAR(exact.PathClearance({Vec3(0.5, 0.3, -1.0), Vec3(0.5, 0.3, 1.0)}), std::sqrt(0.34),
               1e-5);
+}
+
+// The points as they are: a box whose face passes through a point touches it, whichever axis
+// the face is normal to (a point's triangle lying in the face's plane would only graze it), and
+// one just short of it does not.
+TEST(PointCloudChecker, AFaceThroughAPointTouchesIt) {
+  const PointCloudChecker checker({Vec3(0.0, 0.0, 0.0), Vec3(3.0, 2.0, 1.0)});
+  const Vec3 half(0.3, 0.2, 0.1);
+  const RobotShape box = RobotShape::Box(half);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      const Vec3 touching = side * half(axis) * Vec3::Unit(axis);  // a face through the origin
+      EXPECT_FALSE(checker.Free(box, touching)) << "axis " << axis << " side " << side;
+      EXPECT_TRUE(checker.Free(box, touching * (1.0 + 1e-4))) << "axis " << axis;
+    }
+  }
 }
 
 TEST(PointCloudChecker, BoxRobotRespectsOrientation) {

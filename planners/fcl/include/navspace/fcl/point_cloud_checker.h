@@ -23,8 +23,8 @@ struct PointCloudCheckerOptions {
   enum class Representation { kBoxes, kOcTree };
   Representation representation = Representation::kBoxes;
   /// kBoxes: cube side; kOcTree: leaf size (map units). nullopt: for kBoxes the points as they
-  /// are (resolution() then gives the 1e-6 of the cloud's extent they are blurred by), 0.05 for
-  /// kOcTree.
+  /// are (resolution() then gives 1e-6 of the cloud's extent, the triangles' size: a point is
+  /// blurred by at most half of it), 0.05 for kOcTree.
   std::optional<double> resolution;
   /// Throws OptionError naming field, value and rule.
   void Validate() const;
@@ -40,8 +40,9 @@ class PointCloudChecker {
 
   double resolution() const { return resolution_; }
 
-  /// True iff the robot at `position` with orientation `q` touches no point (no cube, no
-  /// occupied leaf). A point robot is tested as a sphere of radius 1e-9 of the extent.
+  /// True iff the robot at `position` with orientation `q` touches no point (no point's
+  /// triangle or cube, no occupied leaf). A point robot is tested as a sphere of radius 1e-9 of the
+  /// extent.
   bool Free(const RobotShape& shape, const Vec3& position,
             const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) const;
   bool SphereFree(const Vec3& centre, double radius) const {
