@@ -74,17 +74,14 @@ PointCloudChecker::PointCloudChecker(const Points& points, const PointCloudCheck
     // of that size and a twelfth of the triangles. The cubes took 250 of the 370 ms of
     // `navspace plan` on the built-in world (two clouds of 4,500 points, the hierarchy built
     // over every triangle).
-    const bool as_points = !options.resolution.has_value();
-    const int per_point = as_points ? 1 : 12;
+    const int n = static_cast<int>(points.size());
     auto model = std::make_shared<::fcl::BVHModel<::fcl::OBBRSSd>>();
-    model->beginModel(static_cast<int>(per_point * points.size()),
-                      static_cast<int>((as_points ? 3 : 8) * points.size()));
-    for (const Vec3& p : points) {
-      if (as_points) {
-        AddPointTriangle(p, 0.5 * resolution_, model.get());
-      } else {
-        AddCube(p, 0.5 * resolution_, model.get());
-      }
+    if (!options.resolution) {
+      model->beginModel(n, 3 * n);
+      for (const Vec3& p : points) AddPointTriangle(p, 0.5 * resolution_, model.get());
+    } else {
+      model->beginModel(12 * n, 8 * n);
+      for (const Vec3& p : points) AddCube(p, 0.5 * resolution_, model.get());
     }
     model->endModel();
     impl_->geometry = model;

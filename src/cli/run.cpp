@@ -1,8 +1,8 @@
-// The entry point of the commands modules (navspace_commands.so, every subcommand;
-// navspace_core_commands.so, those that need only the core library; navspace_plan_commands.so,
-// plan and export, with the planners and without PCL's surface methods), which the tool loads to
-// run a parsed subcommand. Every exception ends here as a message and an exit status: nothing
-// crosses the library boundary but the status.
+// The entry point of the commands modules (navspace_core_commands.so, the subcommands that need
+// only the core library; navspace_plan_commands.so, plan and export, with the planners;
+// navspace_commands.so, the dense ones, with PCL's surface methods: CommandsModule in main.cpp
+// routes), which the tool loads to run a parsed subcommand. Every exception ends here as a message
+// and an exit status: nothing crosses the library boundary but the status.
 #include <algorithm>
 #include <cstdio>
 #include <exception>

@@ -1,6 +1,7 @@
 #pragma once
 // regions.json read in two steps, so that a reader needing more of the document (LoadMap: the
-// obstacles' file and count) parses it once: 1.4 MB took 14 ms to parse on the built-in world.
+// obstacles' file and count) parses it once: the second parse of the built-in world's 1.4 MB
+// cost navspace plan 16 ms.
 
 #include <nlohmann/json.hpp>
 

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -103,11 +102,8 @@ TEST(ParallelFor, WarmUpBesideCallsChangesNothing) {
   for (int threads : {0, 1, 2, 3, 5}) warmers.emplace_back([threads] { WarmUpThreads(threads); });
   for (int rep = 0; rep < 20; ++rep) ExpectEachOnce(500, rep % 2 == 0 ? 2 : 5);
   for (std::thread& w : warmers) w.join();
-  WarmUpThreads(2);  // again, with nothing running
-  for (int threads : {0, 1, 2, 3, 5}) {
-    ExpectEachOnce(300, threads);
-    EXPECT_FALSE(KeptArenaInUse(threads));
-  }
+  WarmUpThreads(2);                                                  // again, with nothing running
+  for (int threads : {0, 1, 2, 3, 5}) ExpectEachOnce(300, threads);  // checks the kept arena too
 }
 
 TEST(ParallelFor, WarmUpLeavesOneThreadLoopsOnOneThread) {
