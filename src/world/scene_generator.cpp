@@ -360,6 +360,16 @@ class Generator {
     size_t idx = 0;
     while (idx + 1 < weight.size() && pick >= weight[idx]) pick -= weight[idx++];
     g.pose = visible_[first + idx];
+    // Only the seeing poses within the observation window of the measuring one are ever looked
+    // up again (Assemble): the rest go, so the list stays a few entries a point (it grew to
+    // hundreds of thousands, whose growth and copies took about a third of the world's making).
+    {
+      const auto all = visible_.begin() + static_cast<std::ptrdiff_t>(first);
+      const long long window = m_.observation_window;
+      const auto lo = std::lower_bound(all, visible_.end(), g.pose - window);
+      const auto hi = std::upper_bound(lo, visible_.end(), g.pose + window);
+      visible_.erase(std::copy(lo, hi, all), visible_.end());
+    }
     g.visible_begin = first;
     g.visible_end = visible_.size();
     const Vec3 c = cams_[g.pose].c;
