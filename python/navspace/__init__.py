@@ -53,6 +53,7 @@ from ._navspace import (
     make_world,
     occupancy_grid,
     plan,
+    read_map_with_poses,
     read_points,
     read_trajectory,
     region_graph_json,
@@ -67,7 +68,8 @@ __all__ = [
     "InputError", "InputFileError", "MapPoints", "MvieOptions", "ObservedFreeOptions",
     "OccupancyGrid", "OptionError", "OutputError", "Region", "RegionGraph", "RegionIndex", "RegionPath",
     "Trajectory", "VerticalOptions", "World", "build_free_space", "build_options", "evaluate",
-    "load_map", "make_world", "occupancy_grid", "plan", "read_points", "read_trajectory",
+    "load_map", "make_world", "occupancy_grid", "plan", "read_map_with_poses", "read_points",
+    "read_trajectory",
     "region_graph_json", "regions_obj", "save_map",
     "world_names",
 ]

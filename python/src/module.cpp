@@ -459,6 +459,21 @@ void BindValues(py::module_& m) {
       py::arg("path"), py::arg("format") = "auto",
       "Poses of a file: TUM, KITTI, xyz, COLMAP or BAL; 'auto' by content "
       "(io/trajectory_reader.h).");
+  m.def(
+      "read_map_with_poses",
+      [](py::handle path, const std::string& format) {
+        const std::string p = ToPath(path);
+        const PointFormat f = ParsePointFormat(format);
+        MapWithPoses both;
+        {
+          py::gil_scoped_release release;
+          both = ReadMapWithPoses(p, f);
+        }
+        return py::make_tuple(std::move(both.map), std::move(both.trajectory));
+      },
+      py::arg("path"), py::arg("format") = "auto",
+      "(points, poses) of a file that holds both (a BAL problem), read once: what read_points "
+      "and read_trajectory give, in half the time (io/map_reader.h).");
 }
 
 }  // namespace

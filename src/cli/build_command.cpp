@@ -94,37 +94,41 @@ int RunBuild(const BuildArgs& a) {
     inputs = {{"world", a.world}, {"world_seed", a.world_seed}};
   } else {
     const PointFormat pf = ParsePointFormat(a.points_format);
-    // A pipe or a device gives its bytes once: it cannot be both the points and the trajectory.
+    // A pipe or a device gives its bytes once: it cannot be both the points and the trajectory
+    // file (a BAL problem without --trajectory is one read, from a pipe too).
     std::error_code ec;
     const bool points_stream =
         std::filesystem::exists(a.points, ec) && !std::filesystem::is_regular_file(a.points, ec);
-    if (points_stream &&
-        (a.trajectory == a.points ||
-         (a.trajectory.empty() && (pf == PointFormat::kBal || pf == PointFormat::kAuto)))) {
-      throw OptionError("trajectory",
-                        a.trajectory.empty() ? "(none: the BAL cameras)" : a.trajectory,
+    if (points_stream && a.trajectory == a.points) {
+      throw OptionError("trajectory", a.trajectory,
                         "a file: " + a.points +
                             " is a pipe or device, which gives its bytes once (save it to a file)");
     }
-    input = ReadMapPoints(a.points, pf);
+    std::string traj_path = a.trajectory;
+    TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
+    if (traj_path.empty()) {
+      // The points' file must hold the poses too: a BAL problem, read once for both (reading it
+      // for each took twice as long: 20 ms for the street map of ../shared/data).
+      if ((pf != PointFormat::kAuto && pf != PointFormat::kBal) ||
+          (pf == PointFormat::kAuto && !points_stream &&
+           DetectPointFormat(a.points) != PointFormat::kBal)) {
+        throw OptionError("trajectory", "(none)",
+                          "--trajectory is required unless --points is a BAL file");
+      }
+      MapWithPoses both = ReadMapWithPoses(a.points, pf);
+      input = std::move(both.map);
+      trajectory = std::move(both.trajectory);
+      traj_path = a.points;
+    } else {
+      input = ReadMapPoints(a.points, pf);
+      trajectory = ReadTrajectory(traj_path, tf);
+    }
     if (input.dropped_nan > 0) {
       std::fprintf(stderr,
                    "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
                    "return\"), %zu read\n",
                    a.points.c_str(), input.dropped_nan, input.points.size());
     }
-    std::string traj_path = a.trajectory;
-    TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
-    if (traj_path.empty()) {
-      const PointFormat used = pf == PointFormat::kAuto ? DetectPointFormat(a.points) : pf;
-      if (used != PointFormat::kBal) {
-        throw OptionError("trajectory", "(none)",
-                          "--trajectory is required unless --points is a BAL file");
-      }
-      traj_path = a.points;
-      tf = TrajectoryFormat::kBal;
-    }
-    trajectory = ReadTrajectory(traj_path, tf);
     // Input paths relative to the map folder, so the map finds them from any working folder.
     inputs = {{"points", PathFromFolder(a.points, a.out)},
               {"trajectory", PathFromFolder(traj_path, a.out)},

@@ -6,9 +6,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace navspace::internal {
 namespace {
+
+// What a token is, for messages: "the camera count", "observation 12 x", "camera 3 r1". Put
+// into words only for an error (building the name of every token took about a third of the
+// reading: 150,000 strings for the street map).
+struct TokenName {
+  const char* kind;
+  long long index = -1;  // none below 0
+  const char* field = nullptr;
+  std::string str() const {
+    std::string s = kind;
+    if (index >= 0) s += " " + std::to_string(index);
+    if (field != nullptr) s += std::string(" ") + field;
+    return s;
+  }
+};
 
 class BalParser {
  public:
@@ -16,28 +32,28 @@ class BalParser {
 
   long line() const { return tok_.line(); }
 
-  long long Int(const std::string& what, long long min_value, long long max_value) {
+  long long Int(const TokenName& what, long long min_value, long long max_value) {
     const std::string_view t = Token(what);
     long long v = 0;
     if (!ParseIntToken(t, &v)) {
-      throw InputError(path_, tok_.line(), what + ": expected an integer, found " + Quote(t));
+      throw InputError(path_, tok_.line(), what.str() + ": expected an integer, found " + Quote(t));
     }
     if (v < min_value || v > max_value) {
       throw InputError(path_, tok_.line(),
-                       what + " = " + std::to_string(v) + " is out of range [" +
+                       what.str() + " = " + std::to_string(v) + " is out of range [" +
                            std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
     }
     return v;
   }
 
-  double Real(const std::string& what) {
+  double Real(const TokenName& what) {
     const std::string_view t = Token(what);
     double v = 0;
     if (!ParseDoubleToken(t, &v)) {
-      throw InputError(path_, tok_.line(), what + ": non-numeric token " + Quote(t));
+      throw InputError(path_, tok_.line(), what.str() + ": non-numeric token " + Quote(t));
     }
     if (!std::isfinite(v)) {
-      throw InputError(path_, tok_.line(), what + ": non-finite value " + Quote(t));
+      throw InputError(path_, tok_.line(), what.str() + ": non-finite value " + Quote(t));
     }
     return v;
   }
@@ -52,10 +68,10 @@ class BalParser {
   }
 
  private:
-  std::string_view Token(const std::string& what) {
+  std::string_view Token(const TokenName& what) {
     std::string_view t;
     if (!tok_.Next(&t)) {
-      throw InputError(path_, tok_.line(), "truncated BAL file: it ends before " + what);
+      throw InputError(path_, tok_.line(), "truncated BAL file: it ends before " + what.str());
     }
     return t;
   }
@@ -88,20 +104,21 @@ BalProblem ParseBal(const std::string& text, const std::string& path) {
   if (Trim(text).empty()) throw InputError(path, 0, "empty file");
   BalParser p(path, text);
   constexpr long long kMaxCount = 2'000'000'000;  // observations and points index into int32
-  const long long ncams = p.Int("the camera count", 1, kMaxCount);
-  const long long npoints = p.Int("the point count", 1, kMaxCount);
-  const long long nobs = p.Int("the observation count", 0, kMaxCount);
+  const long long ncams = p.Int({"the camera count"}, 1, kMaxCount);
+  const long long npoints = p.Int({"the point count"}, 1, kMaxCount);
+  const long long nobs = p.Int({"the observation count"}, 0, kMaxCount);
 
   // Counts come from the file: bound reservations by what the file can hold (>= 2 bytes a number).
   const std::size_t cap = text.size() / 8 + 1;
   std::vector<std::pair<std::int32_t, std::int32_t>> obs;
   obs.reserve(std::min<std::size_t>(static_cast<std::size_t>(nobs), cap));
   for (long long k = 0; k < nobs; ++k) {
-    const std::string which = "observation " + std::to_string(k);
-    const auto cam = static_cast<std::int32_t>(p.Int(which + " camera index", 0, ncams - 1));
-    const auto pt = static_cast<std::int32_t>(p.Int(which + " point index", 0, npoints - 1));
-    p.Real(which + " x");
-    p.Real(which + " y");
+    const auto cam =
+        static_cast<std::int32_t>(p.Int({"observation", k, "camera index"}, 0, ncams - 1));
+    const auto pt =
+        static_cast<std::int32_t>(p.Int({"observation", k, "point index"}, 0, npoints - 1));
+    p.Real({"observation", k, "x"});
+    p.Real({"observation", k, "y"});
     obs.emplace_back(cam, pt);
   }
 
@@ -112,7 +129,7 @@ BalProblem ParseBal(const std::string& text, const std::string& path) {
   static const char* const kNames[9] = {"r1", "r2", "r3", "t1", "t2", "t3", "f", "k1", "k2"};
   for (long long c = 0; c < ncams; ++c) {
     double v[9];
-    for (int i = 0; i < 9; ++i) v[i] = p.Real("camera " + std::to_string(c) + " " + kNames[i]);
+    for (int i = 0; i < 9; ++i) v[i] = p.Real({"camera", c, kNames[i]});
     const Mat3 R = RodriguesToMatrix(Vec3(v[0], v[1], v[2]));  // world -> camera
     const Vec3 t(v[3], v[4], v[5]);
     const Vec3 centre = -R.transpose() * t;
@@ -130,10 +147,9 @@ BalProblem ParseBal(const std::string& text, const std::string& path) {
   BalProblem problem;
   problem.points.points.reserve(std::min<std::size_t>(static_cast<std::size_t>(npoints), cap));
   for (long long i = 0; i < npoints; ++i) {
-    const std::string which = "point " + std::to_string(i);
-    const double x = p.Real(which + " X");
-    const double y = p.Real(which + " Y");
-    const double z = p.Real(which + " Z");
+    const double x = p.Real({"point", i, "X"});
+    const double y = p.Real({"point", i, "Y"});
+    const double z = p.Real({"point", i, "Z"});
     problem.points.points.emplace_back(x, y, z);
   }
   p.ExpectEnd();

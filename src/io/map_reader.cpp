@@ -161,6 +161,15 @@ PointFormat DetectPointFormat(const std::string& path) {
 
 namespace {
 
+// The format of a pipe's or device's bytes, as DetectPointFormat tells a file's (`name` names
+// the source).
+PointFormat PointFormatOfBytes(const std::string& bytes, const std::string& name) {
+  if (const auto by_name = PointFormatFromName(name)) return *by_name;
+  bool truncated = false;
+  const std::string_view prefix = internal::SniffPrefix(bytes, internal::kSniffBytes, &truncated);
+  return PointFormatFromContent(name, prefix, truncated);
+}
+
 // Reads `path` in `format`, from `bytes` where given (then `path` only names the source).
 MapPoints ReadPointsAs(PointFormat format, const std::string& path, const std::string* bytes) {
   MapPoints out;
@@ -201,15 +210,7 @@ namespace internal {
 
 MapPoints ReadMapPointsFromBytes(const std::string& bytes, const std::string& name,
                                  PointFormat format) {
-  if (format == PointFormat::kAuto) {
-    if (const auto by_name = PointFormatFromName(name)) {
-      format = *by_name;
-    } else {
-      bool truncated = false;
-      const std::string_view prefix = SniffPrefix(bytes, kSniffBytes, &truncated);
-      format = PointFormatFromContent(name, prefix, truncated);
-    }
-  }
+  if (format == PointFormat::kAuto) format = PointFormatOfBytes(bytes, name);
   return ReadPointsAs(format, name, &bytes);
 }
 
@@ -228,6 +229,23 @@ MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
   }
   return ReadPointsAs(format == PointFormat::kAuto ? DetectPointFormat(path) : format, path,
                       nullptr);
+}
+
+MapWithPoses ReadMapWithPoses(const std::string& path, PointFormat format) {
+  const std::optional<std::string> stream =
+      internal::ReadIfStream(path, {}, format == PointFormat::kAuto ? "\n" : "");
+  if (format == PointFormat::kAuto) {
+    format = stream ? PointFormatOfBytes(*stream, path) : DetectPointFormat(path);
+  }
+  if (format != PointFormat::kBal) {
+    throw InputError(path, 0,
+                     std::string("a ") + ToString(format) +
+                         " file holds no poses (only a BAL problem holds both): read the "
+                         "trajectory from its own file");
+  }
+  internal::BalProblem problem =
+      stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path);
+  return {std::move(problem.points), std::move(problem.cameras)};
 }
 
 }  // namespace navspace

@@ -253,8 +253,10 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
       "--points " + data + "/MapPointsInKeyFrames.txt --trajectory " + data + "/trajectory_tum.txt",
       "--points " + data + "/colmap/points3D.txt --trajectory " + data + "/colmap/images.txt",
       "--points " + data + "/problem-bal.txt"};
+  std::string bal_out;  // the last input's map
   for (size_t i = 0; i < inputs.size(); ++i) {
     const std::string out = test::ScratchDir("fmt" + std::to_string(i));
+    bal_out = out;
     const CliRun run = Navspace("build --unknown free " + inputs[i] + " --out " + out);
     ASSERT_EQ(run.status, 0) << inputs[i] << "\n" << run.output;
     const size_t n = ReadRegionsFile(out + "/regions.json").regions.size();
@@ -265,6 +267,30 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
       EXPECT_GT(n, ref_regions / 2) << inputs[i];
     }
   }
+  // A BAL problem through a pipe: read once, for its points and its cameras alike, the same map
+  // as from the file. A pipe of points without poses is refused by name.
+  const std::string piped = test::ScratchDir("fmt_bal_pipe");
+  const CliRun pipe = Navspace("build --unknown free --points /dev/stdin --out " + piped,
+                               "cat " + data + "/problem-bal.txt | ");
+  ASSERT_EQ(pipe.status, 0) << pipe.output;
+  const FreeSpaceMap from_pipe = ReadRegionsFile(piped + "/regions.json");
+  const FreeSpaceMap from_file = ReadRegionsFile(bal_out + "/regions.json");
+  ASSERT_EQ(from_pipe.regions.size(), from_file.regions.size());
+  for (size_t r = 0; r < from_file.regions.size(); ++r) {
+    EXPECT_EQ(from_pipe.regions[r].polytope.A(), from_file.regions[r].polytope.A()) << r;
+    EXPECT_EQ(from_pipe.regions[r].polytope.b(), from_file.regions[r].polytope.b()) << r;
+  }
+  const CliRun no_poses =
+      Navspace("build --points /dev/stdin --out " + piped + "/x", "cat " + data + "/points.xyz | ");
+  EXPECT_NE(no_poses.status, 0) << no_poses.output;
+  EXPECT_NE(no_poses.output.find("a xyz file holds no poses"), std::string::npos)
+      << no_poses.output;
+  const CliRun no_trajectory =
+      Navspace("build --points-format xyz --points " + data + "/points.xyz --out " + piped + "/y");
+  EXPECT_EQ(no_trajectory.status, 2) << no_trajectory.output;
+  EXPECT_NE(no_trajectory.output.find("--trajectory is required unless --points is a BAL file"),
+            std::string::npos)
+      << no_trajectory.output;
 }
 
 // What most users have: demo-data's plain files (no observations), in the camera and in the

@@ -524,6 +524,41 @@ TEST(BalReader, PointsObservationsAndCamerasInPathOrder) {
             1e-12);
 }
 
+// Points and cameras in one read: the same as the two readers give, in a format found by
+// content; a file without poses is refused by name, before anything is built from it.
+TEST(BalReader, OneReadGivesWhatTheTwoReadersGive) {
+  const std::string dir = TestDir();
+  const std::string path = WriteFile(Join(dir, "problem_one_read.txt"), SmallBal());
+  const MapPoints m = ReadMapPoints(path, PointFormat::kBal);
+  const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kBal);
+  for (const PointFormat format : {PointFormat::kAuto, PointFormat::kBal}) {
+    const MapWithPoses both = ReadMapWithPoses(path, format);
+    EXPECT_EQ(both.map.points, m.points);
+    ASSERT_EQ(both.map.observations.size(), m.observations.size());
+    for (std::size_t i = 0; i < m.observations.size(); ++i) {
+      EXPECT_EQ(both.map.observations[i].pose, m.observations[i].pose) << i;
+      EXPECT_EQ(both.map.observations[i].point, m.observations[i].point) << i;
+    }
+    ASSERT_EQ(both.trajectory.size(), t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      EXPECT_EQ(both.trajectory[i].position, t[i].position) << i;
+      EXPECT_EQ(both.trajectory[i].orientation.coeffs(), t[i].orientation.coeffs()) << i;
+    }
+  }
+  const std::string xyz = WriteFile(Join(dir, "no_poses.xyz"), "1 2 3\n4 5 6\n7 8 9\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(xyz), InputError,
+                                "no_poses.xyz: a xyz file holds no poses");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(path, PointFormat::kXyz), InputError,
+                                "a xyz file holds no poses");
+  // Errors name the token as the two readers do.
+  const std::string word =
+      WriteFile(Join(dir, "one_read_word.txt"), "1 1 1\n0 0 1 1\n0 0 0 0 0 zero 1 0 0\n1 2 3\n");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(word, PointFormat::kBal), InputError,
+                                "one_read_word.txt:3: camera 0 t3: non-numeric token 'zero'");
+  NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(Join(dir, "absent.txt")), InputError,
+                                "absent.txt");
+}
+
 TEST(BalReader, BadInputNamesLineAndReason) {
   const std::string dir = TestDir();
   const std::string good = SmallBal();

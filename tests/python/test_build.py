@@ -76,7 +76,15 @@ def test_arrays_in_equal_readers(demo_files):
     orb = navspace.read_points(demo_files / "MapPointsInKeyFrames.txt")
     assert len(orb.observations) > 0
     bal = navspace.read_points(demo_files / "problem-bal.txt", format="bal")
-    assert len(bal) > 0 and len(navspace.read_trajectory(demo_files / "problem-bal.txt")) > 0
+    bal_poses = navspace.read_trajectory(demo_files / "problem-bal.txt")
+    assert len(bal) > 0 and len(bal_poses) > 0
+    # Both from one read: the same as the two readers.
+    both_points, both_poses = navspace.read_map_with_poses(demo_files / "problem-bal.txt")
+    np.testing.assert_array_equal(both_points.points, bal.points)
+    np.testing.assert_array_equal(both_points.observations, bal.observations)
+    np.testing.assert_array_equal(both_poses.positions, bal_poses.positions)
+    with pytest.raises(navspace.InputError, match="holds no poses"):
+        navspace.read_map_with_poses(demo_files / "points.xyz")
     colmap = navspace.read_points(demo_files / "colmap")
     assert len(colmap) > 0 and len(navspace.read_trajectory(demo_files / "colmap")) > 0
 

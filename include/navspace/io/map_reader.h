@@ -65,4 +65,17 @@ PointFormat DetectPointFormat(const std::string& path);
 /// empty point set. Throws InputError as described at the top of this file.
 MapPoints ReadMapPoints(const std::string& path, PointFormat format = PointFormat::kAuto);
 
+/// Map points with the poses that saw them, from a file that holds both.
+struct MapWithPoses {
+  MapPoints map;
+  Trajectory trajectory;
+};
+
+/// Reads the points and the poses of a file that holds both (kBal: its points and observations
+/// as ReadMapPoints gives them, its cameras as ReadTrajectory(path, TrajectoryFormat::kBal)
+/// does), parsing it once: half the time of the two calls. kAuto: DetectPointFormat, or from the
+/// bytes of a pipe or device, which is read once. Throws InputError as ReadMapPoints does, and
+/// where the format holds no poses.
+MapWithPoses ReadMapWithPoses(const std::string& path, PointFormat format = PointFormat::kAuto);
+
 }  // namespace navspace
