@@ -477,7 +477,12 @@ UpEstimate EstimateUp(const Points& points, const Trajectory& trajectory, const 
   Vec3 plane_up = eig.eigenvectors().col(0).normalized();
 
   if (given) {
-    out.up = given->normalized();
+    // A vector of unit length to rounding stays as given, bit for bit: normalising it again can
+    // move its last bits, and a live map that holds its up (given to each update) then saw the
+    // up change by 1e-16 and computed every region afresh (11 of ORB-SLAM2's 179 keyframes).
+    const bool unit =
+        std::abs(given->squaredNorm() - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon();
+    out.up = unit ? *given : Vec3(given->normalized());
     out.source = "option";
   } else if (planar &&
              (!camera_ok || std::abs(plane_up.dot(camera_up)) > std::cos(25.0 * kDegree))) {

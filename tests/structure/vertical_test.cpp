@@ -131,6 +131,25 @@ TEST(Vertical, FollowsTheWorldWhenYOrMinusYIsUp) {
   }
 }
 
+// A given up of unit length to rounding comes back bit for bit (a live map holds its up by
+// giving it to the next update: normalised again, a third of such vectors moved in their last
+// bits, and every region was computed afresh); a longer one is normalised.
+TEST(Vertical, GivenUnitUpComesBackBitForBit) {
+  const SyntheticWorld w = MakeBuiltInWorld("square_loop", 1);
+  const MapScale scale = EstimateScale(w.map.points, w.trajectory);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int moved_by_normalising = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 up = Vec3(g(rng), g(rng), 3.0 + g(rng)).normalized();
+    if (up.normalized() != up) ++moved_by_normalising;
+    EXPECT_EQ(EstimateUp(w.map.points, w.trajectory, scale, up).up, up) << k;
+  }
+  EXPECT_GT(moved_by_normalising, 0);  // the case this guards against occurs
+  const Vec3 longer(0.0, 0.0, 2.0);
+  EXPECT_EQ(EstimateUp(w.map.points, w.trajectory, scale, longer).up, Vec3::UnitZ());
+}
+
 // Without orientations the sign comes from the points (floors are seen more than ceilings).
 TEST(Vertical, PositionsOnlyStillFindUp) {
   const SyntheticWorld w = MakeBuiltInWorld("square_loop", 3);
