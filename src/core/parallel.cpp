@@ -16,8 +16,15 @@
 namespace navspace::internal {
 
 int ResolveThreads(int requested) {
-  return requested > 0 ? requested
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // The cores the process may run on (its affinity mask: `taskset`, a container's CPU set), as
+  // TBB counts them; std::thread::hardware_concurrency counts the machine's.
+  return requested > 0 ? requested : std::max(1, tbb::info::default_concurrency());
+}
+
+int ThreadsRun(int requested) {
+  // An arena wider than the cores gets no more threads: TBB keeps its workers to the cores and
+  // said so on the terminal ("TBB Warning: The number of workers is currently limited to 1").
+  return std::min(ResolveThreads(requested), ResolveThreads(0));
 }
 
 #if defined(__SANITIZE_THREAD__)
@@ -49,9 +56,7 @@ KeptArena* KeptArenaOf(int num_threads) {
 
 }  // namespace
 
-bool KeptArenaInUse(int num_threads) {
-  return KeptArenaOf(ResolveThreads(num_threads))->in_use.load();
-}
+bool KeptArenaInUse(int num_threads) { return KeptArenaOf(ThreadsRun(num_threads))->in_use.load(); }
 
 int ArenaConcurrency() {
 #ifdef NAVSPACE_TSAN
@@ -63,14 +68,13 @@ int ArenaConcurrency() {
 
 void WarmUpThreads(int num_threads) {
 #ifndef NAVSPACE_TSAN
-  num_threads = ResolveThreads(num_threads);
+  num_threads = ThreadsRun(num_threads);
   tbb::task_arena& arena = KeptArenaOf(num_threads)->arena;
   arena.initialize();
-  // The workers start for a task. Not in an arena of one thread, nor where TBB has no worker to
-  // give (one core in the process's affinity mask): a task there would bring the arena a worker
-  // of its own (TBB's "mandatory concurrency"), and its loops would run on more threads than
-  // they otherwise would.
-  if (num_threads > 1 && tbb::info::default_concurrency() > 1) arena.enqueue([] {});
+  // The workers start for a task. Not in an arena of one thread (which is also what a process
+  // allowed one core gets): a task there would bring the arena a worker of its own (TBB's
+  // "mandatory concurrency"), and its loops would run on more threads than they otherwise would.
+  if (num_threads > 1) arena.enqueue([] {});
 #else
   (void)num_threads;
 #endif
@@ -106,7 +110,8 @@ void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& b
   // An arena per thread count, kept: making one costs 25 to 70 us (a live update calls this a few
   // dozen times), entering a kept one under 3. A call that finds it in use (another thread's
   // call, or one nested in it) makes its own, as every call did before, so concurrent callers
-  // never share their threads.
+  // never share their threads. No wider than the cores (ThreadsRun).
+  num_threads = ThreadsRun(num_threads);
   KeptArena* k = KeptArenaOf(num_threads);
   bool expected = false;
   if (k->in_use.compare_exchange_strong(expected, true)) {

@@ -10,13 +10,17 @@
 
 namespace navspace::internal {
 
-/// `requested` threads, or all hardware threads for 0.
+/// `requested` threads, or for 0 the cores the process may run on (its affinity mask).
 int ResolveThreads(int requested);
 
-/// Calls body(i) for i in [0, n) on `num_threads` threads (0: all hardware threads). An exception
-/// from a body reaches the caller (the first, where several threw) once the loop has stopped.
-/// Runs in a TBB task arena kept for the thread count, or a fresh one where that is in use (by
-/// another thread's call, or one this call is nested in).
+/// The threads a loop asked to run on `requested` gets: ResolveThreads(requested), at most the
+/// cores the process may run on. Asking for more splits the work as for that many, on these.
+int ThreadsRun(int requested);
+
+/// Calls body(i) for i in [0, n) on `num_threads` threads (0: every core the process may use; at
+/// most ThreadsRun of them). An exception from a body reaches the caller (the first, where several
+/// threw) once the loop has stopped. Runs in a TBB task arena kept for the thread count, or a
+/// fresh one where that is in use (by another thread's call, or one this call is nested in).
 void ParallelFor(size_t n, int num_threads, const std::function<void(size_t)>& body);
 
 /// Starts what the first ParallelFor on `num_threads` threads would start (TBB's set-up, some

@@ -257,7 +257,8 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   } else {
     nearest.assign(static_cast<size_t>(n) * width, 0.0f);
     distance.assign(n, 0.0);
-    // A part per thread the loops below run on (0: every hardware thread, as ParallelFor has it).
+    // A part per thread the loops below run on (0: every core the process may use, as ParallelFor
+    // has it).
     const std::vector<Piece> pieces = SplitIntoPieces(cloud, ResolveThreads(num_threads));
     const int np = static_cast<int>(pieces.size());
     std::vector<PieceAdaptor> adaptors;  // the trees hold them by reference

@@ -777,6 +777,21 @@ std::string BuildReportToJson(const BuildReport& r, const BuildOptions& o, const
   return root.dump(1) + "\n";
 }
 
+namespace {
+
+// "2 threads", or "2 threads (4 asked, 2 cores)" where more were asked than the cores run.
+std::string ThreadsLine(int asked) {
+  const int run = internal::ThreadsRun(asked);
+  std::string line = std::to_string(run) + (run == 1 ? " thread" : " threads");
+  if (run < asked) {
+    line += " (" + std::to_string(asked) + " asked, " + std::to_string(run) +
+            (run == 1 ? " core)" : " cores)");
+  }
+  return line;
+}
+
+}  // namespace
+
 std::string BuildSummary(const BuildReport& r) {
   std::ostringstream out;
   out.precision(4);
@@ -819,7 +834,7 @@ std::string BuildSummary(const BuildReport& r) {
       << "time: " << 1e3 * r.total_s << " ms total (filter " << 1e3 * r.filter_s << ", carve "
       << 1e3 * r.carve_s << ", seeding " << 1e3 * r.seeding_s << ", inflation and mesh "
       << 1e3 * r.inflation_s << ", assemble " << 1e3 * r.assemble_s << ", adjacency "
-      << 1e3 * r.adjacency_s << ") on " << r.options.num_threads << " threads\n";
+      << 1e3 * r.adjacency_s << ") on " << ThreadsLine(r.options.num_threads) << "\n";
   return out.str();
 }
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -15,11 +16,11 @@
 namespace navspace::internal {
 namespace {
 
-// The arena a body runs in has the thread count asked for (not checked under ThreadSanitizer,
-// whose loops run on plain threads).
+// The arena a body runs in has the thread count asked for, at most the cores (not checked under
+// ThreadSanitizer, whose loops run on plain threads).
 bool RightArena(int threads) {
   const int c = ArenaConcurrency();
-  return c == 0 || c == ResolveThreads(threads);
+  return c == 0 || c == std::min(ResolveThreads(threads), ThreadsRun(0));
 }
 
 // Runs ParallelFor over n indices and checks each ran once, in an arena of `threads`.
@@ -39,6 +40,17 @@ TEST(ParallelFor, EachIndexOnceOneCallAfterAnother) {
   for (int threads : {1, 2, 3, 0}) {
     for (size_t n : {0, 1, 2, 7, 1000}) ExpectEachOnce(n, threads);
   }
+}
+
+// More threads than cores: the work split as asked, run on the cores (TBB would give no more,
+// and said so on the terminal).
+TEST(ParallelFor, NoWiderThanTheCores) {
+  const int cores = ThreadsRun(0);
+  EXPECT_GE(cores, 1);
+  EXPECT_EQ(ThreadsRun(1), 1);
+  EXPECT_EQ(ThreadsRun(cores + 3), cores);
+  EXPECT_EQ(ThreadsRun(1024), cores);
+  ExpectEachOnce(1000, cores + 3);
 }
 
 TEST(ParallelFor, EachIndexOnceFromThreadsAtOnce) {

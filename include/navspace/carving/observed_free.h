@@ -70,7 +70,8 @@ struct ObservedFreeOptions {
   /// fan of free columns through the wall, and rays from one viewpoint to outliers in a line a
   /// thin wedge; rays to the points of a real surface cross each other in front of it.
   int min_points_per_column = 2;
-  /// Worker threads for the rays; 0 = all hardware threads. The result does not depend on it.
+  /// Worker threads for the rays; 0 = every core the process may use. The result does not depend on
+  /// it.
   int num_threads = 0;
   void Validate() const;
 };

@@ -65,14 +65,15 @@ struct BuildOptions {
   /// gigabytes. [1, 10000000].
   int max_seeds = 20000;
   InflationOptions inflation;
-  /// Worker threads; 0 = all hardware threads. [0, 1024].
+  /// Worker threads; 0 = every core the process may use (its affinity mask). [0, 1024]; more
+  /// than the cores split the work as for that many, run on the cores.
   int num_threads = 0;
   /// Throws OptionError naming field, value and rule.
   void Validate() const;
 };
 
 /// `options` with every auto length the build uses made a number for a map of `scale`, and
-/// num_threads the count of threads that will run (0 = all hardware threads). What the build does
+/// num_threads a count (0: the cores the process may use). What the build does
 /// not use stays nullopt: the vertical and observed-free lengths under UnknownPolicy::kFree, a
 /// filter's distance when that filter is off. Lengths given stay as given. The rules, each written
 /// here only (the stages resolve their own options the same way when called alone):
