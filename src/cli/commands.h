@@ -53,8 +53,11 @@ int RunRegulate(const RegulateArgs& args);
 /// `file` as a path relative to `folder` (what report.json stores), absolute where none exists.
 std::string PathFromFolder(const std::string& file, const std::string& folder);
 /// The raw points the map in `dir` was built from, as its report.json names them (a relative
-/// path is relative to `dir`); `kept` where
-/// they cannot be found. *source says which.
+/// path is relative to `dir`); none where they cannot be found. *source says which, or why not
+/// ("kept points (why)"). Reads no file of the map but report.json: a caller may read the map
+/// beside it.
+std::optional<Points> RawInputPoints(const std::string& dir, std::string* source);
+/// RawInputPoints, or `kept` where there are none.
 Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source);
 
 int RunPlan(const PlanArgs& args);

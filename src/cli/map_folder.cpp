@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "cli/commands.h"
 #include "navspace/io/map_reader.h"
@@ -20,7 +21,7 @@ std::string PathFromFolder(const std::string& file, const std::string& folder) {
   return rel.empty() ? f.string() : rel.string();
 }
 
-Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source) {
+std::optional<Points> RawInputPoints(const std::string& dir, std::string* source) {
   std::string why = "report.json names no raw input";
   std::ifstream in(std::filesystem::path(dir) / "report.json");
   if (!in) {
@@ -43,10 +44,9 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
           why = "the raw input " + path.string() + " named in report.json was not found";
         } else {
           try {
-            const Points raw =
-                ReadMapPoints(path.string(),
-                              ParsePointFormat(inputs.value("points_format", "auto")))
-                    .points;
+            Points raw = ReadMapPoints(path.string(),
+                                       ParsePointFormat(inputs.value("points_format", "auto")))
+                             .points;
             *source = "raw points of " + path.string();
             return raw;
           } catch (const std::exception& e) {
@@ -59,7 +59,12 @@ Points RawPointsOf(const std::string& dir, const Points& kept, std::string* sour
     }
   }
   *source = "kept points (" + why + ")";
-  return kept;
+  return std::nullopt;
+}
+
+Points RawPointsOf(const std::string& dir, const Points& kept, std::string* source) {
+  std::optional<Points> raw = RawInputPoints(dir, source);
+  return raw ? std::move(*raw) : kept;
 }
 
 }  // namespace navspace::cli

@@ -906,6 +906,24 @@ TEST(Cli, PlanOnTheBuiltInWorld) {
   EXPECT_GT(j["min_clearance_kept_points"].get<double>(), 0.0);
   EXPECT_TRUE(j["free_of_kept_points_by_fcl"].get<bool>());
   EXPECT_NE(j["clearance_source"].get<std::string>().find("built-in world"), std::string::npos);
+  // The raw points hold the kept ones: no farther from the path.
+  EXPECT_LE(j["min_clearance_raw_points"].get<double>(),
+            j["min_clearance_kept_points"].get<double>());
+  // Without report.json the kept points stand in for the raw ones, with the same clearance.
+  const std::string bare = test::ScratchDir("plan_map_bare");
+  fs::copy(map, bare, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  fs::remove(fs::path(bare) / "report.json");
+  const CliRun bare_run = Navspace("plan --map " + bare);
+  ASSERT_EQ(bare_run.status, 0) << bare_run.output;
+  const nlohmann::json b = nlohmann::json::parse(Slurp(bare + "/path.json"));
+  EXPECT_EQ(b["status"], "solved");
+  EXPECT_EQ(b["waypoints"], j["waypoints"]);
+  EXPECT_NE(b["clearance_source"].get<std::string>().find(
+                "kept points (the map folder has no report.json)"),
+            std::string::npos)
+      << b["clearance_source"];
+  EXPECT_EQ(b["min_clearance_raw_points"], b["min_clearance_kept_points"]);
+  EXPECT_EQ(b["min_clearance_kept_points"], j["min_clearance_kept_points"]);
 
   for (const char* planner : {"rrtconnect", "prm"}) {
     const std::string out = test::ScratchDir(std::string("plan_") + planner);
