@@ -2,6 +2,7 @@
 // Helpers of the io/ tests: a scratch folder per test, and byte builders for hand-made binary
 // files.
 
+#include "navspace/io/map_reader.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -44,6 +45,22 @@ inline std::string Escaped(const std::string& s) {
     out += c;
   }
   return out;
+}
+
+/// What one read of points and poses gave is what the two readers gave, bit for bit.
+inline void ExpectSameMapWithPoses(const MapWithPoses& both, const MapPoints& points,
+                                   const Trajectory& poses) {
+  EXPECT_EQ(both.map.points, points.points);
+  ASSERT_EQ(both.map.observations.size(), points.observations.size());
+  for (std::size_t i = 0; i < points.observations.size(); ++i) {
+    ASSERT_EQ(both.map.observations[i].pose, points.observations[i].pose) << i;
+    ASSERT_EQ(both.map.observations[i].point, points.observations[i].point) << i;
+  }
+  ASSERT_EQ(both.trajectory.size(), poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(both.trajectory[i].position, poses[i].position) << i;
+    EXPECT_EQ(both.trajectory[i].orientation.coeffs(), poses[i].orientation.coeffs()) << i;
+  }
 }
 
 }  // namespace navspace::test

@@ -532,18 +532,7 @@ TEST(BalReader, OneReadGivesWhatTheTwoReadersGive) {
   const MapPoints m = ReadMapPoints(path, PointFormat::kBal);
   const Trajectory t = ReadTrajectory(path, TrajectoryFormat::kBal);
   for (const PointFormat format : {PointFormat::kAuto, PointFormat::kBal}) {
-    const MapWithPoses both = ReadMapWithPoses(path, format);
-    EXPECT_EQ(both.map.points, m.points);
-    ASSERT_EQ(both.map.observations.size(), m.observations.size());
-    for (std::size_t i = 0; i < m.observations.size(); ++i) {
-      EXPECT_EQ(both.map.observations[i].pose, m.observations[i].pose) << i;
-      EXPECT_EQ(both.map.observations[i].point, m.observations[i].point) << i;
-    }
-    ASSERT_EQ(both.trajectory.size(), t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      EXPECT_EQ(both.trajectory[i].position, t[i].position) << i;
-      EXPECT_EQ(both.trajectory[i].orientation.coeffs(), t[i].orientation.coeffs()) << i;
-    }
+    test::ExpectSameMapWithPoses(ReadMapWithPoses(path, format), m, t);
   }
   const std::string xyz = WriteFile(Join(dir, "no_poses.xyz"), "1 2 3\n4 5 6\n7 8 9\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(xyz), InputError,

@@ -162,19 +162,7 @@ TEST(RealData, BalLadybugStreet) {
   for (int i = 0; i < 49; ++i) in_file_order[i] = t[file_order[i]];
   EXPECT_GT(PathLength(in_file_order), 2 * length);
   // One read of the file for both: the same points, observations and cameras.
-  const MapWithPoses both = ReadMapWithPoses(path);
-  const MapPoints m = ReadMapPoints(path);
-  EXPECT_EQ(both.map.points, m.points);
-  ASSERT_EQ(both.map.observations.size(), m.observations.size());
-  for (std::size_t i = 0; i < m.observations.size(); ++i) {
-    ASSERT_EQ(both.map.observations[i].pose, m.observations[i].pose) << i;
-    ASSERT_EQ(both.map.observations[i].point, m.observations[i].point) << i;
-  }
-  ASSERT_EQ(both.trajectory.size(), t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    EXPECT_EQ(both.trajectory[i].position, t[i].position) << i;
-    EXPECT_EQ(both.trajectory[i].orientation.coeffs(), t[i].orientation.coeffs()) << i;
-  }
+  test::ExpectSameMapWithPoses(ReadMapWithPoses(path), ReadMapPoints(path), t);
 }
 
 TEST(RealData, BalDubrovnikSubset) {
