@@ -30,12 +30,26 @@ std::ifstream OpenForReading(const std::string& path) {
   return in;
 }
 
-bool IsSeparator(char c) {
+constexpr bool IsSeparator(char c) {
   return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f';
 }
-bool IsSpace(char c) {
+constexpr bool IsSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
+
+// A byte class as a table, for the loops over every byte of a file (the tokenizer's and the
+// number lines': a sixth of reading a BAL problem went to testing bytes one comparison at a time).
+// Made at compile time: no initialisation order to depend on.
+template <bool (*kIs)(char)>
+struct ByteClass {
+  bool in[256] = {};
+  constexpr ByteClass() {
+    for (int c = 0; c < 256; ++c) in[c] = kIs(static_cast<char>(c));
+  }
+  bool operator()(char c) const { return in[static_cast<unsigned char>(c)]; }
+};
+constexpr ByteClass<IsSpace> kIsSpace;
+constexpr ByteClass<IsSeparator> kIsSeparator;
 
 // Every format read here starts with a line (a header or data) ending within this many bytes.
 constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
@@ -47,9 +61,26 @@ bool IsControlByte(char c) {
 
 // InputError naming the line of the first control byte (not tab, CR or LF) in text[begin, end),
 // if there is one. Lines are counted only then.
+// Whether any of the n bytes at p is a control byte: one pass without a branch a byte (a loop
+// the compiler vectorises; a search stopping at the first took an eighth of reading a text map).
+bool AnyControlByte(const char* p, std::size_t n) {
+  unsigned any = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char u = static_cast<unsigned char>(p[i]);
+    any |= static_cast<unsigned>((u < 0x20) & (u != '\t') & (u != '\n') & (u != '\r')) |
+           static_cast<unsigned>(u == 0x7f);
+  }
+  return any != 0;
+}
+
 void CheckControlBytes(const std::string& path, std::string_view text, std::size_t begin,
                        std::size_t end, const char* where = "the text") {
-  const auto bad = std::find_if(text.begin() + static_cast<std::ptrdiff_t>(begin),
+  // Blocks of 4 KiB, each searched byte by byte only where it holds one.
+  constexpr std::size_t kBlock = 4096;
+  std::size_t at = begin;
+  while (at < end && !AnyControlByte(text.data() + at, std::min(kBlock, end - at))) at += kBlock;
+  if (at >= end) return;
+  const auto bad = std::find_if(text.begin() + static_cast<std::ptrdiff_t>(at),
                                 text.begin() + static_cast<std::ptrdiff_t>(end), IsControlByte);
   if (bad == text.begin() + static_cast<std::ptrdiff_t>(end)) return;
   const long line = 1 + static_cast<long>(std::count(text.begin(), bad, '\n'));
@@ -310,10 +341,10 @@ void ParseNumberLine(std::string_view text, const std::string& file, long line,
   std::size_t i = 0;
   const std::size_t n = text.size();
   while (i < n) {
-    while (i < n && IsSeparator(text[i])) ++i;
+    while (i < n && kIsSeparator(text[i])) ++i;
     if (i >= n) break;
     std::size_t j = i;
-    while (j < n && !IsSeparator(text[j])) ++j;
+    while (j < n && !kIsSeparator(text[j])) ++j;
     const std::string_view token = text.substr(i, j - i);
     double v = 0.0;
     const std::size_t column = numbers->size() + 1;
@@ -346,9 +377,10 @@ void SplitWhitespace(std::string_view text, std::vector<std::string_view>* token
 
 bool Tokenizer::Next(std::string_view* token) {
   const std::size_t n = text_.size();
-  while (pos_ < n && IsSpace(text_[pos_])) {
+  const char* const text = text_.data();
+  while (pos_ < n && kIsSpace(text[pos_])) {
     // A line ends at "\n", "\r\n" or a lone "\r", as for LineReader.
-    if (text_[pos_] == '\n' || (text_[pos_] == '\r' && (pos_ + 1 >= n || text_[pos_ + 1] != '\n')))
+    if (text[pos_] == '\n' || (text[pos_] == '\r' && (pos_ + 1 >= n || text[pos_ + 1] != '\n')))
       ++current_line_;
     ++pos_;
   }
@@ -361,7 +393,7 @@ bool Tokenizer::Next(std::string_view* token) {
   last_token_line_ = current_line_;
   seen_token_ = true;
   const std::size_t start = pos_;
-  while (pos_ < n && !IsSpace(text_[pos_])) ++pos_;
+  while (pos_ < n && !kIsSpace(text[pos_])) ++pos_;
   *token = text_.substr(start, pos_ - start);
   return true;
 }

@@ -358,6 +358,32 @@ TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
   for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_EQ(m.points[i], truth[i]) << i;
 }
 
+// A control byte after the first 64 KiB (the rest is checked in blocks): named with its line
+// wherever it falls, at a block's first or last byte or the file's last; DEL (0x7f) too, while
+// tabs and carriage returns are text.
+TEST(XyzReader, ControlByteAnywhereNamedWithItsLine) {
+  const std::string dir = TestDir();
+  const std::string line = "1.25\t2.5\r\n";  // 11 bytes
+  std::string body;
+  while (body.size() < (200u << 10)) body += line;
+  for (const std::size_t at :
+       {std::size_t{65536}, std::size_t{65536 + 4095}, std::size_t{65536 + 4096},
+        std::size_t{131072 + 17}, body.size() - 1}) {
+    for (const char byte : {'\x01', '\x7f'}) {
+      std::string text = body;
+      text[at] = byte;
+      const std::string path = WriteFile(Join(dir, "ctl.xyz"), text);
+      const long line_number =
+          1 + static_cast<long>(std::count(text.begin(), text.begin() + at, '\n'));
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "0x%02x", static_cast<unsigned char>(byte));
+      NAVSPACE_EXPECT_THROW_MESSAGE(
+          ReadMapPoints(path, PointFormat::kXyz), InputError,
+          "ctl.xyz:" + std::to_string(line_number) + ": control byte " + hex);
+    }
+  }
+}
+
 TEST(XyzReader, BadInputNamesFileLineAndColumn) {
   const std::string dir = TestDir();
   const std::string two = WriteFile(Join(dir, "two.txt"), "1 2 3\n# c\n4 5\n");
