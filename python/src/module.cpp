@@ -307,7 +307,7 @@ void BindOptions(py::module_& m) {
       .field("k_nearest", &BuildOptions::k_nearest, "Points each inflation works with.")
       .field("max_seeds", &BuildOptions::max_seeds, "Upper bound on seeds.")
       .field("inflation", &BuildOptions::inflation, "InflationOptions.")
-      .field("num_threads", &BuildOptions::num_threads, "0: all hardware threads.")
+      .field("num_threads", &BuildOptions::num_threads, "0: every core the process may use.")
       .done();
 }
 

@@ -97,37 +97,43 @@ int RunBuild(const BuildArgs& a) {
     // A pipe or a device gives its bytes once: it cannot be both the points and the trajectory
     // file (a BAL problem without --trajectory is one read, from a pipe too).
     std::error_code ec;
-    const bool points_stream =
-        std::filesystem::exists(a.points, ec) && !std::filesystem::is_regular_file(a.points, ec);
+    const bool points_stream = std::filesystem::exists(a.points, ec) &&
+                               !std::filesystem::is_regular_file(a.points, ec) &&
+                               !std::filesystem::is_directory(a.points, ec);
     if (points_stream && a.trajectory == a.points) {
       throw OptionError("trajectory", a.trajectory,
                         "a file: " + a.points +
                             " is a pipe or device, which gives its bytes once (save it to a file)");
     }
+    auto note_nan = [&]() {
+      if (input.dropped_nan > 0) {
+        std::fprintf(stderr,
+                     "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
+                     "return\"), %zu read\n",
+                     a.points.c_str(), input.dropped_nan, input.points.size());
+      }
+    };
     std::string traj_path = a.trajectory;
-    TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);
+    const TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);  // checked either way
     if (traj_path.empty()) {
       // The points' file must hold the poses too: a BAL problem, read once for both (reading it
-      // for each took twice as long: 20 ms for the street map of ../shared/data).
-      if ((pf != PointFormat::kAuto && pf != PointFormat::kBal) ||
-          (pf == PointFormat::kAuto && !points_stream &&
-           DetectPointFormat(a.points) != PointFormat::kBal)) {
+      // for each took twice as long: 20 ms for the street map of ../shared/data). Said before
+      // the file is read; a pipe's format is told from its bytes, by ReadMapWithPoses.
+      const PointFormat used =
+          pf == PointFormat::kAuto && !points_stream ? DetectPointFormat(a.points) : pf;
+      if (used != PointFormat::kAuto && used != PointFormat::kBal) {
         throw OptionError("trajectory", "(none)",
                           "--trajectory is required unless --points is a BAL file");
       }
-      MapWithPoses both = ReadMapWithPoses(a.points, pf);
+      MapWithPoses both = ReadMapWithPoses(a.points, used);
       input = std::move(both.map);
       trajectory = std::move(both.trajectory);
       traj_path = a.points;
+      note_nan();
     } else {
       input = ReadMapPoints(a.points, pf);
+      note_nan();
       trajectory = ReadTrajectory(traj_path, tf);
-    }
-    if (input.dropped_nan > 0) {
-      std::fprintf(stderr,
-                   "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
-                   "return\"), %zu read\n",
-                   a.points.c_str(), input.dropped_nan, input.points.size());
     }
     // Input paths relative to the map folder, so the map finds them from any working folder.
     inputs = {{"points", PathFromFolder(a.points, a.out)},

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -106,13 +107,30 @@ int RunPlan(const PlanArgs& a) {
     std::string source;
     std::unique_ptr<const fcl::PointCloudChecker> check;
   };
+  // What goes wrong there (an unknown world named in report.json, a cloud FCL refuses) makes
+  // the kept points stand in, with the reason, as a raw input that cannot be read does; a
+  // command that fails before it needs them stops the thread before its hierarchy.
+  std::atomic<bool> cancelled{false};
   std::future<RawCloud> raw_future =
-      std::async(std::launch::async | std::launch::deferred, [folder = a.map] {
+      std::async(std::launch::async | std::launch::deferred, [folder = a.map, &cancelled] {
         RawCloud c;
-        c.points = RawInputPoints(folder, &c.source);
-        if (c.points) c.check = std::make_unique<const fcl::PointCloudChecker>(*c.points);
+        try {
+          c.points = RawInputPoints(folder, &c.source);
+          if (c.points && !cancelled) {
+            c.check = std::make_unique<const fcl::PointCloudChecker>(*c.points);
+          }
+        } catch (const std::exception& e) {
+          c.points.reset();
+          c.check.reset();
+          c.source = "kept points (the raw input could not be used: " + std::string(e.what()) + ")";
+        }
         return c;
       });
+  // Destroyed before the future, which waits for the thread: an early return or a throw stops it.
+  struct Cancel {
+    std::atomic<bool>* flag;
+    ~Cancel() { flag->store(true); }
+  } cancel_on_exit{&cancelled};
   FreeSpaceMap map = LoadMap(a.map);
   if (map.regions.empty())
     throw InputError((dir / "regions.json").string(), 0, "the map has no regions");

@@ -232,17 +232,20 @@ MapPoints ReadMapPoints(const std::string& path, PointFormat format) {
 }
 
 MapWithPoses ReadMapWithPoses(const std::string& path, PointFormat format) {
+  auto refuse = [&](PointFormat f) {
+    return InputError(path, 0,
+                      std::string("the format '") + ToString(f) +
+                          "' holds no poses (only a BAL problem holds both): read the "
+                          "trajectory from its own file");
+  };
+  // A format given is refused before anything is read (a pipe would be read to its end).
+  if (format != PointFormat::kAuto && format != PointFormat::kBal) throw refuse(format);
   const std::optional<std::string> stream =
       internal::ReadIfStream(path, {}, format == PointFormat::kAuto ? "\n" : "");
   if (format == PointFormat::kAuto) {
     format = stream ? PointFormatOfBytes(*stream, path) : DetectPointFormat(path);
   }
-  if (format != PointFormat::kBal) {
-    throw InputError(path, 0,
-                     std::string("a ") + ToString(format) +
-                         " file holds no poses (only a BAL problem holds both): read the "
-                         "trajectory from its own file");
-  }
+  if (format != PointFormat::kBal) throw refuse(format);
   internal::BalProblem problem =
       stream ? internal::ParseBal(*stream, path) : internal::ReadBal(path);
   return {std::move(problem.points), std::move(problem.cameras)};

@@ -59,8 +59,6 @@ bool IsControlByte(char c) {
   return (u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f;
 }
 
-// InputError naming the line of the first control byte (not tab, CR or LF) in text[begin, end),
-// if there is one. Lines are counted only then.
 // Whether any of the n bytes at p is a control byte: one pass without a branch a byte (a loop
 // the compiler vectorises; a search stopping at the first took an eighth of reading a text map).
 bool AnyControlByte(const char* p, std::size_t n) {
@@ -73,6 +71,8 @@ bool AnyControlByte(const char* p, std::size_t n) {
   return any != 0;
 }
 
+// InputError naming the line of the first control byte (not tab, CR or LF) in text[begin, end),
+// if there is one. Lines are counted only then.
 void CheckControlBytes(const std::string& path, std::string_view text, std::size_t begin,
                        std::size_t end, const char* where = "the text") {
   // Blocks of 4 KiB, each searched byte by byte only where it holds one.

@@ -368,7 +368,8 @@ class Generator {
       const long long window = m_.observation_window;
       const auto lo = std::lower_bound(all, visible_.end(), g.pose - window);
       const auto hi = std::upper_bound(lo, visible_.end(), g.pose + window);
-      visible_.erase(std::copy(lo, hi, all), visible_.end());
+      visible_.erase(hi, visible_.end());  // iterators before hi stay valid
+      visible_.erase(all, lo);
     }
     g.visible_begin = first;
     g.visible_end = visible_.size();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -208,6 +209,15 @@ TEST(Cli, BuildAndEvalOnBuiltInWorld) {
   ASSERT_EQ(eval.status, 0) << eval.output;
   EXPECT_NE(eval.output.find("coverage"), std::string::npos) << eval.output;
   EXPECT_TRUE(fs::exists(fs::path(out) / "eval.json"));
+  // Allowed one core (where taskset is there): more threads asked run on it, said so, and TBB
+  // prints no warning of its own.
+  if (std::system("command -v taskset > /dev/null 2>&1") == 0) {
+    const CliRun one = Navspace("build --threads 4 --out " + out + "_one", "taskset -c 0 ");
+    ASSERT_EQ(one.status, 0) << one.output;
+    EXPECT_NE(one.output.find("on 1 thread (4 asked, 1 core)"), std::string::npos) << one.output;
+    EXPECT_EQ(one.output.find("TBB Warning"), std::string::npos) << one.output;
+    EXPECT_EQ(ReadRegionsFile(out + "_one/regions.json").regions.size(), map.regions.size());
+  }
 }
 
 // Both policies side by side: under `occupied` far less region volume lies outside the true
@@ -283,14 +293,25 @@ TEST(Cli, DemoDataFilesBuildInEveryFormat) {
   const CliRun no_poses =
       Navspace("build --points /dev/stdin --out " + piped + "/x", "cat " + data + "/points.xyz | ");
   EXPECT_NE(no_poses.status, 0) << no_poses.output;
-  EXPECT_NE(no_poses.output.find("a xyz file holds no poses"), std::string::npos)
+  EXPECT_NE(no_poses.output.find("the format 'xyz' holds no poses"), std::string::npos)
       << no_poses.output;
-  const CliRun no_trajectory =
-      Navspace("build --points-format xyz --points " + data + "/points.xyz --out " + piped + "/y");
-  EXPECT_EQ(no_trajectory.status, 2) << no_trajectory.output;
-  EXPECT_NE(no_trajectory.output.find("--trajectory is required unless --points is a BAL file"),
-            std::string::npos)
-      << no_trajectory.output;
+  const CliRun given_bal =
+      Navspace("build --unknown free --points-format bal --points /dev/stdin --out " + piped + "/z",
+               "cat " + data + "/problem-bal.txt | ");
+  EXPECT_EQ(given_bal.status, 0) << given_bal.output;
+  // Without --trajectory a file or folder that holds no poses is refused by the option, before
+  // it is read: a format given, or told from the file or the folder (COLMAP's images.txt is a
+  // trajectory file of its own).
+  for (const std::string& points :
+       {"--points-format xyz --points " + data + "/points.xyz", "--points " + data + "/points.ply",
+        "--points " + data + "/colmap"}) {
+    const CliRun no_trajectory = Navspace("build " + points + " --out " + piped + "/y");
+    EXPECT_EQ(no_trajectory.status, 2) << points << "\n" << no_trajectory.output;
+    EXPECT_NE(no_trajectory.output.find("--trajectory is required unless --points is a BAL file"),
+              std::string::npos)
+        << points << "\n"
+        << no_trajectory.output;
+  }
 }
 
 // What most users have: demo-data's plain files (no observations), in the camera and in the

@@ -363,9 +363,10 @@ TEST(XyzReader, ExactRoundTripOfFullPrecisionValues) {
 // tabs and carriage returns are text.
 TEST(XyzReader, ControlByteAnywhereNamedWithItsLine) {
   const std::string dir = TestDir();
-  const std::string line = "1.25\t2.5\r\n";  // 11 bytes
+  const std::string line = "1.25\t2.5\r\n";  // 10 bytes
   std::string body;
   while (body.size() < (200u << 10)) body += line;
+  body += "7\n";  // the last block a part of one
   for (const std::size_t at :
        {std::size_t{65536}, std::size_t{65536 + 4095}, std::size_t{65536 + 4096},
         std::size_t{131072 + 17}, body.size() - 1}) {
@@ -562,9 +563,9 @@ TEST(BalReader, OneReadGivesWhatTheTwoReadersGive) {
   }
   const std::string xyz = WriteFile(Join(dir, "no_poses.xyz"), "1 2 3\n4 5 6\n7 8 9\n");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(xyz), InputError,
-                                "no_poses.xyz: a xyz file holds no poses");
+                                "no_poses.xyz: the format 'xyz' holds no poses");
   NAVSPACE_EXPECT_THROW_MESSAGE(ReadMapWithPoses(path, PointFormat::kXyz), InputError,
-                                "a xyz file holds no poses");
+                                "the format 'xyz' holds no poses");
   // Errors name the token as the two readers do.
   const std::string word =
       WriteFile(Join(dir, "one_read_word.txt"), "1 1 1\n0 0 1 1\n0 0 0 0 0 zero 1 0 0\n1 2 3\n");

@@ -63,9 +63,8 @@ FilterOptions ResolveFilterOptions(const FilterOptions& options, const MapScale&
 /// Filters `points` and returns the indices of the kept points, in input order. Auto lengths are
 /// resolved as ResolveFilterOptions does.
 /// @param scale the map's length scales (for auto lengths), both > 0.
-/// @param num_threads threads for the per-point queries (0: every core the process may use); the
-/// result
-///        does not depend on it.
+/// @param num_threads threads for the per-point queries (0: every core the process may use);
+///        the result does not depend on it.
 /// @throws InputError if the trajectory is empty.
 std::vector<int> FilterPoints(const Points& points, const Trajectory& trajectory,
                               const MapScale& scale, const FilterOptions& options,
