@@ -945,6 +945,20 @@ TEST(Cli, PlanOnTheBuiltInWorld) {
       << b["clearance_source"];
   EXPECT_EQ(b["min_clearance_raw_points"], b["min_clearance_kept_points"]);
   EXPECT_EQ(b["min_clearance_kept_points"], j["min_clearance_kept_points"]);
+  // A report.json naming a world there is none of: the kept points again, and why.
+  nlohmann::json report = nlohmann::json::parse(Slurp(map + "/report.json"));
+  report["inputs"]["world"] = "nowhere";
+  test::WriteFile(bare + "/report.json", report.dump());
+  const CliRun unknown_world = Navspace("plan --map " + bare);
+  ASSERT_EQ(unknown_world.status, 0) << unknown_world.output;
+  const nlohmann::json u = nlohmann::json::parse(Slurp(bare + "/path.json"));
+  EXPECT_NE(u["clearance_source"].get<std::string>().find(
+                "kept points (the raw input could not be used: "),
+            std::string::npos)
+      << u["clearance_source"];
+  EXPECT_NE(u["clearance_source"].get<std::string>().find("nowhere"), std::string::npos)
+      << u["clearance_source"];
+  EXPECT_EQ(u["waypoints"], j["waypoints"]);
 
   for (const char* planner : {"rrtconnect", "prm"}) {
     const std::string out = test::ScratchDir(std::string("plan_") + planner);
