@@ -105,14 +105,6 @@ int RunBuild(const BuildArgs& a) {
                         "a file: " + a.points +
                             " is a pipe or device, which gives its bytes once (save it to a file)");
     }
-    auto note_nan = [&]() {
-      if (input.dropped_nan > 0) {
-        std::fprintf(stderr,
-                     "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
-                     "return\"), %zu read\n",
-                     a.points.c_str(), input.dropped_nan, input.points.size());
-      }
-    };
     std::string traj_path = a.trajectory;
     const TrajectoryFormat tf = ParseTrajectoryFormat(a.trajectory_format);  // checked either way
     if (traj_path.empty()) {
@@ -129,10 +121,14 @@ int RunBuild(const BuildArgs& a) {
       input = std::move(both.map);
       trajectory = std::move(both.trajectory);
       traj_path = a.points;
-      note_nan();
     } else {
       input = ReadMapPoints(a.points, pf);
-      note_nan();
+      if (input.dropped_nan > 0) {  // PCD's alone (a BAL value must be finite)
+        std::fprintf(stderr,
+                     "navspace: note: %s: %zu points with a NaN coordinate dropped (PCD's \"no "
+                     "return\"), %zu read\n",
+                     a.points.c_str(), input.dropped_nan, input.points.size());
+      }
       trajectory = ReadTrajectory(traj_path, tf);
     }
     // Input paths relative to the map folder, so the map finds them from any working folder.

@@ -120,8 +120,7 @@ int RunPlan(const PlanArgs& a) {
             c.check = std::make_unique<const fcl::PointCloudChecker>(*c.points);
           }
         } catch (const std::exception& e) {
-          c.points.reset();
-          c.check.reset();
+          c.points.reset();  // read, where the hierarchy failed
           c.source = "kept points (the raw input could not be used: " + std::string(e.what()) + ")";
         }
         return c;

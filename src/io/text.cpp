@@ -54,20 +54,17 @@ constexpr ByteClass<IsSeparator> kIsSeparator;
 // Every format read here starts with a line (a header or data) ending within this many bytes.
 constexpr std::size_t kMaxFirstLine = std::size_t{16} << 20;
 
+// Without a branch (bitwise, not short-circuit), so AnyControlByte's loop vectorises.
 bool IsControlByte(char c) {
   const unsigned char u = static_cast<unsigned char>(c);
-  return (u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f;
+  return ((u < 0x20) & (u != '\t') & (u != '\n') & (u != '\r')) | (u == 0x7f);
 }
 
 // Whether any of the n bytes at p is a control byte: one pass without a branch a byte (a loop
 // the compiler vectorises; a search stopping at the first took an eighth of reading a text map).
 bool AnyControlByte(const char* p, std::size_t n) {
   unsigned any = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned char u = static_cast<unsigned char>(p[i]);
-    any |= static_cast<unsigned>((u < 0x20) & (u != '\t') & (u != '\n') & (u != '\r')) |
-           static_cast<unsigned>(u == 0x7f);
-  }
+  for (std::size_t i = 0; i < n; ++i) any |= static_cast<unsigned>(IsControlByte(p[i]));
   return any != 0;
 }
 
