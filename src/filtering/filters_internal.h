@@ -20,6 +20,8 @@ struct StatisticalState {
   std::vector<double> distance;
   /// Whether the last call brought the state up to date (rather than searching afresh).
   bool grown = false;
+  /// Of a search afresh, the points whose nearest came from the grid (GridNearest).
+  size_t grid_settled = 0;
 };
 
 /// The origin the statistical filter subtracts before it works in float: the coordinate-wise

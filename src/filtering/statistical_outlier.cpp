@@ -5,10 +5,10 @@
 // instead of 150 on the demo map. So the same statistic is computed here, in float as PCL's
 // (nanoflann's float kd-tree, 2.4 times as fast as PCL's FLANN on ORB-SLAM2's points, the same
 // distances to the last bit there; queries in the tree's order, so consecutive ones share
-// cache), and
-// gross outliers (mean distance beyond the median plus max(20, sqrt(n)) scaled median absolute
-// deviations: one such point could double the variance) are removed and left out of the mean
-// and deviation. Without gross outliers the result is PCL's.
+// cache; the points on surfaces from a uniform grid first, to the bit the same: see
+// grid_nearest_internal.h), and gross outliers (mean distance beyond the median plus max(20,
+// sqrt(n)) scaled median absolute deviations: one such point could double the variance) are removed
+// and left out of the mean and deviation. Without gross outliers the result is PCL's.
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -21,6 +21,7 @@
 #include "core/kdtree_internal.h"
 #include "core/parallel_internal.h"
 #include "filtering/filters_internal.h"
+#include "filtering/grid_nearest_internal.h"
 #include "navspace/filtering/filters.h"
 
 namespace navspace {
@@ -228,6 +229,7 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   std::vector<float>& nearest = state != nullptr ? state->nearest : own_nearest;
   std::vector<double>& distance = state != nullptr ? state->distance : own_distance;
   constexpr size_t kChunk = 256;
+  size_t grid_settled = 0;
   if (grow) {
     // Each point's k + 1 nearest among the old and the new points: the new ones' distances to
     // every point are all that changed. Exact: the same float distances the tree computes,
@@ -257,54 +259,72 @@ std::vector<int> StatisticalOutlierRemoval(const Points& points, int mean_k, dou
   } else {
     nearest.assign(static_cast<size_t>(n) * width, 0.0f);
     distance.assign(n, 0.0);
-    // A part per thread the loops below run on (0: every core the process may use, as ParallelFor
-    // has it).
-    const std::vector<Piece> pieces = SplitIntoPieces(cloud, ResolveThreads(num_threads));
-    const int np = static_cast<int>(pieces.size());
-    std::vector<PieceAdaptor> adaptors;  // the trees hold them by reference
-    adaptors.reserve(np);
-    for (const Piece& piece : pieces) adaptors.push_back(PieceAdaptor{piece.points});
-    std::vector<std::unique_ptr<PieceTree>> trees(np);
-    ParallelFor(np, num_threads, [&](size_t p) {
-      trees[p] = std::make_unique<PieceTree>(
-          3, adaptors[p],
-          nanoflann::KDTreeSingleIndexAdaptorParams(
-              20, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
-      trees[p]->buildIndex();  // once (the constructor would build it too, without the flag)
-    });
-    // The queries in each tree's order, so consecutive ones share cache: (piece, position).
-    std::vector<std::pair<int, unsigned>> order;
-    order.reserve(n);
-    for (int p = 0; p < np; ++p) {
-      for (const unsigned a : trees[p]->vAcc) order.emplace_back(p, a);
-    }
-    // The mean of the k nearest distances (the point itself excluded): each point's own piece
-    // first, then every other piece whose box is nearer than its k + 1 nearest so far. In
-    // parallel, each point writing its own slot.
-    const nanoflann::SearchParams params(32, 0.0f, false);
-    auto mean_distances = [&](size_t chunk) {
-      const size_t end = std::min(static_cast<size_t>(n), (chunk + 1) * kChunk);
-      for (size_t a = chunk * kChunk; a < end; ++a) {
-        const auto [p, local] = order[a];
-        const unsigned i = pieces[p].index[local];
-        float* squared = &nearest[static_cast<size_t>(i) * width];
-        SmallestSquared result(squared, width);
-        const float* q = cloud[i].data();
-        trees[p]->findNeighbors(result, q, params);
-        for (int o = 0; o < np; ++o) {
-          if (o != p && pieces[o].SquaredDistance(cloud[i]) < result.worstDist())
-            trees[o]->findNeighbors(result, q, params);
+    // Points on surfaces first, from a grid; the kd-trees for the rest.
+    std::vector<char> settled(n, 0);
+    const GridNearestReport grid = GridNearest(cloud, width, num_threads, nearest.data(), &settled);
+    grid_settled = grid.settled;
+    if (grid.settled > 0) {
+      ParallelFor((static_cast<size_t>(n) + kChunk - 1) / kChunk, num_threads, [&](size_t chunk) {
+        const size_t end = std::min(static_cast<size_t>(n), (chunk + 1) * kChunk);
+        for (size_t i = chunk * kChunk; i < end; ++i) {
+          if (settled[i]) distance[i] = MeanDistance(&nearest[i * width], k);
         }
-        distance[i] = MeanDistance(squared, k);
+      });
+    }
+    if (grid.left > 0) {
+      // A part per thread the loops below run on (0: every core the process may use, as ParallelFor
+      // has it).
+      const std::vector<Piece> pieces = SplitIntoPieces(cloud, ResolveThreads(num_threads));
+      const int np = static_cast<int>(pieces.size());
+      std::vector<PieceAdaptor> adaptors;  // the trees hold them by reference
+      adaptors.reserve(np);
+      for (const Piece& piece : pieces) adaptors.push_back(PieceAdaptor{piece.points});
+      std::vector<std::unique_ptr<PieceTree>> trees(np);
+      ParallelFor(np, num_threads, [&](size_t p) {
+        trees[p] = std::make_unique<PieceTree>(
+            3, adaptors[p],
+            nanoflann::KDTreeSingleIndexAdaptorParams(
+                20, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
+        trees[p]->buildIndex();  // once (the constructor would build it too, without the flag)
+      });
+      // The queries in each tree's order, so consecutive ones share cache: (piece, position).
+      std::vector<std::pair<int, unsigned>> order;
+      order.reserve(n);
+      for (int p = 0; p < np; ++p) {
+        for (const unsigned a : trees[p]->vAcc) {
+          if (!settled[pieces[p].index[a]]) order.emplace_back(p, a);
+        }
       }
-    };
-    ParallelFor((static_cast<size_t>(n) + kChunk - 1) / kChunk, num_threads, mean_distances);
+      const size_t queries = order.size();
+      // The mean of the k nearest distances (the point itself excluded): each point's own piece
+      // first, then every other piece whose box is nearer than its k + 1 nearest so far. In
+      // parallel, each point writing its own slot.
+      const nanoflann::SearchParams params(32, 0.0f, false);
+      auto mean_distances = [&](size_t chunk) {
+        const size_t end = std::min(queries, (chunk + 1) * kChunk);
+        for (size_t a = chunk * kChunk; a < end; ++a) {
+          const auto [p, local] = order[a];
+          const unsigned i = pieces[p].index[local];
+          float* squared = &nearest[static_cast<size_t>(i) * width];
+          SmallestSquared result(squared, width);
+          const float* q = cloud[i].data();
+          trees[p]->findNeighbors(result, q, params);
+          for (int o = 0; o < np; ++o) {
+            if (o != p && pieces[o].SquaredDistance(cloud[i]) < result.worstDist())
+              trees[o]->findNeighbors(result, q, params);
+          }
+          distance[i] = MeanDistance(squared, k);
+        }
+      };
+      ParallelFor((queries + kChunk - 1) / kChunk, num_threads, mean_distances);
+    }
   }
   if (state != nullptr) {
     state->origin = origin;
     state->k = k;
     state->cloud = std::move(cloud);
     state->grown = grow;
+    state->grid_settled = grid_settled;
   }
   const double median = Median(distance);
   std::vector<double> deviation(n);

@@ -1,4 +1,6 @@
 navspace_add_test(filtering_filters_test filters_test.cpp)
+navspace_add_test(filtering_grid_nearest_test grid_nearest_test.cpp)
+target_link_libraries(filtering_grid_nearest_test PRIVATE navspace::sim)
 
 # PCL's StatisticalOutlierRemoval is the reference for the statistical filter.
 navspace_add_test(filtering_sor_reference_test sor_reference_test.cpp)

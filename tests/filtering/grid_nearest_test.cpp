@@ -1,0 +1,174 @@
+// The statistical filter's grid search: every list it settles is the brute force's to the bit,
+// on surfaces (where it settles nearly everything), dense clumps (left to the kd-tree), sparse
+// halos (settled from the wider block or left), ties, flat and line-like clouds, and clouds whose
+// cells reach the key's range; and the filter keeps the same points with and without it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+
+#include "core/kdtree_internal.h"
+#include "filtering/filters_internal.h"
+#include "filtering/grid_nearest_internal.h"
+#include "navspace/io/map_reader.h"
+#include "navspace/world/synthetic_world.h"
+#include "corridor_scene.h"
+#include "test_util.h"
+
+namespace navspace {
+namespace {
+
+using Cloud = std::vector<Eigen::Vector3f>;
+
+Cloud ToCloud(const Points& points) {
+  const Vec3 origin = internal::StatisticalOrigin(points);
+  Cloud cloud;
+  for (const Vec3& p : points) cloud.push_back((p - origin).cast<float>());
+  return cloud;
+}
+
+// The width smallest squared distances of point i, by brute force in the tree's arithmetic.
+std::vector<float> BruteForce(const Cloud& cloud, size_t i, size_t width) {
+  std::vector<float> all(cloud.size());
+  for (size_t j = 0; j < cloud.size(); ++j) {
+    all[j] = internal::TreeSquaredDistance(cloud[i], cloud[j]);
+  }
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(width), all.end());
+  all.resize(width);
+  return all;
+}
+
+struct Outcome {
+  internal::GridNearestReport report;
+  size_t wrong = 0;  // settled lists that differ from the brute force's
+};
+
+Outcome Check(const Cloud& cloud, size_t width, int threads = 2) {
+  Outcome out;
+  std::vector<float> nearest(cloud.size() * width, -1.0f);
+  std::vector<char> settled(cloud.size(), 0);
+  out.report = internal::GridNearest(cloud, width, threads, nearest.data(), &settled);
+  size_t count = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const float* got = &nearest[i * width];
+    if (!settled[i]) {
+      // Left as it was.
+      EXPECT_TRUE(std::all_of(got, got + width, [](float v) { return v == -1.0f; })) << i;
+      continue;
+    }
+    ++count;
+    const std::vector<float> want = BruteForce(cloud, i, width);
+    out.wrong += !std::equal(want.begin(), want.end(), got);
+  }
+  EXPECT_EQ(count, out.report.settled);
+  EXPECT_EQ(out.report.settled + out.report.left, cloud.size());
+  return out;
+}
+
+TEST(GridNearest, SettlesNearlyEveryPointOfASurfaceExactly) {
+  const Cloud cloud = ToCloud(test::MakeCorridor(7, 9000, 10.0).points);
+  for (const int threads : {1, 2, 3}) {
+    const Outcome o = Check(cloud, 21, threads);
+    EXPECT_EQ(o.wrong, 0u) << threads << " threads";
+    EXPECT_GT(o.report.settled, cloud.size() * 95 / 100) << threads << " threads";
+    EXPECT_GT(o.report.cell, 0.0);
+  }
+}
+
+// A surface, a dense clump (its blocks hold thousands: left to the kd-tree), a sparse halo
+// (blocks with fewer than width points: the wider block or the tree) and 300 duplicates.
+TEST(GridNearest, ClumpsAndHalosAreLeftOrSettledExactly) {
+  Points pts = test::MakeCorridor(11, 6000, 8.0).points;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 3000; ++i)
+    pts.emplace_back(2 + 0.01 * g(rng), 0.01 * g(rng), 1 + 0.01 * g(rng));
+  for (int i = 0; i < 400; ++i) pts.emplace_back(3 * g(rng), 3 * g(rng), 3 * g(rng));
+  for (int i = 0; i < 300; ++i) pts.push_back(pts[static_cast<size_t>(7 * i)]);
+  const Cloud cloud = ToCloud(pts);
+  for (const size_t width : {2u, 9u, 21u, 51u}) {
+    const Outcome o = Check(cloud, width);
+    EXPECT_EQ(o.wrong, 0u) << "width " << width;
+    EXPECT_GT(o.report.settled, 0u) << "width " << width;
+    EXPECT_GE(o.report.left, 3000u) << "width " << width << ": the clump goes to the kd-tree";
+  }
+}
+
+// Flat (no extent across), on one line, a lattice of ties, one point repeated, and two clusters
+// so far apart that the cell is held at the key's smallest.
+TEST(GridNearest, DegenerateCloudsAreExact) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Points flat, line, lattice, same(500, Vec3(1, 2, 3)), apart;
+  for (int i = 0; i < 3000; ++i) {
+    flat.emplace_back(5 * u(rng), 5 * u(rng), 0.0);
+    line.emplace_back(20 * u(rng), 0.5, -0.25);
+  }
+  for (int x = 0; x < 20; ++x)
+    for (int y = 0; y < 20; ++y)
+      for (int z = 0; z < 5; ++z) lattice.emplace_back(0.1 * x, 0.1 * y, 0.1 * z);
+  for (int i = 0; i < 1500; ++i) {
+    apart.emplace_back(1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng));
+    apart.emplace_back(1e4 + 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng));
+  }
+  struct Case {
+    const char* name;
+    const Points* points;
+  };
+  for (const Case& c : {Case{"flat", &flat}, Case{"line", &line}, Case{"lattice", &lattice},
+                        Case{"one point", &same}, Case{"far apart", &apart}}) {
+    const Outcome o = Check(ToCloud(*c.points), 21);
+    EXPECT_EQ(o.wrong, 0u) << c.name;
+  }
+  // A coordinate that is not finite has no cell: every point is left to the kd-tree.
+  Cloud with_nan = ToCloud(flat);
+  with_nan[17].y() = std::numeric_limits<float>::quiet_NaN();
+  const Outcome nan = Check(with_nan, 21);
+  EXPECT_EQ(nan.report.settled, 0u);
+  EXPECT_EQ(nan.report.left, with_nan.size());
+  // Fewer than twice width points, and width 0: no grid, nothing settled.
+  const Outcome small = Check(ToCloud(Points(flat.begin(), flat.begin() + 30)), 21);
+  EXPECT_EQ(small.report.settled, 0u);
+  EXPECT_EQ(small.report.cell, 0.0);
+  std::vector<char> settled(flat.size(), 0);
+  const internal::GridNearestReport none =
+      internal::GridNearest(ToCloud(flat), 0, 2, nullptr, &settled);
+  EXPECT_EQ(none.settled, 0u);
+  EXPECT_EQ(none.left, flat.size());
+}
+
+// The filter with the grid: every point's list the brute force's (the grid's and the kd-tree's
+// alike), and the points kept the same on any number of threads.
+void ExpectFilterExact(const std::string& name, const Points& points) {
+  const Outcome o = Check(ToCloud(points), 21);
+  EXPECT_EQ(o.wrong, 0u) << name;
+  EXPECT_GT(o.report.settled, points.size() / 2) << name;
+  internal::StatisticalState state;
+  const std::vector<int> kept = internal::StatisticalOutlierRemoval(points, 20, 1.0, 2, &state);
+  EXPECT_EQ(state.grid_settled, o.report.settled) << name;
+  const Cloud cloud = ToCloud(points);
+  size_t differ = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const std::vector<float> want = BruteForce(cloud, i, 21);
+    differ += !std::equal(want.begin(), want.end(), &state.nearest[i * 21]);
+  }
+  EXPECT_EQ(differ, 0u) << name;
+  EXPECT_EQ(kept, StatisticalOutlierRemoval(points, 20, 1.0, 1)) << name << ": 1 thread";
+}
+
+TEST(GridNearest, FilterOnTheBuiltInWorldAndACorridorEqualsTheBruteForce) {
+  ExpectFilterExact("built-in world", MakeBuiltInWorld("square_loop", 1).map.points);
+  ExpectFilterExact("corridor", test::MakeCorridor(3, 16000, 16.0).points);
+}
+
+// ORB-SLAM2's map is noisy in three dimensions, with dense clumps: part of it goes to the tree.
+TEST(GridNearest, FilterOnOrbSlam2EqualsTheBruteForce) {
+  NAVSPACE_REQUIRE_SHARED_DATA(data);
+  ExpectFilterExact(
+      "ORB-SLAM2",
+      ReadMapPoints(data + "/orbslam2_mono_keyframes_mappoints/MapPointsInKeyFrames.txt").points);
+}
+
+}  // namespace
+}  // namespace navspace
