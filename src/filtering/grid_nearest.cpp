@@ -329,18 +329,38 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
   static const std::array<std::vector<std::array<int, 3>>, 5> kOrders = {
       {{}, BlockOrder(1), BlockOrder(2), BlockOrder(3), BlockOrder(4)}};
   const std::vector<std::array<int, 3>>&kNear = kOrders[1], &kFar = kOrders[2];
+  constexpr size_t kSample = 32;
+  // Clumped maps (a street's facades) fill few cells densely: the cell is halved while the
+  // median sample point's 27 cells hold more than 32 width points (the sample's scans below
+  // would cost more than the pass).
+  for (int halving = 0; halving < 4; ++halving) {
+    std::vector<size_t> counts;
+    for (size_t j = 0; j < kSample; ++j) {
+      const std::array<int64_t, 3>& at = grid.coords[grid.cell_of[j * n / kSample]];
+      size_t count = 0;
+      for (const std::array<int, 3>& o : kNear) {
+        const int64_t c = grid.table.Find(Pack(at[0] + o[0], at[1] + o[1], at[2] + o[2]));
+        if (c >= 0) count += grid.start[c + 1] - grid.start[c];
+      }
+      counts.push_back(count);
+    }
+    std::nth_element(counts.begin(), counts.begin() + kSample / 2, counts.end());
+    if (counts[kSample / 2] <= 32 * width || grid.cell / 2 < smallest) break;
+    grid.cell /= 2;
+    grid.Bin(cloud);
+    grid.Fill();
+  }
   // Then the cell from the points' own width-th distances: their median over a sample, each
   // found exactly from blocks growing until settled. A point settles in its 27 cells where its
   // width-th distance is below its distance to their outside (one to one and a half cells).
   {
     thread_local Scratch s;
     std::vector<double> radii;
-    constexpr size_t kSample = 64;
     for (size_t j = 0; j < kSample; ++j) {
       const size_t i = j * n / kSample;
       const std::array<int64_t, 3> at = grid.coords[grid.cell_of[i]];
       for (int radius = 1; radius <= 4; ++radius) {
-        const size_t m = GatherBlock(grid, cloud, at, kOrders[radius], 1 << 14, &s);
+        const size_t m = GatherBlock(grid, cloud, at, kOrders[radius], 64 * width, &s);
         if (m < width) continue;
         Distances(cloud[i], m, &s);
         std::nth_element(s.d.begin(), s.d.begin() + static_cast<long>(width - 1),
