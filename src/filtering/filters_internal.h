@@ -20,7 +20,8 @@ struct StatisticalState {
   std::vector<double> distance;
   /// Whether the last call brought the state up to date (rather than searching afresh).
   bool grown = false;
-  /// Of a search afresh, the points whose nearest came from the grid (GridNearest).
+  /// The points whose nearest came from the grid (GridNearest) in the last call; 0 where it
+  /// brought the state up to date (grown).
   size_t grid_settled = 0;
 };
 

@@ -25,12 +25,15 @@ uint64_t Pack(int64_t ix, int64_t iy, int64_t iz) {
          (static_cast<uint64_t>(iz + kShift) << (2 * kBits));
 }
 constexpr uint64_t kEmpty = ~uint64_t{0};
+// Above the rounding of float squares that are subnormal (2^-150 each).
+constexpr double kTiny = 1e-44;
 
 // The cell's edge over the median width-th distance: a point whose width-th distance is the
 // median's settles in its 27 cells wherever it lies in its own.
 constexpr double kCellPerRadius = 1.5;
-// Blocks of more candidates are left to the kd-tree, which is faster there (a search of one
-// costs about what scanning 800 does: dense clumps of a noisy map).
+// A 27-cell block of more candidates is not scanned (its points try their 125-cell block,
+// up to the second count), and what neither settles is left to the kd-tree, which is faster
+// there (a search costs about what scanning 800 does: dense clumps of a noisy map).
 constexpr size_t kMaxNearCandidates = 800;
 constexpr size_t kMaxFarCandidates = 1500;
 
@@ -221,6 +224,13 @@ void SelectSmallest(size_t m, float bound, size_t width, Scratch* s) {
     std::fill(s->list.begin(), s->list.end(), 0.0f);
     return;
   }
+  if (!(bound >= 1e-30f && bound <= 1e30f)) {
+    // Buckets of the bound would overflow (squares near float's ends: overflowed to infinity,
+    // or subnormal): sorted plainly.
+    std::partial_sort(v, v + width, v + below);
+    std::copy(v, v + width, s->list.begin());
+    return;
+  }
   constexpr unsigned kBuckets = 32;
   unsigned count[kBuckets] = {};
   const float scale = static_cast<float>(kBuckets) / bound;
@@ -276,9 +286,10 @@ double GapToOutside(const Grid& grid, const Eigen::Vector3f& q, const std::array
 
 // Whether a list whose width-th value is `worst` holds the cloud's width smallest: every point
 // outside has a coordinate at least `gap` away, so in float its squared distance is at least
-// gap^2 less a few roundings of 2^-24 each, no smaller than `worst`.
+// gap^2 less a few roundings of 2^-24 each (relative; absolute, 2^-150 each, where the squares
+// are subnormal), no smaller than `worst`.
 bool Settles(float worst, double gap) {
-  return gap > 0.0 && static_cast<double>(worst) <= gap * gap * (1.0 - 1e-6);
+  return gap > 0.0 && static_cast<double>(worst) <= gap * gap * (1.0 - 1e-6) - kTiny;
 }
 
 }  // namespace
@@ -287,7 +298,9 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
                               int num_threads, float* nearest, std::vector<char>* settled) {
   GridNearestReport report;
   const size_t n = cloud.size();
-  if (n < 2 * width || width == 0) {
+  // (A list wider than a 27-cell block may hold would come from 125-cell blocks alone, capped
+  // not far above: left to the kd-tree.)
+  if (n < 2 * width || width == 0 || width > kMaxNearCandidates) {
     report.left = n;
     return report;
   }
@@ -361,6 +374,7 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
       const std::array<int64_t, 3> at = grid.coords[grid.cell_of[i]];
       for (int radius = 1; radius <= 4; ++radius) {
         const size_t m = GatherBlock(grid, cloud, at, kOrders[radius], 64 * width, &s);
+        if (m == 0) break;  // beyond the cap; wider blocks hold more still
         if (m < width) continue;
         Distances(cloud[i], m, &s);
         std::nth_element(s.d.begin(), s.d.begin() + static_cast<long>(width - 1),
@@ -408,12 +422,13 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
         // distance to its f-th; the last 8 are tried (a cell of a dense map holds hundreds).
         float bound = *std::max_element(s.d.begin(), s.d.begin() + static_cast<long>(width));
         for (uint32_t f = e > 8 ? e - 8 : 0; f < e; ++f) {
-          const double r = s.radius[f] + std::sqrt(static_cast<double>(s.d[f]) * (1.0 + 1e-6));
-          bound = std::min(bound, static_cast<float>(r * r * (1.0 + 1e-5)));
+          const double r =
+              s.radius[f] + std::sqrt(static_cast<double>(s.d[f]) * (1.0 + 1e-6) + kTiny);
+          bound = std::min(bound, static_cast<float>(r * r * (1.0 + 1e-5) + kTiny));
         }
         SelectSmallest(m, bound, width, &s);
         const float worst = s.list[width - 1];
-        s.radius[e] = std::sqrt(static_cast<double>(worst)) * (1.0 + 1e-6);
+        s.radius[e] = std::sqrt(static_cast<double>(worst) * (1.0 + 1e-6) + kTiny);
         if (Settles(worst, GapToOutside(grid, cloud[i], at, 1))) {
           std::copy(s.list.begin(), s.list.end(), nearest + static_cast<size_t>(i) * width);
           (*settled)[i] = 1;
@@ -430,7 +445,8 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
         Distances(cloud[i], far, &s);
         float bound = *std::max_element(s.d.begin(), s.d.begin() + static_cast<long>(width));
         if (std::isfinite(s.radius[e])) {
-          bound = std::min(bound, static_cast<float>(s.radius[e] * s.radius[e] * (1.0 + 1e-5)));
+          bound =
+              std::min(bound, static_cast<float>(s.radius[e] * s.radius[e] * (1.0 + 1e-5) + kTiny));
         }
         SelectSmallest(far, bound, width, &s);
         if (Settles(s.list[width - 1], GapToOutside(grid, cloud[i], at, 2))) {

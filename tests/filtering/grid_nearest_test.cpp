@@ -1,7 +1,9 @@
 // The statistical filter's grid search: every list it settles is the brute force's to the bit,
 // on surfaces (where it settles nearly everything), dense clumps (left to the kd-tree), sparse
-// halos (settled from the wider block or left), ties, flat and line-like clouds, and clouds whose
-// cells reach the key's range; and the filter keeps the same points with and without it.
+// halos (settled from the wider block or left), ties, flat and line-like clouds, clouds whose
+// cell is held by the key's range, far from the origin, and squares near float's ends; and in
+// the filter every point's list, the grid's or the kd-tree's, is the brute force's (as the
+// kd-tree's alone was: sor_reference_test.cpp), so it keeps the points it kept without it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -100,7 +102,7 @@ TEST(GridNearest, ClumpsAndHalosAreLeftOrSettledExactly) {
 TEST(GridNearest, DegenerateCloudsAreExact) {
   std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Points flat, line, lattice, same(500, Vec3(1, 2, 3)), apart;
+  Points flat, line, lattice, apart;
   for (int i = 0; i < 3000; ++i) {
     flat.emplace_back(5 * u(rng), 5 * u(rng), 0.0);
     line.emplace_back(20 * u(rng), 0.5, -0.25);
@@ -108,26 +110,63 @@ TEST(GridNearest, DegenerateCloudsAreExact) {
   for (int x = 0; x < 20; ++x)
     for (int y = 0; y < 20; ++y)
       for (int z = 0; z < 5; ++z) lattice.emplace_back(0.1 * x, 0.1 * y, 0.1 * z);
-  for (int i = 0; i < 1500; ++i) {
+  // Two tight clusters 1e5 apart: the cell from the points' distances would be finer than the
+  // key allows, and is held at the widest extent over 2^20 - 4.
+  for (int i = 0; i < 400; ++i) {
     apart.emplace_back(1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng));
-    apart.emplace_back(1e4 + 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng));
+    apart.emplace_back(1e5 + 1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng));
   }
   struct Case {
     const char* name;
     const Points* points;
   };
   for (const Case& c : {Case{"flat", &flat}, Case{"line", &line}, Case{"lattice", &lattice},
-                        Case{"one point", &same}, Case{"far apart", &apart}}) {
+                        Case{"far apart", &apart}}) {
     const Outcome o = Check(ToCloud(*c.points), 21);
     EXPECT_EQ(o.wrong, 0u) << c.name;
+    EXPECT_GT(o.report.settled, c.points->size() / 2) << c.name;
   }
+  {
+    const Cloud cloud = ToCloud(apart);
+    float lo = cloud[0].x(), hi = lo;
+    for (const Eigen::Vector3f& p : cloud) {
+      lo = std::min(lo, p.x());
+      hi = std::max(hi, p.x());
+    }
+    const double smallest = (static_cast<double>(hi) - lo) / ((1 << 20) - 4);
+    EXPECT_NEAR(Check(cloud, 21).report.cell, smallest, 1e-9 * smallest);
+  }
+  // Raw float coordinates far from the origin (not centred first: coarse floats, large cell
+  // coordinates relative to the cell).
+  Cloud offset;
+  for (const Vec3& p : flat) offset.push_back((p + Vec3(1e5, -3e4, 2e3)).cast<float>());
+  const Outcome far = Check(offset, 21);
+  EXPECT_EQ(far.wrong, 0u);
+  EXPECT_GT(far.report.settled, 0u);
+  // Squares near float's ends: overflowing to infinity (points 1e19 apart) and subnormal (a
+  // cloud 1e-20 across). Sorted without buckets, settled only where exact.
+  Cloud huge, tiny;
+  for (int i = 0; i < 120; ++i) {
+    huge.emplace_back(2e19 * u(rng), 2e19 * u(rng), 2e19 * u(rng));
+    tiny.emplace_back(1e-20 * u(rng), 1e-20 * u(rng), 1e-20 * u(rng));
+  }
+  for (const Cloud* c : {&huge, &tiny}) {
+    const Outcome o = Check(*c, 21);
+    EXPECT_EQ(o.wrong, 0u) << (c == &huge ? "huge" : "tiny");
+    EXPECT_GT(o.report.settled, c->size() / 2) << (c == &huge ? "huge" : "tiny");
+  }
+  // One point repeated: no extent, no grid.
+  const Outcome same = Check(ToCloud(Points(500, Vec3(1, 2, 3))), 21);
+  EXPECT_EQ(same.report.settled, 0u);
+  EXPECT_EQ(same.report.cell, 0.0);
   // A coordinate that is not finite has no cell: every point is left to the kd-tree.
   Cloud with_nan = ToCloud(flat);
   with_nan[17].y() = std::numeric_limits<float>::quiet_NaN();
   const Outcome nan = Check(with_nan, 21);
   EXPECT_EQ(nan.report.settled, 0u);
   EXPECT_EQ(nan.report.left, with_nan.size());
-  // Fewer than twice width points, and width 0: no grid, nothing settled.
+  // Fewer than twice width points, width 0, and lists wider than a 27-cell block may hold: no
+  // grid.
   const Outcome small = Check(ToCloud(Points(flat.begin(), flat.begin() + 30)), 21);
   EXPECT_EQ(small.report.settled, 0u);
   EXPECT_EQ(small.report.cell, 0.0);
@@ -136,6 +175,8 @@ TEST(GridNearest, DegenerateCloudsAreExact) {
       internal::GridNearest(ToCloud(flat), 0, 2, nullptr, &settled);
   EXPECT_EQ(none.settled, 0u);
   EXPECT_EQ(none.left, flat.size());
+  EXPECT_EQ(Check(ToCloud(flat), 801).report.cell, 0.0);
+  EXPECT_GT(Check(ToCloud(flat), 100).report.settled, 0u);
 }
 
 // The filter with the grid: every point's list the brute force's (the grid's and the kd-tree's
