@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace navspace {
 
@@ -47,6 +48,28 @@ void Polytope::AddFace(const Vec3& a, double b) {
   b_.conservativeResize(r + 1);
   A_.row(r) = a.transpose() / n;
   b_(r) = b / n;
+}
+
+void Polytope::AddFaces(const std::vector<Vec3>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) {
+    throw InputError("Polytope::AddFaces: " + std::to_string(a.size()) + " normals and " +
+                     std::to_string(b.size()) + " offsets");
+  }
+  for (const Vec3& n : a) {
+    const double norm = n.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      throw InputError("Polytope::AddFaces: normal is zero or not finite");
+    }
+  }
+  const int r = num_faces(), k = static_cast<int>(a.size());
+  if (k == 0) return;
+  A_.conservativeResize(r + k, Eigen::NoChange);
+  b_.conservativeResize(r + k);
+  for (int i = 0; i < k; ++i) {
+    const double n = a[i].norm();
+    A_.row(r + i) = a[i].transpose() / n;
+    b_(r + i) = b[i] / n;
+  }
 }
 
 double Polytope::SignedViolation(const Vec3& x) const {

@@ -389,6 +389,16 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
   }
   int added = 0;
   const double need = ctx.margin + ctx.clearance;
+  // The faces go to P together when the step ends (one allocation: adding them one by one
+  // reallocated P's face matrix for each, a tenth of the inflation); nothing reads P before.
+  thread_local std::vector<Vec3> normals;
+  thread_local std::vector<double> offsets;
+  normals.clear();
+  offsets.clear();
+  auto finish = [&]() {
+    P->AddFaces(normals, offsets);
+    return added;
+  };
   while (!remaining.live.empty()) {
     // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
     // separates.
@@ -400,18 +410,18 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
     if (!(a.norm() > 0.0) || !a.allFinite()) a = (p - ctx.seed);
     if (!(a.norm() > 0.0)) {
       *seed_blocked = true;
-      return added;
+      return finish();
     }
     a.normalize();
     if (obs.is_segment(chosen)) {
       if (!SegmentNormal(obs.segment(chosen), p, ctx, need, &a, next_kept)) {
         *seed_blocked = true;
-        return added;
+        return finish();
       }
     } else {
       if (!RotateToKeep(&a, p, ctx.seed, need)) {
         *seed_blocked = true;
-        return added;
+        return finish();
       }
       if (ctx.keep_next != nullptr && *next_kept && a.dot(p - *ctx.keep_next) < need) {
         Vec3 b = a;
@@ -437,7 +447,8 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
     const double b =
         obs.Lowest(a, chosen) - ctx.margin -
         8.0 * std::numeric_limits<double>::epsilon() * (obs.L1(chosen) + ctx.margin + 1.0);
-    P->AddFace(a, b);
+    normals.push_back(a);
+    offsets.push_back(b);
     ++added;
     if (faces != nullptr) faces->push_back({a, b, remaining.key[position], chosen});
     // Keep the survivors of the new face.
@@ -447,7 +458,7 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
       remaining.Retire<false>(o, a, b, ctx.margin, position);
     }
   }
-  return added;
+  return finish();
 }
 
 // True iff the segment meets P grown by `grow` (exact: P clips it to one interval), its faces

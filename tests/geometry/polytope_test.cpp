@@ -26,6 +26,32 @@ TEST(Polytope, RejectsZeroRow) {
   EXPECT_THROW(Polytope(A, b), std::invalid_argument);
 }
 
+// Faces added together are those added one by one, to the bit; a bad normal among them adds
+// none, and a count mismatch is refused.
+TEST(Polytope, AddFacesIsAddFaceOneByOne) {
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> a;
+  std::vector<double> b;
+  for (int i = 0; i < 40; ++i) {
+    a.emplace_back(g(rng), g(rng), g(rng));
+    b.push_back(1.0 + std::abs(g(rng)));
+  }
+  Polytope one = Polytope::Box(Vec3(-5, -5, -5), Vec3(5, 5, 5)), together = one;
+  for (size_t i = 0; i < a.size(); ++i) one.AddFace(a[i], b[i]);
+  together.AddFaces(a, b);
+  ASSERT_EQ(together.num_faces(), one.num_faces());
+  EXPECT_TRUE((together.A().array() == one.A().array()).all());
+  EXPECT_TRUE((together.b().array() == one.b().array()).all());
+  a[17] = Vec3::Zero();
+  EXPECT_THROW(together.AddFaces(a, b), std::invalid_argument);
+  EXPECT_EQ(together.num_faces(), one.num_faces()) << "a refused call adds nothing";
+  b.pop_back();
+  EXPECT_THROW(together.AddFaces(a, b), std::invalid_argument);
+  together.AddFaces({}, {});
+  EXPECT_EQ(together.num_faces(), one.num_faces());
+}
+
 TEST(Polytope, BoxContainment) {
   const Polytope box = Polytope::Box(Vec3(-1, -2, -3), Vec3(1, 2, 3));
   EXPECT_TRUE(box.Contains(Vec3(0.9, 1.9, 2.9)));

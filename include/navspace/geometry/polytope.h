@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include <cmath>
 
 #include "navspace/core/types.h"
@@ -31,6 +33,10 @@ class Polytope {
 
   /// Appends the face a . x <= b (a is normalized here).
   void AddFace(const Vec3& a, double b);
+
+  /// Appends the faces a[i] . x <= b[i] in order, as AddFace each, with one allocation. Nothing
+  /// is added if any normal is zero or not finite (InputError). @pre a.size() == b.size().
+  void AddFaces(const std::vector<Vec3>& a, const std::vector<double>& b);
 
   /// max_i (a_i . x - b_i): negative inside (minus the distance to the nearest face plane),
   /// positive outside (a lower bound on the distance to the set).
