@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "core/kdtree_internal.h"
+#include "core/open_table_internal.h"
 #include "core/parallel_internal.h"
 #include "navspace/core/error.h"
 #include "core/path_internal.h"
@@ -335,9 +336,7 @@ class PointColumns {
 class ColumnSet {
  public:
   explicit ColumnSet(size_t expected) {
-    size_t capacity = 1024;
-    while (capacity < 2 * expected) capacity *= 2;
-    slots_.assign(capacity, kEmpty);
+    slots_.assign(internal::OpenTableCapacity(expected, 1024), kEmpty);
   }
   // True iff `column` was not in the set.
   bool Insert(long long column) {

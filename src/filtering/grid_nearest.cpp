@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/kdtree_internal.h"
+#include "core/open_table_internal.h"
 #include "core/parallel_internal.h"
 
 namespace navspace::internal {
@@ -41,8 +42,7 @@ constexpr size_t kMaxFarCandidates = 1500;
 class CellTable {
  public:
   void Reset(size_t expected) {
-    size_t capacity = 16;
-    while (capacity < 2 * expected) capacity *= 2;
+    const size_t capacity = OpenTableCapacity(expected, 16);
     keys_.assign(capacity, kEmpty);
     values_.resize(capacity);
     mask_ = capacity - 1;
