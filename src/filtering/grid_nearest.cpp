@@ -157,20 +157,28 @@ struct Scratch {
   }
 };
 
+// The occupied cells of the block of cell `at` (its cells in `order`) into *cells, in that
+// order; returns their number of points.
+size_t BlockCells(const Grid& grid, const std::array<int64_t, 3>& at,
+                  const std::vector<std::array<int, 3>>& order, std::vector<int64_t>* cells) {
+  cells->clear();
+  size_t candidates = 0;
+  for (const std::array<int, 3>& o : order) {
+    const int64_t c = grid.table.Find(Pack(at[0] + o[0], at[1] + o[1], at[2] + o[2]));
+    if (c < 0) continue;
+    cells->push_back(c);
+    candidates += grid.start[c + 1] - grid.start[c];
+  }
+  return candidates;
+}
+
 // The block of cell `at` of the given radius into s.x, s.y, s.z, nearest cells first; returns
 // the number of candidates, or 0 where there are more than `max_candidates`.
 size_t GatherBlock(const Grid& grid, const std::vector<Eigen::Vector3f>& cloud,
                    const std::array<int64_t, 3>& at, const std::vector<std::array<int, 3>>& order,
                    size_t max_candidates, Scratch* s) {
   thread_local std::vector<int64_t> cells;
-  cells.clear();
-  size_t candidates = 0;
-  for (const std::array<int, 3>& o : order) {
-    const int64_t c = grid.table.Find(Pack(at[0] + o[0], at[1] + o[1], at[2] + o[2]));
-    if (c < 0) continue;
-    cells.push_back(c);
-    candidates += grid.start[c + 1] - grid.start[c];
-  }
+  const size_t candidates = BlockCells(grid, at, order, &cells);
   if (candidates > max_candidates) return 0;
   s->Reserve(candidates);
   size_t m = 0;
@@ -284,6 +292,18 @@ double GapToOutside(const Grid& grid, const Eigen::Vector3f& q, const std::array
   return gap - 1e-6 * grid.cell;
 }
 
+// A bound on the distance of a float squared distance `squared` (above its roundings, relative
+// and, where subnormal, absolute).
+double RadiusAbove(float squared) {
+  return std::sqrt(static_cast<double>(squared) * (1.0 + 1e-6) + kTiny);
+}
+
+// A float bound on every float squared distance of points within `radius` (above the roundings
+// of their squares and of the cast).
+float SquaredAbove(double radius) {
+  return static_cast<float>(radius * radius * (1.0 + 1e-5) + kTiny);
+}
+
 // Whether a list whose width-th value is `worst` holds the cloud's width smallest: every point
 // outside has a coordinate at least `gap` away, so in float its squared distance is at least
 // gap^2 less a few roundings of 2^-24 each (relative; absolute, 2^-150 each, where the squares
@@ -348,14 +368,9 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
   // would cost more than the pass).
   for (int halving = 0; halving < 4; ++halving) {
     std::vector<size_t> counts;
+    std::vector<int64_t> cells;
     for (size_t j = 0; j < kSample; ++j) {
-      const std::array<int64_t, 3>& at = grid.coords[grid.cell_of[j * n / kSample]];
-      size_t count = 0;
-      for (const std::array<int, 3>& o : kNear) {
-        const int64_t c = grid.table.Find(Pack(at[0] + o[0], at[1] + o[1], at[2] + o[2]));
-        if (c >= 0) count += grid.start[c + 1] - grid.start[c];
-      }
-      counts.push_back(count);
+      counts.push_back(BlockCells(grid, grid.coords[grid.cell_of[j * n / kSample]], kNear, &cells));
     }
     std::nth_element(counts.begin(), counts.begin() + kSample / 2, counts.end());
     if (counts[kSample / 2] <= 32 * width || grid.cell / 2 < smallest) break;
@@ -400,6 +415,13 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
   constexpr size_t kChunk = 64;
   ParallelFor((cells + kChunk - 1) / kChunk, num_threads, [&](size_t chunk) {
     thread_local Scratch s;
+    // Point i's list s.list, kept where no point outside the block of `radius` can be nearer.
+    auto settle = [&](uint32_t i, const std::array<int64_t, 3>& at, int radius) {
+      if (!Settles(s.list[width - 1], GapToOutside(grid, cloud[i], at, radius))) return false;
+      std::copy(s.list.begin(), s.list.end(), nearest + static_cast<size_t>(i) * width);
+      (*settled)[i] = 1;
+      return true;
+    };
     const size_t end = std::min(cells, (chunk + 1) * kChunk);
     for (size_t c = chunk * kChunk; c < end; ++c) {
       const std::array<int64_t, 3>& at = grid.coords[c];
@@ -422,19 +444,11 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
         // distance to its f-th; the last 8 are tried (a cell of a dense map holds hundreds).
         float bound = *std::max_element(s.d.begin(), s.d.begin() + static_cast<long>(width));
         for (uint32_t f = e > 8 ? e - 8 : 0; f < e; ++f) {
-          const double r =
-              s.radius[f] + std::sqrt(static_cast<double>(s.d[f]) * (1.0 + 1e-6) + kTiny);
-          bound = std::min(bound, static_cast<float>(r * r * (1.0 + 1e-5) + kTiny));
+          bound = std::min(bound, SquaredAbove(s.radius[f] + RadiusAbove(s.d[f])));
         }
         SelectSmallest(m, bound, width, &s);
-        const float worst = s.list[width - 1];
-        s.radius[e] = std::sqrt(static_cast<double>(worst) * (1.0 + 1e-6) + kTiny);
-        if (Settles(worst, GapToOutside(grid, cloud[i], at, 1))) {
-          std::copy(s.list.begin(), s.list.end(), nearest + static_cast<size_t>(i) * width);
-          (*settled)[i] = 1;
-        } else {
-          s.unsettled.push_back(e);
-        }
+        s.radius[e] = RadiusAbove(s.list[width - 1]);
+        if (!settle(i, at, 1)) s.unsettled.push_back(e);
       }
       if (s.unsettled.empty()) continue;
       // The 125 cells around for the others (their 27 cells' width-th value bounds the search).
@@ -444,15 +458,9 @@ GridNearestReport GridNearest(const std::vector<Eigen::Vector3f>& cloud, size_t 
         const uint32_t i = grid.members[first + e];
         Distances(cloud[i], far, &s);
         float bound = *std::max_element(s.d.begin(), s.d.begin() + static_cast<long>(width));
-        if (std::isfinite(s.radius[e])) {
-          bound =
-              std::min(bound, static_cast<float>(s.radius[e] * s.radius[e] * (1.0 + 1e-5) + kTiny));
-        }
+        if (std::isfinite(s.radius[e])) bound = std::min(bound, SquaredAbove(s.radius[e]));
         SelectSmallest(far, bound, width, &s);
-        if (Settles(s.list[width - 1], GapToOutside(grid, cloud[i], at, 2))) {
-          std::copy(s.list.begin(), s.list.end(), nearest + static_cast<size_t>(i) * width);
-          (*settled)[i] = 1;
-        }
+        settle(i, at, 2);
       }
     }
   });

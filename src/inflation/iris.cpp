@@ -387,17 +387,16 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
     }
     std::iota(remaining.live.begin(), remaining.live.end(), 0);
   }
-  int added = 0;
   const double need = ctx.margin + ctx.clearance;
   // The faces go to P together when the step ends (one allocation: adding them one by one
-  // reallocated P's face matrix for each, a tenth of the inflation); nothing reads P before.
+  // reallocated P's face matrix for each, 2% of the inflation); nothing reads P before.
   thread_local std::vector<Vec3> normals;
   thread_local std::vector<double> offsets;
   normals.clear();
   offsets.clear();
   auto finish = [&]() {
     P->AddFaces(normals, offsets);
-    return added;
+    return static_cast<int>(normals.size());
   };
   while (!remaining.live.empty()) {
     // Nearest to the ellipsoid first (ties by index); each new face retires the obstacles it
@@ -449,7 +448,6 @@ int AddSeparatingFaces(const Ellipsoid& E, const ObstacleSet& obs, const Obstacl
         8.0 * std::numeric_limits<double>::epsilon() * (obs.L1(chosen) + ctx.margin + 1.0);
     normals.push_back(a);
     offsets.push_back(b);
-    ++added;
     if (faces != nullptr) faces->push_back({a, b, remaining.key[position], chosen});
     // Keep the survivors of the new face.
     if (o.any_segment()) {

@@ -4,9 +4,8 @@
 
 #include <Eigen/Core>
 
-#include <vector>
-
 #include <cmath>
+#include <vector>
 
 #include "navspace/core/types.h"
 
